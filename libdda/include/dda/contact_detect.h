@@ -1,0 +1,42 @@
+// Stage 2: vertex-edge and vertex-vertex contacts of the candidate pairs, matched against the
+// previous step's contacts so that state and shear memory carry over, and their linearised
+// kinematics (gap and shear as linear functions of D) for this step.
+//
+// Rules (all distances in m; d0 = search distance, d9 = accepted penetration):
+//  - Vertex-edge: vertex p of block a whose projection falls inside edge E of block b, not a
+//    vertex-vertex pair with either end of E, with signed gap in [-d9, d0], and whose wedge (its two
+//    incident edges) lies on the outer side of E within the angle tolerance h1 (p is the point
+//    of a that meets E first). Reflex vertices never pass.
+//  - Vertex-vertex: vertices p of a and q of b closer than r = min(d0, a tenth of the shortest
+//    edge at p or q). The contact normal is the middle
+//    of the common normal cone: the outward normals of b at q that are also inward normals of
+//    a at p, each cone widened by h1/2 on each side. A symmetric corner-on-corner contact thus
+//    gets the symmetric normal and never picks one side. When the cones do not meet (interlocked
+//    corners), Shi's rule applies: of p against q's edges and q against p's edges, those whose
+//    wedge test passes, the one with the largest signed distance (the shortest exit).
+//  The normal is frozen for the step, so a contact never flips during open-close iteration.
+#pragma once
+#include "dda/step_context.h"
+
+namespace dda {
+
+// A contact candidate found in the current geometry (before matching with memory).
+struct DetectedContact {
+  ContactKind kind;
+  int a, va, b, vb;
+  Vec2 point;   // on block a (the vertex) (m)
+  Vec2 normal;  // unit, from b toward a
+  double gap;   // signed normal gap (m)
+  double edge_ratio = 0;  // vertex-edge: projection parameter w on edge vb of b
+  double length = 0;      // L_c (m)
+};
+
+// All contacts between blocks i and j (i < j) in the current geometry.
+void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
+                          double angle_tolerance, std::vector<DetectedContact>& out);
+
+// Detects contacts for ctx.pairs, replaces world.contacts() keeping the memory of contacts
+// found again (same key, or same vertex against the same block), and fills ctx.kin.
+void contact_detect(World& world, StepContext& ctx);
+
+}  // namespace dda

@@ -1,0 +1,21 @@
+// Stage 6: contact states from the trial solution (Shi's open-close iteration, [N] df22).
+// With w0 the half model extent, s0 and f0 the tolerances of Settings:
+//   open    -> closed  when gap < -s0 w0: locked if |shear| <= tan(phi) |gap|, else sliding,
+//                      with no friction force until the spring has given a normal force
+//   closed  -> open    when gap >  f0 w0 (+ t L_c / pn while bonded)
+//   locked  -> sliding when |shear| > (N tan(phi) + c L_c) / ks + 1e-9 w0   (Mohr-Coulomb, eq. 4)
+//   sliding -> locked  when the trial shear increment reverses the slip direction by > 1e-9 w0
+// with N = pn * penetration. Convergence means no contact changed state (or slip direction).
+#pragma once
+#include "dda/step_context.h"
+
+namespace dda {
+
+// Updates trial gaps and shears in ctx.kin from ctx.d, moves contact states in `world`,
+// and returns how many contacts changed.
+int open_close(World& world, StepContext& ctx);
+
+// Resets contact states to those at the start of the step (before a redo).
+void restore_start_states(World& world, StepContext& ctx);
+
+}  // namespace dda

@@ -1,0 +1,132 @@
+// The scene: everything a simulation starts from, as plain data. A World is built from a
+// Scene (World::World validates it); the scene itself is never modified by a run.
+// Units: SI (m, s, kg, Pa, N per metre of thickness); angles in degrees where named *_deg.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "dda/types.h"
+
+namespace dda {
+
+// Elastic and inertial properties of block material.
+struct Material {
+  std::string name = "default";
+  double youngs_modulus = 1e9;  // E (Pa), > 0
+  double poisson_ratio = 0.25;  // nu, in (-1, 0.5)
+  double density = 2650;        // rho (kg/m^3), > 0
+};
+
+// Mohr-Coulomb properties of a joint between two blocks (paper eq. 4).
+struct JointProperties {
+  double friction_deg = 0;     // phi (deg), in [0, 90)
+  double cohesion = 0;         // c (Pa); contact carries c * L_c, L_c = half the reference edge
+  double tensile_strength = 0; // (Pa); a bonded contact carries tension up to t * L_c
+  bool contact_enabled = true;  // false: blocks of these groups never interact (e.g. plates)
+};
+
+// Joint properties between blocks of joint groups a and b (order does not matter).
+struct JointRule {
+  int group_a = 0, group_b = 0;
+  JointProperties joint;
+};
+
+struct BlockSpec {
+  std::vector<Vec2> vertices;  // #V by 2 vertex coordinates (m), counter-clockwise
+  int material = 0;            // index into Scene::materials
+  int joint_group = 0;         // selects JointProperties through Scene::joints
+  BlockModel model = BlockModel::Deformable;
+  // Prescribed unknowns: bit k set (k = Dof index) means unknown k is not solved for but
+  // moves by prescribed_rate[k] * dt each step (m/s for u0, v0; rad/s for r0; 1/s for
+  // strains). Used for plates: a rigid plate free only in y has bits u0 and r0 set.
+  std::uint8_t prescribed_dofs = 0;
+  Vec6 prescribed_rate = Vec6::Zero();
+  Vec6 initial_velocity = Vec6::Zero();  // D-rate (m/s, rad/s, 1/s); dynamic mode only
+  Vec3 initial_stress = Vec3::Zero();    // sigma_x, sigma_y, tau_xy (Pa), tension positive
+};
+
+// A force applied at a material point of a block, moving with it.
+struct PointLoad {
+  int block = 0;
+  Vec2 point = Vec2::Zero();  // (m), where the load acts at the start
+  Vec2 force = Vec2::Zero();  // (N per metre of thickness)
+};
+
+// A material point tied by a stiff spring to an anchor (Shi's fixed point). The anchor
+// starts at `point` and moves with `velocity` (m/s): zero gives a fixed point, non-zero a
+// prescribed displacement. Spring stiffness: Settings::fixed_point_penalty_factor * E_max.
+struct AnchoredPoint {
+  int block = 0;
+  Vec2 point = Vec2::Zero();     // (m)
+  Vec2 velocity = Vec2::Zero();  // (m/s)
+};
+
+struct Settings {
+  AnalysisMode mode = AnalysisMode::Static;
+  ElasticModel elastic = ElasticModel::PlaneStrain;
+  Vec2 gravity = Vec2::Zero();  // body acceleration (m/s^2), e.g. (0, -9.81)
+
+  // Time step. In static mode dt is a pseudo-time: it scales the inertia regulariser
+  // 2M/dt^2 and the prescribed motions (rate * dt).
+  double time_step = 1e-3;          // initial dt (s)
+  double max_time_step = 1e-3;      // g1: dt never exceeds this (s)
+  double max_displacement_ratio = 0.01;  // g2: target largest vertex move per step / w0
+  bool adapt_time_step = true;      // grow dt (x1.3 at most) / shrink it to hold g2
+
+  // Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if
+  // adaptive, pn <- max(pm / penetration_target, 1/3) pn after each step, pm = largest
+  // penetration / w0. Shear spring ks = shear_stiffness_ratio * pn.
+  double penalty_factor = 100;
+  bool adaptive_penalty = true;
+  double penetration_target = 4e-4;  // g3 (dimensionless, times w0)
+  double shear_stiffness_ratio = 0.4;
+  double fixed_point_penalty_factor = 1e4;  // anchored-point spring = factor * E_max (N/m^2)
+
+  // Contact search. 0 means Shi's default: d0 = 2.5 g2 w0.
+  double search_distance = 0;         // d0 (m)
+  double angle_tolerance_deg = 3;     // h1 (deg): vertex-vertex cone tolerance
+  // Hysteresis of the open-close decision (dimensionless, times w0): an open contact closes
+  // when gap < -s0 w0, a closed one opens when gap > f0 w0. [N] uses s0 = 2e-4, which lets an
+  // open vertex sink 2e-4 w0 with no resistance and then snap shut; 0 closes at first touch.
+  double open_to_close_tolerance = 0;     // s0
+  double close_to_open_tolerance = 2e-7;  // f0
+  // Largest penetration accepted at the end of a step (m); beyond it the step is redone
+  // with pn x 10. 0 means d9 = max(0.3 d0, 3 g3 w0).
+  double penetration_limit = 0;
+
+  // Penalty bounds: the adaptive rule never takes pn below min_penalty_factor * E_max and
+  // never grows it by more than max_penalty_growth in one step (an impact's transient
+  // penetration would otherwise blow pn up by orders of magnitude).
+  double min_penalty_factor = 1.0;
+  double max_penalty_growth = 10.0;
+
+  // Open-close iteration and step cuts.
+  int open_close_limit = 8;      // iterations per attempt before the time step is cut
+  double step_cut_factor = 0.3;  // dt multiplier on a cut
+  int max_step_cuts = 12;        // attempts per step
+  // dt is never cut below this (s); 0 means max_time_step / 100. An open-close loop that has
+  // not settled at the smallest step is accepted and flagged (StepReport::converged = false,
+  // World::step_cuts_log()), or throws a SolverError if fail_on_unconverged.
+  double min_time_step = 0;
+  bool fail_on_unconverged = false;
+
+  bool exact_rotation = true;  // post-correct the rigid rotation so blocks keep their area
+};
+
+struct Scene {
+  std::vector<Material> materials{Material{}};
+  std::vector<BlockSpec> blocks;
+  JointProperties default_joint;  // for group pairs without a rule
+  std::vector<JointRule> joints;
+  std::vector<PointLoad> point_loads;
+  std::vector<AnchoredPoint> anchored_points;
+  Settings settings;
+
+  // Adds a block and returns its index.
+  int add_block(BlockSpec b) {
+    blocks.push_back(std::move(b));
+    return static_cast<int>(blocks.size()) - 1;
+  }
+};
+
+}  // namespace dda

@@ -1,0 +1,47 @@
+// Per-step working data shared by the pipeline stages (one StepContext per step).
+#pragma once
+#include <utility>
+#include <vector>
+
+#include "dda/world.h"
+
+namespace dda {
+
+// Linearised kinematics of one contact, frozen at the start of the step:
+//   gap(D)   = gap0   + normal_a . D_a + normal_b . D_b     (m; < 0 penetration)
+//   shear(D) = shear0 + tangent_a . D_a + tangent_b . D_b   (m; elastic shear of the spring)
+// For vertex-edge contacts normal_a/b are Shi's e and g rows ([S88] Eqs. 4.36-4.46): the
+// derivative of the signed triangle area (P1, P2, P3) divided by the edge length.
+struct ContactKinematics {
+  int a = 0, b = 0;
+  Vec6 normal_a = Vec6::Zero(), normal_b = Vec6::Zero();
+  Vec6 tangent_a = Vec6::Zero(), tangent_b = Vec6::Zero();
+  double gap0 = 0;
+  double shear0 = 0;
+  double friction_tan = 0;  // tan(phi)
+  double cohesion_force = 0, tensile_force = 0;  // c L_c, t L_c (N/m), bonded contacts only
+  int pair_slot = -1;       // off-diagonal block slot in the global matrix
+  // Trial values from the last solve of the open-close iteration.
+  double gap = 0, shear = 0;
+  double normal_force_prev = 0;  // pn * penetration of the previous iterate (friction lags one)
+};
+
+struct StepContext {
+  double dt = 0;
+  double penalty = 0;       // pn
+  double shear_penalty = 0; // ks
+  std::vector<std::pair<int, int>> pairs;  // broad-phase candidates, i < j, sorted
+  std::vector<ContactKinematics> kin;      // parallel to World::contacts()
+  std::vector<ContactState> start_state;   // contact states at the start of the step
+  std::vector<int> start_slip;
+  // Block terms (assemble_block): K_ii and F_i over all six unknowns, and the prescribed
+  // part of D (rate * dt on prescribed unknowns, 0 on unknowns outside the block model).
+  std::vector<Mat6> block_k;
+  std::vector<Vec6> block_f;
+  std::vector<Vec6> prescribed_d;
+  // Solution: D per block over all six unknowns (prescribed ones filled in).
+  std::vector<Vec6> d;
+  StepReport report;
+};
+
+}  // namespace dda

@@ -1,0 +1,21 @@
+// Stage 7: time-step control by the maximum displacement ratio ([N] computeTimeStep).
+#pragma once
+#include "dda/step_context.h"
+
+namespace dda {
+
+// Largest vertex displacement of the step divided by w0 (g2 is its target). Every vertex of
+// every moving block is displaced by T(x) D; the exact-rotation update differs only at
+// second order.
+double max_displacement_ratio(const Blocks& blocks, const std::vector<Vec6>& d, double w0);
+
+// The time step after an accepted step with displacement ratio `ratio` (s): it grows at most
+// 1.3 x and shrinks as sqrt(g2 / ratio) when the ratio exceeded g2, never above max_time_step.
+double next_time_step(const Settings& s, double dt, double ratio);
+
+// Whether an attempt moved too far and must be redone: ratio > 3 g2.
+inline bool displacement_too_large(const Settings& s, double ratio) {
+  return s.adapt_time_step && ratio > 3 * s.max_displacement_ratio;
+}
+
+}  // namespace dda

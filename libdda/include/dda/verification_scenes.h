@@ -1,0 +1,44 @@
+// Verification scenes with analytic answers, shared by the tests, the examples and the
+// benchmarks (fixed inputs, so that every user of a scene sees the same numbers).
+#pragma once
+#include "dda/scene.h"
+
+namespace dda {
+class World;
+}
+
+namespace dda::scenes {
+
+// A square block of side `size` (m) resting on a fixed plank inclined at `slope_deg`.
+// Block 1 is the sliding block, block 0 the plank. The block's bottom face touches the
+// plank's top face, `start` (m) up the slope from the plank's lower end. Gravity (0, -g).
+// Friction `friction_deg` between block and plank. Fixed penalty (so that the analytic answer
+// is not perturbed by the adaptive rule's target penetration).
+Scene incline(double slope_deg, double friction_deg, AnalysisMode mode, double g = 9.81,
+              double size = 0.5, double length = 4.0, double start = 3.0);
+
+// Displacement of the block along the slope, down-slope positive (m), from its centroid.
+double incline_displacement(const World& world, double slope_deg);
+
+// A free square (side 1 m) spinning at `omega` (rad/s) in dynamic mode, no gravity, no contact.
+Scene spinning_square(double omega, double dt, bool exact_rotation);
+
+// A deformable square (side `size`) between a fixed bottom plate and a rigid top plate that
+// moves only vertically and carries a downward force `force` (N/m) at its centre; frictionless
+// plates, plane strain. Blocks: 0 bottom plate, 1 specimen, 2 top plate; point load 0.
+Scene compressed_block(double force, double youngs_modulus = 1e8, double poisson_ratio = 0.25,
+                       double size = 1.0);
+
+// `count` rigid squares (side `size`) stacked on a fixed base under gravity g, static mode.
+// Blocks: 0 base, 1..count the stack from the bottom up.
+Scene stack(int count, double size = 1.0, double g = 9.81, double density = 2000);
+
+// Two squares rotated 45 deg (diamonds), corner on corner: the bottom one fixed, the top one
+// rigid and pushed down by `force` (N/m) at its centroid, static mode. Blocks: 0 bottom, 1 top.
+Scene diamonds(double force, double size = 1.0);
+
+// A 10 x 10 lattice of slightly jittered 11-gons (deterministic) falling under gravity into a
+// fixed box, dynamic mode: the determinism scene (100 particles + 3 walls).
+Scene granular_box(int rows = 10, int columns = 10);
+
+}  // namespace dda::scenes

@@ -1,0 +1,160 @@
+// The World: the state of a running simulation, built from a Scene, advanced by step().
+#pragma once
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "dda/scene.h"
+#include "dda/types.h"
+
+namespace dda {
+
+// Blocks as structure-of-arrays. Vertices are flat with CSR offsets: vertex k of block i
+// is (xy[2*(vertex_begin[i]+k)], xy[2*(vertex_begin[i]+k)+1]).
+struct Blocks {
+  std::vector<double> xy;          // all vertices, flat (m)
+  std::vector<int> vertex_begin;   // size count()+1
+  std::vector<Vec2> centroid;      // (m)
+  std::vector<double> area;        // S (m^2)
+  std::vector<double> sxx, syy, sxy;  // central second moments (m^4)
+  std::vector<BlockModel> model;
+  std::vector<std::uint8_t> free_dofs;   // bit k: unknown k is solved for
+  std::vector<std::uint8_t> prescribed;  // bit k: unknown k moves by prescribed_rate[k] dt
+  std::vector<Vec6> prescribed_rate;
+  std::vector<int> material, joint_group;
+  std::vector<Vec3> stress;        // sigma_x, sigma_y, tau_xy (Pa), tension positive
+  std::vector<Vec6> velocity;      // D-rate (m/s, rad/s, 1/s); zero in static mode
+  std::vector<double> rotation;    // cumulative rigid rotation (rad), unwrapped, CCW positive
+  std::vector<Vec2> initial_centroid;  // (m)
+  std::vector<Vec2> contact_force; // resultant contact force on the block, last step (N/m)
+  std::vector<Vec6> last_displacement; // D of the last accepted step
+
+  int count() const { return static_cast<int>(centroid.size()); }
+  int vertex_count(int i) const { return vertex_begin[i + 1] - vertex_begin[i]; }
+  Vec2 vertex(int i, int k) const {
+    const int g = vertex_begin[i] + k;
+    return Vec2(xy[2 * g], xy[2 * g + 1]);
+  }
+  std::vector<Vec2> vertices(int i) const;
+};
+
+// A contact and its memory. Keyed by (kind, a, va, b, vb) so that state and shear carry over
+// from step to step. Vertex va of block a touches either edge vb (from vertex vb to vb+1) of
+// block b (VertexEdge) or vertex vb of block b (VertexVertex).
+struct Contact {
+  ContactKind kind = ContactKind::VertexEdge;
+  int a = 0, va = 0, b = 0, vb = 0;
+  ContactState state = ContactState::Open;
+  int slip_sign = 0;          // direction of slip along the tangent while sliding (+1 / -1)
+  double shear_elastic = 0;   // elastic shear displacement carried by the shear spring (m)
+  double gap = 0;             // signed normal gap at the end of the step (m); < 0 penetration
+  double normal_force = 0;    // compression positive (N/m)
+  double shear_force = 0;     // force on block a along the tangent t = (-n_y, n_x) (N/m)
+  Vec2 point = Vec2::Zero();  // contact point (m)
+  Vec2 normal = Vec2::Zero(); // unit normal, from b toward a
+  double length = 0;          // L_c for cohesion and tensile strength (m)
+  bool bonded = false;        // carries cohesion / tension until it first opens or slides
+};
+
+struct StageTimes {  // seconds spent in each pipeline stage during one step
+  double broad_phase = 0, contact_detect = 0, assemble_block = 0, assemble_contact = 0,
+         factorize = 0, solve = 0, open_close = 0, update = 0;
+  double total() const {
+    return broad_phase + contact_detect + assemble_block + assemble_contact + factorize + solve +
+           open_close + update;
+  }
+};
+
+// Why an attempt at a step was redone.
+enum class StepCut : std::uint8_t { OpenCloseLimit, DisplacementRatio, Penetration };
+const char* to_string(StepCut c);
+
+struct StepReport {
+  long step = 0;              // index of this step (0-based)
+  double time = 0;            // time at the end of the step (s)
+  double dt = 0;              // accepted time step (s)
+  int attempts = 1;           // 1 + number of redos
+  std::vector<StepCut> cuts;  // reason of each redo, in order
+  bool converged = true;          // false: open-close did not settle even at the smallest dt
+  int open_close_iterations = 0;  // in the accepted attempt
+  int total_iterations = 0;       // over all attempts
+  int contacts = 0, open = 0, sliding = 0, locked = 0;
+  double max_penetration = 0;        // largest penetration at the end of the step (m)
+  double max_displacement_ratio = 0; // largest vertex displacement / w0
+  double penalty = 0;                // pn used in the step (N/m per m of thickness)
+  double residual = 0;               // ||K D - F|| / ||F|| of the last solve
+  int unknowns = 0;
+  bool pattern_reused = false;       // symbolic factorisation reused from the previous step
+  StageTimes times;
+};
+
+struct SolverState;  // factorisation kept between steps (linear_solve.h)
+
+class World {
+ public:
+  // Validates the scene (throws InputError naming the culprit) and builds the world.
+  explicit World(const Scene& scene);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  // Advances one step through the pipeline. Throws SolverError when the step cannot be
+  // completed (see Settings::max_step_cuts); the world is then left at the last good state.
+  StepReport step();
+  // Runs n steps; returns the report of the last one.
+  StepReport run(int n);
+
+  const Scene& scene() const { return scene_; }
+  const Settings& settings() const { return scene_.settings; }
+  const Blocks& blocks() const { return blocks_; }
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  const std::vector<StepReport>& step_cuts_log() const { return cut_log_; }
+
+  long step_count() const { return step_; }
+  double time() const { return time_; }
+  double time_step() const { return dt_; }    // dt for the next step (s)
+  double penalty() const { return penalty_; } // pn for the next step
+  double w0() const { return w0_; }           // half the largest model extent (m)
+  double search_distance() const { return d0_; }
+  double penetration_limit() const { return d9_; }
+  double max_youngs_modulus() const { return e_max_; }
+
+  // Controls between steps (plates, servos, protocols).
+  void set_point_load(int load, Vec2 force);                // N/m
+  void set_prescribed(int block, std::uint8_t mask, const Vec6& rate);
+  void set_time_step(double dt);
+  void set_penalty(double pn);
+  // Current positions of the load points and anchors (m).
+  Vec2 point_load_position(int load) const { return load_points_[load]; }
+  Vec2 anchor_position(int anchor) const { return anchor_points_[anchor]; }
+
+  // Contact properties between two blocks.
+  const JointProperties& joint(int block_a, int block_b) const;
+
+  // FNV-1a hash of the full state (vertices, stresses, velocities, contact memory, pn, dt).
+  std::uint64_t state_hash() const;
+
+  // Mutable access for the pipeline stages.
+  Blocks& mutable_blocks() { return blocks_; }
+  std::vector<Contact>& mutable_contacts() { return contacts_; }
+  std::vector<Vec2>& mutable_load_points() { return load_points_; }
+  std::vector<Vec2>& mutable_anchor_points() { return anchor_points_; }
+  std::vector<Vec2>& mutable_anchor_targets() { return anchor_targets_; }
+  Vec2 anchor_target(int anchor) const { return anchor_targets_[anchor]; }
+
+ private:
+  Scene scene_;
+  Blocks blocks_;
+  std::vector<Contact> contacts_;
+  std::vector<Vec2> load_points_, anchor_points_, anchor_targets_;
+  std::vector<int> joint_table_;  // group x group -> index into joint_props_
+  std::vector<JointProperties> joint_props_;
+  int groups_ = 1;
+  std::vector<StepReport> cut_log_;
+  SolverState* solver_ = nullptr;
+  long step_ = 0;
+  double time_ = 0, dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
+};
+
+}  // namespace dda

@@ -1,0 +1,107 @@
+#include "dda/broad_phase.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dda {
+
+std::vector<Aabb> block_bounds(const Blocks& blocks, double margin) {
+  std::vector<Aabb> out(blocks.count());
+  for (int i = 0; i < blocks.count(); ++i) {
+    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+    for (int k = 0; k < blocks.vertex_count(i); ++k) {
+      const Vec2 v = blocks.vertex(i, k);
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    out[i] = {lo.array() - margin, hi.array() + margin};
+  }
+  return out;
+}
+
+namespace {
+bool overlap(const Aabb& a, const Aabb& b) {
+  return a.lo.x() <= b.hi.x() && b.lo.x() <= a.hi.x() && a.lo.y() <= b.hi.y() &&
+         b.lo.y() <= a.hi.y();
+}
+}  // namespace
+
+std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, double d0) {
+  const Blocks& blocks = world.blocks();
+  const int n = blocks.count();
+  std::vector<std::pair<int, int>> pairs;
+  if (n < 2) return pairs;
+  const std::vector<Aabb> box = block_bounds(blocks, d0 / 2);
+  auto accept = [&](int i, int j) {
+    if (blocks.free_dofs[i] == 0 && blocks.free_dofs[j] == 0) return;
+    if (!world.joint(i, j).contact_enabled) return;
+    if (overlap(box[i], box[j])) pairs.emplace_back(std::min(i, j), std::max(i, j));
+  };
+  // Blocks larger than 4x the median extent (plates, bases) go to an all-against-them list.
+  std::vector<double> extent(n);
+  for (int i = 0; i < n; ++i) extent[i] = (box[i].hi - box[i].lo).maxCoeff();
+  std::vector<double> sorted = extent;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double median = sorted[n / 2];
+  std::vector<int> large, small;
+  for (int i = 0; i < n; ++i) (extent[i] > 4 * median ? large : small).push_back(i);
+
+  for (size_t a = 0; a < large.size(); ++a) {
+    for (int j = 0; j < n; ++j) {
+      const int i = large[a];
+      if (j == i) continue;
+      // each large-large pair once: only from the lower-indexed large block
+      if (extent[j] > 4 * median && j < i) continue;
+      accept(i, j);
+    }
+  }
+  if (!small.empty()) {
+    double cell = 0;
+    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+    for (int i : small) {
+      cell = std::max(cell, extent[i]);
+      lo = lo.cwiseMin(box[i].lo);
+      hi = hi.cwiseMax(box[i].hi);
+    }
+    const int nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / cell)));
+    const int ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell)));
+    auto cell_of = [&](const Vec2& p) {
+      const int cx = std::min(nx - 1, static_cast<int>((p.x() - lo.x()) / cell));
+      const int cy = std::min(ny - 1, static_cast<int>((p.y() - lo.y()) / cell));
+      return std::pair<int, int>(cx, cy);
+    };
+    // Counting sort of the blocks by the cell of their box's lower corner (CSR).
+    std::vector<int> start(static_cast<size_t>(nx) * ny + 1, 0), members(small.size());
+    for (int i : small) {
+      auto [cx, cy] = cell_of(box[i].lo);
+      ++start[static_cast<size_t>(cy) * nx + cx + 1];
+    }
+    for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i : small) {
+      auto [cx, cy] = cell_of(box[i].lo);
+      members[fill[static_cast<size_t>(cy) * nx + cx]++] = i;
+    }
+    // A box no larger than a cell overlaps only boxes whose lower corner is in the 3x3 cells.
+    for (int i : small) {
+      auto [cx, cy] = cell_of(box[i].lo);
+      for (int y = std::max(0, cy - 1); y <= std::min(ny - 1, cy + 1); ++y) {
+        for (int x = std::max(0, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
+          const size_t c = static_cast<size_t>(y) * nx + x;
+          for (int m = start[c]; m < start[c + 1]; ++m) {
+            if (members[m] > i) accept(i, members[m]);
+          }
+        }
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+void broad_phase(const World& world, StepContext& ctx) {
+  ctx.pairs = find_candidate_pairs(world, world.search_distance());
+}
+
+}  // namespace dda

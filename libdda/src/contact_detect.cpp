@@ -1,0 +1,272 @@
+#include "dda/contact_detect.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "dda/geometry.h"
+
+namespace dda {
+
+namespace {
+
+double wrap_angle(double a) {  // to [-pi, pi)
+  a = std::fmod(a + kPi, 2 * kPi);
+  if (a < 0) a += 2 * kPi;
+  return a - kPi;
+}
+
+Vec2 outward_normal(const Vec2& from, const Vec2& to) {
+  const Vec2 d = (to - from).normalized();
+  return Vec2(d.y(), -d.x());  // right of the edge: outside of a counter-clockwise block
+}
+
+// The vertex wedge lies on the outer side of a line with outward normal n (within tol).
+bool wedge_outside(const Vec2& prev, const Vec2& p, const Vec2& next, const Vec2& n,
+                   double sin_tol) {
+  return (prev - p).normalized().dot(n) >= -sin_tol && (next - p).normalized().dot(n) >= -sin_tol;
+}
+
+struct Arc {  // angles [start, start + width], width >= 0
+  double start, width;
+};
+
+// Outward normal cone of a counter-clockwise polygon at a vertex: from the normal of the
+// incoming edge to that of the outgoing edge. Empty (width < 0) at a reflex vertex.
+Arc normal_cone(const Vec2& prev, const Vec2& p, const Vec2& next) {
+  const Vec2 n_in = outward_normal(prev, p), n_out = outward_normal(p, next);
+  const double a0 = std::atan2(n_in.y(), n_in.x());
+  const double w = wrap_angle(std::atan2(n_out.y(), n_out.x()) - a0);
+  return {a0, w};
+}
+
+// Intersection of two arcs (each narrower than pi + tolerance); false when empty.
+bool intersect(const Arc& a, const Arc& b, Arc& out) {
+  bool found = false;
+  for (int k = -1; k <= 1; ++k) {
+    const double s = wrap_angle(b.start - a.start) + 2 * kPi * k;
+    const double lo = std::max(0.0, s), hi = std::min(a.width, s + b.width);
+    if (lo <= hi && (!found || hi - lo > out.width)) {
+      out = {a.start + lo, hi - lo};
+      found = true;
+    }
+  }
+  return found;
+}
+
+}  // namespace
+
+void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
+                          double angle_tolerance, std::vector<DetectedContact>& out) {
+  const double sin_tol = std::sin(angle_tolerance);
+  const int ni = blocks.vertex_count(i), nj = blocks.vertex_count(j);
+  auto V = [&](int blk, int k) {
+    const int n = blocks.vertex_count(blk);
+    return blocks.vertex(blk, ((k % n) + n) % n);
+  };
+  // Vertex-vertex pairs: closer than d0 and than a tenth of the shortest edge at either
+  // vertex, so that a vertex sliding along an edge stays a vertex-edge contact until it is
+  // really at the corner.
+  std::vector<char> near(static_cast<size_t>(ni) * nj, 0);
+  for (int p = 0; p < ni; ++p) {
+    const Vec2 P = V(i, p);
+    const Vec2 Pp = V(i, p - 1), Pn = V(i, p + 1);
+    const double lp = std::min((P - Pp).norm(), (Pn - P).norm());
+    for (int q = 0; q < nj; ++q) {
+      const Vec2 Q = V(j, q);
+      const Vec2 Qp = V(j, q - 1), Qn = V(j, q + 1);
+      const double radius = std::min({d0, 0.1 * lp, 0.1 * (Q - Qp).norm(), 0.1 * (Qn - Q).norm()});
+      if ((P - Q).squaredNorm() >= radius * radius) continue;
+      near[static_cast<size_t>(p) * nj + q] = 1;
+      // Normal from j toward i: outward cone of j at q intersected with minus the cone of i at p.
+      Arc cone_q = normal_cone(Qp, Q, Qn), cone_p = normal_cone(Pp, P, Pn);
+      DetectedContact c{ContactKind::VertexVertex, i, p, j, q, P, Vec2::Zero(), 0};
+      c.length = 0.5 * std::min({(P - Pp).norm(), (Pn - P).norm(), (Q - Qp).norm(), (Qn - Q).norm()});
+      bool have = false;
+      if (cone_q.width >= 0 && cone_p.width >= 0) {
+        Arc wq{cone_q.start - angle_tolerance / 2, cone_q.width + angle_tolerance};
+        Arc wp{cone_p.start + kPi - angle_tolerance / 2, cone_p.width + angle_tolerance};
+        Arc common{0, 0};
+        if (intersect(wq, wp, common)) {
+          const double a = common.start + common.width / 2;
+          c.normal = Vec2(std::cos(a), std::sin(a));
+          have = true;
+        }
+      }
+      if (!have) {
+        // Shi's rule: the candidate (vertex, edge) with the largest signed distance.
+        double best = -INFINITY;
+        auto consider = [&](const Vec2& vertex, const Vec2& vprev, const Vec2& vnext,
+                            const Vec2& e0, const Vec2& e1, double sign) {
+          const Vec2 n = outward_normal(e0, e1);
+          if (!wedge_outside(vprev, vertex, vnext, n, sin_tol)) return;
+          const double dist = (vertex - e0).dot(n);
+          if (dist > best) {
+            best = dist;
+            c.normal = sign * n;  // normal from j toward i
+            have = true;
+          }
+        };
+        consider(P, Pp, Pn, Qp, Q, 1.0);
+        consider(P, Pp, Pn, Q, Qn, 1.0);
+        consider(Q, Qp, Qn, Pp, P, -1.0);
+        consider(Q, Qp, Qn, P, Pn, -1.0);
+      }
+      if (!have) continue;
+      c.gap = (P - Q).dot(c.normal);
+      if (c.gap < -d9 || c.gap > d0) continue;
+      out.push_back(c);
+    }
+  }
+  // Vertex-edge: vertices of `a` against edges of `b`.
+  auto vertex_edge = [&](int a, int b, bool a_is_i) {
+    const int na = blocks.vertex_count(a), nb = blocks.vertex_count(b);
+    for (int p = 0; p < na; ++p) {
+      const Vec2 P = V(a, p);
+      for (int e = 0; e < nb; ++e) {
+        const int e1 = (e + 1) % nb;
+        const size_t k0 = a_is_i ? static_cast<size_t>(p) * nj + e : static_cast<size_t>(e) * nj + p;
+        const size_t k1 = a_is_i ? static_cast<size_t>(p) * nj + e1 : static_cast<size_t>(e1) * nj + p;
+        if (near[k0] || near[k1]) continue;  // handled as vertex-vertex
+        const Vec2 Q0 = V(b, e), Q1 = V(b, e1);
+        const Vec2 edge = Q1 - Q0;
+        const double l2 = edge.squaredNorm();
+        const double w = (P - Q0).dot(edge) / l2;
+        if (w <= 0 || w >= 1) continue;
+        const double l = std::sqrt(l2);
+        const double gap = cross(P - Q0, edge) / l;  // [S88] Eq. 4.18 with l = |P2P3|
+        if (gap < -d9 || gap > d0) continue;
+        const Vec2 n(edge.y() / l, -edge.x() / l);
+        if (!wedge_outside(V(a, p - 1), P, V(a, p + 1), n, sin_tol)) continue;
+        DetectedContact c{ContactKind::VertexEdge, a, p, b, e, P, n, gap};
+        c.edge_ratio = w;
+        c.length = 0.5 * l;
+        out.push_back(c);
+      }
+    }
+  };
+  vertex_edge(i, j, true);
+  vertex_edge(j, i, false);
+}
+
+namespace {
+
+struct KeyHash {
+  size_t operator()(const std::array<int, 5>& k) const {
+    size_t h = 1469598103934665603ull;
+    for (int v : k) h = (h ^ static_cast<size_t>(v)) * 1099511628211ull;
+    return h;
+  }
+};
+
+std::array<int, 5> contact_key(ContactKind kind, int a, int va, int b, int vb) {
+  return {static_cast<int>(kind), a, va, b, vb};
+}
+
+}  // namespace
+
+void contact_detect(World& world, StepContext& ctx) {
+  const Blocks& blocks = world.blocks();
+  const Settings& s = world.settings();
+  const double h1 = deg_to_rad(s.angle_tolerance_deg);
+  std::vector<DetectedContact> found;
+  for (auto [i, j] : ctx.pairs) {
+    detect_pair_contacts(blocks, i, j, world.search_distance(), world.penetration_limit(), h1, found);
+  }
+  // Memory lookups: exact key, then the same vertex against the same block (a vertex that
+  // slid onto the next edge, or a vertex-vertex contact that became vertex-edge).
+  const std::vector<Contact>& old = world.contacts();
+  std::unordered_map<std::array<int, 5>, int, KeyHash> by_key, by_vertex;
+  for (int k = 0; k < static_cast<int>(old.size()); ++k) {
+    const Contact& c = old[k];
+    by_key.emplace(contact_key(c.kind, c.a, c.va, c.b, c.vb), k);
+    by_vertex.emplace(contact_key(ContactKind::VertexEdge, c.a, c.va, c.b, -1), k);
+    if (c.kind == ContactKind::VertexVertex)
+      by_vertex.emplace(contact_key(ContactKind::VertexEdge, c.b, c.vb, c.a, -1), k);
+  }
+  std::vector<char> used(old.size(), 0);
+  std::vector<Contact> next;
+  next.reserve(found.size());
+  ctx.kin.clear();
+  ctx.kin.reserve(found.size());
+  for (const DetectedContact& d : found) {
+    Contact c;
+    c.kind = d.kind;
+    c.a = d.a;
+    c.va = d.va;
+    c.b = d.b;
+    c.vb = d.vb;
+    c.point = d.point;
+    c.normal = d.normal;
+    c.length = d.length;
+    c.gap = d.gap;
+    int prev = -1;
+    if (auto it = by_key.find(contact_key(d.kind, d.a, d.va, d.b, d.vb)); it != by_key.end() && !used[it->second])
+      prev = it->second;
+    else if (auto it2 = by_vertex.find(contact_key(ContactKind::VertexEdge, d.a, d.va, d.b, -1));
+             it2 != by_vertex.end() && !used[it2->second])
+      prev = it2->second;
+    const JointProperties& joint = world.joint(d.a, d.b);
+    if (prev >= 0) {
+      const Contact& o = old[prev];
+      used[prev] = 1;
+      c.state = o.state;
+      c.slip_sign = o.slip_sign;
+      c.shear_elastic = o.shear_elastic;
+      c.normal_force = o.normal_force;
+      c.shear_force = o.shear_force;
+      c.bonded = o.bonded;
+    } else {
+      // A new contact already penetrating starts closed (locked, checked by open-close).
+      c.state = d.gap < 0 ? ContactState::Locked : ContactState::Open;
+      c.bonded = world.step_count() == 0 && (joint.cohesion > 0 || joint.tensile_strength > 0);
+    }
+    // Linearised kinematics over the step.
+    ContactKinematics k;
+    k.a = d.a;
+    k.b = d.b;
+    const Vec2 ca = blocks.centroid[d.a], cb = blocks.centroid[d.b];
+    auto T = [](const Vec2& x, const Vec2& c0) { return displacement_matrix(x.x() - c0.x(), x.y() - c0.y()); };
+    const Vec2 t(-d.normal.y(), d.normal.x());
+    if (d.kind == ContactKind::VertexEdge) {
+      const int nb = blocks.vertex_count(d.b);
+      const Vec2 P = d.point, Q0 = blocks.vertex(d.b, d.vb), Q1 = blocks.vertex(d.b, (d.vb + 1) % nb);
+      const double l = (Q1 - Q0).norm();
+      // Gradients of A = cross(P - Q0, Q1 - Q0), the doubled signed triangle area.
+      const Vec2 dA_dP(Q1.y() - Q0.y(), -(Q1.x() - Q0.x()));
+      const Vec2 dA_dQ0(P.y() - Q1.y(), Q1.x() - P.x());
+      const Vec2 dA_dQ1(Q0.y() - P.y(), P.x() - Q0.x());
+      k.normal_a = (dA_dP.transpose() * T(P, ca)).transpose() / l;
+      k.normal_b = (dA_dQ0.transpose() * T(Q0, cb) + dA_dQ1.transpose() * T(Q1, cb)).transpose() / l;
+      const double w = d.edge_ratio;
+      k.tangent_a = (t.transpose() * T(P, ca)).transpose();
+      k.tangent_b = -(t.transpose() * ((1 - w) * T(Q0, cb) + w * T(Q1, cb))).transpose();
+      c.point = (1 - w) * Q0 + w * Q1;
+    } else {
+      const Vec2 P = d.point, Q = blocks.vertex(d.b, d.vb);
+      k.normal_a = (d.normal.transpose() * T(P, ca)).transpose();
+      k.normal_b = -(d.normal.transpose() * T(Q, cb)).transpose();
+      k.tangent_a = (t.transpose() * T(P, ca)).transpose();
+      k.tangent_b = -(t.transpose() * T(Q, cb)).transpose();
+      c.point = 0.5 * (P + Q);
+    }
+    k.gap0 = d.gap;
+    k.shear0 = c.state == ContactState::Open ? 0.0 : c.shear_elastic;
+    k.friction_tan = std::tan(deg_to_rad(joint.friction_deg));
+    k.cohesion_force = c.bonded ? joint.cohesion * c.length : 0.0;
+    k.tensile_force = c.bonded ? joint.tensile_strength * c.length : 0.0;
+    k.gap = d.gap;
+    k.normal_force_prev = c.state == ContactState::Open ? 0.0 : c.normal_force;
+    next.push_back(c);
+    ctx.kin.push_back(k);
+  }
+  world.mutable_contacts() = std::move(next);
+  ctx.start_state.resize(world.contacts().size());
+  ctx.start_slip.resize(world.contacts().size());
+  for (size_t k = 0; k < world.contacts().size(); ++k) {
+    ctx.start_state[k] = world.contacts()[k].state;
+    ctx.start_slip[k] = world.contacts()[k].slip_sign;
+  }
+}
+
+}  // namespace dda

@@ -1,0 +1,81 @@
+#include "dda/open_close.h"
+
+#include <cmath>
+
+namespace dda {
+
+int open_close(World& world, StepContext& ctx) {
+  const Settings& s = world.settings();
+  const double close_tol = s.open_to_close_tolerance * world.w0();
+  const double open_tol = s.close_to_open_tolerance * world.w0();
+  // Shear moves below 1e-9 w0 are round-off, not slip: without this, contacts carrying no
+  // load decide stick or slip on 1e-20 m noise and the iteration never settles.
+  const double shear_tol = 1e-9 * world.w0();
+  std::vector<Contact>& contacts = world.mutable_contacts();
+  int changes = 0;
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    Contact& con = contacts[c];
+    ContactKinematics& k = ctx.kin[c];
+    const Vec6& da = ctx.d[k.a];
+    const Vec6& db = ctx.d[k.b];
+    const double gap = k.gap0 + k.normal_a.dot(da) + k.normal_b.dot(db);
+    const double shear_increment = k.tangent_a.dot(da) + k.tangent_b.dot(db);
+    const double shear = k.shear0 + shear_increment;
+    k.gap = gap;
+    k.shear = shear;
+    const ContactState before = con.state;
+    const int slip_before = con.slip_sign;
+    const double normal = ctx.penalty * std::max(-gap, 0.0);
+    const double strength = normal * k.friction_tan + k.cohesion_force;
+    auto lock_or_slide = [&]() {
+      if (std::abs(shear) <= strength / ctx.shear_penalty + shear_tol) {
+        con.state = ContactState::Locked;
+        con.slip_sign = 0;
+      } else {
+        con.state = ContactState::Sliding;
+        con.slip_sign = shear >= 0 ? 1 : -1;
+      }
+    };
+    if (con.state == ContactState::Open) {
+      // Shi's rule for a closing contact: lock if |shear| < tan(phi) |gap|, else slide. The
+      // trial penetration was found with no spring, so pn times it is no estimate of the
+      // normal force: a sliding contact starts with no friction, which the next iteration
+      // sizes from the spring's force.
+      if (gap < -close_tol) {
+        if (std::abs(shear) <= k.friction_tan * std::abs(gap) + shear_tol) {
+          con.state = ContactState::Locked;
+          con.slip_sign = 0;
+        } else {
+          con.state = ContactState::Sliding;
+          con.slip_sign = shear >= 0 ? 1 : -1;
+        }
+        k.normal_force_prev = 0;
+        ++changes;
+        continue;
+      }
+    } else if (gap > open_tol + k.tensile_force / ctx.penalty) {
+      con.state = ContactState::Open;
+      con.slip_sign = 0;
+    } else if (con.state == ContactState::Locked) {
+      lock_or_slide();
+    } else if (shear_increment * con.slip_sign < -shear_tol) {
+      con.state = ContactState::Locked;  // slip reversed
+      con.slip_sign = 0;
+    }
+    k.normal_force_prev = normal;
+    if (con.state != before || con.slip_sign != slip_before) ++changes;
+  }
+  return changes;
+}
+
+void restore_start_states(World& world, StepContext& ctx) {
+  std::vector<Contact>& contacts = world.mutable_contacts();
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    contacts[c].state = ctx.start_state[c];
+    contacts[c].slip_sign = ctx.start_slip[c];
+    // contact memory is only written when a step is accepted, so normal_force is the start value
+    ctx.kin[c].normal_force_prev = ctx.start_state[c] == ContactState::Open ? 0.0 : contacts[c].normal_force;
+  }
+}
+
+}  // namespace dda

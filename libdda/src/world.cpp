@@ -1,0 +1,415 @@
+#include "dda/world.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+#include "dda/assemble_block.h"
+#include "dda/assemble_contact.h"
+#include "dda/broad_phase.h"
+#include "dda/contact_detect.h"
+#include "dda/errors.h"
+#include "dda/geometry.h"
+#include "dda/linear_solve.h"
+#include "dda/open_close.h"
+#include "dda/time_step.h"
+#include "dda/update.h"
+
+namespace dda {
+
+std::vector<Vec2> Blocks::vertices(int i) const {
+  std::vector<Vec2> v;
+  for (int k = 0; k < vertex_count(i); ++k) v.push_back(vertex(i, k));
+  return v;
+}
+
+const char* to_string(StepCut c) {
+  switch (c) {
+    case StepCut::OpenCloseLimit: return "open-close limit";
+    case StepCut::DisplacementRatio: return "displacement ratio";
+    case StepCut::Penetration: return "penetration";
+  }
+  return "?";
+}
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& what) { throw InputError(what); }
+
+void check_positive(double v, const std::string& name) {
+  if (!(v > 0) || !std::isfinite(v)) {
+    std::ostringstream m;
+    m << name << " must be positive and finite, got " << v;
+    refuse(m.str());
+  }
+}
+
+void validate_settings(const Settings& s) {
+  check_positive(s.time_step, "settings.time_step");
+  check_positive(s.max_time_step, "settings.max_time_step");
+  check_positive(s.max_displacement_ratio, "settings.max_displacement_ratio");
+  check_positive(s.penalty_factor, "settings.penalty_factor");
+  check_positive(s.penetration_target, "settings.penetration_target");
+  check_positive(s.shear_stiffness_ratio, "settings.shear_stiffness_ratio");
+  check_positive(s.fixed_point_penalty_factor, "settings.fixed_point_penalty_factor");
+  check_positive(s.step_cut_factor, "settings.step_cut_factor");
+  if (s.step_cut_factor >= 1) refuse("settings.step_cut_factor must be below 1");
+  if (s.search_distance < 0 || !std::isfinite(s.search_distance))
+    refuse("settings.search_distance must be >= 0 (0 = Shi's default 2.5 g2 w0)");
+  if (s.penetration_limit < 0 || !std::isfinite(s.penetration_limit))
+    refuse("settings.penetration_limit must be >= 0 (0 = default d9)");
+  if (!(s.angle_tolerance_deg >= 0 && s.angle_tolerance_deg < 45))
+    refuse("settings.angle_tolerance_deg must be in [0, 45)");
+  if (!(s.open_to_close_tolerance >= 0) || !(s.close_to_open_tolerance >= 0))
+    refuse("settings open/close tolerances must be >= 0");
+  if (s.open_close_limit < 1) refuse("settings.open_close_limit must be at least 1");
+  if (s.max_step_cuts < 0) refuse("settings.max_step_cuts must be >= 0");
+  if (!s.gravity.allFinite()) refuse("settings.gravity must be finite");
+}
+
+}  // namespace
+
+World::World(const Scene& scene) : scene_(scene) {
+  const Scene& sc = scene_;
+  validate_settings(sc.settings);
+  if (sc.blocks.empty()) refuse("scene has no blocks");
+  if (sc.materials.empty()) refuse("scene has no materials");
+  for (size_t m = 0; m < sc.materials.size(); ++m) {
+    const Material& mat = sc.materials[m];
+    const std::string name = "material " + std::to_string(m) + " ('" + mat.name + "')";
+    check_positive(mat.youngs_modulus, name + " youngs_modulus");
+    check_positive(mat.density, name + " density");
+    if (!(mat.poisson_ratio > -1 && mat.poisson_ratio < 0.5)) {
+      std::ostringstream msg;
+      msg << name << " poisson_ratio must be in (-1, 0.5), got " << mat.poisson_ratio;
+      refuse(msg.str());
+    }
+    e_max_ = std::max(e_max_, mat.youngs_modulus);
+  }
+  // Joint table over groups.
+  int max_group = 0;
+  for (size_t i = 0; i < sc.blocks.size(); ++i) {
+    if (sc.blocks[i].joint_group < 0) refuse("block " + std::to_string(i) + " has a negative joint_group");
+    max_group = std::max(max_group, sc.blocks[i].joint_group);
+  }
+  for (const JointRule& r : sc.joints) max_group = std::max({max_group, r.group_a, r.group_b});
+  groups_ = max_group + 1;
+  auto check_joint = [&](const JointProperties& j, const std::string& name) {
+    if (!(j.friction_deg >= 0 && j.friction_deg < 90)) {
+      std::ostringstream msg;
+      msg << name << " friction_deg must be in [0, 90), got " << j.friction_deg;
+      refuse(msg.str());
+    }
+    if (!(j.cohesion >= 0) || !std::isfinite(j.cohesion)) refuse(name + " cohesion must be >= 0");
+    if (!(j.tensile_strength >= 0) || !std::isfinite(j.tensile_strength))
+      refuse(name + " tensile_strength must be >= 0");
+  };
+  check_joint(sc.default_joint, "default_joint");
+  joint_props_.push_back(sc.default_joint);
+  joint_table_.assign(static_cast<size_t>(groups_) * groups_, 0);
+  for (size_t r = 0; r < sc.joints.size(); ++r) {
+    const JointRule& rule = sc.joints[r];
+    if (rule.group_a < 0 || rule.group_b < 0) refuse("joint rule " + std::to_string(r) + " has a negative group");
+    check_joint(rule.joint, "joint rule " + std::to_string(r));
+    joint_props_.push_back(rule.joint);
+    const int idx = static_cast<int>(joint_props_.size()) - 1;
+    joint_table_[static_cast<size_t>(rule.group_a) * groups_ + rule.group_b] = idx;
+    joint_table_[static_cast<size_t>(rule.group_b) * groups_ + rule.group_a] = idx;
+  }
+  // Blocks.
+  Blocks& b = blocks_;
+  const int n = static_cast<int>(sc.blocks.size());
+  b.vertex_begin.push_back(0);
+  Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+  for (int i = 0; i < n; ++i) {
+    const BlockSpec& spec = sc.blocks[i];
+    const std::string name = "block " + std::to_string(i);
+    const std::string problem = validate_polygon(spec.vertices);
+    if (!problem.empty()) refuse(name + " " + problem);
+    if (spec.material < 0 || spec.material >= static_cast<int>(sc.materials.size()))
+      refuse(name + " refers to material " + std::to_string(spec.material) + ", which does not exist");
+    const std::uint8_t model_mask = model_dof_mask(spec.model);
+    if (spec.prescribed_dofs & ~model_mask)
+      refuse(name + " prescribes unknowns outside its " + to_string(spec.model) + " model");
+    if (!spec.prescribed_rate.allFinite() || !spec.initial_velocity.allFinite() || !spec.initial_stress.allFinite())
+      refuse(name + " has a non-finite prescribed rate, initial velocity or initial stress");
+    for (const Vec2& v : spec.vertices) {
+      b.xy.push_back(v.x());
+      b.xy.push_back(v.y());
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    b.vertex_begin.push_back(static_cast<int>(b.xy.size() / 2));
+    const PolygonMoments m = polygon_moments(spec.vertices);
+    b.centroid.push_back(m.centroid);
+    b.initial_centroid.push_back(m.centroid);
+    b.area.push_back(m.area);
+    b.sxx.push_back(m.sxx);
+    b.syy.push_back(m.syy);
+    b.sxy.push_back(m.sxy);
+    b.model.push_back(spec.model);
+    b.prescribed.push_back(spec.prescribed_dofs);
+    b.free_dofs.push_back(model_mask & ~spec.prescribed_dofs);
+    b.prescribed_rate.push_back(spec.prescribed_rate);
+    b.material.push_back(spec.material);
+    b.joint_group.push_back(spec.joint_group);
+    b.stress.push_back(spec.model == BlockModel::Deformable ? spec.initial_stress : Vec3::Zero());
+    Vec6 v0 = Vec6::Zero();
+    for (int k = 0; k < 6; ++k) if (model_mask >> k & 1) v0[k] = spec.initial_velocity[k];
+    b.velocity.push_back(sc.settings.mode == AnalysisMode::Dynamic ? v0 : Vec6::Zero());
+    b.rotation.push_back(0);
+    b.contact_force.push_back(Vec2::Zero());
+    b.last_displacement.push_back(Vec6::Zero());
+  }
+  for (size_t l = 0; l < sc.point_loads.size(); ++l) {
+    const PointLoad& pl = sc.point_loads[l];
+    if (pl.block < 0 || pl.block >= n)
+      refuse("point load " + std::to_string(l) + " refers to block " + std::to_string(pl.block) + ", which does not exist");
+    if (!pl.point.allFinite() || !pl.force.allFinite())
+      refuse("point load " + std::to_string(l) + " has a non-finite point or force");
+    load_points_.push_back(pl.point);
+  }
+  for (size_t a = 0; a < sc.anchored_points.size(); ++a) {
+    const AnchoredPoint& ap = sc.anchored_points[a];
+    if (ap.block < 0 || ap.block >= n)
+      refuse("anchored point " + std::to_string(a) + " refers to block " + std::to_string(ap.block) + ", which does not exist");
+    if (!ap.point.allFinite() || !ap.velocity.allFinite())
+      refuse("anchored point " + std::to_string(a) + " has a non-finite point or velocity");
+    anchor_points_.push_back(ap.point);
+    anchor_targets_.push_back(ap.point);
+  }
+  const Settings& s = sc.settings;
+  w0_ = 0.5 * (hi - lo).maxCoeff();
+  d0_ = s.search_distance > 0 ? s.search_distance : 2.5 * s.max_displacement_ratio * w0_;
+  d9_ = s.penetration_limit > 0 ? s.penetration_limit
+                                : std::max(0.3 * d0_, 3 * s.penetration_target * w0_);
+  dt_ = std::min(s.time_step, s.max_time_step);
+  penalty_ = s.penalty_factor * e_max_;
+  solver_ = new SolverState();
+}
+
+World::~World() { delete solver_; }
+World::World(World&& o) noexcept { *this = std::move(o); }
+World& World::operator=(World&& o) noexcept {
+  if (this == &o) return *this;
+  delete solver_;
+  scene_ = std::move(o.scene_);
+  blocks_ = std::move(o.blocks_);
+  contacts_ = std::move(o.contacts_);
+  load_points_ = std::move(o.load_points_);
+  anchor_points_ = std::move(o.anchor_points_);
+  anchor_targets_ = std::move(o.anchor_targets_);
+  joint_table_ = std::move(o.joint_table_);
+  joint_props_ = std::move(o.joint_props_);
+  groups_ = o.groups_;
+  cut_log_ = std::move(o.cut_log_);
+  solver_ = o.solver_;
+  o.solver_ = nullptr;
+  step_ = o.step_;
+  time_ = o.time_;
+  dt_ = o.dt_;
+  penalty_ = o.penalty_;
+  w0_ = o.w0_;
+  d0_ = o.d0_;
+  d9_ = o.d9_;
+  e_max_ = o.e_max_;
+  return *this;
+}
+
+const JointProperties& World::joint(int a, int b) const {
+  const int ga = blocks_.joint_group[a], gb = blocks_.joint_group[b];
+  return joint_props_[joint_table_[static_cast<size_t>(ga) * groups_ + gb]];
+}
+
+void World::set_point_load(int load, Vec2 force) {
+  if (load < 0 || load >= static_cast<int>(scene_.point_loads.size()))
+    throw std::out_of_range("point load " + std::to_string(load) + " does not exist");
+  if (!force.allFinite()) refuse("point load " + std::to_string(load) + ": force must be finite");
+  scene_.point_loads[load].force = force;
+}
+
+void World::set_prescribed(int block, std::uint8_t mask, const Vec6& rate) {
+  if (block < 0 || block >= blocks_.count())
+    throw std::out_of_range("block " + std::to_string(block) + " does not exist");
+  const std::uint8_t model_mask = model_dof_mask(blocks_.model[block]);
+  if (mask & ~model_mask) refuse("block " + std::to_string(block) + ": prescribed unknowns outside its model");
+  if (!rate.allFinite()) refuse("block " + std::to_string(block) + ": prescribed rate must be finite");
+  blocks_.prescribed[block] = mask;
+  blocks_.prescribed_rate[block] = rate;
+  blocks_.free_dofs[block] = model_mask & ~mask;
+}
+
+void World::set_time_step(double dt) {
+  check_positive(dt, "time step");
+  dt_ = std::min(dt, scene_.settings.max_time_step);
+}
+
+void World::set_penalty(double pn) {
+  check_positive(pn, "penalty");
+  penalty_ = pn;
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+StepReport World::step() {
+  const Settings& s = scene_.settings;
+  StepContext ctx;
+  ctx.report.step = step_;
+  auto t0 = Clock::now();
+  broad_phase(*this, ctx);
+  ctx.report.times.broad_phase = since(t0);
+  t0 = Clock::now();
+  contact_detect(*this, ctx);
+  ctx.report.times.contact_detect = since(t0);
+  t0 = Clock::now();
+  build_system_pattern(*this, ctx, *solver_);
+  ctx.report.times.assemble_block += since(t0);
+  ctx.report.unknowns = solver_->unknowns;
+
+  double dt = dt_;
+  double pn = penalty_;
+  bool accepted = false;
+  double ratio = 0, penetration = 0;
+  for (int attempt = 0; attempt <= s.max_step_cuts; ++attempt) {
+    ctx.dt = dt;
+    ctx.penalty = pn;
+    ctx.shear_penalty = s.shear_stiffness_ratio * pn;
+    ctx.report.attempts = attempt + 1;
+    if (attempt > 0) restore_start_states(*this, ctx);
+    t0 = Clock::now();
+    assemble_block(*this, ctx);
+    load_block_terms(*this, ctx, *solver_);
+    ctx.report.times.assemble_block += since(t0);
+    bool converged = false;
+    int it = 0;
+    for (; it < s.open_close_limit; ++it) {
+      t0 = Clock::now();
+      assemble_contact(*this, ctx, *solver_);
+      ctx.report.times.assemble_contact += since(t0);
+      ctx.report.residual = linear_solve(*this, ctx, *solver_);
+      t0 = Clock::now();
+      const int changes = open_close(*this, ctx);
+      ctx.report.times.open_close += since(t0);
+      if (changes == 0) {
+        converged = true;
+        ++it;
+        break;
+      }
+    }
+    ctx.report.open_close_iterations = it;
+    ctx.report.total_iterations += it;
+    const double min_dt = s.min_time_step > 0 ? s.min_time_step : s.max_time_step / 100;
+    const bool at_floor = dt <= min_dt * (1 + 1e-12) || attempt == s.max_step_cuts;
+    if (!converged && !at_floor) {
+      ctx.report.cuts.push_back(StepCut::OpenCloseLimit);
+      dt = std::max(min_dt, dt * s.step_cut_factor);
+      continue;
+    }
+    if (!converged) {
+      if (s.fail_on_unconverged) {
+        restore_start_states(*this, ctx);
+        throw SolverError("step " + std::to_string(step_) + ": open-close iteration did not settle in " +
+                              std::to_string(s.open_close_limit) + " iterations at the smallest time step " +
+                              std::to_string(dt) + " s",
+                          step_);
+      }
+      ctx.report.converged = false;
+    }
+    ratio = max_displacement_ratio(blocks_, ctx.d, w0_);
+    if (displacement_too_large(s, ratio)) {
+      ctx.report.cuts.push_back(StepCut::DisplacementRatio);
+      if (!at_floor) {
+        dt = std::max(min_dt, dt * std::max(0.1, std::sqrt(s.max_displacement_ratio / ratio)));
+        continue;
+      }
+      ctx.report.cuts.pop_back();  // at the smallest step: accept the move, it is reported
+    }
+    penetration = max_penetration(*this, ctx);
+    if (penetration > d9_) {
+      ctx.report.cuts.push_back(StepCut::Penetration);
+      pn *= 10;
+      continue;
+    }
+    accepted = true;
+    break;
+  }
+  if (!accepted) {
+    restore_start_states(*this, ctx);
+    std::ostringstream msg;
+    msg << "step " << step_ << " failed after " << ctx.report.attempts << " attempts (last cut: "
+        << (ctx.report.cuts.empty() ? "none" : to_string(ctx.report.cuts.back())) << ", dt " << dt << " s)";
+    int culprit = -1;
+    if (!ctx.report.cuts.empty() && ctx.report.cuts.back() == StepCut::Penetration) {
+      double worst = 0;
+      for (size_t c = 0; c < contacts_.size(); ++c)
+        if (-ctx.kin[c].gap > worst) {
+          worst = -ctx.kin[c].gap;
+          culprit = static_cast<int>(c);
+        }
+      if (culprit >= 0)
+        msg << "; contact " << culprit << " (block " << contacts_[culprit].a << " vertex "
+            << contacts_[culprit].va << " on block " << contacts_[culprit].b << ") penetrates "
+            << worst << " m, limit " << d9_ << " m";
+    }
+    throw SolverError(msg.str(), step_, culprit >= 0 ? contacts_[culprit].a : -1, culprit);
+  }
+  t0 = Clock::now();
+  const double next_pn = update(*this, ctx);
+  ctx.report.times.update = since(t0);
+
+  ctx.report.dt = dt;
+  ctx.report.penalty = pn;
+  ctx.report.max_penetration = penetration;
+  ctx.report.max_displacement_ratio = ratio;
+  ctx.report.contacts = static_cast<int>(contacts_.size());
+  for (const Contact& c : contacts_) {
+    if (c.state == ContactState::Open) ++ctx.report.open;
+    else if (c.state == ContactState::Sliding) ++ctx.report.sliding;
+    else ++ctx.report.locked;
+  }
+  time_ += dt;
+  ctx.report.time = time_;
+  ++step_;
+  dt_ = next_time_step(s, dt, ratio);
+  penalty_ = next_pn;
+  if (!ctx.report.cuts.empty() || !ctx.report.converged) cut_log_.push_back(ctx.report);
+  return ctx.report;
+}
+
+StepReport World::run(int n) {
+  StepReport last;
+  for (int k = 0; k < n; ++k) last = step();
+  return last;
+}
+
+std::uint64_t World::state_hash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix_bytes = [&](const void* p, size_t len) {
+    const unsigned char* c = static_cast<const unsigned char*>(p);
+    for (size_t k = 0; k < len; ++k) h = (h ^ c[k]) * 1099511628211ull;
+  };
+  auto mix = [&](double v) { mix_bytes(&v, sizeof v); };
+  for (double v : blocks_.xy) mix(v);
+  for (const Vec3& v : blocks_.stress) mix_bytes(v.data(), sizeof(double) * 3);
+  for (const Vec6& v : blocks_.velocity) mix_bytes(v.data(), sizeof(double) * 6);
+  for (double v : blocks_.rotation) mix(v);
+  for (const Contact& c : contacts_) {
+    const int ints[6] = {static_cast<int>(c.kind), c.a, c.va, c.b, c.vb, static_cast<int>(c.state)};
+    mix_bytes(ints, sizeof ints);
+    mix(c.shear_elastic);
+    mix(c.normal_force);
+  }
+  mix(penalty_);
+  mix(dt_);
+  mix(time_);
+  return h;
+}
+
+}  // namespace dda

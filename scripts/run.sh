@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the main job.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+build=${DDA_BUILD_DIR:-build}
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DDDA_BUILD_TESTS=OFF -DDDA_BUILD_EXAMPLES=ON
+cmake --build "$build" -j "$(nproc)"
+"$build/examples/incline_slide" "$@"

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs what libdda needs and is missing; quick when everything is present.
+# Debian packages (run as root): compilers' libraries; PyPI: Python build and plot tools.
+set -euo pipefail
+
+debian_packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
+  libboost-dev libboost-program-options-dev
+  libsundials-dev libgsl-dev libgtest-dev libsuitesparse-dev nlohmann-json3-dev
+)
+python_packages=(pybind11 scikit-build-core numpy matplotlib pytest)
+
+missing=()
+for p in "${debian_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+python=${PYTHON:-python3}
+pymissing=()
+for p in "${python_packages[@]}"; do
+  "$python" -m pip show -q "$p" >/dev/null 2>&1 || pymissing+=("$p")
+done
+if [ ${#pymissing[@]} -gt 0 ]; then
+  echo "setup: installing Python packages: ${pymissing[*]}"
+  "$python" -m pip install -q "${pymissing[@]}"
+fi
+echo "setup: all dependencies present"

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds everything, and runs every test (C++ and Python).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+build=${DDA_BUILD_DIR:-build}
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DDDA_BUILD_TESTS=ON -DDDA_BUILD_EXAMPLES=ON
+cmake --build "$build" -j "$(nproc)"
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
+if [ -d tests/python ] && ls tests/python/test_*.py >/dev/null 2>&1; then
+  python3 -m pip install -q . --no-build-isolation
+  python3 -m pytest -q tests/python
+fi

@@ -1,0 +1,18 @@
+# One GoogleTest executable per file: <subsystem>_test.cpp. Files named analysis_*_test.cpp
+# also link the analysis library (CGAL, GSL); they are skipped when it is not built.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB DDA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${DDA_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^analysis_" AND NOT TARGET dda::analysis)
+    continue()
+  endif()
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE dda::dda GTest::gtest_main)
+  if(name MATCHES "^analysis_")
+    target_link_libraries(${name} PRIVATE dda::analysis)
+  endif()
+  target_compile_definitions(${name} PRIVATE DDA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,131 @@
+// The engine's verification scenes, each asserted against an analytic answer (issue 2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "dda/dda.h"
+#include "dda/verification_scenes.h"
+
+using namespace dda;
+
+// 1. Block on a 30 deg incline with friction 35 deg stays: displacement < 1e-6 m over 1 s.
+TEST(Verification, InclineBelowFrictionAngleStays) {
+  World world(scenes::incline(30, 35, AnalysisMode::Dynamic));
+  double largest = 0;
+  while (world.time() < 1.0 - 1e-9) {
+    world.step();
+    largest = std::max(largest, (world.blocks().centroid[1] - world.blocks().initial_centroid[1]).norm());
+  }
+  std::printf("[measured] incline 30/35: largest displacement %.3e m over 1 s\n", largest);
+  EXPECT_LT(largest, 1e-6);
+  for (const Contact& c : world.contacts()) EXPECT_EQ(c.state, ContactState::Locked);
+}
+
+// 2. Sliding block, 30 deg incline, friction 20 deg, dynamic: d(1 s) within 1 % of
+//    g (sin a - cos a tan phi) t^2 / 2.
+TEST(Verification, InclineSlidingMatchesAnalytic) {
+  World world(scenes::incline(30, 20, AnalysisMode::Dynamic));
+  while (world.time() < 1.0 - 1e-9) world.step();
+  const double a = deg_to_rad(30), phi = deg_to_rad(20);
+  const double t = world.time();
+  const double exact = 0.5 * 9.81 * (std::sin(a) - std::cos(a) * std::tan(phi)) * t * t;
+  const double d = scenes::incline_displacement(world, 30);
+  std::printf("[measured] incline 30/20: d = %.8f m, analytic %.8f m, relative error %.2e\n", d, exact,
+              (d - exact) / exact);
+  EXPECT_NEAR(d, exact, 0.01 * exact);
+  for (const Contact& c : world.contacts()) EXPECT_EQ(c.state, ContactState::Sliding);
+}
+
+// 3. One block compressed between two rigid plates, plane strain: its strain matches
+//    eps_y = -(1 - nu^2) P / (E L), eps_x = nu (1 + nu) P / (E L) within 1 %.
+TEST(Verification, CompressedBlockPlaneStrain) {
+  const double force = 1e5, e = 1e8, nu = 0.25, size = 1.0;
+  World world(scenes::compressed_block(force, e, nu, size));
+  for (int k = 0; k < 300; ++k) world.step();
+  const Vec3 sigma = world.blocks().stress[1];
+  const double sy = -force / size;
+  // Block strain from its deformed shape: width and height of the (still rectangular) block.
+  const auto v = world.blocks().vertices(1);
+  const double width = (v[1] - v[0]).norm(), height = (v[3] - v[0]).norm();
+  const double eps_x = width / size - 1, eps_y = height / size - 1;
+  const double exact_y = (1 - nu * nu) * sy / e, exact_x = -nu * (1 + nu) * sy / e;
+  std::printf("[measured] compression: eps_y %.6e (exact %.6e), eps_x %.6e (exact %.6e), sigma_y %.1f Pa\n",
+              eps_y, exact_y, eps_x, exact_x, sigma[1]);
+  EXPECT_NEAR(eps_y, exact_y, 0.01 * std::abs(exact_y));
+  EXPECT_NEAR(eps_x, exact_x, 0.01 * std::abs(exact_x));
+  EXPECT_NEAR(sigma[1], sy, 0.01 * std::abs(sy));
+  EXPECT_NEAR(sigma[0], 0, 0.01 * std::abs(sy));
+}
+
+// 4. A free spinning block, 10 turns: area kept to 1e-9 with exact rotation; the linearised
+//    update grows it by (1 + r0^2) per step.
+TEST(Verification, SpinningBlockKeepsArea) {
+  const double omega = 2 * kPi, dt = 1e-3;
+  const int steps = 10000;  // 10 turns
+  World exact(scenes::spinning_square(omega, dt, true));
+  World linear(scenes::spinning_square(omega, dt, false));
+  exact.run(steps);
+  linear.run(steps);
+  const double drift = exact.blocks().area[0] - 1.0;
+  const double growth = linear.blocks().area[0] - 1.0;
+  const double predicted = std::pow(1 + omega * dt * omega * dt, steps) - 1;
+  std::printf("[measured] spinning: exact area change %.2e, linear %.4e (predicted (1+r^2)^n - 1 = %.4e)\n",
+              drift, growth, predicted);
+  EXPECT_LT(std::abs(drift), 1e-9);
+  EXPECT_NEAR(exact.blocks().rotation[0], 10 * 2 * kPi, 1e-9);
+  EXPECT_NEAR(exact.blocks().velocity[0][kR0], omega, 1e-12);
+  EXPECT_NEAR(growth, predicted, 1e-6 * predicted);
+}
+
+// 5. Ten blocks stacked on a fixed base under gravity: the base reaction equals the total
+//    weight within 0.1 %, and settlement stops over 1000 steps.
+TEST(Verification, StackBaseReactionAndNoCreep) {
+  const int count = 10;
+  const double size = 1.0, g = 9.81, rho = 2000;
+  World world(scenes::stack(count, size, g, rho));
+  world.run(500);
+  const double top_500 = world.blocks().centroid[count].y();
+  world.run(500);
+  const double top_1000 = world.blocks().centroid[count].y();
+  double reaction = 0;
+  for (const Contact& c : world.contacts()) {
+    if (c.b == 0 || c.a == 0) {
+      const Vec2 t(-c.normal.y(), c.normal.x());
+      const Vec2 f = c.normal_force * c.normal + c.shear_force * t;  // on block a
+      reaction += c.a == 0 ? -f.y() : f.y();
+    }
+  }
+  const double weight = count * rho * size * size * g;
+  std::printf("[measured] stack: reaction %.3f N/m, weight %.3f N/m (rel %.2e); top settles %.3e m in steps 500-1000\n",
+              reaction, weight, reaction / weight - 1, top_500 - top_1000);
+  EXPECT_NEAR(reaction, weight, 1e-3 * weight);
+  EXPECT_LT(std::abs(top_500 - top_1000), 1e-3 * world.settings().penetration_target * world.w0());
+}
+
+// 6. Two diamonds corner to corner under a vertical load: penetration within the bound, no
+//    contact flips state back and forth, no lateral drift.
+TEST(Verification, DiamondsCornerToCorner) {
+  const double force = 1e6;
+  World world(scenes::diamonds(force));
+  int flips = 0;
+  ContactState last = ContactState::Open;
+  double worst = 0;
+  for (int k = 0; k < 200; ++k) {
+    const StepReport r = world.step();
+    worst = std::max(worst, r.max_penetration);
+    ASSERT_EQ(world.contacts().size(), 1u) << "step " << k;
+    const ContactState s = world.contacts()[0].state;
+    if (k > 0 && s != last) ++flips;
+    last = s;
+  }
+  const Vec2 drift = world.blocks().centroid[1] - world.blocks().initial_centroid[1];
+  std::printf("[measured] diamonds: lateral drift %.2e m, settlement %.3e m, penetration %.3e m (limit %.3e), flips %d\n",
+              drift.x(), drift.y(), worst, world.penetration_limit(), flips);
+  EXPECT_EQ(world.contacts()[0].kind, ContactKind::VertexVertex);
+  EXPECT_NEAR(std::abs(world.contacts()[0].normal.y()), 1.0, 1e-12);  // vertical
+  EXPECT_LT(worst, world.penetration_limit());
+  EXPECT_EQ(flips, 0);
+  EXPECT_LT(std::abs(drift.x()), 1e-9);
+  EXPECT_LT(std::abs(world.blocks().rotation[1]), 1e-9);
+}
