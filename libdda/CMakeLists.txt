@@ -4,4 +4,5 @@ add_library(dda STATIC ${DDA_SOURCES})
 add_library(dda::dda ALIAS dda)
 target_include_directories(dda PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(dda PUBLIC Eigen3::Eigen)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(dda PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

@@ -43,6 +43,7 @@ void assemble_block(const World& world, StepContext& ctx) {
   const bool inertia = s.mode != AnalysisMode::PureStatic;
   const bool dynamic = s.mode == AnalysisMode::Dynamic;
   const bool gravity = s.gravity.squaredNorm() > 0;
+
   for (int i = 0; i < n; ++i) {
     if (b.model[i] == BlockModel::Fixed) continue;
     for (int k = 0; k < 6; ++k)

@@ -263,6 +263,7 @@ void contact_detect(World& world, StepContext& ctx) {
   world.mutable_contacts() = std::move(next);
   ctx.start_state.resize(world.contacts().size());
   ctx.start_slip.resize(world.contacts().size());
+  ctx.flips.assign(world.contacts().size(), 0);
   for (size_t k = 0; k < world.contacts().size(); ++k) {
     ctx.start_state[k] = world.contacts()[k].state;
     ctx.start_slip[k] = world.contacts()[k].slip_sign;

@@ -150,7 +150,7 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
   const double dmax = piv.cwiseAbs().maxCoeff();
   int bad = -1;
   for (Eigen::Index k = 0; k < piv.size(); ++k) {
-    if (!(piv[k] > 1e-13 * dmax)) {
+    if (!(piv[k] > 1e-15 * dmax)) {  // round-off level: nothing holds this unknown
       bad = static_cast<int>(k);
       break;
     }

@@ -63,7 +63,23 @@ int open_close(World& world, StepContext& ctx) {
       con.slip_sign = 0;
     }
     k.normal_force_prev = normal;
-    if (con.state != before || con.slip_sign != slip_before) ++changes;
+    if (con.state != before || con.slip_sign != slip_before) {
+      // A contact that keeps flipping sits on the Coulomb limit (stick <-> slip) or at zero
+      // gap (open <-> closed): after two flips it is held in the safe state, sliding (force
+      // bounded by friction) or closed, and no longer counts as a change.
+      if (++ctx.flips[c] > 2) {
+        if (before != ContactState::Open && con.state != ContactState::Open) {
+          con.state = ContactState::Sliding;
+          con.slip_sign = shear >= 0 ? 1 : -1;
+          if (before == ContactState::Sliding) con.slip_sign = slip_before;
+        } else if (before != ContactState::Open) {
+          con.state = before;
+          con.slip_sign = slip_before;
+        }
+        if (con.state == before && con.slip_sign == slip_before) continue;
+      }
+      ++changes;
+    }
   }
   return changes;
 }
@@ -76,6 +92,7 @@ void restore_start_states(World& world, StepContext& ctx) {
     // contact memory is only written when a step is accepted, so normal_force is the start value
     ctx.kin[c].normal_force_prev = ctx.start_state[c] == ContactState::Open ? 0.0 : contacts[c].normal_force;
   }
+  ctx.flips.assign(contacts.size(), 0);
 }
 
 }  // namespace dda

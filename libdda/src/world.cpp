@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -254,6 +256,11 @@ void World::set_penalty(double pn) {
 }
 
 namespace {
+// DDA_TRACE_OPEN_CLOSE=1 prints every open-close iteration's state changes to stderr.
+bool trace_open_close() {
+  static const bool on = std::getenv("DDA_TRACE_OPEN_CLOSE") != nullptr;
+  return on;
+}
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
@@ -289,6 +296,9 @@ StepReport World::step() {
     ctx.report.times.assemble_block += since(t0);
     bool converged = false;
     int it = 0;
+    std::vector<ContactState> previous;
+    if (trace_open_close())
+      for (const Contact& c : contacts_) previous.push_back(c.state);
     for (; it < s.open_close_limit; ++it) {
       t0 = Clock::now();
       assemble_contact(*this, ctx, *solver_);
@@ -297,6 +307,15 @@ StepReport World::step() {
       t0 = Clock::now();
       const int changes = open_close(*this, ctx);
       ctx.report.times.open_close += since(t0);
+      if (trace_open_close()) {
+        std::fprintf(stderr, "step %ld attempt %d iteration %d: %d changes (dt %g)\n", step_, attempt, it, changes, dt);
+        for (size_t c = 0; c < contacts_.size(); ++c)
+          if (contacts_[c].state != previous[c])
+            std::fprintf(stderr, "  contact %zu (%s, block %d vertex %d / block %d #%d): %s -> %s, gap %.3e m, shear %.3e m\n", c,
+                         to_string(contacts_[c].kind), contacts_[c].a, contacts_[c].va, contacts_[c].b, contacts_[c].vb,
+                         to_string(previous[c]), to_string(contacts_[c].state), ctx.kin[c].gap, ctx.kin[c].shear);
+        for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = contacts_[c].state;
+      }
       if (changes == 0) {
         converged = true;
         ++it;

@@ -6,6 +6,8 @@
 //   locked  -> sliding when |shear| > (N tan(phi) + c L_c) / ks + 1e-9 w0   (Mohr-Coulomb, eq. 4)
 //   sliding -> locked  when the trial shear increment reverses the slip direction by > 1e-9 w0
 // with N = pn * penetration. Convergence means no contact changed state (or slip direction).
+// A contact that flips more than twice in one loop is held: sliding if it was closed either
+// way (it sits on the Coulomb limit), closed if it cycles between open and closed.
 #pragma once
 #include "dda/step_context.h"
 

@@ -34,6 +34,7 @@ struct StepContext {
   std::vector<ContactKinematics> kin;      // parallel to World::contacts()
   std::vector<ContactState> start_state;   // contact states at the start of the step
   std::vector<int> start_slip;
+  std::vector<int> flips;  // state changes of each contact in this attempt's open-close loop
   // Block terms (assemble_block): K_ii and F_i over all six unknowns, and the prescribed
   // part of D (rate * dt on prescribed unknowns, 0 on unknowns outside the block model).
   std::vector<Mat6> block_k;

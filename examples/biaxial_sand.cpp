@@ -1,0 +1,153 @@
+// The paper's plane-strain biaxial test of a DDA sand model (defaults = the paper):
+// consolidation to 200 kPa, then loading-unloading-reloading into the residual state.
+// Writes a run folder (see dda/run_output.h): history.csv, frames/, summary.json.
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "dda/biaxial.h"
+#include "dda/errors.h"
+#include "dda/run_output.h"
+
+namespace po = boost::program_options;
+using namespace dda;
+
+int main(int argc, char** argv) {
+  BiaxialConfig c;
+  std::string out = "runs/biaxial_sand", protocol_file;
+  int frame_every = 250;
+  bool fill_2mm = false, rigid = false, quiet = false;
+  po::options_description opt("biaxial_sand: DDA biaxial test of a sand model (paper defaults)");
+  opt.add_options()("help,h", "show this help")
+      ("out,o", po::value(&out)->default_value(out), "run folder to write")
+      ("diameter", po::value(&c.layout.diameter)->default_value(c.layout.diameter), "particle circumscribed diameter d (m)")
+      ("order", po::value(&c.layout.order)->default_value(c.layout.order), "polygon order (vertices per particle)")
+      ("rows", po::value(&c.layout.rows)->default_value(c.layout.rows), "rows of particles")
+      ("long-row", po::value(&c.layout.long_row)->default_value(c.layout.long_row), "particles in the bottom row (next rows alternate with one fewer)")
+      ("fill-paper-box-2mm", po::bool_switch(&fill_2mm), "the d = 2 mm reading: fill the paper's 0.100 x 0.193 m box (about 5,500 particles)")
+      ("youngs-modulus", po::value(&c.particle.youngs_modulus)->default_value(c.particle.youngs_modulus), "particle E (Pa)")
+      ("poisson", po::value(&c.particle.poisson_ratio)->default_value(c.particle.poisson_ratio), "particle Poisson's ratio")
+      ("particle-friction", po::value(&c.particle_friction_deg)->default_value(c.particle_friction_deg), "inter-particle friction angle (deg)")
+      ("plate-friction", po::value(&c.plate_friction_deg)->default_value(c.plate_friction_deg), "particle-plate friction angle (deg)")
+      ("sigma3", po::value(&c.sigma3)->default_value(c.sigma3), "lateral stress (Pa)")
+      ("consolidation", po::value(&c.consolidation_stress)->default_value(c.consolidation_stress), "isotropic consolidation stress (Pa)")
+      ("strain-per-step", po::value(&c.strain_per_step)->default_value(c.strain_per_step), "axial strain increment per step")
+      ("penetration-target", po::value(&c.settings.penetration_target)->default_value(c.settings.penetration_target), "g3 of the adaptive penalty (times w0)")
+      ("penalty-factor", po::value(&c.settings.penalty_factor)->default_value(c.settings.penalty_factor), "initial penalty / E_max")
+      ("max-displacement-ratio", po::value(&c.settings.max_displacement_ratio)->default_value(c.settings.max_displacement_ratio), "g2")
+      ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns) instead of deformable (6)")
+      ("protocol", po::value(&protocol_file), "protocol JSON file: {\"segments\": [{\"load_to_strain\": 0.006}, {\"unload_to_deviator\": 20000}, ...]}")
+      ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames)")
+      ("quiet,q", po::bool_switch(&quiet), "no progress line");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, opt), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    std::cerr << "biaxial_sand: " << e.what() << "\n" << opt << "\n";
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << opt << "\n";
+    return 0;
+  }
+  try {
+    if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
+    if (rigid) c.particle_model = BlockModel::Rigid;
+    if (!protocol_file.empty()) c.protocol = load_protocol(protocol_file);
+    namespace fs = std::filesystem;
+    fs::create_directories(fs::path(out) / "frames");
+    BiaxialTest test(c);
+    std::fprintf(stderr, "biaxial_sand: %d particles (%d-gons, d = %g m), writing %s\n", test.particles(), c.layout.order,
+                 c.layout.diameter, out.c_str());
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    std::string csv = history_csv_header();
+    double last_print = -1;
+    const double final_strain = c.protocol.back().target;
+    auto write_frame = [&](const BiaxialSample& s) {
+      char name[64];
+      std::snprintf(name, sizeof name, "frame_%06ld.json", s.step);
+      write_file_atomic((fs::path(out) / "frames" / name).string(), frame_json(test, s));
+    };
+    double peak_q = -INFINITY, elastic_at_peak = 0, elastic_at_start = 0;
+    auto observe = [&](const BiaxialSample& s) {
+      csv += history_csv_row(s);
+      if (frame_every > 0 && s.step % frame_every == 0) write_frame(s);
+      if (s.segment >= 0 && s.q > peak_q) {
+        peak_q = s.q;
+        elastic_at_peak = mean_particle_axial_strain(test);
+      }
+      if (!quiet && elapsed() - last_print > 2) {
+        last_print = elapsed();
+        // Time left from the strain still to travel, counting unloading strain twice.
+        const double done = std::max(1e-9, s.eps1);
+        std::fprintf(stderr, "\r  step %7ld  %s  eps1 %6.3f %%  q %9.1f kPa  %6.1f s elapsed, about %5.0f s left   ",
+                     s.step, s.segment < 0 ? "consolidating" : "shearing     ", 100 * s.eps1, s.q / 1e3, elapsed(),
+                     s.segment < 0 ? 0.0 : elapsed() * std::max(0.0, final_strain - done) / done);
+      }
+    };
+    const int consolidation_steps = test.consolidate(observe);
+    write_frame(test.history().back());
+    elastic_at_start = mean_particle_axial_strain(test);
+    const BiaxialSample consolidated = test.history().back();
+    test.run_protocol(observe);
+    write_frame(test.history().back());
+    write_file_atomic((fs::path(out) / "history.csv").string(), csv);
+    const double wall = elapsed();
+    if (!quiet) std::fprintf(stderr, "\n");
+
+    BiaxialSummary s = summarize(test.history(), c.sigma3, elastic_at_peak - elastic_at_start);
+    nlohmann::json j;
+    j["particles"] = test.particles();
+    j["steps"] = s.steps;
+    j["consolidation_steps"] = consolidation_steps;
+    j["wall_seconds"] = wall;
+    j["steps_with_cuts"] = s.cut_steps;
+    j["unconverged_steps"] = s.unconverged_steps;
+    j["consolidated"] = {{"sigma1_Pa", consolidated.sigma1}, {"sigma3_Pa", consolidated.sigma3}, {"porosity", s.porosity_consolidated},
+                         {"void_ratio", s.void_ratio_consolidated}, {"width_m", consolidated.width}, {"height_m", consolidated.height}};
+    j["peak"] = {{"q_Pa", s.peak_q}, {"eps1", s.peak_eps1}, {"phi_deg", s.phi_peak_deg}, {"eps_v", s.eps_v_at_peak}};
+    j["residual"] = {{"q_Pa", s.residual_q}, {"over_peak", s.residual_over_peak}, {"phi_deg", s.phi_residual_deg},
+                     {"porosity", s.porosity_final}, {"void_ratio", s.void_ratio_final}};
+    j["largest_dilation"] = s.largest_dilation;
+    j["dilatancy_onset_fraction_of_peak"] = s.dilatancy_onset_fraction;
+    j["elastic_axial_strain_to_peak"] = s.elastic_axial_strain_to_peak;
+    nlohmann::json loops = nlohmann::json::array();
+    for (const BiaxialLoop& l : s.loops)
+      loops.push_back({{"unload_start_eps1", l.unload_start_strain}, {"unload_end_eps1", l.unload_end_strain},
+                       {"recovered_strain", l.recovered_strain}, {"area_Pa", l.area}});
+    j["loops"] = loops;
+    j["vs_paper"] = nlohmann::json::array({
+        {{"quantity", "peak friction angle (deg)"}, {"paper", 46}, {"model", s.phi_peak_deg}},
+        {{"quantity", "residual / peak strength"}, {"paper", 0.466}, {"model", s.residual_over_peak}},
+        {{"quantity", "porosity after consolidation"}, {"paper", 0.19}, {"model", s.porosity_consolidated}},
+        {{"quantity", "porosity at residual"}, {"paper", 0.38}, {"model", s.porosity_final}},
+        {{"quantity", "dilatancy onset (fraction of peak q)"}, {"paper", 0.5}, {"model", s.dilatancy_onset_fraction}},
+        {{"quantity", "volume strain at peak"}, {"paper", -0.02}, {"model", s.eps_v_at_peak}},
+        {{"quantity", "largest dilation"}, {"paper", -0.12}, {"model", s.largest_dilation}},
+        {{"quantity", "elastic strain, consolidation to peak"}, {"paper", 0.001}, {"model", s.elastic_axial_strain_to_peak}},
+    });
+    write_file_atomic((fs::path(out) / "summary.json").string(), j.dump(2) + "\n");
+    std::printf("%-40s %12s %12s\n", "quantity", "paper", "this model");
+    for (const auto& row : j["vs_paper"])
+      std::printf("%-40s %12.4g %12.4g\n", row["quantity"].get<std::string>().c_str(), row["paper"].get<double>(),
+                  row["model"].get<double>());
+    std::printf("peak q %.1f kPa at eps1 %.3f %%; residual q %.1f kPa; %ld steps (%ld with step cuts, %ld unconverged) in %.1f s\n",
+                s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps, wall);
+    for (size_t k = 0; k < s.loops.size(); ++k)
+      std::printf("loop %zu: unload from eps1 %.3f %%, recovered %.4f %%, area %.1f Pa\n", k + 1,
+                  100 * s.loops[k].unload_start_strain, 100 * s.loops[k].recovered_strain, s.loops[k].area);
+  } catch (const SolverError& e) {
+    std::fprintf(stderr, "\nbiaxial_sand: numerical failure at step %ld: %s\n", e.step(), e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nbiaxial_sand: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,161 @@
+// The plane-strain biaxial test of the paper: a specimen between four rigid plates, isotropic
+// consolidation, then a displacement-controlled loading-unloading-reloading protocol.
+//
+// Plates are what they are: rigid blocks with one free direction each. The bottom plate is
+// fixed; the top plate moves only vertically (u0 and r0 prescribed to zero; v0 loaded by a
+// force during consolidation, prescribed during the protocol); the side plates move only
+// horizontally and carry sigma3 times the current height between the plates (a servo that
+// holds the lateral stress on the current contact length). Plates never touch each other.
+//
+// Sign conventions: stresses compression positive (Pa); strains compression positive:
+//   eps1 = (H0 - H) / H0,  eps3 = (W0 - W) / W0,  eps_v = 1 - H W / (H0 W0)
+// with H, W the distances between the plates' inner faces and H0, W0 their values at the end
+// of consolidation (the paper's strains start at the start of shear).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dda/specimen.h"
+#include "dda/world.h"
+
+namespace dda {
+
+// One segment of the shear protocol.
+struct ProtocolSegment {
+  enum class Kind { Load, Unload };
+  Kind kind = Kind::Load;
+  double target = 0;  // Load: axial strain to reach (-); Unload: deviator q to go down to (Pa)
+};
+
+// The default protocol: an unloading-reloading loop before the peak, one after it, and on
+// into the residual state: load to 0.6 %, unload to q = 20 kPa, load to 4 %, unload to
+// q = 20 kPa, load to 13 %.
+std::vector<ProtocolSegment> default_protocol();
+
+// Parses {"segments": [{"load_to_strain": 0.006}, {"unload_to_deviator": 20000}, ...]}.
+// Throws InputError naming the segment and field that do not fit.
+std::vector<ProtocolSegment> parse_protocol(const std::string& json_text);
+std::vector<ProtocolSegment> load_protocol(const std::string& path);
+
+struct BiaxialConfig {
+  SpecimenLayout layout;                              // the paper: d = 20 mm, 11-gons, 11 rows of 5/4
+  Material particle{"sand grain", 1e9, 0.25, 2650};   // E = 1000 MPa, nu = 0.25
+  BlockModel particle_model = BlockModel::Deformable;
+  double particle_friction_deg = 25;
+  double plate_friction_deg = 2;
+  double sigma3 = 200e3;                 // lateral stress held by the side plates (Pa)
+  double consolidation_stress = 200e3;   // sigma1 = sigma3 at the end of consolidation (Pa)
+  double plate_thickness = 0.01;         // (m)
+  double plate_overhang = 0.5;           // plates extend this fraction of the specimen size beyond it
+  // Consolidation equilibrium: both stresses within `consolidation_tolerance` of the target
+  // and the largest displacement per step below `equilibrium_displacement` * w0, for
+  // `equilibrium_steps` consecutive steps.
+  double consolidation_tolerance = 0.01;
+  double equilibrium_displacement = 1e-6;
+  int equilibrium_steps = 20;
+  int consolidation_max_steps = 20000;
+  double strain_per_step = 2e-5;         // axial strain increment per step of the top plate (-)
+  std::vector<ProtocolSegment> protocol = default_protocol();
+  Settings settings = default_settings();
+
+  // Static mode, plane strain, pn = 100 E_max adaptive with g3 = 4e-4 (paper eq. 5-6).
+  static Settings default_settings();
+};
+
+// One row of the macro history.
+struct BiaxialSample {
+  long step = 0;
+  int segment = -1;        // protocol segment index; -1 during consolidation
+  double sigma1 = 0, sigma3 = 0, q = 0;  // from the plates' contact forces (Pa)
+  double eps1 = 0, eps3 = 0, eps_v = 0;  // (-), compression positive
+  double width = 0, height = 0;          // between the plates' inner faces (m)
+  double porosity = 0;                   // 1 - particle area / (W H)
+  int contacts = 0, open = 0, sliding = 0, locked = 0;
+  int open_close_iterations = 0, attempts = 1;
+  bool converged = true;
+  double max_penetration = 0;            // (m)
+  double penalty = 0;
+  double step_seconds = 0;               // wall time of the step (s)
+};
+
+class BiaxialTest {
+ public:
+  explicit BiaxialTest(const BiaxialConfig& config);
+
+  const BiaxialConfig& config() const { return config_; }
+  World& world() { return world_; }
+  const World& world() const { return world_; }
+  int particles() const { return particles_; }        // blocks 0 .. particles-1
+  int bottom_plate() const { return particles_; }
+  int top_plate() const { return particles_ + 1; }
+  int left_plate() const { return particles_ + 2; }
+  int right_plate() const { return particles_ + 3; }
+
+  double width() const;    // distance between the side plates' inner faces (m)
+  double height() const;   // distance between the bottom and top plates' inner faces (m)
+  double sigma1() const;   // top plate contact force / width (Pa)
+  double sigma3() const;   // mean of the side plates' contact forces / height (Pa)
+  BiaxialSample sample(const StepReport& r) const;
+
+  using Observer = std::function<void(const BiaxialSample&)>;
+  // Isotropic consolidation to consolidation_stress. Returns the number of steps; throws
+  // SolverError if equilibrium is not reached within consolidation_max_steps.
+  int consolidate(const Observer& observe = {});
+  // Runs the protocol from the consolidated state (call consolidate() first).
+  void run_protocol(const Observer& observe = {});
+
+  const std::vector<BiaxialSample>& history() const { return history_; }
+  bool consolidated() const { return consolidated_; }
+  double initial_height() const { return h0_; }
+  double initial_width() const { return w0_; }
+
+ private:
+  BiaxialSample advance(int segment);
+  void set_servo_loads(double sigma_top);
+  BiaxialConfig config_;
+  int particles_ = 0;
+  World world_;
+  double h0_ = 0, w0_ = 0, particle_area_ = 0, last_ratio_ = 0;
+  bool consolidated_ = false;
+  std::vector<BiaxialSample> history_;
+};
+
+// Builds the scene of the test (specimen + plates); used by BiaxialTest.
+Scene biaxial_scene(const BiaxialConfig& config, int* particle_count = nullptr);
+
+}  // namespace dda
+
+namespace dda {
+
+// Figures of a finished run, computed from the history (shear part only, segment >= 0).
+struct BiaxialLoop {
+  double unload_start_strain = 0, unload_end_strain = 0;  // eps1 at the start / end of unloading
+  double recovered_strain = 0;   // unload_start - unload_end (-)
+  double area = 0;               // hysteresis area in the q-eps1 plane, unloading + reloading
+                                 // back to the unload-start strain (Pa)
+};
+struct BiaxialSummary {
+  double peak_q = 0, peak_eps1 = 0, sigma3 = 0;
+  double phi_peak_deg = 0;           // sin(phi) = q / (sigma1 + sigma3) at the peak
+  double residual_q = 0;             // mean q over the last 2 % of axial strain
+  double residual_over_peak = 0;
+  double phi_residual_deg = 0;
+  double eps_v_at_peak = 0, largest_dilation = 0;   // compression positive, so dilation < 0
+  double dilatancy_onset_fraction = 0;  // q at the largest compression (eps_v max) / peak q, first loading
+  double porosity_consolidated = 0, porosity_final = 0;
+  double void_ratio_consolidated = 0, void_ratio_final = 0;
+  double elastic_axial_strain_to_peak = 0;  // mean particle strain eps_y from stress, peak - start of shear
+  std::vector<BiaxialLoop> loops;
+  long steps = 0, unconverged_steps = 0, cut_steps = 0;
+};
+// `particle_elastic_strain` is the mean particle axial strain at the start of shear and at the
+// peak (from the particle stresses), filled in by the caller that still has the states.
+BiaxialSummary summarize(const std::vector<BiaxialSample>& history, double sigma3,
+                         double elastic_axial_strain_to_peak = 0);
+
+// Mean elastic axial strain of the particles (-), compression positive, from their stresses
+// with the plane-strain compliance: eps_y = ((1 - nu^2) sigma_y - nu (1 + nu) sigma_x) / E.
+double mean_particle_axial_strain(const BiaxialTest& test);
+
+}  // namespace dda

@@ -1,0 +1,29 @@
+// The run folder of a biaxial test, read back by the analysis and Python code:
+//   history.csv            one row per step (BiaxialSample; header names the columns and units)
+//   frames/frame_NNNNNN.json  periodic snapshots:
+//     {"step", "eps1", "q" (Pa), "box": [xmin, xmax, ymin, ymax] (plates' inner faces, m),
+//      "particles": {"vertex_begin": [N+1], "xy": [2V] (m), "centroid": [2N] (m),
+//                    "rotation": [N] (rad, cumulative), "stress": [3N] (Pa, sx, sy, txy, tension +)},
+//      "contacts": {"a", "b": [M] (particle index; plates -1 bottom, -2 top, -3 left, -4 right),
+//                   "state": [M] (0 open, 1 sliding, 2 locked), "normal_force", "shear_force": [M] (N/m),
+//                   "point", "normal": [2M]}}
+//   summary.json           figures of the run beside the paper's (written by the example)
+// Files are written to a temporary name and renamed, so a killed run never leaves half a file.
+#pragma once
+#include <string>
+
+#include "dda/biaxial.h"
+
+namespace dda {
+
+// Writes `text` to `path` atomically (temporary file + rename).
+void write_file_atomic(const std::string& path, const std::string& text);
+
+// The CSV header and one row of history.csv.
+std::string history_csv_header();
+std::string history_csv_row(const BiaxialSample& s);
+
+// One frame as JSON text (format above).
+std::string frame_json(const BiaxialTest& test, const BiaxialSample& sample);
+
+}  // namespace dda

@@ -1,0 +1,340 @@
+#include "dda/biaxial.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "dda/errors.h"
+#include "dda/geometry.h"
+
+namespace dda {
+
+std::vector<ProtocolSegment> default_protocol() {
+  using K = ProtocolSegment::Kind;
+  return {{K::Load, 0.006}, {K::Unload, 20e3}, {K::Load, 0.04}, {K::Unload, 20e3}, {K::Load, 0.13}};
+}
+
+std::vector<ProtocolSegment> parse_protocol(const std::string& text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(std::string("protocol: not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("segments") || !j["segments"].is_array())
+    throw InputError("protocol: expected an object with an array \"segments\"");
+  std::vector<ProtocolSegment> out;
+  const auto& segs = j["segments"];
+  for (size_t k = 0; k < segs.size(); ++k) {
+    const auto& s = segs[k];
+    const std::string where = "protocol.segments[" + std::to_string(k) + "]";
+    if (!s.is_object() || s.size() != 1)
+      throw InputError(where + ": expected one field, \"load_to_strain\" or \"unload_to_deviator\"");
+    const auto it = s.begin();
+    if (!it.value().is_number()) throw InputError(where + "." + it.key() + ": expected a number");
+    const double v = it.value().get<double>();
+    if (it.key() == "load_to_strain") {
+      if (!(v > 0 && v < 1)) throw InputError(where + ".load_to_strain: expected a strain in (0, 1), got " + std::to_string(v));
+      if (!out.empty() && out.back().kind == ProtocolSegment::Kind::Load && v <= out.back().target)
+        throw InputError(where + ".load_to_strain: " + std::to_string(v) + " is not beyond the previous load target");
+      out.push_back({ProtocolSegment::Kind::Load, v});
+    } else if (it.key() == "unload_to_deviator") {
+      if (!std::isfinite(v)) throw InputError(where + ".unload_to_deviator: must be finite");
+      out.push_back({ProtocolSegment::Kind::Unload, v});
+    } else {
+      throw InputError(where + ": unknown field \"" + it.key() + "\" (expected load_to_strain or unload_to_deviator)");
+    }
+  }
+  if (out.empty()) throw InputError("protocol: no segments");
+  return out;
+}
+
+std::vector<ProtocolSegment> load_protocol(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("protocol: cannot open " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_protocol(ss.str());
+}
+
+Settings BiaxialConfig::default_settings() {
+  Settings s;
+  s.mode = AnalysisMode::Static;
+  s.elastic = ElasticModel::PlaneStrain;
+  s.time_step = s.max_time_step = 1e-3;
+  s.max_displacement_ratio = 0.005;
+  s.penalty_factor = 100;
+  s.adaptive_penalty = true;
+  s.penetration_target = 4e-4;
+  s.shear_stiffness_ratio = 0.4;
+  return s;
+}
+
+Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
+  if (!(c.sigma3 > 0)) throw InputError("sigma3 must be positive, got " + std::to_string(c.sigma3));
+  if (!(c.consolidation_stress > 0)) throw InputError("consolidation_stress must be positive");
+  if (!(c.strain_per_step > 0 && c.strain_per_step < 0.01))
+    throw InputError("strain_per_step must be in (0, 0.01), got " + std::to_string(c.strain_per_step));
+  if (!(c.plate_thickness > 0)) throw InputError("plate_thickness must be positive");
+  for (size_t k = 0; k < c.protocol.size(); ++k)
+    if (c.protocol[k].kind == ProtocolSegment::Kind::Unload && !(c.protocol[k].target > -c.sigma3))
+      throw InputError("protocol segment " + std::to_string(k) + ": unloading to q = " +
+                       std::to_string(c.protocol[k].target) + " Pa needs sigma1 < 0, which the top plate cannot pull");
+  const Specimen sp = paper_specimen(c.layout);
+  Scene scene;
+  scene.materials = {c.particle, Material{"plate", c.particle.youngs_modulus, c.particle.poisson_ratio, c.particle.density}};
+  for (const auto& v : sp.particles) {
+    BlockSpec b{v};
+    b.model = c.particle_model;
+    scene.add_block(b);
+  }
+  const double W = sp.width, H = sp.height, t = c.plate_thickness;
+  const double ox = c.plate_overhang * W, oy = c.plate_overhang * H;
+  auto plate = [&](double x0, double y0, double x1, double y1, BlockModel model, std::uint8_t prescribed) {
+    BlockSpec b{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}};
+    b.material = 1;
+    b.joint_group = 1;
+    b.model = model;
+    b.prescribed_dofs = prescribed;
+    return scene.add_block(b);
+  };
+  plate(-ox, -t, W + ox, 0, BlockModel::Fixed, 0);                                      // bottom
+  const int top = plate(-ox, H, W + ox, H + t, BlockModel::Rigid, 1 << kU0 | 1 << kR0);  // top
+  const int left = plate(-t, -oy, 0, H + oy, BlockModel::Rigid, 1 << kV0 | 1 << kR0);
+  const int right = plate(W, -oy, W + t, H + oy, BlockModel::Rigid, 1 << kV0 | 1 << kR0);
+  for (int p : {top, left, right}) {
+    const PolygonMoments m = polygon_moments(scene.blocks[p].vertices);
+    scene.point_loads.push_back(PointLoad{p, m.centroid, Vec2::Zero()});
+  }
+  scene.default_joint.friction_deg = c.particle_friction_deg;
+  scene.joints.push_back(JointRule{0, 1, JointProperties{c.plate_friction_deg, 0, 0}});
+  scene.joints.push_back(JointRule{1, 1, JointProperties{0, 0, 0, false}});
+  scene.settings = c.settings;
+  if (particle_count) *particle_count = sp.count();
+  return scene;
+}
+
+namespace {
+Scene build(const BiaxialConfig& c, int& n) { return biaxial_scene(c, &n); }
+}  // namespace
+
+BiaxialTest::BiaxialTest(const BiaxialConfig& config)
+    : config_(config), world_(build(config_, particles_)) {
+  for (int i = 0; i < particles_; ++i) particle_area_ += world_.blocks().area[i];
+}
+
+namespace {
+double extreme(const Blocks& b, int block, int axis, bool largest) {
+  double v = largest ? -INFINITY : INFINITY;
+  for (int k = 0; k < b.vertex_count(block); ++k) {
+    const double x = b.vertex(block, k)[axis];
+    v = largest ? std::max(v, x) : std::min(v, x);
+  }
+  return v;
+}
+}  // namespace
+
+double BiaxialTest::width() const {
+  const Blocks& b = world_.blocks();
+  return extreme(b, right_plate(), 0, false) - extreme(b, left_plate(), 0, true);
+}
+double BiaxialTest::height() const {
+  const Blocks& b = world_.blocks();
+  return extreme(b, top_plate(), 1, false) - extreme(b, bottom_plate(), 1, true);
+}
+double BiaxialTest::sigma1() const { return world_.blocks().contact_force[top_plate()].y() / width(); }
+double BiaxialTest::sigma3() const {
+  const Blocks& b = world_.blocks();
+  return 0.5 * (b.contact_force[right_plate()].x() - b.contact_force[left_plate()].x()) / height();
+}
+
+BiaxialSample BiaxialTest::sample(const StepReport& r) const {
+  BiaxialSample s;
+  s.step = r.step;
+  s.sigma1 = sigma1();
+  s.sigma3 = sigma3();
+  s.q = s.sigma1 - s.sigma3;
+  s.width = width();
+  s.height = height();
+  if (consolidated_) {
+    s.eps1 = (h0_ - s.height) / h0_;
+    s.eps3 = (w0_ - s.width) / w0_;
+    s.eps_v = 1 - s.height * s.width / (h0_ * w0_);
+  }
+  s.porosity = 1 - particle_area_ / (s.width * s.height);
+  s.contacts = r.contacts;
+  s.open = r.open;
+  s.sliding = r.sliding;
+  s.locked = r.locked;
+  s.open_close_iterations = r.open_close_iterations;
+  s.attempts = r.attempts;
+  s.converged = r.converged;
+  s.max_penetration = r.max_penetration;
+  s.penalty = r.penalty;
+  s.step_seconds = r.times.total();
+  return s;
+}
+
+void BiaxialTest::set_servo_loads(double sigma_top) {
+  const double h = height(), w = width();
+  if (sigma_top > 0) world_.set_point_load(0, Vec2(0, -sigma_top * w));
+  world_.set_point_load(1, Vec2(config_.sigma3 * h, 0));   // left plate pushed to +x
+  world_.set_point_load(2, Vec2(-config_.sigma3 * h, 0));  // right plate pushed to -x
+}
+
+BiaxialSample BiaxialTest::advance(int segment) {
+  const StepReport r = world_.step();
+  last_ratio_ = r.max_displacement_ratio;
+  BiaxialSample s = sample(r);
+  s.segment = segment;
+  if (!std::isfinite(s.q)) throw SolverError("non-finite deviator at step " + std::to_string(r.step), r.step);
+  history_.push_back(s);
+  return s;
+}
+
+int BiaxialTest::consolidate(const Observer& observe) {
+  const double target = config_.consolidation_stress;
+  // The top plate is load-controlled during consolidation.
+  world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
+  int calm = 0;
+  for (int k = 0; k < config_.consolidation_max_steps; ++k) {
+    set_servo_loads(target);
+    const BiaxialSample s = advance(-1);
+    if (observe) observe(s);
+    const bool stresses = std::abs(s.sigma1 / target - 1) < config_.consolidation_tolerance &&
+                          std::abs(s.sigma3 / config_.sigma3 - 1) < config_.consolidation_tolerance;
+    const bool still = last_ratio_ < config_.equilibrium_displacement;
+    calm = stresses && still ? calm + 1 : 0;
+    if (calm >= config_.equilibrium_steps) {
+      consolidated_ = true;
+      h0_ = height();
+      w0_ = width();
+      return k + 1;
+    }
+  }
+  throw SolverError("consolidation did not reach equilibrium in " + std::to_string(config_.consolidation_max_steps) +
+                        " steps (sigma1 " + std::to_string(history_.back().sigma1) + " Pa, sigma3 " +
+                        std::to_string(history_.back().sigma3) + " Pa, target " + std::to_string(target) + " Pa)",
+                    world_.step_count());
+}
+
+void BiaxialTest::run_protocol(const Observer& observe) {
+  if (!consolidated_) throw InputError("run_protocol: consolidate() the specimen first");
+  const double dz = config_.strain_per_step * h0_;  // plate travel per step (m)
+  for (size_t k = 0; k < config_.protocol.size(); ++k) {
+    const ProtocolSegment& seg = config_.protocol[k];
+    const bool load = seg.kind == ProtocolSegment::Kind::Load;
+    const double now = history_.empty() ? 0 : history_.back().eps1;
+    // A bound on the steps of a segment, so that an unreachable target stops with a message.
+    const long limit = static_cast<long>(4 * (load ? std::abs(seg.target - now) : 0.2) / config_.strain_per_step) + 1000;
+    for (long n = 0;; ++n) {
+      const BiaxialSample& last = history_.back();
+      if (load ? last.eps1 >= seg.target : last.q <= seg.target) break;
+      if (!load && last.sigma1 <= 0)
+        throw SolverError("protocol segment " + std::to_string(k) + ": the top plate left the specimen before q reached " +
+                              std::to_string(seg.target) + " Pa (q = " + std::to_string(last.q) + " Pa)",
+                          world_.step_count());
+      if (n > limit)
+        throw SolverError("protocol segment " + std::to_string(k) + " did not reach its target in " + std::to_string(limit) +
+                              " steps", world_.step_count());
+      const double rate = (load ? -dz : dz) / world_.time_step();
+      Vec6 r = Vec6::Zero();
+      r[kV0] = rate;
+      world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, r);
+      set_servo_loads(0);
+      const BiaxialSample s = advance(static_cast<int>(k));
+      if (observe) observe(s);
+    }
+  }
+}
+
+}  // namespace dda
+
+namespace dda {
+
+BiaxialSummary summarize(const std::vector<BiaxialSample>& h, double sigma3, double elastic) {
+  BiaxialSummary s;
+  s.sigma3 = sigma3;
+  s.elastic_axial_strain_to_peak = elastic;
+  std::vector<const BiaxialSample*> shear;
+  for (const BiaxialSample& x : h) {
+    if (x.segment >= 0) shear.push_back(&x);
+    if (!x.converged) ++s.unconverged_steps;
+    if (x.attempts > 1) ++s.cut_steps;
+  }
+  s.steps = static_cast<long>(h.size());
+  if (shear.empty()) return s;
+  const BiaxialSample* peak = shear.front();
+  for (const BiaxialSample* x : shear) if (x->q > peak->q) peak = x;
+  s.peak_q = peak->q;
+  s.peak_eps1 = peak->eps1;
+  s.phi_peak_deg = rad_to_deg(std::asin(peak->q / (peak->sigma1 + peak->sigma3)));
+  s.eps_v_at_peak = peak->eps_v;
+  double lo = INFINITY;
+  for (const BiaxialSample* x : shear) lo = std::min(lo, x->eps_v);
+  s.largest_dilation = lo;
+  const double end = shear.back()->eps1;
+  double sum = 0, sum_phi = 0;
+  int n = 0;
+  for (const BiaxialSample* x : shear)
+    if (x->eps1 >= end - 0.02 && x->segment == shear.back()->segment) {
+      sum += x->q;
+      sum_phi += x->q / (x->sigma1 + x->sigma3);
+      ++n;
+    }
+  s.residual_q = n ? sum / n : 0;
+  s.phi_residual_deg = n ? rad_to_deg(std::asin(sum_phi / n)) : 0;
+  s.residual_over_peak = s.peak_q > 0 ? s.residual_q / s.peak_q : 0;
+  // Dilatancy onset: the largest compression of the first loading segment.
+  const BiaxialSample* most = shear.front();
+  for (const BiaxialSample* x : shear) {
+    if (x->segment != shear.front()->segment) break;
+    if (x->eps_v > most->eps_v) most = x;
+  }
+  s.dilatancy_onset_fraction = s.peak_q > 0 ? most->q / s.peak_q : 0;
+  const BiaxialSample& cons = *(shear.front() - 1 >= &h.front() ? shear.front() - 1 : shear.front());
+  s.porosity_consolidated = cons.porosity;
+  s.porosity_final = shear.back()->porosity;
+  s.void_ratio_consolidated = s.porosity_consolidated / (1 - s.porosity_consolidated);
+  s.void_ratio_final = s.porosity_final / (1 - s.porosity_final);
+  // Loops: each unloading segment and the reloading that follows it.
+  int seg = -1;
+  for (size_t k = 1; k < shear.size(); ++k) {
+    const BiaxialSample* x = shear[k];
+    if (x->segment == seg) continue;
+    seg = x->segment;
+    const bool unloading = shear[k]->eps1 < shear[k - 1]->eps1;
+    if (!unloading) continue;
+    BiaxialLoop loop;
+    loop.unload_start_strain = shear[k - 1]->eps1;
+    size_t j = k;
+    double area = 0;
+    while (j < shear.size() && shear[j]->segment == seg) ++j;
+    loop.unload_end_strain = shear[j - 1]->eps1;
+    loop.recovered_strain = loop.unload_start_strain - loop.unload_end_strain;
+    // Area: trapezoid integral of q d(eps1) around the loop until back at the start strain.
+    for (size_t m = k; m < shear.size(); ++m) {
+      area += 0.5 * (shear[m]->q + shear[m - 1]->q) * (shear[m]->eps1 - shear[m - 1]->eps1);
+      if (m > j && shear[m]->eps1 >= loop.unload_start_strain) break;
+    }
+    loop.area = -area;  // unloading (d eps < 0) at higher q than reloading gives a negative sum
+    s.loops.push_back(loop);
+  }
+  return s;
+}
+
+double mean_particle_axial_strain(const BiaxialTest& t) {
+  const Material& m = t.config().particle;
+  const double e = m.youngs_modulus, nu = m.poisson_ratio;
+  double sum = 0;
+  for (int i = 0; i < t.particles(); ++i) {
+    const Vec3& sig = t.world().blocks().stress[i];
+    // compression positive: minus the tensile-positive strain
+    sum += -((1 - nu * nu) * sig[1] - nu * (1 + nu) * sig[0]) / e;
+  }
+  return sum / t.particles();
+}
+
+}  // namespace dda

@@ -1,0 +1,114 @@
+// The biaxial test: specimen geometry, consolidation, loading, an unload-reload loop.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "dda/biaxial.h"
+#include "dda/errors.h"
+#include "dda/specimen.h"
+
+using namespace dda;
+
+TEST(Specimen, PaperLayoutGeometry) {
+  const Specimen s = paper_specimen();
+  ASSERT_EQ(s.count(), 50);  // 11 rows, alternately 5 and 4
+  EXPECT_NEAR(s.width, 0.100, 1e-15);
+  EXPECT_NEAR(s.height, 0.02 + 10 * 0.02 * std::sin(kPi / 3), 1e-15);
+  EXPECT_NEAR(s.height, 0.1932, 1e-4);
+  int row_counts[11] = {};
+  for (const auto& p : s.particles) {
+    ASSERT_EQ(p.size(), 11u);
+    Vec2 c = Vec2::Zero();
+    for (const Vec2& v : p) c += v / 11.0;
+    // first vertex straight up from the centroid, at the circumscribed radius
+    EXPECT_NEAR(p[0].x(), c.x(), 1e-15);
+    EXPECT_NEAR(p[0].y() - c.y(), 0.01, 1e-15);
+    const int row = static_cast<int>(std::lround((c.y() - 0.01) / (0.02 * std::sin(kPi / 3))));
+    ASSERT_GE(row, 0);
+    ASSERT_LT(row, 11);
+    ++row_counts[row];
+    EXPECT_GE(c.x() - 0.01, -1e-15);
+    EXPECT_LE(c.x() + 0.01, 0.1 + 1e-15);
+  }
+  for (int r = 0; r < 11; ++r) EXPECT_EQ(row_counts[r], r % 2 == 0 ? 5 : 4) << "row " << r;
+}
+
+TEST(Specimen, TwoMillimetreReadingFillsThePaperBox) {
+  const SpecimenLayout l = layout_filling(0.100, 0.193, 0.002);
+  EXPECT_EQ(l.long_row, 50);
+  EXPECT_EQ(l.rows, 111);
+  const Specimen s = paper_specimen(l);
+  EXPECT_EQ(s.count(), 56 * 50 + 55 * 49);  // 5,495 particles
+  EXPECT_LE(s.height, 0.193);
+}
+
+TEST(Protocol, ParsesAndRefusesWithTheFieldNamed) {
+  const auto p = parse_protocol(R"({"segments": [{"load_to_strain": 0.01}, {"unload_to_deviator": 5e4}]})");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[1].kind, ProtocolSegment::Kind::Unload);
+  EXPECT_DOUBLE_EQ(p[1].target, 5e4);
+  try {
+    parse_protocol(R"({"segments": [{"load_to_strain": 0.01}, {"load_to": 0.02}]})");
+    FAIL() << "accepted an unknown field";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("segments[1]"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_protocol(R"({"segments": [{"load_to_strain": 2}]})"), InputError);
+  BiaxialConfig c;
+  c.protocol = {{ProtocolSegment::Kind::Unload, -300e3}};  // would need the plate to pull
+  EXPECT_THROW(BiaxialTest{c}, InputError);
+}
+
+namespace {
+BiaxialConfig short_config() {
+  BiaxialConfig c;
+  c.strain_per_step = 5e-5;
+  c.protocol = {{ProtocolSegment::Kind::Load, 0.002}, {ProtocolSegment::Kind::Unload, 20e3},
+                {ProtocolSegment::Kind::Load, 0.004}};
+  return c;
+}
+}  // namespace
+
+TEST(Biaxial, ConsolidationReachesTargetWithinOnePercent) {
+  BiaxialTest t(short_config());
+  const int steps = t.consolidate();
+  const BiaxialSample& s = t.history().back();
+  std::printf("[measured] consolidation: %d steps, sigma1 %.1f Pa, sigma3 %.1f Pa, porosity %.4f\n", steps, s.sigma1,
+              s.sigma3, s.porosity);
+  EXPECT_NEAR(s.sigma1, 200e3, 2e3);
+  EXPECT_NEAR(s.sigma3, 200e3, 2e3);
+  EXPECT_TRUE(t.consolidated());
+  EXPECT_GT(s.porosity, 0.14);  // cannot be denser than the triangular lattice of 11-gons
+}
+
+TEST(Biaxial, LoadingRaisesQThenUnloadReloadReturnsToTheCurve) {
+  BiaxialTest t(short_config());
+  t.consolidate();
+  t.run_protocol();
+  std::vector<BiaxialSample> shear;
+  for (const auto& s : t.history()) if (s.segment >= 0) shear.push_back(s);
+  ASSERT_GT(shear.size(), 40u);
+  // q rises at first: over the first 10 loading steps each sample is above the one before.
+  for (int k = 1; k < 10; ++k) EXPECT_GT(shear[k].q, shear[k - 1].q) << "loading step " << k;
+  EXPECT_GT(shear[9].q, 0);
+  // sigma3 held by the servo within 2 % throughout
+  for (const auto& s : shear) EXPECT_NEAR(s.sigma3, 200e3, 4e3) << "step " << s.step;
+  // Unloading reached its target; reloading came back to the strain where unloading started
+  // with q back at (at least 90 % of) the q it had there.
+  double q_unload_start = 0, eps_unload_start = 0, q_return = -1, q_min = 1e300;
+  for (size_t k = 1; k < shear.size(); ++k) {
+    if (shear[k].segment == 1 && shear[k - 1].segment == 0) {
+      q_unload_start = shear[k - 1].q;
+      eps_unload_start = shear[k - 1].eps1;
+    }
+    if (shear[k].segment == 1) q_min = std::min(q_min, shear[k].q);
+    if (shear[k].segment == 2 && q_return < 0 && shear[k].eps1 >= eps_unload_start) q_return = shear[k].q;
+  }
+  std::printf("[measured] loop: q at unload start %.1f kPa (eps1 %.4f %%), lowest %.1f kPa, back at that strain %.1f kPa\n",
+              q_unload_start / 1e3, 100 * eps_unload_start, q_min / 1e3, q_return / 1e3);
+  EXPECT_LE(q_min, 20e3);
+  ASSERT_GT(q_return, 0);
+  EXPECT_GT(q_return, 0.9 * q_unload_start);
+  EXPECT_GE(shear.back().eps1, 0.004);
+}
