@@ -1,0 +1,181 @@
+// Shear band detection (dda/analysis/shear_band.h) on synthetic displacement fields with
+// known bands: one band at 0..180 deg (every 7.5 deg, so the mirror angles 180 - theta are
+// covered) and two conjugate bands, recovered within 1 deg through the whole chain
+// positions -> local strain (Delaunay) -> indicator -> detection.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "dda/analysis/shear_band.h"
+
+namespace da = dda::analysis;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+constexpr double deg = pi / 180.0;
+
+struct Lcg {
+  std::uint64_t state;
+  double operator()() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+  }
+};
+
+// A jittered triangular packing of the unit square (spacing h = 1/40, about 1900 grains)
+// and its displacement under simple-shear bands through (0.5, 0.5): for a band of
+// direction t = (cos a, sin a), normal n and thickness T, u = gamma clamp(r, -T/2, T/2) t
+// with r = (x - c).n, i.e. shear strain gamma inside the band, rigid motion outside.
+struct Field {
+  std::vector<double> before, after;
+  double spacing;
+};
+
+Field banded_field(const std::vector<double>& band_angles, double thickness, double noise, std::uint64_t seed) {
+  Field f;
+  const int n = 40;
+  const double h = 1.0 / n, r3 = std::sqrt(3.0) / 2;
+  f.spacing = h;
+  Lcg rng{seed};
+  for (int j = 0; j * h * r3 <= 1.0; ++j)
+    for (int i = 0; i < n; ++i) {
+      f.before.push_back((i + 0.5 * (j % 2) + 0.2 * (rng() - 0.5)) * h);
+      f.before.push_back((j * r3 + 0.2 * (rng() - 0.5)) * h);
+    }
+  const double gamma = 0.01;
+  f.after = f.before;
+  for (std::size_t k = 0; k < f.before.size() / 2; ++k) {
+    for (double a : band_angles) {
+      const double tx = std::cos(a), ty = std::sin(a);
+      const double r = std::clamp(-(f.before[2 * k] - 0.5) * ty + (f.before[2 * k + 1] - 0.5) * tx, -thickness / 2,
+                                  thickness / 2);
+      f.after[2 * k] += gamma * r * tx;
+      f.after[2 * k + 1] += gamma * r * ty;
+    }
+    // Relative displacement noise of +-noise/2 x gamma x spacing (0.5: a quarter of the
+    // band's shear offset per grain spacing).
+    f.after[2 * k] += noise * gamma * h * (rng() - 0.5);
+    f.after[2 * k + 1] += noise * gamma * h * (rng() - 0.5);
+  }
+  return f;
+}
+
+double angle_error(double a, double b) {
+  double d = std::fmod(std::abs(a - b), pi);
+  return std::min(d, pi - d);
+}
+
+}  // namespace
+
+TEST(AnalysisShearBand, SingleBandRecoveredWithinOneDegreeAtAllAngles) {
+  const double T = 0.1;
+  for (int k = 0; k < 24; ++k) {
+    const double theta = 7.5 * k * deg;  // 0 .. 172.5 deg: 0..90 and the mirrors 180 - theta
+    const Field f = banded_field({theta}, T, 0.5, 42 + k);
+    const da::LocalStrain s = da::local_strain(f.before, f.after);
+    const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s));
+    ASSERT_EQ(r.bands.size(), 1u) << theta / deg;
+    const da::ShearBand& b = r.bands[0];
+    EXPECT_LT(angle_error(b.angle, theta), 1.0 * deg) << "band at " << theta / deg << " deg found at " << b.angle / deg;
+    EXPECT_GE(b.angle, 0.0);
+    EXPECT_LT(b.angle, pi);
+    // Thickness: the strain field resolves the band edges to about one grain spacing.
+    EXPECT_NEAR(b.thickness, T, 2 * f.spacing) << theta / deg;
+    // The centre line passes through (0.5, 0.5).
+    EXPECT_NEAR(-(0.5 - b.cx) * std::sin(b.angle) + (0.5 - b.cy) * std::cos(b.angle), 0.0, f.spacing) << theta / deg;
+    EXPECT_GT(b.elongation, 0.95);
+    EXPECT_GT(b.slices_used, 3);
+    EXPECT_LT(b.angle_std_error, 0.5 * deg);
+  }
+}
+
+TEST(AnalysisShearBand, RotationIndicatorAndAHotSpotDoNotMoveTheBand) {
+  const double theta = 52 * deg;  // the paper's band
+  Field f = banded_field({theta}, 0.1, 0.5, 7);
+  const da::LocalStrain s = da::local_strain(f.before, f.after);
+  // Grain rotations follow the continuum spin (-gamma/2 inside a simple-shear band).
+  std::vector<double> rotation(s.spin);
+  for (double& w : rotation)
+    if (std::isnan(w)) w = 0;
+  std::vector<double> field = da::band_indicator(s, rotation, 2.0);
+  // A hot spot of 6 strongly strained grains in a corner, away from the band.
+  int hot = 0;
+  for (std::size_t i = 0; i < field.size() && hot < 6; ++i)
+    if (f.before[2 * i] > 0.85 && f.before[2 * i + 1] < 0.1) {
+      field[i] = 0.03;
+      ++hot;
+    }
+  ASSERT_EQ(hot, 6);
+  const da::ShearBandResult r = da::detect_shear_bands(f.before, field);
+  ASSERT_EQ(r.bands.size(), 1u);
+  EXPECT_LT(angle_error(r.bands[0].angle, theta), 1.0 * deg) << r.bands[0].angle / deg;
+  EXPECT_NEAR(da::inclination_to_minor_axis(r.bands[0].angle), 52 * deg, 1.0 * deg);
+  EXPECT_LT(r.bands[0].weight_share, 1.0);  // the hot spot is selected but not a member
+}
+
+TEST(AnalysisShearBand, TwoConjugateBandsRecoveredWithinOneDegree) {
+  // Conjugate pairs theta and 180 - theta, at least 45 deg apart (closer pairs overlap over
+  // most of the specimen and are not separable; see the header).
+  for (double theta_deg : {22.5, 30.0, 37.5, 45.0, 52.0, 60.0, 67.5}) {
+    const double theta = theta_deg * deg;
+    const Field f = banded_field({theta, pi - theta}, 0.1, 0.5, 100 + static_cast<int>(theta_deg));
+    const da::LocalStrain s = da::local_strain(f.before, f.after);
+    const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s), {.bands = 2});
+    ASSERT_EQ(r.bands.size(), 2u) << theta_deg;
+    const double a0 = r.bands[0].angle, a1 = r.bands[1].angle;
+    const double e_direct = std::max(angle_error(a0, theta), angle_error(a1, pi - theta));
+    const double e_swapped = std::max(angle_error(a1, theta), angle_error(a0, pi - theta));
+    EXPECT_LT(std::min(e_direct, e_swapped), 1.0 * deg)
+        << "bands at " << theta_deg << " / " << 180 - theta_deg << " found at " << a0 / deg << " / " << a1 / deg;
+    EXPECT_NEAR(r.bands[0].weight_share, 0.5, 0.15) << theta_deg;
+    EXPECT_NEAR(r.bands[1].weight_share, 0.5, 0.15) << theta_deg;
+  }
+}
+
+TEST(AnalysisShearBand, NoiseWithoutBandIsNotElongated) {
+  // A random indicator (no band): what is selected is not a line.
+  const Field f = banded_field({}, 0.1, 0.0, 3);
+  Lcg rng{99};
+  std::vector<double> field(f.before.size() / 2);
+  for (double& v : field) v = rng();
+  const da::ShearBandResult r = da::detect_shear_bands(f.before, field);
+  ASSERT_EQ(r.bands.size(), 1u);
+  EXPECT_LT(r.bands[0].elongation, 0.8);
+  // A uniform field selects nothing.
+  const da::ShearBandResult u = da::detect_shear_bands(f.before, std::vector<double>(field.size(), 0.01));
+  EXPECT_TRUE(u.bands.empty());
+}
+
+TEST(AnalysisShearBand, ThresholdRules) {
+  const Field f = banded_field({30 * deg}, 0.1, 0.0, 5);
+  const std::vector<double> field = da::band_indicator(da::local_strain(f.before, f.after));
+  const da::ShearBandResult q =
+      da::detect_shear_bands(f.before, field, {.threshold_rule = da::ThresholdRule::quantile, .threshold_parameter = 0.9});
+  std::size_t selected = std::count(q.selected.begin(), q.selected.end(), 1);
+  EXPECT_NEAR(static_cast<double>(selected), 0.1 * field.size(), 2.0);
+  const da::ShearBandResult m = da::detect_shear_bands(
+      f.before, field, {.threshold_rule = da::ThresholdRule::fraction_of_max, .threshold_parameter = 0.5});
+  EXPECT_NEAR(m.threshold, 0.5 * *std::max_element(field.begin(), field.end()), 1e-15);
+  ASSERT_EQ(m.bands.size(), 1u);
+  EXPECT_LT(angle_error(m.bands[0].angle, 30 * deg), 1.0 * deg);
+  EXPECT_THROW(da::detect_shear_bands(f.before, field, {.bands = 3}), std::invalid_argument);
+  EXPECT_THROW(da::detect_shear_bands(f.before, std::vector<double>(3, 0.0)), std::invalid_argument);
+}
+
+TEST(AnalysisShearBand, ClassicalBandAngles) {
+  const da::BandTheory t = da::band_theory_angles(30 * deg, 10 * deg);
+  EXPECT_NEAR(t.mohr_coulomb, 60 * deg, 1e-15);
+  EXPECT_NEAR(t.roscoe, 50 * deg, 1e-15);
+  EXPECT_NEAR(t.arthur, 55 * deg, 1e-15);
+  // The paper: phi = 46 deg at peak gives 45 + phi/2 = 68 deg, against the 52 deg band.
+  EXPECT_NEAR(da::band_theory_angles(46 * deg, 0).mohr_coulomb, 68 * deg, 1e-15);
+  EXPECT_NEAR(da::inclination_to_minor_axis(128 * deg), 52 * deg, 1e-14);
+  EXPECT_NEAR(da::inclination_to_minor_axis(52 * deg), 52 * deg, 1e-15);
+  EXPECT_NEAR(da::inclination_to_minor_axis(-52 * deg), 52 * deg, 1e-14);
+}
