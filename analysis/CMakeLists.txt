@@ -3,6 +3,7 @@
 # snapshots (dda/analysis/snapshot.h) and never depends on the engine.
 find_package(CGAL REQUIRED)
 find_package(GSL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 if(NOT TARGET Eigen3::Eigen)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 endif()
@@ -16,7 +17,8 @@ add_library(dda_analysis STATIC
   src/local_strain.cpp
   src/shear_band.cpp
   src/macro.cpp
-  src/force_balance.cpp)
+  src/force_balance.cpp
+  src/run_reader.cpp)
 add_library(dda::analysis ALIAS dda_analysis)
 target_compile_features(dda_analysis PUBLIC cxx_std_20)
 target_include_directories(dda_analysis PUBLIC
@@ -24,4 +26,4 @@ target_include_directories(dda_analysis PUBLIC
 # CGAL stays private: public headers never include it (it compiles slowly).
 target_link_libraries(dda_analysis
   PUBLIC Eigen3::Eigen  # the build contract; no analysis source needs Eigen yet
-  PRIVATE CGAL::CGAL GSL::gsl)
+  PRIVATE CGAL::CGAL GSL::gsl nlohmann_json::nlohmann_json)

@@ -122,6 +122,8 @@ int main(int argc, char** argv) {
       loops.push_back({{"unload_start_eps1", l.unload_start_strain}, {"unload_end_eps1", l.unload_end_strain},
                        {"recovered_strain", l.recovered_strain}, {"area_Pa", l.area}});
     j["loops"] = loops;
+    j["warnings"] = test.warnings();
+    for (const std::string& w : test.warnings()) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
     j["vs_paper"] = nlohmann::json::array({
         {{"quantity", "peak friction angle (deg)"}, {"paper", 46}, {"model", s.phi_peak_deg}},
         {{"quantity", "residual / peak strength"}, {"paper", 0.466}, {"model", s.residual_over_peak}},

@@ -231,7 +231,15 @@ void BiaxialTest::run_protocol(const Observer& observe) {
     const long limit = static_cast<long>(4 * (load ? std::abs(seg.target - now) : 0.2) / config_.strain_per_step) + 1000;
     for (long n = 0;; ++n) {
       const BiaxialSample& last = history_.back();
-      if (load ? last.eps1 >= seg.target : last.q <= seg.target) break;
+      if (load ? last.eps1 >= seg.target : last.q <= seg.target) {
+        if (n == 0) {
+          std::ostringstream w;
+          w << "protocol segment " << k << " (" << (load ? "load to eps1 = " : "unload to q = ") << seg.target
+            << ") ended at once: eps1 = " << last.eps1 << ", q = " << last.q << " Pa at its start";
+          warnings_.push_back(w.str());
+        }
+        break;
+      }
       if (!load && last.sigma1 <= 0)
         throw SolverError("protocol segment " + std::to_string(k) + ": the top plate left the specimen before q reached " +
                               std::to_string(seg.target) + " Pa (q = " + std::to_string(last.q) + " Pa)",

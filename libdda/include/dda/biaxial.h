@@ -106,6 +106,9 @@ class BiaxialTest {
   void run_protocol(const Observer& observe = {});
 
   const std::vector<BiaxialSample>& history() const { return history_; }
+  // Protocol segments that ended at once because their target was already met (e.g. an
+  // unloading to q = 20 kPa after the specimen had collapsed below it), one line each.
+  const std::vector<std::string>& warnings() const { return warnings_; }
   bool consolidated() const { return consolidated_; }
   double initial_height() const { return h0_; }
   double initial_width() const { return w0_; }
@@ -119,6 +122,7 @@ class BiaxialTest {
   double h0_ = 0, w0_ = 0, particle_area_ = 0, last_ratio_ = 0;
   bool consolidated_ = false;
   std::vector<BiaxialSample> history_;
+  std::vector<std::string> warnings_;
 };
 
 // Builds the scene of the test (specimen + plates); used by BiaxialTest.

@@ -9,6 +9,7 @@
 #include "dda/analysis/neighbours.h"
 #include "dda/analysis/packing.h"
 #include "dda/analysis/rotation.h"
+#include "dda/analysis/run_reader.h"
 #include "dda/analysis/shear_band.h"
 #include "dda/analysis/snapshot.h"
 #include "dda/analysis/voronoi_porosity.h"
