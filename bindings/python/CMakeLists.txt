@@ -1,0 +1,21 @@
+# pybind11 extension dda._core, installed into the pure-Python package `dda`
+# (bindings/python/dda). Built through scikit-build-core (pyproject.toml) with
+# DDA_BUILD_PYTHON=ON; owns no physics, only wraps dda::dda.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.12 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  # pybind11 from pip installs its CMake package inside the Python package.
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m pybind11 --cmakedir
+                  OUTPUT_VARIABLE _pybind11_dir OUTPUT_STRIP_TRAILING_WHITESPACE)
+  find_package(pybind11 2.12 CONFIG REQUIRED HINTS "${_pybind11_dir}")
+endif()
+
+# NO_EXTRAS: no LTO (the engine is not built with it; saves a slow link).
+pybind11_add_module(_core MODULE NO_EXTRAS
+  src/module.cpp
+  src/scene.cpp
+  src/world.cpp)
+target_link_libraries(_core PRIVATE dda::dda)
+target_compile_definitions(_core PRIVATE DDA_VERSION_STRING="${PROJECT_VERSION}")
+
+install(TARGETS _core LIBRARY DESTINATION dda)

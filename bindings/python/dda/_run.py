@@ -1,0 +1,93 @@
+"""Running a World: ``dda.run`` (progress line, per-step callback) and ``dda.dof_mask``."""
+from __future__ import annotations
+
+import sys
+import time as _time
+from typing import Callable, Optional, TextIO
+
+from ._core import Dof, StepReport, World
+
+#: A per-step callback: called as ``callback(world, report)`` after every step; returning
+#: ``False`` (exactly) stops the run after that step.
+Callback = Callable[[World, StepReport], Optional[bool]]
+
+
+def dof_mask(*dofs: Dof | int) -> int:
+    """Bit mask of the given unknowns, for ``BlockSpec.prescribed_dofs`` and
+    ``World.set_prescribed``: ``dof_mask(Dof.U0, Dof.R0) == 0b101``."""
+    mask = 0
+    for d in dofs:
+        k = int(d)
+        if not 0 <= k < 6:
+            raise ValueError(f"dof_mask: unknown index must be in 0..5, got {k}")
+        mask |= 1 << k
+    return mask
+
+
+def _progress_line(world: World, done: int, steps: int, report: StepReport, elapsed: float) -> str:
+    pct = 100.0 * done / steps if steps else 100.0
+    rate = done / elapsed if elapsed > 0 else 0.0
+    return (
+        f"dda: step {done}/{steps} [{pct:5.1f}%]  t = {world.time:.6g} s  dt = {report.dt:.3g} s  "
+        f"contacts {report.contacts} (sliding {report.sliding}, locked {report.locked})  "
+        f"{rate:.1f} steps/s"
+    )
+
+
+def run(
+    world: World,
+    steps: int,
+    progress: bool = True,
+    callback: Callback | None = None,
+    *,
+    stream: TextIO | None = None,
+    interval: float = 0.2,
+) -> StepReport | None:
+    """Advances ``world`` by ``steps`` steps; returns the StepReport of the last step
+    taken (None when ``steps`` is 0).
+
+    progress: print a one-line progress report on ``stream`` (default stderr), rewritten
+        in place at most every ``interval`` seconds and finished with a newline.
+    callback: ``callback(world, report)`` after every step; return ``False`` to stop early.
+        The world's state views (``world.vertices`` etc.) show the state after that step.
+
+    A SolverError propagates (the world stays at its last good state); the progress line
+    is ended first.
+    """
+    if steps < 0:
+        raise ValueError(f"run: the number of steps must be >= 0, got {steps}")
+    out = stream if stream is not None else sys.stderr
+    t0 = _time.perf_counter()
+    last_print = -float("inf")
+    printed_at = -1  # step whose line is on screen
+    width = 0
+    report: StepReport | None = None
+    taken = 0  # steps completed
+
+    def show() -> None:
+        nonlocal width, printed_at
+        assert report is not None
+        line = _progress_line(world, taken, steps, report, _time.perf_counter() - t0)
+        out.write("\r" + line.ljust(width))  # pad over a longer previous line
+        out.flush()
+        width = max(width, len(line))
+        printed_at = taken
+
+    try:
+        while taken < steps:
+            report = world.step()
+            taken += 1
+            if callback is not None and callback(world, report) is False:
+                break
+            if progress:
+                now = _time.perf_counter()
+                if now - last_print >= interval:
+                    show()
+                    last_print = now
+    finally:
+        if progress and report is not None:
+            if printed_at != taken:
+                show()
+            out.write("\n")
+            out.flush()
+    return report

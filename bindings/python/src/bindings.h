@@ -1,0 +1,63 @@
+// Shared by the translation units of the extension dda._core: includes, the opaque
+// scene lists (so that `scene.blocks[0].model = ...` edits the scene, not a copy) and the
+// numpy helpers. The bindings own no physics: every call goes straight to dda::dda.
+#pragma once
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl_bind.h>
+
+#include <string>
+#include <vector>
+
+#include "dda/dda.h"
+#include "dda/verification_scenes.h"
+
+namespace py = pybind11;
+
+// Scene lists are bound as Python sequences with reference semantics (py::bind_vector).
+PYBIND11_MAKE_OPAQUE(std::vector<dda::Material>)
+PYBIND11_MAKE_OPAQUE(std::vector<dda::BlockSpec>)
+PYBIND11_MAKE_OPAQUE(std::vector<dda::JointRule>)
+PYBIND11_MAKE_OPAQUE(std::vector<dda::PointLoad>)
+PYBIND11_MAKE_OPAQUE(std::vector<dda::AnchoredPoint>)
+
+namespace dda_py {
+
+// A C-contiguous float64 array of shape (N, 2), converted from any array_like.
+using Float2D = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// #V by 2 vertex coordinates from an (N, 2) array_like; ValueError on another shape.
+std::vector<dda::Vec2> to_vertices(const py::handle& obj, const char* what = "vertices");
+// A new (N, 2) float64 array holding `v` (a copy, owned by the array).
+py::array from_vertices(const std::vector<dda::Vec2>& v);
+
+// Clears the WRITEABLE flag of a numpy array (in place) and returns it.
+py::array make_read_only(py::array a);
+
+// A read-only copy of a fixed-size Eigen vector (so that `settings.gravity[1] = 0` raises
+// instead of silently changing a temporary).
+template <class Vec>
+py::array vec_copy(const Vec& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  auto m = a.mutable_unchecked<1>();
+  for (py::ssize_t k = 0; k < a.size(); ++k) m(k) = v[k];
+  return make_read_only(a);
+}
+
+// A read-only view of memory owned by `owner` (a Python object that keeps it alive): no
+// copy; numpy's `base` is `owner`, `flags.owndata` is False, `flags.writeable` is False.
+template <class T>
+py::array view(const py::handle& owner, const T* data, std::vector<py::ssize_t> shape,
+               std::vector<py::ssize_t> strides_bytes) {
+  static const T dummy{};  // an empty std::vector may give nullptr; numpy would then allocate
+  const T* p = data ? data : &dummy;
+  py::array a(py::dtype::of<T>(), std::move(shape), std::move(strides_bytes), p, owner);
+  return make_read_only(a);
+}
+
+void init_scene(py::module_& m);
+void init_world(py::module_& m);
+
+}  // namespace dda_py

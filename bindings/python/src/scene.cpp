@@ -1,0 +1,335 @@
+// dda._core scene types: Material, JointProperties, JointRule, BlockSpec, PointLoad,
+// AnchoredPoint, Settings, Scene. Plain data, as in dda/scene.h; SI units, angles in degrees
+// where named *_deg. Vectors (points, forces, rates) are read as array_likes and returned
+// as read-only numpy copies: assign the whole attribute to change one.
+#include <sstream>
+
+#include "bindings.h"
+
+using namespace dda_py;
+
+namespace {
+
+template <class T, class Cls>
+void add_copy(Cls& c) {
+  c.def("__copy__", [](const T& x) { return T(x); });
+  c.def("__deepcopy__", [](const T& x, const py::dict&) { return T(x); }, py::arg("memo"));
+}
+
+// Sets attributes of a freshly made object from keyword arguments (TypeError on an unknown
+// name): the constructor of the structs with many fields (Settings, BlockSpec).
+template <class T>
+T from_kwargs(T value, const py::kwargs& kw, const char* type_name) {
+  py::object obj = py::cast(std::move(value));
+  for (auto item : kw) {
+    const std::string key = py::str(item.first);
+    if (key.rfind("_", 0) == 0 || !py::hasattr(obj, key.c_str()))
+      throw py::type_error(std::string(type_name) + "() got an unexpected keyword argument '" + key + "'");
+    obj.attr(key.c_str()) = item.second;
+  }
+  return obj.cast<T>();
+}
+
+template <class Vec>
+void set_vec(Vec& target, const Vec& value, const char* name) {
+  if (!value.allFinite()) throw py::value_error(std::string(name) + " must be finite");
+  target = value;
+}
+
+}  // namespace
+
+namespace dda_py {
+
+void init_scene(py::module_& m) {
+  using namespace dda;
+
+  // Material ------------------------------------------------------------------------------
+  py::class_<Material> material(m, "Material", "Elastic and inertial properties of block material.");
+  material
+      .def(py::init([](std::string name, double e, double nu, double rho) {
+             Material x;
+             x.name = std::move(name);
+             x.youngs_modulus = e;
+             x.poisson_ratio = nu;
+             x.density = rho;
+             return x;
+           }),
+           py::arg("name") = "default", py::arg("youngs_modulus") = 1e9, py::arg("poisson_ratio") = 0.25,
+           py::arg("density") = 2650.0)
+      .def_readwrite("name", &Material::name, "label used in error messages")
+      .def_readwrite("youngs_modulus", &Material::youngs_modulus, "E (Pa), > 0")
+      .def_readwrite("poisson_ratio", &Material::poisson_ratio, "nu (-), in (-1, 0.5)")
+      .def_readwrite("density", &Material::density, "rho (kg/m^3), > 0")
+      .def("__repr__", [](const Material& x) {
+        std::ostringstream s;
+        s << "Material(name='" << x.name << "', youngs_modulus=" << x.youngs_modulus
+          << ", poisson_ratio=" << x.poisson_ratio << ", density=" << x.density << ")";
+        return s.str();
+      });
+  add_copy<Material>(material);
+
+  // JointProperties -----------------------------------------------------------------------
+  py::class_<JointProperties> joint(m, "JointProperties",
+                                    "Mohr-Coulomb properties of a joint between two blocks (paper eq. 4).");
+  joint
+      .def(py::init([](double phi, double c, double t, bool enabled) {
+             JointProperties j;
+             j.friction_deg = phi;
+             j.cohesion = c;
+             j.tensile_strength = t;
+             j.contact_enabled = enabled;
+             return j;
+           }),
+           py::arg("friction_deg") = 0.0, py::arg("cohesion") = 0.0, py::arg("tensile_strength") = 0.0,
+           py::arg("contact_enabled") = true)
+      .def_readwrite("friction_deg", &JointProperties::friction_deg, "phi (deg), in [0, 90)")
+      .def_readwrite("cohesion", &JointProperties::cohesion,
+                     "c (Pa); a bonded contact carries c * L_c, L_c = half the reference edge (m)")
+      .def_readwrite("tensile_strength", &JointProperties::tensile_strength,
+                     "t (Pa); a bonded contact carries tension up to t * L_c")
+      .def_readwrite("contact_enabled", &JointProperties::contact_enabled,
+                     "False: blocks of these groups never interact")
+      .def("__repr__", [](const JointProperties& j) {
+        std::ostringstream s;
+        s << "JointProperties(friction_deg=" << j.friction_deg << ", cohesion=" << j.cohesion
+          << ", tensile_strength=" << j.tensile_strength
+          << ", contact_enabled=" << (j.contact_enabled ? "True" : "False") << ")";
+        return s.str();
+      });
+  add_copy<JointProperties>(joint);
+
+  py::class_<JointRule> rule(m, "JointRule",
+                             "Joint properties between blocks of joint groups a and b (order does not matter).");
+  rule.def(py::init([](int a, int b, const JointProperties& j) { return JointRule{a, b, j}; }),
+           py::arg("group_a") = 0, py::arg("group_b") = 0, py::arg("joint") = JointProperties{})
+      .def_readwrite("group_a", &JointRule::group_a)
+      .def_readwrite("group_b", &JointRule::group_b)
+      .def_readwrite("joint", &JointRule::joint, "JointProperties (edited in place)")
+      .def("__repr__", [](const JointRule& r) {
+        return "JointRule(group_a=" + std::to_string(r.group_a) + ", group_b=" + std::to_string(r.group_b) + ")";
+      });
+  add_copy<JointRule>(rule);
+
+  // BlockSpec -----------------------------------------------------------------------------
+  py::class_<BlockSpec> block(m, "BlockSpec", "One block of a scene.");
+  block
+      .def(py::init([](const py::object& vertices, const py::kwargs& kw) {
+             BlockSpec b;
+             b.vertices = to_vertices(vertices);
+             return from_kwargs(std::move(b), kw, "BlockSpec");
+           }),
+           py::arg("vertices"),
+           "BlockSpec(vertices, *, material=0, joint_group=0, model=BlockModel.Deformable,\n"
+           "          prescribed_dofs=0, prescribed_rate=0, initial_velocity=0, initial_stress=0)\n\n"
+           "vertices: #V by 2 vertex coordinates (m), counter-clockwise.")
+      .def_property(
+          "vertices", [](const BlockSpec& b) { return make_read_only(from_vertices(b.vertices)); },
+          [](BlockSpec& b, const py::object& v) { b.vertices = to_vertices(v); },
+          "#V by 2 vertex coordinates (m), counter-clockwise (a read-only copy; assign to change)")
+      .def_readwrite("material", &BlockSpec::material, "index into Scene.materials")
+      .def_readwrite("joint_group", &BlockSpec::joint_group, "selects JointProperties through Scene.joints")
+      .def_readwrite("model", &BlockSpec::model, "BlockModel: Deformable, Rigid or Fixed")
+      .def_property(
+          "prescribed_dofs", [](const BlockSpec& b) { return static_cast<int>(b.prescribed_dofs); },
+          [](BlockSpec& b, int mask) {
+            if (mask < 0 || mask > 63)
+              throw py::value_error("prescribed_dofs must be a 6-bit mask (0..63), got " + std::to_string(mask));
+            b.prescribed_dofs = static_cast<std::uint8_t>(mask);
+          },
+          "bit k (k = Dof index) set: unknown k is not solved for but moves by prescribed_rate[k] * dt\n"
+          "each step (dda.dof_mask(Dof.U0, Dof.R0) builds a mask)")
+      .def_property(
+          "prescribed_rate", [](const BlockSpec& b) { return vec_copy(b.prescribed_rate); },
+          [](BlockSpec& b, const Vec6& v) { set_vec(b.prescribed_rate, v, "prescribed_rate"); },
+          "(6,) rates of the prescribed unknowns (m/s for u0, v0; rad/s for r0; 1/s for strains)")
+      .def_property(
+          "initial_velocity", [](const BlockSpec& b) { return vec_copy(b.initial_velocity); },
+          [](BlockSpec& b, const Vec6& v) { set_vec(b.initial_velocity, v, "initial_velocity"); },
+          "(6,) initial D-rate (m/s, rad/s, 1/s); dynamic mode only")
+      .def_property(
+          "initial_stress", [](const BlockSpec& b) { return vec_copy(b.initial_stress); },
+          [](BlockSpec& b, const Vec3& v) { set_vec(b.initial_stress, v, "initial_stress"); },
+          "(3,) sigma_x, sigma_y, tau_xy (Pa), tension positive")
+      .def("__repr__", [](const BlockSpec& b) {
+        std::ostringstream s;
+        s << "BlockSpec(<" << b.vertices.size() << " vertices>, model=" << to_string(b.model)
+          << ", material=" << b.material << ", joint_group=" << b.joint_group << ")";
+        return s.str();
+      });
+  add_copy<BlockSpec>(block);
+
+  // PointLoad, AnchoredPoint --------------------------------------------------------------
+  py::class_<PointLoad> load(m, "PointLoad", "A force applied at a material point of a block, moving with it.");
+  load.def(py::init([](int b, const Vec2& p, const Vec2& f) { return PointLoad{b, p, f}; }),
+           py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("force") = Vec2(0, 0))
+      .def_readwrite("block", &PointLoad::block, "block index")
+      .def_property(
+          "point", [](const PointLoad& l) { return vec_copy(l.point); },
+          [](PointLoad& l, const Vec2& v) { l.point = v; }, "(2,) where the load acts at the start (m)")
+      .def_property(
+          "force", [](const PointLoad& l) { return vec_copy(l.force); },
+          [](PointLoad& l, const Vec2& v) { l.force = v; }, "(2,) force (N per metre of thickness)")
+      .def("__repr__", [](const PointLoad& l) {
+        std::ostringstream s;
+        s << "PointLoad(block=" << l.block << ", point=(" << l.point.x() << ", " << l.point.y()
+          << "), force=(" << l.force.x() << ", " << l.force.y() << "))";
+        return s.str();
+      });
+  add_copy<PointLoad>(load);
+
+  py::class_<AnchoredPoint> anchor(
+      m, "AnchoredPoint",
+      "A material point tied by a stiff spring (Settings.fixed_point_penalty_factor * E_max) to an\n"
+      "anchor that starts at `point` and moves with `velocity`: zero gives Shi's fixed point.");
+  anchor.def(py::init([](int b, const Vec2& p, const Vec2& v) { return AnchoredPoint{b, p, v}; }),
+             py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("velocity") = Vec2(0, 0))
+      .def_readwrite("block", &AnchoredPoint::block, "block index")
+      .def_property(
+          "point", [](const AnchoredPoint& a) { return vec_copy(a.point); },
+          [](AnchoredPoint& a, const Vec2& v) { a.point = v; }, "(2,) material point and anchor start (m)")
+      .def_property(
+          "velocity", [](const AnchoredPoint& a) { return vec_copy(a.velocity); },
+          [](AnchoredPoint& a, const Vec2& v) { a.velocity = v; }, "(2,) anchor velocity (m/s)")
+      .def("__repr__", [](const AnchoredPoint& a) {
+        std::ostringstream s;
+        s << "AnchoredPoint(block=" << a.block << ", point=(" << a.point.x() << ", " << a.point.y()
+          << "), velocity=(" << a.velocity.x() << ", " << a.velocity.y() << "))";
+        return s.str();
+      });
+  add_copy<AnchoredPoint>(anchor);
+
+  // Settings ------------------------------------------------------------------------------
+  py::class_<Settings> settings(m, "Settings",
+                                "Analysis settings. Settings(**fields) sets any of the fields below.");
+  settings
+      .def(py::init([](const py::kwargs& kw) { return from_kwargs(Settings{}, kw, "Settings"); }))
+      .def_readwrite("mode", &Settings::mode, "AnalysisMode: Dynamic, Static (default) or PureStatic")
+      .def_readwrite("elastic", &Settings::elastic, "ElasticModel: PlaneStrain (default) or PlaneStress")
+      .def_property(
+          "gravity", [](const Settings& s) { return vec_copy(s.gravity); },
+          [](Settings& s, const Vec2& g) { s.gravity = g; },
+          "(2,) body acceleration (m/s^2), e.g. (0, -9.81); default (0, 0)")
+      .def_readwrite("time_step", &Settings::time_step,
+                     "initial dt (s); in static mode a pseudo-time that scales the inertia regulariser "
+                     "2M/dt^2 and prescribed motions (rate * dt). Default 1e-3")
+      .def_readwrite("max_time_step", &Settings::max_time_step, "g1: dt never exceeds this (s). Default 1e-3")
+      .def_readwrite("max_displacement_ratio", &Settings::max_displacement_ratio,
+                     "g2 (-): target largest vertex move per step / w0. Default 0.01")
+      .def_readwrite("adapt_time_step", &Settings::adapt_time_step,
+                     "grow dt (x1.3 at most) / shrink it to hold g2. Default True")
+      .def_readwrite("penalty_factor", &Settings::penalty_factor,
+                     "pn = penalty_factor * E_max (N/m) at the first step (paper eq. 5). Default 100")
+      .def_readwrite("adaptive_penalty", &Settings::adaptive_penalty,
+                     "after each step pn <- max(pm / penetration_target, 1/3) pn, pm = largest "
+                     "penetration / w0 (paper eq. 6). Default True")
+      .def_readwrite("penetration_target", &Settings::penetration_target,
+                     "g3 (-, times w0): target penetration of the adaptive penalty. Default 4e-4")
+      .def_readwrite("shear_stiffness_ratio", &Settings::shear_stiffness_ratio,
+                     "ks = ratio * pn (-). Default 0.4")
+      .def_readwrite("fixed_point_penalty_factor", &Settings::fixed_point_penalty_factor,
+                     "anchored-point spring = factor * E_max (N/m per m). Default 1e4")
+      .def_readwrite("search_distance", &Settings::search_distance,
+                     "d0 (m): contact search distance; 0 means Shi's default 2.5 g2 w0")
+      .def_readwrite("angle_tolerance_deg", &Settings::angle_tolerance_deg,
+                     "h1 (deg): vertex-vertex cone tolerance, in [0, 45). Default 3")
+      .def_readwrite("open_to_close_tolerance", &Settings::open_to_close_tolerance,
+                     "s0 (-, times w0): an open contact closes when gap < -s0 w0. Default 0")
+      .def_readwrite("close_to_open_tolerance", &Settings::close_to_open_tolerance,
+                     "f0 (-, times w0): a closed contact opens when gap > f0 w0. Default 2e-7")
+      .def_readwrite("penetration_limit", &Settings::penetration_limit,
+                     "d9 (m): largest penetration accepted at the end of a step (redone with pn x 10 "
+                     "beyond); 0 means max(0.3 d0, 3 g3 w0)")
+      .def_readwrite("min_penalty_factor", &Settings::min_penalty_factor,
+                     "the adaptive rule keeps pn >= factor * E_max (-). Default 1")
+      .def_readwrite("max_penalty_growth", &Settings::max_penalty_growth,
+                     "largest growth of pn in one step (-). Default 10")
+      .def_readwrite("open_close_limit", &Settings::open_close_limit,
+                     "open-close iterations per attempt before the time step is cut. Default 8")
+      .def_readwrite("step_cut_factor", &Settings::step_cut_factor, "dt multiplier on a cut (-), in (0, 1). Default 0.3")
+      .def_readwrite("max_step_cuts", &Settings::max_step_cuts, "attempts per step. Default 12")
+      .def_readwrite("min_time_step", &Settings::min_time_step,
+                     "dt is never cut below this (s); 0 means max_time_step / 100")
+      .def_readwrite("fail_on_unconverged", &Settings::fail_on_unconverged,
+                     "raise SolverError instead of accepting (and flagging) a step whose open-close "
+                     "loop did not settle at the smallest dt. Default False")
+      .def_readwrite("exact_rotation", &Settings::exact_rotation,
+                     "post-correct the rigid rotation so that blocks keep their area. Default True");
+  add_copy<Settings>(settings);
+
+  // Scene ---------------------------------------------------------------------------------
+  py::bind_vector<std::vector<Material>>(m, "MaterialList");
+  py::bind_vector<std::vector<BlockSpec>>(m, "BlockSpecList");
+  py::bind_vector<std::vector<JointRule>>(m, "JointRuleList");
+  py::bind_vector<std::vector<PointLoad>>(m, "PointLoadList");
+  py::bind_vector<std::vector<AnchoredPoint>>(m, "AnchoredPointList");
+  py::implicitly_convertible<py::list, std::vector<Material>>();
+  py::implicitly_convertible<py::list, std::vector<BlockSpec>>();
+  py::implicitly_convertible<py::list, std::vector<JointRule>>();
+  py::implicitly_convertible<py::list, std::vector<PointLoad>>();
+  py::implicitly_convertible<py::list, std::vector<AnchoredPoint>>();
+  py::implicitly_convertible<py::tuple, std::vector<Material>>();
+  py::implicitly_convertible<py::tuple, std::vector<BlockSpec>>();
+  py::implicitly_convertible<py::tuple, std::vector<JointRule>>();
+  py::implicitly_convertible<py::tuple, std::vector<PointLoad>>();
+  py::implicitly_convertible<py::tuple, std::vector<AnchoredPoint>>();
+
+  py::class_<Scene> scene(m, "Scene",
+                          "Everything a simulation starts from, as plain data; World(scene) validates and\n"
+                          "copies it. The lists edit the scene in place (scene.blocks[0].model = ...).");
+  scene.def(py::init<>())
+      .def_readwrite("materials", &Scene::materials, "MaterialList (default: one Material())")
+      .def_readwrite("blocks", &Scene::blocks, "BlockSpecList")
+      .def_readwrite("default_joint", &Scene::default_joint, "JointProperties for group pairs without a rule")
+      .def_readwrite("joints", &Scene::joints, "JointRuleList")
+      .def_readwrite("point_loads", &Scene::point_loads, "PointLoadList")
+      .def_readwrite("anchored_points", &Scene::anchored_points, "AnchoredPointList")
+      .def_readwrite("settings", &Scene::settings, "Settings (edited in place)")
+      .def("add_block", [](Scene& s, const BlockSpec& b) { return s.add_block(b); }, py::arg("block"),
+           "Adds a block and returns its index.")
+      .def(
+          "add_block",
+          [](Scene& s, const py::object& vertices, const py::kwargs& kw) {
+            BlockSpec b;
+            b.vertices = to_vertices(vertices);
+            return s.add_block(from_kwargs(std::move(b), kw, "add_block"));
+          },
+          py::arg("vertices"),
+          "add_block(vertices, **BlockSpec fields): builds the BlockSpec from an (N, 2) array and adds it.")
+      .def(
+          "add_material",
+          [](Scene& s, const Material& mat) {
+            s.materials.push_back(mat);
+            return static_cast<int>(s.materials.size()) - 1;
+          },
+          py::arg("material"), "Appends a material and returns its index.")
+      .def(
+          "add_joint_rule",
+          [](Scene& s, const JointRule& r) {
+            s.joints.push_back(r);
+            return static_cast<int>(s.joints.size()) - 1;
+          },
+          py::arg("rule"), "Appends a joint rule and returns its index.")
+      .def(
+          "add_point_load",
+          [](Scene& s, const PointLoad& l) {
+            s.point_loads.push_back(l);
+            return static_cast<int>(s.point_loads.size()) - 1;
+          },
+          py::arg("load"), "Appends a point load and returns its index (World.set_point_load).")
+      .def(
+          "add_anchored_point",
+          [](Scene& s, const AnchoredPoint& a) {
+            s.anchored_points.push_back(a);
+            return static_cast<int>(s.anchored_points.size()) - 1;
+          },
+          py::arg("anchor"), "Appends an anchored point and returns its index.")
+      .def("__repr__", [](const Scene& s) {
+        std::ostringstream o;
+        o << "Scene(<" << s.blocks.size() << " blocks, " << s.materials.size() << " materials, "
+          << s.point_loads.size() << " point loads, " << s.anchored_points.size() << " anchored points>)";
+        return o.str();
+      });
+  add_copy<Scene>(scene);
+}
+
+}  // namespace dda_py
