@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   std::string out = "runs/biaxial_sand", protocol_file;
   int frame_every = 250;
   bool fill_2mm = false, rigid = false, quiet = false;
+  RandomSpecimenSpec random;
+  random.count = 0;
+  double target_porosity = 0.2;
   po::options_description opt("biaxial_sand: DDA biaxial test of a sand model (paper defaults)");
   opt.add_options()("help,h", "show this help")
       ("out,o", po::value(&out)->default_value(out), "run folder to write")
@@ -29,6 +32,12 @@ int main(int argc, char** argv) {
       ("rows", po::value(&c.layout.rows)->default_value(c.layout.rows), "rows of particles")
       ("long-row", po::value(&c.layout.long_row)->default_value(c.layout.long_row), "particles in the bottom row (next rows alternate with one fewer)")
       ("fill-paper-box-2mm", po::bool_switch(&fill_2mm), "the d = 2 mm reading: fill the paper's 0.100 x 0.193 m box (about 5,500 particles)")
+      ("random", po::value(&random.count)->default_value(0), "N > 0: a random polydisperse specimen of N particles instead of the paper's layout")
+      ("random-width", po::value(&random.width)->default_value(random.width), "random: width of the loose packing's box (m)")
+      ("d-min", po::value(&random.d_min)->default_value(random.d_min), "random: smallest circumscribed diameter (m)")
+      ("d-max", po::value(&random.d_max)->default_value(random.d_max), "random: largest circumscribed diameter (m)")
+      ("seed", po::value(&random.seed)->default_value(random.seed), "random: seed of the specimen")
+      ("target-porosity", po::value(&target_porosity)->default_value(target_porosity), "random: box porosity at which frictionless compaction stops")
       ("youngs-modulus", po::value(&c.particle.youngs_modulus)->default_value(c.particle.youngs_modulus), "particle E (Pa)")
       ("poisson", po::value(&c.particle.poisson_ratio)->default_value(c.particle.poisson_ratio), "particle Poisson's ratio")
       ("particle-friction", po::value(&c.particle_friction_deg)->default_value(c.particle_friction_deg), "inter-particle friction angle (deg)")
@@ -59,6 +68,17 @@ int main(int argc, char** argv) {
     if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
     if (rigid) c.particle_model = BlockModel::Rigid;
     if (!protocol_file.empty()) c.protocol = load_protocol(protocol_file);
+    if (random.count > 0) {
+      random.order = c.layout.order;
+      const Specimen loose = random_specimen(random);
+      std::fprintf(stderr, "biaxial_sand: random specimen, %d particles, loose box %.4f x %.4f m; compacting without friction to porosity %.3f\n",
+                   loose.count(), loose.width, loose.height, target_porosity);
+      const CompactionResult compacted = compact_specimen(loose, c, target_porosity);
+      std::fprintf(stderr, "biaxial_sand: compacted in %d steps to porosity %.4f (%s), box %.4f x %.4f m\n", compacted.steps,
+                   compacted.porosity, compacted.reached_target ? "target reached" : "target NOT reached: densest state at the step limit",
+                   compacted.specimen.width, compacted.specimen.height);
+      c.specimen = compacted.specimen;
+    }
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(out) / "frames");
     BiaxialTest test(c);

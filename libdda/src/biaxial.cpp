@@ -82,7 +82,7 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
     if (c.protocol[k].kind == ProtocolSegment::Kind::Unload && !(c.protocol[k].target > -c.sigma3))
       throw InputError("protocol segment " + std::to_string(k) + ": unloading to q = " +
                        std::to_string(c.protocol[k].target) + " Pa needs sigma1 < 0, which the top plate cannot pull");
-  const Specimen sp = paper_specimen(c.layout);
+  const Specimen sp = c.specimen ? *c.specimen : paper_specimen(c.layout);
   Scene scene;
   scene.materials = {c.particle, Material{"plate", c.particle.youngs_modulus, c.particle.poisson_ratio, c.particle.density}};
   for (const auto& v : sp.particles) {
@@ -207,7 +207,8 @@ int BiaxialTest::consolidate(const Observer& observe) {
                           std::abs(s.sigma3 / config_.sigma3 - 1) < config_.consolidation_tolerance;
     const bool still = last_ratio_ < config_.equilibrium_displacement;
     calm = stresses && still ? calm + 1 : 0;
-    if (calm >= config_.equilibrium_steps) {
+    const bool dense_enough = config_.consolidation_stop_porosity > 0 && s.porosity <= config_.consolidation_stop_porosity;
+    if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
       h0_ = height();
       w0_ = width();
@@ -343,6 +344,40 @@ double mean_particle_axial_strain(const BiaxialTest& t) {
     sum += -((1 - nu * nu) * sig[1] - nu * (1 + nu) * sig[0]) / e;
   }
   return sum / t.particles();
+}
+
+CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
+                                  double compaction_friction_deg) {
+  if (!(target_porosity >= 0 && target_porosity < 1)) throw InputError("compact_specimen: target_porosity must be in [0, 1)");
+  config.specimen = loose;
+  config.particle_friction_deg = compaction_friction_deg;
+  config.plate_friction_deg = compaction_friction_deg;
+  config.consolidation_stop_porosity = target_porosity;
+  config.protocol = {{ProtocolSegment::Kind::Load, 0.5}};
+  // A larger pseudo time step weakens the static regulariser 2M/dt^2, so the plates close
+  // the loose packing in hundreds of steps instead of thousands.
+  config.settings.time_step = config.settings.max_time_step = 10 * config.settings.max_time_step;
+  BiaxialTest t(config);
+  CompactionResult out;
+  try {
+    out.steps = t.consolidate();
+  } catch (const SolverError&) {
+    // Frictionless grains keep jostling, so the strict equilibrium test may never pass:
+    // the state at the step limit is the densest this preparation gives (reported below).
+    out.steps = static_cast<int>(t.history().size());
+  }
+  out.porosity = t.history().back().porosity;
+  out.reached_target = out.porosity <= target_porosity;
+  const Blocks& b = t.world().blocks();
+  const double x0 = b.vertex(t.left_plate(), 1).x(), y0 = b.vertex(t.bottom_plate(), 2).y();
+  for (int i = 0; i < t.particles(); ++i) {
+    std::vector<Vec2> v = b.vertices(i);
+    for (Vec2& p : v) p -= Vec2(x0, y0);
+    out.specimen.particles.push_back(std::move(v));
+  }
+  out.specimen.width = t.width();
+  out.specimen.height = t.height();
+  return out;
 }
 
 }  // namespace dda

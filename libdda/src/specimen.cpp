@@ -1,5 +1,6 @@
 #include "dda/specimen.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -35,6 +36,79 @@ SpecimenLayout layout_filling(double width, double height, double diameter, int 
   l.long_row = static_cast<int>(std::floor(width / diameter + 1e-9));
   l.rows = 1 + static_cast<int>(std::floor((height - diameter) / (diameter * std::sqrt(3.0) / 2) + 1e-9));
   return l;
+}
+
+namespace {
+// SplitMix64: a fixed, portable generator, so a seed gives the same specimen everywhere.
+struct SplitMix64 {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
+};
+}  // namespace
+
+Specimen random_specimen(const RandomSpecimenSpec& r) {
+  if (r.count < 1) throw InputError("random specimen: count must be at least 1");
+  if (!(r.width > 0)) throw InputError("random specimen: width must be positive");
+  if (!(r.d_min > 0 && r.d_max >= r.d_min)) throw InputError("random specimen: need 0 < d_min <= d_max");
+  if (r.d_max >= r.width) throw InputError("random specimen: d_max must be smaller than the box width");
+  if (!(r.loose_coverage > 0 && r.loose_coverage < 0.55))
+    throw InputError("random specimen: loose_coverage must be in (0, 0.55): random sequential addition jams near 0.547");
+  if (r.order == 0 ? r.order_min < 3 || r.order_max < r.order_min : r.order < 3)
+    throw InputError("random specimen: polygon order must be at least 3");
+  SplitMix64 rng{r.seed};
+  std::vector<double> d(r.count);
+  for (double& x : d) {
+    const double u = rng.uniform();
+    x = r.log_uniform ? r.d_min * std::pow(r.d_max / r.d_min, u) : r.d_min + (r.d_max - r.d_min) * u;
+  }
+  std::sort(d.begin(), d.end(), std::greater<>());
+  double circles = 0;
+  for (double x : d) circles += kPi * x * x / 4;
+  const double height = circles / (r.loose_coverage * r.width);
+  // Uniform grid of placed circles (cell = d_max) for the overlap tests.
+  const int nx = std::max(1, static_cast<int>(r.width / r.d_max)), ny = std::max(1, static_cast<int>(height / r.d_max));
+  const double cx = r.width / nx, cy = height / ny;
+  std::vector<std::vector<int>> grid(static_cast<size_t>(nx) * ny);
+  std::vector<Vec2> centre;
+  std::vector<double> radius;
+  Specimen s;
+  for (int k = 0; k < r.count; ++k) {
+    const double rad = d[k] / 2;
+    bool placed = false;
+    for (int a = 0; a < r.attempts_per_particle && !placed; ++a) {
+      const Vec2 p(rad + (r.width - 2 * rad) * rng.uniform(), rad + (height - 2 * rad) * rng.uniform());
+      const int gx = std::min(nx - 1, static_cast<int>(p.x() / cx)), gy = std::min(ny - 1, static_cast<int>(p.y() / cy));
+      bool free = true;
+      for (int y = std::max(0, gy - 1); y <= std::min(ny - 1, gy + 1) && free; ++y)
+        for (int x = std::max(0, gx - 1); x <= std::min(nx - 1, gx + 1) && free; ++x)
+          for (int o : grid[static_cast<size_t>(y) * nx + x])
+            if ((centre[o] - p).norm() < radius[o] + rad) {
+              free = false;
+              break;
+            }
+      if (!free) continue;
+      placed = true;
+      grid[static_cast<size_t>(gy) * nx + gx].push_back(static_cast<int>(centre.size()));
+      centre.push_back(p);
+      radius.push_back(rad);
+      const int order = r.order != 0 ? r.order
+                                     : r.order_min + static_cast<int>(rng.uniform() * (r.order_max - r.order_min + 1));
+      const double angle = r.random_orientation ? 2 * kPi * rng.uniform() : kPi / 2;
+      s.particles.push_back(regular_polygon(order, rad, p, angle));
+    }
+    if (!placed)
+      throw InputError("random specimen: could not place particle " + std::to_string(k) + " (d = " + std::to_string(d[k]) +
+                       " m) in " + std::to_string(r.attempts_per_particle) + " attempts; lower loose_coverage");
+  }
+  s.width = r.width;
+  s.height = height;
+  return s;
 }
 
 }  // namespace dda

@@ -112,3 +112,67 @@ TEST(Biaxial, LoadingRaisesQThenUnloadReloadReturnsToTheCurve) {
   EXPECT_GT(q_return, 0.9 * q_unload_start);
   EXPECT_GE(shear.back().eps1, 0.004);
 }
+
+TEST(RandomSpecimen, NoOverlapDeterministicAndInTheBox) {
+  RandomSpecimenSpec r;
+  r.count = 150;
+  r.width = 0.1;
+  r.d_min = 0.004;
+  r.d_max = 0.01;
+  r.seed = 3;
+  const Specimen a = random_specimen(r), b = random_specimen(r);
+  ASSERT_EQ(a.count(), 150);
+  ASSERT_EQ(b.count(), 150);
+  for (int i = 0; i < a.count(); ++i) ASSERT_EQ(a.particles[i], b.particles[i]) << "particle " << i;  // same seed, same bits
+  r.seed = 4;
+  EXPECT_NE(random_specimen(r).particles[0], a.particles[0]);
+  // circumscribed circles never overlap, so the polygons cannot; all inside the box
+  std::vector<Vec2> c;
+  std::vector<double> rad;
+  for (const auto& p : a.particles) {
+    Vec2 m = Vec2::Zero();
+    for (const Vec2& v : p) m += v / static_cast<double>(p.size());
+    c.push_back(m);
+    rad.push_back((p[0] - m).norm());
+    for (const Vec2& v : p) {
+      EXPECT_GE(v.x(), -1e-12);
+      EXPECT_LE(v.x(), a.width + 1e-12);
+      EXPECT_GE(v.y(), -1e-12);
+      EXPECT_LE(v.y(), a.height + 1e-12);
+    }
+  }
+  double dmin = 1, dmax = 0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    dmin = std::min(dmin, 2 * rad[i]);
+    dmax = std::max(dmax, 2 * rad[i]);
+    for (size_t j = i + 1; j < c.size(); ++j) EXPECT_GE((c[i] - c[j]).norm(), rad[i] + rad[j] - 1e-12) << i << " " << j;
+  }
+  EXPECT_GE(dmin, 0.004 - 1e-12);
+  EXPECT_LE(dmax, 0.01 + 1e-12);
+  r.loose_coverage = 0.6;
+  EXPECT_THROW(random_specimen(r), InputError);
+}
+
+TEST(RandomSpecimen, CompactionReachesTargetPorosityThenConsolidates) {
+  RandomSpecimenSpec r;
+  r.count = 60;
+  r.width = 0.06;
+  r.d_min = 0.006;
+  r.d_max = 0.012;
+  const Specimen loose = random_specimen(r);
+  BiaxialConfig c;
+  c.consolidation_max_steps = 3000;
+  const CompactionResult res = compact_specimen(loose, c, 0.24);
+  std::printf("[measured] compaction: %d steps, porosity %.4f, box %.4f x %.4f m\n", res.steps, res.porosity,
+              res.specimen.width, res.specimen.height);
+  EXPECT_TRUE(res.reached_target);
+  EXPECT_LE(res.porosity, 0.24);
+  EXPECT_GT(res.porosity, 0.05);
+  c.specimen = res.specimen;
+  BiaxialTest t(c);
+  t.consolidate();
+  const BiaxialSample& s = t.history().back();
+  EXPECT_NEAR(s.sigma1, 200e3, 2e3);
+  EXPECT_NEAR(s.sigma3, 200e3, 2e3);
+  for (const Contact& ct : t.world().contacts()) EXPECT_LT(-ct.gap, t.world().penetration_limit());
+}

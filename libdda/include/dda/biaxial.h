@@ -13,6 +13,7 @@
 // of consolidation (the paper's strains start at the start of shear).
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,9 @@ std::vector<ProtocolSegment> load_protocol(const std::string& path);
 
 struct BiaxialConfig {
   SpecimenLayout layout;                              // the paper: d = 20 mm, 11-gons, 11 rows of 5/4
+  // Any other specimen (e.g. random_specimen + compact_specimen); when set, `layout` is unused.
+  // Its particles must lie in [0, width] x [0, height]: the plates' inner faces go there.
+  std::optional<Specimen> specimen;
   Material particle{"sand grain", 1e9, 0.25, 2650};   // E = 1000 MPa, nu = 0.25
   BlockModel particle_model = BlockModel::Deformable;
   double particle_friction_deg = 25;
@@ -55,6 +59,9 @@ struct BiaxialConfig {
   double equilibrium_displacement = 1e-6;
   int equilibrium_steps = 20;
   int consolidation_max_steps = 20000;
+  // > 0: consolidation also ends as soon as the box porosity is at or below this value (used
+  // by compact_specimen to prepare a specimen of a target porosity).
+  double consolidation_stop_porosity = 0;
   double strain_per_step = 2e-5;         // axial strain increment per step of the top plate (-)
   std::vector<ProtocolSegment> protocol = default_protocol();
   Settings settings = default_settings();
@@ -124,6 +131,22 @@ class BiaxialTest {
   std::vector<BiaxialSample> history_;
   std::vector<std::string> warnings_;
 };
+
+// Stage 2 of a random specimen's preparation: isotropic compaction between the plates with
+// reduced friction (`compaction_friction_deg` between particles and on the plates), stopped
+// at `target_porosity` of the box, at equilibrium under config.consolidation_stress, or after
+// config.consolidation_max_steps steps (dt is 10 x config's, so that the plates close the
+// loose packing faster). The
+// compacted particles are returned with the box's lower-left inner corner at the origin;
+// the shear test then consolidates them again with its own friction.
+struct CompactionResult {
+  Specimen specimen;
+  double porosity = 0;     // box porosity reached
+  int steps = 0;
+  bool reached_target = false;  // false: equilibrium came first (the densest state at that friction)
+};
+CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
+                                  double compaction_friction_deg = 0);
 
 // Builds the scene of the test (specimen + plates); used by BiaxialTest.
 Scene biaxial_scene(const BiaxialConfig& config, int* particle_count = nullptr);

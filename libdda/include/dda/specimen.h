@@ -1,5 +1,6 @@
 // Specimen generators for the biaxial test.
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "dda/types.h"
@@ -30,5 +31,24 @@ Specimen paper_specimen(const SpecimenLayout& layout = {});
 // The layout that fills a width x height box with particles of diameter d (same pattern):
 // long_row = floor(width / d), rows = 1 + floor((height - d) / (d sin 60)).
 SpecimenLayout layout_filling(double width, double height, double diameter, int order = 11);
+
+// A random polydisperse specimen, stage 1 of its preparation: random sequential addition
+// (RSA) of the particles' circumscribed circles, largest first, into a box of the given
+// width whose height is set so that the circles cover `loose_coverage` of it. No two circles
+// overlap, so no two polygons do. Stage 2 (compaction) is compact_specimen() in biaxial.h.
+// Deterministic for a seed on every platform (own SplitMix64 generator and transforms).
+struct RandomSpecimenSpec {
+  int count = 200;              // number of particles
+  double width = 0.1;           // box width (m)
+  double d_min = 0.01, d_max = 0.03;  // circumscribed diameters (m), uniform by number in [d_min, d_max]
+  bool log_uniform = false;     // uniform in log d instead
+  int order = 11;               // vertices per particle; order 0: random in [order_min, order_max]
+  int order_min = 8, order_max = 16;
+  bool random_orientation = true;  // first vertex direction uniform in [0, 2 pi)
+  double loose_coverage = 0.45; // circle area / box area of the loose packing (RSA jams near 0.547)
+  std::uint64_t seed = 1;
+  int attempts_per_particle = 20000;
+};
+Specimen random_specimen(const RandomSpecimenSpec& spec);
 
 }  // namespace dda
