@@ -6,10 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "dda/biaxial.h"
+#include "dda/checkpoint.h"
 #include "dda/errors.h"
 #include "dda/run_output.h"
 
@@ -19,7 +23,8 @@ using namespace dda;
 int main(int argc, char** argv) {
   BiaxialConfig c;
   std::string out = "runs/biaxial_sand", protocol_file;
-  int frame_every = 250;
+  int frame_every = 250, checkpoint_every = 0;
+  bool resume = false;
   bool fill_2mm = false, rigid = false, quiet = false;
   RandomSpecimenSpec random;
   random.count = 0;
@@ -51,6 +56,8 @@ int main(int argc, char** argv) {
       ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns) instead of deformable (6)")
       ("protocol", po::value(&protocol_file), "protocol JSON file: {\"segments\": [{\"load_to_strain\": 0.006}, {\"unload_to_deviator\": 20000}, ...]}")
       ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames)")
+      ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write OUT/checkpoint.bin (and history.csv) every N steps; 0: never")
+      ("resume", po::bool_switch(&resume), "continue the run in OUT from OUT/checkpoint.bin (the other options are taken from it)")
       ("quiet,q", po::bool_switch(&quiet), "no progress line");
   po::variables_map vm;
   try {
@@ -65,28 +72,45 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
-    if (rigid) c.particle_model = BlockModel::Rigid;
-    if (!protocol_file.empty()) c.protocol = load_protocol(protocol_file);
-    if (random.count > 0) {
-      random.order = c.layout.order;
-      const Specimen loose = random_specimen(random);
-      std::fprintf(stderr, "biaxial_sand: random specimen, %d particles, loose box %.4f x %.4f m; compacting without friction to porosity %.3f\n",
-                   loose.count(), loose.width, loose.height, target_porosity);
-      const CompactionResult compacted = compact_specimen(loose, c, target_porosity);
-      std::fprintf(stderr, "biaxial_sand: compacted in %d steps to porosity %.4f (%s), box %.4f x %.4f m\n", compacted.steps,
-                   compacted.porosity, compacted.reached_target ? "target reached" : "target NOT reached: densest state at the step limit",
-                   compacted.specimen.width, compacted.specimen.height);
-      c.specimen = compacted.specimen;
-    }
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(out) / "frames");
-    BiaxialTest test(c);
-    std::fprintf(stderr, "biaxial_sand: %d particles (%d-gons, d = %g m), writing %s\n", test.particles(), c.layout.order,
-                 c.layout.diameter, out.c_str());
+    const std::string checkpoint_path = (fs::path(out) / "checkpoint.bin").string();
+    std::unique_ptr<BiaxialTest> owned;
+    // What the example tracks besides the test (kept in the checkpoint's extra text).
+    double peak_q = -1e300, elastic_at_peak = 0, elastic_at_start = 0;
+    int consolidation_steps = 0;
+    if (resume) {
+      std::ifstream in(checkpoint_path, std::ios::binary);
+      if (!in) throw InputError("--resume: no checkpoint at " + checkpoint_path);
+      std::string extra;
+      owned = std::make_unique<BiaxialTest>(BiaxialTest::load_checkpoint(in, &extra));
+      std::istringstream ex(extra);
+      ex >> peak_q >> elastic_at_peak >> elastic_at_start >> consolidation_steps;
+      std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
+    } else {
+      if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
+      if (rigid) c.particle_model = BlockModel::Rigid;
+      if (!protocol_file.empty()) c.protocol = load_protocol(protocol_file);
+      if (random.count > 0) {
+        random.order = c.layout.order;
+        const Specimen loose = random_specimen(random);
+        std::fprintf(stderr, "biaxial_sand: random specimen, %d particles, loose box %.4f x %.4f m; compacting without friction to porosity %.3f\n",
+                     loose.count(), loose.width, loose.height, target_porosity);
+        const CompactionResult compacted = compact_specimen(loose, c, target_porosity);
+        std::fprintf(stderr, "biaxial_sand: compacted in %d steps to porosity %.4f (%s), box %.4f x %.4f m\n", compacted.steps,
+                     compacted.porosity, compacted.reached_target ? "target reached" : "target NOT reached: densest state at the step limit",
+                     compacted.specimen.width, compacted.specimen.height);
+        c.specimen = compacted.specimen;
+      }
+      owned = std::make_unique<BiaxialTest>(c);
+    }
+    BiaxialTest& test = *owned;
+    c = test.config();
+    std::fprintf(stderr, "biaxial_sand: %d particles, writing %s\n", test.particles(), out.c_str());
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     std::string csv = history_csv_header();
+    for (const BiaxialSample& s : test.history()) csv += history_csv_row(s);
     double last_print = -1;
     const double final_strain = c.protocol.back().target;
     auto write_frame = [&](const BiaxialSample& s) {
@@ -94,7 +118,16 @@ int main(int argc, char** argv) {
       std::snprintf(name, sizeof name, "frame_%06ld.json", s.step);
       write_file_atomic((fs::path(out) / "frames" / name).string(), frame_json(test, s));
     };
-    double peak_q = -INFINITY, elastic_at_peak = 0, elastic_at_start = 0;
+    auto write_checkpoint = [&](const std::string& path) {
+      std::ostringstream blob, extra;
+      extra.precision(17);
+      extra << peak_q << " " << elastic_at_peak << " " << elastic_at_start << " " << consolidation_steps;
+      test.save_checkpoint(blob, extra.str());
+      // history first: a folder killed between the two writes still resumes (the checkpoint
+      // is the authority and rewrites the history).
+      write_file_atomic((fs::path(out) / "history.csv").string(), csv);
+      write_file_atomic(path, blob.str());
+    };
     auto observe = [&](const BiaxialSample& s) {
       csv += history_csv_row(s);
       if (frame_every > 0 && s.step % frame_every == 0) write_frame(s);
@@ -102,6 +135,7 @@ int main(int argc, char** argv) {
         peak_q = s.q;
         elastic_at_peak = mean_particle_axial_strain(test);
       }
+      if (checkpoint_every > 0 && (s.step + 1) % checkpoint_every == 0) write_checkpoint(checkpoint_path);
       if (!quiet && elapsed() - last_print > 2) {
         last_print = elapsed();
         // Time left from the strain still to travel, counting unloading strain twice.
@@ -111,11 +145,21 @@ int main(int argc, char** argv) {
                      s.segment < 0 ? 0.0 : elapsed() * std::max(0.0, final_strain - done) / done);
       }
     };
-    const int consolidation_steps = test.consolidate(observe);
-    write_frame(test.history().back());
-    elastic_at_start = mean_particle_axial_strain(test);
-    const BiaxialSample consolidated = test.history().back();
-    test.run_protocol(observe);
+    try {
+      if (!test.consolidated()) {
+        consolidation_steps = test.consolidate(observe);
+        write_frame(test.history().back());
+        elastic_at_start = mean_particle_axial_strain(test);
+      }
+      test.run_protocol(observe);
+    } catch (const SolverError&) {
+      // The world is at the last good state: save it and what came before, then report.
+      write_checkpoint((fs::path(out) / "checkpoint_failed.bin").string());
+      throw;
+    }
+    BiaxialSample consolidated;
+    for (const BiaxialSample& s : test.history())
+      if (s.segment < 0) consolidated = s;
     write_frame(test.history().back());
     write_file_atomic((fs::path(out) / "history.csv").string(), csv);
     const double wall = elapsed();
@@ -127,6 +171,9 @@ int main(int argc, char** argv) {
     j["steps"] = s.steps;
     j["consolidation_steps"] = consolidation_steps;
     j["wall_seconds"] = wall;
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(test.world().state_hash()));
+    j["state_hash"] = hash;
     j["steps_with_cuts"] = s.cut_steps;
     j["unconverged_steps"] = s.unconverged_steps;
     j["consolidated"] = {{"sigma1_Pa", consolidated.sigma1}, {"sigma3_Pa", consolidated.sigma3}, {"porosity", s.porosity_consolidated},
@@ -165,7 +212,8 @@ int main(int argc, char** argv) {
       std::printf("loop %zu: unload from eps1 %.3f %%, recovered %.4f %%, area %.1f Pa\n", k + 1,
                   100 * s.loops[k].unload_start_strain, 100 * s.loops[k].recovered_strain, s.loops[k].area);
   } catch (const SolverError& e) {
-    std::fprintf(stderr, "\nbiaxial_sand: numerical failure at step %ld: %s\n", e.step(), e.what());
+    std::fprintf(stderr, "\nbiaxial_sand: numerical failure at step %ld: %s\n  the last good state is in %s/checkpoint_failed.bin, the history up to it in %s/history.csv\n",
+                 e.step(), e.what(), out.c_str(), out.c_str());
     return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nbiaxial_sand: %s\n", e.what());

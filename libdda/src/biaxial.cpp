@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "dda/checkpoint.h"
 #include "dda/errors.h"
 #include "dda/geometry.h"
 
@@ -198,8 +199,8 @@ int BiaxialTest::consolidate(const Observer& observe) {
   const double target = config_.consolidation_stress;
   // The top plate is load-controlled during consolidation.
   world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
-  int calm = 0;
-  for (int k = 0; k < config_.consolidation_max_steps; ++k) {
+  int& calm = calm_;
+  for (int k = static_cast<int>(history_.size()); k < config_.consolidation_max_steps; ++k) {
     set_servo_loads(target);
     const BiaxialSample s = advance(-1);
     if (observe) observe(s);
@@ -224,13 +225,17 @@ int BiaxialTest::consolidate(const Observer& observe) {
 void BiaxialTest::run_protocol(const Observer& observe) {
   if (!consolidated_) throw InputError("run_protocol: consolidate() the specimen first");
   const double dz = config_.strain_per_step * h0_;  // plate travel per step (m)
-  for (size_t k = 0; k < config_.protocol.size(); ++k) {
+  if (segment_ < 0) {
+    segment_ = 0;
+    segment_steps_ = 0;
+  }
+  for (size_t k = static_cast<size_t>(segment_); k < config_.protocol.size(); ++k) {
     const ProtocolSegment& seg = config_.protocol[k];
     const bool load = seg.kind == ProtocolSegment::Kind::Load;
-    const double now = history_.empty() ? 0 : history_.back().eps1;
-    // A bound on the steps of a segment, so that an unreachable target stops with a message.
-    const long limit = static_cast<long>(4 * (load ? std::abs(seg.target - now) : 0.2) / config_.strain_per_step) + 1000;
-    for (long n = 0;; ++n) {
+    // A bound on the steps of a segment, so that an unreachable target stops with a message
+    // (from the strain the segment has to travel; unloading is bounded by 20 % strain).
+    const long limit = static_cast<long>(4 * (load ? seg.target : 0.2) / config_.strain_per_step) + 1000;
+    for (const long& n = segment_steps_;;) {
       const BiaxialSample& last = history_.back();
       if (load ? last.eps1 >= seg.target : last.q <= seg.target) {
         if (n == 0) {
@@ -254,8 +259,11 @@ void BiaxialTest::run_protocol(const Observer& observe) {
       world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, r);
       set_servo_loads(0);
       const BiaxialSample s = advance(static_cast<int>(k));
+      ++segment_steps_;  // before the observer, so that a checkpoint it writes is exact
       if (observe) observe(s);
     }
+    segment_ = static_cast<int>(k) + 1;
+    segment_steps_ = 0;
   }
 }
 
@@ -378,6 +386,76 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   out.specimen.width = t.width();
   out.specimen.height = t.height();
   return out;
+}
+
+BiaxialTest::BiaxialTest(const BiaxialConfig& config, World&& world)
+    : config_(config), world_(std::move(world)) {}
+
+void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) const {
+  dda::save_checkpoint(world_, out);
+  BinaryWriter w(out);
+  w.text("libdda-biaxial 1");
+  const BiaxialConfig& c = config_;
+  for (double v : {c.sigma3, c.consolidation_stress, c.consolidation_tolerance, c.equilibrium_displacement,
+                   c.consolidation_stop_porosity, c.strain_per_step, c.particle.youngs_modulus, c.particle.poisson_ratio,
+                   h0_, w0_, particle_area_, last_ratio_})
+    w.f64(v);
+  for (long v : {static_cast<long>(particles_), static_cast<long>(c.equilibrium_steps), static_cast<long>(c.consolidation_max_steps),
+                 static_cast<long>(consolidated_), static_cast<long>(segment_), segment_steps_, static_cast<long>(calm_)})
+    w.u64(static_cast<std::uint64_t>(v));
+  w.u64(c.protocol.size());
+  for (const ProtocolSegment& p : c.protocol) {
+    w.u64(p.kind == ProtocolSegment::Kind::Load ? 0 : 1);
+    w.f64(p.target);
+  }
+  w.pod_vector(history_);
+  w.u64(warnings_.size());
+  for (const std::string& t : warnings_) w.text(t);
+  w.text(extra);
+}
+
+BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
+  World world = dda::load_checkpoint(in);
+  BinaryReader r(in);
+  if (r.text() != "libdda-biaxial 1") r.fail("no biaxial section (a plain World checkpoint?)");
+  BiaxialConfig c;
+  double* doubles[] = {&c.sigma3, &c.consolidation_stress, &c.consolidation_tolerance, &c.equilibrium_displacement,
+                       &c.consolidation_stop_porosity, &c.strain_per_step, &c.particle.youngs_modulus, &c.particle.poisson_ratio};
+  for (double* d : doubles) *d = r.f64();
+  const double h0 = r.f64(), w0 = r.f64(), area = r.f64(), ratio = r.f64();
+  const long particles = static_cast<long>(r.u64());
+  c.equilibrium_steps = static_cast<int>(r.u64());
+  c.consolidation_max_steps = static_cast<int>(r.u64());
+  const bool consolidated = r.u64() != 0;
+  const int segment = static_cast<int>(static_cast<std::int64_t>(r.u64()));
+  const long segment_steps = static_cast<long>(r.u64());
+  const int calm = static_cast<int>(r.u64());
+  const std::uint64_t np = r.u64();
+  if (np > 100000) r.fail("protocol too long");
+  c.protocol.clear();
+  for (std::uint64_t k = 0; k < np; ++k) {
+    const bool load = r.u64() == 0;
+    c.protocol.push_back({load ? ProtocolSegment::Kind::Load : ProtocolSegment::Kind::Unload, r.f64()});
+  }
+  c.settings = world.settings();
+  BiaxialTest t(c, std::move(world));
+  if (particles < 0 || particles + 4 != t.world_.blocks().count()) r.fail("particle count does not fit the world");
+  t.particles_ = static_cast<int>(particles);
+  t.h0_ = h0;
+  t.w0_ = w0;
+  t.particle_area_ = area;
+  t.last_ratio_ = ratio;
+  t.consolidated_ = consolidated;
+  t.segment_ = segment;
+  t.segment_steps_ = segment_steps;
+  t.calm_ = calm;
+  t.history_ = r.pod_vector<BiaxialSample>();
+  const std::uint64_t nw = r.u64();
+  if (nw > 100000) r.fail("too many warnings");
+  for (std::uint64_t k = 0; k < nw; ++k) t.warnings_.push_back(r.text());
+  const std::string e = r.text();
+  if (extra) *extra = e;
+  return t;
 }
 
 }  // namespace dda

@@ -125,7 +125,7 @@ std::string validate_polygon(const std::vector<Vec2>& v, double min_edge) {
   const double a = signed_area(v);
   if (a <= 0) {
     msg << "has clockwise vertex order (signed area " << a
-        << " m^2); give the vertices counter-clockwise";
+        << " m^2): refused, not reordered; give the vertices counter-clockwise";
     return msg.str();
   }
   return "";

@@ -191,7 +191,73 @@ World::World(const Scene& scene) : scene_(scene) {
                                 : std::max(0.3 * d0_, 3 * s.penetration_target * w0_);
   dt_ = std::min(s.time_step, s.max_time_step);
   penalty_ = s.penalty_factor * e_max_;
+  refuse_initial_overlaps();
   solver_ = new SolverState();
+}
+
+namespace {
+// Winding-number test: p strictly inside the counter-clockwise polygon v.
+bool inside(const std::vector<Vec2>& v, const Vec2& p) {
+  int w = 0;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const Vec2& a = v[k];
+    const Vec2& b = v[(k + 1) % v.size()];
+    const double c = cross(b - a, p - a);
+    if (a.y() <= p.y()) {
+      if (b.y() > p.y() && c > 0) ++w;
+    } else if (b.y() <= p.y() && c < 0) {
+      --w;
+    }
+  }
+  return w != 0;
+}
+double distance_to_boundary(const std::vector<Vec2>& v, const Vec2& p) {
+  double best = INFINITY;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const Vec2& a = v[k];
+    const Vec2 e = v[(k + 1) % v.size()] - a;
+    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (a + t * e - p).norm());
+  }
+  return best;
+}
+}  // namespace
+
+void World::refuse_initial_overlaps() const {
+  // Blocks that may interact must not start overlapping deeper than the accepted
+  // penetration d9: the contact search would not see such an overlap, and it would never heal.
+  std::ostringstream msg;
+  int found = 0;
+  for (auto [i, j] : find_candidate_pairs(*this, 0.0)) {
+    const std::vector<Vec2> vi = blocks_.vertices(i), vj = blocks_.vertices(j);
+    double depth = 0;
+    int vertex = -1, owner = -1;
+    for (int pass = 0; pass < 2; ++pass) {
+      const std::vector<Vec2>& a = pass == 0 ? vi : vj;
+      const std::vector<Vec2>& b = pass == 0 ? vj : vi;
+      for (size_t k = 0; k < a.size(); ++k) {
+        if (!inside(b, a[k])) continue;
+        const double d = distance_to_boundary(b, a[k]);
+        if (d > depth) {
+          depth = d;
+          vertex = static_cast<int>(k);
+          owner = pass == 0 ? i : j;
+        }
+      }
+    }
+    if (depth > d9_) {
+      if (found < 5)
+        msg << (found ? "; " : "") << "blocks " << i << " and " << j << " overlap: vertex " << vertex << " of block " << owner
+            << " lies " << depth << " m inside the other";
+      ++found;
+    }
+  }
+  if (found) {
+    std::ostringstream all;
+    all << found << " pair" << (found > 1 ? "s" : "") << " of blocks overlap at the start beyond the accepted penetration "
+        << d9_ << " m: " << msg.str() << (found > 5 ? "; ..." : "");
+    throw InputError(all.str());
+  }
 }
 
 World::~World() { delete solver_; }

@@ -16,3 +16,8 @@ foreach(src ${DDA_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE DDA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# kill -9 at several moments, resume, compare with an uninterrupted run.
+if(TARGET biaxial_sand)
+  add_test(NAME KillAndResume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:biaxial_sand>)
+endif()

@@ -13,6 +13,7 @@
 // of consolidation (the paper's strains start at the start of shear).
 #pragma once
 #include <functional>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -112,6 +113,14 @@ class BiaxialTest {
   // Runs the protocol from the consolidated state (call consolidate() first).
   void run_protocol(const Observer& observe = {});
 
+  // Checkpoint: the world, the history, the protocol position and the config fields the
+  // test reads while running; `extra` is any caller text stored alongside (e.g. the example's
+  // own tracking). A test resumed from it continues bit-identically (same state hash).
+  void save_checkpoint(std::ostream& out, const std::string& extra = "") const;
+  static BiaxialTest load_checkpoint(std::istream& in, std::string* extra = nullptr);
+  // Where the run is: -1 before the protocol, else the segment being run.
+  int segment() const { return segment_; }
+
   const std::vector<BiaxialSample>& history() const { return history_; }
   // Protocol segments that ended at once because their target was already met (e.g. an
   // unloading to q = 20 kPa after the specimen had collapsed below it), one line each.
@@ -121,6 +130,7 @@ class BiaxialTest {
   double initial_width() const { return w0_; }
 
  private:
+  BiaxialTest(const BiaxialConfig& config, World&& world);
   BiaxialSample advance(int segment);
   void set_servo_loads(double sigma_top);
   BiaxialConfig config_;
@@ -130,6 +140,9 @@ class BiaxialTest {
   bool consolidated_ = false;
   std::vector<BiaxialSample> history_;
   std::vector<std::string> warnings_;
+  int segment_ = -1;           // protocol segment in progress (-1: not started)
+  long segment_steps_ = 0;     // steps done in it
+  int calm_ = 0;               // consecutive steps meeting the consolidation criterion
 };
 
 // Stage 2 of a random specimen's preparation: isotropic compaction between the plates with

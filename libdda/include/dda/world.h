@@ -90,6 +90,7 @@ struct StepReport {
 };
 
 struct SolverState;  // factorisation kept between steps (linear_solve.h)
+struct CheckpointAccess;
 
 class World {
  public:
@@ -144,6 +145,8 @@ class World {
   Vec2 anchor_target(int anchor) const { return anchor_targets_[anchor]; }
 
  private:
+  friend struct CheckpointAccess;  // checkpoint.cpp: saves and restores every member below
+  void refuse_initial_overlaps() const;
   Scene scene_;
   Blocks blocks_;
   std::vector<Contact> contacts_;

@@ -1,0 +1,163 @@
+#include "dda/checkpoint.h"
+
+#include <istream>
+#include <ostream>
+
+#include "dda/errors.h"
+#include "dda/scene_io.h"
+
+namespace dda {
+
+void BinaryWriter::u64(std::uint64_t v) { bytes(&v, sizeof v); }
+void BinaryWriter::f64(double v) { bytes(&v, sizeof v); }
+void BinaryWriter::bytes(const void* p, std::size_t n) {
+  out_.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+  if (!out_) throw InputError("checkpoint: write failed");
+}
+void BinaryWriter::text(const std::string& s) {
+  u64(s.size());
+  bytes(s.data(), s.size());
+}
+
+std::uint64_t BinaryReader::u64() {
+  std::uint64_t v;
+  bytes(&v, sizeof v);
+  return v;
+}
+double BinaryReader::f64() {
+  double v;
+  bytes(&v, sizeof v);
+  return v;
+}
+void BinaryReader::bytes(void* p, std::size_t n) {
+  in_.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
+  if (static_cast<std::size_t>(in_.gcount()) != n) fail("truncated");
+}
+std::string BinaryReader::text() {
+  const std::uint64_t n = u64();
+  if (n > (std::uint64_t{1} << 32)) fail("text too long");
+  std::string s(n, '\0');
+  if (n) bytes(s.data(), n);
+  return s;
+}
+void BinaryReader::fail(const std::string& what) { throw InputError("checkpoint: " + what); }
+
+namespace {
+const char kMagic[] = "libdda-checkpoint 1\n";
+}
+
+struct CheckpointAccess {
+  static void save(const World& w, BinaryWriter& o) {
+    o.bytes(kMagic, sizeof kMagic - 1);
+    o.text(scene_to_json(w.scene_));
+    const Blocks& b = w.blocks_;
+    o.pod_vector(b.xy);
+    o.pod_vector(b.vertex_begin);
+    o.pod_vector(b.centroid);
+    o.pod_vector(b.area);
+    o.pod_vector(b.sxx);
+    o.pod_vector(b.syy);
+    o.pod_vector(b.sxy);
+    o.pod_vector(b.free_dofs);
+    o.pod_vector(b.prescribed);
+    o.pod_vector(b.prescribed_rate);
+    o.pod_vector(b.stress);
+    o.pod_vector(b.velocity);
+    o.pod_vector(b.rotation);
+    o.pod_vector(b.initial_centroid);
+    o.pod_vector(b.contact_force);
+    o.pod_vector(b.last_displacement);
+    o.u64(w.contacts_.size());
+    for (const Contact& c : w.contacts_) {
+      const std::int64_t ints[7] = {static_cast<int>(c.kind), c.a, c.va, c.b, c.vb, static_cast<int>(c.state), c.slip_sign};
+      o.bytes(ints, sizeof ints);
+      const double d[9] = {c.shear_elastic, c.gap, c.normal_force, c.shear_force, c.point.x(), c.point.y(),
+                           c.normal.x(), c.normal.y(), c.length};
+      o.bytes(d, sizeof d);
+      o.u64(c.bonded ? 1 : 0);
+    }
+    o.pod_vector(w.load_points_);
+    o.pod_vector(w.anchor_points_);
+    o.pod_vector(w.anchor_targets_);
+    o.u64(static_cast<std::uint64_t>(w.step_));
+    for (double v : {w.time_, w.dt_, w.penalty_, w.w0_, w.d0_, w.d9_, w.e_max_}) o.f64(v);
+  }
+
+  static World load(BinaryReader& in) {
+    char magic[sizeof kMagic - 1];
+    in.bytes(magic, sizeof magic);
+    if (std::string(magic, sizeof magic) != std::string(kMagic, sizeof kMagic - 1))
+      in.fail("not a libdda checkpoint (or another version)");
+    World w(scene_from_json(in.text()));
+    Blocks& b = w.blocks_;
+    auto same = [&](auto&& loaded, auto& target, const char* name) {
+      if (loaded.size() != target.size()) in.fail(std::string("section ") + name + " does not fit the scene");
+      target = std::move(loaded);
+    };
+    same(in.pod_vector<double>(), b.xy, "xy");
+    same(in.pod_vector<int>(), b.vertex_begin, "vertex_begin");
+    same(in.pod_vector<Vec2>(), b.centroid, "centroid");
+    same(in.pod_vector<double>(), b.area, "area");
+    same(in.pod_vector<double>(), b.sxx, "sxx");
+    same(in.pod_vector<double>(), b.syy, "syy");
+    same(in.pod_vector<double>(), b.sxy, "sxy");
+    same(in.pod_vector<std::uint8_t>(), b.free_dofs, "free_dofs");
+    same(in.pod_vector<std::uint8_t>(), b.prescribed, "prescribed");
+    same(in.pod_vector<Vec6>(), b.prescribed_rate, "prescribed_rate");
+    same(in.pod_vector<Vec3>(), b.stress, "stress");
+    same(in.pod_vector<Vec6>(), b.velocity, "velocity");
+    same(in.pod_vector<double>(), b.rotation, "rotation");
+    same(in.pod_vector<Vec2>(), b.initial_centroid, "initial_centroid");
+    same(in.pod_vector<Vec2>(), b.contact_force, "contact_force");
+    same(in.pod_vector<Vec6>(), b.last_displacement, "last_displacement");
+    const std::uint64_t nc = in.u64();
+    if (nc > (std::uint64_t{1} << 28)) in.fail("too many contacts");
+    w.contacts_.resize(nc);
+    for (Contact& c : w.contacts_) {
+      std::int64_t ints[7];
+      in.bytes(ints, sizeof ints);
+      double d[9];
+      in.bytes(d, sizeof d);
+      c.kind = static_cast<ContactKind>(ints[0]);
+      c.a = static_cast<int>(ints[1]);
+      c.va = static_cast<int>(ints[2]);
+      c.b = static_cast<int>(ints[3]);
+      c.vb = static_cast<int>(ints[4]);
+      c.state = static_cast<ContactState>(ints[5]);
+      c.slip_sign = static_cast<int>(ints[6]);
+      if (c.a < 0 || c.b < 0 || c.a >= b.count() || c.b >= b.count()) in.fail("contact refers to a block that does not exist");
+      c.shear_elastic = d[0];
+      c.gap = d[1];
+      c.normal_force = d[2];
+      c.shear_force = d[3];
+      c.point = Vec2(d[4], d[5]);
+      c.normal = Vec2(d[6], d[7]);
+      c.length = d[8];
+      c.bonded = in.u64() != 0;
+    }
+    same(in.pod_vector<Vec2>(), w.load_points_, "load_points");
+    same(in.pod_vector<Vec2>(), w.anchor_points_, "anchor_points");
+    same(in.pod_vector<Vec2>(), w.anchor_targets_, "anchor_targets");
+    w.step_ = static_cast<long>(in.u64());
+    w.time_ = in.f64();
+    w.dt_ = in.f64();
+    w.penalty_ = in.f64();
+    w.w0_ = in.f64();
+    w.d0_ = in.f64();
+    w.d9_ = in.f64();
+    w.e_max_ = in.f64();
+    return w;
+  }
+};
+
+void save_checkpoint(const World& world, std::ostream& out) {
+  BinaryWriter w(out);
+  CheckpointAccess::save(world, w);
+}
+
+World load_checkpoint(std::istream& in) {
+  BinaryReader r(in);
+  return CheckpointAccess::load(r);
+}
+
+}  // namespace dda

@@ -1,0 +1,306 @@
+#include "dda/scene_io.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "dda/errors.h"
+
+namespace dda {
+
+using nlohmann::json;
+
+namespace {
+
+const char* kDofNames[6] = {"u0", "v0", "r0", "eps_x", "eps_y", "gamma_xy"};
+
+std::string model_name(BlockModel m) {
+  return m == BlockModel::Deformable ? "deformable" : m == BlockModel::Rigid ? "rigid" : "fixed";
+}
+std::string mode_name(AnalysisMode m) {
+  return m == AnalysisMode::Dynamic ? "dynamic" : m == AnalysisMode::Static ? "static" : "pure_static";
+}
+std::string elastic_name(ElasticModel m) { return m == ElasticModel::PlaneStress ? "plane_stress" : "plane_strain"; }
+
+json vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  json a = json::array();
+  for (Eigen::Index k = 0; k < v.size(); ++k) a.push_back(v[k]);
+  return a;
+}
+
+json joint_json(const JointProperties& j) {
+  return {{"friction_deg", j.friction_deg}, {"cohesion", j.cohesion}, {"tensile_strength", j.tensile_strength},
+          {"contact_enabled", j.contact_enabled}};
+}
+
+// Reader with the path of the current field, for messages.
+struct Reader {
+  [[noreturn]] static void fail(const std::string& path, const json& v, const std::string& expected) {
+    std::string shown = v.dump();
+    if (shown.size() > 60) shown = shown.substr(0, 57) + "...";
+    throw InputError("scene file: " + path + " = " + shown + ": expected " + expected);
+  }
+  static void only(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) {
+    if (!obj.is_object()) fail(path, obj, "an object");
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (auto it = obj.begin(); it != obj.end(); ++it)
+      if (!ok.count(it.key())) fail(path + "." + it.key(), it.value(), "no such field (known: " + [&] {
+        std::string s;
+        for (const char* a : allowed) s += (s.empty() ? "" : ", ") + std::string(a);
+        return s;
+      }() + ")");
+  }
+  static double number(const json& v, const std::string& path) {
+    if (!v.is_number()) fail(path, v, "a number");
+    return v.get<double>();
+  }
+  static int integer(const json& v, const std::string& path) {
+    if (!v.is_number_integer()) fail(path, v, "an integer");
+    return v.get<int>();
+  }
+  static bool boolean(const json& v, const std::string& path) {
+    if (!v.is_boolean()) fail(path, v, "true or false");
+    return v.get<bool>();
+  }
+  template <int N>
+  static Eigen::Matrix<double, N, 1> vector(const json& v, const std::string& path) {
+    if (!v.is_array() || v.size() != N) fail(path, v, "an array of " + std::to_string(N) + " numbers");
+    Eigen::Matrix<double, N, 1> out;
+    for (int k = 0; k < N; ++k) out[k] = number(v[k], path + "[" + std::to_string(k) + "]");
+    return out;
+  }
+};
+
+void read_joint(const json& j, const std::string& path, JointProperties& out) {
+  Reader::only(j, path, {"friction_deg", "cohesion", "tensile_strength", "contact_enabled"});
+  if (j.contains("friction_deg")) out.friction_deg = Reader::number(j["friction_deg"], path + ".friction_deg");
+  if (j.contains("cohesion")) out.cohesion = Reader::number(j["cohesion"], path + ".cohesion");
+  if (j.contains("tensile_strength")) out.tensile_strength = Reader::number(j["tensile_strength"], path + ".tensile_strength");
+  if (j.contains("contact_enabled")) out.contact_enabled = Reader::boolean(j["contact_enabled"], path + ".contact_enabled");
+}
+
+// Settings fields: name, pointer-to-member for doubles / ints / bools.
+struct DoubleField { const char* name; double Settings::*member; };
+struct IntField { const char* name; int Settings::*member; };
+struct BoolField { const char* name; bool Settings::*member; };
+const DoubleField kDoubles[] = {
+    {"time_step", &Settings::time_step}, {"max_time_step", &Settings::max_time_step},
+    {"max_displacement_ratio", &Settings::max_displacement_ratio}, {"penalty_factor", &Settings::penalty_factor},
+    {"penetration_target", &Settings::penetration_target}, {"shear_stiffness_ratio", &Settings::shear_stiffness_ratio},
+    {"fixed_point_penalty_factor", &Settings::fixed_point_penalty_factor}, {"search_distance", &Settings::search_distance},
+    {"angle_tolerance_deg", &Settings::angle_tolerance_deg}, {"open_to_close_tolerance", &Settings::open_to_close_tolerance},
+    {"close_to_open_tolerance", &Settings::close_to_open_tolerance}, {"penetration_limit", &Settings::penetration_limit},
+    {"min_penalty_factor", &Settings::min_penalty_factor}, {"max_penalty_growth", &Settings::max_penalty_growth},
+    {"step_cut_factor", &Settings::step_cut_factor}, {"min_time_step", &Settings::min_time_step}};
+const IntField kInts[] = {{"open_close_limit", &Settings::open_close_limit}, {"max_step_cuts", &Settings::max_step_cuts}};
+const BoolField kBools[] = {{"adapt_time_step", &Settings::adapt_time_step}, {"adaptive_penalty", &Settings::adaptive_penalty},
+                            {"fail_on_unconverged", &Settings::fail_on_unconverged}, {"exact_rotation", &Settings::exact_rotation}};
+
+}  // namespace
+
+std::string scene_to_json(const Scene& s) {
+  json j;
+  j["format"] = "libdda-scene";
+  j["version"] = kSceneFormatVersion;
+  j["materials"] = json::array();
+  for (const Material& m : s.materials)
+    j["materials"].push_back({{"name", m.name}, {"youngs_modulus", m.youngs_modulus}, {"poisson_ratio", m.poisson_ratio},
+                              {"density", m.density}});
+  j["default_joint"] = joint_json(s.default_joint);
+  j["joints"] = json::array();
+  for (const JointRule& r : s.joints)
+    j["joints"].push_back({{"group_a", r.group_a}, {"group_b", r.group_b}, {"joint", joint_json(r.joint)}});
+  j["blocks"] = json::array();
+  for (const BlockSpec& b : s.blocks) {
+    json v = json::array();
+    for (const Vec2& p : b.vertices) v.push_back({p.x(), p.y()});
+    json prescribed = json::array();
+    for (int k = 0; k < 6; ++k)
+      if (b.prescribed_dofs >> k & 1) prescribed.push_back(kDofNames[k]);
+    j["blocks"].push_back({{"vertices", v}, {"material", b.material}, {"joint_group", b.joint_group},
+                           {"model", model_name(b.model)}, {"prescribed", prescribed},
+                           {"prescribed_rate", vec(b.prescribed_rate)}, {"initial_velocity", vec(b.initial_velocity)},
+                           {"initial_stress", vec(b.initial_stress)}});
+  }
+  j["point_loads"] = json::array();
+  for (const PointLoad& p : s.point_loads)
+    j["point_loads"].push_back({{"block", p.block}, {"point", vec(p.point)}, {"force", vec(p.force)}});
+  j["anchored_points"] = json::array();
+  for (const AnchoredPoint& a : s.anchored_points)
+    j["anchored_points"].push_back({{"block", a.block}, {"point", vec(a.point)}, {"velocity", vec(a.velocity)}});
+  json st;
+  st["mode"] = mode_name(s.settings.mode);
+  st["elastic"] = elastic_name(s.settings.elastic);
+  st["gravity"] = vec(s.settings.gravity);
+  for (const auto& f : kDoubles) st[f.name] = s.settings.*f.member;
+  for (const auto& f : kInts) st[f.name] = s.settings.*f.member;
+  for (const auto& f : kBools) st[f.name] = s.settings.*f.member;
+  j["settings"] = st;
+  return j.dump(1);
+}
+
+Scene scene_from_json(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(std::string("scene file: not valid JSON: ") + e.what());
+  }
+  Reader::only(j, "scene", {"format", "version", "materials", "default_joint", "joints", "blocks", "point_loads",
+                            "anchored_points", "settings"});
+  if (!j.contains("format") || j["format"] != "libdda-scene")
+    Reader::fail("format", j.contains("format") ? j["format"] : json(nullptr), "\"libdda-scene\"");
+  if (!j.contains("version")) Reader::fail("version", json(nullptr), "an integer");
+  const int version = Reader::integer(j["version"], "version");
+  if (version != kSceneFormatVersion)
+    Reader::fail("version", j["version"], "version " + std::to_string(kSceneFormatVersion) + " (this libdda reads no other)");
+  Scene s;
+  if (j.contains("materials")) {
+    const json& ms = j["materials"];
+    if (!ms.is_array()) Reader::fail("materials", ms, "an array");
+    s.materials.clear();
+    for (size_t k = 0; k < ms.size(); ++k) {
+      const std::string p = "materials[" + std::to_string(k) + "]";
+      Reader::only(ms[k], p, {"name", "youngs_modulus", "poisson_ratio", "density"});
+      Material m;
+      if (ms[k].contains("name")) {
+        if (!ms[k]["name"].is_string()) Reader::fail(p + ".name", ms[k]["name"], "a string");
+        m.name = ms[k]["name"].get<std::string>();
+      }
+      if (ms[k].contains("youngs_modulus")) m.youngs_modulus = Reader::number(ms[k]["youngs_modulus"], p + ".youngs_modulus");
+      if (ms[k].contains("poisson_ratio")) m.poisson_ratio = Reader::number(ms[k]["poisson_ratio"], p + ".poisson_ratio");
+      if (ms[k].contains("density")) m.density = Reader::number(ms[k]["density"], p + ".density");
+      s.materials.push_back(m);
+    }
+  }
+  if (j.contains("default_joint")) read_joint(j["default_joint"], "default_joint", s.default_joint);
+  if (j.contains("joints")) {
+    const json& js = j["joints"];
+    if (!js.is_array()) Reader::fail("joints", js, "an array");
+    for (size_t k = 0; k < js.size(); ++k) {
+      const std::string p = "joints[" + std::to_string(k) + "]";
+      Reader::only(js[k], p, {"group_a", "group_b", "joint"});
+      JointRule r;
+      if (!js[k].contains("group_a") || !js[k].contains("group_b")) Reader::fail(p, js[k], "group_a and group_b");
+      r.group_a = Reader::integer(js[k]["group_a"], p + ".group_a");
+      r.group_b = Reader::integer(js[k]["group_b"], p + ".group_b");
+      if (js[k].contains("joint")) read_joint(js[k]["joint"], p + ".joint", r.joint);
+      s.joints.push_back(r);
+    }
+  }
+  if (!j.contains("blocks") || !j["blocks"].is_array())
+    Reader::fail("blocks", j.contains("blocks") ? j["blocks"] : json(nullptr), "an array of blocks");
+  const json& bs = j["blocks"];
+  for (size_t k = 0; k < bs.size(); ++k) {
+    const std::string p = "blocks[" + std::to_string(k) + "]";
+    const json& b = bs[k];
+    Reader::only(b, p, {"vertices", "material", "joint_group", "model", "prescribed", "prescribed_rate", "initial_velocity",
+                        "initial_stress"});
+    BlockSpec spec;
+    if (!b.contains("vertices") || !b["vertices"].is_array())
+      Reader::fail(p + ".vertices", b.contains("vertices") ? b["vertices"] : json(nullptr), "an array of [x, y] points");
+    for (size_t v = 0; v < b["vertices"].size(); ++v)
+      spec.vertices.push_back(Reader::vector<2>(b["vertices"][v], p + ".vertices[" + std::to_string(v) + "]"));
+    if (b.contains("material")) spec.material = Reader::integer(b["material"], p + ".material");
+    if (b.contains("joint_group")) spec.joint_group = Reader::integer(b["joint_group"], p + ".joint_group");
+    if (b.contains("model")) {
+      const json& m = b["model"];
+      if (m == "deformable") spec.model = BlockModel::Deformable;
+      else if (m == "rigid") spec.model = BlockModel::Rigid;
+      else if (m == "fixed") spec.model = BlockModel::Fixed;
+      else Reader::fail(p + ".model", m, "\"deformable\", \"rigid\" or \"fixed\"");
+    }
+    if (b.contains("prescribed")) {
+      const json& pr = b["prescribed"];
+      if (!pr.is_array()) Reader::fail(p + ".prescribed", pr, "an array of unknown names");
+      for (size_t q = 0; q < pr.size(); ++q) {
+        int found = -1;
+        for (int d = 0; d < 6; ++d)
+          if (pr[q] == kDofNames[d]) found = d;
+        if (found < 0) Reader::fail(p + ".prescribed[" + std::to_string(q) + "]", pr[q], "one of u0, v0, r0, eps_x, eps_y, gamma_xy");
+        spec.prescribed_dofs |= static_cast<std::uint8_t>(1 << found);
+      }
+    }
+    if (b.contains("prescribed_rate")) spec.prescribed_rate = Reader::vector<6>(b["prescribed_rate"], p + ".prescribed_rate");
+    if (b.contains("initial_velocity")) spec.initial_velocity = Reader::vector<6>(b["initial_velocity"], p + ".initial_velocity");
+    if (b.contains("initial_stress")) spec.initial_stress = Reader::vector<3>(b["initial_stress"], p + ".initial_stress");
+    s.blocks.push_back(spec);
+  }
+  if (j.contains("point_loads")) {
+    const json& ls = j["point_loads"];
+    if (!ls.is_array()) Reader::fail("point_loads", ls, "an array");
+    for (size_t k = 0; k < ls.size(); ++k) {
+      const std::string p = "point_loads[" + std::to_string(k) + "]";
+      Reader::only(ls[k], p, {"block", "point", "force"});
+      PointLoad l;
+      if (!ls[k].contains("block")) Reader::fail(p + ".block", json(nullptr), "a block index");
+      l.block = Reader::integer(ls[k]["block"], p + ".block");
+      if (ls[k].contains("point")) l.point = Reader::vector<2>(ls[k]["point"], p + ".point");
+      if (ls[k].contains("force")) l.force = Reader::vector<2>(ls[k]["force"], p + ".force");
+      s.point_loads.push_back(l);
+    }
+  }
+  if (j.contains("anchored_points")) {
+    const json& as = j["anchored_points"];
+    if (!as.is_array()) Reader::fail("anchored_points", as, "an array");
+    for (size_t k = 0; k < as.size(); ++k) {
+      const std::string p = "anchored_points[" + std::to_string(k) + "]";
+      Reader::only(as[k], p, {"block", "point", "velocity"});
+      AnchoredPoint a;
+      if (!as[k].contains("block")) Reader::fail(p + ".block", json(nullptr), "a block index");
+      a.block = Reader::integer(as[k]["block"], p + ".block");
+      if (as[k].contains("point")) a.point = Reader::vector<2>(as[k]["point"], p + ".point");
+      if (as[k].contains("velocity")) a.velocity = Reader::vector<2>(as[k]["velocity"], p + ".velocity");
+      s.anchored_points.push_back(a);
+    }
+  }
+  if (j.contains("settings")) {
+    const json& st = j["settings"];
+    if (!st.is_object()) Reader::fail("settings", st, "an object");
+    for (auto it = st.begin(); it != st.end(); ++it) {
+      const std::string p = "settings." + it.key();
+      const json& v = it.value();
+      bool known = false;
+      for (const auto& f : kDoubles)
+        if (it.key() == f.name) { s.settings.*f.member = Reader::number(v, p); known = true; }
+      for (const auto& f : kInts)
+        if (it.key() == f.name) { s.settings.*f.member = Reader::integer(v, p); known = true; }
+      for (const auto& f : kBools)
+        if (it.key() == f.name) { s.settings.*f.member = Reader::boolean(v, p); known = true; }
+      if (it.key() == "mode") {
+        known = true;
+        if (v == "dynamic") s.settings.mode = AnalysisMode::Dynamic;
+        else if (v == "static") s.settings.mode = AnalysisMode::Static;
+        else if (v == "pure_static") s.settings.mode = AnalysisMode::PureStatic;
+        else Reader::fail(p, v, "\"dynamic\", \"static\" or \"pure_static\"");
+      } else if (it.key() == "elastic") {
+        known = true;
+        if (v == "plane_stress") s.settings.elastic = ElasticModel::PlaneStress;
+        else if (v == "plane_strain") s.settings.elastic = ElasticModel::PlaneStrain;
+        else Reader::fail(p, v, "\"plane_stress\" or \"plane_strain\"");
+      } else if (it.key() == "gravity") {
+        known = true;
+        s.settings.gravity = Reader::vector<2>(v, p);
+      }
+      if (!known) Reader::fail(p, v, "no such setting");
+    }
+  }
+  return s;
+}
+
+void save_scene(const Scene& scene, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw InputError("cannot write scene file " + path);
+  out << scene_to_json(scene) << "\n";
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open scene file " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return scene_from_json(ss.str());
+}
+
+}  // namespace dda
