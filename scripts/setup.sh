@@ -8,8 +8,9 @@ debian_packages=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libboost-dev libboost-program-options-dev
   libsundials-dev libgsl-dev libgtest-dev libsuitesparse-dev nlohmann-json3-dev
+  clang-14 libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for the checked builds
 )
-python_packages=(pybind11 scikit-build-core numpy matplotlib pytest)
+python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio)
 
 missing=()
 for p in "${debian_packages[@]}"; do

@@ -11,3 +11,9 @@ if [ -d tests/python ] && ls tests/python/test_*.py >/dev/null 2>&1; then
   python3 -m pip install -q . --no-build-isolation
   python3 -m pytest -q tests/python
 fi
+# Checked builds: the C++ tests under ASan + UBSan, and a bounded fuzz job over the scene
+# reader (DDA_QUICK=1 skips both, for a fast local loop; CI always runs them).
+if [ "${DDA_QUICK:-0}" != 1 ]; then
+  bash tests/sanitize.sh
+  FUZZ_SECONDS=${FUZZ_SECONDS:-60} bash tests/fuzz/run.sh
+fi

@@ -21,7 +21,7 @@ std::vector<ProtocolSegment> parse_protocol(const std::string& text) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // also a number that overflows a double
     throw InputError(std::string("protocol: not valid JSON: ") + e.what());
   }
   if (!j.is_object() || !j.contains("segments") || !j["segments"].is_array())

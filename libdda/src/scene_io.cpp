@@ -144,7 +144,7 @@ Scene scene_from_json(const std::string& text) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number that overflows
     throw InputError(std::string("scene file: not valid JSON: ") + e.what());
   }
   Reader::only(j, "scene", {"format", "version", "materials", "default_joint", "joints", "blocks", "point_loads",

@@ -13,7 +13,8 @@ foreach(src ${DDA_TEST_SOURCES})
   if(name MATCHES "^analysis_")
     target_link_libraries(${name} PRIVATE dda::analysis)
   endif()
-  target_compile_definitions(${name} PRIVATE DDA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(${name} PRIVATE DDA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                             DDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 

@@ -130,3 +130,8 @@ TEST(SceneFile, RefusalsGiveThePathValueAndExpectation) {
   expect_mentions(msg(R"({"version": 1, "blocks": []})"), {"format"});
   expect_mentions(msg("{"), {"not valid JSON"});
 }
+
+// Found by the fuzzer: a number too large for a double threw out_of_range past the reader.
+TEST(SceneFile, OverflowingNumberIsAnInputError) {
+  EXPECT_THROW(scene_from_json(R"({"format": "libdda-scene", "version": 1, "blocks": [{"vertices": [[1e999, 0]]}]})"), InputError);
+}

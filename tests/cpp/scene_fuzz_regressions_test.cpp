@@ -1,0 +1,26 @@
+// Replays the fuzz corpus and every input the fuzzer ever crashed on (tests/fuzz/regressions).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "../fuzz/scene_fuzz_body.h"
+
+namespace fs = std::filesystem;
+
+TEST(SceneFuzzRegressions, EveryStoredInputIsRefusedOrRuns) {
+  int replayed = 0;
+  for (const char* dir : {"corpus", "regressions"}) {
+    const fs::path d = fs::path(DDA_SOURCE_DIR) / "tests" / "fuzz" / dir;
+    if (!fs::is_directory(d)) continue;
+    for (const auto& e : fs::directory_iterator(d)) {
+      std::ifstream in(e.path(), std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      EXPECT_NO_THROW(fuzz_scene_input(ss.str())) << e.path();
+      ++replayed;
+    }
+  }
+  EXPECT_GE(replayed, 3);  // the seed corpus is there
+}
