@@ -1,6 +1,6 @@
 # pybind11 extension dda._core, installed into the pure-Python package `dda`
 # (bindings/python/dda). Built through scikit-build-core (pyproject.toml) with
-# DDA_BUILD_PYTHON=ON; owns no physics, only wraps dda::dda.
+# DDA_BUILD_PYTHON=ON; owns no physics, only wraps dda::dda (and dda::analysis).
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.12 CONFIG QUIET)
 if(NOT pybind11_FOUND)
@@ -14,8 +14,16 @@ endif()
 pybind11_add_module(_core MODULE NO_EXTRAS
   src/module.cpp
   src/scene.cpp
-  src/world.cpp)
+  src/world.cpp
+  src/biaxial.cpp)
 target_link_libraries(_core PRIVATE dda::dda)
+# The analysis submodule dda._core.analysis, when the analysis library is built
+# (DDA_BUILD_ANALYSIS=ON: CGAL, GSL, nlohmann-json found by analysis/CMakeLists.txt).
+if(TARGET dda::analysis)
+  target_sources(_core PRIVATE src/analysis.cpp)
+  target_link_libraries(_core PRIVATE dda::analysis)
+  target_compile_definitions(_core PRIVATE DDA_HAVE_ANALYSIS=1)
+endif()
 target_compile_definitions(_core PRIVATE DDA_VERSION_STRING="${PROJECT_VERSION}")
 
 install(TARGETS _core LIBRARY DESTINATION dda)

@@ -292,6 +292,6 @@ def test_package_reexports_core():
     public = {n for n in dir(dda._core) if not n.startswith("_")}
     assert public <= set(dda.__all__), public - set(dda.__all__)
     for name in public:
-        assert getattr(dda, name) is getattr(dda._core, name) or name == "scenes"
+        assert getattr(dda, name) is getattr(dda._core, name) or name in ("scenes", "analysis")
     assert set(dda.scenes.__all__) == {n for n in dir(dda._core.scenes) if not n.startswith("_")}
     assert dda.__version__ == "0.1.0"

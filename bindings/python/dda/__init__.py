@@ -13,6 +13,12 @@ name ends in ``_deg``.
     >>> report = world.step()           # dda.SolverError on numerical failure
     >>> world.centroids                 # read-only view of the engine's memory, no copy
 
+The biaxial test of the paper (``BiaxialConfig``, ``BiaxialTest``, ``summarize``, the run
+folder writers) is bound from ``dda/biaxial.h``; ``dda.load_run(path)`` reads a saved run.
+Submodules: ``dda.analysis`` (micro-mechanics), ``dda.plot`` (matplotlib figures),
+``dda.vtk`` (ParaView export through meshio), and the scripts ``python -m dda.biaxial``
+and ``python -m dda.shear_zone RUN``.
+
 The extension module is ``dda._core``; everything public in it is re-exported here.
 """
 from __future__ import annotations
@@ -22,8 +28,14 @@ from ._core import (
     AnalysisMode,
     AnchoredPoint,
     AnchoredPointList,
+    BiaxialConfig,
+    BiaxialLoop,
+    BiaxialSample,
+    BiaxialSummary,
+    BiaxialTest,
     BlockModel,
     BlockSpec,
+    CompactionResult,
     BlockSpecList,
     Contact,
     ContactKind,
@@ -38,35 +50,73 @@ from ._core import (
     PointLoad,
     PointLoadList,
     PolygonMoments,
+    ProtocolKind,
+    ProtocolSegment,
+    RandomSpecimenSpec,
     Scene,
     Settings,
     SolverError,
+    Specimen,
+    SpecimenLayout,
     StageTimes,
     StepCut,
     StepReport,
     World,
+    biaxial_scene,
+    compact_specimen,
+    default_protocol,
+    frame_json,
+    history_csv_header,
+    history_csv_row,
+    layout_filling,
+    load_protocol,
+    mean_particle_axial_strain,
+    paper_specimen,
+    parse_protocol,
     polygon_moments,
+    random_specimen,
     regular_polygon,
     signed_area,
+    summarize,
     validate_polygon,
+    write_file_atomic,
 )
 from . import scenes
 from ._run import dof_mask, run
+from .runs import FrameData, Run, history_columns, history_to_samples, load_run, read_frame
+
+_LAZY = ("analysis", "plot", "vtk")
+
+
+def __getattr__(name: str):  # dda.plot / dda.vtk / dda.analysis without importing them first
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'dda' has no attribute {name!r}")
 
 __version__: str = _core.__version__
 
 __all__ = [
     "AnalysisMode",
+    "analysis",
     "AnchoredPoint",
     "AnchoredPointList",
+    "BiaxialConfig",
+    "BiaxialLoop",
+    "BiaxialSample",
+    "BiaxialSummary",
+    "BiaxialTest",
     "BlockModel",
     "BlockSpec",
     "BlockSpecList",
+    "CompactionResult",
     "Contact",
     "ContactKind",
     "ContactState",
     "Dof",
     "ElasticModel",
+    "FrameData",
     "JointProperties",
     "JointRule",
     "JointRuleList",
@@ -75,18 +125,42 @@ __all__ = [
     "PointLoad",
     "PointLoadList",
     "PolygonMoments",
+    "ProtocolKind",
+    "ProtocolSegment",
+    "RandomSpecimenSpec",
+    "Run",
     "Scene",
     "Settings",
     "SolverError",
+    "Specimen",
+    "SpecimenLayout",
     "StageTimes",
     "StepCut",
     "StepReport",
     "World",
+    "biaxial_scene",
+    "compact_specimen",
+    "default_protocol",
     "dof_mask",
+    "frame_json",
+    "history_columns",
+    "history_csv_header",
+    "history_csv_row",
+    "history_to_samples",
+    "layout_filling",
+    "load_protocol",
+    "load_run",
+    "mean_particle_axial_strain",
+    "paper_specimen",
+    "parse_protocol",
     "polygon_moments",
+    "random_specimen",
+    "read_frame",
     "regular_polygon",
     "run",
     "scenes",
     "signed_area",
+    "summarize",
     "validate_polygon",
+    "write_file_atomic",
 ]

@@ -59,5 +59,9 @@ py::array view(const py::handle& owner, const T* data, std::vector<py::ssize_t> 
 
 void init_scene(py::module_& m);
 void init_world(py::module_& m);
+void init_biaxial(py::module_& m);
+#ifdef DDA_HAVE_ANALYSIS
+void init_analysis(py::module_& m);  // the submodule dda._core.analysis
+#endif
 
 }  // namespace dda_py

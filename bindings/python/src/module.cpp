@@ -1,5 +1,6 @@
 // dda._core: module set-up, error translation, enums, polygon geometry and the
-// verification scenes (dda::scenes). Scene types: scene.cpp; the World: world.cpp.
+// verification scenes (dda::scenes). Scene types: scene.cpp; the World: world.cpp; the biaxial
+// test and run folder writers: biaxial.cpp; the analysis submodule: analysis.cpp.
 #include <cmath>
 #include <sstream>
 
@@ -235,4 +236,8 @@ PYBIND11_MODULE(_core, m) {
   init_scene(m);
   init_world(m);
   init_scenes(m);
+  init_biaxial(m);
+#ifdef DDA_HAVE_ANALYSIS
+  init_analysis(m);
+#endif
 }

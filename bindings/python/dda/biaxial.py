@@ -1,0 +1,468 @@
+"""``python -m dda.biaxial``: the paper's plane-strain biaxial test of a DDA sand model, run
+through the bindings with the defaults of ``examples/biaxial_sand`` (the same options, the
+same run folder), then the figures and ``report.md``.
+
+    python -m dda.biaxial [--out DIR] [--diameter D] [--order N] [--rows R] [--long-row L]
+                          [--fill-paper-box-2mm] [--youngs-modulus E] [--poisson NU]
+                          [--particle-friction DEG] [--plate-friction DEG] [--sigma3 PA]
+                          [--consolidation PA] [--strain-per-step X] [--penetration-target G3]
+                          [--penalty-factor F] [--max-displacement-ratio G2] [--rigid]
+                          [--protocol FILE] [--frame-every N] [--quiet]
+                          [--vtk] [--no-figures] [--from-run RUN]
+
+The run folder (``dda/run_output.h``): ``history.csv`` and ``frames/frame_NNNNNN.json`` are
+written by the C++ writers (``dda.history_csv_row``, ``dda.frame_json``), ``summary.json`` with
+the keys of biaxial_sand. Frames: every ``--frame-every`` steps, after consolidation, at the
+peak q, and at the end. Then, from the saved folder (so a C++ run gives the same, with
+``--from-run``): the figures (PNG) and ``report.md`` with them and the table against the paper.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any, Sequence, TextIO
+
+import numpy as np
+
+from . import _core
+from .runs import Run, load_run
+
+DEFAULT_OUT = "runs/biaxial_sand_py"
+
+#: The rows of biaxial_sand's vs_paper table: (quantity, paper value, BiaxialSummary field).
+VS_PAPER = [
+    ("peak friction angle (deg)", 46, "phi_peak_deg"),
+    ("residual / peak strength", 0.466, "residual_over_peak"),
+    ("porosity after consolidation", 0.19, "porosity_consolidated"),
+    ("porosity at residual", 0.38, "porosity_final"),
+    ("dilatancy onset (fraction of peak q)", 0.5, "dilatancy_onset_fraction"),
+    ("volume strain at peak", -0.02, "eps_v_at_peak"),
+    ("largest dilation", -0.12, "largest_dilation"),
+    ("elastic strain, consolidation to peak", 0.001, "elastic_axial_strain_to_peak"),
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    c = _core.BiaxialConfig()  # the defaults come from the C++ config, so they cannot drift
+    p = argparse.ArgumentParser(
+        prog="python -m dda.biaxial",
+        description="DDA biaxial test of a sand model (paper defaults), through the Python bindings: "
+                    "run folder, figures and report.md.")
+    a = p.add_argument
+    a("--out", "-o", default=DEFAULT_OUT, help=f"run folder to write (default {DEFAULT_OUT})")
+    a("--diameter", type=float, default=c.layout.diameter, help="particle circumscribed diameter d (m)")
+    a("--order", type=int, default=c.layout.order, help="polygon order (vertices per particle)")
+    a("--rows", type=int, default=c.layout.rows, help="rows of particles")
+    a("--long-row", type=int, default=c.layout.long_row,
+      help="particles in the bottom row (next rows alternate with one fewer)")
+    a("--fill-paper-box-2mm", action="store_true",
+      help="the d = 2 mm reading: fill the paper's 0.100 x 0.193 m box (about 5,500 particles)")
+    a("--youngs-modulus", type=float, default=c.particle.youngs_modulus, help="particle E (Pa)")
+    a("--poisson", type=float, default=c.particle.poisson_ratio, help="particle Poisson's ratio")
+    a("--particle-friction", type=float, default=c.particle_friction_deg, help="inter-particle friction angle (deg)")
+    a("--plate-friction", type=float, default=c.plate_friction_deg, help="particle-plate friction angle (deg)")
+    a("--sigma3", type=float, default=c.sigma3, help="lateral stress (Pa)")
+    a("--consolidation", type=float, default=c.consolidation_stress, help="isotropic consolidation stress (Pa)")
+    a("--strain-per-step", type=float, default=c.strain_per_step, help="axial strain increment per step")
+    a("--penetration-target", type=float, default=c.settings.penetration_target,
+      help="g3 of the adaptive penalty (times w0)")
+    a("--penalty-factor", type=float, default=c.settings.penalty_factor, help="initial penalty / E_max")
+    a("--max-displacement-ratio", type=float, default=c.settings.max_displacement_ratio, help="g2")
+    a("--rigid", action="store_true", help="rigid particles (3 unknowns) instead of deformable (6)")
+    a("--protocol", help='protocol JSON file: {"segments": [{"load_to_strain": 0.006}, '
+                         '{"unload_to_deviator": 20000}, ...]}')
+    a("--frame-every", type=int, default=250, help="write a frame every N steps (0: only the key frames)")
+    a("--quiet", "-q", action="store_true", help="no progress line")
+    a("--vtk", action="store_true", help="also export the frames to VTK (RUN/vtk, ParaView .pvd)")
+    a("--no-figures", action="store_true", help="no figures and no report.md")
+    a("--from-run", metavar="RUN", help="do not run: make the figures and report.md of an existing run folder")
+    return p
+
+
+def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
+    c = _core.BiaxialConfig()
+    c.layout.diameter = args.diameter
+    c.layout.order = args.order
+    c.layout.rows = args.rows
+    c.layout.long_row = args.long_row
+    if args.fill_paper_box_2mm:
+        c.layout = _core.layout_filling(0.100, 0.193, 0.002, args.order)
+    c.particle.youngs_modulus = args.youngs_modulus
+    c.particle.poisson_ratio = args.poisson
+    c.particle_friction_deg = args.particle_friction
+    c.plate_friction_deg = args.plate_friction
+    c.sigma3 = args.sigma3
+    c.consolidation_stress = args.consolidation
+    c.strain_per_step = args.strain_per_step
+    c.settings.penetration_target = args.penetration_target
+    c.settings.penalty_factor = args.penalty_factor
+    c.settings.max_displacement_ratio = args.max_displacement_ratio
+    if args.rigid:
+        c.particle_model = _core.BlockModel.Rigid
+    if args.protocol:
+        c.protocol = _core.load_protocol(args.protocol)
+    return c
+
+
+def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 250, quiet: bool = False,
+             stream: TextIO | None = None) -> dict[str, Any]:
+    """Runs the test and writes the run folder (history.csv, frames/, summary.json) as
+    examples/biaxial_sand does, plus the frame at the peak q. Returns the summary dict."""
+    if frame_every < 0:
+        raise ValueError(f"frame_every must be >= 0, got {frame_every}")
+    err = stream if stream is not None else sys.stderr
+    out = Path(out)
+    (out / "frames").mkdir(parents=True, exist_ok=True)
+    test = _core.BiaxialTest(config)
+    lay = config.layout
+    err.write(f"dda.biaxial: {test.particles} particles ({lay.order}-gons, d = {lay.diameter:g} m), writing {out}\n")
+    t0 = time.perf_counter()
+    rows = [_core.history_csv_header()]
+    final_strain = config.protocol[-1].target
+    state = {"last_print": -math.inf, "peak_q": -math.inf, "elastic_at_peak": 0.0, "peak_frame": None}
+
+    def write_frame(s: Any, text: str | None = None) -> None:
+        _core.write_file_atomic(str(out / "frames" / f"frame_{s.step:06d}.json"),
+                                text if text is not None else _core.frame_json(test, s))
+
+    def observe(s: Any) -> None:
+        rows.append(_core.history_csv_row(s))
+        if frame_every > 0 and s.step % frame_every == 0:
+            write_frame(s)
+        if s.segment >= 0 and s.q > state["peak_q"]:
+            state["peak_q"] = s.q
+            state["elastic_at_peak"] = _core.mean_particle_axial_strain(test)
+            state["peak_frame"] = (s.step, _core.frame_json(test, s))
+        elapsed = time.perf_counter() - t0
+        if not quiet and elapsed - state["last_print"] > 2:
+            state["last_print"] = elapsed
+            done = max(1e-9, s.eps1)
+            left = 0.0 if s.segment < 0 else elapsed * max(0.0, final_strain - done) / done
+            err.write(f"\r  step {s.step:7d}  {'consolidating' if s.segment < 0 else 'shearing     '}  "
+                      f"eps1 {100 * s.eps1:6.3f} %  q {s.q / 1e3:9.1f} kPa  {elapsed:6.1f} s elapsed, "
+                      f"about {left:5.0f} s left   ")
+            err.flush()
+
+    consolidation_steps = test.consolidate(observe)
+    consolidated = test.history[-1]
+    last = _core.BiaxialSample(**{k: consolidated[k].item() for k in consolidated.dtype.names})
+    write_frame(last)
+    elastic_at_start = _core.mean_particle_axial_strain(test)
+    test.run_protocol(observe)
+    h = test.history
+    end = _core.BiaxialSample(**{k: h[-1][k].item() for k in h.dtype.names})
+    write_frame(end)
+    if state["peak_frame"] is not None:
+        step, text = state["peak_frame"]
+        _core.write_file_atomic(str(out / "frames" / f"frame_{step:06d}.json"), text)
+    _core.write_file_atomic(str(out / "history.csv"), "".join(rows))
+    wall = time.perf_counter() - t0
+    if not quiet:
+        err.write("\n")
+    s = _core.summarize(h, config.sigma3, state["elastic_at_peak"] - elastic_at_start)
+    j: dict[str, Any] = {
+        "particles": test.particles,
+        "steps": s.steps,
+        "consolidation_steps": consolidation_steps,
+        "wall_seconds": wall,
+        "steps_with_cuts": s.cut_steps,
+        "unconverged_steps": s.unconverged_steps,
+        "consolidated": {"sigma1_Pa": float(consolidated["sigma1"]), "sigma3_Pa": float(consolidated["sigma3"]),
+                         "porosity": s.porosity_consolidated, "void_ratio": s.void_ratio_consolidated,
+                         "width_m": float(consolidated["width"]), "height_m": float(consolidated["height"])},
+        "peak": {"q_Pa": s.peak_q, "eps1": s.peak_eps1, "phi_deg": s.phi_peak_deg, "eps_v": s.eps_v_at_peak},
+        "residual": {"q_Pa": s.residual_q, "over_peak": s.residual_over_peak, "phi_deg": s.phi_residual_deg,
+                     "porosity": s.porosity_final, "void_ratio": s.void_ratio_final},
+        "largest_dilation": s.largest_dilation,
+        "dilatancy_onset_fraction_of_peak": s.dilatancy_onset_fraction,
+        "elastic_axial_strain_to_peak": s.elastic_axial_strain_to_peak,
+        "loops": [{"unload_start_eps1": l.unload_start_strain, "unload_end_eps1": l.unload_end_strain,
+                   "recovered_strain": l.recovered_strain, "area_Pa": l.area} for l in s.loops],
+        "warnings": list(test.warnings()),
+        "vs_paper": [{"quantity": q, "paper": p, "model": getattr(s, f)} for q, p, f in VS_PAPER],
+    }
+    for w in test.warnings():
+        err.write(f"dda.biaxial: warning: {w}\n")
+    _core.write_file_atomic(str(out / "summary.json"), json.dumps(j, indent=2) + "\n")
+    return j
+
+
+def print_table(summary: dict[str, Any], stream: TextIO | None = None) -> None:
+    """The table against the paper and the run's figures, as biaxial_sand prints them."""
+    o = stream if stream is not None else sys.stdout
+    o.write(f"{'quantity':<40} {'paper':>12} {'this model':>12}\n")
+    for row in summary["vs_paper"]:
+        o.write(f"{row['quantity']:<40} {row['paper']:>12.4g} {row['model']:>12.4g}\n")
+    pk, rs = summary["peak"], summary["residual"]
+    o.write(f"peak q {pk['q_Pa'] / 1e3:.1f} kPa at eps1 {100 * pk['eps1']:.3f} %; residual q {rs['q_Pa'] / 1e3:.1f} kPa; "
+            f"{summary['steps']} steps ({summary['steps_with_cuts']} with step cuts, "
+            f"{summary['unconverged_steps']} unconverged) in {summary['wall_seconds']:.1f} s\n")
+    for k, l in enumerate(summary["loops"], start=1):
+        o.write(f"loop {k}: unload from eps1 {100 * l['unload_start_eps1']:.3f} %, recovered "
+                f"{100 * l['recovered_strain']:.4f} %, area {l['area_Pa']:.1f} Pa\n")
+
+
+# --- micro-mechanics, figures and report of a saved run ------------------------------------------
+
+def _deg(x: float) -> float:
+    return math.degrees(x)
+
+
+def micro_state(snap: Any, reference: Any) -> dict[str, float]:
+    """The state report of examples/analyze_run for one snapshot."""
+    from . import analysis as an
+
+    pack = an.summarize(an.packing_angles(snap))
+    fab = an.fabric_tensor(an.branch_vectors(snap))
+    z = an.coordination(snap)
+    vp = an.voronoi_porosity(snap)
+    rs = an.rotation_statistics(an.rotation_increments(reference, snap))
+    return {
+        "fraction_triangular": pack.fraction_triangular, "fraction_square": pack.fraction_square,
+        "fraction_other": pack.fraction_other,
+        "mean_gap_deg": _deg(pack.mean_median_gap), "mean_axis_angle_deg": _deg(pack.mean_axis_half_angle),
+        "fabric_anisotropy": fab.anisotropy, "fabric_major_deg": _deg(fab.major_direction),
+        "coordination": z.z, "coordination_no_rattlers": z.z_no_rattlers, "rattlers": z.rattlers,
+        "voronoi_porosity": vp.global_porosity, "void_ratio": vp.global_void_ratio,
+        "mean_abs_rotation_deg": _deg(rs.mean_abs), "max_abs_rotation_deg": _deg(max(abs(rs.min), abs(rs.max))),
+    }
+
+
+def peak_angles(run: Run) -> dict[str, Any]:
+    """Friction angle at the peak and dilatancy angle from the eps_v-eps1 slope over the 1 % of
+    axial strain after the peak (same segment; at least 3 samples, else psi = 0), as
+    examples/analyze_run: {"peak_row", "phi_deg", "psi_deg", "dilatancy_slope"}."""
+    from . import analysis as an
+
+    h = run.history
+    peak = run.peak_row()
+    seg, e1, ev = h["segment"], h["eps1"], h["eps_v"]
+    phi = an.friction_angle(float(h["sigma1_Pa"][peak]), float(h["sigma3_Pa"][peak]))
+    sel = []  # the 1 % of axial strain after the peak, same segment
+    for k in range(peak, len(e1)):
+        if seg[k] != seg[peak] or e1[k] > e1[peak] + 0.01:
+            break
+        sel.append(k)
+    dil = an.dilatancy_fit(e1[sel], ev[sel]) if len(sel) >= 3 else None
+    return {"peak_row": peak, "phi_deg": _deg(phi), "psi_deg": _deg(dil.angle) if dil is not None else 0.0,
+            "dilatancy_slope": dil.slope if dil is not None else float("nan")}
+
+
+def analyse_run(run: Run) -> dict[str, Any]:
+    """What examples/analyze_run computes: friction and dilatancy angles at the peak, the
+    states after consolidation / at peak / at residual, the shear band over the post-peak
+    window (peak frame to last frame, indicator = local deviatoric strain; the whole shear
+    part when the peak is the last frame) and its theories."""
+    from . import analysis as an
+
+    first = run.shear_start()
+    out: dict[str, Any] = {"first_shear_row": first}
+    out.update(peak_angles(run))
+    phi, psi = math.radians(out["phi_deg"]), math.radians(out["psi_deg"])
+    if len(run.frames) < 2:
+        raise ValueError(f"{run.path}: needs at least two frames")
+    kf = run.key_frames()
+    out["key_frames"] = {k: run.frames[i] for k, i in kf.items()}
+    ref = run.snapshot(kf["consolidated"])
+    out["states"] = {k: micro_state(run.snapshot(i), ref) for k, i in kf.items()}
+    for k, i in kf.items():
+        out["states"][k].update(step=run.frames[i], eps1=run.frame(i).eps1, q_Pa=run.frame(i).q)
+    th = an.band_theory_angles(phi, psi)
+    out["band_theory_deg"] = {"Mohr-Coulomb 45 + phi/2": _deg(th.mohr_coulomb), "Roscoe 45 + psi/2": _deg(th.roscoe),
+                              "Arthur 45 + (phi + psi)/4": _deg(th.arthur)}
+    out["band"] = None
+    fp, fr = kf["peak"], kf["residual"]
+    if fp == fr:  # the peak is the last frame: the window is the whole shear part
+        fp = kf["consolidated"]
+    out["window"] = (fp, fr)
+    if fp != fr:
+        before, after = run.snapshot(fp), run.snapshot(fr)
+        ls = an.local_strain(before, after)
+        field = an.band_indicator(ls, an.rotation_increments(before, after), 0.0)
+        result = an.detect_shear_bands(after.centroid, field)
+        out["band_result"] = result
+        if result.bands:
+            b = result.bands[0]
+            out["band"] = {"steps": (run.frames[fp], run.frames[fr]), "angle_deg": _deg(b.angle),
+                           "inclination_deg": _deg(an.inclination_to_minor_axis(b.angle)),
+                           "std_error_deg": _deg(b.angle_std_error), "thickness_m": b.thickness,
+                           "elongation": b.elongation}
+    out["force_balance"] = [(r.label, _deg(r.alpha), _deg(r.phi), r.value, r.paper_value, r.closed_form)
+                            for r in an.paper_force_balance_table()]
+    return out
+
+
+def make_figures(run: Run, micro: dict[str, Any], folder: str | Path | None = None) -> list[tuple[str, str]]:
+    """Writes the figures of a run into folder (default: the run folder); returns
+    [(file name, caption)] in report order."""
+    import matplotlib.pyplot as plt
+
+    from . import analysis as an
+    from . import plot
+
+    folder = Path(folder) if folder is not None else run.path
+    kf = run.key_frames()
+    snaps = {k: run.snapshot(i) for k, i in kf.items()}
+    frames = {k: run.frame(i) for k, i in kf.items()}
+    band = micro.get("band_result")
+    figs: list[tuple[str, str]] = []
+
+    def save(fig: Any, name: str, caption: str) -> None:
+        fig.savefig(folder / name, dpi=plot.DPI)
+        plt.close(fig)
+        figs.append((name, caption))
+
+    def at(k: str) -> str:
+        f = frames[k]
+        return f"step {f.step}, eps1 = {100 * f.eps1:.2f} %, q = {int(round(f.q / 1e3))} kPa"
+
+    save(plot.stress_strain(run), "fig4_stress_strain.png",
+         "Figure 4 kind: deviator q and volume strain eps_v (compression positive) against axial strain; "
+         "unloading in orange, each loop's unloading start circled, the peak marked.")
+    rot_lim = max(1.0, max(float(np.max(np.abs(np.degrees(an.rotation_increments(snaps["consolidated"], s)))))
+                           for s in snaps.values()))
+    labels = {"consolidated": "after consolidation", "peak": "at the peak (nearest frame)", "residual": "at residual (last frame)"}
+    for k, name, fig_kind in (("consolidated", "fig2_configuration_consolidated.png", "Figure 2"),
+                              ("peak", "fig2_configuration_peak.png", "Figure 2"),
+                              ("residual", "fig3_configuration_residual.png", "Figure 3")):
+        save(plot.configuration(snaps[k], snaps["consolidated"], band=band if k == "residual" else None,
+                                rotation_limit_deg=rot_lim, title=f"{labels[k]}\n{at(k)}"),
+             name, f"{fig_kind} kind: configuration {labels[k]} ({at(k)}), particles coloured by rotation since "
+                   "consolidation, contact-force network (line width proportional to the normal force)"
+                   + ("; the shear band detected over the window of the band analysis in red." if k == "residual"
+                      else "."))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 6.6), layout="constrained")
+    vmax = max(float(np.nanmax(an.voronoi_porosity(s).porosity)) for s in snaps.values())
+    for ax, k in zip(axes, ("consolidated", "peak", "residual")):
+        plot.porosity_map(snaps[k], ax=ax, vmax=vmax,
+                          title=f"{labels[k]}\nn = {micro['states'][k]['voronoi_porosity']:.3f}")
+    save(fig, "fig_porosity_map.png", "Porosity maps: Voronoi cells of the centroids clipped to the plates, coloured "
+                                      "by local porosity, after consolidation, at the peak and at residual.")
+    save(plot.packing_histograms({labels[k]: snaps[k] for k in ("consolidated", "peak", "residual")}),
+         "fig6_packing.png", "Figure 6 kind: centre-line orientations of the touching pairs (rose diagrams) and "
+                             "the gaps between adjacent centre lines (60 deg triangular, 90 deg square).")
+    i, j = micro.get("window", (kf["peak"], kf["residual"]))
+    if i != j:
+        kind = "post-peak window" if i == kf["peak"] else "shear part (the peak is the last frame)"
+        window = f"steps {run.frames[i]}-{run.frames[j]}"
+        before, after = run.snapshot(i), run.snapshot(j)
+        save(plot.rotation_field(before, after, band=band, title=f"rotation over {window}"),
+             "fig_rotation_field.png", f"Particle rotation over the {kind} ({window}), with the shear band.")
+        fig, axes = plt.subplots(1, 2, figsize=(9.5, 7.2), layout="constrained")
+        plot.local_strain_field(before, after, "deviatoric", band=band, ax=axes[0], title=f"deviatoric strain, {window}")
+        plot.local_strain_field(before, after, "volumetric", band=band, ax=axes[1], title=f"volumetric strain, {window}")
+        save(fig, "fig_local_strain.png", f"Local strain over the {kind} ({window}): deviatoric (white ticks "
+                                          "along the most extensional direction) and volumetric (compression "
+                                          "positive), with the shear band.")
+    return figs
+
+
+def _fmt(x: Any, digits: int = 4) -> str:
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return f"{x:.{digits}g}"
+
+
+def write_report(run: Run, micro: dict[str, Any], figures: Sequence[tuple[str, str]],
+                 path: str | Path | None = None) -> Path:
+    """report.md: run facts, the table against the paper, the loops, the micro-mechanics of
+    the three states, the shear band and its theories, the force balance and the figures."""
+    path = Path(path) if path is not None else run.path / "report.md"
+    s = run.summary or {}
+    L = [f"# Biaxial test: {run.path.name}", ""]
+    if s:
+        L += [f"{s.get('particles', '?')} particles; {s.get('steps', len(run))} steps "
+              f"({s.get('consolidation_steps', '?')} of consolidation, {s.get('steps_with_cuts', '?')} with step cuts, "
+              f"{s.get('unconverged_steps', '?')} unconverged) in {s.get('wall_seconds', float('nan')):.1f} s; "
+              f"{len(run.frames)} frames.", ""]
+        pk, rs = s.get("peak", {}), s.get("residual", {})
+        L += [f"Peak q {pk.get('q_Pa', float('nan')) / 1e3:.1f} kPa at eps1 = {100 * pk.get('eps1', float('nan')):.3f} %; "
+              f"residual q {rs.get('q_Pa', float('nan')) / 1e3:.1f} kPa.", ""]
+        L += ["## Against the paper", "", "| quantity | paper | this model |", "|---|---|---|"]
+        L += [f"| {r['quantity']} | {_fmt(r['paper'])} | {_fmt(r['model'])} |" for r in s.get("vs_paper", [])]
+        L.append("")
+        if s.get("loops"):
+            L += ["## Unloading-reloading loops", "", "| loop | unload from eps1 (%) | to eps1 (%) | recovered (%) | area (Pa) |",
+                  "|---|---|---|---|---|"]
+            L += [f"| {k} | {100 * l['unload_start_eps1']:.3f} | {100 * l['unload_end_eps1']:.3f} | "
+                  f"{100 * l['recovered_strain']:.4f} | {l['area_Pa']:.1f} |" for k, l in enumerate(s["loops"], 1)]
+            L.append("")
+        if s.get("warnings"):
+            L += ["Warnings:", ""] + [f"- {w}" for w in s["warnings"]] + [""]
+    L += ["## Micro-mechanics (as examples/analyze_run)", "",
+          f"Friction angle at the peak {micro['phi_deg']:.2f} deg; dilatancy angle over the 1 % after the peak "
+          f"{micro['psi_deg']:.2f} deg (slope d eps_v / d eps1 = {_fmt(micro['dilatancy_slope'])}).", "",
+          "| state | step | eps1 (%) | q (kPa) | triangular | square | other | mean gap (deg) | angle to axis (deg) "
+          "| fabric a | z | Voronoi n | e | mean abs rotation (deg) |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for k, st in micro["states"].items():
+        L.append(f"| {k} | {st['step']} | {100 * st['eps1']:.2f} | {int(round(st['q_Pa'] / 1e3))} | "
+                 f"{100 * st['fraction_triangular']:.0f} % | {100 * st['fraction_square']:.0f} % | "
+                 f"{100 * st['fraction_other']:.0f} % | {_fmt(st['mean_gap_deg'], 3)} | {_fmt(st['mean_axis_angle_deg'], 3)} | "
+                 f"{st['fabric_anisotropy']:.3f} | {st['coordination']:.2f} | {st['voronoi_porosity']:.4f} | "
+                 f"{st['void_ratio']:.4f} | {st['mean_abs_rotation_deg']:.2f} |")
+    L.append("")
+    b = micro.get("band")
+    if b:
+        L += [f"Shear band over steps {b['steps'][0]}-{b['steps'][1]}: {b['angle_deg']:.1f} deg from +x, inclination to "
+              f"the horizontal {b['inclination_deg']:.1f} deg (standard error {_fmt(b['std_error_deg'], 2)} deg), "
+              f"thickness {1e3 * b['thickness_m']:.1f} mm, elongation {b['elongation']:.2f}. Paper: one band at about 52 deg."]
+    else:
+        L.append("Shear band: none detected over the post-peak window.")
+    L += ["", "Band theories: " + ", ".join(f"{k} = {v:.1f} deg" for k, v in micro["band_theory_deg"].items()) + ".", "",
+          "The paper's single-particle force balance:", "",
+          "| case | alpha (deg) | phi (deg) | value | paper | closed form |", "|---|---|---|---|---|---|"]
+    L += [f"| {lab} | {a:.1f} | {p:.1f} | {v:.3f} | {pv:.3f} | {cf} |" for lab, a, p, v, pv, cf in micro["force_balance"]]
+    L += ["", "## Figures", ""]
+    for name, caption in figures:
+        L += [f"![{name}]({name})", "", caption, ""]
+    path.write_text("\n".join(L))
+    return path
+
+
+def report_run(run: Run | str | Path, vtk: bool = False) -> tuple[Path, list[tuple[str, str]]]:
+    """Figures and report.md of a saved run (optionally the VTK export); returns the report path
+    and the figures."""
+    if not isinstance(run, Run):
+        run = load_run(run)
+    micro = analyse_run(run)
+    figures = make_figures(run, micro)
+    if vtk:
+        from . import vtk as vtk_export
+
+        vtk_export.export_run(run)
+    return write_report(run, micro, figures), figures
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.from_run:
+            report, figures = report_run(args.from_run, vtk=args.vtk)
+            print(f"written {report} and {len(figures)} figures")
+            return 0
+        summary = run_test(config_from_args(args), args.out, args.frame_every, args.quiet)
+        print_table(summary)
+        if not args.no_figures:
+            report, figures = report_run(args.out, vtk=args.vtk)
+            print(f"written {report} and {len(figures)} figures")
+        elif args.vtk:
+            from . import vtk as vtk_export
+
+            vtk_export.export_run(args.out)
+    except _core.SolverError as e:
+        sys.stderr.write(f"\ndda.biaxial: numerical failure at step {e.step}: {e}\n")
+        return 3
+    except (ValueError, OSError, TypeError) as e:
+        sys.stderr.write(f"\ndda.biaxial: {e}\n")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

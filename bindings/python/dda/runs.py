@@ -1,0 +1,332 @@
+"""Saved runs: ``dda.load_run(path)`` reads a run folder (the format of ``dda/run_output.h``,
+written by ``examples/biaxial_sand`` and ``python -m dda.biaxial``) in pure Python:
+
+    history.csv                 one row per step -> Run.history, a dict of numpy arrays
+    summary.json                figures of the run -> Run.summary (dict; None when absent)
+    frames/frame_NNNNNN.json    periodic snapshots -> Run.frames (step numbers), Run.frame(i)
+
+Frames are read when first asked for (and kept). ``Run.frame(i)`` gives a ``FrameData`` with
+numpy arrays; ``Run.snapshot(i)`` the analysis ``Snapshot`` of it.
+
+History columns keep the file's names, units in the name: step, segment, sigma1_Pa,
+sigma3_Pa, q_Pa, eps1, eps3, eps_v, width_m, height_m, porosity, contacts, open, sliding,
+locked, open_close_iterations, attempts, converged, max_penetration_m, penalty, step_seconds.
+"""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from . import _core
+
+#: history.csv column -> BiaxialSample field (the names differ only by the unit suffix).
+CSV_TO_FIELD = {
+    "step": "step",
+    "segment": "segment",
+    "sigma1_Pa": "sigma1",
+    "sigma3_Pa": "sigma3",
+    "q_Pa": "q",
+    "eps1": "eps1",
+    "eps3": "eps3",
+    "eps_v": "eps_v",
+    "width_m": "width",
+    "height_m": "height",
+    "porosity": "porosity",
+    "contacts": "contacts",
+    "open": "open",
+    "sliding": "sliding",
+    "locked": "locked",
+    "open_close_iterations": "open_close_iterations",
+    "attempts": "attempts",
+    "converged": "converged",
+    "max_penetration_m": "max_penetration",
+    "penalty": "penalty",
+    "step_seconds": "step_seconds",
+}
+FIELD_TO_CSV = {v: k for k, v in CSV_TO_FIELD.items()}
+_INT_COLUMNS = {"step", "segment", "contacts", "open", "sliding", "locked", "open_close_iterations", "attempts"}
+_FRAME_NAME = re.compile(r"^frame_(\d+)\.json$")
+
+
+def history_columns(history: Any) -> dict[str, np.ndarray]:
+    """The history as a dict of arrays with the history.csv names (q_Pa, eps1, ...), from a
+    ``Run``, a ``BiaxialTest``, ``BiaxialTest.history`` (structured array) or a dict with either
+    the csv names or the BiaxialSample field names."""
+    if isinstance(history, Run):
+        return history.history
+    if isinstance(history, _core.BiaxialTest):
+        history = history.history
+    if isinstance(history, np.ndarray):
+        if history.dtype.names is None:
+            raise ValueError("history: expected a structured array (BiaxialTest.history)")
+        return {FIELD_TO_CSV.get(n, n): np.asarray(history[n]) for n in history.dtype.names}
+    if isinstance(history, Mapping):
+        out = {FIELD_TO_CSV.get(k, k): np.asarray(v) for k, v in history.items()}
+        missing = [c for c in ("segment", "q_Pa", "eps1", "eps_v") if c not in out]
+        if missing:
+            raise ValueError(f"history: missing column(s) {', '.join(missing)}")
+        return out
+    raise TypeError(f"history: expected a Run, BiaxialTest, structured array or dict, got {type(history).__name__}")
+
+
+def history_to_samples(history: Any) -> np.ndarray:
+    """The history as a structured array of ``BiaxialSample.dtype`` (as ``BiaxialTest.history``),
+    e.g. for ``dda.summarize`` on a saved run. Columns absent from the input are zero."""
+    cols = history_columns(history)
+    n = len(next(iter(cols.values()))) if cols else 0
+    out = np.zeros(n, dtype=_core.BiaxialSample.dtype)
+    for csv, field in CSV_TO_FIELD.items():
+        if csv in cols:
+            if len(cols[csv]) != n:
+                raise ValueError(f"history: column {csv} has {len(cols[csv])} rows, expected {n}")
+            out[field] = cols[csv]
+    return out
+
+
+def read_history(path: str | Path) -> dict[str, np.ndarray]:
+    """history.csv as a dict of numpy arrays by column name; integer columns as int64 and
+    ``converged`` as bool. FileNotFoundError / ValueError naming the file and row."""
+    path = Path(path)
+    with path.open() as f:
+        header = f.readline().strip()
+        if not header:
+            raise ValueError(f"{path}: empty (no header line)")
+        names = header.split(",")
+        rows = []
+        for lineno, line in enumerate(f, start=2):
+            line = line.strip()
+            if not line:
+                continue
+            cells = line.split(",")
+            if len(cells) != len(names):
+                raise ValueError(f"{path}: row {lineno} has {len(cells)} cells, the header {len(names)}")
+            try:
+                rows.append([float(c) for c in cells])
+            except ValueError:
+                raise ValueError(f"{path}: row {lineno}: not a number") from None
+    data = np.array(rows, dtype=float).reshape(len(rows), len(names))
+    out: dict[str, np.ndarray] = {}
+    for k, name in enumerate(names):
+        col = data[:, k]
+        if name in _INT_COLUMNS:
+            out[name] = col.astype(np.int64)
+        elif name == "converged":
+            out[name] = col != 0
+        else:
+            out[name] = col.copy()
+    return out
+
+
+def _array(obj: Mapping[str, Any], key: str, where: str, dtype: Any = float) -> np.ndarray:
+    if key not in obj or not isinstance(obj[key], list):
+        raise ValueError(f"{where}: missing array \"{key}\"")
+    try:
+        return np.asarray(obj[key], dtype=dtype)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: array \"{key}\" is not numeric") from None
+
+
+class FrameData:
+    """One frame of a run as numpy arrays (SI units; rotations in rad).
+
+    step, eps1, q (Pa), sigma1, sigma3 (Pa); box (4,) = xmin, xmax, ymin, ymax of the plates'
+    inner faces (m); vertex_begin (N+1,) int32; xy (V, 2) (m); centroid (N, 2) (m); rotation
+    (N,) cumulative (rad); stress (N, 3) sigma_x, sigma_y, tau_xy (Pa, tension +); contacts: dict
+    of a, b (particle; plates -1 bottom, -2 top, -3 left, -4 right), state (0 open, 1 sliding,
+    2 locked), normal_force, shear_force (N/m), point, normal (M, 2).
+    """
+
+    def __init__(self, data: Mapping[str, Any], path: str | Path = "<frame>") -> None:
+        where = str(path)
+        self.path = Path(path)
+        for key in ("step", "eps1", "q", "box", "particles", "contacts"):
+            if key not in data:
+                raise ValueError(f"{where}: missing field \"{key}\"")
+        self.step = int(data["step"])
+        self.eps1 = float(data["eps1"])
+        self.q = float(data["q"])
+        self.sigma1 = float(data.get("sigma1", 0.0))
+        self.sigma3 = float(data.get("sigma3", 0.0))
+        self.box = np.asarray(data["box"], dtype=float)
+        if self.box.shape != (4,):
+            raise ValueError(f"{where}: \"box\" must have 4 numbers")
+        p, c = data["particles"], data["contacts"]
+        if not isinstance(p, Mapping) or not isinstance(c, Mapping):
+            raise ValueError(f"{where}: \"particles\" and \"contacts\" must be objects")
+        wp, wc = f"{where}: particles", f"{where}: contacts"
+        self.vertex_begin = _array(p, "vertex_begin", wp, np.int32)
+        self.xy = _array(p, "xy", wp).reshape(-1, 2)
+        self.centroid = _array(p, "centroid", wp).reshape(-1, 2)
+        self.rotation = _array(p, "rotation", wp)
+        self.stress = _array(p, "stress", wp).reshape(-1, 3)
+        n = len(self.vertex_begin) - 1
+        if n < 0 or len(self.centroid) != n or len(self.rotation) != n or len(self.stress) != n:
+            raise ValueError(f"{wp}: arrays of different lengths ({n} particles by vertex_begin)")
+        self.contacts = {
+            "a": _array(c, "a", wc, np.int32),
+            "b": _array(c, "b", wc, np.int32),
+            "state": _array(c, "state", wc, np.int32),
+            "normal_force": _array(c, "normal_force", wc),
+            "shear_force": _array(c, "shear_force", wc),
+            "point": _array(c, "point", wc).reshape(-1, 2),
+            "normal": _array(c, "normal", wc).reshape(-1, 2),
+        }
+        m = len(self.contacts["a"])
+        if any(len(v) != m for v in self.contacts.values()):
+            raise ValueError(f"{wc}: arrays of different lengths")
+        self._snapshot: Any = None
+
+    @property
+    def particle_count(self) -> int:
+        return len(self.vertex_begin) - 1
+
+    @property
+    def width(self) -> float:
+        return float(self.box[1] - self.box[0])
+
+    @property
+    def height(self) -> float:
+        return float(self.box[3] - self.box[2])
+
+    def polygons(self) -> list[np.ndarray]:
+        """The particles as a list of (V_i, 2) vertex arrays (views of xy)."""
+        vb = self.vertex_begin
+        return [self.xy[vb[i]:vb[i + 1]] for i in range(self.particle_count)]
+
+    def snapshot(self) -> Any:
+        """The analysis Snapshot of this frame (built once; validated: ValueError if not valid)."""
+        if self._snapshot is None:
+            from .analysis import Snapshot
+
+            self._snapshot = Snapshot(self.xy, self.vertex_begin, self.centroid, self.rotation, self.box,
+                                      self.contacts)
+        return self._snapshot
+
+    def __repr__(self) -> str:
+        return (f"FrameData(step={self.step}, eps1={self.eps1:.5g}, q={self.q:.6g}, "
+                f"<{self.particle_count} particles, {len(self.contacts['a'])} contacts>)")
+
+
+def read_frame(path: str | Path) -> FrameData:
+    """Reads one frame file; ValueError naming the file and the field that is wrong."""
+    path = Path(path)
+    try:
+        with path.open() as f:
+            data = json.load(f)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path}: not valid JSON: {e}") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a JSON object")
+    return FrameData(data, path)
+
+
+class Run:
+    """A saved run folder: ``history`` (dict of numpy arrays), ``summary`` (dict or None),
+    ``frames`` (step numbers, ascending), ``frame(i)`` / ``snapshot(i)`` by index into frames."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        if not self.path.is_dir():
+            raise FileNotFoundError(f"run folder {self.path} does not exist")
+        hist = self.path / "history.csv"
+        if not hist.is_file():
+            raise FileNotFoundError(f"{self.path}: no history.csv (not a run folder)")
+        self.history: dict[str, np.ndarray] = read_history(hist)
+        summary = self.path / "summary.json"
+        self.summary: dict[str, Any] | None = json.loads(summary.read_text()) if summary.is_file() else None
+        self._frame_paths: list[Path] = []
+        frames_dir = self.path / "frames"
+        if frames_dir.is_dir():
+            found = []
+            for p in frames_dir.iterdir():
+                m = _FRAME_NAME.match(p.name)
+                if m:
+                    found.append((int(m.group(1)), p))
+            found.sort()
+            self._frame_paths = [p for _, p in found]
+            self.frames: list[int] = [s for s, _ in found]
+        else:
+            self.frames = []
+        self._cache: dict[int, FrameData] = {}
+
+    def __len__(self) -> int:
+        return len(self.history.get("step", ()))
+
+    def _index(self, i: int) -> int:
+        n = len(self.frames)
+        if not -n <= i < n:
+            raise IndexError(f"frame index {i} out of range: the run has {n} frames")
+        return i % n
+
+    def frame(self, i: int) -> FrameData:
+        """The i-th frame (index into ``frames``; negative counts from the end), read once."""
+        k = self._index(i)
+        if k not in self._cache:
+            self._cache[k] = read_frame(self._frame_paths[k])
+        return self._cache[k]
+
+    def snapshot(self, i: int) -> Any:
+        """The analysis Snapshot of the i-th frame."""
+        return self.frame(i).snapshot()
+
+    def nearest_frame(self, step: int) -> int:
+        """Index of the frame whose step is closest to ``step`` (the first of a tie)."""
+        if not self.frames:
+            raise IndexError(f"{self.path}: the run has no frames")
+        d = [abs(s - step) for s in self.frames]
+        return int(np.argmin(d))
+
+    def shear_start(self) -> int:
+        """Row of the first shear sample (segment >= 0); ValueError if there is none."""
+        seg = self.history["segment"]
+        rows = np.nonzero(seg >= 0)[0]
+        if len(rows) == 0:
+            raise ValueError(f"{self.path}: the history has no shear part")
+        return int(rows[0])
+
+    def peak_row(self) -> int:
+        """Row of the largest q of the shear part."""
+        first = self.shear_start()
+        q = self.history["q_Pa"]
+        return first + int(np.argmax(q[first:]))
+
+    def key_frames(self) -> dict[str, int]:
+        """Frame indices after consolidation, at the peak and at residual, chosen as
+        examples/analyze_run does: the frames nearest the last consolidation step and the peak
+        step, and the last frame."""
+        step = self.history["step"]
+        first = self.shear_start()
+        return {
+            "consolidated": self.nearest_frame(int(step[first]) - 1),
+            "peak": self.nearest_frame(int(step[self.peak_row()])),
+            "residual": len(self.frames) - 1 if self.frames else self.nearest_frame(0),
+        }
+
+    def samples(self) -> np.ndarray:
+        """The history as a structured array of BiaxialSample.dtype."""
+        return history_to_samples(self.history)
+
+    def summarize(self, sigma3: float | None = None) -> Any:
+        """dda.summarize of the history (BiaxialSummary); sigma3 (Pa) defaults to the mean
+        lateral stress of the shear part. The elastic strain to peak comes from summary.json."""
+        if sigma3 is None:
+            first = self.shear_start()
+            sigma3 = float(np.mean(self.history["sigma3_Pa"][first:]))
+        elastic = 0.0
+        if self.summary and "elastic_axial_strain_to_peak" in self.summary:
+            elastic = float(self.summary["elastic_axial_strain_to_peak"])
+        return _core.summarize(self.samples(), sigma3, elastic)
+
+    def __repr__(self) -> str:
+        return f"Run('{self.path}', <{len(self)} steps, {len(self.frames)} frames>)"
+
+
+def load_run(path: str | Path) -> Run:
+    """Reads a run folder (history.csv, summary.json, frames/ lazily). FileNotFoundError when
+    the folder or its history.csv is missing."""
+    return Run(path)
+

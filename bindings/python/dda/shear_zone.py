@@ -1,0 +1,203 @@
+"""``python -m dda.shear_zone RUN``: the shear band of a saved biaxial run over strain windows.
+
+    python -m dda.shear_zone RUN [--window K] [--bands 1|2] [--rotation-weight W]
+                                 [--threshold otsu|fraction|quantile] [--threshold-parameter P]
+                                 [--out DIR]
+
+Each window is a pair of frames of the shear part, K frames apart (consecutive windows do not
+overlap). Over a window the local strain of every particle (best-fit displacement gradient
+over its Delaunay neighbours) and its rotation give the indicator f = eps_d + W |d theta -
+median|; the band is detected as examples/analyze_run does (Otsu threshold, Hough strip,
+slice line fit) on the window's final positions. For each window: the band's inclination to
+the horizontal, its thickness, the angle's standard error, elongation and contrast.
+
+Writes into DIR (default RUN/shear_zone): ``bands.csv``, ``shear_band_evolution.png`` (angle
+and thickness against axial strain, with 45 + phi/2, 45 + psi/2, Arthur's and the paper's
+52 deg), ``window_strongest.png`` and ``window_strongest_strain.png`` (the window with the
+clearest band: configuration and local strain with the band), and ``report.md``.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from .runs import Run, load_run
+
+RULES = {"otsu": "otsu", "fraction": "fraction_of_max", "quantile": "quantile"}
+
+
+def windows(run: Run, window: int = 1) -> list[tuple[int, int]]:
+    """Frame index pairs (before, after), `window` frames apart, over the shear part: from the
+    frame nearest the end of consolidation to the last frame."""
+    if window < 1:
+        raise ValueError(f"window must be at least 1 frame, got {window}")
+    start = run.key_frames()["consolidated"]
+    idx = list(range(start, len(run.frames)))
+    pairs = [(idx[k], idx[k + window]) for k in range(0, len(idx) - window, window)]
+    if not pairs:
+        raise ValueError(f"{run.path}: fewer than {window + 1} frames in the shear part: no strain window")
+    return pairs
+
+
+def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight: float = 0.0,
+                      threshold: str = "otsu", threshold_parameter: float = 0.5) -> list[dict[str, Any]]:
+    """One row per window: steps, eps1 at both ends and in the middle, q at the end, loading or
+    unloading, and the strongest band (NaN when none is found)."""
+    from . import analysis as an
+
+    if threshold not in RULES:
+        raise ValueError(f"threshold must be one of {', '.join(RULES)}, got {threshold!r}")
+    opts = an.ShearBandOptions(bands=bands, threshold_rule=getattr(an.ThresholdRule, RULES[threshold]),
+                               threshold_parameter=threshold_parameter)
+    rows = []
+    for i, j in windows(run, window):
+        fb, fa = run.frame(i), run.frame(j)
+        before, after = fb.snapshot(), fa.snapshot()
+        ls = an.local_strain(before, after)
+        field = an.band_indicator(ls, an.rotation_increments(before, after), rotation_weight)
+        row: dict[str, Any] = {"before": i, "after": j, "step_before": fb.step, "step_after": fa.step,
+                               "eps1_before": fb.eps1, "eps1_after": fa.eps1, "eps1_mid": 0.5 * (fb.eps1 + fa.eps1),
+                               "q_after_Pa": fa.q, "direction": "loading" if fa.eps1 >= fb.eps1 else "unloading",
+                               "mean_deviatoric": float(np.nanmean(ls.deviatoric)) if np.isfinite(ls.deviatoric).any()
+                               else float("nan")}
+        res = an.detect_shear_bands(after.centroid, field, opts) if np.isfinite(field).any() else None
+        if res is not None and res.bands:
+            b = res.bands[0]
+            row.update(angle_deg=math.degrees(b.angle),
+                       inclination_deg=math.degrees(an.inclination_to_minor_axis(b.angle)),
+                       std_error_deg=math.degrees(b.angle_std_error), thickness_m=b.thickness,
+                       elongation=b.elongation, contrast=b.contrast, members=len(b.members), bands_found=len(res.bands),
+                       result=res)
+        else:
+            row.update(angle_deg=float("nan"), inclination_deg=float("nan"), std_error_deg=float("nan"),
+                       thickness_m=float("nan"), elongation=float("nan"), contrast=float("nan"), members=0,
+                       bands_found=0, result=res)
+        rows.append(row)
+    return rows
+
+
+CSV_COLUMNS = ["step_before", "step_after", "eps1_before", "eps1_after", "eps1_mid", "q_after_Pa", "direction",
+               "mean_deviatoric", "bands_found", "angle_deg", "inclination_deg", "std_error_deg", "thickness_m",
+               "elongation", "contrast", "members"]
+
+
+def write_csv(rows: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    path = Path(path)
+    lines = [",".join(CSV_COLUMNS)]
+    for r in rows:
+        lines.append(",".join(str(r[c]) if isinstance(r[c], str) else f"{r[c]:.9g}" for c in CSV_COLUMNS))
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def strongest(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
+    """The loading window whose band is the clearest (largest contrast x elongation)."""
+    cand = [r for r in rows if r["bands_found"] and r["direction"] == "loading" and math.isfinite(r["contrast"])]
+    if not cand:
+        cand = [r for r in rows if r["bands_found"] and math.isfinite(r["contrast"])]
+    return max(cand, key=lambda r: r["contrast"] * r["elongation"]) if cand else None
+
+
+def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 1, bands: int = 1,
+            rotation_weight: float = 0.0, threshold: str = "otsu", threshold_parameter: float = 0.5) -> dict[str, Any]:
+    """Runs the window analysis and writes bands.csv, the figures and report.md; returns
+    {"rows", "report", "figures", "theory_deg", "phi_deg", "psi_deg"}."""
+    import matplotlib.pyplot as plt
+
+    from . import analysis as an
+    from . import plot
+    from .biaxial import peak_angles
+
+    if not isinstance(run, Run):
+        run = load_run(run)
+    out = Path(out) if out is not None else run.path / "shear_zone"
+    out.mkdir(parents=True, exist_ok=True)
+    rows = band_over_windows(run, window, bands, rotation_weight, threshold, threshold_parameter)
+    angles = peak_angles(run)
+    th = an.band_theory_angles(math.radians(angles["phi_deg"]), math.radians(angles["psi_deg"]))
+    theory = {"45 + phi/2": math.degrees(th.mohr_coulomb), "45 + psi/2": math.degrees(th.roscoe),
+              "Arthur": math.degrees(th.arthur)}
+    write_csv(rows, out / "bands.csv")
+    figures = []
+    fig = plot.shear_band_evolution([r["eps1_mid"] for r in rows], [r["inclination_deg"] for r in rows],
+                                    [r["thickness_m"] for r in rows], std_error_deg=[r["std_error_deg"] for r in rows],
+                                    theory_deg=theory, title=f"Shear band over windows of {window} frame(s): {run.path.name}")
+    fig.savefig(out / "shear_band_evolution.png", dpi=plot.DPI)
+    plt.close(fig)
+    figures.append(("shear_band_evolution.png", "Band inclination to the horizontal (error bars: standard error of "
+                    "the fit) and thickness against the axial strain at the middle of each window."))
+    best = strongest(rows)
+    if best is not None:
+        before, after = run.snapshot(best["before"]), run.snapshot(best["after"])
+        w = f"steps {best['step_before']}-{best['step_after']}"
+        fig = plot.configuration(after, before, band=best["result"], title=f"clearest band: window {w}")
+        fig.savefig(out / "window_strongest.png", dpi=plot.DPI)
+        plt.close(fig)
+        fig = plot.local_strain_field(before, after, "deviatoric", band=best["result"], title=f"deviatoric strain, {w}")
+        fig.savefig(out / "window_strongest_strain.png", dpi=plot.DPI)
+        plt.close(fig)
+        figures += [("window_strongest.png", f"The window with the clearest band ({w}): rotation over the window, "
+                     "contact forces and the band."),
+                    ("window_strongest_strain.png", f"Local deviatoric strain over {w}, with the band.")]
+    L = [f"# Shear zone of {run.path.name}", "",
+         f"{len(rows)} windows of {window} frame(s); indicator eps_d + {rotation_weight:g} |d theta|, threshold "
+         f"{threshold}; peak friction angle {angles['phi_deg']:.2f} deg, dilatancy angle after the peak "
+         f"{angles['psi_deg']:.2f} deg.", "",
+         "Theories: " + ", ".join(f"{k} = {v:.1f} deg" for k, v in theory.items()) + "; paper: one band at about 52 deg.", ""]
+    found = [r for r in rows if r["bands_found"]]
+    if found:
+        inc = np.array([r["inclination_deg"] for r in found if r["direction"] == "loading"] or
+                       [r["inclination_deg"] for r in found])
+        L += [f"Band found in {len(found)} of {len(rows)} windows; inclination over the loading windows: mean "
+              f"{inc.mean():.1f} deg, median {np.median(inc):.1f} deg, range {inc.min():.1f}-{inc.max():.1f} deg.", ""]
+    L += ["| steps | eps1 (%) | q (kPa) | direction | inclination (deg) | std error (deg) | thickness (mm) | "
+          "elongation | contrast |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        def f(x: float, fmt: str) -> str:
+            return "-" if not math.isfinite(x) else format(x, fmt)
+        L.append(f"| {r['step_before']}-{r['step_after']} | {100 * r['eps1_before']:.2f}-{100 * r['eps1_after']:.2f} | "
+                 f"{r['q_after_Pa'] / 1e3:.0f} | {r['direction']} | {f(r['inclination_deg'], '.1f')} | "
+                 f"{f(r['std_error_deg'], '.1f')} | {f(1e3 * r['thickness_m'], '.1f')} | {f(r['elongation'], '.2f')} | "
+                 f"{f(r['contrast'], '.2f')} |")
+    L += ["", "## Figures", ""]
+    for name, caption in figures:
+        L += [f"![{name}]({name})", "", caption, ""]
+    report = out / "report.md"
+    report.write_text("\n".join(L))
+    return {"rows": rows, "report": report, "figures": figures, "theory_deg": theory, **angles}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m dda.shear_zone",
+                                description="Shear band of a saved biaxial run over strain windows (pairs of frames).")
+    p.add_argument("run", help="run folder (history.csv, frames/) written by biaxial_sand or python -m dda.biaxial")
+    p.add_argument("--window", type=int, default=1, help="frames per window (default 1: consecutive frames)")
+    p.add_argument("--bands", type=int, default=1, choices=(1, 2), help="1 band, or 2 for a conjugate pair")
+    p.add_argument("--rotation-weight", type=float, default=0.0,
+                   help="weight of |rotation increment| (rad) in the indicator (default 0: strain only)")
+    p.add_argument("--threshold", default="otsu", choices=sorted(RULES), help="threshold rule")
+    p.add_argument("--threshold-parameter", type=float, default=0.5, help="for fraction / quantile")
+    p.add_argument("--out", help="output folder (default RUN/shear_zone)")
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        res = analyse(args.run, args.out, args.window, args.bands, args.rotation_weight, args.threshold,
+                      args.threshold_parameter)
+    except (ValueError, OSError, IndexError) as e:
+        sys.stderr.write(f"dda.shear_zone: {e}\n")
+        return 1
+    found = sum(1 for r in res["rows"] if r["bands_found"])
+    print(f"{len(res['rows'])} windows, a band in {found}; written {res['report']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

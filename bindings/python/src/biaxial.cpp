@@ -1,0 +1,505 @@
+// dda._core: the biaxial test (dda/biaxial.h, dda/specimen.h) and the run folder writers
+// (dda/run_output.h). SpecimenLayout, Specimen, paper_specimen, layout_filling,
+// ProtocolSegment (+ default / parse / load), BiaxialConfig, BiaxialSample (also a numpy
+// structured dtype: BiaxialTest.history is an array of it), BiaxialTest, BiaxialLoop,
+// BiaxialSummary, summarize, mean_particle_axial_strain, biaxial_scene, history_csv_*,
+// frame_json, write_file_atomic. SI units; angles in degrees where a name ends in _deg.
+#include <Python.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "bindings.h"
+#include "dda/biaxial.h"
+#include "dda/run_output.h"
+#include "dda/specimen.h"
+
+using namespace dda_py;
+
+namespace {
+
+using namespace dda;
+
+template <class T, class Cls>
+void add_copy(Cls& c) {
+  c.def("__copy__", [](const T& x) { return T(x); });
+  c.def("__deepcopy__", [](const T& x, const py::dict&) { return T(x); }, py::arg("memo"));
+}
+
+// Sets attributes from keyword arguments (TypeError on an unknown name).
+template <class T>
+T from_kwargs(T value, const py::kwargs& kw, const char* type_name) {
+  py::object obj = py::cast(std::move(value));
+  for (auto item : kw) {
+    const std::string key = py::str(item.first);
+    if (key.rfind("_", 0) == 0 || !py::hasattr(obj, key.c_str()))
+      throw py::type_error(std::string(type_name) + "() got an unexpected keyword argument '" + key + "'");
+    obj.attr(key.c_str()) = item.second;
+  }
+  return obj.cast<T>();
+}
+
+ProtocolSegment make_segment(ProtocolSegment::Kind kind, double target) {
+  // The same checks as parse_protocol, at the boundary.
+  if (kind == ProtocolSegment::Kind::Load && !(target > 0 && target < 1))
+    throw py::value_error("ProtocolSegment: load target is an axial strain in (0, 1), got " + std::to_string(target));
+  if (!std::isfinite(target)) throw py::value_error("ProtocolSegment: target must be finite");
+  return ProtocolSegment{kind, target};
+}
+
+std::string segment_repr(const ProtocolSegment& s) {
+  std::ostringstream o;
+  o << "ProtocolSegment(" << (s.kind == ProtocolSegment::Kind::Load ? "load_to_strain=" : "unload_to_deviator=")
+    << s.target << ")";
+  return o.str();
+}
+
+std::vector<ProtocolSegment> to_protocol(const py::handle& obj) {
+  if (py::isinstance<py::str>(obj) || !py::isinstance<py::sequence>(obj))
+    throw py::type_error("protocol must be a sequence of ProtocolSegment");
+  std::vector<ProtocolSegment> out;
+  size_t k = 0;
+  for (auto item : obj) {
+    if (!py::isinstance<ProtocolSegment>(item))
+      throw py::type_error("protocol[" + std::to_string(k) + "] is not a ProtocolSegment");
+    out.push_back(item.cast<ProtocolSegment>());
+    ++k;
+  }
+  if (out.empty()) throw py::value_error("protocol must have at least one segment");
+  return out;
+}
+
+// A per-step observer that calls a Python callable (or nothing) and lets Ctrl-C through.
+BiaxialTest::Observer make_observer(const py::object& fn) {
+  if (!fn.is_none() && !PyCallable_Check(fn.ptr()))
+    throw py::type_error("observer must be callable as observer(sample) or None");
+  return [fn](const BiaxialSample& s) {
+    if (!fn.is_none()) fn(s);
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  };
+}
+
+py::array history_array(const std::vector<BiaxialSample>& h) {
+  return py::array_t<BiaxialSample>(static_cast<py::ssize_t>(h.size()), h.data());
+}
+
+// A history from a structured array of BiaxialSample.dtype or a sequence of BiaxialSample.
+std::vector<BiaxialSample> to_history(const py::handle& obj) {
+  if (py::isinstance<py::array>(obj)) {
+    py::array a = py::reinterpret_borrow<py::array>(obj);
+    if (!a.dtype().equal(py::dtype::of<BiaxialSample>()))
+      throw py::value_error("history: a numpy array must have dtype BiaxialSample.dtype (as BiaxialTest.history); "
+                            "dda.history_to_samples converts a dict of columns");
+    if (a.ndim() != 1) throw py::value_error("history: expected a 1-D array of samples");
+    auto c = py::array_t<BiaxialSample, py::array::c_style | py::array::forcecast>::ensure(a);
+    return std::vector<BiaxialSample>(c.data(), c.data() + c.size());
+  }
+  if (py::isinstance<py::str>(obj) || !py::isinstance<py::sequence>(obj))
+    throw py::type_error("history must be a structured array of BiaxialSample.dtype or a sequence of BiaxialSample");
+  std::vector<BiaxialSample> out;
+  size_t k = 0;
+  for (auto item : obj) {
+    if (!py::isinstance<BiaxialSample>(item))
+      throw py::type_error("history[" + std::to_string(k) + "] is not a BiaxialSample");
+    out.push_back(item.cast<BiaxialSample>());
+    ++k;
+  }
+  return out;
+}
+
+std::string sample_repr(const BiaxialSample& s) {
+  std::ostringstream o;
+  o << "BiaxialSample(step=" << s.step << ", segment=" << s.segment << ", sigma1=" << s.sigma1
+    << ", sigma3=" << s.sigma3 << ", q=" << s.q << ", eps1=" << s.eps1 << ", eps_v=" << s.eps_v
+    << ", porosity=" << s.porosity << ", contacts=" << s.contacts << ")";
+  return o.str();
+}
+
+}  // namespace
+
+namespace dda_py {
+
+void init_biaxial(py::module_& m) {
+  // The history as a numpy structured array: one record per step, the fields of BiaxialSample.
+  PYBIND11_NUMPY_DTYPE(BiaxialSample, step, segment, sigma1, sigma3, q, eps1, eps3, eps_v, width, height, porosity,
+                       contacts, open, sliding, locked, open_close_iterations, attempts, converged, max_penetration,
+                       penalty, step_seconds);
+
+  // Specimen ------------------------------------------------------------------------------
+  py::class_<SpecimenLayout> layout(
+      m, "SpecimenLayout",
+      "The paper's layout: a triangular stack of regular polygons, rows alternately of `long_row`\n"
+      "and `long_row - 1` particles, centre spacing = circumscribed diameter d along a row and\n"
+      "between rows at 60 deg (row pitch d sin 60). SpecimenLayout(**fields).");
+  layout.def(py::init([](const py::kwargs& kw) { return from_kwargs(SpecimenLayout{}, kw, "SpecimenLayout"); }))
+      .def_readwrite("diameter", &SpecimenLayout::diameter, "d (m), circumscribed diameter. Default 0.02")
+      .def_readwrite("order", &SpecimenLayout::order, "polygon order n (vertices per particle). Default 11")
+      .def_readwrite("rows", &SpecimenLayout::rows, "number of rows. Default 11")
+      .def_readwrite("long_row", &SpecimenLayout::long_row,
+                     "particles in the bottom row (the next has one fewer). Default 5")
+      .def_readwrite("first_vertex_deg", &SpecimenLayout::first_vertex_deg,
+                     "direction of the first vertex from the centroid (deg). Default 90 (straight up)")
+      .def("__repr__", [](const SpecimenLayout& l) {
+        std::ostringstream o;
+        o << "SpecimenLayout(diameter=" << l.diameter << ", order=" << l.order << ", rows=" << l.rows
+          << ", long_row=" << l.long_row << ", first_vertex_deg=" << l.first_vertex_deg << ")";
+        return o.str();
+      });
+  add_copy<SpecimenLayout>(layout);
+
+  py::class_<Specimen>(m, "Specimen",
+                       "Particles of a specimen (copies) and its box. Specimen(particles, width, height): a list of\n"
+                       "(V_i, 2) counter-clockwise vertex arrays (m) inside [0, width] x [0, height] (m), e.g. for\n"
+                       "BiaxialConfig.specimen.")
+      .def(py::init([](const py::sequence& particles, double width, double height) {
+             if (!(width > 0) || !(height > 0) || !std::isfinite(width) || !std::isfinite(height))
+               throw py::value_error("Specimen: width and height must be positive and finite");
+             Specimen s;
+             size_t k = 0;
+             for (auto p : particles) {
+               s.particles.push_back(to_vertices(p, ("Specimen particle " + std::to_string(k++)).c_str()));
+               if (s.particles.back().size() < 3)
+                 throw py::value_error("Specimen particle " + std::to_string(k - 1) + " has fewer than 3 vertices");
+             }
+             s.width = width;
+             s.height = height;
+             return s;
+           }),
+           py::arg("particles"), py::arg("width"), py::arg("height"))
+      .def_property_readonly(
+          "particles",
+          [](const Specimen& s) {
+            py::list l;
+            for (const auto& p : s.particles) l.append(from_vertices(p));
+            return l;
+          },
+          "list of (V_i, 2) counter-clockwise vertex arrays (m), copies")
+      .def_readonly("width", &Specimen::width, "bounding box width of the circumscribed circles (m)")
+      .def_readonly("height", &Specimen::height, "bounding box height (m)")
+      .def("count", &Specimen::count, "number of particles")
+      .def("__len__", &Specimen::count)
+      .def("__repr__", [](const Specimen& s) {
+        std::ostringstream o;
+        o << "Specimen(<" << s.count() << " particles>, width=" << s.width << ", height=" << s.height << ")";
+        return o.str();
+      });
+
+  py::class_<RandomSpecimenSpec> rs(
+      m, "RandomSpecimenSpec",
+      "A random polydisperse specimen, stage 1: random sequential addition of the particles'\n"
+      "circumscribed circles (largest first) into a box of the given width, its height set so the\n"
+      "circles cover loose_coverage of it. Deterministic for a seed. RandomSpecimenSpec(**fields).");
+  rs.def(py::init([](const py::kwargs& kw) { return from_kwargs(RandomSpecimenSpec{}, kw, "RandomSpecimenSpec"); }))
+      .def_readwrite("count", &RandomSpecimenSpec::count, "number of particles. Default 200")
+      .def_readwrite("width", &RandomSpecimenSpec::width, "box width (m). Default 0.1")
+      .def_readwrite("d_min", &RandomSpecimenSpec::d_min, "smallest circumscribed diameter (m). Default 0.01")
+      .def_readwrite("d_max", &RandomSpecimenSpec::d_max, "largest circumscribed diameter (m). Default 0.03")
+      .def_readwrite("log_uniform", &RandomSpecimenSpec::log_uniform,
+                     "diameters uniform in log d instead of uniform by number. Default False")
+      .def_readwrite("order", &RandomSpecimenSpec::order, "vertices per particle; 0: random in [order_min, order_max]")
+      .def_readwrite("order_min", &RandomSpecimenSpec::order_min, "Default 8")
+      .def_readwrite("order_max", &RandomSpecimenSpec::order_max, "Default 16")
+      .def_readwrite("random_orientation", &RandomSpecimenSpec::random_orientation,
+                     "first vertex direction uniform in [0, 2 pi). Default True")
+      .def_readwrite("loose_coverage", &RandomSpecimenSpec::loose_coverage,
+                     "circle area / box area of the loose packing (-), in (0, 0.55). Default 0.45")
+      .def_readwrite("seed", &RandomSpecimenSpec::seed, "seed of the SplitMix64 generator. Default 1")
+      .def_readwrite("attempts_per_particle", &RandomSpecimenSpec::attempts_per_particle, "Default 20000");
+  add_copy<RandomSpecimenSpec>(rs);
+  m.def("random_specimen", &random_specimen, py::arg("spec") = RandomSpecimenSpec{},
+        "The loose random specimen of a RandomSpecimenSpec (no two circles overlap). ValueError for a\n"
+        "spec out of range or a particle that cannot be placed.");
+
+  m.def("paper_specimen", &paper_specimen, py::arg("layout") = SpecimenLayout{},
+        "The paper's layout with the lower-left corner of the circles' bounding box at the origin:\n"
+        "width = long_row d, height = d + (rows - 1) d sin 60 (m). ValueError for a bad layout.");
+  m.def(
+      "layout_filling",
+      [](double width, double height, double diameter, int order) {
+        const std::pair<const char*, double> values[] = {{"width", width}, {"height", height}, {"diameter", diameter}};
+        for (const auto& [name, v] : values)
+          if (!(v > 0) || !std::isfinite(v))
+            throw py::value_error(std::string("layout_filling: ") + name + " must be positive and finite, got " +
+                                  std::to_string(v));
+        if (order < 3) throw py::value_error("layout_filling: order must be at least 3, got " + std::to_string(order));
+        if (width < 2 * diameter || height < diameter)
+          throw py::value_error("layout_filling: a " + std::to_string(width) + " x " + std::to_string(height) +
+                                " m box does not hold a row of two particles of d = " + std::to_string(diameter) + " m");
+        return layout_filling(width, height, diameter, order);
+      },
+      py::arg("width"), py::arg("height"), py::arg("diameter"), py::arg("order") = 11,
+      "The SpecimenLayout that fills a width x height box (m) with particles of diameter d (m):\n"
+      "long_row = floor(width / d), rows = 1 + floor((height - d) / (d sin 60)).\n"
+      "layout_filling(0.100, 0.193, 0.002) is the d = 2 mm reading (5,495 particles).");
+
+  // Protocol ------------------------------------------------------------------------------
+  py::enum_<ProtocolSegment::Kind>(m, "ProtocolKind", "Kind of a protocol segment (C++ ProtocolSegment::Kind).")
+      .value("Load", ProtocolSegment::Kind::Load, "displacement-controlled loading to an axial strain")
+      .value("Unload", ProtocolSegment::Kind::Unload, "unloading until the deviator q is down to a value (Pa)");
+
+  py::class_<ProtocolSegment> seg(m, "ProtocolSegment", "One segment of the shear protocol.");
+  seg.def(py::init(&make_segment), py::arg("kind"), py::arg("target"),
+          "kind: ProtocolKind; target: Load: axial strain to reach (-), in (0, 1); Unload: deviator q\n"
+          "to go down to (Pa). ValueError when out of range.")
+      .def_static(
+          "load_to_strain", [](double e) { return make_segment(ProtocolSegment::Kind::Load, e); },
+          py::arg("strain"), "Loading to axial strain `strain` (-), in (0, 1).")
+      .def_static(
+          "unload_to_deviator", [](double q) { return make_segment(ProtocolSegment::Kind::Unload, q); },
+          py::arg("q"), "Unloading until the deviator is down to `q` (Pa).")
+      .def_readonly("kind", &ProtocolSegment::kind, "ProtocolKind")
+      .def_readonly("target", &ProtocolSegment::target, "Load: axial strain (-); Unload: deviator q (Pa)")
+      .def("__eq__",
+           [](const ProtocolSegment& a, const ProtocolSegment& b) { return a.kind == b.kind && a.target == b.target; })
+      .def("__hash__", [](const ProtocolSegment& s) {
+        return py::hash(py::make_tuple(static_cast<int>(s.kind), s.target));
+      })
+      .def("__repr__", &segment_repr);
+  add_copy<ProtocolSegment>(seg);
+
+  m.def("default_protocol", &default_protocol,
+        "The default protocol: load to eps1 = 0.6 %, unload to q = 20 kPa, load to 4 %, unload to\n"
+        "20 kPa, load to 13 % (a loop before the peak, one after it, on into the residual state).");
+  m.def("parse_protocol", &parse_protocol, py::arg("json_text"),
+        "Parses {\"segments\": [{\"load_to_strain\": 0.006}, {\"unload_to_deviator\": 20000}, ...]}.\n"
+        "ValueError naming the segment and field that do not fit.");
+  m.def("load_protocol", &load_protocol, py::arg("path"),
+        "parse_protocol of a file; ValueError if it cannot be opened or does not fit.");
+
+  // Config --------------------------------------------------------------------------------
+  py::class_<BiaxialConfig> cfg(
+      m, "BiaxialConfig",
+      "Everything the biaxial test needs; defaults are the paper's. BiaxialConfig(**fields).\n"
+      "layout, particle and settings are edited in place (config.settings.penetration_target = ...).");
+  cfg.def(py::init([](const py::kwargs& kw) { return from_kwargs(BiaxialConfig{}, kw, "BiaxialConfig"); }))
+      .def_readwrite("layout", &BiaxialConfig::layout,
+                     "SpecimenLayout: the paper's d = 20 mm 11-gons, 11 rows of 5/4 (50 particles)")
+      .def_readwrite("particle", &BiaxialConfig::particle,
+                     "Material of the particles (and plates): E = 1000 MPa (Pa), nu = 0.25, rho = 2650 kg/m^3")
+      .def_readwrite("particle_model", &BiaxialConfig::particle_model,
+                     "BlockModel of the particles: Deformable (default, 6 unknowns) or Rigid (3)")
+      .def_readwrite("particle_friction_deg", &BiaxialConfig::particle_friction_deg,
+                     "inter-particle friction angle (deg). Default 25")
+      .def_readwrite("plate_friction_deg", &BiaxialConfig::plate_friction_deg,
+                     "particle-plate friction angle (deg). Default 2")
+      .def_readwrite("sigma3", &BiaxialConfig::sigma3, "lateral stress held by the side plates (Pa). Default 200e3")
+      .def_readwrite("consolidation_stress", &BiaxialConfig::consolidation_stress,
+                     "sigma1 = sigma3 at the end of consolidation (Pa). Default 200e3")
+      .def_readwrite("plate_thickness", &BiaxialConfig::plate_thickness, "(m). Default 0.01")
+      .def_readwrite("plate_overhang", &BiaxialConfig::plate_overhang,
+                     "plates extend this fraction of the specimen size beyond it (-). Default 0.5")
+      .def_readwrite("consolidation_tolerance", &BiaxialConfig::consolidation_tolerance,
+                     "consolidation ends when both plate stresses are within this fraction of the target (-)\n"
+                     "and the largest displacement per step is below equilibrium_displacement * w0, for\n"
+                     "equilibrium_steps consecutive steps. Default 0.01")
+      .def_readwrite("equilibrium_displacement", &BiaxialConfig::equilibrium_displacement,
+                     "largest displacement per step at equilibrium (-, times w0). Default 1e-6")
+      .def_readwrite("equilibrium_steps", &BiaxialConfig::equilibrium_steps,
+                     "consecutive calm steps that end consolidation. Default 20")
+      .def_readwrite("consolidation_max_steps", &BiaxialConfig::consolidation_max_steps,
+                     "consolidate() raises SolverError past this many steps. Default 20000")
+      .def_property(
+          "specimen", [](const BiaxialConfig& c) -> py::object { return c.specimen ? py::cast(*c.specimen) : py::none(); },
+          [](BiaxialConfig& c, const py::object& s) {
+            if (s.is_none()) c.specimen.reset();
+            else c.specimen = s.cast<Specimen>();
+          },
+          "Specimen to test instead of the paper layout (a copy; None: use `layout`). Its particles\n"
+          "must lie in [0, width] x [0, height] (m): the plates' inner faces go there")
+      .def_readwrite("consolidation_stop_porosity", &BiaxialConfig::consolidation_stop_porosity,
+                     "> 0: consolidation also ends once the box porosity is at or below this (-). Default 0")
+      .def_readwrite("strain_per_step", &BiaxialConfig::strain_per_step,
+                     "axial strain increment per step of the top plate (-), in (0, 0.01). Default 2e-5")
+      .def_property(
+          "protocol", [](const BiaxialConfig& c) { return py::tuple(py::cast(c.protocol)); },
+          [](BiaxialConfig& c, const py::object& p) { c.protocol = to_protocol(p); },
+          "tuple of ProtocolSegment (a copy: assign a list or tuple to change it). Default\n"
+          "default_protocol()")
+      .def_readwrite("settings", &BiaxialConfig::settings,
+                     "Settings of the world: BiaxialConfig.default_settings() (static mode, plane strain,\n"
+                     "pn = 100 E_max adaptive with g3 = 4e-4, g2 = 0.005, dt = 1e-3 s)")
+      .def_static("default_settings", &BiaxialConfig::default_settings,
+                  "Static mode, plane strain, pn = 100 E_max adaptive with g3 = 4e-4 (paper eq. 5-6).")
+      .def("__repr__", [](const BiaxialConfig& c) {
+        std::ostringstream o;
+        o << "BiaxialConfig(diameter=" << c.layout.diameter << ", order=" << c.layout.order
+          << ", rows=" << c.layout.rows << ", long_row=" << c.layout.long_row
+          << ", particle_friction_deg=" << c.particle_friction_deg << ", sigma3=" << c.sigma3
+          << ", strain_per_step=" << c.strain_per_step << ", protocol=<" << c.protocol.size() << " segments>)";
+        return o.str();
+      });
+  add_copy<BiaxialConfig>(cfg);
+
+  // Sample --------------------------------------------------------------------------------
+  py::class_<BiaxialSample> sample(m, "BiaxialSample",
+                                   "One row of the macro history (compression positive). BiaxialSample(**fields).");
+  sample.def(py::init([](const py::kwargs& kw) { return from_kwargs(BiaxialSample{}, kw, "BiaxialSample"); }))
+      .def_readwrite("step", &BiaxialSample::step, "step index")
+      .def_readwrite("segment", &BiaxialSample::segment, "protocol segment index; -1 during consolidation")
+      .def_readwrite("sigma1", &BiaxialSample::sigma1, "top plate contact force / width (Pa)")
+      .def_readwrite("sigma3", &BiaxialSample::sigma3, "mean side plate contact force / height (Pa)")
+      .def_readwrite("q", &BiaxialSample::q, "deviator sigma1 - sigma3 (Pa)")
+      .def_readwrite("eps1", &BiaxialSample::eps1, "axial strain (H0 - H) / H0 (-), compression positive")
+      .def_readwrite("eps3", &BiaxialSample::eps3, "lateral strain (W0 - W) / W0 (-)")
+      .def_readwrite("eps_v", &BiaxialSample::eps_v, "volume strain 1 - HW / (H0 W0) (-), dilation negative")
+      .def_readwrite("width", &BiaxialSample::width, "W between the side plates' inner faces (m)")
+      .def_readwrite("height", &BiaxialSample::height, "H between the bottom and top plates' inner faces (m)")
+      .def_readwrite("porosity", &BiaxialSample::porosity, "1 - particle area / (W H) (-)")
+      .def_readwrite("contacts", &BiaxialSample::contacts, "number of contacts")
+      .def_readwrite("open", &BiaxialSample::open, "open contacts")
+      .def_readwrite("sliding", &BiaxialSample::sliding, "sliding contacts")
+      .def_readwrite("locked", &BiaxialSample::locked, "locked contacts")
+      .def_readwrite("open_close_iterations", &BiaxialSample::open_close_iterations, "in the accepted attempt")
+      .def_readwrite("attempts", &BiaxialSample::attempts, "1 + step cuts")
+      .def_readwrite("converged", &BiaxialSample::converged, "False: open-close did not settle")
+      .def_readwrite("max_penetration", &BiaxialSample::max_penetration, "largest penetration (m)")
+      .def_readwrite("penalty", &BiaxialSample::penalty, "pn of the step (N/m per m)")
+      .def_readwrite("step_seconds", &BiaxialSample::step_seconds, "wall time of the step (s)")
+      .def_property_readonly_static(
+          "dtype", [](const py::object&) { return py::dtype::of<BiaxialSample>(); },
+          "numpy structured dtype of one record of BiaxialTest.history (the fields above)")
+      .def("__repr__", &sample_repr);
+  add_copy<BiaxialSample>(sample);
+
+  // Test ----------------------------------------------------------------------------------
+  py::class_<BiaxialTest>(
+      m, "BiaxialTest",
+      "The plane-strain biaxial test: a specimen between four rigid plates (blocks particles ..\n"
+      "particles+3: bottom, top, left, right), isotropic consolidation, then the protocol.\n"
+      "BiaxialTest(config) builds the world (ValueError names the bad parameter).")
+      .def(py::init<const BiaxialConfig&>(), py::arg("config") = BiaxialConfig{})
+      .def_property_readonly("config", [](const BiaxialTest& t) { return t.config(); }, "a copy of the BiaxialConfig")
+      .def_property_readonly(
+          "world", [](BiaxialTest& t) -> World& { return t.world(); }, py::return_value_policy::reference_internal,
+          "The test's World itself (no copy; keeps the test alive): its state views show the\n"
+          "specimen and plates. Do not step it directly: use consolidate() / run_protocol().")
+      .def_property_readonly("particles", &BiaxialTest::particles, "number of particles (blocks 0 .. particles-1)")
+      .def_property_readonly("bottom_plate", &BiaxialTest::bottom_plate, "block index of the bottom plate")
+      .def_property_readonly("top_plate", &BiaxialTest::top_plate, "block index of the top plate")
+      .def_property_readonly("left_plate", &BiaxialTest::left_plate, "block index of the left plate")
+      .def_property_readonly("right_plate", &BiaxialTest::right_plate, "block index of the right plate")
+      .def_property_readonly("width", &BiaxialTest::width, "distance between the side plates' inner faces (m)")
+      .def_property_readonly("height", &BiaxialTest::height,
+                             "distance between the bottom and top plates' inner faces (m)")
+      .def_property_readonly("sigma1", &BiaxialTest::sigma1, "top plate contact force / width (Pa)")
+      .def_property_readonly("sigma3", &BiaxialTest::sigma3, "mean of the side plates' contact forces / height (Pa)")
+      .def("sample", &BiaxialTest::sample, py::arg("report"),
+           "The BiaxialSample of the current state, with the counters of a StepReport.")
+      .def(
+          "consolidate",
+          [](BiaxialTest& t, const py::object& observer) { return t.consolidate(make_observer(observer)); },
+          py::arg("observer") = py::none(),
+          "Isotropic consolidation to config.consolidation_stress; returns the number of steps.\n"
+          "observer(sample) is called after every step with its BiaxialSample (an exception raised\n"
+          "in it, or Ctrl-C, stops the run and propagates). SolverError if equilibrium is not\n"
+          "reached within config.consolidation_max_steps.")
+      .def(
+          "run_protocol",
+          [](BiaxialTest& t, const py::object& observer) { t.run_protocol(make_observer(observer)); },
+          py::arg("observer") = py::none(),
+          "Runs config.protocol from the consolidated state (ValueError if consolidate() was not\n"
+          "called). observer(sample) after every step, as in consolidate(). SolverError when a\n"
+          "segment cannot reach its target.")
+      .def_property_readonly(
+          "history", [](const BiaxialTest& t) { return history_array(t.history()); },
+          "the macro history so far: a numpy structured array (a copy) of BiaxialSample.dtype, one\n"
+          "record per step (h['q'], h['eps1'], h[-1]); consolidation steps have segment -1")
+      .def("warnings", &BiaxialTest::warnings,
+           "protocol segments that ended at once because their target was already met (one line each)")
+      .def_property_readonly("consolidated", &BiaxialTest::consolidated, "True after consolidate()")
+      .def_property_readonly("initial_height", &BiaxialTest::initial_height, "H0 at the end of consolidation (m)")
+      .def_property_readonly("initial_width", &BiaxialTest::initial_width, "W0 at the end of consolidation (m)")
+      .def("__repr__", [](const BiaxialTest& t) {
+        std::ostringstream o;
+        o << "BiaxialTest(<" << t.particles() << " particles>, steps=" << t.history().size()
+          << ", consolidated=" << (t.consolidated() ? "True" : "False") << ")";
+        return o.str();
+      });
+
+  py::class_<CompactionResult>(m, "CompactionResult", "What compact_specimen reached.")
+      .def_readonly("specimen", &CompactionResult::specimen,
+                    "the compacted Specimen, the box's lower-left inner corner at the origin")
+      .def_readonly("porosity", &CompactionResult::porosity, "box porosity reached (-)")
+      .def_readonly("steps", &CompactionResult::steps, "steps of the compaction")
+      .def_readonly("reached_target", &CompactionResult::reached_target,
+                    "False: equilibrium came first (the densest state at that friction)");
+  m.def("compact_specimen", &compact_specimen, py::arg("loose"), py::arg("config"), py::arg("target_porosity"),
+        py::arg("compaction_friction_deg") = 0.0,
+        "Stage 2 of a random specimen: isotropic compaction between the plates with reduced friction\n"
+        "(deg), stopped at target_porosity (-) of the box or at equilibrium under\n"
+        "config.consolidation_stress. ValueError for a target outside [0, 1).");
+
+  m.def(
+      "biaxial_scene", [](const BiaxialConfig& c) { return biaxial_scene(c); }, py::arg("config"),
+      "The Scene of the test (specimen + the four plates, their joints and servo point loads), as\n"
+      "BiaxialTest builds it. ValueError names the bad parameter.");
+
+  // Summary -------------------------------------------------------------------------------
+  py::class_<BiaxialLoop>(m, "BiaxialLoop", "An unloading-reloading loop of a finished run.")
+      .def_readonly("unload_start_strain", &BiaxialLoop::unload_start_strain, "eps1 at the start of unloading (-)")
+      .def_readonly("unload_end_strain", &BiaxialLoop::unload_end_strain, "eps1 at the end of unloading (-)")
+      .def_readonly("recovered_strain", &BiaxialLoop::recovered_strain, "unload_start - unload_end (-)")
+      .def_readonly("area", &BiaxialLoop::area,
+                    "hysteresis area in the q-eps1 plane, unloading + reloading back to the start strain (Pa)")
+      .def("__repr__", [](const BiaxialLoop& l) {
+        std::ostringstream o;
+        o << "BiaxialLoop(unload_start_strain=" << l.unload_start_strain << ", unload_end_strain=" << l.unload_end_strain
+          << ", area=" << l.area << ")";
+        return o.str();
+      });
+
+  py::class_<BiaxialSummary>(m, "BiaxialSummary", "Figures of a finished run (shear part only, segment >= 0).")
+      .def_readonly("peak_q", &BiaxialSummary::peak_q, "peak deviator (Pa)")
+      .def_readonly("peak_eps1", &BiaxialSummary::peak_eps1, "axial strain at the peak (-)")
+      .def_readonly("sigma3", &BiaxialSummary::sigma3, "confining stress (Pa)")
+      .def_readonly("phi_peak_deg", &BiaxialSummary::phi_peak_deg, "sin(phi) = q / (sigma1 + sigma3) at the peak (deg)")
+      .def_readonly("residual_q", &BiaxialSummary::residual_q, "mean q over the last 2 % of axial strain (Pa)")
+      .def_readonly("residual_over_peak", &BiaxialSummary::residual_over_peak, "residual_q / peak_q (-)")
+      .def_readonly("phi_residual_deg", &BiaxialSummary::phi_residual_deg, "residual friction angle (deg)")
+      .def_readonly("eps_v_at_peak", &BiaxialSummary::eps_v_at_peak, "volume strain at the peak (-), dilation < 0")
+      .def_readonly("largest_dilation", &BiaxialSummary::largest_dilation, "smallest eps_v of the shear part (-)")
+      .def_readonly("dilatancy_onset_fraction", &BiaxialSummary::dilatancy_onset_fraction,
+                    "q at the largest compression of the first loading / peak q (-)")
+      .def_readonly("porosity_consolidated", &BiaxialSummary::porosity_consolidated, "box porosity (-)")
+      .def_readonly("porosity_final", &BiaxialSummary::porosity_final, "box porosity at the end (-)")
+      .def_readonly("void_ratio_consolidated", &BiaxialSummary::void_ratio_consolidated, "e = n / (1 - n) (-)")
+      .def_readonly("void_ratio_final", &BiaxialSummary::void_ratio_final, "(-)")
+      .def_readonly("elastic_axial_strain_to_peak", &BiaxialSummary::elastic_axial_strain_to_peak,
+                    "mean particle elastic axial strain, peak minus start of shear (-)")
+      .def_readonly("loops", &BiaxialSummary::loops, "list of BiaxialLoop")
+      .def_readonly("steps", &BiaxialSummary::steps, "steps in the history")
+      .def_readonly("unconverged_steps", &BiaxialSummary::unconverged_steps, "steps whose open-close did not settle")
+      .def_readonly("cut_steps", &BiaxialSummary::cut_steps, "steps that needed a time-step cut")
+      .def("__repr__", [](const BiaxialSummary& s) {
+        std::ostringstream o;
+        o << "BiaxialSummary(peak_q=" << s.peak_q << ", peak_eps1=" << s.peak_eps1 << ", phi_peak_deg=" << s.phi_peak_deg
+          << ", residual_q=" << s.residual_q << ", loops=" << s.loops.size() << ", steps=" << s.steps << ")";
+        return o.str();
+      });
+
+  m.def(
+      "summarize",
+      [](const py::object& history, double sigma3, double elastic) {
+        if (!(sigma3 > 0) || !std::isfinite(sigma3))
+          throw py::value_error("summarize: sigma3 must be positive and finite, got " + std::to_string(sigma3));
+        return summarize(to_history(history), sigma3, elastic);
+      },
+      py::arg("history"), py::arg("sigma3"), py::arg("elastic_axial_strain_to_peak") = 0.0,
+      "BiaxialSummary of a history: BiaxialTest.history (structured array), a sequence of\n"
+      "BiaxialSample, or dda.history_to_samples(columns) of a saved run. sigma3 (Pa).\n"
+      "elastic_axial_strain_to_peak (-): mean_particle_axial_strain at the peak minus at the\n"
+      "start of shear, from the live test.");
+  m.def("mean_particle_axial_strain", &mean_particle_axial_strain, py::arg("test"),
+        "Mean elastic axial strain of the particles (-), compression positive, from their stresses:\n"
+        "eps_y = ((1 - nu^2) sigma_y - nu (1 + nu) sigma_x) / E (plane strain).");
+
+  // Run folder ----------------------------------------------------------------------------
+  m.def("write_file_atomic", &write_file_atomic, py::arg("path"), py::arg("text"),
+        "Writes text to path through a temporary file and a rename (never half a file).");
+  m.def("history_csv_header", &history_csv_header, "The header line of history.csv (with the newline).");
+  m.def("history_csv_row", &history_csv_row, py::arg("sample"), "One row of history.csv (with the newline).");
+  m.def("frame_json", &frame_json, py::arg("test"), py::arg("sample"),
+        "The current state of the test as the JSON text of frames/frame_NNNNNN.json (dda/run_output.h).");
+}
+
+}  // namespace dda_py

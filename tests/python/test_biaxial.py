@@ -1,0 +1,372 @@
+"""The biaxial test from Python: specimen generators, protocol, BiaxialConfig, BiaxialTest with
+per-step observers, the structured history, the World without copies, summarize, the run
+folder writers, and every exception path the bindings add."""
+from __future__ import annotations
+
+import gc
+import json
+import math
+import weakref
+
+import numpy as np
+import pytest
+
+import dda
+
+SHORT = [dda.ProtocolSegment.load_to_strain(0.002), dda.ProtocolSegment.unload_to_deviator(20e3),
+         dda.ProtocolSegment.load_to_strain(0.004)]
+
+
+def short_config(**kw) -> dda.BiaxialConfig:
+    """The paper's specimen, 5e-5 strain per step, load to 0.2 %, unload to 20 kPa, reload to 0.4 %."""
+    return dda.BiaxialConfig(strain_per_step=5e-5, protocol=SHORT, **kw)
+
+
+@pytest.fixture(scope="module")
+def finished():
+    """A short run, finished, with the samples its observer saw."""
+    test = dda.BiaxialTest(short_config())
+    seen = []
+    n = test.consolidate(seen.append)
+    test.run_protocol(seen.append)
+    return test, n, seen
+
+
+# Specimen ------------------------------------------------------------------------------------
+
+def test_paper_specimen_is_the_papers_layout():
+    layout = dda.SpecimenLayout()
+    assert (layout.diameter, layout.order, layout.rows, layout.long_row, layout.first_vertex_deg) == (0.02, 11, 11, 5, 90)
+    sp = dda.paper_specimen()
+    assert len(sp) == sp.count() == 50
+    assert sp.width == pytest.approx(0.1)
+    assert sp.height == pytest.approx(0.02 + 10 * 0.02 * math.sin(math.radians(60)))  # 0.19320508 m
+    p = sp.particles
+    assert all(v.shape == (11, 2) for v in p)
+    first = p[0]
+    centre = first.mean(axis=0)
+    assert first[0, 0] == pytest.approx(centre[0]) and first[0, 1] > centre[1]  # first vertex straight up
+    small = dda.paper_specimen(dda.SpecimenLayout(rows=3, long_row=4, order=6, diameter=0.01))
+    assert len(small) == 4 + 3 + 4 and small.particles[0].shape == (6, 2)
+
+
+def test_layout_filling_the_2mm_reading():
+    layout = dda.layout_filling(0.100, 0.193, 0.002)
+    assert (layout.long_row, layout.rows, layout.order) == (50, 111, 11)
+    assert 56 * 50 + 55 * 49 == 5495  # rows alternate 50 / 49
+    assert dda.layout_filling(0.1, 0.1, 0.01, order=7).order == 7
+
+
+@pytest.mark.parametrize("args, match", [
+    ((0.1, 0.1, 0.0), "diameter must be positive"),
+    ((-0.1, 0.1, 0.01), "width must be positive"),
+    ((0.1, math.inf, 0.01), "height must be positive and finite"),
+    ((0.015, 0.1, 0.01), "does not hold a row of two particles"),
+    ((0.1, 0.005, 0.01), "does not hold a row"),
+])
+def test_layout_filling_refuses_bad_boxes(args, match):
+    with pytest.raises(ValueError, match=match):
+        dda.layout_filling(*args)
+    with pytest.raises(ValueError, match="order must be at least 3"):
+        dda.layout_filling(0.1, 0.1, 0.01, order=2)
+
+
+def test_paper_specimen_bad_layout_is_a_value_error():
+    with pytest.raises(ValueError, match="diameter must be positive"):
+        dda.paper_specimen(dda.SpecimenLayout(diameter=-1))
+    with pytest.raises(ValueError, match="long_row must be at least 2"):
+        dda.paper_specimen(dda.SpecimenLayout(long_row=1))
+    with pytest.raises(TypeError, match="unexpected keyword argument 'size'"):
+        dda.SpecimenLayout(size=3)
+
+
+# Protocol ------------------------------------------------------------------------------------
+
+def test_default_protocol_is_the_papers():
+    p = dda.default_protocol()
+    assert [s.kind for s in p] == [dda.ProtocolKind.Load, dda.ProtocolKind.Unload] * 2 + [dda.ProtocolKind.Load]
+    assert [s.target for s in p] == [0.006, 20e3, 0.04, 20e3, 0.13]
+    assert tuple(p) == dda.BiaxialConfig().protocol
+
+
+def test_parse_and_load_protocol(tmp_path):
+    text = '{"segments": [{"load_to_strain": 0.002}, {"unload_to_deviator": 20000}, {"load_to_strain": 0.004}]}'
+    assert dda.parse_protocol(text) == SHORT
+    f = tmp_path / "p.json"
+    f.write_text(text)
+    assert dda.load_protocol(str(f)) == SHORT
+    assert dda.ProtocolSegment(dda.ProtocolKind.Unload, 5.0) == dda.ProtocolSegment.unload_to_deviator(5.0)
+    assert "load_to_strain=0.002" in repr(SHORT[0])
+
+
+@pytest.mark.parametrize("text, match", [
+    ("not json", "not valid JSON"),
+    ('{"steps": []}', 'array "segments"'),
+    ('{"segments": []}', "no segments"),
+    ('{"segments": [{"load_to_strain": 2}]}', r"segments\[0\].load_to_strain: expected a strain in \(0, 1\)"),
+    ('{"segments": [{"load_to_strain": 0.01}, {"load_to_strain": 0.005}]}', r"segments\[1\].* not beyond"),
+    ('{"segments": [{"push": 1}]}', r'segments\[0\]: unknown field "push"'),
+    ('{"segments": [{"load_to_strain": "x"}]}', "expected a number"),
+])
+def test_parse_protocol_names_the_segment(text, match):
+    with pytest.raises(ValueError, match=match):
+        dda.parse_protocol(text)
+
+
+def test_protocol_segment_and_config_protocol_errors(tmp_path):
+    with pytest.raises(ValueError, match=r"load target is an axial strain in \(0, 1\)"):
+        dda.ProtocolSegment.load_to_strain(1.5)
+    with pytest.raises(ValueError, match="finite"):
+        dda.ProtocolSegment.unload_to_deviator(math.nan)
+    with pytest.raises(ValueError, match="cannot open"):
+        dda.load_protocol(str(tmp_path / "missing.json"))
+    c = dda.BiaxialConfig()
+    with pytest.raises(ValueError, match="at least one segment"):
+        c.protocol = []
+    with pytest.raises(TypeError, match=r"protocol\[1\] is not a ProtocolSegment"):
+        c.protocol = [SHORT[0], 0.5]
+    with pytest.raises(TypeError, match="sequence of ProtocolSegment"):
+        c.protocol = "load"
+    assert isinstance(c.protocol, tuple)  # a copy: append cannot silently edit a temporary
+    c.protocol = SHORT
+    assert c.protocol == tuple(SHORT)
+
+
+# Config --------------------------------------------------------------------------------------
+
+def test_config_defaults_are_the_papers():
+    c = dda.BiaxialConfig()
+    assert c.particle.youngs_modulus == 1e9 and c.particle.poisson_ratio == 0.25
+    assert c.particle_model == dda.BlockModel.Deformable
+    assert (c.particle_friction_deg, c.plate_friction_deg) == (25, 2)
+    assert c.sigma3 == c.consolidation_stress == 200e3
+    assert c.strain_per_step == 2e-5
+    assert (c.plate_thickness, c.plate_overhang) == (0.01, 0.5)
+    assert (c.consolidation_tolerance, c.equilibrium_displacement, c.equilibrium_steps,
+            c.consolidation_max_steps) == (0.01, 1e-6, 20, 20000)
+    s = dda.BiaxialConfig.default_settings()
+    assert s.mode == dda.AnalysisMode.Static and s.elastic == dda.ElasticModel.PlaneStrain
+    assert (s.penalty_factor, s.penetration_target, s.max_displacement_ratio) == (100, 4e-4, 0.005)
+    assert c.settings.penetration_target == s.penetration_target
+    doc = dda.BiaxialConfig.sigma3.__doc__
+    assert "(Pa)" in doc and "(deg)" in dda.BiaxialConfig.particle_friction_deg.__doc__
+
+
+def test_config_nested_fields_edit_in_place_and_copy():
+    import copy
+
+    c = dda.BiaxialConfig(sigma3=100e3)
+    c.layout.diameter = 0.01
+    c.settings.penetration_target = 1e-4
+    c.particle.youngs_modulus = 2e9
+    assert (c.sigma3, c.layout.diameter, c.settings.penetration_target, c.particle.youngs_modulus) == (
+        100e3, 0.01, 1e-4, 2e9)
+    d = copy.deepcopy(c)
+    d.layout.rows = 3
+    assert c.layout.rows == 11
+    with pytest.raises(TypeError, match="unexpected keyword argument 'sigma'"):
+        dda.BiaxialConfig(sigma=1)
+
+
+@pytest.mark.parametrize("field, value, match", [
+    ("sigma3", -1.0, "sigma3 must be positive"),
+    ("consolidation_stress", 0.0, "consolidation_stress must be positive"),
+    ("strain_per_step", 0.5, r"strain_per_step must be in \(0, 0.01\)"),
+    ("plate_thickness", 0.0, "plate_thickness must be positive"),
+])
+def test_bad_config_is_a_value_error(field, value, match):
+    with pytest.raises(ValueError, match=match):
+        dda.BiaxialTest(dda.BiaxialConfig(**{field: value}))
+
+
+def test_unloading_below_minus_sigma3_is_refused():
+    c = dda.BiaxialConfig(protocol=[SHORT[0], dda.ProtocolSegment.unload_to_deviator(-300e3)])
+    with pytest.raises(ValueError, match="protocol segment 1: unloading to q = .* cannot pull"):
+        dda.BiaxialTest(c)
+
+
+def test_biaxial_scene_has_specimen_and_plates():
+    scene = dda.biaxial_scene(dda.BiaxialConfig())
+    assert len(scene.blocks) == 54
+    assert [scene.blocks[50 + k].model for k in range(4)] == [dda.BlockModel.Fixed] + [dda.BlockModel.Rigid] * 3
+    assert len(scene.point_loads) == 3  # top and side servos
+
+
+# The test ------------------------------------------------------------------------------------
+
+def test_consolidation_and_protocol_with_observer(finished):
+    test, n, seen = finished
+    h = test.history
+    assert test.consolidated and n == int(np.sum(h["segment"] < 0))
+    assert len(seen) == len(h) and all(isinstance(s, dda.BiaxialSample) for s in seen)
+    assert [s.step for s in seen] == list(h["step"])
+    assert [s.q for s in seen] == pytest.approx(list(h["q"]))
+    cons = h[h["segment"] < 0][-1]
+    assert cons["sigma1"] == pytest.approx(200e3, rel=0.01) and cons["sigma3"] == pytest.approx(200e3, rel=0.01)
+    assert set(h["segment"]) == {-1, 0, 1, 2}
+    shear = h[h["segment"] >= 0]
+    assert shear["eps1"].max() >= 0.004 and shear["eps1"][-1] >= 0.004
+    assert h[h["segment"] == 1]["q"][-1] <= 20e3  # unloaded to 20 kPa
+    assert h[h["segment"] == 0]["eps1"][-1] >= 0.002
+    assert test.initial_height == pytest.approx(cons["height"]) and test.initial_width == pytest.approx(cons["width"])
+    assert test.width == pytest.approx(h[-1]["width"]) and test.height == pytest.approx(h[-1]["height"])
+    assert test.sigma1 == pytest.approx(h[-1]["sigma1"]) and test.sigma3 == pytest.approx(h[-1]["sigma3"])
+    assert test.warnings() == []
+    assert (test.particles, test.bottom_plate, test.top_plate, test.left_plate, test.right_plate) == (50, 50, 51, 52, 53)
+
+
+def test_history_is_a_structured_array_copy(finished):
+    test, _, _ = finished
+    h = test.history
+    assert h.dtype == dda.BiaxialSample.dtype
+    assert h.dtype.names[:5] == ("step", "segment", "sigma1", "sigma3", "q")
+    assert h.flags.owndata or h.base is not None
+    h["q"][:] = 0  # a copy: the test's history is untouched
+    assert test.history["q"].max() > 0
+    assert len(test.history) == test.world.step_count
+
+
+def test_world_is_the_tests_own_without_copy():
+    test = dda.BiaxialTest(short_config())
+    w = test.world
+    assert w is test.world  # the same Python object: a reference, not a copy
+    v = w.vertices
+    assert v.base is w and not v.flags.owndata and not v.flags.writeable
+    before = np.array(v)
+    test.consolidate()
+    assert not np.array_equal(before, v)  # the view follows the test's steps
+    assert w.step_count == len(test.history)
+    ref = weakref.ref(test)
+    del test
+    gc.collect()
+    assert ref() is not None  # the World keeps its test alive
+    assert w.block_count == 54
+    del w, v
+    gc.collect()
+    assert ref() is None
+
+
+def test_observer_errors_propagate_and_stop():
+    test = dda.BiaxialTest(short_config())
+
+    def stop(sample):
+        if sample.step == 5:
+            raise KeyError("stop here")
+
+    with pytest.raises(KeyError, match="stop here"):
+        test.consolidate(stop)
+    assert len(test.history) == 6  # the step that called it is recorded, nothing after
+    with pytest.raises(TypeError, match="observer must be callable"):
+        test.consolidate(42)
+
+
+def test_run_protocol_needs_consolidation():
+    test = dda.BiaxialTest(short_config())
+    with pytest.raises(ValueError, match="consolidate\\(\\) the specimen first"):
+        test.run_protocol()
+
+
+def test_consolidation_that_does_not_finish_is_a_solver_error():
+    test = dda.BiaxialTest(short_config(consolidation_max_steps=5))
+    with pytest.raises(dda.SolverError, match="consolidation did not reach equilibrium in 5 steps") as e:
+        test.consolidate()
+    assert e.value.step == 5
+
+
+def test_protocol_whose_target_is_met_warns():
+    c = short_config()
+    c.protocol = [SHORT[0], dda.ProtocolSegment.load_to_strain(0.001)]  # already beyond 0.1 %
+    c.protocol = [SHORT[0], dda.ProtocolSegment.unload_to_deviator(1e9)]  # q is already below 1 GPa
+    test = dda.BiaxialTest(c)
+    test.consolidate()
+    test.run_protocol()
+    assert len(test.warnings()) == 1 and "protocol segment 1" in test.warnings()[0]
+
+
+# Summary -------------------------------------------------------------------------------------
+
+def test_summarize_from_array_and_samples(finished):
+    test, _, seen = finished
+    s = dda.summarize(test.history, 200e3, 1e-4)
+    assert isinstance(s, dda.BiaxialSummary)
+    h = test.history
+    shear = h[h["segment"] >= 0]
+    k = int(np.argmax(shear["q"]))
+    assert s.peak_q == pytest.approx(shear["q"][k]) and s.peak_eps1 == pytest.approx(shear["eps1"][k])
+    assert s.phi_peak_deg == pytest.approx(math.degrees(math.asin(shear["q"][k] / (shear["sigma1"][k] + shear["sigma3"][k]))))
+    assert s.steps == len(h) and s.elastic_axial_strain_to_peak == 1e-4
+    assert len(s.loops) == 1
+    loop = s.loops[0]
+    assert loop.unload_start_strain >= 0.002 and loop.recovered_strain == pytest.approx(
+        loop.unload_start_strain - loop.unload_end_strain)
+    again = dda.summarize(seen, 200e3, 1e-4)
+    assert again.peak_q == s.peak_q and again.largest_dilation == s.largest_dilation
+    assert dda.mean_particle_axial_strain(test) > 0  # compressed grains
+
+
+def test_summarize_errors(finished):
+    test, _, _ = finished
+    with pytest.raises(ValueError, match="sigma3 must be positive"):
+        dda.summarize(test.history, 0.0)
+    with pytest.raises(ValueError, match="dtype BiaxialSample.dtype"):
+        dda.summarize(np.zeros(3), 200e3)
+    with pytest.raises(ValueError, match="1-D array"):
+        dda.summarize(test.history.reshape(1, -1), 200e3)
+    with pytest.raises(TypeError, match="structured array of BiaxialSample.dtype or a sequence"):
+        dda.summarize(5, 200e3)
+    with pytest.raises(TypeError):
+        dda.summarize([1, 2], 200e3)  # history[0] is not a BiaxialSample
+
+
+def test_sample_fields_and_kwargs():
+    s = dda.BiaxialSample(step=3, q=1.5, converged=False)
+    assert (s.step, s.q, s.converged, s.segment) == (3, 1.5, False, -1)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'x'"):
+        dda.BiaxialSample(x=1)
+
+
+# Run folder writers --------------------------------------------------------------------------
+
+def test_csv_and_frame_writers(finished, tmp_path):
+    test, _, seen = finished
+    header = dda.history_csv_header()
+    assert header.startswith("step,segment,sigma1_Pa,sigma3_Pa,q_Pa,eps1") and header.endswith("\n")
+    row = dda.history_csv_row(seen[-1]).rstrip("\n").split(",")
+    assert len(row) == len(header.strip().split(",")) and int(row[0]) == seen[-1].step
+    frame = json.loads(dda.frame_json(test, seen[-1]))
+    assert frame["step"] == seen[-1].step and len(frame["particles"]["vertex_begin"]) == 51
+    assert set(frame["contacts"]) == {"a", "b", "state", "normal_force", "shear_force", "point", "normal"}
+    path = tmp_path / "x.txt"
+    dda.write_file_atomic(str(path), "hello")
+    assert path.read_text() == "hello" and not (tmp_path / "x.txt.tmp").exists()
+    with pytest.raises(ValueError, match="cannot write"):
+        dda.write_file_atomic(str(tmp_path / "no" / "such" / "dir.txt"), "x")
+
+
+# Random specimens ------------------------------------------------------------------------------
+
+def test_random_specimen_and_config_specimen():
+    spec = dda.RandomSpecimenSpec(count=30, width=0.1, d_min=0.008, d_max=0.012, seed=7)
+    a, b = dda.random_specimen(spec), dda.random_specimen(spec)
+    assert len(a) == 30 and a.width == pytest.approx(0.1)
+    assert all(np.array_equal(p, q) for p, q in zip(a.particles, b.particles))  # deterministic for a seed
+    xy = np.vstack(a.particles)
+    assert xy[:, 0].min() >= 0 and xy[:, 0].max() <= a.width and xy[:, 1].min() >= 0 and xy[:, 1].max() <= a.height
+    c = dda.BiaxialConfig()
+    assert c.specimen is None and c.consolidation_stop_porosity == 0
+    c.specimen = a
+    assert len(c.specimen) == 30
+    assert len(dda.biaxial_scene(c).blocks) == 34
+    c.specimen = None
+    assert c.specimen is None
+    own = dda.Specimen([dda.regular_polygon(6, 0.01, (0.02, 0.02)), dda.regular_polygon(6, 0.01, (0.05, 0.02))],
+                       0.07, 0.04)
+    assert len(own) == 2 and own.width == 0.07
+    with pytest.raises(ValueError, match="count must be at least 1"):
+        dda.random_specimen(dda.RandomSpecimenSpec(count=0))
+    with pytest.raises(ValueError, match="width and height must be positive"):
+        dda.Specimen([], 0.0, 1.0)
+    with pytest.raises(ValueError, match="Specimen particle 0 has fewer than 3 vertices"):
+        dda.Specimen([np.zeros((2, 2))], 1.0, 1.0)
+    with pytest.raises(ValueError, match="target_porosity must be in"):
+        dda.compact_specimen(a, dda.BiaxialConfig(), 1.5)
