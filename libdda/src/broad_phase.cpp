@@ -27,11 +27,14 @@ bool overlap(const Aabb& a, const Aabb& b) {
 }  // namespace
 
 std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, double d0) {
+  return find_candidate_pairs(world, block_bounds(world.blocks(), d0 / 2));
+}
+
+std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, const std::vector<Aabb>& box) {
   const Blocks& blocks = world.blocks();
   const int n = blocks.count();
   std::vector<std::pair<int, int>> pairs;
   if (n < 2) return pairs;
-  const std::vector<Aabb> box = block_bounds(blocks, d0 / 2);
   auto accept = [&](int i, int j) {
     if (blocks.free_dofs[i] == 0 && blocks.free_dofs[j] == 0) return;
     if (!world.joint(i, j).contact_enabled) return;

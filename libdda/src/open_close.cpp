@@ -8,9 +8,11 @@ int open_close(World& world, StepContext& ctx) {
   const Settings& s = world.settings();
   const double close_tol = s.open_to_close_tolerance * world.w0();
   const double open_tol = s.close_to_open_tolerance * world.w0();
-  // Shear moves below 1e-9 w0 are round-off, not slip: without this, contacts carrying no
-  // load decide stick or slip on 1e-20 m noise and the iteration never settles.
-  const double shear_tol = 1e-9 * world.w0();
+  // Shear moves below 1e-15 w0 are round-off, not slip (contacts carrying no load would
+  // otherwise decide stick or slip on 1e-20 m noise). The Coulomb test itself compares forces
+  // with a relative margin of 1e-9: an absolute displacement margin would grow with ks and
+  // hold frictionless contacts at high penalty (found by the hard-case suite).
+  const double shear_tol = 1e-15 * world.w0();
   std::vector<Contact>& contacts = world.mutable_contacts();
   int changes = 0;
   for (size_t c = 0; c < contacts.size(); ++c) {
@@ -28,7 +30,7 @@ int open_close(World& world, StepContext& ctx) {
     const double normal = ctx.penalty * std::max(-gap, 0.0);
     const double strength = normal * k.friction_tan + k.cohesion_force;
     auto lock_or_slide = [&]() {
-      if (std::abs(shear) <= strength / ctx.shear_penalty + shear_tol) {
+      if (ctx.shear_penalty * (std::abs(shear) - shear_tol) <= strength * (1 + 1e-9)) {
         con.state = ContactState::Locked;
         con.slip_sign = 0;
       } else {

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dda/broad_phase.h"
 #include "dda/geometry.h"
+#include "dda/update.h"
 
 namespace dda {
 
@@ -26,6 +28,25 @@ double next_time_step(const Settings& s, double dt, double ratio) {
   double factor = 1.3;
   if (ratio > 0) factor = std::min(1.3, std::sqrt(g2 / ratio));
   return std::min(s.max_time_step, dt * factor);
+}
+
+std::pair<int, int> pair_reached_unseen(const World& world, const StepContext& ctx) {
+  const Blocks& b = world.blocks();
+  const double margin = world.search_distance() / 2;
+  const bool exact = world.settings().exact_rotation;
+  std::vector<Aabb> boxes(b.count());
+  for (int i = 0; i < b.count(); ++i) {
+    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+    for (int k = 0; k < b.vertex_count(i); ++k) {
+      const Vec2 x = move_point(b.vertex(i, k), b.centroid[i], ctx.d[i], exact);
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+    boxes[i] = {lo.array() - margin, hi.array() + margin};
+  }
+  for (const auto& p : find_candidate_pairs(world, boxes))
+    if (!std::binary_search(ctx.pairs.begin(), ctx.pairs.end(), p)) return p;
+  return {-1, -1};
 }
 
 }  // namespace dda

@@ -416,6 +416,22 @@ StepReport World::step() {
       }
       ctx.report.cuts.pop_back();  // at the smallest step: accept the move, it is reported
     }
+    if (ratio * w0_ > d0_) {
+      const auto [a, b] = pair_reached_unseen(*this, ctx);
+      if (a >= 0) {
+        if (s.adapt_time_step && !at_floor) {
+          ctx.report.cuts.push_back(StepCut::DisplacementRatio);
+          dt = std::max(min_dt, dt * 0.5 * d0_ / (ratio * w0_));
+          continue;
+        }
+        restore_start_states(*this, ctx);
+        std::ostringstream m;
+        m << "step " << step_ << ": a vertex moved " << ratio * w0_ << " m, farther than the contact search distance d0 = "
+          << d0_ << " m, and blocks " << a << " and " << b << " came within reach unseen (they could pass through each other); "
+          << (s.adapt_time_step ? "the time step is already at its floor" : "reduce the time step or set adapt_time_step");
+        throw SolverError(m.str(), step_, a);
+      }
+    }
     penetration = max_penetration(*this, ctx);
     if (penetration > d9_) {
       ctx.report.cuts.push_back(StepCut::Penetration);

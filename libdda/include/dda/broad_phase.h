@@ -19,6 +19,8 @@ std::vector<Aabb> block_bounds(const Blocks& blocks, double margin);
 // Candidate pairs (i < j, sorted) whose boxes grown by d0/2 overlap; pairs of two blocks
 // without free unknowns, or whose joint disables contact, are left out.
 std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, double d0);
+// The same over given boxes (one per block, already grown), e.g. of the moved geometry.
+std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, const std::vector<Aabb>& boxes);
 
 void broad_phase(const World& world, StepContext& ctx);
 

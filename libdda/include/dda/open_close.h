@@ -3,8 +3,9 @@
 //   open    -> closed  when gap < -s0 w0: locked if |shear| <= tan(phi) |gap|, else sliding,
 //                      with no friction force until the spring has given a normal force
 //   closed  -> open    when gap >  f0 w0 (+ t L_c / pn while bonded)
-//   locked  -> sliding when |shear| > (N tan(phi) + c L_c) / ks + 1e-9 w0   (Mohr-Coulomb, eq. 4)
-//   sliding -> locked  when the trial shear increment reverses the slip direction by > 1e-9 w0
+//   locked  -> sliding when ks |shear| > (N tan(phi) + c L_c)(1 + 1e-9)   (Mohr-Coulomb, eq. 4)
+//   sliding -> locked  when the trial shear increment reverses the slip direction
+// (shear below 1e-15 w0 counts as round-off)
 // with N = pn * penetration. Convergence means no contact changed state (or slip direction).
 // A contact that flips more than twice in one loop is held: sliding if it was closed either
 // way (it sits on the Coulomb limit), closed if it cycles between open and closed.

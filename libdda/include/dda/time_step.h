@@ -13,6 +13,12 @@ double max_displacement_ratio(const Blocks& blocks, const std::vector<Vec6>& d, 
 // 1.3 x and shrinks as sqrt(g2 / ratio) when the ratio exceeded g2, never above max_time_step.
 double next_time_step(const Settings& s, double dt, double ratio);
 
+// When a step moves a vertex farther than the search distance d0, a pair of blocks that was
+// no candidate at the start may come into reach unseen (blocks falling through each other).
+// Returns the first pair that is a candidate in the moved geometry but was not in ctx.pairs,
+// or (-1, -1) if there is none.
+std::pair<int, int> pair_reached_unseen(const World& world, const StepContext& ctx);
+
 // Whether an attempt moved too far and must be redone: ratio > 3 g2.
 inline bool displacement_too_large(const Settings& s, double ratio) {
   return s.adapt_time_step && ratio > 3 * s.max_displacement_ratio;
