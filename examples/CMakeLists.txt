@@ -12,3 +12,23 @@ foreach(src ${DDA_EXAMPLES})
     target_link_libraries(${name} PRIVATE dda::analysis)
   endif()
 endforeach()
+
+# speed_vs_error: the rocking block's reference is integrated with SUNDIALS CVODE when it is
+# found (Debian libsundials-dev); without it the example falls back to a fine RK4 reference.
+if(TARGET speed_vs_error)
+  find_path(SUNDIALS_CVODE_INCLUDE_DIR cvode/cvode.h)
+  find_library(SUNDIALS_CVODE_LIBRARY sundials_cvode)
+  find_library(SUNDIALS_NVECSERIAL_LIBRARY sundials_nvecserial)
+  find_library(SUNDIALS_CORE_LIBRARY sundials_core)  # SUNDIALS >= 7 only
+  if(SUNDIALS_CVODE_INCLUDE_DIR AND SUNDIALS_CVODE_LIBRARY AND SUNDIALS_NVECSERIAL_LIBRARY)
+    target_include_directories(speed_vs_error PRIVATE ${SUNDIALS_CVODE_INCLUDE_DIR})
+    target_link_libraries(speed_vs_error PRIVATE ${SUNDIALS_CVODE_LIBRARY} ${SUNDIALS_NVECSERIAL_LIBRARY})
+    if(SUNDIALS_CORE_LIBRARY)
+      target_link_libraries(speed_vs_error PRIVATE ${SUNDIALS_CORE_LIBRARY})
+    endif()
+    target_compile_definitions(speed_vs_error PRIVATE DDA_HAVE_SUNDIALS)
+    message(STATUS "speed_vs_error: SUNDIALS CVODE ${SUNDIALS_CVODE_LIBRARY}")
+  else()
+    message(STATUS "speed_vs_error: SUNDIALS CVODE not found, the rocking reference uses RK4")
+  endif()
+endif()
