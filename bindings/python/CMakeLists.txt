@@ -15,7 +15,8 @@ pybind11_add_module(_core MODULE NO_EXTRAS
   src/module.cpp
   src/scene.cpp
   src/world.cpp
-  src/biaxial.cpp)
+  src/biaxial.cpp
+  src/io.cpp)
 target_link_libraries(_core PRIVATE dda::dda)
 # The analysis submodule dda._core.analysis, when the analysis library is built
 # (DDA_BUILD_ANALYSIS=ON: CGAL, GSL, nlohmann-json found by analysis/CMakeLists.txt).

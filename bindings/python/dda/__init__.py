@@ -80,6 +80,15 @@ from ._core import (
     summarize,
     validate_polygon,
     write_file_atomic,
+    SCENE_FORMAT_VERSION,
+    load_biaxial_checkpoint,
+    load_checkpoint,
+    load_scene,
+    save_biaxial_checkpoint,
+    save_checkpoint,
+    save_scene,
+    scene_from_json,
+    scene_to_json,
 )
 from . import scenes
 from ._run import dof_mask, run
@@ -98,6 +107,15 @@ def __getattr__(name: str):  # dda.plot / dda.vtk / dda.analysis without importi
 __version__: str = _core.__version__
 
 __all__ = [
+    "SCENE_FORMAT_VERSION",
+    "load_biaxial_checkpoint",
+    "load_checkpoint",
+    "load_scene",
+    "save_biaxial_checkpoint",
+    "save_checkpoint",
+    "save_scene",
+    "scene_from_json",
+    "scene_to_json",
     "AnalysisMode",
     "analysis",
     "AnchoredPoint",

@@ -237,6 +237,7 @@ PYBIND11_MODULE(_core, m) {
   init_world(m);
   init_scenes(m);
   init_biaxial(m);
+  init_io(m);
 #ifdef DDA_HAVE_ANALYSIS
   init_analysis(m);
 #endif
