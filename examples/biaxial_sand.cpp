@@ -145,6 +145,9 @@ int main(int argc, char** argv) {
                      s.segment < 0 ? 0.0 : elapsed() * std::max(0.0, final_strain - done) / done);
       }
     };
+    // A first checkpoint before any step, so that a run killed at any moment after it
+    // started has a folder that resumes.
+    if (checkpoint_every > 0 && !resume) write_checkpoint(checkpoint_path);
     try {
       if (!test.consolidated()) {
         consolidation_steps = test.consolidate(observe);

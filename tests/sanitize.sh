@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer (engine and biaxial;
-# the CGAL analysis library is left out of this build for its compile time).
+# the CGAL analysis library is left out of this build for its compile time). Two long runs
+# are left to the plain build: the kill-and-resume script (timing-based, its code paths are
+# the checkpoint tests') and the 1,000-grain packing (minutes under ASan).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${SANITIZE_BUILD_DIR:-$root/build-asan}
@@ -8,4 +10,4 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDDA_SA
   -DDDA_BUILD_ANALYSIS=OFF -DDDA_BUILD_TESTS=ON -DDDA_BUILD_EXAMPLES=ON > /dev/null
 cmake --build "$build" -j "$(nproc)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
+  ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -E "KillAndResume|DensePackingThousandGrains"

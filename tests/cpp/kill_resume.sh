@@ -18,6 +18,8 @@ kills=0
 # Kill it several times, at different moments, resuming in between.
 "$exe" -o "$work/killed" "${args[@]}" --checkpoint-every 13 > /dev/null 2>&1 &
 pid=$!
+# The run writes its first checkpoint before its first step; kill only after that.
+for _ in $(seq 300); do [ -f "$work/killed/checkpoint.bin" ] && break; sleep 0.1; done
 for delay in 0.7 0.45 0.9 0.3; do
   sleep "$delay"
   if kill -9 "$pid" 2>/dev/null; then kills=$((kills + 1)); fi
