@@ -81,17 +81,6 @@ py::array copy1(const std::vector<T>& v) {
   return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
-template <class T>
-T from_kwargs(T value, const py::kwargs& kw, const char* type_name) {
-  py::object obj = py::cast(std::move(value));
-  for (auto item : kw) {
-    const std::string key = py::str(item.first);
-    if (key.rfind("_", 0) == 0 || !py::hasattr(obj, key.c_str()))
-      throw py::type_error(std::string(type_name) + "() got an unexpected keyword argument '" + key + "'");
-    obj.attr(key.c_str()) = item.second;
-  }
-  return obj.cast<T>();
-}
 
 template <class T>
 const T& self_as(const py::object& self) {

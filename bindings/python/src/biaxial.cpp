@@ -20,24 +20,6 @@ namespace {
 
 using namespace dda;
 
-template <class T, class Cls>
-void add_copy(Cls& c) {
-  c.def("__copy__", [](const T& x) { return T(x); });
-  c.def("__deepcopy__", [](const T& x, const py::dict&) { return T(x); }, py::arg("memo"));
-}
-
-// Sets attributes from keyword arguments (TypeError on an unknown name).
-template <class T>
-T from_kwargs(T value, const py::kwargs& kw, const char* type_name) {
-  py::object obj = py::cast(std::move(value));
-  for (auto item : kw) {
-    const std::string key = py::str(item.first);
-    if (key.rfind("_", 0) == 0 || !py::hasattr(obj, key.c_str()))
-      throw py::type_error(std::string(type_name) + "() got an unexpected keyword argument '" + key + "'");
-    obj.attr(key.c_str()) = item.second;
-  }
-  return obj.cast<T>();
-}
 
 ProtocolSegment make_segment(ProtocolSegment::Kind kind, double target) {
   // The same checks as parse_protocol, at the boundary.

@@ -25,6 +25,27 @@ PYBIND11_MAKE_OPAQUE(std::vector<dda::AnchoredPoint>)
 
 namespace dda_py {
 
+// __copy__ / __deepcopy__ for a bound value type T.
+template <class T, class Cls>
+void add_copy(Cls& c) {
+  c.def("__copy__", [](const T& x) { return T(x); });
+  c.def("__deepcopy__", [](const T& x, const py::dict&) { return T(x); }, py::arg("memo"));
+}
+
+// Sets attributes of a freshly made object from keyword arguments (TypeError on an unknown
+// name): the constructor of the structs with many fields (Settings, BlockSpec, configs).
+template <class T>
+T from_kwargs(T value, const py::kwargs& kw, const char* type_name) {
+  py::object obj = py::cast(std::move(value));
+  for (auto item : kw) {
+    const std::string key = py::str(item.first);
+    if (key.rfind("_", 0) == 0 || !py::hasattr(obj, key.c_str()))
+      throw py::type_error(std::string(type_name) + "() got an unexpected keyword argument '" + key + "'");
+    obj.attr(key.c_str()) = item.second;
+  }
+  return obj.cast<T>();
+}
+
 // A C-contiguous float64 array of shape (N, 2), converted from any array_like.
 using Float2D = py::array_t<double, py::array::c_style | py::array::forcecast>;
 

@@ -10,25 +10,6 @@ using namespace dda_py;
 
 namespace {
 
-template <class T, class Cls>
-void add_copy(Cls& c) {
-  c.def("__copy__", [](const T& x) { return T(x); });
-  c.def("__deepcopy__", [](const T& x, const py::dict&) { return T(x); }, py::arg("memo"));
-}
-
-// Sets attributes of a freshly made object from keyword arguments (TypeError on an unknown
-// name): the constructor of the structs with many fields (Settings, BlockSpec).
-template <class T>
-T from_kwargs(T value, const py::kwargs& kw, const char* type_name) {
-  py::object obj = py::cast(std::move(value));
-  for (auto item : kw) {
-    const std::string key = py::str(item.first);
-    if (key.rfind("_", 0) == 0 || !py::hasattr(obj, key.c_str()))
-      throw py::type_error(std::string(type_name) + "() got an unexpected keyword argument '" + key + "'");
-    obj.attr(key.c_str()) = item.second;
-  }
-  return obj.cast<T>();
-}
 
 template <class Vec>
 void set_vec(Vec& target, const Vec& value, const char* name) {
