@@ -70,6 +70,9 @@ Settings BiaxialConfig::default_settings() {
   s.adaptive_penalty = true;
   s.penetration_target = 4e-4;
   s.shear_stiffness_ratio = 0.4;
+  // A research run must not go on from a step whose open-close loop never settled: stop
+  // with a SolverError (biaxial_sand then saves the last good state and exits non-zero).
+  s.fail_on_unconverged = true;
   return s;
 }
 
@@ -365,6 +368,7 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   // A larger pseudo time step weakens the static regulariser 2M/dt^2, so the plates close
   // the loose packing in hundreds of steps instead of thousands.
   config.settings.time_step = config.settings.max_time_step = 10 * config.settings.max_time_step;
+  config.settings.fail_on_unconverged = false;  // frictionless grains jostle; only the end state matters
   BiaxialTest t(config);
   CompactionResult out;
   try {

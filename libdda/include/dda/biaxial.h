@@ -67,7 +67,8 @@ struct BiaxialConfig {
   std::vector<ProtocolSegment> protocol = default_protocol();
   Settings settings = default_settings();
 
-  // Static mode, plane strain, pn = 100 E_max adaptive with g3 = 4e-4 (paper eq. 5-6).
+  // Static mode, plane strain, pn = 100 E_max adaptive with g3 = 4e-4 (paper eq. 5-6);
+  // an open-close loop that does not settle even at the smallest step stops the run.
   static Settings default_settings();
 };
 
