@@ -3,9 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "dda/errors.h"
+
+#ifdef DDA_HAVE_CHOLMOD
+#include <cholmod.h>
+#endif
 
 namespace dda {
 
@@ -15,7 +22,127 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 long long pair_key(int i, int j) { return static_cast<long long>(i) << 32 | static_cast<unsigned>(j); }
+
+const char* env(const char* name) {
+  const char* v = std::getenv(name);
+  return v && *v ? v : nullptr;
+}
+// DDA_TRACE_SOLVER=1 prints every symbolic analysis (size, fill, flops, time) to stderr.
+bool trace_solver() {
+  static const bool on = env("DDA_TRACE_SOLVER") != nullptr;
+  return on;
+}
 }  // namespace
+
+bool cholmod_available() {
+#ifdef DDA_HAVE_CHOLMOD
+  return true;
+#else
+  return false;
+#endif
+}
+
+LinearSolverKind linear_solver_kind() {
+  static const LinearSolverKind kind = [] {
+#if defined(DDA_HAVE_CHOLMOD) && !defined(DDA_DEFAULT_SOLVER_LDLT)
+    LinearSolverKind k = LinearSolverKind::Auto;
+#else
+    LinearSolverKind k = LinearSolverKind::EigenLdlt;
+#endif
+    if (const char* v = env("DDA_SOLVER")) {
+      const bool want_cholmod = std::strcmp(v, "cholmod") == 0 || std::strcmp(v, "auto") == 0;
+      if (std::strcmp(v, "ldlt") == 0) {
+        k = LinearSolverKind::EigenLdlt;
+      } else if (want_cholmod && !cholmod_available()) {
+        std::fprintf(stderr, "libdda: DDA_SOLVER=%s, but the library was built without CHOLMOD; using ldlt\n", v);
+        k = LinearSolverKind::EigenLdlt;
+      } else if (want_cholmod) {
+        k = std::strcmp(v, "auto") == 0 ? LinearSolverKind::Auto : LinearSolverKind::CholmodSupernodal;
+      } else {
+        std::fprintf(stderr, "libdda: DDA_SOLVER=%s is not auto, ldlt or cholmod; using %s\n", v, to_string(k));
+      }
+    }
+    return k;
+  }();
+  return kind;
+}
+
+FillOrdering fill_ordering() {
+  static const FillOrdering ordering = [] {
+    FillOrdering o = FillOrdering::BlockMetis;
+    if (const char* v = env("DDA_ORDERING")) {
+      if (std::strcmp(v, "metis") == 0) o = FillOrdering::BlockMetis;
+      else if (std::strcmp(v, "amd") == 0) o = FillOrdering::BlockAmd;
+      else if (std::strcmp(v, "nesdis") == 0) o = FillOrdering::BlockNesdis;
+      else if (std::strcmp(v, "scalar") == 0) o = FillOrdering::Scalar;
+      else std::fprintf(stderr, "libdda: DDA_ORDERING=%s is not metis, amd, nesdis or scalar; using %s\n", v, to_string(o));
+    }
+    return o;
+  }();
+  return ordering;
+}
+
+const char* to_string(LinearSolverKind k) {
+  switch (k) {
+    case LinearSolverKind::Auto: return "auto";
+    case LinearSolverKind::EigenLdlt: return "ldlt";
+    case LinearSolverKind::CholmodSupernodal: return "cholmod";
+  }
+  return "?";
+}
+
+const char* to_string(FillOrdering o) {
+  switch (o) {
+    case FillOrdering::BlockMetis: return "metis";
+    case FillOrdering::BlockAmd: return "amd";
+    case FillOrdering::BlockNesdis: return "nesdis";
+    case FillOrdering::Scalar: return "scalar";
+  }
+  return "?";
+}
+
+#ifdef DDA_HAVE_CHOLMOD
+struct CholmodFactor {
+  cholmod_common common;
+  cholmod_factor* L = nullptr;   // supernodal LL^T: symbolic of the last analysis, numeric of the last full factorisation
+  cholmod_factor* Lu = nullptr;  // simplicial LDL^T copy of L after low-rank updates (null: L is current)
+  std::vector<double> factored;  // values of K that the current factor is of
+  std::vector<int> inverse_perm;
+  bool valid = false;            // `factored` and the current factor belong together
+  bool used_update = false;      // the last factor_cholmod updated instead of factorising
+  int last_rank = -1;            // columns of the last update
+  const char* why_full = "";     // why the last factor_cholmod did not update (trace)
+  double full_residual = 0;      // residual of the last solve with a fresh factor
+  // What the current factor was built for: step, attempt, pn, ks and the contact states.
+  long stamp_step = -1;
+  int stamp_attempt = 0;
+  double stamp_pn = 0, stamp_ks = 0;
+  std::vector<ContactState> states;
+  std::vector<double> predicted;  // scratch, nnz(K), kept zero between uses
+  CholmodFactor() {
+    cholmod_start(&common);
+    common.print = 0;  // failures are reported through SolverError, not printed
+    common.supernodal = CHOLMOD_SUPERNODAL;
+    common.final_ll = true;
+  }
+  ~CholmodFactor() {
+    if (Lu) cholmod_free_factor(&Lu, &common);
+    if (L) cholmod_free_factor(&L, &common);
+    cholmod_finish(&common);
+  }
+  CholmodFactor(const CholmodFactor&) = delete;
+  CholmodFactor& operator=(const CholmodFactor&) = delete;
+};
+#else
+struct CholmodFactor {};
+#endif
+
+SolverState::SolverState() : SolverState(linear_solver_kind()) {}
+SolverState::SolverState(LinearSolverKind k) : kind(k) {
+  if (!cholmod_available()) kind = LinearSolverKind::EigenLdlt;
+  active = kind == LinearSolverKind::Auto ? LinearSolverKind::EigenLdlt : kind;
+}
+SolverState::~SolverState() = default;
 
 void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys) {
   const Blocks& b = world.blocks();
@@ -28,7 +155,8 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   sys.unknowns = next;
   // Block pairs: diagonal blocks plus each pair of blocks in contact (any state).
   sys.pair_slot.clear();
-  std::vector<std::pair<int, int>> slots;
+  std::vector<std::pair<int, int>>& slots = sys.slots;
+  slots.clear();
   sys.diagonal_slot.assign(n, -1);
   for (int i = 0; i < n; ++i) {
     sys.diagonal_slot[i] = static_cast<int>(slots.size());
@@ -135,61 +263,499 @@ void load_block_terms(const World& world, const StepContext& ctx, SolverState& s
   sys.base_rhs = sys.F;
 }
 
+namespace {
+
+// K must be positive definite: a zero, negative or round-off-level pivot at unknown `dof`
+// (original numbering; -1 if unknown) means that nothing holds that unknown.
+[[noreturn]] void throw_singular(const World& world, const SolverState& sys, int dof) {
+  const Blocks& b = world.blocks();
+  int block = -1, local = -1;
+  for (int i = 0; i < b.count() && block < 0 && dof >= 0; ++i)
+    for (int a = 0; a < 6; ++a)
+      if (sys.dof_index[i][a] == dof) {
+        block = i;
+        local = a;
+      }
+  static const char* names[6] = {"u0", "v0", "r0", "eps_x", "eps_y", "gamma_xy"};
+  std::ostringstream msg;
+  msg << "singular system at step " << world.step_count();
+  if (block >= 0)
+    msg << ": block " << block << " is not restrained in " << names[local]
+        << " (no closed contact, anchor or prescribed motion holds it"
+        << (world.settings().mode == AnalysisMode::PureStatic
+                ? "; pure static mode has no inertia term to regularise it)"
+                : ")");
+  throw SolverError(msg.str(), world.step_count(), block);
+}
+
+// A pivot is the unknown's own stiffness K(j, j) less what the unknowns eliminated before it
+// carry away; for an unknown that nothing holds only round-off of K(j, j) is left. So a pivot
+// at or below kPivotTolerance * K(j, j) (or not positive, or NaN) means a singular system.
+// (Measured against the largest pivot instead, as before, a small grain whose rotation only
+// inertia holds looked singular at 20,000 particles: pivot 5.7e-4 = K(j, j) next to a largest
+// pivot of 6.1e11; there the smallest pivot / K(j, j) of the whole system was 1.6e-7.)
+constexpr double kPivotTolerance = 1e-13;
+
+// First pivot (in factorisation order) that is not clearly positive, or `fallback`. pivot[k]
+// belongs to unknown orig[k] (original numbering); diag is the diagonal of K.
+int first_bad_pivot(const std::vector<double>& pivot, const int* orig, const std::vector<double>& diag, int fallback) {
+  for (int k = 0; k < static_cast<int>(pivot.size()); ++k) {
+    const double kjj = diag[orig[k]];
+    if (!(pivot[k] > kPivotTolerance * kjj) || !(pivot[k] > 0)) return k;
+  }
+  return fallback;
+}
+
+std::vector<double> diagonal_of(const SolverState::SparseMatrix& K) {
+  std::vector<double> d(static_cast<size_t>(K.cols()), 0.0);
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  for (Eigen::Index j = 0; j < K.cols(); ++j)
+    if (outer[j] < outer[j + 1] && inner[outer[j]] == j) d[j] = K.valuePtr()[outer[j]];
+  return d;
+}
+
+// An updated factor is kept when its solve's relative residual is below this or within 100x
+// of the last fresh factor's.
+constexpr double kUpdateResidualFloor = 1e-12;
+
+void factor_ldlt(const World& world, SolverState& sys) {
+  if (!sys.analysed) {
+    const auto t0 = Clock::now();
+    sys.ldlt.analyzePattern(sys.K);
+    sys.analysed = true;
+    ++sys.analyses;
+    sys.analyse_seconds = seconds_since(t0);
+    sys.factor_nonzeros = static_cast<double>(sys.ldlt.matrixL().nestedExpression().nonZeros());
+    if (trace_solver())
+      std::fprintf(stderr, "libdda solver: step %ld analysis (ldlt, AMD): n %d, nnz(K) %ld, nnz(L) %.0f, %.4f s\n",
+                   world.step_count(), sys.unknowns, static_cast<long>(sys.K.nonZeros()), sys.factor_nonzeros,
+                   sys.analyse_seconds);
+  }
+  sys.ldlt.factorize(sys.K);
+  ++sys.factorizations;
+  // Locate a (near-)zero or negative pivot: K must be positive definite. Eigen stops at an
+  // exactly zero pivot (info() != Success); the pivots before it are valid.
+  const Eigen::VectorXd& piv = sys.ldlt.vectorD();
+  const auto& p = sys.ldlt.permutationP().indices();  // original j is at position p[j]
+  std::vector<int> orig(static_cast<size_t>(p.size()));
+  for (Eigen::Index j = 0; j < p.size(); ++j) orig[p[j]] = static_cast<int>(j);
+  const int bad = first_bad_pivot(std::vector<double>(piv.data(), piv.data() + piv.size()), orig.data(),
+                                  diagonal_of(sys.K), -1);
+  if (sys.ldlt.info() != Eigen::Success || bad >= 0) throw_singular(world, sys, bad >= 0 ? orig[bad] : -1);
+}
+
+#ifdef DDA_HAVE_CHOLMOD
+
+// A CHOLMOD view of K (lower triangle, CSC, int indices), no copy.
+cholmod_sparse view(SolverState::SparseMatrix& K) {
+  cholmod_sparse A;
+  std::memset(&A, 0, sizeof A);
+  A.nrow = A.ncol = static_cast<size_t>(K.rows());
+  A.nzmax = static_cast<size_t>(K.nonZeros());
+  A.p = K.outerIndexPtr();
+  A.i = K.innerIndexPtr();
+  A.x = K.valuePtr();
+  A.stype = -1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  return A;
+}
+
+[[noreturn]] void throw_cholmod(const World& world, const cholmod_common& c, const char* what) {
+  std::ostringstream msg;
+  msg << "CHOLMOD " << what << " failed at step " << world.step_count() << " (status " << c.status << ")";
+  throw SolverError(msg.str(), world.step_count());
+}
+
+// Fill-reducing ordering of the unknowns: the ordering of the block graph (one node per block
+// with free unknowns, an edge per block pair in the pattern), each block's unknowns kept
+// together in their local order.
+std::vector<int> block_ordering(const World& world, const SolverState& sys, FillOrdering o, cholmod_common& c) {
+  const int n = world.blocks().count();
+  std::vector<int> node(n, -1), members;
+  for (int i = 0; i < n; ++i) {
+    bool any = false;
+    for (int a = 0; a < 6; ++a) any = any || sys.dof_index[i][a] >= 0;
+    if (any) {
+      node[i] = static_cast<int>(members.size());
+      members.push_back(i);
+    }
+  }
+  const int m = static_cast<int>(members.size());
+  std::vector<std::vector<int>> rows(m);
+  for (auto [i, j] : sys.slots) {
+    if (i == j || node[i] < 0 || node[j] < 0) continue;
+    const int lo = std::min(node[i], node[j]), hi = std::max(node[i], node[j]);
+    rows[lo].push_back(hi);
+  }
+  std::vector<int> p(m + 1, 0), idx;
+  for (int k = 0; k < m; ++k) {
+    std::sort(rows[k].begin(), rows[k].end());
+    rows[k].erase(std::unique(rows[k].begin(), rows[k].end()), rows[k].end());
+    p[k + 1] = p[k] + static_cast<int>(rows[k].size());
+    idx.insert(idx.end(), rows[k].begin(), rows[k].end());
+  }
+  std::vector<int> perm(m);
+  for (int k = 0; k < m; ++k) perm[k] = k;
+  if (m > 2 && !idx.empty()) {
+    cholmod_sparse G;
+    std::memset(&G, 0, sizeof G);
+    G.nrow = G.ncol = static_cast<size_t>(m);
+    G.nzmax = idx.size();
+    G.p = p.data();
+    G.i = idx.data();
+    G.stype = -1;
+    G.itype = CHOLMOD_INT;
+    G.xtype = CHOLMOD_PATTERN;
+    G.dtype = CHOLMOD_DOUBLE;
+    G.sorted = 1;
+    G.packed = 1;
+    int ok = 0;
+    if (o == FillOrdering::BlockMetis) {
+      ok = cholmod_metis(&G, nullptr, 0, true, perm.data(), &c);
+    } else if (o == FillOrdering::BlockNesdis) {
+      std::vector<int> cparent(m), cmember(m);
+      ok = cholmod_nested_dissection(&G, nullptr, 0, perm.data(), cparent.data(), cmember.data(), &c) >= 0;
+    }
+    if (!ok) ok = cholmod_amd(&G, nullptr, 0, perm.data(), &c);
+    if (!ok) throw_cholmod(world, c, "block ordering");
+  }
+  std::vector<int> out;
+  out.reserve(sys.unknowns);
+  for (int k = 0; k < m; ++k)
+    for (int a = 0; a < 6; ++a)
+      if (sys.dof_index[members[perm[k]]][a] >= 0) out.push_back(sys.dof_index[members[perm[k]]][a]);
+  return out;
+}
+
+// Pivots of the equivalent LDL^T (L(k, k)^2 of an LL^T factor) of columns 0 .. count-1.
+std::vector<double> factor_pivots(const cholmod_factor* L, int count) {
+  std::vector<double> pivot(std::max(0, count));
+  const double* x = static_cast<const double*>(L->x);
+  if (L->is_super) {
+    const int* super = static_cast<const int*>(L->super);
+    const int* pi = static_cast<const int*>(L->pi);
+    const int* px = static_cast<const int*>(L->px);
+    for (size_t s = 0; s < L->nsuper; ++s) {
+      const int k1 = super[s], k2 = super[s + 1], nsrow = pi[s + 1] - pi[s];
+      for (int k = k1; k < k2 && k < count; ++k) {
+        const double l = x[px[s] + static_cast<size_t>(k - k1) * nsrow + (k - k1)];
+        pivot[k] = l * l;
+      }
+    }
+  } else {  // simplicial: the diagonal comes first in each column
+    const int* lp = static_cast<const int*>(L->p);
+    for (int k = 0; k < count; ++k) pivot[k] = L->is_ll ? x[lp[k]] * x[lp[k]] : x[lp[k]];
+  }
+  return pivot;
+}
+
+// Low-rank modification of the factor within the open-close loop. Within one attempt of a step
+// the block terms, the contact kinematics and pn, ks are fixed, so K changes between two
+// iterations only where contacts changed state: a contact's normal spring pn r_n r_n^T is in K
+// while it is closed, its shear spring ks r_t r_t^T while it is locked (assemble_contact.cpp).
+// Each spring that appeared or went is one sparse column (at most 12 entries, inside K's
+// pattern, so no new fill) of an update or a downdate, which cholmod_updown applies to a
+// simplicial LDL^T copy of the factor. The change so predicted is checked entry by entry against
+// the actual change of K; a mismatch (K assembled some other way), a large change, a failed
+// downdate or a small pivot means a full factorisation instead.
+bool update_enabled() {
+  static const bool on = [] {
+    const char* v = env("DDA_UPDATE");
+    return !(v && std::strcmp(v, "0") == 0);
+  }();
+  return on;
+}
+int update_max_rank(int n) {
+  static const int fixed = [] {
+    const char* v = env("DDA_UPDATE_MAX_RANK");
+    return v ? std::atoi(v) : -1;
+  }();
+  // Measured with reference BLAS: a rank-one update costs 0.55 ms at 33k unknowns (full
+  // factorisation 0.63 s) and 5 ms at 120k (14 s); break-even near n/30 and n/45. Half of that
+  // leaves room for a faster BLAS, which speeds up the factorisation but not the updates.
+  return fixed >= 0 ? fixed : std::max(64, n / 80);
+}
+
+struct Spring {
+  int a, b;
+  const Vec6 *ra, *rb;
+  double stiffness;  // > 0: appeared (update), < 0: went (downdate)
+};
+
+// Adds kij (rows: unknowns of block i, columns: of block j) into `values` at the stored entries
+// of `slot`, exactly as add_coupling places it in K (free unknowns only); records the positions.
+void accumulate(const SolverState& sys, int slot, int i, int j, const Mat6& kij, std::vector<double>& values,
+                std::vector<int>& touched) {
+  const bool swapped = i > j;
+  const std::array<int, 36>& entry = sys.slot_entries[slot];
+  for (int a = 0; a < 6; ++a)
+    for (int c = 0; c < 6; ++c) {
+      if (sys.dof_index[i][a] < 0 || sys.dof_index[j][c] < 0) continue;
+      const int pos = swapped ? entry[c * 6 + a] : entry[a * 6 + c];
+      if (pos < 0) continue;
+      if (values[pos] == 0) touched.push_back(pos);
+      values[pos] += kij(a, c);
+    }
+}
+
+bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
+  CholmodFactor& f = *sys.cholmod;
+  cholmod_common& c = f.common;
+  const std::vector<Contact>& contacts = world.contacts();
+  if (f.stamp_step != world.step_count() || f.stamp_attempt != ctx.report.attempts || f.stamp_pn != ctx.penalty ||
+      f.stamp_ks != ctx.shear_penalty || f.states.size() != contacts.size() || ctx.kin.size() != contacts.size()) {
+    f.why_full = "new step or attempt";
+    return false;
+  }
+  const int n = sys.unknowns;
+  std::vector<Spring> springs;
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const ContactState was = f.states[k], now = contacts[k].state;
+    if (was == now) continue;
+    const ContactKinematics& kin = ctx.kin[k];
+    const bool n0 = was != ContactState::Open, n1 = now != ContactState::Open;
+    const bool t0 = was == ContactState::Locked, t1 = now == ContactState::Locked;
+    if (n0 != n1) springs.push_back({kin.a, kin.b, &kin.normal_a, &kin.normal_b, n1 ? ctx.penalty : -ctx.penalty});
+    if (t0 != t1)
+      springs.push_back({kin.a, kin.b, &kin.tangent_a, &kin.tangent_b, t1 ? ctx.shear_penalty : -ctx.shear_penalty});
+  }
+  if (static_cast<int>(springs.size()) > update_max_rank(n)) {
+    f.why_full = "many contacts changed";
+    return false;
+  }
+  // Predicted change of K, checked against the actual one.
+  f.predicted.resize(static_cast<size_t>(sys.K.nonZeros()), 0.0);
+  std::vector<int> touched;
+  double scale = 0;
+  for (const Spring& sp : springs) {
+    const int slot = sys.pair_slot.at(pair_key(std::min(sp.a, sp.b), std::max(sp.a, sp.b)));
+    accumulate(sys, sys.diagonal_slot[sp.a], sp.a, sp.a, sp.stiffness * *sp.ra * sp.ra->transpose(), f.predicted, touched);
+    accumulate(sys, sys.diagonal_slot[sp.b], sp.b, sp.b, sp.stiffness * *sp.rb * sp.rb->transpose(), f.predicted, touched);
+    accumulate(sys, slot, sp.a, sp.b, sp.stiffness * *sp.ra * sp.rb->transpose(), f.predicted, touched);
+    scale = std::max(scale, std::abs(sp.stiffness) * std::max(sp.ra->squaredNorm(), sp.rb->squaredNorm()));
+  }
+  const double* v = sys.K.valuePtr();
+  const double* old = f.factored.data();
+  bool match = true;
+  for (Eigen::Index p = 0; p < sys.K.nonZeros() && match; ++p) {
+    const double actual = v[p] - old[p], predicted = f.predicted[p];
+    if (actual == predicted) continue;
+    const double tol = 1e-10 * (std::abs(v[p]) + std::abs(old[p]) + std::abs(predicted)) + 1e-12 * scale;
+    match = std::abs(actual - predicted) <= tol;
+  }
+  for (int p : touched) f.predicted[p] = 0;
+  if (!match) {
+    f.why_full = "K changed otherwise";
+    return false;
+  }
+  if (!springs.empty()) {
+    if (f.inverse_perm.size() != static_cast<size_t>(n)) {
+      const int* perm = static_cast<const int*>(f.L->Perm);
+      f.inverse_perm.assign(n, 0);
+      for (int k = 0; k < n; ++k) f.inverse_perm[perm[k]] = k;
+    }
+    if (!f.Lu) {
+      f.Lu = cholmod_copy_factor(f.L, &c);
+      if (!f.Lu || !cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, f.Lu, &c)) {
+        if (f.Lu) cholmod_free_factor(&f.Lu, &c);
+        f.why_full = "conversion failed";
+        return false;
+      }
+    }
+    // One column per spring: sqrt(k) r over the free unknowns, rows in the factor's order.
+    auto apply = [&](bool update) {
+      std::vector<std::vector<std::pair<int, double>>> cols;
+      for (const Spring& sp : springs) {
+        if ((sp.stiffness > 0) != update) continue;
+        const double w = std::sqrt(std::abs(sp.stiffness));
+        std::vector<std::pair<int, double>> col;
+        for (int k = 0; k < 6; ++k) {
+          if (sys.dof_index[sp.a][k] >= 0 && (*sp.ra)[k] != 0) col.emplace_back(f.inverse_perm[sys.dof_index[sp.a][k]], w * (*sp.ra)[k]);
+          if (sys.dof_index[sp.b][k] >= 0 && (*sp.rb)[k] != 0) col.emplace_back(f.inverse_perm[sys.dof_index[sp.b][k]], w * (*sp.rb)[k]);
+        }
+        if (col.empty()) continue;
+        std::sort(col.begin(), col.end());
+        cols.push_back(std::move(col));
+      }
+      if (cols.empty()) return true;
+      size_t nz = 0;
+      for (const auto& col : cols) nz += col.size();
+      cholmod_sparse* C = cholmod_allocate_sparse(n, cols.size(), nz, true, true, 0, CHOLMOD_REAL, &c);
+      if (!C) return false;
+      int* cp = static_cast<int*>(C->p);
+      int* ci = static_cast<int*>(C->i);
+      double* cx = static_cast<double*>(C->x);
+      size_t at = 0;
+      for (size_t k = 0; k < cols.size(); ++k) {
+        cp[k] = static_cast<int>(at);
+        for (auto [row, x] : cols[k]) {
+          ci[at] = row;
+          cx[at++] = x;
+        }
+      }
+      cp[cols.size()] = static_cast<int>(at);
+      const int ok = cholmod_updown(update, C, f.Lu, &c);
+      cholmod_free_sparse(&C, &c);
+      return ok && c.status == CHOLMOD_OK;
+    };
+    // Updates first, so that the intermediate matrix stays positive definite.
+    if (!apply(true) || !apply(false)) {
+      f.why_full = "downdate failed";
+      cholmod_free_factor(&f.Lu, &c);
+      return false;
+    }
+    if (first_bad_pivot(factor_pivots(f.Lu, n), static_cast<const int*>(f.Lu->Perm), diagonal_of(sys.K), -1) >= 0) {
+      // the full path diagnoses it
+      f.why_full = "small pivot";
+      cholmod_free_factor(&f.Lu, &c);
+      return false;
+    }
+  }
+  std::copy(v, v + sys.K.nonZeros(), f.factored.begin());
+  for (size_t k = 0; k < contacts.size(); ++k) f.states[k] = contacts[k].state;
+  f.last_rank = static_cast<int>(springs.size());
+  ++sys.updates;
+  return true;
+}
+
+void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys, bool allow_update) {
+  if (!sys.cholmod) sys.cholmod = std::make_unique<CholmodFactor>();
+  CholmodFactor& f = *sys.cholmod;
+  cholmod_common& c = f.common;
+  cholmod_sparse A = view(sys.K);
+  if (!sys.analysed) {
+    const auto t0 = Clock::now();
+    if (f.Lu) cholmod_free_factor(&f.Lu, &c);
+    if (f.L) cholmod_free_factor(&f.L, &c);
+    f.valid = false;
+    f.inverse_perm.clear();
+    const FillOrdering o = fill_ordering();
+    if (o == FillOrdering::Scalar) {
+      c.nmethods = 0;  // CHOLMOD's default: AMD, and METIS when AMD fills badly
+      f.L = cholmod_analyze(&A, &c);
+    } else {
+      std::vector<int> perm = block_ordering(world, sys, o, c);
+      c.nmethods = 1;
+      c.method[0].ordering = CHOLMOD_GIVEN;
+      c.postorder = true;
+      f.L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
+    }
+    if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
+    sys.analysed = true;
+    ++sys.analyses;
+    sys.factor_nonzeros = c.lnz;
+    sys.factor_flops = c.fl;
+    sys.analyse_seconds = seconds_since(t0);
+    if (trace_solver())
+      std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s\n",
+                   world.step_count(), to_string(o), sys.unknowns, static_cast<long>(sys.K.nonZeros()), c.lnz, c.fl,
+                   static_cast<size_t>(f.L->nsuper), sys.analyse_seconds);
+  }
+  f.last_rank = -1;
+  f.why_full = !allow_update ? "residual" : !f.valid ? "no factor" : "";
+  if (allow_update && f.valid && update_enabled() && try_update(world, ctx, sys)) {
+    f.used_update = true;
+    return;
+  }
+  f.used_update = false;
+  if (f.Lu) cholmod_free_factor(&f.Lu, &c);
+  f.valid = false;
+  cholmod_factorize(&A, f.L, &c);
+  ++sys.factorizations;
+  if (c.status < CHOLMOD_OK) throw_cholmod(world, c, "factorisation");
+  const int n = static_cast<int>(f.L->n);
+  // Columns 0 .. minor-1 of L are valid (minor = n when K is positive definite).
+  const int minor = c.status == CHOLMOD_NOT_POSDEF ? static_cast<int>(f.L->minor) : n;
+  const int bad = first_bad_pivot(factor_pivots(f.L, std::min(minor, n)), static_cast<const int*>(f.L->Perm),
+                                  diagonal_of(sys.K), minor < n ? minor : -1);
+  if (bad >= 0) throw_singular(world, sys, static_cast<const int*>(f.L->Perm)[bad]);
+  f.factored.assign(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros());
+  f.states.resize(world.contacts().size());
+  for (size_t k = 0; k < world.contacts().size(); ++k) f.states[k] = world.contacts()[k].state;
+  f.stamp_step = world.step_count();
+  f.stamp_attempt = ctx.report.attempts;
+  f.stamp_pn = ctx.penalty;
+  f.stamp_ks = ctx.shear_penalty;
+  f.valid = true;
+}
+
+Eigen::VectorXd solve_cholmod(const World& world, SolverState& sys) {
+  CholmodFactor& f = *sys.cholmod;
+  cholmod_common& c = f.common;
+  const int n = static_cast<int>(f.L->n);
+  cholmod_dense B;
+  std::memset(&B, 0, sizeof B);
+  B.nrow = B.d = B.nzmax = static_cast<size_t>(sys.F.size());
+  B.ncol = 1;
+  B.x = sys.F.data();
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* X = cholmod_solve(CHOLMOD_A, f.Lu ? f.Lu : f.L, &B, &c);
+  if (!X) throw_cholmod(world, c, "solve");
+  Eigen::VectorXd out = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), n);
+  cholmod_free_dense(&X, &c);
+  return out;
+}
+
+#endif  // DDA_HAVE_CHOLMOD
+
+}  // namespace
+
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
   const Blocks& b = world.blocks();
   ctx.d = ctx.prescribed_d;
   if (sys.unknowns == 0) return 0;
-  auto t0 = Clock::now();
-  if (!sys.analysed) {
-    sys.ldlt.analyzePattern(sys.K);
-    sys.analysed = true;
-  }
-  sys.ldlt.factorize(sys.K);
-  // Locate a (near-)zero or negative pivot: K must be positive definite.
-  const Eigen::VectorXd& piv = sys.ldlt.vectorD();
-  const double dmax = piv.cwiseAbs().maxCoeff();
-  int bad = -1;
-  for (Eigen::Index k = 0; k < piv.size(); ++k) {
-    if (!(piv[k] > 1e-15 * dmax)) {  // round-off level: nothing holds this unknown
-      bad = static_cast<int>(k);
-      break;
+  Eigen::VectorXd x;
+  double residual = 0;
+  for (bool allow_update = true;; allow_update = false) {
+    auto t0 = Clock::now();
+#ifdef DDA_HAVE_CHOLMOD
+    if (!sys.analysed) {
+      sys.active = sys.kind != LinearSolverKind::Auto ? sys.kind
+                   : sys.unknowns < kAutoCholmodUnknowns ? LinearSolverKind::EigenLdlt
+                                                          : LinearSolverKind::CholmodSupernodal;
+      if (sys.active != LinearSolverKind::CholmodSupernodal) sys.cholmod.reset();
     }
-  }
-  if (sys.ldlt.info() != Eigen::Success || bad >= 0) {
-    int dof = -1;
-    if (bad >= 0) {
-      const auto& p = sys.ldlt.permutationP().indices();
-      for (Eigen::Index k = 0; k < p.size(); ++k)
-        if (p[k] == bad) dof = static_cast<int>(k);
+    const bool use_cholmod = sys.active == LinearSolverKind::CholmodSupernodal;
+    if (use_cholmod) factor_cholmod(world, ctx, sys, allow_update);
+    else
+#else
+    (void)allow_update;
+#endif
+      factor_ldlt(world, sys);
+    const double factor_s = seconds_since(t0);
+    ctx.report.times.factorize += factor_s;
+    t0 = Clock::now();
+#ifdef DDA_HAVE_CHOLMOD
+    x = use_cholmod ? solve_cholmod(world, sys) : Eigen::VectorXd(sys.ldlt.solve(sys.F));
+#else
+    x = sys.ldlt.solve(sys.F);
+#endif
+    const Eigen::VectorXd r = sys.K.selfadjointView<Eigen::Lower>() * x - sys.F;
+    const double fn = sys.F.norm();
+    residual = fn > 0 ? r.norm() / fn : r.norm();
+    ctx.report.times.solve += seconds_since(t0);
+#ifdef DDA_HAVE_CHOLMOD
+    if (use_cholmod) {
+      CholmodFactor& f = *sys.cholmod;
+      if (trace_solver())
+        std::fprintf(stderr, "libdda solver: step %ld %s (%s) rank %d residual %.3e, %.4f s + solve %.4f s\n", world.step_count(),
+                     f.used_update ? "update" : "factorize", f.why_full, f.last_rank, residual, factor_s, seconds_since(t0));
+      // An updated factor must solve about as well as a fresh one; else factorise afresh.
+      if (f.used_update && !(residual <= std::max(kUpdateResidualFloor, 1e2 * f.full_residual))) continue;
+      if (!f.used_update) f.full_residual = residual;
     }
-    int block = -1, local = -1;
-    for (int i = 0; i < b.count() && block < 0; ++i)
-      for (int a = 0; a < 6; ++a)
-        if (sys.dof_index[i][a] == dof) {
-          block = i;
-          local = a;
-        }
-    static const char* names[6] = {"u0", "v0", "r0", "eps_x", "eps_y", "gamma_xy"};
-    std::ostringstream msg;
-    msg << "singular system at step " << world.step_count();
-    if (block >= 0)
-      msg << ": block " << block << " is not restrained in " << names[local]
-          << " (no closed contact, anchor or prescribed motion holds it"
-          << (world.settings().mode == AnalysisMode::PureStatic
-                  ? "; pure static mode has no inertia term to regularise it)"
-                  : ")");
-    throw SolverError(msg.str(), world.step_count(), block);
+#endif
+    break;
   }
-  ctx.report.times.factorize += seconds_since(t0);
-  t0 = Clock::now();
-  const Eigen::VectorXd x = sys.ldlt.solve(sys.F);
-  const Eigen::VectorXd r = sys.K.selfadjointView<Eigen::Lower>() * x - sys.F;
-  const double fn = sys.F.norm();
-  const double residual = fn > 0 ? r.norm() / fn : r.norm();
   for (int i = 0; i < b.count(); ++i)
     for (int a = 0; a < 6; ++a)
       if (sys.dof_index[i][a] >= 0) ctx.d[i][a] = x[sys.dof_index[i][a]];
-  ctx.report.times.solve += seconds_since(t0);
   if (!x.allFinite()) {
     throw SolverError("non-finite displacement in the solve at step " + std::to_string(world.step_count()),
                       world.step_count());

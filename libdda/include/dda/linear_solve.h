@@ -1,20 +1,68 @@
 // Stage 5 (and the matrix that stages 3-4 fill): the global system K D = F over the free
 // unknowns only. Prescribed unknowns are eliminated (their known values move to the right-hand
 // side), so fixed blocks and the constrained directions of plates never enter the matrix.
-// K is stored as its lower triangle (column-major); Eigen's SimplicialLDLT with AMD ordering
-// factorises it, and the symbolic analysis is reused while the sparsity pattern is unchanged.
+// K is stored as its lower triangle (column-major, int indices).
+//
+// Two factorisations (see linear_solver_kind(); by default CHOLMOD from 1,000 unknowns up):
+//  - cholmod: CHOLMOD supernodal LL^T with a fill-reducing ordering (METIS nested dissection)
+//    computed on the block graph (one node per block with free unknowns, one edge per block
+//    pair in the pattern) and expanded to the unknowns, so the ordering works on a graph 36x
+//    smaller and every block's unknowns stay together. Within the open-close loop of one
+//    attempt only the contacts that changed state change K: their springs are applied as
+//    rank-one updates / downdates of the factor (cholmod_updown) instead of a new factorisation,
+//    after checking that they account for the whole change of K; the solve's residual is
+//    checked too, and a full factorisation is done whenever either check fails;
+//  - ldlt: Eigen's SimplicialLDLT with AMD ordering over the unknowns, one numeric
+//    factorisation per open-close iteration (the engine's original solver).
+// Either way the symbolic analysis is reused while the sparsity pattern is unchanged.
+// Environment (read once per process): DDA_SOLVER=auto|ldlt|cholmod, DDA_ORDERING=metis|amd|
+// nesdis|scalar, DDA_UPDATE=0 (no low-rank updates), DDA_UPDATE_MAX_RANK=n, DDA_TRACE_SOLVER=1
+// (one line per analysis and per solve on stderr).
 #pragma once
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <array>
+#include <memory>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "dda/step_context.h"
 
 namespace dda {
 
+// Auto: EigenLdlt below kAutoCholmodUnknowns unknowns, CholmodSupernodal from there up.
+enum class LinearSolverKind { Auto, EigenLdlt, CholmodSupernodal };
+// Below this size CHOLMOD is no faster (measured: 303 unknowns, 0.6 ms per factorisation
+// either way) and Eigen's LDL^T keeps small scenes bit-identical to earlier releases.
+constexpr int kAutoCholmodUnknowns = 1000;
+// Fill-reducing ordering of the CHOLMOD path: METIS nested dissection, AMD or CHOLMOD's
+// nested dissection (NESDIS) on the block graph, or CHOLMOD's own choice on the scalar graph.
+enum class FillOrdering { BlockMetis, BlockAmd, BlockNesdis, Scalar };
+
+// The solver new worlds use: the compile-time default (Auto when the library was built with
+// CHOLMOD, else EigenLdlt; DDA_DEFAULT_SOLVER_LDLT makes it EigenLdlt), overridden by the
+// environment variable DDA_SOLVER=auto|ldlt|cholmod, read once per process. DDA_ORDERING=
+// metis|amd|nesdis|scalar selects the ordering of the CHOLMOD path (default metis). An unknown
+// value is ignored with a warning on stderr. (A proper Settings field belongs in scene.h.)
+LinearSolverKind linear_solver_kind();
+FillOrdering fill_ordering();
+bool cholmod_available();  // the library was built with CHOLMOD
+const char* to_string(LinearSolverKind k);
+const char* to_string(FillOrdering o);
+
+struct CholmodFactor;  // CHOLMOD workspace and factor (linear_solve.cpp)
+
 struct SolverState {
   using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+  SolverState();
+  explicit SolverState(LinearSolverKind kind);
+  ~SolverState();
+  SolverState(const SolverState&) = delete;
+  SolverState& operator=(const SolverState&) = delete;
+
+  LinearSolverKind kind = LinearSolverKind::EigenLdlt;    // as configured
+  LinearSolverKind active = LinearSolverKind::EigenLdlt;  // resolved at each analysis
   int unknowns = 0;
   std::vector<std::array<int, 6>> dof_index;  // per block: global index or -1 (prescribed)
   SparseMatrix K;                             // lower triangle
@@ -26,9 +74,15 @@ struct SolverState {
   std::vector<std::array<int, 36>> slot_entries;
   std::vector<int> diagonal_slot;             // per block
   std::unordered_map<long long, int> pair_slot;
+  std::vector<std::pair<int, int>> slots;     // block pair (lo, hi) of each slot
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+  std::unique_ptr<CholmodFactor> cholmod;
   std::vector<int> last_outer, last_inner;    // pattern of the last analysed matrix
   bool analysed = false;
+  // Statistics: of the last analysis (nnz(L); flops on the CHOLMOD path only), and counts of
+  // analyses, numeric factorisations and low-rank updates (CHOLMOD path) so far.
+  double factor_nonzeros = 0, factor_flops = 0, analyse_seconds = 0;
+  long analyses = 0, factorizations = 0, updates = 0;
 };
 
 // Builds the unknown numbering and the sparsity pattern from the free unknowns of every block
@@ -45,9 +99,11 @@ void add_load(SolverState& sys, int i, const Vec6& f);
 // Writes the block terms (ctx.block_k, ctx.block_f) into sys.base_values / base_rhs.
 void load_block_terms(const World& world, const StepContext& ctx, SolverState& sys);
 
-// Factorises K (analysing the pattern only when it changed) and solves for ctx.d. In pure
-// static mode a zero pivot is traced back to its block and reported as a SolverError naming
-// it. Returns the relative residual ||K D - F|| / ||F||. Times go to ctx.report.times.
+// Factorises K (analysing the pattern only when it changed; on the CHOLMOD path updating the
+// last factor instead when only contact springs changed) and solves for ctx.d. A zero,
+// negative or round-off-level pivot (K not positive definite) is traced back to its block and
+// unknown and reported as a SolverError naming them. Returns the relative residual
+// ||K D - F|| / ||F||. Times go to ctx.report.times (the analysis counts as factorize).
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys);
 
 }  // namespace dda

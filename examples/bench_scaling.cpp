@@ -1,0 +1,373 @@
+// Scaling benchmark (not a test): the biaxial scene at several particle counts, a few steps
+// each, timed per pipeline stage. Prints per size the median wall time per step, the median of
+// every stage of StepReport::times, open-close iterations per step, unknowns, contacts, the
+// peak memory so far, and at the end the fitted growth exponent of the step cost in N
+// (least squares of log t against log N over the sizes from 500 up).
+//
+// Sizes: N = 50 is the paper's specimen (d = 20 mm, rows 5/4); other sizes fill the paper's
+// 0.100 x 0.193 m box (layout_filling) with the diameter whose particle count is closest to
+// the request (5,500 -> d = 2 mm, 5,495 particles).
+//
+// Search distance: by default d0 = min(0.5 d, the engine's 2.5 g2 w0). The engine's default
+// alone scales with the box (w0), not with the grains: 2.4 mm in the paper's box, more than the
+// 2 mm grains, so the candidate contacts (and the matrix pattern) reach second neighbours
+// (5,500 particles: 32,765 candidates instead of 16,536, factorisation 4.1e9 flops instead of
+// 1.3e9; 20,000: 7.5e10 instead of 9.7e9, 150 s a step). --search-factor 0 measures that.
+//
+// Steps: the scene is consolidated for --warmup steps (plate loads set the way
+// BiaxialTest::consolidate sets them), then --steps steps are timed, either more consolidation
+// steps (default) or, with --load, displacement-controlled loading steps of the top plate at
+// --strain-per-step (the way BiaxialTest::run_protocol drives them) from the state reached.
+//
+//   build/examples/bench_scaling                      # default: 50, 500, 5500, 20000
+//   build/examples/bench_scaling --sizes 500,5500 --steps 10 --load --json out.json
+#include <sys/resource.h>
+#include <time.h>
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dda/biaxial.h"
+#include "dda/errors.h"
+#include "dda/linear_solve.h"
+
+namespace po = boost::program_options;
+using namespace dda;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// CPU time of the whole process (all threads): less sensitive than wall time to other jobs
+// sharing the machine.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // Linux: kilobytes
+}
+
+// The layout for about `target` particles: the paper's specimen at 50, else the paper's box
+// filled with the diameter whose count is closest to the target.
+SpecimenLayout layout_for(int target) {
+  if (target == 50) return SpecimenLayout{};
+  const double W = 0.100, H = 0.193;
+  auto count = [](const SpecimenLayout& l) { return l.rows * l.long_row - l.rows / 2; };
+  // Area per particle in the triangular stack: d^2 sin 60. Diameters on a 0.01 mm grid around
+  // that guess; the closest count wins, ties go to the larger d (5,500 -> d = 2 mm exactly).
+  const double d_guess = std::sqrt(W * H / (target * std::sqrt(3.0) / 2));
+  SpecimenLayout best = layout_filling(W, H, d_guess);
+  int best_count = -1;
+  for (long k = std::lround(0.5e5 * d_guess); k <= std::lround(1.5e5 * d_guess); ++k) {
+    const double d = k * 1e-5;
+    const SpecimenLayout l = layout_filling(W, H, d);
+    if (l.long_row < 2 || l.rows < 1) continue;
+    if (best_count < 0 || std::abs(count(l) - target) <= std::abs(best_count - target)) {
+      best = l;
+      best_count = count(l);
+    }
+  }
+  return best;
+}
+
+struct StageSamples {
+  std::vector<double> total, cpu, broad, detect, ablock, acontact, factorize, solve, open_close, update;
+  std::vector<double> iterations, total_iterations, attempts, contacts, closed;
+  int unconverged = 0;
+  void add(const StepReport& r, double wall, double cpu_s) {
+    total.push_back(wall);
+    cpu.push_back(cpu_s);
+    broad.push_back(r.times.broad_phase);
+    detect.push_back(r.times.contact_detect);
+    ablock.push_back(r.times.assemble_block);
+    acontact.push_back(r.times.assemble_contact);
+    factorize.push_back(r.times.factorize);
+    solve.push_back(r.times.solve);
+    open_close.push_back(r.times.open_close);
+    update.push_back(r.times.update);
+    iterations.push_back(r.open_close_iterations);
+    total_iterations.push_back(r.total_iterations);
+    attempts.push_back(r.attempts);
+    contacts.push_back(r.contacts);
+    closed.push_back(r.contacts - r.open);
+    unconverged += !r.converged;
+  }
+};
+
+struct SizeResult {
+  int target = 0, particles = 0, unknowns = 0;
+  double diameter = 0;
+  int steps = 0;
+  double step = 0, cpu = 0, factor_per_iteration = 0, mem_mb = 0, build_seconds = 0;
+  double broad = 0, detect = 0, ablock = 0, acontact = 0, factorize = 0, solve = 0, open_close = 0, update = 0;
+  double iterations = 0, total_iterations = 0, attempts = 0, contacts = 0, closed = 0;
+  int pattern_reused = 0, unconverged = 0;
+  std::uint64_t hash = 0;  // World::state_hash() after the timed steps (run-to-run determinism)
+  std::string note;
+};
+
+// log-log least squares slope of y over x.
+double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) {
+  const size_t n = x.size();
+  if (n < 2) return NAN;
+  double mx = 0, my = 0;
+  for (size_t k = 0; k < n; ++k) {
+    mx += std::log(x[k]);
+    my += std::log(y[k]);
+  }
+  mx /= n;
+  my /= n;
+  double sxy = 0, sxx = 0;
+  for (size_t k = 0; k < n; ++k) {
+    sxy += (std::log(x[k]) - mx) * (std::log(y[k]) - my);
+    sxx += (std::log(x[k]) - mx) * (std::log(x[k]) - mx);
+  }
+  return sxx > 0 ? sxy / sxx : NAN;
+}
+
+std::vector<int> parse_sizes(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(std::stoi(item));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string sizes_text = "50,500,5500,20000", json_path;
+  int steps = 0, warmup = 2, open_close_limit = 0;
+  bool load = false, rigid = false, strict = false;
+  double strain_per_step = 2e-5, budget = 60, search_factor = 0.5;
+  po::options_description opt(
+      "bench_scaling: step cost of the biaxial scene against the particle count N\n"
+      "(a benchmark, not a test; on a shared machine repeat it: figures are noisy)");
+  opt.add_options()("help,h", "show this help")
+      ("sizes", po::value(&sizes_text)->default_value(sizes_text), "particle counts, comma-separated (50 = the paper's specimen)")
+      ("steps", po::value(&steps)->default_value(steps),
+       "timed steps per size (0: 9 below 1,000 particles, 5 up to 10,000, 3 above)")
+      ("warmup", po::value(&warmup)->default_value(warmup), "untimed consolidation steps before the timed ones")
+      ("load", po::bool_switch(&load), "time displacement-controlled loading steps instead of consolidation steps")
+      ("strain-per-step", po::value(&strain_per_step)->default_value(strain_per_step), "axial strain per loading step (--load)")
+      ("search-factor", po::value(&search_factor)->default_value(search_factor),
+       "contact search distance d0 = this x particle diameter, at most the engine's default "
+       "2.5 g2 w0 (0: that default, which grows with the box, not with the grains)")
+      ("open-close-limit", po::value(&open_close_limit)->default_value(open_close_limit),
+       "open-close iterations per attempt before a time-step cut (0: the biaxial default)")
+      ("strict", po::bool_switch(&strict),
+       "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
+       "smallest dt stops the size); by default such a step is accepted, flagged and counted")
+      ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns each) instead of deformable (6)")
+      ("budget", po::value(&budget)->default_value(budget), "stop timing a size after this many seconds (at least one step is timed)")
+      ("json", po::value(&json_path), "also write the results as JSON to this file");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, opt), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    std::cerr << "bench_scaling: " << e.what() << "\n" << opt << "\n";
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << opt << "\n";
+    return 0;
+  }
+  std::vector<int> sizes;
+  try {
+    sizes = parse_sizes(sizes_text);
+  } catch (const std::exception&) {
+    std::cerr << "bench_scaling: --sizes expects integers separated by commas, got '" << sizes_text << "'\n";
+    return 2;
+  }
+  char search[64];
+  if (search_factor > 0) std::snprintf(search, sizeof search, "min(%g d, 2.5 g2 w0)", search_factor);
+  else std::snprintf(search, sizeof search, "the engine's default 2.5 g2 w0");
+  std::printf("bench_scaling: biaxial scene, %s steps, solver %s (DDA_SOLVER; %s), %s particles, search distance %s\n",
+              load ? "loading" : "consolidation", to_string(linear_solver_kind()),
+              cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD", rigid ? "rigid" : "deformable", search);
+
+  std::vector<SizeResult> results;
+  for (int target : sizes) {
+    SizeResult res;
+    res.target = target;
+    BiaxialConfig c;
+    c.layout = layout_for(target);
+    c.strain_per_step = strain_per_step;
+    if (rigid) c.particle_model = BlockModel::Rigid;
+    if (open_close_limit > 0) c.settings.open_close_limit = open_close_limit;
+    if (!strict) c.settings.fail_on_unconverged = false;
+    res.diameter = c.layout.diameter;
+    const auto tb = Clock::now();
+    if (search_factor > 0) {  // never beyond the engine's default, which a probe world tells
+      const double d0 = World(biaxial_scene(c)).search_distance();
+      c.settings.search_distance = std::min(d0, search_factor * c.layout.diameter);
+    }
+    BiaxialTest test(c);
+    res.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
+    res.particles = test.particles();
+    World& w = test.world();
+    // Consolidation controls, as BiaxialTest::consolidate sets them each step.
+    w.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
+    auto servo = [&](double sigma_top) {
+      const double h = test.height(), wd = test.width();
+      if (sigma_top > 0) w.set_point_load(0, Vec2(0, -sigma_top * wd));
+      w.set_point_load(1, Vec2(c.sigma3 * h, 0));
+      w.set_point_load(2, Vec2(-c.sigma3 * h, 0));
+    };
+    const int n_steps = steps > 0 ? steps : target < 1000 ? 9 : target <= 10000 ? 5 : 3;
+    std::fprintf(stderr, "  N = %d (d = %.4g mm, search distance %.3g mm): %d warm-up + %d timed steps ...\n",
+                 res.particles, 1e3 * res.diameter, 1e3 * w.search_distance(), warmup, n_steps);
+    StageSamples s;
+    try {
+      for (int k = 0; k < warmup; ++k) {
+        servo(c.consolidation_stress);
+        w.step();
+      }
+      const double dz = strain_per_step * test.height();
+      const auto t_size = Clock::now();
+      for (int k = 0; k < n_steps; ++k) {
+        if (load) {
+          Vec6 r = Vec6::Zero();
+          r[kV0] = -dz / w.time_step();
+          w.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, r);
+          servo(0);
+        } else {
+          servo(c.consolidation_stress);
+        }
+        const auto t0 = Clock::now();
+        const double c0 = cpu_seconds();
+        const StepReport r = w.step();
+        const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+        s.add(r, wall, cpu_seconds() - c0);
+        res.unknowns = r.unknowns;
+        res.pattern_reused += r.pattern_reused;
+        if (std::chrono::duration<double>(Clock::now() - t_size).count() > budget && k + 1 < n_steps) {
+          res.note = "budget reached after " + std::to_string(k + 1) + " steps";
+          break;
+        }
+      }
+    } catch (const SolverError& e) {
+      res.note = std::string("stopped: ") + e.what();
+    }
+    res.hash = w.state_hash();
+    res.unconverged = s.unconverged;
+    res.steps = static_cast<int>(s.total.size());
+    res.step = median(s.total);
+    res.cpu = median(s.cpu);
+    res.broad = median(s.broad);
+    res.detect = median(s.detect);
+    res.ablock = median(s.ablock);
+    res.acontact = median(s.acontact);
+    res.factorize = median(s.factorize);
+    res.solve = median(s.solve);
+    res.open_close = median(s.open_close);
+    res.update = median(s.update);
+    res.iterations = median(s.iterations);
+    res.total_iterations = median(s.total_iterations);
+    res.attempts = median(s.attempts);
+    res.contacts = median(s.contacts);
+    res.closed = median(s.closed);
+    {
+      double f = 0, it = 0;
+      for (size_t k = 0; k < s.factorize.size(); ++k) {
+        f += s.factorize[k];
+        it += s.total_iterations[k];
+      }
+      res.factor_per_iteration = it > 0 ? f / it : 0;
+    }
+    res.mem_mb = peak_rss_mb();
+    results.push_back(res);
+    std::fprintf(stderr, "  N = %d: median step %.4f s (%d steps)%s%s\n", res.particles, res.step, res.steps,
+                 res.note.empty() ? "" : "; ", res.note.c_str());
+  }
+
+  // Table: medians over the timed steps (stage medians need not add up to the step median).
+  std::printf("\n%7s %7s %7s %6s %6s | %8s %8s | %7s %7s %7s %7s %8s %7s %7s %7s | %6s %7s %8s %7s\n", "N", "unknwns",
+              "contcts", "closed", "steps", "step s", "cpu s", "broad", "detect", "asm_blk", "asm_con", "factor", "solve",
+              "op_cl", "update", "iters", "fac/it", "s/1%eps", "rss MB");
+  for (const SizeResult& r : results) {
+    std::printf("%7d %7d %7.0f %6.0f %6d | %8.4f %8.4f | %7.4f %7.4f %7.4f %7.4f %8.4f %7.4f %7.4f %7.4f | %6.1f %7.4f %8.1f %7.0f\n",
+                r.particles, r.unknowns, r.contacts, r.closed, r.steps, r.step, r.cpu, r.broad, r.detect, r.ablock, r.acontact,
+                r.factorize, r.solve, r.open_close, r.update, r.total_iterations, r.factor_per_iteration,
+                r.step * 0.01 / strain_per_step, r.mem_mb);
+  }
+  std::printf("(seconds; medians over the timed steps; step = wall time, cpu = process CPU time of the step;\n"
+              " stage times are wall times from StepReport::times; iters = open-close solves per step over all attempts;\n"
+              " fac/it = factorisation seconds per solve; s/1%%eps = step time x %.0f loading steps per 1 %% axial strain;\n"
+              " rss = peak resident memory of the process so far)\n",
+              0.01 / strain_per_step);
+  for (const SizeResult& r : results) {
+    std::printf("  N = %d: %d timed steps unconverged (accepted at the smallest dt); state hash after %d + %d steps "
+                "%016llx%s%s\n", r.particles, r.unconverged, warmup, r.steps, static_cast<unsigned long long>(r.hash),
+                r.note.empty() ? "" : "; ", r.note.c_str());
+  }
+
+  std::vector<double> xn, yt, yf, yd, yi;
+  for (const SizeResult& r : results)
+    if (r.target >= 500 && r.step > 0) {
+      xn.push_back(r.particles);
+      yt.push_back(r.step);
+      yf.push_back(std::max(r.factorize, 1e-9));
+      yd.push_back(std::max(r.detect + r.broad, 1e-9));
+      yi.push_back(std::max(r.factor_per_iteration, 1e-9));
+    }
+  std::vector<double> yc;
+  for (const SizeResult& r : results)
+    if (r.target >= 500 && r.step > 0) yc.push_back(std::max(r.cpu, 1e-9));
+  const double e_step = fit_exponent(xn, yt);
+  if (xn.size() >= 2) {
+    std::printf("\ngrowth exponent of step cost in N (log-log least squares, %zu sizes from N = 500 up): %.3f\n",
+                xn.size(), e_step);
+    std::printf("  same fit on CPU time per step: %.3f\n", fit_exponent(xn, yc));
+    std::printf("  factorisation per step: %.3f, per solve: %.3f; broad phase + detection: %.3f\n",
+                fit_exponent(xn, yf), fit_exponent(xn, yi), fit_exponent(xn, yd));
+    std::printf("  target (issue 8): <= 1.3 from 500 to 20,000; one step at 5,500 < 0.3 s\n");
+  } else {
+    std::printf("\ngrowth exponent: needs at least two sizes of 500 particles or more\n");
+  }
+
+  if (!json_path.empty()) {
+    nlohmann::json j;
+    j["solver"] = to_string(linear_solver_kind());
+    j["search_factor"] = search_factor;
+    j["phase"] = load ? "load" : "consolidation";
+    j["growth_exponent"] = xn.size() >= 2 ? e_step : 0.0;
+    for (const SizeResult& r : results) {
+      j["sizes"].push_back({{"particles", r.particles}, {"diameter", r.diameter}, {"unknowns", r.unknowns},
+                            {"contacts", r.contacts}, {"closed", r.closed}, {"steps", r.steps},
+                            {"step_seconds", r.step}, {"step_cpu_seconds", r.cpu}, {"broad_phase", r.broad}, {"contact_detect", r.detect},
+                            {"assemble_block", r.ablock}, {"assemble_contact", r.acontact}, {"factorize", r.factorize},
+                            {"solve", r.solve}, {"open_close", r.open_close}, {"update", r.update},
+                            {"open_close_iterations", r.iterations}, {"total_iterations", r.total_iterations},
+                            {"factorize_per_solve", r.factor_per_iteration}, {"pattern_reused_steps", r.pattern_reused},
+                            {"peak_rss_mb", r.mem_mb}, {"state_hash", r.hash}, {"unconverged_steps", r.unconverged}, {"note", r.note}});
+    }
+    std::ofstream(json_path) << j.dump(2) << "\n";
+  }
+  return 0;
+}

@@ -1,0 +1,303 @@
+// The linear solve on its own (linear_solve.h): both factorisations (Eigen SimplicialLDLT and,
+// when built with it, CHOLMOD supernodal with the block ordering and the low-rank updates of the
+// open-close loop) on systems assembled through the engine's own pattern and coupling code.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "dda/assemble_block.h"
+#include "dda/assemble_contact.h"
+#include "dda/biaxial.h"
+#include "dda/broad_phase.h"
+#include "dda/contact_detect.h"
+#include "dda/dda.h"
+#include "dda/linear_solve.h"
+#include "dda/open_close.h"
+
+using namespace dda;
+
+namespace {
+
+std::vector<LinearSolverKind> kinds() {
+  std::vector<LinearSolverKind> k{LinearSolverKind::EigenLdlt};
+  if (cholmod_available()) k.push_back(LinearSolverKind::CholmodSupernodal);
+  return k;
+}
+
+// A row of `count` deformable unit squares, static mode (inertia 2M/dt^2 keeps K positive
+// definite), gravity; block 0 fixed.
+Scene square_row(int count, AnalysisMode mode = AnalysisMode::Static) {
+  Scene s;
+  for (int i = 0; i < count; ++i) {
+    BlockSpec b{{{1.0 * i, 0}, {1.0 * i + 1, 0}, {1.0 * i + 1, 1}, {1.0 * i, 1}}};
+    if (i == 0) b.model = BlockModel::Fixed;
+    s.add_block(b);
+  }
+  s.settings.mode = mode;
+  s.settings.gravity = Vec2(0, -9.81);
+  return s;
+}
+
+// A synthetic SPD system over the blocks of `world`: block terms, plus a spring k r r^T between
+// each pair (i, i+1) and (i, i+2) with r over both blocks' six unknowns. `seed` varies r and k.
+struct Synthetic {
+  StepContext ctx;
+  std::vector<std::pair<int, int>> pairs;
+  explicit Synthetic(const World& world, double dt = 1e-3) {
+    const int n = world.blocks().count();
+    for (int i = 0; i + 1 < n; ++i) pairs.emplace_back(i, i + 1);
+    for (int i = 0; i + 2 < n; i += 3) pairs.emplace_back(i, i + 2);
+    for (auto [a, b] : pairs) {
+      ContactKinematics k;
+      k.a = a;
+      k.b = b;
+      ctx.kin.push_back(k);
+    }
+    ctx.dt = dt;
+    assemble_block(world, ctx);
+  }
+  void assemble(const World& world, SolverState& sys, unsigned seed) {
+    load_block_terms(world, ctx, sys);
+    unsigned state = seed;
+    auto rnd = [&]() {
+      state = state * 1664525u + 1013904223u;
+      return static_cast<double>(state >> 8) / 16777216.0 - 0.5;
+    };
+    for (size_t c = 0; c < pairs.size(); ++c) {
+      auto [a, b] = pairs[c];
+      Vec6 ra, rb;
+      for (int k = 0; k < 6; ++k) {
+        ra[k] = rnd();
+        rb[k] = rnd();
+      }
+      const double stiffness = 1e10 * (1 + rnd());
+      add_coupling(sys, ctx, sys.diagonal_slot[a], a, a, stiffness * ra * ra.transpose());
+      add_coupling(sys, ctx, sys.diagonal_slot[b], b, b, stiffness * rb * rb.transpose());
+      add_coupling(sys, ctx, ctx.kin[c].pair_slot, a, b, stiffness * ra * rb.transpose());
+      Vec6 f;
+      for (int k = 0; k < 6; ++k) f[k] = 1e3 * rnd();
+      add_load(sys, a, f);
+    }
+  }
+};
+
+Eigen::VectorXd unknowns_of(const SolverState& sys, const StepContext& ctx) {
+  Eigen::VectorXd x(sys.unknowns);
+  for (size_t i = 0; i < sys.dof_index.size(); ++i)
+    for (int a = 0; a < 6; ++a)
+      if (sys.dof_index[i][a] >= 0) x[sys.dof_index[i][a]] = ctx.d[i][a];
+  return x;
+}
+
+}  // namespace
+
+TEST(LinearSolve, SmallSpdSystemToResidualBelow1e12) {
+  World world(square_row(40));
+  for (LinearSolverKind kind : kinds()) {
+    SCOPED_TRACE(to_string(kind));
+    Synthetic sy(world);
+    SolverState sys(kind);
+    build_system_pattern(world, sy.ctx, sys);
+    sy.assemble(world, sys, 7u);
+    const double residual = linear_solve(world, sy.ctx, sys);
+    // Against a dense solve of the same matrix.
+    const SolverState::SparseMatrix full = sys.K.selfadjointView<Eigen::Lower>();
+    const Eigen::MatrixXd K = Eigen::MatrixXd(full);
+    const Eigen::VectorXd exact = K.ldlt().solve(sys.F);
+    const Eigen::VectorXd x = unknowns_of(sys, sy.ctx);
+    const Eigen::VectorXd r = K * x - sys.F;
+    std::printf("[measured] %s, %d unknowns: residual %.2e (reported %.2e), |x - dense| / |x| = %.2e\n",
+                to_string(kind), sys.unknowns, r.norm() / sys.F.norm(), residual, (x - exact).norm() / x.norm());
+    EXPECT_EQ(sys.unknowns, 39 * 6);
+    EXPECT_LT(residual, 1e-12);
+    EXPECT_LT(r.norm() / sys.F.norm(), 1e-12);
+    EXPECT_LT((x - exact).norm() / exact.norm(), 1e-10);
+  }
+}
+
+TEST(LinearSolve, BothFactorisationsAgree) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  World world(square_row(60));
+  Synthetic a(world), b(world);
+  SolverState ldlt(LinearSolverKind::EigenLdlt), chol(LinearSolverKind::CholmodSupernodal);
+  build_system_pattern(world, a.ctx, ldlt);
+  build_system_pattern(world, b.ctx, chol);
+  a.assemble(world, ldlt, 11u);
+  b.assemble(world, chol, 11u);
+  linear_solve(world, a.ctx, ldlt);
+  linear_solve(world, b.ctx, chol);
+  const Eigen::VectorXd x = unknowns_of(ldlt, a.ctx), y = unknowns_of(chol, b.ctx);
+  std::printf("[measured] ldlt vs cholmod: |x - y| / |x| = %.2e\n", (x - y).norm() / x.norm());
+  EXPECT_LT((x - y).norm() / x.norm(), 1e-10);
+}
+
+TEST(LinearSolve, PatternReuseGivesTheFreshAnswer) {
+  World world(square_row(40));
+  for (LinearSolverKind kind : kinds()) {
+    SCOPED_TRACE(to_string(kind));
+    Synthetic sy(world);
+    SolverState reused(kind);
+    build_system_pattern(world, sy.ctx, reused);
+    sy.assemble(world, reused, 1u);
+    linear_solve(world, sy.ctx, reused);
+    // Same pattern, new values: the analysis is kept.
+    build_system_pattern(world, sy.ctx, reused);
+    EXPECT_TRUE(sy.ctx.report.pattern_reused);
+    sy.assemble(world, reused, 2u);
+    linear_solve(world, sy.ctx, reused);
+    EXPECT_EQ(reused.analyses, 1);
+    const Eigen::VectorXd x = unknowns_of(reused, sy.ctx);
+
+    Synthetic fresh_sy(world);
+    SolverState fresh(kind);
+    build_system_pattern(world, fresh_sy.ctx, fresh);
+    EXPECT_FALSE(fresh_sy.ctx.report.pattern_reused);
+    fresh_sy.assemble(world, fresh, 2u);
+    linear_solve(world, fresh_sy.ctx, fresh);
+    const Eigen::VectorXd y = unknowns_of(fresh, fresh_sy.ctx);
+    std::printf("[measured] %s: reused analysis vs fresh: |x - y| / |y| = %.2e\n", to_string(kind),
+                (x - y).norm() / y.norm());
+    // Same ordering from the same pattern: the same factorisation, to the bit.
+    EXPECT_EQ(x, y);
+  }
+}
+
+// The open-close loop of a biaxial specimen, run by hand: contact states are changed between
+// solves, so the CHOLMOD path updates its factor (rank-one update / downdate per spring) instead
+// of factorising; every solve is compared with a fresh factorisation of the same matrix.
+TEST(LinearSolve, LowRankUpdatesMatchFreshFactorisations) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  BiaxialConfig config;
+  BiaxialTest test(config);
+  World& world = test.world();
+  world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
+  for (int k = 0; k < 5; ++k) {
+    world.set_point_load(0, Vec2(0, -200e3 * test.width()));
+    world.set_point_load(1, Vec2(200e3 * test.height(), 0));
+    world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
+    world.step();
+  }
+  StepContext ctx;
+  broad_phase(world, ctx);
+  contact_detect(world, ctx);
+  ctx.dt = world.time_step();
+  ctx.penalty = world.penalty();
+  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  SolverState updated(LinearSolverKind::CholmodSupernodal);
+  build_system_pattern(world, ctx, updated);
+  assemble_block(world, ctx);
+  load_block_terms(world, ctx, updated);
+  std::vector<Contact>& contacts = world.mutable_contacts();
+  ASSERT_GT(contacts.size(), 50u);
+  double worst = 0;
+  for (int it = 0; it < 6; ++it) {
+    assemble_contact(world, ctx, updated);
+    const double residual = linear_solve(world, ctx, updated);
+    const std::vector<Vec6> d_updated = ctx.d;
+    SolverState fresh(LinearSolverKind::CholmodSupernodal);
+    StepContext fctx = ctx;
+    build_system_pattern(world, fctx, fresh);
+    load_block_terms(world, fctx, fresh);
+    assemble_contact(world, fctx, fresh);
+    linear_solve(world, fctx, fresh);
+    double diff = 0, scale = 0;
+    for (size_t i = 0; i < ctx.d.size(); ++i) {
+      diff = std::max(diff, (d_updated[i] - fctx.d[i]).cwiseAbs().maxCoeff());
+      scale = std::max(scale, fctx.d[i].cwiseAbs().maxCoeff());
+    }
+    worst = std::max(worst, diff / scale);
+    EXPECT_LT(residual, 1e-12) << "iteration " << it;
+    EXPECT_LT(diff, 1e-9 * scale) << "iteration " << it;
+    // Change some states by hand (as the open-close iteration would): cycle open -> locked ->
+    // sliding -> open on every fifth contact, shifted each iteration.
+    for (size_t c = it % 5; c < contacts.size(); c += 5) {
+      Contact& con = contacts[c];
+      if (con.state == ContactState::Open) {
+        con.state = ContactState::Locked;
+      } else if (con.state == ContactState::Locked) {
+        con.state = ContactState::Sliding;
+        con.slip_sign = 1;
+      } else {
+        con.state = ContactState::Open;
+        con.slip_sign = 0;
+      }
+    }
+  }
+  std::printf("[measured] %ld factorisations, %ld low-rank updates over 6 solves; worst |d - d_fresh| / |d| = %.2e\n",
+              updated.factorizations, updated.updates, worst);
+  if (std::getenv("DDA_UPDATE") == nullptr) {
+    EXPECT_GE(updated.updates, 4);
+  }
+  EXPECT_EQ(updated.analyses, 1);
+}
+
+// A pure-static scene with one free block and nothing holding it: the step throws a SolverError
+// naming that block (World::step, whatever solver the environment selects).
+TEST(LinearSolve, SingularSystemNamesTheFreeBlock) {
+  Scene s;
+  BlockSpec base{{{-1, -1}, {1, -1}, {1, -0.5}, {-1, -0.5}}};
+  base.model = BlockModel::Fixed;
+  s.add_block(base);
+  s.add_block(BlockSpec{regular_polygon(7, 0.2, Vec2(0, 1))});  // far above the base: no contact
+  s.settings.mode = AnalysisMode::PureStatic;
+  World world(s);
+  try {
+    world.step();
+    FAIL() << "expected a SolverError";
+  } catch (const SolverError& e) {
+    std::printf("[measured] %s\n", e.what());
+    EXPECT_EQ(e.block(), 1);
+    EXPECT_NE(std::string(e.what()).find("block 1 is not restrained"), std::string::npos) << e.what();
+  }
+}
+
+// The same diagnosis through each factorisation, in a larger system where the culprit is one
+// block among many held ones, so that the failing pivot must be mapped back through the
+// fill-reducing permutation.
+TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
+  Scene s;
+  const int count = 30, culprit = 17;
+  for (int i = 0; i < count; ++i) {
+    const double x = 2.0 * i;
+    s.add_block(BlockSpec{{{x, 0}, {x + 1, 0}, {x + 1, 1}, {x, 1}}});
+    if (i == culprit) continue;
+    s.anchored_points.push_back(AnchoredPoint{i, Vec2(x + 0.2, 0.5)});  // two points hold u, v and r
+    s.anchored_points.push_back(AnchoredPoint{i, Vec2(x + 0.8, 0.5)});
+  }
+  s.settings.mode = AnalysisMode::PureStatic;
+  World world(s);
+  for (LinearSolverKind kind : kinds()) {
+    SCOPED_TRACE(to_string(kind));
+    StepContext ctx;
+    ctx.dt = world.time_step();
+    SolverState sys(kind);
+    build_system_pattern(world, ctx, sys);
+    assemble_block(world, ctx);
+    load_block_terms(world, ctx, sys);
+    assemble_contact(world, ctx, sys);
+    try {
+      linear_solve(world, ctx, sys);
+      FAIL() << "expected a SolverError";
+    } catch (const SolverError& e) {
+      std::printf("[measured] %s: %s\n", to_string(kind), e.what());
+      EXPECT_EQ(e.block(), culprit);
+      EXPECT_NE(std::string(e.what()).find("block " + std::to_string(culprit) + " is not restrained in"),
+                std::string::npos);
+    }
+  }
+}
+
+TEST(LinearSolve, SolverSelectionIsReported) {
+  const LinearSolverKind k = linear_solver_kind();
+  std::printf("[measured] solver %s, CHOLMOD %s, ordering %s\n", to_string(k), cholmod_available() ? "linked" : "absent",
+              to_string(fill_ordering()));
+  if (!cholmod_available()) {
+    EXPECT_EQ(k, LinearSolverKind::EigenLdlt);
+  }
+  SolverState s;
+  EXPECT_EQ(s.kind, cholmod_available() ? k : LinearSolverKind::EigenLdlt);
+}
