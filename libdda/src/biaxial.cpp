@@ -97,7 +97,7 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
   const double W = sp.width, H = sp.height, t = c.plate_thickness;
   const double ox = c.plate_overhang * W, oy = c.plate_overhang * H;
   auto plate = [&](double x0, double y0, double x1, double y1, BlockModel model, std::uint8_t prescribed) {
-    BlockSpec b{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}};
+    BlockSpec b{rectangle(x0, y0, x1, y1)};
     b.material = 1;
     b.joint_group = 1;
     b.model = model;

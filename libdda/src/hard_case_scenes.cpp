@@ -7,17 +7,6 @@
 
 namespace dda::scenes {
 
-namespace {
-std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-std::vector<Vec2> rotated(std::vector<Vec2> v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  for (Vec2& p : v) p = Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y());
-  return v;
-}
-}  // namespace
-
 std::vector<Vec2> irregular_hexagon() {
   std::vector<Vec2> v{{0.62, 0.02}, {0.33, 0.47}, {-0.21, 0.53}, {-0.57, 0.12}, {-0.38, -0.41}, {0.27, -0.46}};
   const PolygonMoments m = polygon_moments(v);

@@ -7,17 +7,6 @@
 
 namespace dda::scenes {
 
-namespace {
-std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-std::vector<Vec2> rotated(std::vector<Vec2> v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  for (Vec2& p : v) p = Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y());
-  return v;
-}
-}  // namespace
-
 Scene incline(double slope_deg, double friction_deg, AnalysisMode mode, double g, double size,
               double length, double start) {
   Scene s;

@@ -39,6 +39,11 @@ std::string validate_polygon(const std::vector<Vec2>& vertices, double min_edge 
 std::vector<Vec2> regular_polygon(int n, double circumradius, Vec2 center,
                                   double first_vertex_angle = kPi / 2);
 
+// Axis-aligned rectangle [x0, x1] x [y0, y1] (m), counter-clockwise from (x0, y0).
+std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1);
+// The vertices rotated by `angle` (rad, counter-clockwise) about the origin.
+std::vector<Vec2> rotated(std::vector<Vec2> vertices, double angle);
+
 // Shi's displacement matrix at offset (X, Y) = (x - x0, y - y0) from the block centroid:
 //   [u, v]^T = T D,  T = [[1, 0, -Y, X, 0, Y/2], [0, 1, X, 0, Y, X/2]]
 inline Mat26 displacement_matrix(double X, double Y) {
