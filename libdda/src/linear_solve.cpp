@@ -324,16 +324,23 @@ void factor_ldlt(const World& world, SolverState& sys) {
     const auto t0 = Clock::now();
     sys.ldlt.analyzePattern(sys.K);
     sys.analysed = true;
+    sys.factorizations_since_analysis = 0;
     ++sys.analyses;
     sys.analyse_seconds = seconds_since(t0);
+  }
+  const bool fresh_analysis = sys.factorizations_since_analysis == 0;
+  sys.ldlt.factorize(sys.K);
+  ++sys.factorizations;
+  ++sys.factorizations_since_analysis;
+  if (fresh_analysis) {
+    // matrixL() is only valid once a factorisation exists (Eigen asserts so in debug builds;
+    // found by the fuzz build, which keeps assertions on).
     sys.factor_nonzeros = static_cast<double>(sys.ldlt.matrixL().nestedExpression().nonZeros());
     if (trace_solver())
       std::fprintf(stderr, "libdda solver: step %ld analysis (ldlt, AMD): n %d, nnz(K) %ld, nnz(L) %.0f, %.4f s\n",
                    world.step_count(), sys.unknowns, static_cast<long>(sys.K.nonZeros()), sys.factor_nonzeros,
                    sys.analyse_seconds);
   }
-  sys.ldlt.factorize(sys.K);
-  ++sys.factorizations;
   // Locate a (near-)zero or negative pivot: K must be positive definite. Eigen stops at an
   // exactly zero pivot (info() != Success); the pivots before it are valid.
   const Eigen::VectorXd& piv = sys.ldlt.vectorD();

@@ -83,6 +83,7 @@ struct SolverState {
   // analyses, numeric factorisations and low-rank updates (CHOLMOD path) so far.
   double factor_nonzeros = 0, factor_flops = 0, analyse_seconds = 0;
   long analyses = 0, factorizations = 0, updates = 0;
+  long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
 };
 
 // Builds the unknown numbering and the sparsity pattern from the free unknowns of every block
