@@ -1,4 +1,5 @@
 #include "dda/hard_case_scenes.h"
+#include "dda/verification_scenes.h"
 
 #include <cmath>
 
@@ -169,23 +170,12 @@ Scene settling_stack(int count, double gap, double size) {
 }
 
 Scene drop_on_stack(int count, double drop_height, double size, double offset) {
-  Scene s;
-  s.materials[0] = Material{"block", 1e9, 0.25, 2000};
-  BlockSpec base{rectangle(-size, -0.5 * size, 2 * size, 0)};
-  base.model = BlockModel::Fixed;
-  s.add_block(base);
-  for (int k = 0; k < count; ++k) {
-    BlockSpec b{rectangle(0, k * size, size, (k + 1) * size)};
-    b.model = BlockModel::Rigid;
-    s.add_block(b);
-  }
+  Scene s = stack(count, size);  // the verification stack, then a block above it, dynamic
   const double y0 = count * size + drop_height;
   BlockSpec falling{rectangle(offset, y0, offset + size, y0 + size)};
   falling.model = BlockModel::Rigid;
   s.add_block(falling);
-  s.default_joint.friction_deg = 30;
   s.settings.mode = AnalysisMode::Dynamic;
-  s.settings.gravity = Vec2(0, -9.81);
   s.settings.time_step = s.settings.max_time_step = 1e-3;
   return s;
 }
