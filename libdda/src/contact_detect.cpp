@@ -56,28 +56,65 @@ bool intersect(const Arc& a, const Arc& b, Arc& out) {
 
 }  // namespace
 
+namespace {
+// Box around a block's vertices, widened by `margin` on every side.
+struct Box {
+  Vec2 lo, hi;
+  bool contains(const Vec2& p) const { return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y(); }
+  bool overlaps_segment(const Vec2& a, const Vec2& b) const {
+    return std::max(a.x(), b.x()) >= lo.x() && std::min(a.x(), b.x()) <= hi.x() && std::max(a.y(), b.y()) >= lo.y() &&
+           std::min(a.y(), b.y()) <= hi.y();
+  }
+};
+Box widened_box(const Blocks& blocks, int blk, double margin) {
+  Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+  for (int k = 0; k < blocks.vertex_count(blk); ++k) {
+    lo = lo.cwiseMin(blocks.vertex(blk, k));
+    hi = hi.cwiseMax(blocks.vertex(blk, k));
+  }
+  return {lo.array() - margin, hi.array() + margin};
+}
+}  // namespace
+
 void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
                           double angle_tolerance, std::vector<DetectedContact>& out) {
   const double sin_tol = std::sin(angle_tolerance);
-  const int ni = blocks.vertex_count(i), nj = blocks.vertex_count(j);
   auto V = [&](int blk, int k) {
     const int n = blocks.vertex_count(blk);
     return blocks.vertex(blk, ((k % n) + n) % n);
   };
+  // Every rule below needs a vertex within d0 (vertex-vertex: closer than r <= d0) or within
+  // max(d0, d9) of an edge (vertex-edge: gap in [-d9, d0] with the projection inside the edge)
+  // of the other block, so only vertices inside the other block's box widened by that reach
+  // and edges crossing it can take part. Filtering on the boxes first skips most of the
+  // ni x nj vertex pairs of two neighbouring grains; the loops keep their order, so the
+  // contacts found, and their order, are the same as without the filter. The widening has a
+  // relative margin of 1e-9 so that round-off never drops a pair at exactly d0.
+  const double reach = std::max(d0, d9) * (1 + 1e-9) + 1e-12;
+  const Box box_i = widened_box(blocks, i, reach), box_j = widened_box(blocks, j, reach);
+  thread_local std::vector<int> cand_i, cand_j;
+  thread_local std::vector<std::pair<int, int>> near;  // vertex-vertex pairs (p of i, q of j)
+  cand_i.clear();
+  cand_j.clear();
+  near.clear();
+  for (int p = 0; p < blocks.vertex_count(i); ++p)
+    if (box_j.contains(blocks.vertex(i, p))) cand_i.push_back(p);
+  for (int q = 0; q < blocks.vertex_count(j); ++q)
+    if (box_i.contains(blocks.vertex(j, q))) cand_j.push_back(q);
+  if (cand_i.empty() && cand_j.empty()) return;
   // Vertex-vertex pairs: closer than d0 and than a tenth of the shortest edge at either
   // vertex, so that a vertex sliding along an edge stays a vertex-edge contact until it is
   // really at the corner.
-  std::vector<char> near(static_cast<size_t>(ni) * nj, 0);
-  for (int p = 0; p < ni; ++p) {
+  for (int p : cand_i) {
     const Vec2 P = V(i, p);
     const Vec2 Pp = V(i, p - 1), Pn = V(i, p + 1);
     const double lp = std::min((P - Pp).norm(), (Pn - P).norm());
-    for (int q = 0; q < nj; ++q) {
+    for (int q : cand_j) {
       const Vec2 Q = V(j, q);
       const Vec2 Qp = V(j, q - 1), Qn = V(j, q + 1);
       const double radius = std::min({d0, 0.1 * lp, 0.1 * (Q - Qp).norm(), 0.1 * (Qn - Q).norm()});
       if ((P - Q).squaredNorm() >= radius * radius) continue;
-      near[static_cast<size_t>(p) * nj + q] = 1;
+      near.emplace_back(p, q);
       // Normal from j toward i: outward cone of j at q intersected with minus the cone of i at p.
       Arc cone_q = normal_cone(Qp, Q, Qn), cone_p = normal_cone(Pp, P, Pn);
       DetectedContact c{ContactKind::VertexVertex, i, p, j, q, P, Vec2::Zero(), 0};
@@ -118,16 +155,23 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
       out.push_back(c);
     }
   }
-  // Vertex-edge: vertices of `a` against edges of `b`.
-  auto vertex_edge = [&](int a, int b, bool a_is_i) {
-    const int na = blocks.vertex_count(a), nb = blocks.vertex_count(b);
-    for (int p = 0; p < na; ++p) {
+  auto is_near = [&](int p, int q) {
+    for (auto [np, nq] : near)
+      if (np == p && nq == q) return true;
+    return false;
+  };
+  // Vertex-edge: vertices of `a` against the edges of `b` that cross a's widened box.
+  auto vertex_edge = [&](int a, int b, bool a_is_i, const std::vector<int>& cand, const Box& box_a) {
+    const int nb = blocks.vertex_count(b);
+    thread_local std::vector<int> edges;
+    edges.clear();
+    for (int e = 0; e < nb; ++e)
+      if (box_a.overlaps_segment(blocks.vertex(b, e), blocks.vertex(b, (e + 1) % nb))) edges.push_back(e);
+    for (int p : cand) {
       const Vec2 P = V(a, p);
-      for (int e = 0; e < nb; ++e) {
+      for (int e : edges) {
         const int e1 = (e + 1) % nb;
-        const size_t k0 = a_is_i ? static_cast<size_t>(p) * nj + e : static_cast<size_t>(e) * nj + p;
-        const size_t k1 = a_is_i ? static_cast<size_t>(p) * nj + e1 : static_cast<size_t>(e1) * nj + p;
-        if (near[k0] || near[k1]) continue;  // handled as vertex-vertex
+        if (a_is_i ? is_near(p, e) || is_near(p, e1) : is_near(e, p) || is_near(e1, p)) continue;  // vertex-vertex
         const Vec2 Q0 = V(b, e), Q1 = V(b, e1);
         const Vec2 edge = Q1 - Q0;
         const double l2 = edge.squaredNorm();
@@ -145,8 +189,8 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
       }
     }
   };
-  vertex_edge(i, j, true);
-  vertex_edge(j, i, false);
+  vertex_edge(i, j, true, cand_i, box_i);
+  vertex_edge(j, i, false, cand_j, box_j);
 }
 
 namespace {
