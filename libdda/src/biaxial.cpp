@@ -1,5 +1,6 @@
 #include "dda/biaxial.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -116,6 +117,22 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
   scene.joints.push_back(JointRule{0, 1, JointProperties{c.plate_friction_deg, 0, 0}});
   scene.joints.push_back(JointRule{1, 1, JointProperties{0, 0, 0, false}});
   scene.settings = c.settings;
+  if (scene.settings.search_distance == 0) {
+    // Shi's default d0 = 2.5 g2 w0 grows with the box, not with the grains: at d = 2 mm in the
+    // paper's box it is 2.4 mm and reaches second neighbours (twice the contacts, three times
+    // the factorisation's flops). Capped at half the smallest particle's circumscribed
+    // diameter, still above the largest move a step allows (g2 w0); World::step checks that no
+    // pair came within reach unseen anyway. The paper's specimen (d = 20 mm) keeps the default.
+    double d_min = INFINITY;
+    for (const auto& v : sp.particles) {
+      const Vec2 c0 = polygon_moments(v).centroid;
+      double r = 0;
+      for (const Vec2& p : v) r = std::max(r, (p - c0).norm());
+      d_min = std::min(d_min, 2 * r);
+    }
+    const double shi = 2.5 * scene.settings.max_displacement_ratio * scene_half_extent(scene);
+    if (0.5 * d_min < shi) scene.settings.search_distance = 0.5 * d_min;
+  }
   if (particle_count) *particle_count = sp.count();
   return scene;
 }

@@ -169,6 +169,25 @@ Scene settling_stack(int count, double gap, double size) {
   return s;
 }
 
+Scene pushed_row(int count, double push) {
+  Scene s;
+  const double dt = 1e-3;
+  for (int k = 0; k < count; ++k) {
+    const double y0 = 0.1 * (k % 2);
+    BlockSpec b{rectangle(k, y0, k + 1, y0 + 1)};
+    b.model = BlockModel::Rigid;
+    if (k == 0) {
+      b.prescribed_dofs = 1 << kU0 | 1 << kV0 | 1 << kR0;
+      b.prescribed_rate[kU0] = push / dt;
+    }
+    s.add_block(b);
+  }
+  s.settings.mode = AnalysisMode::Static;
+  s.settings.time_step = s.settings.max_time_step = dt;
+  s.settings.adapt_time_step = false;
+  return s;
+}
+
 Scene drop_on_stack(int count, double drop_height, double size, double offset) {
   Scene s = stack(count, size);  // the verification stack, then a block above it, dynamic
   const double y0 = count * size + drop_height;

@@ -42,29 +42,12 @@ bool cholmod_available() {
 #endif
 }
 
-LinearSolverKind linear_solver_kind() {
-  static const LinearSolverKind kind = [] {
-#if defined(DDA_HAVE_CHOLMOD) && !defined(DDA_DEFAULT_SOLVER_LDLT)
-    LinearSolverKind k = LinearSolverKind::Auto;
-#else
-    LinearSolverKind k = LinearSolverKind::EigenLdlt;
+LinearSolverKind available_solver(LinearSolverKind requested) {
+  if (!cholmod_available()) return LinearSolverKind::EigenLdlt;
+#ifdef DDA_DEFAULT_SOLVER_LDLT
+  if (requested == LinearSolverKind::Auto) return LinearSolverKind::EigenLdlt;
 #endif
-    if (const char* v = env("DDA_SOLVER")) {
-      const bool want_cholmod = std::strcmp(v, "cholmod") == 0 || std::strcmp(v, "auto") == 0;
-      if (std::strcmp(v, "ldlt") == 0) {
-        k = LinearSolverKind::EigenLdlt;
-      } else if (want_cholmod && !cholmod_available()) {
-        std::fprintf(stderr, "libdda: DDA_SOLVER=%s, but the library was built without CHOLMOD; using ldlt\n", v);
-        k = LinearSolverKind::EigenLdlt;
-      } else if (want_cholmod) {
-        k = std::strcmp(v, "auto") == 0 ? LinearSolverKind::Auto : LinearSolverKind::CholmodSupernodal;
-      } else {
-        std::fprintf(stderr, "libdda: DDA_SOLVER=%s is not auto, ldlt or cholmod; using %s\n", v, to_string(k));
-      }
-    }
-    return k;
-  }();
-  return kind;
+  return requested;
 }
 
 FillOrdering fill_ordering() {
@@ -137,9 +120,7 @@ struct CholmodFactor {
 struct CholmodFactor {};
 #endif
 
-SolverState::SolverState() : SolverState(linear_solver_kind()) {}
-SolverState::SolverState(LinearSolverKind k) : kind(k) {
-  if (!cholmod_available()) kind = LinearSolverKind::EigenLdlt;
+SolverState::SolverState(LinearSolverKind k) : kind(available_solver(k)) {
   active = kind == LinearSolverKind::Auto ? LinearSolverKind::EigenLdlt : kind;
 }
 SolverState::~SolverState() = default;

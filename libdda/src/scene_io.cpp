@@ -93,7 +93,9 @@ const DoubleField kDoubles[] = {
     {"close_to_open_tolerance", &Settings::close_to_open_tolerance}, {"penetration_limit", &Settings::penetration_limit},
     {"min_penalty_factor", &Settings::min_penalty_factor}, {"max_penalty_growth", &Settings::max_penalty_growth},
     {"step_cut_factor", &Settings::step_cut_factor}, {"min_time_step", &Settings::min_time_step}};
-const IntField kInts[] = {{"open_close_limit", &Settings::open_close_limit}, {"max_step_cuts", &Settings::max_step_cuts}};
+const IntField kInts[] = {{"open_close_limit", &Settings::open_close_limit},
+                          {"open_close_wave_limit", &Settings::open_close_wave_limit},
+                          {"max_step_cuts", &Settings::max_step_cuts}};
 const BoolField kBools[] = {{"adapt_time_step", &Settings::adapt_time_step}, {"adaptive_penalty", &Settings::adaptive_penalty},
                             {"fail_on_unconverged", &Settings::fail_on_unconverged}, {"exact_rotation", &Settings::exact_rotation}};
 
@@ -133,6 +135,7 @@ std::string scene_to_json(const Scene& s) {
   st["mode"] = mode_name(s.settings.mode);
   st["elastic"] = elastic_name(s.settings.elastic);
   st["gravity"] = vec(s.settings.gravity);
+  st["linear_solver"] = to_string(s.settings.linear_solver);
   for (const auto& f : kDoubles) st[f.name] = s.settings.*f.member;
   for (const auto& f : kInts) st[f.name] = s.settings.*f.member;
   for (const auto& f : kBools) st[f.name] = s.settings.*f.member;
@@ -279,6 +282,12 @@ Scene scene_from_json(const std::string& text) {
         if (v == "plane_stress") s.settings.elastic = ElasticModel::PlaneStress;
         else if (v == "plane_strain") s.settings.elastic = ElasticModel::PlaneStrain;
         else Reader::fail(p, v, "\"plane_stress\" or \"plane_strain\"");
+      } else if (it.key() == "linear_solver") {
+        known = true;
+        if (v == "auto") s.settings.linear_solver = LinearSolverKind::Auto;
+        else if (v == "ldlt") s.settings.linear_solver = LinearSolverKind::EigenLdlt;
+        else if (v == "cholmod") s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+        else Reader::fail(p, v, "\"auto\", \"ldlt\" or \"cholmod\"");
       } else if (it.key() == "gravity") {
         known = true;
         s.settings.gravity = Reader::vector<2>(v, p);

@@ -5,8 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -69,11 +67,24 @@ void validate_settings(const Settings& s) {
   if (!(s.open_to_close_tolerance >= 0) || !(s.close_to_open_tolerance >= 0))
     refuse("settings open/close tolerances must be >= 0");
   if (s.open_close_limit < 1) refuse("settings.open_close_limit must be at least 1");
+  if (s.open_close_wave_limit < 0) refuse("settings.open_close_wave_limit must be >= 0 (0 = automatic)");
+  if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
+    refuse("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
   if (s.max_step_cuts < 0) refuse("settings.max_step_cuts must be >= 0");
   if (!s.gravity.allFinite()) refuse("settings.gravity must be finite");
 }
 
 }  // namespace
+
+double scene_half_extent(const Scene& scene) {
+  Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+  for (const BlockSpec& b : scene.blocks)
+    for (const Vec2& v : b.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+  return 0.5 * (hi - lo).maxCoeff();
+}
 
 World::World(const Scene& scene) : scene_(scene) {
   const Scene& sc = scene_;
@@ -126,7 +137,6 @@ World::World(const Scene& scene) : scene_(scene) {
   Blocks& b = blocks_;
   const int n = static_cast<int>(sc.blocks.size());
   b.vertex_begin.push_back(0);
-  Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
   for (int i = 0; i < n; ++i) {
     const BlockSpec& spec = sc.blocks[i];
     const std::string name = "block " + std::to_string(i);
@@ -142,8 +152,6 @@ World::World(const Scene& scene) : scene_(scene) {
     for (const Vec2& v : spec.vertices) {
       b.xy.push_back(v.x());
       b.xy.push_back(v.y());
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
     }
     b.vertex_begin.push_back(static_cast<int>(b.xy.size() / 2));
     const PolygonMoments m = polygon_moments(spec.vertices);
@@ -185,14 +193,18 @@ World::World(const Scene& scene) : scene_(scene) {
     anchor_targets_.push_back(ap.point);
   }
   const Settings& s = sc.settings;
-  w0_ = 0.5 * (hi - lo).maxCoeff();
+  w0_ = scene_half_extent(sc);
   d0_ = s.search_distance > 0 ? s.search_distance : 2.5 * s.max_displacement_ratio * w0_;
   d9_ = s.penetration_limit > 0 ? s.penetration_limit
                                 : std::max(0.3 * d0_, 3 * s.penetration_target * w0_);
   dt_ = std::min(s.time_step, s.max_time_step);
   penalty_ = s.penalty_factor * e_max_;
   refuse_initial_overlaps();
-  solver_ = new SolverState();
+  open_close_wave_limit_ =
+      std::max(s.open_close_limit, s.open_close_wave_limit > 0
+                                       ? s.open_close_wave_limit
+                                       : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
+  solver_ = new SolverState(s.linear_solver);
 }
 
 namespace {
@@ -285,6 +297,7 @@ World& World::operator=(World&& o) noexcept {
   d0_ = o.d0_;
   d9_ = o.d9_;
   e_max_ = o.e_max_;
+  open_close_wave_limit_ = o.open_close_wave_limit_;
   return *this;
 }
 
@@ -365,7 +378,9 @@ StepReport World::step() {
     std::vector<ContactState> previous;
     if (trace_open_close())
       for (const Contact& c : contacts_) previous.push_back(c.state);
-    for (; it < s.open_close_limit; ++it) {
+    // A few changes per iteration past the limit: a wave still running through the packing.
+    const int wave_changes = std::max<int>(8, static_cast<int>(contacts_.size()) / 500);
+    for (;;) {
       t0 = Clock::now();
       assemble_contact(*this, ctx, *solver_);
       ctx.report.times.assemble_contact += since(t0);
@@ -382,11 +397,12 @@ StepReport World::step() {
                          to_string(previous[c]), to_string(contacts_[c].state), ctx.kin[c].gap, ctx.kin[c].shear);
         for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = contacts_[c].state;
       }
+      ++it;
       if (changes == 0) {
         converged = true;
-        ++it;
         break;
       }
+      if (it >= s.open_close_limit && (changes > wave_changes || it >= open_close_wave_limit_)) break;
     }
     ctx.report.open_close_iterations = it;
     ctx.report.total_iterations += it;
@@ -401,7 +417,7 @@ StepReport World::step() {
       if (s.fail_on_unconverged) {
         restore_start_states(*this, ctx);
         throw SolverError("step " + std::to_string(step_) + ": open-close iteration did not settle in " +
-                              std::to_string(s.open_close_limit) + " iterations at the smallest time step " +
+                              std::to_string(it) + " iterations at the smallest time step " +
                               std::to_string(dt) + " s",
                           step_);
       }

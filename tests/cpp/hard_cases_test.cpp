@@ -789,3 +789,47 @@ TEST(HardCases, ImpactOnStackEnergyDoesNotGrow) {
   EXPECT_LT(worst_overlap, world.penetration_limit());
   EXPECT_NEAR(lowest, top_of_stack, 2 * world.penetration_limit());
 }
+
+// A wave of contact changes through a row: block 0 is driven into 30 touching squares, and each
+// open-close iteration closes the next face (two contacts). With the iteration cap of 8 alone
+// the step cannot settle (time-step cuts, then an unconverged step at the smallest dt); with
+// the wave rule (Settings::open_close_wave_limit) the loop goes on while few contacts change
+// and the step settles in its first attempt with every face closed.
+TEST(HardCases, OpenCloseWaveAlongARowSettlesWithoutCuts) {
+  const int count = 30;
+  for (int wave_limit : {8, 64}) {
+    Scene s = scenes::pushed_row(count);
+    s.settings.open_close_wave_limit = wave_limit;
+    s.settings.max_step_cuts = 3;
+    World w(s);
+    EXPECT_EQ(w.open_close_wave_limit(), wave_limit);
+    const StepReport r = w.step();
+    int closed = 0;
+    for (const Contact& c : w.contacts()) closed += c.state != ContactState::Open;
+    std::printf("[measured] wave limit %d: %d attempts, %d iterations in the last, %d in all, converged %d, %d of %zu "
+                "contacts closed\n", wave_limit, r.attempts, r.open_close_iterations, r.total_iterations, r.converged ? 1 : 0,
+                closed, w.contacts().size());
+    if (wave_limit == 8) {
+      EXPECT_GT(r.attempts, 1);  // cut
+    } else {
+      EXPECT_TRUE(r.converged);
+      EXPECT_EQ(r.attempts, 1);
+      EXPECT_GT(r.open_close_iterations, 8);
+      EXPECT_LE(r.open_close_iterations, wave_limit);
+      EXPECT_EQ(closed, 2 * (count - 1));  // two vertex-edge contacts per face
+      // every block was pushed (a chain of springs and inertias: the move falls along the row)
+      double previous = INFINITY;
+      for (int k = 1; k < count; ++k) {
+        const double moved = w.blocks().vertex(k, 0).x() - k;
+        EXPECT_GT(moved, 0) << "block " << k;
+        EXPECT_LT(moved, previous) << "block " << k;
+        previous = moved;
+      }
+    }
+  }
+  // The automatic value: max(open_close_limit, ceil(sqrt(blocks))).
+  Scene s = scenes::pushed_row(100);
+  EXPECT_EQ(World(s).open_close_wave_limit(), 10);
+  s.settings.open_close_wave_limit = -1;
+  EXPECT_THROW(World{s}, InputError);
+}

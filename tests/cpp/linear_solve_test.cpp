@@ -17,6 +17,7 @@
 #include "dda/dda.h"
 #include "dda/linear_solve.h"
 #include "dda/open_close.h"
+#include "dda/verification_scenes.h"
 
 using namespace dda;
 
@@ -291,13 +292,39 @@ TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
   }
 }
 
-TEST(LinearSolve, SolverSelectionIsReported) {
-  const LinearSolverKind k = linear_solver_kind();
-  std::printf("[measured] solver %s, CHOLMOD %s, ordering %s\n", to_string(k), cholmod_available() ? "linked" : "absent",
-              to_string(fill_ordering()));
-  if (!cholmod_available()) {
-    EXPECT_EQ(k, LinearSolverKind::EigenLdlt);
+TEST(LinearSolve, SettingsChooseTheSolver) {
+  // The plane-strain block between plates (well posed: every contact closed and locked):
+  // Auto resolves to LDL^T (below 1,000 unknowns); an explicit choice is kept whatever the
+  // size, and both factorisations give the same vertices to round-off.
+  std::printf("[measured] CHOLMOD %s, ordering %s\n", cholmod_available() ? "linked" : "absent", to_string(fill_ordering()));
+  std::vector<std::pair<LinearSolverKind, LinearSolverKind>> cases{{LinearSolverKind::Auto, LinearSolverKind::EigenLdlt},
+                                                                   {LinearSolverKind::EigenLdlt, LinearSolverKind::EigenLdlt}};
+  if (cholmod_available()) cases.emplace_back(LinearSolverKind::CholmodSupernodal, LinearSolverKind::CholmodSupernodal);
+  std::vector<Vec2> reference;
+  for (auto [requested, expected] : cases) {
+    Scene s = scenes::compressed_block(1e6);
+    s.settings.linear_solver = requested;
+    World w(s);
+    EXPECT_EQ(w.solver_state().kind, available_solver(requested));
+    w.run(20);
+    EXPECT_EQ(w.solver_state().active, expected) << to_string(requested);
+    EXPECT_GT(w.solver_state().factorizations, 0);
+    std::vector<Vec2> c;
+    for (int k = 0; k < w.blocks().vertex_count(1); ++k) c.push_back(w.blocks().vertex(1, k));
+    if (reference.empty()) reference = c;
+    double moved = 0, differs = 0;
+    for (size_t i = 0; i < c.size(); ++i) {
+      moved = std::max(moved, (c[i] - s.blocks[1].vertices[i]).norm());
+      differs = std::max(differs, (c[i] - reference[i]).norm());
+    }
+    std::printf("[measured] %s: largest vertex move %.3e m, largest difference from ldlt %.3e m\n", to_string(requested),
+                moved, differs);
+    EXPECT_GT(moved, 1e-4);
+    EXPECT_LE(differs, 1e-9 * moved) << to_string(requested);
   }
-  SolverState s;
-  EXPECT_EQ(s.kind, cholmod_available() ? k : LinearSolverKind::EigenLdlt);
+  if (!cholmod_available()) {
+    Scene s = square_row(3);
+    s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+    EXPECT_THROW(World{s}, InputError);
+  }
 }

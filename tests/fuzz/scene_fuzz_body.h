@@ -18,6 +18,7 @@ inline void fuzz_scene_input(const std::string& text) {
       if (b.vertices.size() > 64) return;
     scene.settings.max_step_cuts = std::min(scene.settings.max_step_cuts, 3);
     scene.settings.open_close_limit = std::min(scene.settings.open_close_limit, 8);
+    scene.settings.open_close_wave_limit = std::min(scene.settings.open_close_wave_limit, 16);
     dda::World world(scene);
     for (int k = 0; k < 3; ++k) world.step();
   } catch (const dda::InputError&) {

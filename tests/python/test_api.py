@@ -295,3 +295,25 @@ def test_package_reexports_core():
         assert getattr(dda, name) is getattr(dda._core, name) or name in ("scenes", "analysis")
     assert set(dda.scenes.__all__) == {n for n in dir(dda._core.scenes) if not n.startswith("_")}
     assert dda.__version__ == "0.1.0"
+
+
+def test_linear_solver_and_wave_limit_settings():
+    """Settings.linear_solver picks the factorisation (scene files keep it); the open-close
+    wave limit resolves to max(open_close_limit, ceil(sqrt(blocks))) by default."""
+    scene = dda.scenes.granular_box(10, 10)  # 103 blocks
+    assert scene.settings.linear_solver == dda.LinearSolverKind.Auto
+    world = dda.World(scene)
+    assert world.open_close_wave_limit == 11
+    world.step()
+    assert world.active_solver == dda.LinearSolverKind.EigenLdlt  # 600 unknowns: below 1,000
+    forced = dda.scenes.granular_box(10, 10)
+    forced.settings.linear_solver = dda.LinearSolverKind.EigenLdlt
+    forced.settings.open_close_wave_limit = 30
+    text = dda.scene_to_json(forced)
+    assert '"linear_solver": "ldlt"' in text
+    back = dda.scene_from_json(text)
+    assert back.settings.linear_solver == dda.LinearSolverKind.EigenLdlt
+    assert dda.World(back).open_close_wave_limit == 30
+    bad = text.replace('"linear_solver": "ldlt"', '"linear_solver": "superlu"')
+    with pytest.raises(ValueError, match="settings.linear_solver"):
+        dda.scene_from_json(bad)

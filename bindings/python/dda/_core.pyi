@@ -49,6 +49,11 @@ class ElasticModel(_Enum):
     PlaneStress: ClassVar[ElasticModel]
     PlaneStrain: ClassVar[ElasticModel]
 
+class LinearSolverKind(_Enum):
+    Auto: ClassVar[LinearSolverKind]
+    EigenLdlt: ClassVar[LinearSolverKind]
+    CholmodSupernodal: ClassVar[LinearSolverKind]
+
 class ContactState(_Enum):
     Open: ClassVar[ContactState]
     Sliding: ClassVar[ContactState]
@@ -218,11 +223,13 @@ class Settings:
     min_penalty_factor: float
     max_penalty_growth: float
     open_close_limit: int
+    open_close_wave_limit: int  # 0 = max(open_close_limit, ceil(sqrt(blocks)))
     step_cut_factor: float
     max_step_cuts: int
     min_time_step: float  # s; 0 = max_time_step / 100
     fail_on_unconverged: bool
     exact_rotation: bool
+    linear_solver: LinearSolverKind
     def __init__(self, **fields: Any) -> None: ...
     @property
     def gravity(self) -> NDArray[np.float64]: ...  # (2,) m/s^2, read-only copy
@@ -449,6 +456,10 @@ class World:
     def search_distance(self) -> float: ...  # m
     @property
     def penetration_limit(self) -> float: ...  # m
+    @property
+    def open_close_wave_limit(self) -> int: ...
+    @property
+    def active_solver(self) -> LinearSolverKind: ...
     @property
     def max_youngs_modulus(self) -> float: ...  # Pa
     @property

@@ -109,6 +109,11 @@ void init_enums(py::module_& m) {
   py::enum_<dda::ElasticModel>(m, "ElasticModel")
       .value("PlaneStress", dda::ElasticModel::PlaneStress)
       .value("PlaneStrain", dda::ElasticModel::PlaneStrain);
+  py::enum_<dda::LinearSolverKind>(m, "LinearSolverKind", "factorisation of K D = F (Settings.linear_solver)")
+      .value("Auto", dda::LinearSolverKind::Auto, "Eigen LDL^T below 1,000 unknowns, CHOLMOD supernodal from there up")
+      .value("EigenLdlt", dda::LinearSolverKind::EigenLdlt, "Eigen's SimplicialLDLT with AMD ordering")
+      .value("CholmodSupernodal", dda::LinearSolverKind::CholmodSupernodal,
+             "CHOLMOD supernodal LL^T, METIS on the block graph, low-rank updates in the open-close loop");
   py::enum_<dda::ContactState>(m, "ContactState")
       .value("Open", dda::ContactState::Open)
       .value("Sliding", dda::ContactState::Sliding)

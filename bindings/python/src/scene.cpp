@@ -225,7 +225,12 @@ void init_scene(py::module_& m) {
       .def_readwrite("max_penalty_growth", &Settings::max_penalty_growth,
                      "largest growth of pn in one step (-). Default 10")
       .def_readwrite("open_close_limit", &Settings::open_close_limit,
-                     "open-close iterations per attempt before the time step is cut. Default 8")
+                     "open-close iterations per attempt before the time step is cut (unless few contacts "
+                     "still change, see open_close_wave_limit). Default 8")
+      .def_readwrite("open_close_wave_limit", &Settings::open_close_wave_limit,
+                     "past open_close_limit the loop goes on while an iteration changes at most "
+                     "max(8, contacts / 500) contacts, up to this many iterations; 0 (default) means "
+                     "max(open_close_limit, ceil(sqrt(blocks))), World.open_close_wave_limit tells the value in use")
       .def_readwrite("step_cut_factor", &Settings::step_cut_factor, "dt multiplier on a cut (-), in (0, 1). Default 0.3")
       .def_readwrite("max_step_cuts", &Settings::max_step_cuts, "attempts per step. Default 12")
       .def_readwrite("min_time_step", &Settings::min_time_step,
@@ -234,7 +239,10 @@ void init_scene(py::module_& m) {
                      "raise SolverError instead of accepting (and flagging) a step whose open-close "
                      "loop did not settle at the smallest dt. Default False")
       .def_readwrite("exact_rotation", &Settings::exact_rotation,
-                     "post-correct the rigid rotation so that blocks keep their area. Default True");
+                     "post-correct the rigid rotation so that blocks keep their area. Default True")
+      .def_readwrite("linear_solver", &Settings::linear_solver,
+                     "factorisation of K D = F (LinearSolverKind). Default Auto: LDL^T below 1,000 unknowns, "
+                     "CHOLMOD from there up");
   add_copy<Settings>(settings);
 
   // Scene ---------------------------------------------------------------------------------

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bindings.h"
+#include "dda/linear_solve.h"
 
 using namespace dda_py;
 
@@ -177,6 +178,11 @@ void init_world(py::module_& m) {
       .def_property_readonly("search_distance", &World::search_distance, "d0, contact search distance (m)")
       .def_property_readonly("penetration_limit", &World::penetration_limit,
                              "d9, largest penetration accepted at the end of a step (m)")
+      .def_property_readonly("open_close_wave_limit", &World::open_close_wave_limit,
+                             "most open-close iterations per attempt while few contacts change (Settings."
+                             "open_close_wave_limit or its automatic value)")
+      .def_property_readonly("active_solver", [](const World& w) { return w.solver_state().active; },
+                             "the factorisation the last analysis used (LinearSolverKind; Auto resolved by size)")
       .def_property_readonly("max_youngs_modulus", &World::max_youngs_modulus, "E_max over the materials (Pa)")
       .def_property_readonly("block_count", [](const World& w) { return w.blocks().count(); }, "number of blocks N")
       .def_property_readonly(

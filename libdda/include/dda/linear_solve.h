@@ -3,7 +3,7 @@
 // side), so fixed blocks and the constrained directions of plates never enter the matrix.
 // K is stored as its lower triangle (column-major, int indices).
 //
-// Two factorisations (see linear_solver_kind(); by default CHOLMOD from 1,000 unknowns up):
+// Two factorisations (Settings::linear_solver; by default CHOLMOD from 1,000 unknowns up):
 //  - cholmod: CHOLMOD supernodal LL^T with a fill-reducing ordering (METIS nested dissection)
 //    computed on the block graph (one node per block with free unknowns, one edge per block
 //    pair in the pattern) and expanded to the unknowns, so the ordering works on a graph 36x
@@ -15,7 +15,7 @@
 //  - ldlt: Eigen's SimplicialLDLT with AMD ordering over the unknowns, one numeric
 //    factorisation per open-close iteration (the engine's original solver).
 // Either way the symbolic analysis is reused while the sparsity pattern is unchanged.
-// Environment (read once per process): DDA_SOLVER=auto|ldlt|cholmod, DDA_ORDERING=metis|amd|
+// Environment (read once per process; benchmarking and diagnosis only): DDA_ORDERING=metis|amd|
 // nesdis|scalar, DDA_UPDATE=0 (no low-rank updates), DDA_UPDATE_MAX_RANK=n, DDA_TRACE_SOLVER=1
 // (one line per analysis and per solve on stderr).
 #pragma once
@@ -31,8 +31,8 @@
 
 namespace dda {
 
-// Auto: EigenLdlt below kAutoCholmodUnknowns unknowns, CholmodSupernodal from there up.
-enum class LinearSolverKind { Auto, EigenLdlt, CholmodSupernodal };
+// Auto (Settings::linear_solver): EigenLdlt below kAutoCholmodUnknowns unknowns,
+// CholmodSupernodal from there up.
 // Below this size CHOLMOD is no faster (measured: 303 unknowns, 0.6 ms per factorisation
 // either way) and Eigen's LDL^T keeps small scenes bit-identical to earlier releases.
 constexpr int kAutoCholmodUnknowns = 1000;
@@ -40,23 +40,23 @@ constexpr int kAutoCholmodUnknowns = 1000;
 // nested dissection (NESDIS) on the block graph, or CHOLMOD's own choice on the scalar graph.
 enum class FillOrdering { BlockMetis, BlockAmd, BlockNesdis, Scalar };
 
-// The solver new worlds use: the compile-time default (Auto when the library was built with
-// CHOLMOD, else EigenLdlt; DDA_DEFAULT_SOLVER_LDLT makes it EigenLdlt), overridden by the
-// environment variable DDA_SOLVER=auto|ldlt|cholmod, read once per process. DDA_ORDERING=
-// metis|amd|nesdis|scalar selects the ordering of the CHOLMOD path (default metis). An unknown
-// value is ignored with a warning on stderr. (A proper Settings field belongs in scene.h.)
-LinearSolverKind linear_solver_kind();
+// What a requested solver runs as in this build: EigenLdlt when the library was built without
+// CHOLMOD, and Auto -> EigenLdlt when it was built with DDA_DEFAULT_SOLVER_LDLT; else as asked.
+// (World refuses an explicit CholmodSupernodal without CHOLMOD before it gets here.)
+LinearSolverKind available_solver(LinearSolverKind requested);
+// DDA_ORDERING=metis|amd|nesdis|scalar (environment, read once per process) selects the
+// ordering of the CHOLMOD path (default metis: measured the fastest at 5,495 particles); an
+// unknown value is ignored with a warning on stderr. A benchmarking knob, not a physics one:
+// the ordering changes the factor's round-off, not the model.
 FillOrdering fill_ordering();
 bool cholmod_available();  // the library was built with CHOLMOD
-const char* to_string(LinearSolverKind k);
 const char* to_string(FillOrdering o);
 
 struct CholmodFactor;  // CHOLMOD workspace and factor (linear_solve.cpp)
 
 struct SolverState {
   using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-  SolverState();
-  explicit SolverState(LinearSolverKind kind);
+  explicit SolverState(LinearSolverKind kind = LinearSolverKind::Auto);
   ~SolverState();
   SolverState(const SolverState&) = delete;
   SolverState& operator=(const SolverState&) = delete;

@@ -61,6 +61,12 @@ struct AnchoredPoint {
   Vec2 velocity = Vec2::Zero();  // (m/s)
 };
 
+// The factorisation of the global system K D = F (linear_solve.h). Auto: Eigen's LDL^T below
+// kAutoCholmodUnknowns (1,000) unknowns, CHOLMOD supernodal from there up (LDL^T everywhere
+// when the library was built without CHOLMOD, or with DDA_DEFAULT_SOLVER_LDLT).
+enum class LinearSolverKind { Auto, EigenLdlt, CholmodSupernodal };
+const char* to_string(LinearSolverKind k);  // "auto", "ldlt", "cholmod" (the scene-file names)
+
 struct Settings {
   AnalysisMode mode = AnalysisMode::Static;
   ElasticModel elastic = ElasticModel::PlaneStrain;
@@ -101,7 +107,14 @@ struct Settings {
   double max_penalty_growth = 10.0;
 
   // Open-close iteration and step cuts.
-  int open_close_limit = 8;      // iterations per attempt before the time step is cut
+  // Iterations per attempt before the time step is cut, unless the loop is only carrying a
+  // few changes through the packing: a state change travels about one contact per iteration
+  // (a slip reversal running along a row of grains, say), so past open_close_limit the loop
+  // goes on while an iteration changes at most max(8, contacts / 500) contacts, up to
+  // open_close_wave_limit iterations in all (0: max(open_close_limit, ceil(sqrt(blocks))), the
+  // width of a packing in blocks). Such an iteration is a cheap low-rank update of the factor.
+  int open_close_limit = 8;
+  int open_close_wave_limit = 0;
   double step_cut_factor = 0.3;  // dt multiplier on a cut
   int max_step_cuts = 12;        // attempts per step
   // dt is never cut below this (s); 0 means max_time_step / 100. An open-close loop that has
@@ -111,6 +124,10 @@ struct Settings {
   bool fail_on_unconverged = false;
 
   bool exact_rotation = true;  // post-correct the rigid rotation so blocks keep their area
+
+  // Factorisation of K D = F; Auto picks by size (see LinearSolverKind). CholmodSupernodal in
+  // a library built without CHOLMOD is refused by World's constructor.
+  LinearSolverKind linear_solver = LinearSolverKind::Auto;
 };
 
 struct Scene {

@@ -92,6 +92,10 @@ struct StepReport {
 struct SolverState;  // factorisation kept between steps (linear_solve.h)
 struct CheckpointAccess;
 
+// w0: half the largest side of the box around every vertex of the scene (m). The scale of
+// Shi's dimensionless limits (g2 w0, g3 w0, d0 = 2.5 g2 w0).
+double scene_half_extent(const Scene& scene);
+
 class World {
  public:
   // Validates the scene (throws InputError naming the culprit) and builds the world.
@@ -119,6 +123,12 @@ class World {
   double w0() const { return w0_; }           // half the largest model extent (m)
   double search_distance() const { return d0_; }
   double penetration_limit() const { return d9_; }
+  // Most open-close iterations per attempt while few contacts change (Settings::
+  // open_close_wave_limit, or its automatic value).
+  int open_close_wave_limit() const { return open_close_wave_limit_; }
+  // The linear solver's state: the configured and active factorisation, analysis and
+  // factorisation counts, nnz(L) of the last analysis (linear_solve.h).
+  const SolverState& solver_state() const { return *solver_; }
   double max_youngs_modulus() const { return e_max_; }
 
   // Controls between steps (plates, servos, protocols).
@@ -158,6 +168,7 @@ class World {
   SolverState* solver_ = nullptr;
   long step_ = 0;
   double time_ = 0, dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
+  int open_close_wave_limit_ = 8;
 };
 
 }  // namespace dda
