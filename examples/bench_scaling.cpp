@@ -8,19 +8,24 @@
 // 0.100 x 0.193 m box (layout_filling) with the diameter whose particle count is closest to
 // the request (5,500 -> d = 2 mm, 5,495 particles).
 //
-// Search distance: by default d0 = min(0.5 d, the engine's 2.5 g2 w0). The engine's default
-// alone scales with the box (w0), not with the grains: 2.4 mm in the paper's box, more than the
-// 2 mm grains, so the candidate contacts (and the matrix pattern) reach second neighbours
-// (5,500 particles: 32,765 candidates instead of 16,536, factorisation 4.1e9 flops instead of
-// 1.3e9; 20,000: 7.5e10 instead of 9.7e9, 150 s a step). --search-factor 0 measures that.
+// Search distance: by default the biaxial scene's, d0 = min(0.5 d, Shi's 2.5 g2 w0). Shi's
+// default alone scales with the box (w0), not with the grains: 2.4 mm in the paper's box, more
+// than the 2 mm grains, so the candidate contacts (and the matrix pattern) reach second
+// neighbours (5,500 particles: 32,765 candidates instead of 16,536, factorisation 4.1e9 flops
+// instead of 1.3e9; 20,000: 7.5e10 instead of 9.7e9, 150 s a step). --shi-search measures that.
 //
 // Steps: the scene is consolidated for --warmup steps (plate loads set the way
 // BiaxialTest::consolidate sets them), then --steps steps are timed, either more consolidation
 // steps (default) or, with --load, displacement-controlled loading steps of the top plate at
 // --strain-per-step (the way BiaxialTest::run_protocol drives them) from the state reached.
+// With --consolidate the specimen is first consolidated to equilibrium under 200 kPa
+// (BiaxialTest::consolidate, progress on stderr), so that loading steps are timed on the state
+// a real test shears; --cache DIR keeps that state as a checkpoint (named by N and a hash of
+// the scene) and reuses it on the next run.
 //
 //   build/examples/bench_scaling                      # default: 50, 500, 5500, 20000
 //   build/examples/bench_scaling --sizes 500,5500 --steps 10 --load --json out.json
+//   build/examples/bench_scaling --sizes 5500 --load --consolidate --cache runs/bench_cache
 #include <sys/resource.h>
 #include <time.h>
 
@@ -31,9 +36,11 @@
 #include <cstdio>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -41,6 +48,7 @@
 #include "dda/biaxial.h"
 #include "dda/errors.h"
 #include "dda/linear_solve.h"
+#include "dda/scene_io.h"
 
 namespace po = boost::program_options;
 using namespace dda;
@@ -157,13 +165,75 @@ std::vector<int> parse_sizes(const std::string& s) {
   return out;
 }
 
+// Consolidation controls, as BiaxialTest::consolidate sets them each step: the top plate free
+// in v0 under sigma_top (unchanged when sigma_top = 0), the side plates under sigma3.
+void set_servo(BiaxialTest& test, double sigma_top) {
+  World& w = test.world();
+  const double h = test.height(), wd = test.width();
+  if (sigma_top > 0) w.set_point_load(0, Vec2(0, -sigma_top * wd));
+  w.set_point_load(1, Vec2(test.config().sigma3 * h, 0));
+  w.set_point_load(2, Vec2(-test.config().sigma3 * h, 0));
+}
+
+// The test of config `c` after its preparation: consolidated to equilibrium first when asked
+// (BiaxialTest::consolidate), then `warmup` consolidation steps. With a `cache_dir` that state is
+// read from (or written to) a checkpoint named by the particle count, the preparation and a
+// hash of the scene file.
+BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, const std::string& cache_dir) {
+  int particles = 0;
+  const std::string scene_text = scene_to_json(biaxial_scene(c, &particles));
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a: the same on every platform
+  for (unsigned char ch : scene_text) h = (h ^ ch) * 1099511628211ull;
+  char name[128];
+  std::snprintf(name, sizeof name, "/prepared_%d_%s%d_%016llx.bin", particles, consolidate ? "consolidated_" : "",
+                warmup, static_cast<unsigned long long>(h));
+  const std::string path = cache_dir.empty() ? "" : cache_dir + name;
+  if (!path.empty()) {
+    std::ifstream in(path, std::ios::binary);
+    if (in) {
+      std::fprintf(stderr, "  N = %d: prepared state from %s\n", particles, path.c_str());
+      return BiaxialTest::load_checkpoint(in);
+    }
+  }
+  BiaxialTest test(c);
+  const auto t0 = Clock::now();
+  auto progress = [&](long step, double sigma1, double sigma3) {
+    if (step % 50 == 0)
+      std::fprintf(stderr, "  N = %d: consolidation step %ld, sigma1 %.1f kPa, sigma3 %.1f kPa, %.0f s\n", particles, step,
+                   1e-3 * sigma1, 1e-3 * sigma3, std::chrono::duration<double>(Clock::now() - t0).count());
+  };
+  if (consolidate) {
+    const int steps = test.consolidate([&](const BiaxialSample& s) { progress(s.step, s.sigma1, s.sigma3); });
+    std::fprintf(stderr, "  N = %d: consolidated in %d steps, %.1f s\n", particles, steps,
+                 std::chrono::duration<double>(Clock::now() - t0).count());
+  } else {
+    test.world().set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
+  }
+  for (int k = 0; k < warmup; ++k) {
+    set_servo(test, c.consolidation_stress);
+    test.world().step();
+    progress(test.world().step_count(), test.sigma1(), test.sigma3());
+  }
+  if (!path.empty() && (consolidate || warmup > 10)) {
+    std::filesystem::create_directories(cache_dir);
+    std::ofstream out(path + ".part", std::ios::binary);
+    test.save_checkpoint(out);
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + path);
+    std::filesystem::rename(path + ".part", path);
+  }
+  return test;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
   int steps = 0, warmup = 2, open_close_limit = 0;
-  bool load = false, rigid = false, strict = false;
-  double strain_per_step = 2e-5, budget = 60, search_factor = 0.5;
+  bool load = false, rigid = false, strict = false, shi_search = false;
+  double strain_per_step = 2e-5, budget = 60, search_factor = 0;
+  std::string solver_name = "auto", cache_dir;
+  bool consolidate = false;
   po::options_description opt(
       "bench_scaling: step cost of the biaxial scene against the particle count N\n"
       "(a benchmark, not a test; on a shared machine repeat it: figures are noisy)");
@@ -171,18 +241,25 @@ int main(int argc, char** argv) {
       ("sizes", po::value(&sizes_text)->default_value(sizes_text), "particle counts, comma-separated (50 = the paper's specimen)")
       ("steps", po::value(&steps)->default_value(steps),
        "timed steps per size (0: 9 below 1,000 particles, 5 up to 10,000, 3 above)")
-      ("warmup", po::value(&warmup)->default_value(warmup), "untimed consolidation steps before the timed ones")
+      ("warmup", po::value(&warmup)->default_value(warmup), "untimed consolidation steps before the timed ones (after --consolidate)")
       ("load", po::bool_switch(&load), "time displacement-controlled loading steps instead of consolidation steps")
       ("strain-per-step", po::value(&strain_per_step)->default_value(strain_per_step), "axial strain per loading step (--load)")
       ("search-factor", po::value(&search_factor)->default_value(search_factor),
-       "contact search distance d0 = this x particle diameter, at most the engine's default "
-       "2.5 g2 w0 (0: that default, which grows with the box, not with the grains)")
+       "contact search distance d0 = this x particle diameter (0: the biaxial scene's default, "
+       "min(0.5 d, 2.5 g2 w0))")
+      ("shi-search", po::bool_switch(&shi_search),
+       "Shi's default d0 = 2.5 g2 w0 uncapped (it grows with the box, not with the grains)")
+      ("solver", po::value(&solver_name)->default_value(solver_name),
+       "factorisation (Settings::linear_solver): auto (LDL^T below 1,000 unknowns, else CHOLMOD), ldlt or cholmod")
       ("open-close-limit", po::value(&open_close_limit)->default_value(open_close_limit),
-       "open-close iterations per attempt before a time-step cut (0: the biaxial default)")
+       "open-close iterations per attempt before a time-step cut (0: the biaxial default, 8)")
       ("strict", po::bool_switch(&strict),
        "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
        "smallest dt stops the size); by default such a step is accepted, flagged and counted")
       ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns each) instead of deformable (6)")
+      ("consolidate", po::bool_switch(&consolidate),
+       "consolidate to equilibrium (BiaxialTest::consolidate) before the warm-up and timed steps")
+      ("cache", po::value(&cache_dir), "keep / reuse the prepared state (--consolidate, or more than 10 warm-up steps) as a checkpoint in this folder")
       ("budget", po::value(&budget)->default_value(budget), "stop timing a size after this many seconds (at least one step is timed)")
       ("json", po::value(&json_path), "also write the results as JSON to this file");
   po::variables_map vm;
@@ -204,11 +281,23 @@ int main(int argc, char** argv) {
     std::cerr << "bench_scaling: --sizes expects integers separated by commas, got '" << sizes_text << "'\n";
     return 2;
   }
+  LinearSolverKind solver = LinearSolverKind::Auto;
+  if (solver_name == "ldlt") solver = LinearSolverKind::EigenLdlt;
+  else if (solver_name == "cholmod") solver = LinearSolverKind::CholmodSupernodal;
+  else if (solver_name != "auto") {
+    std::cerr << "bench_scaling: --solver must be auto, ldlt or cholmod, got '" << solver_name << "'\n";
+    return 2;
+  }
+  if (shi_search && search_factor > 0) {
+    std::cerr << "bench_scaling: --shi-search and --search-factor exclude each other\n";
+    return 2;
+  }
   char search[64];
-  if (search_factor > 0) std::snprintf(search, sizeof search, "min(%g d, 2.5 g2 w0)", search_factor);
-  else std::snprintf(search, sizeof search, "the engine's default 2.5 g2 w0");
-  std::printf("bench_scaling: biaxial scene, %s steps, solver %s (DDA_SOLVER; %s), %s particles, search distance %s\n",
-              load ? "loading" : "consolidation", to_string(linear_solver_kind()),
+  if (shi_search) std::snprintf(search, sizeof search, "Shi's 2.5 g2 w0");
+  else if (search_factor > 0) std::snprintf(search, sizeof search, "%g d", search_factor);
+  else std::snprintf(search, sizeof search, "the biaxial default min(0.5 d, 2.5 g2 w0)");
+  std::printf("bench_scaling: biaxial scene, %s steps, solver %s (%s), %s particles, search distance %s\n",
+              load ? "loading" : "consolidation", to_string(solver),
               cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD", rigid ? "rigid" : "deformable", search);
 
   std::vector<SizeResult> results;
@@ -223,31 +312,30 @@ int main(int argc, char** argv) {
     if (!strict) c.settings.fail_on_unconverged = false;
     res.diameter = c.layout.diameter;
     const auto tb = Clock::now();
-    if (search_factor > 0) {  // never beyond the engine's default, which a probe world tells
-      const double d0 = World(biaxial_scene(c)).search_distance();
-      c.settings.search_distance = std::min(d0, search_factor * c.layout.diameter);
+    c.settings.linear_solver = solver;
+    if (search_factor > 0) c.settings.search_distance = search_factor * c.layout.diameter;
+    if (shi_search) {
+      Scene probe = biaxial_scene(c);
+      c.settings.search_distance = 2.5 * c.settings.max_displacement_ratio * scene_half_extent(probe);
     }
-    BiaxialTest test(c);
+    StageSamples s;
+    std::optional<BiaxialTest> prepared;
+    try {
+      prepared.emplace(make_test(c, consolidate, warmup, cache_dir));
+    } catch (const SolverError& e) {
+      res.note = std::string("stopped in the preparation: ") + e.what();
+      results.push_back(res);
+      continue;
+    }
+    BiaxialTest& test = *prepared;
     res.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
     res.particles = test.particles();
     World& w = test.world();
-    // Consolidation controls, as BiaxialTest::consolidate sets them each step.
-    w.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
-    auto servo = [&](double sigma_top) {
-      const double h = test.height(), wd = test.width();
-      if (sigma_top > 0) w.set_point_load(0, Vec2(0, -sigma_top * wd));
-      w.set_point_load(1, Vec2(c.sigma3 * h, 0));
-      w.set_point_load(2, Vec2(-c.sigma3 * h, 0));
-    };
+    auto servo = [&](double sigma_top) { set_servo(test, sigma_top); };
     const int n_steps = steps > 0 ? steps : target < 1000 ? 9 : target <= 10000 ? 5 : 3;
     std::fprintf(stderr, "  N = %d (d = %.4g mm, search distance %.3g mm): %d warm-up + %d timed steps ...\n",
                  res.particles, 1e3 * res.diameter, 1e3 * w.search_distance(), warmup, n_steps);
-    StageSamples s;
     try {
-      for (int k = 0; k < warmup; ++k) {
-        servo(c.consolidation_stress);
-        w.step();
-      }
       const double dz = strain_per_step * test.height();
       const auto t_size = Clock::now();
       for (int k = 0; k < n_steps; ++k) {
@@ -353,8 +441,8 @@ int main(int argc, char** argv) {
 
   if (!json_path.empty()) {
     nlohmann::json j;
-    j["solver"] = to_string(linear_solver_kind());
-    j["search_factor"] = search_factor;
+    j["solver"] = to_string(solver);
+    j["search"] = search;
     j["phase"] = load ? "load" : "consolidation";
     j["growth_exponent"] = xn.size() >= 2 ? e_step : 0.0;
     for (const SizeResult& r : results) {

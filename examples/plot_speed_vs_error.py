@@ -77,6 +77,8 @@ def settings(scene, r):
     parts.append("oc %s" % r["oc_limit"])
     parts.append(r["model"])
     parts.append(r["rotation"] + " rotation")
+    if r.get("solver", "auto") != "auto":  # older CSVs have no solver column
+        parts.append(r["solver"])
     return ", ".join(parts)
 
 

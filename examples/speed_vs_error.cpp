@@ -51,6 +51,7 @@
 #include "dda/dda.h"
 #include "dda/errors.h"
 #include "dda/hard_case_scenes.h"
+#include "dda/linear_solve.h"
 #include "dda/verification_scenes.h"
 
 #ifdef DDA_HAVE_SUNDIALS
@@ -84,6 +85,7 @@ struct Knobs {
   bool exact_rotation = true;
   int order = 11;                // polygon order (biaxial)
   double strain_per_step = 2e-5; // biaxial
+  LinearSolverKind solver = LinearSolverKind::Auto;  // auto: LDL^T below 1,000 unknowns (all these scenes)
 };
 
 struct RunResult {
@@ -122,6 +124,7 @@ void apply_common(Settings& s, const Knobs& k) {
   s.penetration_target = k.g3;
   s.open_close_limit = k.oc_limit;
   s.exact_rotation = k.exact_rotation;
+  s.linear_solver = k.solver;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -381,13 +384,7 @@ BiaxialConfig biaxial_config(const Knobs& k, double target) {
   c.strain_per_step = k.strain_per_step;
   c.protocol = {{ProtocolSegment::Kind::Load, target}};
   c.consolidation_max_steps = 3000;  // the default run needs about 100; a failing one stops early
-  Settings& s = c.settings;
-  s.max_displacement_ratio = k.g2;
-  s.penalty_factor = k.penalty_factor;
-  s.adaptive_penalty = k.adaptive;
-  s.penetration_target = k.g3;
-  s.open_close_limit = k.oc_limit;
-  s.exact_rotation = k.exact_rotation;
+  apply_common(c.settings, k);
   return c;
 }
 
@@ -506,6 +503,26 @@ std::vector<double> biaxial_errors(const BiaxialCurve& c, const BiaxialCurve& re
   return {std::sqrt(sq / n) / mq, std::sqrt(se / n) / me, std::abs(c.phi_peak - ref.phi_peak)};
 }
 
+// The one-knob variations of a run of the small scenes: deformable instead of rigid, linear
+// instead of exact rotation, open-close limit 2, (g2 = 0.001,) adaptive penalty, and CHOLMOD
+// instead of the LDL^T that Auto picks at this size (when the library has CHOLMOD).
+std::vector<Knobs> one_knob_variations(const Knobs& k, bool with_g2) {
+  std::vector<Knobs> out;
+  auto vary = [&](const char* family, const std::function<void(Knobs&)>& change) {
+    Knobs v = k;
+    v.family = family;
+    change(v);
+    out.push_back(v);
+  };
+  vary("deformable", [](Knobs& v) { v.model = BlockModel::Deformable; });
+  vary("linear rot", [](Knobs& v) { v.exact_rotation = false; });
+  vary("oc limit 2", [](Knobs& v) { v.oc_limit = 2; });
+  if (with_g2) vary("g2 0.001", [](Knobs& v) { v.g2 = 0.001; });
+  vary("adaptive pn", [](Knobs& v) { v.adaptive = true; });
+  if (cholmod_available()) vary("cholmod", [](Knobs& v) { v.solver = LinearSolverKind::CholmodSupernodal; });
+  return out;
+}
+
 // ------------------------------------------------------------------------------------------
 // Output
 
@@ -523,7 +540,7 @@ std::string knob_summary(const std::string& scene, const Knobs& k) {
   s << " g2 " << k.g2 << " pf " << k.penalty_factor << (k.adaptive ? " adapt g3 " : " fixed") ;
   if (k.adaptive) s << k.g3;
   s << " oc " << k.oc_limit << " " << (k.model == BlockModel::Rigid ? "rigid" : "deformable") << " "
-    << (k.exact_rotation ? "exact" : "linear");
+    << (k.exact_rotation ? "exact" : "linear") << " " << to_string(k.solver);
   return s.str();
 }
 
@@ -531,7 +548,8 @@ void write_csv(const SceneTable& t, const std::string& dir) {
   const std::string path = dir + "/" + t.scene + ".csv";
   std::ofstream f(path);
   for (const std::string& n : t.notes) f << "# " << n << "\n";
-  f << "scene,family,dt,g2,penalty_factor,adaptive_penalty,penetration_target,oc_limit,model,rotation,order,strain_per_step";
+  f << "scene,family,dt,g2,penalty_factor,adaptive_penalty,penetration_target,oc_limit,model,rotation,order,strain_per_step,"
+       "solver";
   for (const std::string& e : t.error_names) f << "," << e;
   f << ",wall_s,wall_min_s,wall_max_s,repeats,steps,oc_iterations,cut_steps,unconverged,t_broad_phase,t_contact_detect,"
        "t_assemble_block,t_assemble_contact,t_factorize,t_solve,t_open_close,t_update,status\n";
@@ -544,7 +562,7 @@ void write_csv(const SceneTable& t, const std::string& dir) {
     f << t.scene << "," << k.family << "," << num(k.dt) << "," << num(k.g2) << "," << num(k.penalty_factor) << ","
       << (k.adaptive ? 1 : 0) << "," << num(k.g3) << "," << k.oc_limit << ","
       << (k.model == BlockModel::Rigid ? "rigid" : "deformable") << "," << (k.exact_rotation ? "exact" : "linear") << ","
-      << k.order << "," << num(k.strain_per_step);
+      << k.order << "," << num(k.strain_per_step) << "," << to_string(k.solver);
     for (double e : r.errors) f << "," << num(e);
     const auto [mn, mx] = std::minmax_element(r.walls.begin(), r.walls.end());
     f << "," << num(r.wall()) << "," << num(*mn) << "," << num(*mx) << "," << r.walls.size() << "," << r.steps << ","
@@ -598,6 +616,7 @@ int main(int argc, char** argv) {
   std::string out = "runs/speed_vs_error", scene_list = "incline,rocking,biaxial,biaxial_order";
   int repeats = 3, biaxial_repeats = 3;
   double biaxial_target = 0.005;
+  long reference_max_steps = 70000;
   bool quick = false;
   po::options_description opt("speed_vs_error: error against wall time over grids of knobs, one CSV per scene");
   opt.add_options()("help,h", "show this help")
@@ -606,6 +625,9 @@ int main(int argc, char** argv) {
       ("repeats", po::value(&repeats)->default_value(repeats), "timed runs per point (median); incline and rocking")
       ("biaxial-repeats", po::value(&biaxial_repeats)->default_value(biaxial_repeats), "timed runs per point, biaxial scenes")
       ("biaxial-target", po::value(&biaxial_target)->default_value(biaxial_target), "axial strain the biaxial protocol loads to (-)")
+      ("reference-max-steps", po::value(&reference_max_steps)->default_value(reference_max_steps),
+       "biaxial: the reference's strain step is halved until the convergence check passes or the next level would "
+       "take more steps than this")
       ("quick", po::bool_switch(&quick), "smaller grids (a smoke run)");
   po::variables_map vm;
   try {
@@ -657,22 +679,7 @@ int main(int argc, char** argv) {
     for (double dt : dts) {
       Knobs k;
       k.dt = dt;
-      Knobs d = k;
-      d.family = "deformable";
-      d.model = BlockModel::Deformable;
-      Knobs l = k;
-      l.family = "linear rot";
-      l.exact_rotation = false;
-      Knobs o = k;
-      o.family = "oc limit 2";
-      o.oc_limit = 2;
-      Knobs g = k;
-      g.family = "g2 0.001";
-      g.g2 = 0.001;
-      Knobs a = k;
-      a.family = "adaptive pn";
-      a.adaptive = true;
-      for (const Knobs& x : {d, l, o, g, a}) runs.push_back(x);
+      for (const Knobs& x : one_knob_variations(k, true)) runs.push_back(x);
     }
     for (const Knobs& k : runs) t.rows.emplace_back(k, timed(repeats, [&] { return run_incline(k); }));
     print_table(t);
@@ -713,19 +720,7 @@ int main(int argc, char** argv) {
     for (double dt : dts) {
       Knobs k;
       k.dt = dt;
-      Knobs d = k;
-      d.family = "deformable";
-      d.model = BlockModel::Deformable;
-      Knobs l = k;
-      l.family = "linear rot";
-      l.exact_rotation = false;
-      Knobs o = k;
-      o.family = "oc limit 2";
-      o.oc_limit = 2;
-      Knobs a = k;
-      a.family = "adaptive pn";
-      a.adaptive = true;
-      for (const Knobs& x : {d, l, o, a}) runs.push_back(x);
+      for (const Knobs& x : one_knob_variations(k, false)) runs.push_back(x);
     }
     for (const Knobs& k : runs) t.rows.emplace_back(k, timed(repeats, [&] { return run_rocking(k, ref); }));
     print_table(t);
@@ -733,33 +728,78 @@ int main(int argc, char** argv) {
   }
 
   // ---- (c) biaxial: knobs around the paper's defaults, against a refined reference ----
+  // The reference is refined (strain step halved) until its two finest levels differ by less
+  // than a tenth of the smallest error of the runs against it, or until the next level would
+  // take more than --reference-max-steps steps; the runs' curves are kept, so each refinement
+  // only re-measures the errors.
   auto biaxial_scene_study = [&](const std::string& name, int reference_order, double reference_sps, const std::vector<Knobs>& runs) {
     Knobs base;
     base.g2 = 0.005;
     base.adaptive = true;
     base.model = BlockModel::Deformable;
     base.order = reference_order;
-    Knobs fine = base, finer = base;
-    fine.strain_per_step = 2 * reference_sps;
-    finer.strain_per_step = reference_sps;
     std::string driver_note;
     biaxial_driver_check(base, biaxial_target, driver_note);
     std::printf("  %s\n", driver_note.c_str());
-    const auto t0 = Clock::now();
-    const BiaxialCurve ref = run_biaxial_curve(finer, biaxial_target, nullptr);
-    const double t_ref = seconds_since(t0);
-    const BiaxialCurve lvl = run_biaxial_curve(fine, biaxial_target, nullptr);
-    const std::vector<double> level_diff = biaxial_errors(lvl, ref);
     SceneTable t{name, {"err_q_l2", "err_ev_l2", "err_phi_peak_deg"}, {}, {machine}};
+    std::vector<BiaxialCurve> curves(runs.size());
+    for (size_t i = 0; i < runs.size(); ++i) {
+      t.rows.emplace_back(runs[i], timed(biaxial_repeats, [&] {
+                            RunResult r;
+                            curves[i] = run_biaxial_curve(runs[i], biaxial_target, &r);
+                            // a fingerprint of the curve until the reference is known, so that timed()
+                            // still sees a repeat that differs
+                            double sq = 0, se = 0;
+                            for (size_t g = 0; g < curves[i].q.size(); ++g) {
+                              sq += curves[i].q[g];
+                              se += curves[i].ev[g];
+                            }
+                            r.errors = {sq, se, curves[i].phi_peak};
+                            return r;
+                          }));
+    }
+    // In the polygon-order study the run of the reference's own order measures the step error of
+    // that model, the others the model change: the check is against the latter.
+    const bool order_study = name == "biaxial_order";
+    Knobs finer = base;
+    finer.strain_per_step = 2 * reference_sps;
+    BiaxialCurve ref = run_biaxial_curve(finer, biaxial_target, nullptr), lvl;
+    std::vector<double> level_diff, smallest(3);
+    double t_ref = 0;
+    std::vector<std::string> levels;
+    for (;;) {
+      lvl = std::move(ref);
+      finer.strain_per_step /= 2;
+      const auto t0 = Clock::now();
+      ref = run_biaxial_curve(finer, biaxial_target, nullptr);
+      t_ref = seconds_since(t0);
+      level_diff = biaxial_errors(lvl, ref);
+      for (size_t i = 0; i < runs.size(); ++i)
+        if (t.rows[i].second.ok) t.rows[i].second.errors = biaxial_errors(curves[i], ref);
+      bool passed = true;
+      for (size_t e = 0; e < 3; ++e) {
+        smallest[e] = INFINITY;
+        for (const auto& [k, r] : t.rows)
+          if (r.ok && r.errors[e] > 0 && !(order_study && k.order == reference_order)) smallest[e] = std::min(smallest[e], r.errors[e]);
+        passed = passed && level_diff[e] < 0.1 * smallest[e];
+      }
+      char lv[240];
+      std::snprintf(lv, sizeof lv, "reference level strain step %.4g: %ld steps, %.1f s; differs from the level above by q %.2e, "
+                    "eps_v %.2e, phi %.2e deg", finer.strain_per_step, ref.steps, t_ref, level_diff[0], level_diff[1], level_diff[2]);
+      levels.push_back(lv);
+      std::printf("  %s\n", lv);
+      if (passed || 2 * ref.steps > reference_max_steps) break;
+    }
     char note[500];
     std::snprintf(note, sizeof note,
                   "biaxial test, order %d, load to eps1 = %.3g %%; reference: the paper's contact model (pn = 100 E "
                   "adaptive, g3 = 4e-4) with the strain step refined to %.3g (%ld steps, %.1f s), phi_peak %.4f deg; the level "
                   "above (strain step %.3g) differs by q %.2e, eps_v %.2e, phi %.2e deg",
-                  reference_order, 100 * biaxial_target, reference_sps, ref.steps, t_ref, ref.phi_peak, 2 * reference_sps,
-                  level_diff[0], level_diff[1], level_diff[2]);
+                  reference_order, 100 * biaxial_target, finer.strain_per_step, ref.steps, t_ref, ref.phi_peak,
+                  2 * finer.strain_per_step, level_diff[0], level_diff[1], level_diff[2]);
     t.notes.push_back(note);
     t.notes.push_back(driver_note);
+    for (const std::string& l : levels) t.notes.push_back(l);
     {
       char ld[200];
       std::snprintf(ld, sizeof ld, "level_difference err_q_l2=%.3e err_ev_l2=%.3e err_phi_peak_deg=%.3e", level_diff[0],
@@ -773,34 +813,22 @@ int main(int argc, char** argv) {
       for (size_t k = 0; k < grid.size(); ++k)
         f << grid[k] << "," << ref.q[k] << "," << ref.ev[k] << "," << lvl.q[k] << "," << lvl.ev[k] << "\n";
     }
-    for (const Knobs& k : runs) {
-      t.rows.emplace_back(k, timed(biaxial_repeats, [&] {
-                            RunResult r;
-                            const BiaxialCurve c = run_biaxial_curve(k, biaxial_target, &r);
-                            r.errors = biaxial_errors(c, ref);
-                            return r;
-                          }));
-    }
     // The convergence check of the protocol: the two finest levels should differ by less than a
     // tenth of the smallest error reported.
-    // In the polygon-order study the run of the reference's own order measures the step error of
-    // that model, the others the model change: the check is against the latter.
-    const bool order_study = name == "biaxial_order";
     for (size_t e = 0; e < 3; ++e) {
-      double smallest = INFINITY;
-      for (const auto& [k, r] : t.rows)
-        if (r.ok && r.errors[e] > 0 && !(order_study && k.order == reference_order)) smallest = std::min(smallest, r.errors[e]);
-      char c[300];
+      char c[360];
       std::snprintf(c, sizeof c, "convergence check %s: finest levels differ by %.2e, smallest error reported%s %.2e: %s",
-                    t.error_names[e].c_str(), level_diff[e], order_study ? " (other orders)" : "", smallest,
-                    level_diff[e] < 0.1 * smallest ? "passed (< 1/10)"
-                                                    : "NOT passed (>= 1/10 of the smallest error; errors below 10 x the level "
-                                                      "difference are not resolved by this reference)");
+                    t.error_names[e].c_str(), level_diff[e], order_study ? " (other orders)" : "", smallest[e],
+                    level_diff[e] < 0.1 * smallest[e]
+                        ? "passed (< 1/10)"
+                        : "NOT passed (>= 1/10 of the smallest error; errors below 10 x the level difference are not "
+                          "resolved by this reference, and the next level would exceed --reference-max-steps)");
       t.notes.push_back(c);
     }
     print_table(t);
     write_csv(t, out);
   };
+
 
   if (wanted("biaxial")) {
     Knobs base;
@@ -846,6 +874,14 @@ int main(int argc, char** argv) {
         k.oc_limit = oc;
         runs.push_back(k);
       }
+      if (cholmod_available())
+        for (double sps : {4e-5, 2e-5}) {
+          Knobs c = base;
+          c.family = "cholmod";
+          c.solver = LinearSolverKind::CholmodSupernodal;
+          c.strain_per_step = sps;
+          runs.push_back(c);
+        }
       for (double sps : {4e-5, 2e-5, 1e-5}) {
         Knobs r = base;
         r.family = "rigid";
