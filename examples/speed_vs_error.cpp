@@ -16,9 +16,12 @@
 //  biaxial  the paper's biaxial test (50 eleven-sided particles, consolidation to 200 kPa) with
 //           a short protocol, load to eps1 = 0.5 % (before the lattice's first collapse near
 //           0.6 %; past it the response does not converge under refinement). Reference: the
-//           paper's contact model (pn = 100 E adaptive, g3 = 4e-4) with the strain step refined
-//           to 6.25e-7, checked against the level above (1.25e-6). The penalty is not refined in
-//           the reference: with a stiffer contact (smaller g3, fixed large pn) the lattice
+//           paper's contact model (pn = 100 E adaptive, g3 = 4e-4) with the strain step halved
+//           from 6.25e-7 until the two finest levels differ by less than a tenth of the smallest
+//           error reported, or the next level would exceed --reference-max-steps (at commit
+//           e756bce: 7.8e-8, 64,098 steps; the difference stalls at 6.5e-4 in q, so the check
+//           does not pass). The penalty is not refined in the reference by default
+//           (--reference-g3-factor does): with a stiffer contact (smaller g3, fixed large pn) the lattice
 //           collapses earlier (0.3 % at g3 = 6e-6), so the curve does not converge in pn; the
 //           "g3" and "fixed pn" families measure that model change. Errors: L2 of q(eps1) and
 //           eps_v(eps1) on 100 points, over the reference's largest |q| / |eps_v|, and
@@ -617,6 +620,7 @@ int main(int argc, char** argv) {
   int repeats = 3, biaxial_repeats = 3;
   double biaxial_target = 0.005;
   long reference_max_steps = 70000;
+  double reference_g3_factor = 1;
   bool quick = false;
   po::options_description opt("speed_vs_error: error against wall time over grids of knobs, one CSV per scene");
   opt.add_options()("help,h", "show this help")
@@ -628,6 +632,9 @@ int main(int argc, char** argv) {
       ("reference-max-steps", po::value(&reference_max_steps)->default_value(reference_max_steps),
        "biaxial: the reference's strain step is halved until the convergence check passes or the next level would "
        "take more steps than this")
+      ("reference-g3-factor", po::value(&reference_g3_factor)->default_value(reference_g3_factor),
+       "biaxial: each reference level also multiplies the penetration target g3 by this (1: the paper's contact "
+       "model, g3 = 4e-4, at every level; < 1 refines the penalty too, toward rigid contacts)")
       ("quick", po::bool_switch(&quick), "smaller grids (a smoke run)");
   po::variables_map vm;
   try {
@@ -763,6 +770,7 @@ int main(int argc, char** argv) {
     const bool order_study = name == "biaxial_order";
     Knobs finer = base;
     finer.strain_per_step = 2 * reference_sps;
+    finer.g3 = base.g3 / reference_g3_factor;
     BiaxialCurve ref = run_biaxial_curve(finer, biaxial_target, nullptr), lvl;
     std::vector<double> level_diff, smallest(3);
     double t_ref = 0;
@@ -770,6 +778,7 @@ int main(int argc, char** argv) {
     for (;;) {
       lvl = std::move(ref);
       finer.strain_per_step /= 2;
+      finer.g3 *= reference_g3_factor;
       const auto t0 = Clock::now();
       ref = run_biaxial_curve(finer, biaxial_target, nullptr);
       t_ref = seconds_since(t0);
@@ -784,18 +793,19 @@ int main(int argc, char** argv) {
         passed = passed && level_diff[e] < 0.1 * smallest[e];
       }
       char lv[240];
-      std::snprintf(lv, sizeof lv, "reference level strain step %.4g: %ld steps, %.1f s; differs from the level above by q %.2e, "
-                    "eps_v %.2e, phi %.2e deg", finer.strain_per_step, ref.steps, t_ref, level_diff[0], level_diff[1], level_diff[2]);
+      std::snprintf(lv, sizeof lv, "reference level strain step %.4g, g3 %.3g: %ld steps, %.1f s; differs from the level above by "
+                    "q %.2e, eps_v %.2e, phi %.2e deg", finer.strain_per_step, finer.g3, ref.steps, t_ref, level_diff[0],
+                    level_diff[1], level_diff[2]);
       levels.push_back(lv);
       std::printf("  %s\n", lv);
       if (passed || 2 * ref.steps > reference_max_steps) break;
     }
     char note[500];
     std::snprintf(note, sizeof note,
-                  "biaxial test, order %d, load to eps1 = %.3g %%; reference: the paper's contact model (pn = 100 E "
-                  "adaptive, g3 = 4e-4) with the strain step refined to %.3g (%ld steps, %.1f s), phi_peak %.4f deg; the level "
-                  "above (strain step %.3g) differs by q %.2e, eps_v %.2e, phi %.2e deg",
-                  reference_order, 100 * biaxial_target, finer.strain_per_step, ref.steps, t_ref, ref.phi_peak,
+                  "biaxial test, order %d, load to eps1 = %.3g %%; reference: the contact model pn0 = 100 E adaptive "
+                  "with g3 = %.3g (the paper's: 4e-4) and the strain step refined to %.3g (%ld steps, %.1f s), phi_peak %.4f "
+                  "deg; the level above (strain step %.3g) differs by q %.2e, eps_v %.2e, phi %.2e deg",
+                  reference_order, 100 * biaxial_target, finer.g3, finer.strain_per_step, ref.steps, t_ref, ref.phi_peak,
                   2 * finer.strain_per_step, level_diff[0], level_diff[1], level_diff[2]);
     t.notes.push_back(note);
     t.notes.push_back(driver_note);
