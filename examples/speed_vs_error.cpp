@@ -621,6 +621,7 @@ int main(int argc, char** argv) {
   double biaxial_target = 0.005;
   long reference_max_steps = 70000;
   double reference_g3_factor = 1;
+  bool reference_fixed_penalty = false;
   bool quick = false;
   po::options_description opt("speed_vs_error: error against wall time over grids of knobs, one CSV per scene");
   opt.add_options()("help,h", "show this help")
@@ -635,6 +636,9 @@ int main(int argc, char** argv) {
       ("reference-g3-factor", po::value(&reference_g3_factor)->default_value(reference_g3_factor),
        "biaxial: each reference level also multiplies the penetration target g3 by this (1: the paper's contact "
        "model, g3 = 4e-4, at every level; < 1 refines the penalty too, toward rigid contacts)")
+      ("reference-fixed-penalty", po::bool_switch(&reference_fixed_penalty),
+       "biaxial: the reference levels keep pn = 100 E fixed instead of the adaptive rule (which updates pn once per "
+       "step, so that the contact model itself depends on the step count)")
       ("quick", po::bool_switch(&quick), "smaller grids (a smoke run)");
   po::variables_map vm;
   try {
@@ -771,6 +775,7 @@ int main(int argc, char** argv) {
     Knobs finer = base;
     finer.strain_per_step = 2 * reference_sps;
     finer.g3 = base.g3 / reference_g3_factor;
+    finer.adaptive = !reference_fixed_penalty;
     BiaxialCurve ref = run_biaxial_curve(finer, biaxial_target, nullptr), lvl;
     std::vector<double> level_diff, smallest(3);
     double t_ref = 0;
@@ -802,10 +807,10 @@ int main(int argc, char** argv) {
     }
     char note[500];
     std::snprintf(note, sizeof note,
-                  "biaxial test, order %d, load to eps1 = %.3g %%; reference: the contact model pn0 = 100 E adaptive "
-                  "with g3 = %.3g (the paper's: 4e-4) and the strain step refined to %.3g (%ld steps, %.1f s), phi_peak %.4f "
-                  "deg; the level above (strain step %.3g) differs by q %.2e, eps_v %.2e, phi %.2e deg",
-                  reference_order, 100 * biaxial_target, finer.g3, finer.strain_per_step, ref.steps, t_ref, ref.phi_peak,
+                  "biaxial test, order %d, load to eps1 = %.3g %%; reference: the contact model pn0 = 100 E %s "
+                  "with g3 = %.3g (the paper's: adaptive, 4e-4) and the strain step refined to %.3g (%ld steps, %.1f s), "
+                  "phi_peak %.4f deg; the level above (strain step %.3g) differs by q %.2e, eps_v %.2e, phi %.2e deg",
+                  reference_order, 100 * biaxial_target, finer.adaptive ? "adaptive" : "fixed", finer.g3, finer.strain_per_step, ref.steps, t_ref, ref.phi_peak,
                   2 * finer.strain_per_step, level_diff[0], level_diff[1], level_diff[2]);
     t.notes.push_back(note);
     t.notes.push_back(driver_note);
