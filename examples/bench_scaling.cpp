@@ -282,9 +282,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   LinearSolverKind solver = LinearSolverKind::Auto;
-  if (solver_name == "ldlt") solver = LinearSolverKind::EigenLdlt;
-  else if (solver_name == "cholmod") solver = LinearSolverKind::CholmodSupernodal;
-  else if (solver_name != "auto") {
+  if (!parse_linear_solver(solver_name, solver)) {
     std::cerr << "bench_scaling: --solver must be auto, ldlt or cholmod, got '" << solver_name << "'\n";
     return 2;
   }
@@ -314,10 +312,7 @@ int main(int argc, char** argv) {
     const auto tb = Clock::now();
     c.settings.linear_solver = solver;
     if (search_factor > 0) c.settings.search_distance = search_factor * c.layout.diameter;
-    if (shi_search) {
-      Scene probe = biaxial_scene(c);
-      c.settings.search_distance = 2.5 * c.settings.max_displacement_ratio * scene_half_extent(probe);
-    }
+    if (shi_search) c.settings.search_distance = shi_search_distance(biaxial_scene(c));
     StageSamples s;
     std::optional<BiaxialTest> prepared;
     try {
@@ -331,7 +326,6 @@ int main(int argc, char** argv) {
     res.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
     res.particles = test.particles();
     World& w = test.world();
-    auto servo = [&](double sigma_top) { set_servo(test, sigma_top); };
     const int n_steps = steps > 0 ? steps : target < 1000 ? 9 : target <= 10000 ? 5 : 3;
     std::fprintf(stderr, "  N = %d (d = %.4g mm, search distance %.3g mm): %d warm-up + %d timed steps ...\n",
                  res.particles, 1e3 * res.diameter, 1e3 * w.search_distance(), warmup, n_steps);
@@ -343,9 +337,9 @@ int main(int argc, char** argv) {
           Vec6 r = Vec6::Zero();
           r[kV0] = -dz / w.time_step();
           w.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, r);
-          servo(0);
+          set_servo(test, 0);
         } else {
-          servo(c.consolidation_stress);
+          set_servo(test, c.consolidation_stress);
         }
         const auto t0 = Clock::now();
         const double c0 = cpu_seconds();

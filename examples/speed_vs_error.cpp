@@ -844,7 +844,6 @@ int main(int argc, char** argv) {
     write_csv(t, out);
   };
 
-
   if (wanted("biaxial")) {
     Knobs base;
     base.g2 = 0.005;

@@ -130,8 +130,7 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
       for (const Vec2& p : v) r = std::max(r, (p - c0).norm());
       d_min = std::min(d_min, 2 * r);
     }
-    const double shi = 2.5 * scene.settings.max_displacement_ratio * scene_half_extent(scene);
-    if (0.5 * d_min < shi) scene.settings.search_distance = 0.5 * d_min;
+    if (0.5 * d_min < shi_search_distance(scene)) scene.settings.search_distance = 0.5 * d_min;
   }
   if (particle_count) *particle_count = sp.count();
   return scene;

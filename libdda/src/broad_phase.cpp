@@ -5,17 +5,19 @@
 
 namespace dda {
 
+Aabb block_bounds(const Blocks& blocks, int i, double margin) {
+  Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+  for (int k = 0; k < blocks.vertex_count(i); ++k) {
+    const Vec2 v = blocks.vertex(i, k);
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return {lo.array() - margin, hi.array() + margin};
+}
+
 std::vector<Aabb> block_bounds(const Blocks& blocks, double margin) {
   std::vector<Aabb> out(blocks.count());
-  for (int i = 0; i < blocks.count(); ++i) {
-    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
-    for (int k = 0; k < blocks.vertex_count(i); ++k) {
-      const Vec2 v = blocks.vertex(i, k);
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-    }
-    out[i] = {lo.array() - margin, hi.array() + margin};
-  }
+  for (int i = 0; i < blocks.count(); ++i) out[i] = block_bounds(blocks, i, margin);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "dda/broad_phase.h"
 #include "dda/geometry.h"
 
 namespace dda {
@@ -56,26 +57,6 @@ bool intersect(const Arc& a, const Arc& b, Arc& out) {
 
 }  // namespace
 
-namespace {
-// Box around a block's vertices, widened by `margin` on every side.
-struct Box {
-  Vec2 lo, hi;
-  bool contains(const Vec2& p) const { return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y(); }
-  bool overlaps_segment(const Vec2& a, const Vec2& b) const {
-    return std::max(a.x(), b.x()) >= lo.x() && std::min(a.x(), b.x()) <= hi.x() && std::max(a.y(), b.y()) >= lo.y() &&
-           std::min(a.y(), b.y()) <= hi.y();
-  }
-};
-Box widened_box(const Blocks& blocks, int blk, double margin) {
-  Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
-  for (int k = 0; k < blocks.vertex_count(blk); ++k) {
-    lo = lo.cwiseMin(blocks.vertex(blk, k));
-    hi = hi.cwiseMax(blocks.vertex(blk, k));
-  }
-  return {lo.array() - margin, hi.array() + margin};
-}
-}  // namespace
-
 void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
                           double angle_tolerance, std::vector<DetectedContact>& out) {
   const double sin_tol = std::sin(angle_tolerance);
@@ -91,7 +72,7 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
   // contacts found, and their order, are the same as without the filter. The widening has a
   // relative margin of 1e-9 so that round-off never drops a pair at exactly d0.
   const double reach = std::max(d0, d9) * (1 + 1e-9) + 1e-12;
-  const Box box_i = widened_box(blocks, i, reach), box_j = widened_box(blocks, j, reach);
+  const Aabb box_i = block_bounds(blocks, i, reach), box_j = block_bounds(blocks, j, reach);
   thread_local std::vector<int> cand_i, cand_j;
   thread_local std::vector<std::pair<int, int>> near;  // vertex-vertex pairs (p of i, q of j)
   cand_i.clear();
@@ -161,7 +142,7 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
     return false;
   };
   // Vertex-edge: vertices of `a` against the edges of `b` that cross a's widened box.
-  auto vertex_edge = [&](int a, int b, bool a_is_i, const std::vector<int>& cand, const Box& box_a) {
+  auto vertex_edge = [&](int a, int b, bool a_is_i, const std::vector<int>& cand, const Aabb& box_a) {
     const int nb = blocks.vertex_count(b);
     thread_local std::vector<int> edges;
     edges.clear();

@@ -74,6 +74,15 @@ const char* to_string(LinearSolverKind k) {
   return "?";
 }
 
+bool parse_linear_solver(const std::string& name, LinearSolverKind& out) {
+  for (LinearSolverKind k : {LinearSolverKind::Auto, LinearSolverKind::EigenLdlt, LinearSolverKind::CholmodSupernodal})
+    if (name == to_string(k)) {
+      out = k;
+      return true;
+    }
+  return false;
+}
+
 const char* to_string(FillOrdering o) {
   switch (o) {
     case FillOrdering::BlockMetis: return "metis";

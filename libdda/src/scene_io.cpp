@@ -284,10 +284,8 @@ Scene scene_from_json(const std::string& text) {
         else Reader::fail(p, v, "\"plane_stress\" or \"plane_strain\"");
       } else if (it.key() == "linear_solver") {
         known = true;
-        if (v == "auto") s.settings.linear_solver = LinearSolverKind::Auto;
-        else if (v == "ldlt") s.settings.linear_solver = LinearSolverKind::EigenLdlt;
-        else if (v == "cholmod") s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
-        else Reader::fail(p, v, "\"auto\", \"ldlt\" or \"cholmod\"");
+        if (!v.is_string() || !parse_linear_solver(v.get<std::string>(), s.settings.linear_solver))
+          Reader::fail(p, v, "\"auto\", \"ldlt\" or \"cholmod\"");
       } else if (it.key() == "gravity") {
         known = true;
         s.settings.gravity = Reader::vector<2>(v, p);

@@ -86,6 +86,10 @@ double scene_half_extent(const Scene& scene) {
   return 0.5 * (hi - lo).maxCoeff();
 }
 
+double shi_search_distance(const Scene& scene) {
+  return 2.5 * scene.settings.max_displacement_ratio * scene_half_extent(scene);
+}
+
 World::World(const Scene& scene) : scene_(scene) {
   const Scene& sc = scene_;
   validate_settings(sc.settings);
@@ -194,7 +198,7 @@ World::World(const Scene& scene) : scene_(scene) {
   }
   const Settings& s = sc.settings;
   w0_ = scene_half_extent(sc);
-  d0_ = s.search_distance > 0 ? s.search_distance : 2.5 * s.max_displacement_ratio * w0_;
+  d0_ = s.search_distance > 0 ? s.search_distance : shi_search_distance(sc);
   d9_ = s.penetration_limit > 0 ? s.penetration_limit
                                 : std::max(0.3 * d0_, 3 * s.penetration_target * w0_);
   dt_ = std::min(s.time_step, s.max_time_step);

@@ -66,6 +66,8 @@ struct AnchoredPoint {
 // when the library was built without CHOLMOD, or with DDA_DEFAULT_SOLVER_LDLT).
 enum class LinearSolverKind { Auto, EigenLdlt, CholmodSupernodal };
 const char* to_string(LinearSolverKind k);  // "auto", "ldlt", "cholmod" (the scene-file names)
+// The kind named `name` (one of to_string's names) into `out`; false for any other name.
+bool parse_linear_solver(const std::string& name, LinearSolverKind& out);
 
 struct Settings {
   AnalysisMode mode = AnalysisMode::Static;

@@ -95,6 +95,9 @@ struct CheckpointAccess;
 // w0: half the largest side of the box around every vertex of the scene (m). The scale of
 // Shi's dimensionless limits (g2 w0, g3 w0, d0 = 2.5 g2 w0).
 double scene_half_extent(const Scene& scene);
+// Shi's default contact search distance d0 = 2.5 g2 w0 (m), which World uses when
+// Settings::search_distance is 0.
+double shi_search_distance(const Scene& scene);
 
 class World {
  public:
