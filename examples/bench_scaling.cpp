@@ -132,7 +132,7 @@ struct SizeResult {
   double step = 0, cpu = 0, factor_per_iteration = 0, mem_mb = 0, build_seconds = 0;
   double broad = 0, detect = 0, ablock = 0, acontact = 0, factorize = 0, solve = 0, open_close = 0, update = 0;
   double iterations = 0, total_iterations = 0, attempts = 0, contacts = 0, closed = 0;
-  int pattern_reused = 0, unconverged = 0;
+  int pattern_reused = 0, pattern_growths = 0, unconverged = 0;
   std::uint64_t hash = 0;  // World::state_hash() after the timed steps (run-to-run determinism)
   std::string note;
 };
@@ -348,6 +348,7 @@ int main(int argc, char** argv) {
         s.add(r, wall, cpu_seconds() - c0);
         res.unknowns = r.unknowns;
         res.pattern_reused += r.pattern_reused;
+        res.pattern_growths += r.pattern_growths;
         if (std::chrono::duration<double>(Clock::now() - t_size).count() > budget && k + 1 < n_steps) {
           res.note = "budget reached after " + std::to_string(k + 1) + " steps";
           break;
@@ -404,9 +405,10 @@ int main(int argc, char** argv) {
               " rss = peak resident memory of the process so far)\n",
               0.01 / strain_per_step);
   for (const SizeResult& r : results) {
-    std::printf("  N = %d: %d timed steps unconverged (accepted at the smallest dt); state hash after %d + %d steps "
-                "%016llx%s%s\n", r.particles, r.unconverged, warmup, r.steps, static_cast<unsigned long long>(r.hash),
-                r.note.empty() ? "" : "; ", r.note.c_str());
+    std::printf("  N = %d: %d timed steps unconverged (accepted at the smallest dt); pattern grown %d times in the "
+                "timed steps; state hash after %d + %d steps %016llx%s%s\n", r.particles, r.unconverged,
+                r.pattern_growths, warmup, r.steps, static_cast<unsigned long long>(r.hash), r.note.empty() ? "" : "; ",
+                r.note.c_str());
   }
 
   std::vector<double> xn, yt, yf, yd, yi;
@@ -447,6 +449,7 @@ int main(int argc, char** argv) {
                             {"solve", r.solve}, {"open_close", r.open_close}, {"update", r.update},
                             {"open_close_iterations", r.iterations}, {"total_iterations", r.total_iterations},
                             {"factorize_per_solve", r.factor_per_iteration}, {"pattern_reused_steps", r.pattern_reused},
+                            {"pattern_growths", r.pattern_growths},
                             {"peak_rss_mb", r.mem_mb}, {"state_hash", r.hash}, {"unconverged_steps", r.unconverged}, {"note", r.note}});
     }
     std::ofstream(json_path) << j.dump(2) << "\n";

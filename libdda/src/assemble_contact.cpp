@@ -1,6 +1,9 @@
 #include "dda/assemble_contact.h"
 
 #include <algorithm>
+#include <string>
+
+#include "dda/errors.h"
 
 namespace dda {
 
@@ -25,6 +28,10 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     const Contact& con = contacts[c];
     const ContactKinematics& k = ctx.kin[c];
     if (con.state == ContactState::Open) continue;
+    if (k.pair_slot < 0)  // World grows the pattern before a closed contact is assembled
+      throw SolverError("contact " + std::to_string(c) + " (blocks " + std::to_string(k.a) + ", " + std::to_string(k.b) +
+                            ") is closed but its block pair is not in the matrix pattern (internal error)",
+                        world.step_count());
     add_spring(sys, ctx, k, k.normal_a, k.normal_b, k.gap0, ctx.penalty);
     if (con.state == ContactState::Locked) {
       add_spring(sys, ctx, k, k.tangent_a, k.tangent_b, k.shear0, ctx.shear_penalty);

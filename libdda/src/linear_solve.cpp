@@ -111,10 +111,21 @@ struct CholmodFactor {
   double stamp_pn = 0, stamp_ks = 0;
   std::vector<ContactState> states;
   std::vector<double> predicted;  // scratch, nnz(K), kept zero between uses
+  // Elimination tree of the factor's pattern (factor order; -1 at a root; empty until the first
+  // update after an analysis): a low-rank update changes only the columns on the tree paths from
+  // its rows (Davis and Hager 1999), so only their pivots need checking again. The springs stay
+  // inside K's pattern, so the factor's pattern and its tree do not change (checked by the
+  // entry count). `on_path` is scratch, n, kept zero.
+  std::vector<int> parent;
+  size_t tree_entries = 0;  // entries of Lu when `parent` was taken
+  std::vector<char> on_path;
   CholmodFactor() {
     cholmod_start(&common);
     common.print = 0;  // failures are reported through SolverError, not printed
-    common.supernodal = CHOLMOD_SUPERNODAL;
+    // CHOLMOD's own choice: supernodal when the factor is dense enough for BLAS to pay (flops /
+    // nnz(L) >= 40), else simplicial. Measured at 5,495 particles on the pattern of closed pairs
+    // (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s per factorisation.
+    common.supernodal = CHOLMOD_AUTO;
     common.final_ll = true;
   }
   ~CholmodFactor() {
@@ -152,7 +163,13 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     sys.diagonal_slot[i] = static_cast<int>(slots.size());
     slots.emplace_back(i, i);
   }
-  for (ContactKinematics& k : ctx.kin) {
+  const bool all_pairs = ctx.in_pattern.empty();
+  for (size_t c = 0; c < ctx.kin.size(); ++c) {
+    ContactKinematics& k = ctx.kin[c];
+    if (!all_pairs && !ctx.in_pattern[c]) {
+      k.pair_slot = -1;
+      continue;
+    }
     const int lo = std::min(k.a, k.b), hi = std::max(k.a, k.b);
     auto [it, inserted] = sys.pair_slot.emplace(pair_key(lo, hi), static_cast<int>(slots.size()));
     if (inserted) slots.emplace_back(lo, hi);
@@ -500,6 +517,57 @@ void accumulate(const SolverState& sys, int slot, int i, int j, const Mat6& kij,
     }
 }
 
+// Entries of a simplicial factor, and its elimination tree: the parent of column k is the
+// smallest row below k in column k (-1: a root).
+size_t simplicial_entries(const cholmod_factor* L) {
+  const int* nz = static_cast<const int*>(L->nz);
+  size_t total = 0;
+  for (size_t k = 0; k < L->n; ++k) total += static_cast<size_t>(nz[k]);
+  return total;
+}
+std::vector<int> simplicial_etree(const cholmod_factor* L) {
+  const int* lp = static_cast<const int*>(L->p);
+  const int* li = static_cast<const int*>(L->i);
+  const int* nz = static_cast<const int*>(L->nz);
+  std::vector<int> parent(L->n, -1);
+  for (int k = 0; k < static_cast<int>(L->n); ++k)
+    for (int p = lp[k]; p < lp[k] + nz[k]; ++p)
+      if (li[p] > k && (parent[k] < 0 || li[p] < parent[k])) parent[k] = li[p];
+  return parent;
+}
+
+// The pivot test of first_bad_pivot on the columns of the updated factor f.Lu that the update
+// changed: those on the tree paths from `rows` (factor order). The other columns' pivots and
+// K(j, j) are as at the last check, which they passed.
+bool updated_pivots_positive(CholmodFactor& f, const std::vector<int>& rows, const SolverState::SparseMatrix& K) {
+  const cholmod_factor* L = f.Lu;
+  if (simplicial_entries(L) != f.tree_entries) {  // the update added entries: take the tree again
+    f.parent = simplicial_etree(L);
+    f.tree_entries = simplicial_entries(L);
+    return first_bad_pivot(factor_pivots(L, static_cast<int>(L->n)), static_cast<const int*>(L->Perm), diagonal_of(K), -1) < 0;
+  }
+  const int* lp = static_cast<const int*>(L->p);
+  const double* lx = static_cast<const double*>(L->x);
+  const int* perm = static_cast<const int*>(L->Perm);
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  const double* kx = K.valuePtr();
+  f.on_path.resize(L->n, 0);
+  std::vector<int> visited;
+  bool ok = true;
+  for (int start : rows)
+    for (int k = start; k >= 0 && !f.on_path[k]; k = f.parent[k]) {
+      f.on_path[k] = 1;
+      visited.push_back(k);
+      const int j = perm[k];
+      const double kjj = outer[j] < outer[j + 1] && inner[outer[j]] == j ? kx[outer[j]] : 0.0;
+      const double pivot = lx[lp[k]];  // simplicial LDL^T: D(k) comes first in column k
+      ok = ok && pivot > kPivotTolerance * kjj && pivot > 0;
+    }
+  for (int k : visited) f.on_path[k] = 0;
+  return ok;
+}
+
 bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   CholmodFactor& f = *sys.cholmod;
   cholmod_common& c = f.common;
@@ -536,14 +604,18 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     accumulate(sys, slot, sp.a, sp.b, sp.stiffness * *sp.ra * sp.rb->transpose(), f.predicted, touched);
     scale = std::max(scale, std::abs(sp.stiffness) * std::max(sp.ra->squaredNorm(), sp.rb->squaredNorm()));
   }
+  // One pass compares and records K as the factor's matrix; any failure below ends in a full
+  // factorisation, which records K again.
   const double* v = sys.K.valuePtr();
-  const double* old = f.factored.data();
+  double* old = f.factored.data();
   bool match = true;
   for (Eigen::Index p = 0; p < sys.K.nonZeros() && match; ++p) {
     const double actual = v[p] - old[p], predicted = f.predicted[p];
-    if (actual == predicted) continue;
-    const double tol = 1e-10 * (std::abs(v[p]) + std::abs(old[p]) + std::abs(predicted)) + 1e-12 * scale;
-    match = std::abs(actual - predicted) <= tol;
+    if (actual != predicted) {
+      const double tol = 1e-10 * (std::abs(v[p]) + std::abs(old[p]) + std::abs(predicted)) + 1e-12 * scale;
+      match = std::abs(actual - predicted) <= tol;
+    }
+    old[p] = v[p];
   }
   for (int p : touched) f.predicted[p] = 0;
   if (!match) {
@@ -563,8 +635,13 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
         f.why_full = "conversion failed";
         return false;
       }
+      if (f.parent.size() != static_cast<size_t>(n)) {
+        f.parent = simplicial_etree(f.Lu);
+        f.tree_entries = simplicial_entries(f.Lu);
+      }
     }
     // One column per spring: sqrt(k) r over the free unknowns, rows in the factor's order.
+    std::vector<int> rows;  // every row of every column: where the changed tree paths start
     auto apply = [&](bool update) {
       std::vector<std::vector<std::pair<int, double>>> cols;
       for (const Spring& sp : springs) {
@@ -577,6 +654,7 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
         }
         if (col.empty()) continue;
         std::sort(col.begin(), col.end());
+        for (const auto& entry : col) rows.push_back(entry.first);
         cols.push_back(std::move(col));
       }
       if (cols.empty()) return true;
@@ -606,14 +684,13 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
       cholmod_free_factor(&f.Lu, &c);
       return false;
     }
-    if (first_bad_pivot(factor_pivots(f.Lu, n), static_cast<const int*>(f.Lu->Perm), diagonal_of(sys.K), -1) >= 0) {
+    if (!updated_pivots_positive(f, rows, sys.K)) {
       // the full path diagnoses it
       f.why_full = "small pivot";
       cholmod_free_factor(&f.Lu, &c);
       return false;
     }
   }
-  std::copy(v, v + sys.K.nonZeros(), f.factored.begin());
   for (size_t k = 0; k < contacts.size(); ++k) f.states[k] = contacts[k].state;
   f.last_rank = static_cast<int>(springs.size());
   ++sys.updates;
@@ -643,6 +720,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
       f.L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
     }
     if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
+    f.parent.clear();
     sys.analysed = true;
     ++sys.analyses;
     sys.factor_nonzeros = c.lnz;
@@ -703,6 +781,12 @@ Eigen::VectorXd solve_cholmod(const World& world, SolverState& sys) {
 
 }  // namespace
 
+LinearSolverKind resolved_solver(const SolverState& sys, int unknowns) {
+  if (sys.kind != LinearSolverKind::Auto) return sys.kind;
+  return unknowns < kAutoCholmodUnknowns || !cholmod_available() ? LinearSolverKind::EigenLdlt
+                                                                  : LinearSolverKind::CholmodSupernodal;
+}
+
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
   const Blocks& b = world.blocks();
   ctx.d = ctx.prescribed_d;
@@ -713,9 +797,7 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
     auto t0 = Clock::now();
 #ifdef DDA_HAVE_CHOLMOD
     if (!sys.analysed) {
-      sys.active = sys.kind != LinearSolverKind::Auto ? sys.kind
-                   : sys.unknowns < kAutoCholmodUnknowns ? LinearSolverKind::EigenLdlt
-                                                          : LinearSolverKind::CholmodSupernodal;
+      sys.active = resolved_solver(sys, sys.unknowns);
       if (sys.active != LinearSolverKind::CholmodSupernodal) sys.cholmod.reset();
     }
     const bool use_cholmod = sys.active == LinearSolverKind::CholmodSupernodal;

@@ -9,17 +9,24 @@
 
 namespace dda {
 
-double max_displacement_ratio(const Blocks& b, const std::vector<Vec6>& d, double w0) {
-  double largest = 0;
+std::vector<double> largest_vertex_moves(const Blocks& b, const std::vector<Vec6>& d) {
+  std::vector<double> moves(static_cast<size_t>(b.count()), 0.0);
   for (int i = 0; i < b.count(); ++i) {
     if (b.model[i] == BlockModel::Fixed) continue;
     const Vec2 c = b.centroid[i];
+    double largest = 0;
     for (int k = 0; k < b.vertex_count(i); ++k) {
       const Vec2 x = b.vertex(i, k) - c;
       largest = std::max(largest, (displacement_matrix(x.x(), x.y()) * d[i]).squaredNorm());
     }
+    moves[i] = std::sqrt(largest);
   }
-  return std::sqrt(largest) / w0;
+  return moves;
+}
+
+double max_displacement_ratio(const Blocks& b, const std::vector<Vec6>& d, double w0) {
+  const std::vector<double> moves = largest_vertex_moves(b, d);
+  return (moves.empty() ? 0.0 : *std::max_element(moves.begin(), moves.end())) / w0;
 }
 
 double next_time_step(const Settings& s, double dt, double ratio) {

@@ -359,6 +359,22 @@ StepReport World::step() {
   contact_detect(*this, ctx);
   ctx.report.times.contact_detect = since(t0);
   t0 = Clock::now();
+  // On the CHOLMOD path the pattern holds only the block pairs of closed contacts (K is zero on
+  // the others; at 5,495 particles that is 2e7 instead of 1.3e9 flops per factorisation), and
+  // of open contacts that their blocks' last moves (largest vertex move of each) would close if
+  // made again towards each other: each contact that closes outside the pattern costs a new
+  // analysis and factorisation.
+  ctx.in_pattern.clear();
+  int free_unknowns = 0;
+  for (int i = 0; i < blocks_.count(); ++i)
+    for (int k = 0; k < 6; ++k) free_unknowns += blocks_.free_dofs[i] >> k & 1;
+  if (resolved_solver(*solver_, free_unknowns) == LinearSolverKind::CholmodSupernodal) {
+    const std::vector<double> moves = largest_vertex_moves(blocks_, blocks_.last_displacement);
+    ctx.in_pattern.resize(contacts_.size());
+    for (size_t c = 0; c < contacts_.size(); ++c)
+      ctx.in_pattern[c] = contacts_[c].state != ContactState::Open ||
+                          ctx.kin[c].gap0 < moves[contacts_[c].a] + moves[contacts_[c].b];
+  }
   build_system_pattern(*this, ctx, *solver_);
   ctx.report.times.assemble_block += since(t0);
   ctx.report.unknowns = solver_->unknowns;
@@ -407,6 +423,20 @@ StepReport World::step() {
         break;
       }
       if (it >= s.open_close_limit && (changes > wave_changes || it >= open_close_wave_limit_)) break;
+      // A contact closed whose pair the pattern leaves out: the pattern grows to hold it.
+      bool grow = false;
+      for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
+        if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
+          ctx.in_pattern[c] = 1;
+          grow = true;
+        }
+      if (grow) {
+        ++ctx.report.pattern_growths;
+        t0 = Clock::now();
+        build_system_pattern(*this, ctx, *solver_);
+        load_block_terms(*this, ctx, *solver_);
+        ctx.report.times.assemble_block += since(t0);
+      }
     }
     ctx.report.open_close_iterations = it;
     ctx.report.total_iterations += it;

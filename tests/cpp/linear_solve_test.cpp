@@ -328,3 +328,51 @@ TEST(LinearSolve, SettingsChooseTheSolver) {
     EXPECT_THROW(World{s}, InputError);
   }
 }
+
+TEST(LinearSolve, PatternOfClosedPairsGivesTheFullPatternsRun) {
+  // On the CHOLMOD path the matrix pattern holds only the block pairs of closed contacts (and of
+  // open ones about to close), and grows within a step when another contact closes. K is zero on
+  // the pairs left out, so the run must be the one that Eigen's LDL^T gives with every candidate
+  // pair in its pattern: the same contact states at every step and the same positions to
+  // round-off. In a box of 100 falling grains contacts close from afar.
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  // The falling grains are chaotic: any two orderings' round-off grows by about 1e3 per 20 steps
+  // once they collide (measured: 9e-15 m after 40 steps, 6e-13 after 60, 7e-10 after 80), so the
+  // comparison stops at 60 steps, where the pattern has grown twice and 15 contacts are closed.
+  const int kSteps = 60;
+  auto run = [&](LinearSolverKind kind, int& growths, std::vector<std::vector<ContactState>>& states) {
+    Scene s = scenes::granular_box(10, 10);
+    s.settings.linear_solver = kind;
+    World w(s);
+    for (int k = 0; k < kSteps; ++k) {
+      growths += w.step().pattern_growths;
+      std::vector<ContactState> st;
+      for (const Contact& c : w.contacts()) st.push_back(c.state);
+      states.push_back(st);
+    }
+    EXPECT_EQ(w.solver_state().active, kind);
+    return w;
+  };
+  int grown_cholmod = 0, grown_ldlt = 0;
+  std::vector<std::vector<ContactState>> s_cholmod, s_ldlt;
+  const World a = run(LinearSolverKind::CholmodSupernodal, grown_cholmod, s_cholmod);
+  const World b = run(LinearSolverKind::EigenLdlt, grown_ldlt, s_ldlt);
+  int closed = 0;
+  for (ContactState c : s_cholmod.back()) closed += c != ContactState::Open;
+  double moved = 0, differs = 0;
+  for (int i = 0; i < a.blocks().count(); ++i)
+    for (int k = 0; k < a.blocks().vertex_count(i); ++k) {
+      moved = std::max(moved, (a.blocks().vertex(i, k) - a.scene().blocks[i].vertices[k]).norm());
+      differs = std::max(differs, (a.blocks().vertex(i, k) - b.blocks().vertex(i, k)).norm());
+    }
+  std::printf("[measured] %d steps: pattern grown %d times (ldlt %d), %d of %zu contacts closed at the end, largest "
+              "vertex move %.3e m, largest difference cholmod - ldlt %.3e m\n",
+              kSteps, grown_cholmod, grown_ldlt, closed, s_cholmod.back().size(), moved, differs);
+  EXPECT_GT(grown_cholmod, 0);  // the growth path ran
+  EXPECT_EQ(grown_ldlt, 0);     // LDL^T keeps every candidate pair
+  EXPECT_GT(closed, 10);
+  ASSERT_EQ(s_cholmod.size(), s_ldlt.size());
+  for (size_t k = 0; k < s_cholmod.size(); ++k) ASSERT_EQ(s_cholmod[k], s_ldlt[k]) << "contact states differ at step " << k;
+  EXPECT_GT(moved, 1e-2);
+  EXPECT_LE(differs, 1e-9 * moved);
+}

@@ -110,6 +110,9 @@ void init_world(py::module_& m) {
       .def_readonly("unknowns", &StepReport::unknowns, "number of free unknowns in the system")
       .def_readonly("pattern_reused", &StepReport::pattern_reused,
                     "symbolic factorisation reused from the previous step")
+      .def_readonly("pattern_growths", &StepReport::pattern_growths,
+                    "times the matrix pattern grew within the step (CHOLMOD path: a contact closed "
+                    "whose block pair the pattern left out)")
       .def_readonly("times", &StepReport::times, "StageTimes of this step")
       .def("__repr__", &report_repr);
 

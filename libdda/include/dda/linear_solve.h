@@ -4,6 +4,9 @@
 // K is stored as its lower triangle (column-major, int indices).
 //
 // Two factorisations (Settings::linear_solver; by default CHOLMOD from 1,000 unknowns up):
+// (On the CHOLMOD path World keeps only block pairs with a closed contact in the pattern: K is
+// zero on the others, and at 5,495 particles leaving them out takes the factor from 1.3e9 to
+// 2e7 flops; a contact that closes outside the pattern makes World rebuild it in the loop.)
 //  - cholmod: CHOLMOD supernodal LL^T with a fill-reducing ordering (METIS nested dissection)
 //    computed on the block graph (one node per block with free unknowns, one edge per block
 //    pair in the pattern) and expanded to the unknowns, so the ordering works on a graph 36x
@@ -87,8 +90,13 @@ struct SolverState {
 };
 
 // Builds the unknown numbering and the sparsity pattern from the free unknowns of every block
-// and the block pairs of ctx.kin; sets ContactKinematics::pair_slot.
+// and the block pairs of ctx.kin; sets ContactKinematics::pair_slot. With ctx.in_pattern
+// non-empty (one flag per contact) only the pairs of flagged contacts enter the pattern, and
+// the other contacts get pair_slot -1: they must stay open until the pattern is rebuilt.
 void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys);
+
+// The solver a system of `unknowns` unknowns runs with (Auto resolved as linear_solve does).
+LinearSolverKind resolved_solver(const SolverState& sys, int unknowns);
 
 // Adds a symmetric coupling between blocks i and j (i == j: diagonal block) into K and F:
 // `kij` is the 6 x 6 block over all unknowns; terms on prescribed unknowns are moved to F

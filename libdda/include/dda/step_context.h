@@ -20,7 +20,7 @@ struct ContactKinematics {
   double shear0 = 0;
   double friction_tan = 0;  // tan(phi)
   double cohesion_force = 0, tensile_force = 0;  // c L_c, t L_c (N/m), bonded contacts only
-  int pair_slot = -1;       // off-diagonal block slot in the global matrix
+  int pair_slot = -1;       // off-diagonal block slot in the global matrix (-1: pair not in it)
   // Trial values from the last solve of the open-close iteration.
   double gap = 0, shear = 0;
   double normal_force_prev = 0;  // pn * penetration of the previous iterate (friction lags one)
@@ -35,6 +35,9 @@ struct StepContext {
   std::vector<ContactState> start_state;   // contact states at the start of the step
   std::vector<int> start_slip;
   std::vector<int> flips;  // state changes of each contact in this attempt's open-close loop
+  // Contacts whose block pair the matrix pattern must hold (empty: every contact); see
+  // build_system_pattern. Grows within a step when a contact outside the pattern closes.
+  std::vector<char> in_pattern;
   // Block terms (assemble_block): K_ii and F_i over all six unknowns, and the prescribed
   // part of D (rate * dt on prescribed unknowns, 0 on unknowns outside the block model).
   std::vector<Mat6> block_k;

@@ -8,6 +8,9 @@ namespace dda {
 // every moving block is displaced by T(x) D; the exact-rotation update differs only at
 // second order.
 double max_displacement_ratio(const Blocks& blocks, const std::vector<Vec6>& d, double w0);
+// Largest vertex displacement T(x) D of each block (m; 0 for fixed blocks). `d`: one Vec6 per
+// block (the unknowns of [S88] eq. 2.3).
+std::vector<double> largest_vertex_moves(const Blocks& blocks, const std::vector<Vec6>& d);
 
 // The time step after an accepted step with displacement ratio `ratio` (s): it grows at most
 // 1.3 x and shrinks as sqrt(g2 / ratio) when the ratio exceeded g2, never above max_time_step.

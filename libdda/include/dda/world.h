@@ -86,6 +86,9 @@ struct StepReport {
   double residual = 0;               // ||K D - F|| / ||F|| of the last solve
   int unknowns = 0;
   bool pattern_reused = false;       // symbolic factorisation reused from the previous step
+  // Times the matrix pattern grew within the step (CHOLMOD path: a contact closed whose block
+  // pair the pattern left out; each costs a new analysis and factorisation).
+  int pattern_growths = 0;
   StageTimes times;
 };
 
