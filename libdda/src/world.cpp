@@ -360,8 +360,8 @@ StepReport World::step() {
   ctx.report.times.contact_detect = since(t0);
   t0 = Clock::now();
   // On the CHOLMOD path the pattern holds only the block pairs of closed contacts (K is zero on
-  // the others; at 5,495 particles that is 2e7 instead of 1.3e9 flops per factorisation), and
-  // of open contacts that their blocks' last moves (largest vertex move of each) would close if
+  // the others; at 5,495 loosely packed particles about 1e8 instead of 1.3e9 flops per
+  // factorisation), and of open contacts that their blocks' last moves (largest vertex move of each) would close if
   // made again towards each other: each contact that closes outside the pattern costs a new
   // analysis and factorisation.
   ctx.in_pattern.clear();

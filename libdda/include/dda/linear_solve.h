@@ -4,10 +4,12 @@
 // K is stored as its lower triangle (column-major, int indices).
 //
 // Two factorisations (Settings::linear_solver; by default CHOLMOD from 1,000 unknowns up):
-// (On the CHOLMOD path World keeps only block pairs with a closed contact in the pattern: K is
-// zero on the others, and at 5,495 particles leaving them out takes the factor from 1.3e9 to
-// 2e7 flops; a contact that closes outside the pattern makes World rebuild it in the loop.)
-//  - cholmod: CHOLMOD supernodal LL^T with a fill-reducing ordering (METIS nested dissection)
+// (On the CHOLMOD path World keeps in the pattern only the block pairs of closed contacts and of
+// open ones about to close: K is zero on the others, and at 5,495 loosely packed particles
+// leaving them out takes a factorisation from 1.3e9 to about 1e8 flops; a contact that closes
+// outside the pattern makes World grow it within the step.)
+//  - cholmod: CHOLMOD LL^T, simplicial or supernodal as CHOLMOD chooses by flops per entry of
+//    the factor, with a fill-reducing ordering (METIS nested dissection)
 //    computed on the block graph (one node per block with free unknowns, one edge per block
 //    pair in the pattern) and expanded to the unknowns, so the ordering works on a graph 36x
 //    smaller and every block's unknowns stay together. Within the open-close loop of one
