@@ -111,11 +111,11 @@ struct CholmodFactor {
   double stamp_pn = 0, stamp_ks = 0;
   std::vector<ContactState> states;
   std::vector<double> predicted;  // scratch, nnz(K), kept zero between uses
-  // Elimination tree of the factor's pattern (factor order; -1 at a root; empty until the first
-  // update after an analysis): a low-rank update changes only the columns on the tree paths from
-  // its rows (Davis and Hager 1999), so only their pivots need checking again. The springs stay
-  // inside K's pattern, so the factor's pattern and its tree do not change (checked by the
-  // entry count). `on_path` is scratch, n, kept zero.
+  // Elimination tree of the factor's pattern (factor order; -1 at a root; empty after an
+  // analysis until the first update): a low-rank update changes only the columns on the tree
+  // paths from its rows (Davis and Hager 1999), so only their pivots need checking again. The
+  // springs stay inside K's pattern, so the factor's pattern and its tree do not change (checked
+  // by the entry count). `on_path` is scratch, n, kept zero.
   std::vector<int> parent;
   size_t tree_entries = 0;  // entries of Lu when `parent` was taken
   std::vector<char> on_path;
@@ -303,22 +303,25 @@ namespace {
 // pivot of 6.1e11; there the smallest pivot / K(j, j) of the whole system was 1.6e-7.)
 constexpr double kPivotTolerance = 1e-13;
 
+bool pivot_holds(double pivot, double kjj) { return pivot > kPivotTolerance * kjj && pivot > 0; }
+
 // First pivot (in factorisation order) that is not clearly positive, or `fallback`. pivot[k]
 // belongs to unknown orig[k] (original numbering); diag is the diagonal of K.
 int first_bad_pivot(const std::vector<double>& pivot, const int* orig, const std::vector<double>& diag, int fallback) {
-  for (int k = 0; k < static_cast<int>(pivot.size()); ++k) {
-    const double kjj = diag[orig[k]];
-    if (!(pivot[k] > kPivotTolerance * kjj) || !(pivot[k] > 0)) return k;
-  }
+  for (int k = 0; k < static_cast<int>(pivot.size()); ++k)
+    if (!pivot_holds(pivot[k], diag[orig[k]])) return k;
   return fallback;
 }
 
-std::vector<double> diagonal_of(const SolverState::SparseMatrix& K) {
-  std::vector<double> d(static_cast<size_t>(K.cols()), 0.0);
+// K(j, j) (0 when not stored): the diagonal comes first in column j of the lower triangle.
+double diagonal_entry(const SolverState::SparseMatrix& K, int j) {
   const int* outer = K.outerIndexPtr();
-  const int* inner = K.innerIndexPtr();
-  for (Eigen::Index j = 0; j < K.cols(); ++j)
-    if (outer[j] < outer[j + 1] && inner[outer[j]] == j) d[j] = K.valuePtr()[outer[j]];
+  return outer[j] < outer[j + 1] && K.innerIndexPtr()[outer[j]] == j ? K.valuePtr()[outer[j]] : 0.0;
+}
+
+std::vector<double> diagonal_of(const SolverState::SparseMatrix& K) {
+  std::vector<double> d(static_cast<size_t>(K.cols()));
+  for (int j = 0; j < static_cast<int>(K.cols()); ++j) d[j] = diagonal_entry(K, j);
   return d;
 }
 
@@ -538,20 +541,20 @@ std::vector<int> simplicial_etree(const cholmod_factor* L) {
 
 // The pivot test of first_bad_pivot on the columns of the updated factor f.Lu that the update
 // changed: those on the tree paths from `rows` (factor order). The other columns' pivots and
-// K(j, j) are as at the last check, which they passed.
+// K(j, j) are as at the last check, which they passed. Without a tree of this pattern (the
+// first update after an analysis, or an update that added entries) it takes the tree and
+// checks every column.
 bool updated_pivots_positive(CholmodFactor& f, const std::vector<int>& rows, const SolverState::SparseMatrix& K) {
   const cholmod_factor* L = f.Lu;
-  if (simplicial_entries(L) != f.tree_entries) {  // the update added entries: take the tree again
+  const size_t entries = simplicial_entries(L);
+  if (f.parent.size() != L->n || entries != f.tree_entries) {
     f.parent = simplicial_etree(L);
-    f.tree_entries = simplicial_entries(L);
+    f.tree_entries = entries;
     return first_bad_pivot(factor_pivots(L, static_cast<int>(L->n)), static_cast<const int*>(L->Perm), diagonal_of(K), -1) < 0;
   }
   const int* lp = static_cast<const int*>(L->p);
   const double* lx = static_cast<const double*>(L->x);
   const int* perm = static_cast<const int*>(L->Perm);
-  const int* outer = K.outerIndexPtr();
-  const int* inner = K.innerIndexPtr();
-  const double* kx = K.valuePtr();
   f.on_path.resize(L->n, 0);
   std::vector<int> visited;
   bool ok = true;
@@ -559,10 +562,8 @@ bool updated_pivots_positive(CholmodFactor& f, const std::vector<int>& rows, con
     for (int k = start; k >= 0 && !f.on_path[k]; k = f.parent[k]) {
       f.on_path[k] = 1;
       visited.push_back(k);
-      const int j = perm[k];
-      const double kjj = outer[j] < outer[j + 1] && inner[outer[j]] == j ? kx[outer[j]] : 0.0;
-      const double pivot = lx[lp[k]];  // simplicial LDL^T: D(k) comes first in column k
-      ok = ok && pivot > kPivotTolerance * kjj && pivot > 0;
+      // simplicial LDL^T: D(k) comes first in column k
+      ok = ok && pivot_holds(lx[lp[k]], diagonal_entry(K, perm[k]));
     }
   for (int k : visited) f.on_path[k] = 0;
   return ok;
@@ -634,10 +635,6 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
         if (f.Lu) cholmod_free_factor(&f.Lu, &c);
         f.why_full = "conversion failed";
         return false;
-      }
-      if (f.parent.size() != static_cast<size_t>(n)) {
-        f.parent = simplicial_etree(f.Lu);
-        f.tree_entries = simplicial_entries(f.Lu);
       }
     }
     // One column per spring: sqrt(k) r over the free unknowns, rows in the factor's order.
@@ -781,10 +778,21 @@ Eigen::VectorXd solve_cholmod(const World& world, SolverState& sys) {
 
 }  // namespace
 
+namespace {
+// The solver a system of `unknowns` unknowns runs with (sys.kind is already what this build
+// offers: see available_solver).
 LinearSolverKind resolved_solver(const SolverState& sys, int unknowns) {
   if (sys.kind != LinearSolverKind::Auto) return sys.kind;
-  return unknowns < kAutoCholmodUnknowns || !cholmod_available() ? LinearSolverKind::EigenLdlt
-                                                                  : LinearSolverKind::CholmodSupernodal;
+  return unknowns < kAutoCholmodUnknowns ? LinearSolverKind::EigenLdlt : LinearSolverKind::CholmodSupernodal;
+}
+}  // namespace
+
+bool pattern_of_flagged_pairs(const World& world, const SolverState& sys) {
+  const Blocks& b = world.blocks();
+  int unknowns = 0;
+  for (int i = 0; i < b.count(); ++i)
+    for (int k = 0; k < 6; ++k) unknowns += b.free_dofs[i] >> k & 1;
+  return resolved_solver(sys, unknowns) == LinearSolverKind::CholmodSupernodal;
 }
 
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {

@@ -359,16 +359,11 @@ StepReport World::step() {
   contact_detect(*this, ctx);
   ctx.report.times.contact_detect = since(t0);
   t0 = Clock::now();
-  // On the CHOLMOD path the pattern holds only the block pairs of closed contacts (K is zero on
-  // the others; at 5,495 loosely packed particles about 1e8 instead of 1.3e9 flops per
-  // factorisation), and of open contacts that their blocks' last moves (largest vertex move of each) would close if
-  // made again towards each other: each contact that closes outside the pattern costs a new
-  // analysis and factorisation.
+  // The pattern of closed pairs (linear_solve.h): closed contacts, and open ones that their
+  // blocks' last moves (largest vertex move of each) would close if made again towards each
+  // other; each contact that closes outside the pattern costs a new analysis and factorisation.
   ctx.in_pattern.clear();
-  int free_unknowns = 0;
-  for (int i = 0; i < blocks_.count(); ++i)
-    for (int k = 0; k < 6; ++k) free_unknowns += blocks_.free_dofs[i] >> k & 1;
-  if (resolved_solver(*solver_, free_unknowns) == LinearSolverKind::CholmodSupernodal) {
+  if (pattern_of_flagged_pairs(*this, *solver_)) {
     const std::vector<double> moves = largest_vertex_moves(blocks_, blocks_.last_displacement);
     ctx.in_pattern.resize(contacts_.size());
     for (size_t c = 0; c < contacts_.size(); ++c)

@@ -97,8 +97,10 @@ struct SolverState {
 // the other contacts get pair_slot -1: they must stay open until the pattern is rebuilt.
 void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys);
 
-// The solver a system of `unknowns` unknowns runs with (Auto resolved as linear_solve does).
-LinearSolverKind resolved_solver(const SolverState& sys, int unknowns);
+// Whether this world's system goes to CHOLMOD, whose pattern World restricts to the pairs of
+// closed and closing contacts through ctx.in_pattern (Eigen's LDL^T keeps every candidate pair,
+// so small scenes stay bit-identical to earlier releases).
+bool pattern_of_flagged_pairs(const World& world, const SolverState& sys);
 
 // Adds a symmetric coupling between blocks i and j (i == j: diagonal block) into K and F:
 // `kij` is the 6 x 6 block over all unknowns; terms on prescribed unknowns are moved to F
