@@ -101,6 +101,7 @@ struct CholmodFactor {
   std::vector<double> factored;  // values of K that the current factor is of
   std::vector<int> inverse_perm;
   bool valid = false;            // `factored` and the current factor belong together
+  bool symbolic_covers_k = false;  // L was analysed for K's current pattern (not grown since)
   bool used_update = false;      // the last factor_cholmod updated instead of factorising
   int last_rank = -1;            // columns of the last update
   const char* why_full = "";     // why the last factor_cholmod did not update (trace)
@@ -113,9 +114,10 @@ struct CholmodFactor {
   std::vector<double> predicted;  // scratch, nnz(K), kept zero between uses
   // Elimination tree of the factor's pattern (factor order; -1 at a root; empty after an
   // analysis until the first update): a low-rank update changes only the columns on the tree
-  // paths from its rows (Davis and Hager 1999), so only their pivots need checking again. The
-  // springs stay inside K's pattern, so the factor's pattern and its tree do not change (checked
-  // by the entry count). `on_path` is scratch, n, kept zero.
+  // paths from its rows (Davis and Hager 1999), so only their pivots need checking again. A
+  // spring inside the analysed pattern adds no fill, so the factor's pattern and its tree stay;
+  // one of a pair that came in with a grown pattern adds entries, and the tree is taken again
+  // (told by the entry count). `on_path` is scratch, n, kept zero.
   std::vector<int> parent;
   size_t tree_entries = 0;  // entries of Lu when `parent` was taken
   std::vector<char> on_path;
@@ -144,6 +146,25 @@ SolverState::SolverState(LinearSolverKind k) : kind(available_solver(k)) {
   active = kind == LinearSolverKind::Auto ? LinearSolverKind::EigenLdlt : kind;
 }
 SolverState::~SolverState() = default;
+
+namespace {
+// Whether the lower-triangle pattern (outer, inner) holds every entry of (old_outer, old_inner)
+// over the same unknowns; if so `positions` gets the new position of each old entry.
+bool grown_positions(const std::vector<int>& old_outer, const std::vector<int>& old_inner, const std::vector<int>& outer,
+                     const std::vector<int>& inner, std::vector<int>& positions) {
+  if (old_outer.size() != outer.size()) return false;
+  positions.resize(old_inner.size());
+  for (size_t c = 0; c + 1 < outer.size(); ++c) {
+    int p = outer[c];
+    for (int q = old_outer[c]; q < old_outer[c + 1]; ++q) {
+      while (p < outer[c + 1] && inner[p] < old_inner[q]) ++p;
+      if (p == outer[c + 1] || inner[p] != old_inner[q]) return false;
+      positions[q] = p;
+    }
+  }
+  return true;
+}
+}  // namespace
 
 void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys) {
   const Blocks& b = world.blocks();
@@ -200,13 +221,19 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   for (int c = 0; c < next; ++c) inner.insert(inner.end(), rows[c].begin(), rows[c].end());
   const bool same = sys.analysed && outer == sys.last_outer && inner == sys.last_inner;
   if (!same) {
+    // The CHOLMOD factor survives a pattern that only grew (see the header).
+    std::vector<int> grown;
+    if (sys.analysed && sys.active == LinearSolverKind::CholmodSupernodal && sys.cholmod &&
+        sys.grown_positions.empty() && grown_positions(sys.last_outer, sys.last_inner, outer, inner, grown))
+      sys.grown_positions = std::move(grown);
+    else
+      sys.analysed = false;
     sys.K = SolverState::SparseMatrix(next, next);
     sys.K.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
     std::copy(outer.begin(), outer.end(), sys.K.outerIndexPtr());
     std::copy(inner.begin(), inner.end(), sys.K.innerIndexPtr());
     sys.last_outer = std::move(outer);
     sys.last_inner = std::move(inner);
-    sys.analysed = false;
   }
   ctx.report.pattern_reused = same;
   // Entry lookups per slot.
@@ -228,6 +255,16 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     }
   }
   sys.F.setZero(next);
+}
+
+void keep_last_pattern(StepContext& ctx, const SolverState& sys) {
+  if (!sys.analysed || sys.active != LinearSolverKind::CholmodSupernodal) return;
+  auto in_last = [&](const ContactKinematics& k) {
+    return sys.pair_slot.count(pair_key(std::min(k.a, k.b), std::max(k.a, k.b))) > 0;
+  };
+  for (size_t c = 0; c < ctx.kin.size(); ++c)
+    if (ctx.in_pattern[c] && !in_last(ctx.kin[c])) return;
+  for (size_t c = 0; c < ctx.kin.size(); ++c) ctx.in_pattern[c] = ctx.in_pattern[c] || in_last(ctx.kin[c]);
 }
 
 void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Mat6& kij) {
@@ -475,9 +512,9 @@ std::vector<double> factor_pivots(const cholmod_factor* L, int count) {
 // the block terms, the contact kinematics and pn, ks are fixed, so K changes between two
 // iterations only where contacts changed state: a contact's normal spring pn r_n r_n^T is in K
 // while it is closed, its shear spring ks r_t r_t^T while it is locked (assemble_contact.cpp).
-// Each spring that appeared or went is one sparse column (at most 12 entries, inside K's
-// pattern, so no new fill) of an update or a downdate, which cholmod_updown applies to a
-// simplicial LDL^T copy of the factor. The change so predicted is checked entry by entry against
+// Each spring that appeared or went is one sparse column (at most 12 entries) of an update or a
+// downdate, which cholmod_updown applies to a simplicial LDL^T copy of the factor (whose pattern
+// it grows when the spring's pair came in after the analysis). The change so predicted is checked entry by entry against
 // the actual change of K; a mismatch (K assembled some other way), a large change, a failed
 // downdate or a small pivot means a full factorisation instead.
 bool update_enabled() {
@@ -699,7 +736,26 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   CholmodFactor& f = *sys.cholmod;
   cholmod_common& c = f.common;
   cholmod_sparse A = view(sys.K);
-  if (!sys.analysed) {
+  if (!sys.grown_positions.empty()) {
+    // K's pattern grew: the factor stays the factor of the recorded K, now placed in the new
+    // pattern (zero on the new entries), so the new pairs' springs come in as updates. L's
+    // symbolic analysis no longer covers K: the next full factorisation analyses first.
+    if (f.valid) {
+      std::vector<double> moved(static_cast<size_t>(sys.K.nonZeros()), 0.0);
+      for (size_t q = 0; q < sys.grown_positions.size(); ++q) moved[sys.grown_positions[q]] = f.factored[q];
+      f.factored = std::move(moved);
+      f.predicted.assign(f.factored.size(), 0.0);
+    }
+    f.symbolic_covers_k = false;
+    sys.grown_positions.clear();
+  }
+  f.last_rank = -1;
+  f.why_full = !allow_update ? "residual" : !sys.analysed || !f.valid ? "no factor" : "";
+  if (allow_update && sys.analysed && f.valid && update_enabled() && try_update(world, ctx, sys)) {
+    f.used_update = true;
+    return;
+  }
+  if (!sys.analysed || !f.symbolic_covers_k) {
     const auto t0 = Clock::now();
     if (f.Lu) cholmod_free_factor(&f.Lu, &c);
     if (f.L) cholmod_free_factor(&f.L, &c);
@@ -718,6 +774,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     }
     if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
     f.parent.clear();
+    f.symbolic_covers_k = true;
     sys.analysed = true;
     ++sys.analyses;
     sys.factor_nonzeros = c.lnz;
@@ -727,12 +784,6 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
       std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s\n",
                    world.step_count(), to_string(o), sys.unknowns, static_cast<long>(sys.K.nonZeros()), c.lnz, c.fl,
                    static_cast<size_t>(f.L->nsuper), sys.analyse_seconds);
-  }
-  f.last_rank = -1;
-  f.why_full = !allow_update ? "residual" : !f.valid ? "no factor" : "";
-  if (allow_update && f.valid && update_enabled() && try_update(world, ctx, sys)) {
-    f.used_update = true;
-    return;
   }
   f.used_update = false;
   if (f.Lu) cholmod_free_factor(&f.Lu, &c);

@@ -369,6 +369,7 @@ StepReport World::step() {
     for (size_t c = 0; c < contacts_.size(); ++c)
       ctx.in_pattern[c] = contacts_[c].state != ContactState::Open ||
                           ctx.kin[c].gap0 < moves[contacts_[c].a] + moves[contacts_[c].b];
+    keep_last_pattern(ctx, *solver_);
   }
   build_system_pattern(*this, ctx, *solver_);
   ctx.report.times.assemble_block += since(t0);

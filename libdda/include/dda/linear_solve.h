@@ -82,8 +82,12 @@ struct SolverState {
   std::vector<std::pair<int, int>> slots;     // block pair (lo, hi) of each slot
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
   std::unique_ptr<CholmodFactor> cholmod;
-  std::vector<int> last_outer, last_inner;    // pattern of the last analysed matrix
+  std::vector<int> last_outer, last_inner;    // pattern of the last built matrix
   bool analysed = false;
+  // When the last pattern change only added entries and the CHOLMOD path keeps its factor
+  // (a contact closed outside the pattern within a step): the new position in K of each entry
+  // of the pattern before, until the factor's recorded K is moved over (linear_solve.cpp).
+  std::vector<int> grown_positions;
   // Statistics: of the last analysis (nnz(L); flops on the CHOLMOD path only), and counts of
   // analyses, numeric factorisations and low-rank updates (CHOLMOD path) so far.
   double factor_nonzeros = 0, factor_flops = 0, analyse_seconds = 0;
@@ -95,7 +99,17 @@ struct SolverState {
 // and the block pairs of ctx.kin; sets ContactKinematics::pair_slot. With ctx.in_pattern
 // non-empty (one flag per contact) only the pairs of flagged contacts enter the pattern, and
 // the other contacts get pair_slot -1: they must stay open until the pattern is rebuilt.
+// On the CHOLMOD path a pattern that only adds entries to the last one keeps the factor: the
+// springs of the contacts whose pairs came in are applied as updates in the old ordering, and
+// the analysis waits until a full factorisation is needed.
 void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys);
+
+// Keeps the last pattern for this step when it still holds every flagged contact's block pair
+// (the CHOLMOD path, after an analysis): flags every contact whose pair is in it, so that
+// build_system_pattern finds the same pattern and the symbolic analysis is reused. Otherwise
+// leaves the flags as they are, and the pattern is built afresh from them. ctx.in_pattern has
+// one flag per contact of ctx.kin.
+void keep_last_pattern(StepContext& ctx, const SolverState& sys);
 
 // Whether this world's system goes to CHOLMOD, whose pattern World restricts to the pairs of
 // closed and closing contacts through ctx.in_pattern (Eigen's LDL^T keeps every candidate pair,
