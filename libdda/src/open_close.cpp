@@ -61,8 +61,14 @@ int open_close(World& world, StepContext& ctx) {
     } else if (con.state == ContactState::Locked) {
       lock_or_slide();
     } else if (shear_increment * con.slip_sign < -shear_tol) {
-      con.state = ContactState::Locked;  // slip reversed
-      con.slip_sign = 0;
+      // Slip reversed: the contact sticks, unless it has no strength to stick with (no normal
+      // force, no cohesion), when it slides on in the direction of its shear.
+      if (strength > 0) {
+        con.state = ContactState::Locked;
+        con.slip_sign = 0;
+      } else {
+        lock_or_slide();
+      }
     }
     k.normal_force_prev = normal;
     if (con.state != before || con.slip_sign != slip_before) {

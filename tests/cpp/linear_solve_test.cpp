@@ -86,6 +86,44 @@ struct Synthetic {
   }
 };
 
+// The paper's specimen after 5 consolidation steps, and the next step's contacts detected into
+// ctx with its dt, pn and ks, as World::step has them before the open-close loop.
+BiaxialTest consolidating_specimen(StepContext& ctx) {
+  BiaxialTest test{BiaxialConfig{}};
+  World& world = test.world();
+  world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
+  for (int k = 0; k < 5; ++k) {
+    world.set_point_load(0, Vec2(0, -200e3 * test.width()));
+    world.set_point_load(1, Vec2(200e3 * test.height(), 0));
+    world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
+    world.step();
+  }
+  broad_phase(world, ctx);
+  contact_detect(world, ctx);
+  ctx.dt = world.time_step();
+  ctx.penalty = world.penalty();
+  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  return test;
+}
+
+// ctx.d (m, rad, strain per block) against a fresh CHOLMOD factorisation of the same contact
+// states over every candidate pair: {largest |difference|, largest |d| of the fresh solve}.
+std::pair<double, double> difference_from_fresh(const World& world, const StepContext& ctx) {
+  SolverState fresh(LinearSolverKind::CholmodSupernodal);
+  StepContext fctx = ctx;
+  fctx.in_pattern.clear();
+  build_system_pattern(world, fctx, fresh);
+  load_block_terms(world, fctx, fresh);
+  assemble_contact(world, fctx, fresh);
+  linear_solve(world, fctx, fresh);
+  double diff = 0, scale = 0;
+  for (size_t i = 0; i < ctx.d.size(); ++i) {
+    diff = std::max(diff, (ctx.d[i] - fctx.d[i]).cwiseAbs().maxCoeff());
+    scale = std::max(scale, fctx.d[i].cwiseAbs().maxCoeff());
+  }
+  return {diff, scale};
+}
+
 Eigen::VectorXd unknowns_of(const SolverState& sys, const StepContext& ctx) {
   Eigen::VectorXd x(sys.unknowns);
   for (size_t i = 0; i < sys.dof_index.size(); ++i)
@@ -172,22 +210,9 @@ TEST(LinearSolve, PatternReuseGivesTheFreshAnswer) {
 // of factorising; every solve is compared with a fresh factorisation of the same matrix.
 TEST(LinearSolve, LowRankUpdatesMatchFreshFactorisations) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  BiaxialConfig config;
-  BiaxialTest test(config);
-  World& world = test.world();
-  world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
-  for (int k = 0; k < 5; ++k) {
-    world.set_point_load(0, Vec2(0, -200e3 * test.width()));
-    world.set_point_load(1, Vec2(200e3 * test.height(), 0));
-    world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
-    world.step();
-  }
   StepContext ctx;
-  broad_phase(world, ctx);
-  contact_detect(world, ctx);
-  ctx.dt = world.time_step();
-  ctx.penalty = world.penalty();
-  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  BiaxialTest test = consolidating_specimen(ctx);
+  World& world = test.world();
   SolverState updated(LinearSolverKind::CholmodSupernodal);
   build_system_pattern(world, ctx, updated);
   assemble_block(world, ctx);
@@ -198,18 +223,7 @@ TEST(LinearSolve, LowRankUpdatesMatchFreshFactorisations) {
   for (int it = 0; it < 6; ++it) {
     assemble_contact(world, ctx, updated);
     const double residual = linear_solve(world, ctx, updated);
-    const std::vector<Vec6> d_updated = ctx.d;
-    SolverState fresh(LinearSolverKind::CholmodSupernodal);
-    StepContext fctx = ctx;
-    build_system_pattern(world, fctx, fresh);
-    load_block_terms(world, fctx, fresh);
-    assemble_contact(world, fctx, fresh);
-    linear_solve(world, fctx, fresh);
-    double diff = 0, scale = 0;
-    for (size_t i = 0; i < ctx.d.size(); ++i) {
-      diff = std::max(diff, (d_updated[i] - fctx.d[i]).cwiseAbs().maxCoeff());
-      scale = std::max(scale, fctx.d[i].cwiseAbs().maxCoeff());
-    }
+    const auto [diff, scale] = difference_from_fresh(world, ctx);
     worst = std::max(worst, diff / scale);
     EXPECT_LT(residual, 1e-12) << "iteration " << it;
     EXPECT_LT(diff, 1e-9 * scale) << "iteration " << it;
@@ -243,22 +257,9 @@ TEST(LinearSolve, LowRankUpdatesMatchFreshFactorisations) {
 // factorisation of the matrix over every candidate pair.
 TEST(LinearSolve, GrownPatternKeepsTheFactor) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  BiaxialConfig config;
-  BiaxialTest test(config);
-  World& world = test.world();
-  world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
-  for (int k = 0; k < 5; ++k) {
-    world.set_point_load(0, Vec2(0, -200e3 * test.width()));
-    world.set_point_load(1, Vec2(200e3 * test.height(), 0));
-    world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
-    world.step();
-  }
   StepContext ctx;
-  broad_phase(world, ctx);
-  contact_detect(world, ctx);
-  ctx.dt = world.time_step();
-  ctx.penalty = world.penalty();
-  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  BiaxialTest test = consolidating_specimen(ctx);
+  World& world = test.world();
   std::vector<Contact>& contacts = world.mutable_contacts();
   ctx.in_pattern.assign(contacts.size(), 0);
   for (size_t c = 0; c < contacts.size(); ++c) ctx.in_pattern[c] = contacts[c].state != ContactState::Open;
@@ -270,18 +271,7 @@ TEST(LinearSolve, GrownPatternKeepsTheFactor) {
   auto solve_and_compare = [&](const char* what) {
     assemble_contact(world, ctx, sys);
     const double residual = linear_solve(world, ctx, sys);
-    SolverState fresh(LinearSolverKind::CholmodSupernodal);
-    StepContext fctx = ctx;
-    fctx.in_pattern.clear();
-    build_system_pattern(world, fctx, fresh);
-    load_block_terms(world, fctx, fresh);
-    assemble_contact(world, fctx, fresh);
-    linear_solve(world, fctx, fresh);
-    double diff = 0, scale = 0;
-    for (size_t i = 0; i < ctx.d.size(); ++i) {
-      diff = std::max(diff, (ctx.d[i] - fctx.d[i]).cwiseAbs().maxCoeff());
-      scale = std::max(scale, fctx.d[i].cwiseAbs().maxCoeff());
-    }
+    const auto [diff, scale] = difference_from_fresh(world, ctx);
     std::printf("[measured] %s: %ld analyses, %ld factorisations, %ld updates; residual %.2e, |d - d_fresh| / |d| = %.2e\n",
                 what, sys.analyses, sys.factorizations, sys.updates, residual, diff / scale);
     EXPECT_LT(residual, 1e-12) << what;
