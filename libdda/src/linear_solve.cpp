@@ -121,14 +121,21 @@ struct CholmodFactor {
   std::vector<int> parent;
   size_t tree_entries = 0;  // entries of Lu when `parent` was taken
   std::vector<char> on_path;
-  CholmodFactor() {
+  explicit CholmodFactor(double supernodal_switch) {
     cholmod_start(&common);
     common.print = 0;  // failures are reported through SolverError, not printed
-    // CHOLMOD's own choice: supernodal when the factor is dense enough for BLAS to pay (flops /
-    // nnz(L) >= 40), else simplicial. Measured at 5,495 particles on the pattern of closed pairs
-    // (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s per factorisation.
+    // Supernodal only when the factor is dense enough for BLAS to pay (flops / nnz(L) >=
+    // kSupernodalSwitch, linear_solve.h), else simplicial LDL^T, which the low-rank updates use as it is (a
+    // copy, no conversion). CHOLMOD's own switch, 40, made the dense 5,495-grain pattern
+    // (1.35e8 flops, nnz(L) 1.5e6, ratio 90) supernodal: 0.09-0.12 s a factorisation with its
+    // two BLAS threads on an idle machine and 0.10-0.81 s beside another run, against
+    // 0.074-0.114 s on one thread either way for simplicial; converting the supernodal factor
+    // for the updates cost 7-16 ms more a step, the simplicial copy 4-12 ms. The loose state
+    // (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s. Denser factors than
+    // ratio 90 were not measured; 200 leaves them to BLAS.
     common.supernodal = CHOLMOD_AUTO;
-    common.final_ll = true;
+    common.supernodal_switch = supernodal_switch;
+    common.final_ll = false;
   }
   ~CholmodFactor() {
     if (Lu) cholmod_free_factor(&Lu, &common);
@@ -732,7 +739,7 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
 }
 
 void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys, bool allow_update) {
-  if (!sys.cholmod) sys.cholmod = std::make_unique<CholmodFactor>();
+  if (!sys.cholmod) sys.cholmod = std::make_unique<CholmodFactor>(sys.supernodal_switch);
   CholmodFactor& f = *sys.cholmod;
   cholmod_common& c = f.common;
   cholmod_sparse A = view(sys.K);
@@ -779,6 +786,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     ++sys.analyses;
     sys.factor_nonzeros = c.lnz;
     sys.factor_flops = c.fl;
+    sys.supernodal = f.L->is_super;
     sys.analyse_seconds = seconds_since(t0);
     if (trace_solver())
       std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s\n",

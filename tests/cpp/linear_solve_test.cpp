@@ -208,12 +208,18 @@ TEST(LinearSolve, PatternReuseGivesTheFreshAnswer) {
 // The open-close loop of a biaxial specimen, run by hand: contact states are changed between
 // solves, so the CHOLMOD path updates its factor (rank-one update / downdate per spring) instead
 // of factorising; every solve is compared with a fresh factorisation of the same matrix.
-TEST(LinearSolve, LowRankUpdatesMatchFreshFactorisations) {
+// Both factor kinds: simplicial LDL^T (what this size gets) and supernodal LL^T (forced by a
+// supernodal switch of 0; dense factors of large packings get it), which the updates convert.
+class LowRankUpdates : public ::testing::TestWithParam<double> {};
+INSTANTIATE_TEST_SUITE_P(LinearSolve, LowRankUpdates, ::testing::Values(kSupernodalSwitch, 0.0));
+
+TEST_P(LowRankUpdates, MatchFreshFactorisations) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
   StepContext ctx;
   BiaxialTest test = consolidating_specimen(ctx);
   World& world = test.world();
   SolverState updated(LinearSolverKind::CholmodSupernodal);
+  updated.supernodal_switch = GetParam();
   build_system_pattern(world, ctx, updated);
   assemble_block(world, ctx);
   load_block_terms(world, ctx, updated);
@@ -242,8 +248,9 @@ TEST(LinearSolve, LowRankUpdatesMatchFreshFactorisations) {
       }
     }
   }
-  std::printf("[measured] %ld factorisations, %ld low-rank updates over 6 solves; worst |d - d_fresh| / |d| = %.2e\n",
-              updated.factorizations, updated.updates, worst);
+  std::printf("[measured] %s factor: %ld factorisations, %ld low-rank updates over 6 solves; worst |d - d_fresh| / |d| = %.2e\n",
+              updated.supernodal ? "supernodal" : "simplicial", updated.factorizations, updated.updates, worst);
+  EXPECT_EQ(updated.supernodal, GetParam() == 0);
   if (std::getenv("DDA_UPDATE") == nullptr) {
     EXPECT_GE(updated.updates, 4);
   }
@@ -368,11 +375,16 @@ TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
   }
   s.settings.mode = AnalysisMode::PureStatic;
   World world(s);
-  for (LinearSolverKind kind : kinds()) {
+  // Each solver; CHOLMOD also with a supernodal factor (a supernodal switch of 0).
+  std::vector<std::pair<LinearSolverKind, double>> cases;
+  for (LinearSolverKind kind : kinds()) cases.emplace_back(kind, kSupernodalSwitch);
+  if (cholmod_available()) cases.emplace_back(LinearSolverKind::CholmodSupernodal, 0.0);
+  for (auto [kind, supernodal_switch] : cases) {
     SCOPED_TRACE(to_string(kind));
     StepContext ctx;
     ctx.dt = world.time_step();
     SolverState sys(kind);
+    sys.supernodal_switch = supernodal_switch;
     build_system_pattern(world, ctx, sys);
     assemble_block(world, ctx);
     load_block_terms(world, ctx, sys);
@@ -381,7 +393,7 @@ TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
       linear_solve(world, ctx, sys);
       FAIL() << "expected a SolverError";
     } catch (const SolverError& e) {
-      std::printf("[measured] %s: %s\n", to_string(kind), e.what());
+      std::printf("[measured] %s%s: %s\n", to_string(kind), supernodal_switch == 0 ? " (supernodal)" : "", e.what());
       EXPECT_EQ(e.block(), culprit);
       EXPECT_NE(std::string(e.what()).find("block " + std::to_string(culprit) + " is not restrained in"),
                 std::string::npos);

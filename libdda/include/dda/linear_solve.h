@@ -41,6 +41,9 @@ namespace dda {
 // Below this size CHOLMOD is no faster (measured: 303 unknowns, 0.6 ms per factorisation
 // either way) and Eigen's LDL^T keeps small scenes bit-identical to earlier releases.
 constexpr int kAutoCholmodUnknowns = 1000;
+// CHOLMOD factorises supernodally (LL^T, BLAS on dense blocks) from this ratio of flops to
+// nnz(L) up, else simplicial LDL^T (CHOLMOD's own default is 40; see linear_solve.cpp).
+constexpr double kSupernodalSwitch = 200;
 // Fill-reducing ordering of the CHOLMOD path: METIS nested dissection, AMD or CHOLMOD's
 // nested dissection (NESDIS) on the block graph, or CHOLMOD's own choice on the scalar graph.
 enum class FillOrdering { BlockMetis, BlockAmd, BlockNesdis, Scalar };
@@ -68,6 +71,7 @@ struct SolverState {
 
   LinearSolverKind kind = LinearSolverKind::EigenLdlt;    // as configured
   LinearSolverKind active = LinearSolverKind::EigenLdlt;  // resolved at each analysis
+  double supernodal_switch = kSupernodalSwitch;  // CHOLMOD path; read when its factor is made
   int unknowns = 0;
   std::vector<std::array<int, 6>> dof_index;  // per block: global index or -1 (prescribed)
   SparseMatrix K;                             // lower triangle
@@ -91,6 +95,7 @@ struct SolverState {
   // Statistics: of the last analysis (nnz(L); flops on the CHOLMOD path only), and counts of
   // analyses, numeric factorisations and low-rank updates (CHOLMOD path) so far.
   double factor_nonzeros = 0, factor_flops = 0, analyse_seconds = 0;
+  bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
   long analyses = 0, factorizations = 0, updates = 0;
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
 };
