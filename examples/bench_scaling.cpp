@@ -165,15 +165,6 @@ std::vector<int> parse_sizes(const std::string& s) {
   return out;
 }
 
-// Consolidation controls, as BiaxialTest::consolidate sets them each step: the top plate free
-// in v0 under sigma_top (unchanged when sigma_top = 0), the side plates under sigma3.
-void set_servo(BiaxialTest& test, double sigma_top) {
-  World& w = test.world();
-  const double h = test.height(), wd = test.width();
-  if (sigma_top > 0) w.set_point_load(0, Vec2(0, -sigma_top * wd));
-  w.set_point_load(1, Vec2(test.config().sigma3 * h, 0));
-  w.set_point_load(2, Vec2(-test.config().sigma3 * h, 0));
-}
 
 // The test of config `c` after its preparation: consolidated to equilibrium first when asked
 // (BiaxialTest::consolidate), then `warmup` consolidation steps. With a `cache_dir` that state is
@@ -210,7 +201,7 @@ BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, cons
     test.world().set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
   }
   for (int k = 0; k < warmup; ++k) {
-    set_servo(test, c.consolidation_stress);
+    test.set_servo_loads(c.consolidation_stress);
     test.world().step();
     progress(test.world().step_count(), test.sigma1(), test.sigma3());
   }
@@ -337,9 +328,9 @@ int main(int argc, char** argv) {
           Vec6 r = Vec6::Zero();
           r[kV0] = -dz / w.time_step();
           w.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, r);
-          set_servo(test, 0);
+          test.set_servo_loads(0);
         } else {
-          set_servo(test, c.consolidation_stress);
+          test.set_servo_loads(c.consolidation_stress);
         }
         const auto t0 = Clock::now();
         const double c0 = cpu_seconds();

@@ -208,6 +208,43 @@ def print_table(summary: dict[str, Any], stream: TextIO | None = None) -> None:
 
 # --- micro-mechanics, figures and report of a saved run ------------------------------------------
 
+def force_balance(test: _core.BiaxialTest, report: _core.StepReport) -> dict[str, Any]:
+    """The grains' force balance over the step just taken (``report = test.world.step()``), in N
+    per metre of plane-strain depth: the force each plate's contacts put on the grains (minus
+    its ``contact_forces`` row), their sum ``plates`` (x, y), and ``inertia``, the sum over the
+    grains of the translational part of the inertia term that the step's equation holds: in
+    static mode 2 m d / dt^2 (the velocities are reset every step, so it is a drag of 2 m / dt
+    on the grains' motion), in dynamic mode 2 m (v - d / dt) / dt with v the velocity after the
+    step, none in pure static mode. ``residual`` = ``plates`` - ``inertia`` is left by contact
+    forces that lag the solve (friction from the previous iteration's normal force). A
+    consolidated specimen has ``inertia`` near zero; one that is still compacting carries part
+    of the top plate's load in it instead of passing it to the bottom plate."""
+    world = test.world
+    mode = world.settings.mode
+    grains = slice(0, test.particles)
+    plates = {"bottom": test.bottom_plate, "top": test.top_plate, "left": test.left_plate, "right": test.right_plate}
+    forces = np.asarray(world.contact_forces)
+    on_grains = {name: -forces[i] for name, i in plates.items()}
+    total = sum(on_grains.values())
+    mass = test.config.particle.density * np.asarray(world.areas)[grains]
+    d = np.asarray(world.displacements)[grains, :2]
+    dt = report.dt
+    if mode == _core.AnalysisMode.Static:
+        inertia = (2 / dt**2 * mass[:, None] * d).sum(axis=0)
+    elif mode == _core.AnalysisMode.Dynamic:
+        v = np.asarray(world.velocities)[grains, :2]
+        inertia = (2 / dt * mass[:, None] * (v - d / dt)).sum(axis=0)
+    else:
+        inertia = np.zeros(2)
+    out: dict[str, Any] = {name: tuple(float(c) for c in f) for name, f in on_grains.items()}
+    out["plates"] = (float(total[0]), float(total[1]))
+    out["inertia"] = (float(inertia[0]), float(inertia[1]))
+    out["residual"] = (float(total[0] - inertia[0]), float(total[1] - inertia[1]))
+    out["dt"] = dt
+    out["mean_grain_move"] = (float(d[:, 0].mean()), float(d[:, 1].mean()))
+    return out
+
+
 def _deg(x: float) -> float:
     return math.degrees(x)
 

@@ -354,7 +354,8 @@ void init_biaxial(py::module_& m) {
       .def_property_readonly(
           "world", [](BiaxialTest& t) -> World& { return t.world(); }, py::return_value_policy::reference_internal,
           "The test's World itself (no copy; keeps the test alive): its state views show the\n"
-          "specimen and plates. Do not step it directly: use consolidate() / run_protocol().")
+          "specimen and plates. consolidate() / run_protocol() drive the test; step it directly only\n"
+          "to diagnose a state (after set_servo_loads), as dda.biaxial.force_balance's example does.")
       .def_property_readonly("particles", &BiaxialTest::particles, "number of particles (blocks 0 .. particles-1)")
       .def_property_readonly("bottom_plate", &BiaxialTest::bottom_plate, "block index of the bottom plate")
       .def_property_readonly("top_plate", &BiaxialTest::top_plate, "block index of the top plate")
@@ -365,6 +366,11 @@ void init_biaxial(py::module_& m) {
                              "distance between the bottom and top plates' inner faces (m)")
       .def_property_readonly("sigma1", &BiaxialTest::sigma1, "top plate contact force / width (Pa)")
       .def_property_readonly("sigma3", &BiaxialTest::sigma3, "mean of the side plates' contact forces / height (Pa)")
+      .def("set_servo_loads", &BiaxialTest::set_servo_loads, py::arg("sigma_top"),
+           "The plates' servo loads for the next step, as consolidate() sets them before each step:\n"
+           "the top plate pushed down with sigma_top * width (skipped when sigma_top <= 0, Pa), the\n"
+           "side plates pushed in with config.sigma3 * height. For diagnosis steps taken on\n"
+           "test.world (e.g. dda.biaxial.force_balance).")
       .def("sample", &BiaxialTest::sample, py::arg("report"),
            "The BiaxialSample of the current state, with the counters of a StepReport.")
       .def(

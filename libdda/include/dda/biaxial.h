@@ -107,6 +107,11 @@ class BiaxialTest {
   double sigma3() const;   // mean of the side plates' contact forces / height (Pa)
   BiaxialSample sample(const StepReport& r) const;
 
+  // The plates' servo loads for the next step, as consolidate() sets them before each step:
+  // the top plate pushed down with sigma_top * width (skipped when sigma_top <= 0, Pa), the side
+  // plates pushed in with config.sigma3 * height, from the current width and height.
+  void set_servo_loads(double sigma_top);
+
   using Observer = std::function<void(const BiaxialSample&)>;
   // Isotropic consolidation to consolidation_stress. Returns the number of steps; throws
   // SolverError if equilibrium is not reached within consolidation_max_steps.
@@ -133,7 +138,6 @@ class BiaxialTest {
  private:
   BiaxialTest(const BiaxialConfig& config, World&& world);
   BiaxialSample advance(int segment);
-  void set_servo_loads(double sigma_top);
   BiaxialConfig config_;
   int particles_ = 0;
   World world_;

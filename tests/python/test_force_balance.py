@@ -1,0 +1,59 @@
+"""dda.biaxial.force_balance: the grains' momentum balance over a step closes, and tells a
+compacting specimen (top load carried by the inertia term) from a consolidated one."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import dda
+from dda.biaxial import force_balance
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def servo_steps(test, steps):
+    w = test.world
+    w.set_prescribed(test.top_plate, 1 << int(dda.Dof.U0) | 1 << int(dda.Dof.R0), np.zeros(6))
+    out = []
+    for _ in range(steps):
+        test.set_servo_loads(test.config.consolidation_stress)
+        out.append(force_balance(test, w.step()))
+    return out
+
+
+def test_compacting_specimen_carries_the_top_load_in_its_inertia_term():
+    test = dda.BiaxialTest(dda.BiaxialConfig())
+    for b in servo_steps(test, 5):
+        top = abs(b["top"][1])
+        print(f"[measured] top {b['top'][1]:.1f}, bottom {b['bottom'][1]:.1f}, inertia {b['inertia'][1]:.1f}, "
+              f"residual {b['residual'][1]:.2f} N/m")
+        assert top > 1e3
+        assert abs(b["residual"][1]) < 1e-2 * top  # the balance closes
+        assert abs(b["residual"][0]) < 1e-2 * top
+        assert b["inertia"][1] < -0.5 * top  # most of the top load goes into the inertia term ...
+        assert abs(b["bottom"][1]) < 1e-2 * top  # ... none of it to the bottom plate yet
+
+
+def test_consolidated_specimen_passes_the_load_to_the_bottom():
+    test = dda.BiaxialTest(dda.BiaxialConfig())
+    test.consolidate()
+    (b,) = servo_steps(test, 1)
+    top = abs(b["top"][1])
+    print(f"[measured] consolidated: top {b['top'][1]:.1f}, bottom {b['bottom'][1]:.1f}, sides "
+          f"{b['left'][1] + b['right'][1]:.1f}, inertia {b['inertia'][1]:.3f} N/m")
+    assert abs(b["inertia"][1]) < 1e-3 * top
+    assert abs(b["residual"][1]) < 1e-3 * top
+    assert b["bottom"][1] > 0.5 * top  # the side plates' friction takes the rest
+
+
+def test_example_prints_the_balance(tmp_path):
+    test = dda.BiaxialTest(dda.BiaxialConfig())
+    servo_steps(test, 3)
+    path = tmp_path / "state.bin"
+    dda.save_biaxial_checkpoint(test, str(path))
+    out = subprocess.run([sys.executable, str(ROOT / "examples" / "force_balance.py"), str(path), "--steps", "2"],
+                         capture_output=True, text=True, check=True).stdout
+    print(out)
+    assert out.count("= inertia") == 2
+    assert "step 3 " in out and "step 4 " in out
