@@ -12,9 +12,9 @@ namespace {
 // m(D) = r0 + r_a . D_a + r_b . D_b.
 void add_spring(SolverState& sys, const StepContext& ctx, const ContactKinematics& k,
                 const Vec6& ra, const Vec6& rb, double r0, double stiffness) {
-  add_coupling(sys, ctx, sys.diagonal_slot[k.a], k.a, k.a, stiffness * ra * ra.transpose());
-  add_coupling(sys, ctx, sys.diagonal_slot[k.b], k.b, k.b, stiffness * rb * rb.transpose());
-  add_coupling(sys, ctx, k.pair_slot, k.a, k.b, stiffness * ra * rb.transpose());
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[k.a], k.a, k.a, stiffness, ra, ra);
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[k.b], k.b, k.b, stiffness, rb, rb);
+  add_outer_coupling(sys, ctx, k.pair_slot, k.a, k.b, stiffness, ra, rb);
   add_load(sys, k.a, -stiffness * r0 * ra);
   add_load(sys, k.b, -stiffness * r0 * rb);
 }

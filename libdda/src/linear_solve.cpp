@@ -125,14 +125,14 @@ struct CholmodFactor {
     cholmod_start(&common);
     common.print = 0;  // failures are reported through SolverError, not printed
     // Supernodal only when the factor is dense enough for BLAS to pay (flops / nnz(L) >=
-    // kSupernodalSwitch, linear_solve.h), else simplicial LDL^T, which the low-rank updates use as it is (a
-    // copy, no conversion). CHOLMOD's own switch, 40, made the dense 5,495-grain pattern
-    // (1.35e8 flops, nnz(L) 1.5e6, ratio 90) supernodal: 0.09-0.12 s a factorisation with its
-    // two BLAS threads on an idle machine and 0.10-0.81 s beside another run, against
-    // 0.074-0.114 s on one thread either way for simplicial; converting the supernodal factor
-    // for the updates cost 7-16 ms more a step, the simplicial copy 4-12 ms. The loose state
-    // (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s. Denser factors than
-    // ratio 90 were not measured; 200 leaves them to BLAS.
+    // kSupernodalSwitch, linear_solve.h), else simplicial LDL^T, which the low-rank updates
+    // use as it is (a copy, no conversion). CHOLMOD's own switch, 40, made the dense
+    // 5,495-grain pattern (1.35e8 flops, nnz(L) 1.5e6, ratio 90) supernodal: 0.09-0.12 s a
+    // factorisation with its two BLAS threads on an idle machine and 0.10-0.81 s beside
+    // another run, against 0.074-0.114 s on one thread either way for simplicial; converting
+    // the supernodal factor for the updates cost 7-16 ms more a step, the simplicial copy
+    // 4-12 ms. The loose state (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s.
+    // Denser factors than ratio 90 were not measured; 200 leaves them to BLAS.
     common.supernodal = CHOLMOD_AUTO;
     common.supernodal_switch = supernodal_switch;
     common.final_ll = false;
@@ -274,7 +274,11 @@ void keep_last_pattern(StepContext& ctx, const SolverState& sys) {
   for (size_t c = 0; c < ctx.kin.size(); ++c) ctx.in_pattern[c] = ctx.in_pattern[c] || in_last(ctx.kin[c]);
 }
 
-void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Mat6& kij) {
+namespace {
+// add_coupling's body for any 6 x 6 coupling given entry by entry: kij(a, c) is the entry of
+// row a (unknown a of block i) and column c (unknown c of block j).
+template <class Entries>
+void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Entries& kij) {
   // The slot stores (lo, hi) block order; kij is given with rows of i and columns of j.
   const bool swapped = i > j;
   const std::array<int, 6>& di = sys.dof_index[i];
@@ -296,6 +300,17 @@ void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int
       }
     }
   }
+}
+}  // namespace
+
+void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Mat6& kij) {
+  add_coupling_entries(sys, ctx, slot, i, j, [&](int a, int c) { return kij(a, c); });
+}
+
+void add_outer_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, double k, const Vec6& ri,
+                        const Vec6& rj) {
+  // (k ri[a]) rj[c]: the entries of the matrix k * ri * rj.transpose() to the last bit.
+  add_coupling_entries(sys, ctx, slot, i, j, [&](int a, int c) { return (k * ri[a]) * rj[c]; });
 }
 
 void add_load(SolverState& sys, int i, const Vec6& f) {
@@ -521,9 +536,9 @@ std::vector<double> factor_pivots(const cholmod_factor* L, int count) {
 // while it is closed, its shear spring ks r_t r_t^T while it is locked (assemble_contact.cpp).
 // Each spring that appeared or went is one sparse column (at most 12 entries) of an update or a
 // downdate, which cholmod_updown applies to a simplicial LDL^T copy of the factor (whose pattern
-// it grows when the spring's pair came in after the analysis). The change so predicted is checked entry by entry against
-// the actual change of K; a mismatch (K assembled some other way), a large change, a failed
-// downdate or a small pivot means a full factorisation instead.
+// it grows when the spring's pair came in after the analysis). The change so predicted is
+// checked entry by entry against the actual change of K; a mismatch (K assembled some other
+// way), a large change, a failed downdate or a small pivot means a full factorisation instead.
 bool update_enabled() {
   static const bool on = [] {
     const char* v = env("DDA_UPDATE");

@@ -125,6 +125,10 @@ bool pattern_of_flagged_pairs(const World& world, const SolverState& sys);
 // `kij` is the 6 x 6 block over all unknowns; terms on prescribed unknowns are moved to F
 // using the known values ctx.prescribed_d. `slot` is the pair's slot.
 void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Mat6& kij);
+// add_coupling of the rank-one coupling k * ri * rj^T (a spring of stiffness k, N/m, between
+// the scalar measures ri . D_i and rj . D_j), without forming the 6 x 6 matrix; the same sums.
+void add_outer_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, double k, const Vec6& ri,
+                        const Vec6& rj);
 // Adds a load vector over the six unknowns of block i to F.
 void add_load(SolverState& sys, int i, const Vec6& f);
 
