@@ -339,6 +339,9 @@ void World::set_penalty(double pn) {
 }
 
 namespace {
+// On the last attempt of a step the open-close loop may run to this many times
+// open_close_wave_limit (Settings, scene.h).
+constexpr int kFloorIterationFactor = 4;
 // DDA_TRACE_OPEN_CLOSE=1 prints every open-close iteration's state changes to stderr.
 bool trace_open_close() {
   static const bool on = std::getenv("DDA_TRACE_OPEN_CLOSE") != nullptr;
@@ -379,7 +382,10 @@ StepReport World::step() {
   double pn = penalty_;
   bool accepted = false;
   double ratio = 0, penetration = 0;
+  const double min_dt = s.min_time_step > 0 ? s.min_time_step : s.max_time_step / 100;
   for (int attempt = 0; attempt <= s.max_step_cuts; ++attempt) {
+    // The last attempt: nothing is left to cut.
+    const bool at_floor = dt <= min_dt * (1 + 1e-12) || attempt == s.max_step_cuts;
     ctx.dt = dt;
     ctx.penalty = pn;
     ctx.shear_penalty = s.shear_stiffness_ratio * pn;
@@ -418,7 +424,12 @@ StepReport World::step() {
         converged = true;
         break;
       }
-      if (it >= s.open_close_limit && (changes > wave_changes || it >= open_close_wave_limit_)) break;
+      // On the last attempt the loop goes on to kFloorIterationFactor x the wave limit: there is
+      // no smaller step to cut to, and the alternative is an unconverged step (or a SolverError
+      // with fail_on_unconverged). It ends: a contact is held after its second flip.
+      if (at_floor ? it >= kFloorIterationFactor * open_close_wave_limit_
+                   : it >= s.open_close_limit && (changes > wave_changes || it >= open_close_wave_limit_))
+        break;
       // A contact closed whose pair the pattern leaves out: the pattern grows to hold it.
       bool grow = false;
       for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
@@ -436,8 +447,6 @@ StepReport World::step() {
     }
     ctx.report.open_close_iterations = it;
     ctx.report.total_iterations += it;
-    const double min_dt = s.min_time_step > 0 ? s.min_time_step : s.max_time_step / 100;
-    const bool at_floor = dt <= min_dt * (1 + 1e-12) || attempt == s.max_step_cuts;
     if (!converged && !at_floor) {
       ctx.report.cuts.push_back(StepCut::OpenCloseLimit);
       dt = std::max(min_dt, dt * s.step_cut_factor);

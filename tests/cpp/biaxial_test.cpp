@@ -188,3 +188,34 @@ TEST(RandomSpecimen, CompactionReachesTargetPorosityThenConsolidates) {
   EXPECT_NEAR(s.sigma3, 200e3, 2e3);
   for (const Contact& ct : t.world().contacts()) EXPECT_LT(-ct.gap, t.world().penetration_limit());
 }
+
+// The first consolidation step of a freshly compacted random specimen sets friction and the
+// 200 kPa servo on at once, and a wave of state changes runs through it. At the smallest time
+// step the open-close loop goes on while it is still settling instead of stopping at
+// open_close_limit (World::step): before that, 2 of these 8 specimens failed that step with a
+// SolverError (seeds 1 and 3; open-close not settled in 8 iterations at dt = 1e-5 s).
+TEST(RandomSpecimen, FirstConsolidationStepSettlesAtTheSmallestTimeStep) {
+  int extended = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    RandomSpecimenSpec r;
+    r.count = 40;
+    r.seed = seed;
+    r.d_min = 0.006;
+    r.d_max = 0.012;
+    BiaxialConfig c;
+    r.order = c.layout.order;
+    const CompactionResult res = compact_specimen(random_specimen(r), c, 0.24);
+    ASSERT_TRUE(res.reached_target);
+    c.specimen = res.specimen;
+    BiaxialTest t(c);
+    ASSERT_TRUE(t.world().settings().fail_on_unconverged);  // an unsettled step would throw
+    ASSERT_NO_THROW(t.consolidate());
+    const BiaxialSample& first = t.history().front();
+    EXPECT_TRUE(first.converged);
+    if (first.open_close_iterations > t.world().settings().open_close_limit) ++extended;
+    std::printf("[measured] seed %u: first step %d open-close iterations in the last of %d attempts; consolidated in %zu steps\n",
+                seed, first.open_close_iterations, first.attempts, t.history().size());
+  }
+  EXPECT_GT(extended, 0);  // the longer loop at the smallest step ran
+}

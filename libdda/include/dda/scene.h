@@ -115,6 +115,9 @@ struct Settings {
   // goes on while an iteration changes at most max(8, contacts / 500) contacts, up to
   // open_close_wave_limit iterations in all (0: max(open_close_limit, ceil(sqrt(blocks))), the
   // width of a packing in blocks). Such an iteration is a cheap low-rank update of the factor.
+  // On the last attempt (dt at its floor, or max_step_cuts reached) the loop goes on past both
+  // limits, up to 4 x open_close_wave_limit iterations: there is no smaller step to cut to,
+  // and it ends, since a contact is held after its second flip (open_close.cpp).
   int open_close_limit = 8;
   int open_close_wave_limit = 0;
   double step_cut_factor = 0.3;  // dt multiplier on a cut
