@@ -230,7 +230,8 @@ void init_scene(py::module_& m) {
       .def_readwrite("open_close_wave_limit", &Settings::open_close_wave_limit,
                      "past open_close_limit the loop goes on while an iteration changes at most "
                      "max(8, contacts / 500) contacts, up to this many iterations; 0 (default) means "
-                     "max(open_close_limit, ceil(sqrt(blocks))), World.open_close_wave_limit tells the value in use")
+                     "max(open_close_limit, ceil(sqrt(blocks))), World.open_close_wave_limit tells the value in use. "
+                     "On a step's last attempt (dt at its floor) the loop runs on to 4 x this limit")
       .def_readwrite("step_cut_factor", &Settings::step_cut_factor, "dt multiplier on a cut (-), in (0, 1). Default 0.3")
       .def_readwrite("max_step_cuts", &Settings::max_step_cuts, "attempts per step. Default 12")
       .def_readwrite("min_time_step", &Settings::min_time_step,
