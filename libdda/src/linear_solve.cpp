@@ -229,12 +229,15 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   const bool same = sys.analysed && outer == sys.last_outer && inner == sys.last_inner;
   if (!same) {
     // The CHOLMOD factor survives a pattern that only grew (see the header).
+    // (A second growth before the factor took the first is analysed afresh, as any other change.)
     std::vector<int> grown;
     if (sys.analysed && sys.active == LinearSolverKind::CholmodSupernodal && sys.cholmod &&
-        sys.grown_positions.empty() && grown_positions(sys.last_outer, sys.last_inner, outer, inner, grown))
+        sys.grown_positions.empty() && grown_positions(sys.last_outer, sys.last_inner, outer, inner, grown)) {
       sys.grown_positions = std::move(grown);
-    else
+    } else {
       sys.analysed = false;
+      sys.grown_positions.clear();  // positions into a pattern that is gone
+    }
     sys.K = SolverState::SparseMatrix(next, next);
     sys.K.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
     std::copy(outer.begin(), outer.end(), sys.K.outerIndexPtr());
@@ -266,12 +269,13 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
 
 void keep_last_pattern(StepContext& ctx, const SolverState& sys) {
   if (!sys.analysed || sys.active != LinearSolverKind::CholmodSupernodal) return;
-  auto in_last = [&](const ContactKinematics& k) {
-    return sys.pair_slot.count(pair_key(std::min(k.a, k.b), std::max(k.a, k.b))) > 0;
-  };
-  for (size_t c = 0; c < ctx.kin.size(); ++c)
-    if (ctx.in_pattern[c] && !in_last(ctx.kin[c])) return;
-  for (size_t c = 0; c < ctx.kin.size(); ++c) ctx.in_pattern[c] = ctx.in_pattern[c] || in_last(ctx.kin[c]);
+  std::vector<char> in_last(ctx.kin.size());
+  for (size_t c = 0; c < ctx.kin.size(); ++c) {
+    const ContactKinematics& k = ctx.kin[c];
+    in_last[c] = sys.pair_slot.count(pair_key(std::min(k.a, k.b), std::max(k.a, k.b))) > 0;
+    if (ctx.in_pattern[c] && !in_last[c]) return;
+  }
+  for (size_t c = 0; c < ctx.kin.size(); ++c) ctx.in_pattern[c] = ctx.in_pattern[c] || in_last[c];
 }
 
 namespace {
@@ -765,8 +769,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     if (f.valid) {
       std::vector<double> moved(static_cast<size_t>(sys.K.nonZeros()), 0.0);
       for (size_t q = 0; q < sys.grown_positions.size(); ++q) moved[sys.grown_positions[q]] = f.factored[q];
-      f.factored = std::move(moved);
-      f.predicted.assign(f.factored.size(), 0.0);
+      f.factored = std::move(moved);  // (try_update sizes its zeroed scratch to K)
     }
     f.symbolic_covers_k = false;
     sys.grown_positions.clear();

@@ -364,7 +364,8 @@ StepReport World::step() {
   t0 = Clock::now();
   // The pattern of closed pairs (linear_solve.h): closed contacts, and open ones that their
   // blocks' last moves (largest vertex move of each) would close if made again towards each
-  // other; each contact that closes outside the pattern costs a new analysis and factorisation.
+  // other. A contact that closes outside it grows the pattern within the step (the factor is
+  // kept and updated); the next step keeps the last pattern when it still holds every pair.
   ctx.in_pattern.clear();
   if (pattern_of_flagged_pairs(*this, *solver_)) {
     const std::vector<double> moves = largest_vertex_moves(blocks_, blocks_.last_displacement);
