@@ -265,6 +265,7 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     }
   }
   sys.F.setZero(next);
+  sys.assembled_states.clear();  // new slots: the contact terms are placed afresh
 }
 
 void keep_last_pattern(StepContext& ctx, const SolverState& sys) {
@@ -282,7 +283,9 @@ namespace {
 // add_coupling's body for any 6 x 6 coupling given entry by entry: kij(a, c) is the entry of
 // row a (unknown a of block i) and column c (unknown c of block j).
 template <class Entries>
-void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Entries& kij) {
+void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Entries& kij,
+                          CouplingPart part = CouplingPart::Both) {
+  const bool to_k = part != CouplingPart::RhsOnly, to_f = part != CouplingPart::MatrixOnly;
   // The slot stores (lo, hi) block order; kij is given with rows of i and columns of j.
   const bool swapped = i > j;
   const std::array<int, 6>& di = sys.dof_index[i];
@@ -296,11 +299,10 @@ void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, in
       const int gi = di[a], gj = dj[c];
       if (gi >= 0 && gj >= 0) {
         const int pos = swapped ? entry[c * 6 + a] : entry[a * 6 + c];
-        if (pos >= 0) values[pos] += v;
-      } else if (gi >= 0) {
-        sys.F[gi] -= v * ctx.prescribed_d[j][c];
-      } else if (gj >= 0 && i != j) {
-        sys.F[gj] -= v * ctx.prescribed_d[i][a];
+        if (pos >= 0 && to_k) values[pos] += v;
+      } else if (to_f) {
+        if (gi >= 0) sys.F[gi] -= v * ctx.prescribed_d[j][c];
+        else if (gj >= 0 && i != j) sys.F[gj] -= v * ctx.prescribed_d[i][a];
       }
     }
   }
@@ -312,9 +314,9 @@ void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int
 }
 
 void add_outer_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, double k, const Vec6& ri,
-                        const Vec6& rj) {
+                        const Vec6& rj, CouplingPart part) {
   // (k ri[a]) rj[c]: the entries of the matrix k * ri * rj.transpose() to the last bit.
-  add_coupling_entries(sys, ctx, slot, i, j, [&](int a, int c) { return (k * ri[a]) * rj[c]; });
+  add_coupling_entries(sys, ctx, slot, i, j, [&](int a, int c) { return (k * ri[a]) * rj[c]; }, part);
 }
 
 void add_load(SolverState& sys, int i, const Vec6& f) {
@@ -331,6 +333,7 @@ void load_block_terms(const World& world, const StepContext& ctx, SolverState& s
   }
   sys.base_values.assign(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros());
   sys.base_rhs = sys.F;
+  sys.assembled_states.clear();  // the contact terms go on new block terms
 }
 
 namespace {
@@ -669,18 +672,23 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     scale = std::max(scale, std::abs(sp.stiffness) * std::max(sp.ra->squaredNorm(), sp.rb->squaredNorm()));
   }
   // One pass compares and records K as the factor's matrix; any failure below ends in a full
-  // factorisation, which records K again.
+  // factorisation, which records K again. When the assembly rewrote only some entries, the
+  // others hold what the factor's K had (the springs predicted fall in the rewritten slots).
   const double* v = sys.K.valuePtr();
   double* old = f.factored.data();
   bool match = true;
-  for (Eigen::Index p = 0; p < sys.K.nonZeros() && match; ++p) {
+  auto compare = [&](Eigen::Index p) {
     const double actual = v[p] - old[p], predicted = f.predicted[p];
     if (actual != predicted) {
       const double tol = 1e-10 * (std::abs(v[p]) + std::abs(old[p]) + std::abs(predicted)) + 1e-12 * scale;
       match = std::abs(actual - predicted) <= tol;
     }
     old[p] = v[p];
-  }
+  };
+  if (sys.rewrote_all)
+    for (Eigen::Index p = 0; p < sys.K.nonZeros() && match; ++p) compare(p);
+  else
+    for (size_t q = 0; q < sys.rewritten.size() && match; ++q) compare(sys.rewritten[q]);
   for (int p : touched) f.predicted[p] = 0;
   if (!match) {
     f.why_full = "K changed otherwise";

@@ -257,6 +257,56 @@ TEST_P(LowRankUpdates, MatchFreshFactorisations) {
   EXPECT_EQ(updated.analyses, 1);
 }
 
+// Within an attempt assemble_contact rewrites only the slots of contacts that changed state and
+// sums F afresh: K and F must equal a fresh assembly's bit for bit (the same sums in the same
+// order), a prescribed plate move included, so that the engine's results do not depend on it.
+TEST(LinearSolve, IncrementalContactAssemblyEqualsAFreshOneBitForBit) {
+  for (LinearSolverKind kind : kinds()) {
+    StepContext ctx;
+    BiaxialTest test = consolidating_specimen(ctx);
+    World& world = test.world();
+    SolverState sys(kind);
+    build_system_pattern(world, ctx, sys);
+    assemble_block(world, ctx);
+    ctx.prescribed_d[test.top_plate()][kU0] = 1e-7;  // a known move, so couplings reach F
+    load_block_terms(world, ctx, sys);
+    assemble_contact(world, ctx, sys);
+    EXPECT_TRUE(sys.rewrote_all);
+    std::vector<Contact>& contacts = world.mutable_contacts();
+    for (int round = 0; round < 4; ++round) {
+      for (size_t c = round % 7; c < contacts.size(); c += 7) {
+        Contact& con = contacts[c];
+        if (ctx.kin[c].pair_slot < 0) continue;  // outside the pattern: must stay open
+        con.state = con.state == ContactState::Open ? ContactState::Locked
+                    : con.state == ContactState::Locked ? ContactState::Sliding
+                                                        : ContactState::Open;
+        con.slip_sign = con.state == ContactState::Sliding ? (round % 2 ? -1 : 1) : 0;
+        ctx.kin[c].normal_force_prev *= 1.5;  // friction follows the last iterate
+      }
+      assemble_contact(world, ctx, sys);
+      EXPECT_FALSE(sys.rewrote_all);
+      const size_t rewritten = sys.rewritten.size();
+      EXPECT_GT(rewritten, 0u);
+      EXPECT_LT(rewritten, static_cast<size_t>(sys.K.nonZeros()));
+      const std::vector<double> k(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros());
+      const Eigen::VectorXd f = sys.F;
+      sys.assembled_states.clear();  // forces a fresh assembly
+      assemble_contact(world, ctx, sys);
+      EXPECT_TRUE(sys.rewrote_all);
+      size_t differ = 0;
+      for (size_t p = 0; p < k.size(); ++p) differ += k[p] != sys.K.valuePtr()[p];
+      EXPECT_EQ(differ, 0u) << to_string(kind) << ", round " << round;
+      ASSERT_EQ(f.size(), sys.F.size());
+      size_t fdiffer = 0;
+      for (Eigen::Index q = 0; q < f.size(); ++q) fdiffer += f[q] != sys.F[q];
+      EXPECT_EQ(fdiffer, 0u) << to_string(kind) << ", round " << round;
+      if (round == 0)
+        std::printf("[measured] incremental assembly (%s): %zu of %ld entries of K rewritten after %zu state changes\n",
+                    to_string(kind), rewritten, static_cast<long>(sys.K.nonZeros()), contacts.size() / 7);
+    }
+  }
+}
+
 // The pattern of closed pairs grown within a step (World::step does this when a contact closes
 // outside it): the CHOLMOD factor is kept and the springs of the pairs that came in are applied as
 // updates in the old ordering, without a new analysis; the first full factorisation after that

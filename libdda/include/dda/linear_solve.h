@@ -98,6 +98,15 @@ struct SolverState {
   bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
   long analyses = 0, factorizations = 0, updates = 0;
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
+  // Contact assembly's memory (assemble_contact.cpp): each contact's state when K last got its
+  // contact terms (empty: K must be assembled afresh; load_block_terms and build_system_pattern
+  // empty it), and the contacts of each block and of each pair slot (CSR, increasing index).
+  std::vector<ContactState> assembled_states;
+  std::vector<int> block_contact_begin, block_contacts, slot_contact_begin, slot_contacts;
+  // Positions of K that the last assembly rewrote, when it rewrote only some (after a few
+  // contacts changed state); every other entry holds what the assembly before gave it.
+  bool rewrote_all = true;
+  std::vector<int> rewritten;
 };
 
 // Builds the unknown numbering and the sparsity pattern from the free unknowns of every block
@@ -125,10 +134,14 @@ bool pattern_of_flagged_pairs(const World& world, const SolverState& sys);
 // `kij` is the 6 x 6 block over all unknowns; terms on prescribed unknowns are moved to F
 // using the known values ctx.prescribed_d. `slot` is the pair's slot.
 void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Mat6& kij);
+// Which half of a coupling to add: both, its entries of K only, or only what it moves to F.
+// Adding the K half and the F half in two passes gives every value the same sums, in the same
+// order, as one pass of Both.
+enum class CouplingPart { Both, MatrixOnly, RhsOnly };
 // add_coupling of the rank-one coupling k * ri * rj^T (a spring of stiffness k, N/m, between
 // the scalar measures ri . D_i and rj . D_j), without forming the 6 x 6 matrix; the same sums.
 void add_outer_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, double k, const Vec6& ri,
-                        const Vec6& rj);
+                        const Vec6& rj, CouplingPart part = CouplingPart::Both);
 // Adds a load vector over the six unknowns of block i to F.
 void add_load(SolverState& sys, int i, const Vec6& f);
 
