@@ -203,29 +203,42 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     if (inserted) slots.emplace_back(lo, hi);
     k.pair_slot = it->second;
   }
-  // Column structure of the lower triangle.
-  std::vector<std::vector<int>> rows(next);
-  auto touch = [&](int i, int j) {
-    for (int a = 0; a < 6; ++a) {
-      const int gi = sys.dof_index[i][a];
-      if (gi < 0) continue;
-      for (int c = 0; c < 6; ++c) {
-        const int gj = sys.dof_index[j][c];
-        if (gj < 0) continue;
-        if (gi >= gj) rows[gj].push_back(gi);
-        else rows[gi].push_back(gj);
-      }
-    }
-  };
-  for (auto [i, j] : slots) touch(i, j);
-  std::vector<int> outer(next + 1, 0), inner;
-  for (int c = 0; c < next; ++c) {
-    std::sort(rows[c].begin(), rows[c].end());
-    rows[c].erase(std::unique(rows[c].begin(), rows[c].end()), rows[c].end());
-    outer[c + 1] = outer[c] + static_cast<int>(rows[c].size());
+  // Column structure of the lower triangle, block by block: unknowns are numbered block after
+  // block, so the rows of a column of block j are j's own unknowns from the diagonal down, then
+  // the unknowns of each higher block paired with j, in block order (sorted as they come).
+  std::vector<int> higher_begin(n + 1, 0), higher;
+  for (size_t s = n; s < slots.size(); ++s) ++higher_begin[slots[s].first + 1];
+  for (int i = 0; i < n; ++i) higher_begin[i + 1] += higher_begin[i];
+  higher.resize(higher_begin[n]);
+  {
+    std::vector<int> at(higher_begin.begin(), higher_begin.end() - 1);
+    for (size_t s = n; s < slots.size(); ++s) higher[at[slots[s].first]++] = slots[s].second;
   }
+  std::vector<int> outer(next + 1, 0), inner;
+  for (int j = 0; j < n; ++j) {
+    std::sort(higher.begin() + higher_begin[j], higher.begin() + higher_begin[j + 1]);
+    int below = 0;  // free unknowns of the higher paired blocks
+    for (int q = higher_begin[j]; q < higher_begin[j + 1]; ++q) below += __builtin_popcount(b.free_dofs[higher[q]]);
+    int own = 0;
+    for (int c = 5; c >= 0; --c) {
+      const int gj = sys.dof_index[j][c];
+      if (gj < 0) continue;
+      ++own;  // j's unknowns from gj on
+      outer[gj + 1] = own + below;
+    }
+  }
+  for (int c = 0; c < next; ++c) outer[c + 1] += outer[c];
   inner.reserve(outer[next]);
-  for (int c = 0; c < next; ++c) inner.insert(inner.end(), rows[c].begin(), rows[c].end());
+  for (int j = 0; j < n; ++j)
+    for (int c = 0; c < 6; ++c) {
+      const int gj = sys.dof_index[j][c];
+      if (gj < 0) continue;
+      for (int a = c; a < 6; ++a)
+        if (sys.dof_index[j][a] >= 0) inner.push_back(sys.dof_index[j][a]);
+      for (int q = higher_begin[j]; q < higher_begin[j + 1]; ++q)
+        for (int a = 0; a < 6; ++a)
+          if (sys.dof_index[higher[q]][a] >= 0) inner.push_back(sys.dof_index[higher[q]][a]);
+    }
   const bool same = sys.analysed && outer == sys.last_outer && inner == sys.last_inner;
   if (!same) {
     // The CHOLMOD factor survives a pattern that only grew (see the header).
@@ -246,21 +259,28 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     sys.last_inner = std::move(inner);
   }
   ctx.report.pattern_reused = same;
-  // Entry lookups per slot.
-  auto position = [&](int row, int col) {
-    const int* begin = sys.K.innerIndexPtr() + sys.K.outerIndexPtr()[col];
-    const int* end = sys.K.innerIndexPtr() + sys.K.outerIndexPtr()[col + 1];
-    return static_cast<int>(std::lower_bound(begin, end, row) - sys.K.innerIndexPtr());
-  };
-  sys.slot_entries.assign(slots.size(), {});
+  // Entry lookups per slot (entry a * 6 + c: row unknown a of block i, column unknown c of
+  // block j, lower triangle only). A slot (i, j), i <= j, fills columns of block i, where the
+  // rows of block j are consecutive (above): one search per column finds them all.
+  const int* rows_of = sys.K.innerIndexPtr();
+  const int* column_start = sys.K.outerIndexPtr();
+  sys.slot_entries.resize(slots.size());
   for (size_t s = 0; s < slots.size(); ++s) {
-    auto [i, j] = slots[s];
-    for (int a = 0; a < 6; ++a) {
-      for (int c = 0; c < 6; ++c) {
-        const int gi = sys.dof_index[i][a], gj = sys.dof_index[j][c];
-        int pos = -1;
-        if (gi >= 0 && gj >= 0 && (i != j || gi >= gj)) pos = position(std::max(gi, gj), std::min(gi, gj));
-        sys.slot_entries[s][a * 6 + c] = pos;
+    const auto [i, j] = slots[s];
+    std::array<int, 36>& entry = sys.slot_entries[s];
+    entry.fill(-1);
+    int first_of_j = -1;
+    for (int r = 0; r < 6 && first_of_j < 0; ++r) first_of_j = sys.dof_index[j][r];
+    for (int col = 0; col < 6; ++col) {
+      const int g = sys.dof_index[i][col];
+      if (g < 0) continue;
+      int p = i == j ? column_start[g]  // j's own rows, from the diagonal down
+                     : static_cast<int>(std::lower_bound(rows_of + column_start[g], rows_of + column_start[g + 1],
+                                                         first_of_j) - rows_of);
+      for (int r = i == j ? col : 0; r < 6; ++r) {
+        if (sys.dof_index[j][r] < 0) continue;
+        if (i == j) entry[r * 6 + col] = p++;
+        else entry[col * 6 + r] = p++;
       }
     }
   }
