@@ -83,6 +83,9 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
   if (!(c.strain_per_step > 0 && c.strain_per_step < 0.01))
     throw InputError("strain_per_step must be in (0, 0.01), got " + std::to_string(c.strain_per_step));
   if (!(c.plate_thickness > 0)) throw InputError("plate_thickness must be positive");
+  if (!(c.consolidation_velocity_ratio >= 0 && c.consolidation_velocity_ratio <= 1))
+    throw InputError("consolidation_velocity_ratio must be in [0, 1] (0 = consolidate in settings.mode), got " +
+                     std::to_string(c.consolidation_velocity_ratio));
   for (size_t k = 0; k < c.protocol.size(); ++k)
     if (c.protocol[k].kind == ProtocolSegment::Kind::Unload && !(c.protocol[k].target > -c.sigma3))
       throw InputError("protocol segment " + std::to_string(k) + ": unloading to q = " +
@@ -218,6 +221,8 @@ int BiaxialTest::consolidate(const Observer& observe) {
   const double target = config_.consolidation_stress;
   // The top plate is load-controlled during consolidation.
   world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
+  const double ratio = config_.consolidation_velocity_ratio;
+  if (ratio > 0) world_.set_analysis_mode(AnalysisMode::Dynamic, ratio);
   int& calm = calm_;
   for (int k = static_cast<int>(history_.size()); k < config_.consolidation_max_steps; ++k) {
     set_servo_loads(target);
@@ -230,6 +235,8 @@ int BiaxialTest::consolidate(const Observer& observe) {
     const bool dense_enough = config_.consolidation_stop_porosity > 0 && s.porosity <= config_.consolidation_stop_porosity;
     if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
+      // From rest in the protocol's own mode (the velocities go with the dynamic mode).
+      if (ratio > 0) world_.set_analysis_mode(config_.settings.mode, config_.settings.velocity_ratio);
       h0_ = height();
       w0_ = width();
       return k + 1;
@@ -380,6 +387,7 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   config.particle_friction_deg = compaction_friction_deg;
   config.plate_friction_deg = compaction_friction_deg;
   config.consolidation_stop_porosity = target_porosity;
+  config.consolidation_velocity_ratio = 0;  // this preparation's recipe: static, larger dt (below)
   config.protocol = {{ProtocolSegment::Kind::Load, 0.5}};
   // A larger pseudo time step weakens the static regulariser 2M/dt^2, so the plates close
   // the loose packing in hundreds of steps instead of thousands.
@@ -414,12 +422,14 @@ BiaxialTest::BiaxialTest(const BiaxialConfig& config, World&& world)
 void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) const {
   dda::save_checkpoint(world_, out);
   BinaryWriter w(out);
-  w.text("libdda-biaxial 1");
+  w.text("libdda-biaxial 2");
   const BiaxialConfig& c = config_;
   for (double v : {c.sigma3, c.consolidation_stress, c.consolidation_tolerance, c.equilibrium_displacement,
                    c.consolidation_stop_porosity, c.strain_per_step, c.particle.youngs_modulus, c.particle.poisson_ratio,
-                   h0_, w0_, particle_area_, last_ratio_})
+                   h0_, w0_, particle_area_, last_ratio_, c.consolidation_velocity_ratio, c.settings.velocity_ratio})
     w.f64(v);
+  // The protocol's mode: the world's may be the dynamic one of a consolidation under way.
+  w.u64(static_cast<std::uint64_t>(c.settings.mode));
   for (long v : {static_cast<long>(particles_), static_cast<long>(c.equilibrium_steps), static_cast<long>(c.consolidation_max_steps),
                  static_cast<long>(consolidated_), static_cast<long>(segment_), segment_steps_, static_cast<long>(calm_)})
     w.u64(static_cast<std::uint64_t>(v));
@@ -437,12 +447,24 @@ void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) c
 BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   World world = dda::load_checkpoint(in);
   BinaryReader r(in);
-  if (r.text() != "libdda-biaxial 1") r.fail("no biaxial section (a plain World checkpoint?)");
+  // Version 1 (before consolidation_velocity_ratio) reads with that ratio 0.
+  const std::string version = r.text();
+  if (version != "libdda-biaxial 1" && version != "libdda-biaxial 2")
+    r.fail("no biaxial section of a known version (a plain World checkpoint?)");
   BiaxialConfig c;
   double* doubles[] = {&c.sigma3, &c.consolidation_stress, &c.consolidation_tolerance, &c.equilibrium_displacement,
                        &c.consolidation_stop_porosity, &c.strain_per_step, &c.particle.youngs_modulus, &c.particle.poisson_ratio};
   for (double* d : doubles) *d = r.f64();
   const double h0 = r.f64(), w0 = r.f64(), area = r.f64(), ratio = r.f64();
+  double protocol_velocity_ratio = 1;
+  std::uint64_t protocol_mode = 0;
+  const bool v2 = version == "libdda-biaxial 2";
+  if (v2) {
+    c.consolidation_velocity_ratio = r.f64();
+    protocol_velocity_ratio = r.f64();
+    protocol_mode = r.u64();
+    if (protocol_mode > static_cast<std::uint64_t>(AnalysisMode::PureStatic)) r.fail("unknown analysis mode");
+  }
   const long particles = static_cast<long>(r.u64());
   c.equilibrium_steps = static_cast<int>(r.u64());
   c.consolidation_max_steps = static_cast<int>(r.u64());
@@ -458,6 +480,10 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
     c.protocol.push_back({load ? ProtocolSegment::Kind::Load : ProtocolSegment::Kind::Unload, r.f64()});
   }
   c.settings = world.settings();
+  if (v2) {
+    c.settings.mode = static_cast<AnalysisMode>(protocol_mode);
+    c.settings.velocity_ratio = protocol_velocity_ratio;
+  }
   BiaxialTest t(c, std::move(world));
   if (particles < 0 || particles + 4 != t.world_.blocks().count()) r.fail("particle count does not fit the world");
   t.particles_ = static_cast<int>(particles);

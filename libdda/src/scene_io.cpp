@@ -92,7 +92,8 @@ const DoubleField kDoubles[] = {
     {"angle_tolerance_deg", &Settings::angle_tolerance_deg}, {"open_to_close_tolerance", &Settings::open_to_close_tolerance},
     {"close_to_open_tolerance", &Settings::close_to_open_tolerance}, {"penetration_limit", &Settings::penetration_limit},
     {"min_penalty_factor", &Settings::min_penalty_factor}, {"max_penalty_growth", &Settings::max_penalty_growth},
-    {"step_cut_factor", &Settings::step_cut_factor}, {"min_time_step", &Settings::min_time_step}};
+    {"step_cut_factor", &Settings::step_cut_factor}, {"min_time_step", &Settings::min_time_step},
+    {"velocity_ratio", &Settings::velocity_ratio}};
 const IntField kInts[] = {{"open_close_limit", &Settings::open_close_limit},
                           {"open_close_wave_limit", &Settings::open_close_wave_limit},
                           {"max_step_cuts", &Settings::max_step_cuts}};

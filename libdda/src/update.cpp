@@ -75,7 +75,7 @@ double update(World& world, StepContext& ctx) {
       }
       b.stress[i] = sig;
     }
-    if (s.mode == AnalysisMode::Dynamic) b.velocity[i] = 2 * d / dt - b.velocity[i];
+    if (s.mode == AnalysisMode::Dynamic) b.velocity[i] = s.velocity_ratio * (2 * d / dt - b.velocity[i]);
     else b.velocity[i].setZero();
   }
   // Contact memory and resultant contact forces.

@@ -58,6 +58,8 @@ void validate_settings(const Settings& s) {
   check_positive(s.fixed_point_penalty_factor, "settings.fixed_point_penalty_factor");
   check_positive(s.step_cut_factor, "settings.step_cut_factor");
   if (s.step_cut_factor >= 1) refuse("settings.step_cut_factor must be below 1");
+  if (!(s.velocity_ratio >= 0 && s.velocity_ratio <= 1))
+    refuse("settings.velocity_ratio must be in [0, 1] (the fraction of velocity carried; 1 = undamped)");
   if (s.search_distance < 0 || !std::isfinite(s.search_distance))
     refuse("settings.search_distance must be >= 0 (0 = Shi's default 2.5 g2 w0)");
   if (s.penetration_limit < 0 || !std::isfinite(s.penetration_limit))
@@ -331,6 +333,16 @@ void World::set_prescribed(int block, std::uint8_t mask, const Vec6& rate) {
 void World::set_time_step(double dt) {
   check_positive(dt, "time step");
   dt_ = std::min(dt, scene_.settings.max_time_step);
+}
+
+void World::set_analysis_mode(AnalysisMode mode, double velocity_ratio) {
+  Settings s = scene_.settings;
+  s.mode = mode;
+  s.velocity_ratio = velocity_ratio;
+  validate_settings(s);
+  if (mode != AnalysisMode::Dynamic)
+    for (Vec6& v : blocks_.velocity) v.setZero();
+  scene_.settings = s;
 }
 
 void World::set_penalty(double pn) {

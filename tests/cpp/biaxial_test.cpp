@@ -82,6 +82,35 @@ TEST(Biaxial, ConsolidationReachesTargetWithinOnePercent) {
   EXPECT_GT(s.porosity, 0.14);  // cannot be denser than the triangular lattice of 11-gons
 }
 
+// A damped dynamic consolidation (consolidation_velocity_ratio): the steps run in dynamic mode,
+// the criterion is the same, and the protocol starts from rest in static mode.
+TEST(Biaxial, DampedDynamicConsolidationEndsAtRestInStaticMode) {
+  BiaxialConfig c = short_config();
+  c.consolidation_velocity_ratio = 0.9;
+  BiaxialTest t(c);
+  int dynamic_steps = 0;
+  bool moving = false;
+  const int steps = t.consolidate([&](const BiaxialSample&) {
+    dynamic_steps += t.world().settings().mode == AnalysisMode::Dynamic;
+    for (const Vec6& v : t.world().blocks().velocity) moving = moving || v.squaredNorm() > 0;
+  });
+  const BiaxialSample& s = t.history().back();
+  BiaxialTest plain(short_config());
+  const int static_steps = plain.consolidate();
+  std::printf("[measured] damped dynamic consolidation (ratio 0.9): %d steps (static: %d), sigma1 %.1f Pa, sigma3 %.1f Pa, "
+              "porosity %.4f (static %.4f)\n", steps, static_steps, s.sigma1, s.sigma3, s.porosity,
+              plain.history().back().porosity);
+  EXPECT_EQ(dynamic_steps, steps);
+  EXPECT_TRUE(moving);  // velocities were carried
+  EXPECT_NEAR(s.sigma1, 200e3, 2e3);
+  EXPECT_NEAR(s.sigma3, 200e3, 2e3);
+  EXPECT_TRUE(t.consolidated());
+  EXPECT_EQ(t.world().settings().mode, AnalysisMode::Static);
+  for (const Vec6& v : t.world().blocks().velocity) EXPECT_EQ(v, Vec6::Zero());
+  c.consolidation_velocity_ratio = 1.5;
+  EXPECT_THROW(BiaxialTest{c}, InputError);
+}
+
 TEST(Biaxial, LoadingRaisesQThenUnloadReloadReturnsToTheCurve) {
   BiaxialTest t(short_config());
   t.consolidate();

@@ -60,6 +60,39 @@ TEST(Checkpoint, BiaxialResumesMidSegmentBitIdentically) {
   EXPECT_EQ(resumed.history().back().eps1, straight.history().back().eps1);
 }
 
+// A checkpoint in the middle of a damped dynamic consolidation: the world is in dynamic mode
+// then, and the resumed test must still return to the protocol's static mode at its end.
+TEST(Checkpoint, BiaxialResumesMidDynamicConsolidationBitIdentically) {
+  BiaxialConfig c;
+  c.consolidation_velocity_ratio = 0.9;
+  c.protocol = {{ProtocolSegment::Kind::Load, 0.001}};
+  BiaxialTest straight(c);
+  const int steps = straight.consolidate();
+  straight.run_protocol();
+
+  BiaxialTest first(c);
+  std::stringstream blob;
+  struct Stop {};
+  try {
+    first.consolidate([&](const BiaxialSample& s) {
+      if (s.step == 20) {
+        first.save_checkpoint(blob);
+        throw Stop{};
+      }
+    });
+  } catch (const Stop&) {
+  }
+  ASSERT_EQ(first.world().settings().mode, AnalysisMode::Dynamic);
+  BiaxialTest resumed = BiaxialTest::load_checkpoint(blob);
+  EXPECT_EQ(resumed.config().consolidation_velocity_ratio, 0.9);
+  EXPECT_EQ(resumed.config().settings.mode, AnalysisMode::Static);
+  EXPECT_EQ(resumed.world().settings().mode, AnalysisMode::Dynamic);
+  EXPECT_EQ(resumed.consolidate(), steps);
+  EXPECT_EQ(resumed.world().settings().mode, AnalysisMode::Static);
+  resumed.run_protocol();
+  EXPECT_EQ(resumed.world().state_hash(), straight.world().state_hash());
+}
+
 TEST(Checkpoint, RefusesForeignOrTruncatedData) {
   std::stringstream junk("not a checkpoint at all");
   EXPECT_THROW(load_checkpoint(junk), InputError);

@@ -85,6 +85,11 @@ TEST(InputValidation, MaterialsJointsAndSettings) {
   s = scenes::stack(2);
   s.settings.time_step = -1;
   expect_mentions(refusal(s), {"settings.time_step"});
+  for (double beta : {-0.1, 1.5, kNaN}) {
+    s = scenes::stack(2);
+    s.settings.velocity_ratio = beta;
+    expect_mentions(refusal(s), {"settings.velocity_ratio", "[0, 1]"});
+  }
   s = scenes::stack(2);
   s.blocks[1].material = 7;
   expect_mentions(refusal(s), {"block 1", "material 7"});
@@ -98,7 +103,8 @@ TEST(InputValidation, MaterialsJointsAndSettings) {
 }
 
 TEST(SceneFile, RoundTripIsExact) {
-  const Scene a = scenes::compressed_block(1.2345678901234567e5);
+  Scene a = scenes::compressed_block(1.2345678901234567e5);
+  a.settings.velocity_ratio = 0.123456789;
   const Scene b = scene_from_json(scene_to_json(a));
   World wa(a), wb(b);
   EXPECT_EQ(wa.state_hash(), wb.state_hash());
@@ -108,6 +114,7 @@ TEST(SceneFile, RoundTripIsExact) {
   EXPECT_EQ(b.point_loads[0].force.y(), a.point_loads[0].force.y());
   EXPECT_EQ(b.blocks[2].prescribed_dofs, a.blocks[2].prescribed_dofs);
   EXPECT_EQ(b.settings.mode, a.settings.mode);
+  EXPECT_EQ(b.settings.velocity_ratio, a.settings.velocity_ratio);
 }
 
 TEST(SceneFile, RefusalsGiveThePathValueAndExpectation) {

@@ -78,6 +78,43 @@ TEST(Verification, SpinningBlockKeepsArea) {
   EXPECT_NEAR(growth, predicted, 1e-6 * predicted);
 }
 
+// 4b. Velocity damping in dynamic mode (Settings::velocity_ratio = beta): a free block carries
+//     beta^n of its initial velocity after n steps and has moved v0 dt (1 - beta^n) / (1 - beta)
+//     (each step moves D = v dt exactly: no force, so (2M/dt^2) D = (2/dt) M v).
+TEST(Verification, DampedFreeFlightDecaysGeometrically) {
+  const double omega = 3.0, dt = 1e-3, beta = 0.9;
+  const int steps = 50;
+  Scene s = scenes::spinning_square(omega, dt, true);
+  s.blocks[0].initial_velocity[kU0] = 0.3;
+  s.blocks[0].initial_velocity[kV0] = -0.2;
+  s.settings.velocity_ratio = beta;
+  World w(s);
+  const Vec2 c0 = w.blocks().centroid[0];
+  w.run(steps);
+  const double decay = std::pow(beta, steps), travel = dt * (1 - decay) / (1 - beta);
+  const Vec6& v = w.blocks().velocity[0];
+  const Vec2 moved = w.blocks().centroid[0] - c0;
+  std::printf("[measured] damped flight: u %.15f (expected %.15f), rotation %.15f (expected %.15f)\n", moved.x(),
+              0.3 * travel, w.blocks().rotation[0], omega * travel);
+  EXPECT_NEAR(v[kU0], 0.3 * decay, 1e-14);
+  EXPECT_NEAR(v[kV0], -0.2 * decay, 1e-14);
+  EXPECT_NEAR(v[kR0], omega * decay, 1e-13);
+  EXPECT_NEAR(moved.x(), 0.3 * travel, 1e-14);
+  EXPECT_NEAR(moved.y(), -0.2 * travel, 1e-14);
+  EXPECT_NEAR(w.blocks().rotation[0], omega * travel, 1e-13);
+  // Leaving dynamic mode zeroes the velocities; a ratio outside [0, 1] is refused by name.
+  w.set_analysis_mode(AnalysisMode::Static);
+  EXPECT_EQ(w.blocks().velocity[0], Vec6::Zero());
+  EXPECT_EQ(w.settings().mode, AnalysisMode::Static);
+  try {
+    w.set_analysis_mode(AnalysisMode::Dynamic, 1.5);
+    ADD_FAILURE() << "a velocity ratio of 1.5 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("velocity_ratio"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(w.settings().mode, AnalysisMode::Static);  // the refused switch changed nothing
+}
+
 // 5. Ten blocks stacked on a fixed base under gravity: the base reaction equals the total
 //    weight within 0.1 %, and settlement stops over 1000 steps.
 TEST(Verification, StackBaseReactionAndNoCreep) {

@@ -243,6 +243,28 @@ def test_controls_point_load_prescribed_time_step():
     assert w.block_models == [dda.BlockModel.Rigid]
 
 
+def test_velocity_ratio_damps_dynamic_mode_and_set_analysis_mode():
+    # A free block in dynamic mode keeps beta^n of its velocity after n steps (no force acts).
+    scene = dda.scenes.spinning_square(0.0, 1e-3, True)
+    scene.blocks[0].initial_velocity = [0.5, 0, 0, 0, 0, 0]
+    scene.settings.velocity_ratio = 0.8
+    assert scene.settings.velocity_ratio == 0.8
+    w = dda.World(scene)
+    x0 = w.centroids[0, 0]
+    w.run(10)
+    assert w.velocities[0, 0] == pytest.approx(0.5 * 0.8**10, rel=1e-12)
+    assert w.centroids[0, 0] - x0 == pytest.approx(0.5 * 1e-3 * (1 - 0.8**10) / 0.2, rel=1e-12)
+    w.set_analysis_mode(dda.AnalysisMode.Static)
+    assert w.settings.mode == dda.AnalysisMode.Static
+    np.testing.assert_array_equal(w.velocities, 0)
+    with pytest.raises(ValueError, match="velocity_ratio"):
+        w.set_analysis_mode(dda.AnalysisMode.Dynamic, 1.5)
+    bad = dda.scenes.spinning_square(0.0, 1e-3, True)
+    bad.settings.velocity_ratio = -0.5
+    with pytest.raises(ValueError, match=r"settings.velocity_ratio.*\[0, 1\]"):
+        dda.World(bad)
+
+
 def test_world_properties(falling_world):
     w = falling_world
     assert w.w0 == pytest.approx(1.0)  # half the largest extent (2 m base)

@@ -260,6 +260,20 @@ def test_observer_errors_propagate_and_stop():
         test.consolidate(42)
 
 
+def test_damped_dynamic_consolidation_then_static_protocol():
+    c = short_config(consolidation_velocity_ratio=0.9)
+    assert c.consolidation_velocity_ratio == 0.9
+    test = dda.BiaxialTest(c)
+    modes = []
+    steps = test.consolidate(lambda s: modes.append(test.world.settings.mode))
+    assert modes == [dda.AnalysisMode.Dynamic] * steps
+    assert test.consolidated and test.world.settings.mode == dda.AnalysisMode.Static
+    np.testing.assert_array_equal(test.world.velocities, 0)
+    assert test.sigma1 == pytest.approx(200e3, rel=0.01)
+    with pytest.raises(ValueError, match="consolidation_velocity_ratio"):
+        dda.BiaxialTest(short_config(consolidation_velocity_ratio=2.0))
+
+
 def test_run_protocol_needs_consolidation():
     test = dda.BiaxialTest(short_config())
     with pytest.raises(ValueError, match="consolidate\\(\\) the specimen first"):

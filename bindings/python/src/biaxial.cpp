@@ -290,6 +290,10 @@ void init_biaxial(py::module_& m) {
           "must lie in [0, width] x [0, height] (m): the plates' inner faces go there")
       .def_readwrite("consolidation_stop_porosity", &BiaxialConfig::consolidation_stop_porosity,
                      "> 0: consolidation also ends once the box porosity is at or below this (-). Default 0")
+      .def_readwrite("consolidation_velocity_ratio", &BiaxialConfig::consolidation_velocity_ratio,
+                     "0 (the paper): consolidate in settings.mode. In (0, 1]: consolidate in dynamic mode\n"
+                     "carrying this fraction of the velocity between steps (damped), then run the protocol\n"
+                     "in settings.mode from rest (-). Default 0")
       .def_readwrite("strain_per_step", &BiaxialConfig::strain_per_step,
                      "axial strain increment per step of the top plate (-), in (0, 0.01). Default 2e-5")
       .def_property(

@@ -185,6 +185,9 @@ void init_scene(py::module_& m) {
   settings
       .def(py::init([](const py::kwargs& kw) { return from_kwargs(Settings{}, kw, "Settings"); }))
       .def_readwrite("mode", &Settings::mode, "AnalysisMode: Dynamic, Static (default) or PureStatic")
+      .def_readwrite("velocity_ratio", &Settings::velocity_ratio,
+                     "dynamic mode: fraction of the end-of-step velocity carried into the next step, in [0, 1]\n"
+                     "(Shi's dynamic parameter; 1 = undamped, the default; below 1 damps). Ignored in static modes")
       .def_readwrite("elastic", &Settings::elastic, "ElasticModel: PlaneStrain (default) or PlaneStress")
       .def_property(
           "gravity", [](const Settings& s) { return vec_copy(s.gravity); },

@@ -63,6 +63,12 @@ struct BiaxialConfig {
   // > 0: consolidation also ends as soon as the box porosity is at or below this value (used
   // by compact_specimen to prepare a specimen of a target porosity).
   double consolidation_stop_porosity = 0;
+  // 0 (the paper): consolidation runs in settings.mode (static). In (0, 1]: it runs in dynamic
+  // mode carrying this fraction of each grain's velocity into the next step (a damped
+  // dynamic consolidation, Settings::velocity_ratio), so that a large specimen compacts at the
+  // speed of its grains' motion rather than creeping against static mode's inertia term; the
+  // protocol then runs in settings.mode again, from rest.
+  double consolidation_velocity_ratio = 0;
   double strain_per_step = 2e-5;         // axial strain increment per step of the top plate (-)
   std::vector<ProtocolSegment> protocol = default_protocol();
   Settings settings = default_settings();

@@ -71,6 +71,10 @@ bool parse_linear_solver(const std::string& name, LinearSolverKind& out);
 
 struct Settings {
   AnalysisMode mode = AnalysisMode::Static;
+  // Dynamic mode: the fraction of a block's end-of-step velocity carried into the next step
+  // (Shi's dynamic parameter; 1 = undamped dynamics, below 1 a velocity damping that lets a
+  // quasi-static run move like a damped dynamic one). Static modes carry none, whatever this is.
+  double velocity_ratio = 1.0;
   ElasticModel elastic = ElasticModel::PlaneStrain;
   Vec2 gravity = Vec2::Zero();  // body acceleration (m/s^2), e.g. (0, -9.81)
 

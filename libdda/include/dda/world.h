@@ -142,6 +142,10 @@ class World {
   void set_prescribed(int block, std::uint8_t mask, const Vec6& rate);
   void set_time_step(double dt);
   void set_penalty(double pn);
+  // Switches the analysis mode between steps (a damped dynamic consolidation before a static
+  // test, say): `velocity_ratio` in [0, 1] is Settings::velocity_ratio (read in dynamic mode).
+  // Leaving dynamic mode zeroes every velocity, so that a later return starts from rest.
+  void set_analysis_mode(AnalysisMode mode, double velocity_ratio = 1.0);
   // Current positions of the load points and anchors (m).
   Vec2 point_load_position(int load) const { return load_points_[load]; }
   Vec2 anchor_position(int anchor) const { return anchor_points_[anchor]; }
