@@ -26,6 +26,8 @@
 //   build/examples/bench_scaling                      # default: 50, 500, 5500, 20000
 //   build/examples/bench_scaling --sizes 500,5500 --steps 10 --load --json out.json
 //   build/examples/bench_scaling --sizes 5500 --load --consolidate --cache runs/bench_cache
+//   build/examples/bench_scaling --sizes 5500 --load --consolidate --consolidation-velocity-ratio 0.9
+//       --cache runs/bench_cache      (the d = 2 mm specimen consolidated, damped dynamic)
 #include <sys/resource.h>
 #include <time.h>
 
@@ -175,8 +177,11 @@ BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, cons
   const std::string scene_text = scene_to_json(biaxial_scene(c, &particles));
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a: the same on every platform
   for (unsigned char ch : scene_text) h = (h ^ ch) * 1099511628211ull;
-  char name[128];
-  std::snprintf(name, sizeof name, "/prepared_%d_%s%d_%016llx.bin", particles, consolidate ? "consolidated_" : "",
+  // (The consolidation's velocity ratio is not in the scene file: it goes into the name.)
+  char how[48] = "";
+  if (consolidate && c.consolidation_velocity_ratio > 0) std::snprintf(how, sizeof how, "dynamic%g_", c.consolidation_velocity_ratio);
+  char name[192];
+  std::snprintf(name, sizeof name, "/prepared_%d_%s%s%d_%016llx.bin", particles, consolidate ? "consolidated_" : "", how,
                 warmup, static_cast<unsigned long long>(h));
   const std::string path = cache_dir.empty() ? "" : cache_dir + name;
   if (!path.empty()) {
@@ -222,7 +227,7 @@ int main(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
   int steps = 0, warmup = 2, open_close_limit = 0;
   bool load = false, rigid = false, strict = false, shi_search = false;
-  double strain_per_step = 2e-5, budget = 60, search_factor = 0;
+  double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0;
   std::string solver_name = "auto", cache_dir;
   bool consolidate = false;
   po::options_description opt(
@@ -250,6 +255,9 @@ int main(int argc, char** argv) {
       ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns each) instead of deformable (6)")
       ("consolidate", po::bool_switch(&consolidate),
        "consolidate to equilibrium (BiaxialTest::consolidate) before the warm-up and timed steps")
+      ("consolidation-velocity-ratio", po::value(&velocity_ratio)->default_value(velocity_ratio),
+       "--consolidate as a damped dynamic consolidation carrying this fraction of the velocity "
+       "(BiaxialConfig::consolidation_velocity_ratio; 0: static, the paper's)")
       ("cache", po::value(&cache_dir), "keep / reuse the prepared state (--consolidate, or more than 10 warm-up steps) as a checkpoint in this folder")
       ("budget", po::value(&budget)->default_value(budget), "stop timing a size after this many seconds (at least one step is timed)")
       ("json", po::value(&json_path), "also write the results as JSON to this file");
@@ -297,6 +305,7 @@ int main(int argc, char** argv) {
     c.layout = layout_for(target);
     c.strain_per_step = strain_per_step;
     if (rigid) c.particle_model = BlockModel::Rigid;
+    c.consolidation_velocity_ratio = velocity_ratio;
     if (open_close_limit > 0) c.settings.open_close_limit = open_close_limit;
     if (!strict) c.settings.fail_on_unconverged = false;
     res.diameter = c.layout.diameter;

@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
       ("consolidation", po::value(&c.consolidation_stress)->default_value(c.consolidation_stress), "isotropic consolidation stress (Pa)")
       ("consolidation-velocity-ratio", po::value(&c.consolidation_velocity_ratio)->default_value(c.consolidation_velocity_ratio),
        "0: consolidate in static mode (the paper); in (0, 1]: a damped dynamic consolidation carrying this fraction of the velocity between steps")
+      ("plate-density", po::value(&c.plate_density)->default_value(c.plate_density),
+       "plate density (kg/m^3; 0: the particles'); heavier plates let sigma3 drift in static mode")
       ("strain-per-step", po::value(&c.strain_per_step)->default_value(c.strain_per_step), "axial strain increment per step")
       ("penetration-target", po::value(&c.settings.penetration_target)->default_value(c.settings.penetration_target), "g3 of the adaptive penalty (times w0)")
       ("penalty-factor", po::value(&c.settings.penalty_factor)->default_value(c.settings.penalty_factor), "initial penalty / E_max")

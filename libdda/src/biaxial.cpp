@@ -83,6 +83,8 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
   if (!(c.strain_per_step > 0 && c.strain_per_step < 0.01))
     throw InputError("strain_per_step must be in (0, 0.01), got " + std::to_string(c.strain_per_step));
   if (!(c.plate_thickness > 0)) throw InputError("plate_thickness must be positive");
+  if (!(c.plate_density >= 0 && std::isfinite(c.plate_density)))
+    throw InputError("plate_density must be >= 0 (0 = the particles' density), got " + std::to_string(c.plate_density));
   if (!(c.consolidation_velocity_ratio >= 0 && c.consolidation_velocity_ratio <= 1))
     throw InputError("consolidation_velocity_ratio must be in [0, 1] (0 = consolidate in settings.mode), got " +
                      std::to_string(c.consolidation_velocity_ratio));
@@ -92,7 +94,8 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
                        std::to_string(c.protocol[k].target) + " Pa needs sigma1 < 0, which the top plate cannot pull");
   const Specimen sp = c.specimen ? *c.specimen : paper_specimen(c.layout);
   Scene scene;
-  scene.materials = {c.particle, Material{"plate", c.particle.youngs_modulus, c.particle.poisson_ratio, c.particle.density}};
+  scene.materials = {c.particle, Material{"plate", c.particle.youngs_modulus, c.particle.poisson_ratio,
+                                          c.plate_density > 0 ? c.plate_density : c.particle.density}};
   for (const auto& v : sp.particles) {
     BlockSpec b{v};
     b.model = c.particle_model;
@@ -387,7 +390,8 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   config.particle_friction_deg = compaction_friction_deg;
   config.plate_friction_deg = compaction_friction_deg;
   config.consolidation_stop_porosity = target_porosity;
-  config.consolidation_velocity_ratio = 0;  // this preparation's recipe: static, larger dt (below)
+  config.consolidation_velocity_ratio = 0;  // this preparation's recipe: static, larger dt (below),
+  config.plate_density = 0;                 // and plates of the grains' density (they start apart)
   config.protocol = {{ProtocolSegment::Kind::Load, 0.5}};
   // A larger pseudo time step weakens the static regulariser 2M/dt^2, so the plates close
   // the loose packing in hundreds of steps instead of thousands.
@@ -400,6 +404,8 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   } catch (const SolverError&) {
     // Frictionless grains keep jostling, so the strict equilibrium test may never pass:
     // the state at the step limit is the densest this preparation gives (reported below).
+    // A failure before the first step leaves nothing to report: it goes to the caller.
+    if (t.history().empty()) throw;
     out.steps = static_cast<int>(t.history().size());
   }
   out.porosity = t.history().back().porosity;
@@ -480,6 +486,7 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
     c.protocol.push_back({load ? ProtocolSegment::Kind::Load : ProtocolSegment::Kind::Unload, r.f64()});
   }
   c.settings = world.settings();
+  if (world.scene().materials.size() > 1) c.plate_density = world.scene().materials[1].density;  // as built
   if (v2) {
     c.settings.mode = static_cast<AnalysisMode>(protocol_mode);
     c.settings.velocity_ratio = protocol_velocity_ratio;

@@ -111,6 +111,38 @@ TEST(Biaxial, DampedDynamicConsolidationEndsAtRestInStaticMode) {
   EXPECT_THROW(BiaxialTest{c}, InputError);
 }
 
+// Light plates (plate_density): a side plate that moves delta in a static step carries
+// 2 m delta / dt^2 on top of its servo force, so heavy plates let sigma3 drift while the
+// specimen dilates; plates of a hundredth of the grains' density hold it within 1 %.
+TEST(Biaxial, LightPlatesHoldSigma3DuringLoading) {
+  auto sigma3_range = [](double plate_density) {
+    BiaxialConfig c;
+    c.strain_per_step = 5e-5;
+    c.protocol = {{ProtocolSegment::Kind::Load, 0.01}};
+    c.plate_density = plate_density;
+    BiaxialTest t(c);
+    t.consolidate();
+    t.run_protocol();
+    double lo = 1e300, hi = -1e300;
+    for (const BiaxialSample& s : t.history())
+      if (s.segment >= 0) {
+        lo = std::min(lo, s.sigma3);
+        hi = std::max(hi, s.sigma3);
+      }
+    EXPECT_DOUBLE_EQ(t.world().scene().materials[1].density, plate_density > 0 ? plate_density : 2650.0);
+    return std::make_pair(lo, hi);
+  };
+  const auto [lo_light, hi_light] = sigma3_range(26.5);
+  const auto [lo_heavy, hi_heavy] = sigma3_range(0);
+  std::printf("[measured] sigma3 while loading to 1 %%: plates of 26.5 kg/m^3 %.1f-%.1f kPa, of the grains' 2650 %.1f-%.1f kPa\n",
+              lo_light / 1e3, hi_light / 1e3, lo_heavy / 1e3, hi_heavy / 1e3);
+  EXPECT_GT(lo_light, 198e3);
+  EXPECT_LT(hi_light, 202e3);
+  BiaxialConfig bad;
+  bad.plate_density = -1;
+  EXPECT_THROW(BiaxialTest{bad}, InputError);
+}
+
 TEST(Biaxial, LoadingRaisesQThenUnloadReloadReturnsToTheCurve) {
   BiaxialTest t(short_config());
   t.consolidate();

@@ -274,6 +274,15 @@ def test_damped_dynamic_consolidation_then_static_protocol():
         dda.BiaxialTest(short_config(consolidation_velocity_ratio=2.0))
 
 
+def test_plate_density_sets_the_plates_material():
+    assert dda.BiaxialConfig().plate_density == 0  # the grains' density
+    test = dda.BiaxialTest(short_config(plate_density=26.5))
+    assert test.world.scene.materials[1].density == 26.5
+    assert dda.BiaxialTest(short_config()).world.scene.materials[1].density == 2650
+    with pytest.raises(ValueError, match="plate_density"):
+        dda.BiaxialTest(short_config(plate_density=-1.0))
+
+
 def test_run_protocol_needs_consolidation():
     test = dda.BiaxialTest(short_config())
     with pytest.raises(ValueError, match="consolidate\\(\\) the specimen first"):

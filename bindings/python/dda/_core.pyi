@@ -587,6 +587,7 @@ class BiaxialConfig:
     sigma3: float  # Pa
     consolidation_stress: float  # Pa
     plate_thickness: float  # m
+    plate_density: float  # kg/m^3; 0 = the particles'
     plate_overhang: float  # -
     consolidation_tolerance: float  # -
     equilibrium_displacement: float  # times w0

@@ -268,6 +268,10 @@ void init_biaxial(py::module_& m) {
       .def_readwrite("consolidation_stress", &BiaxialConfig::consolidation_stress,
                      "sigma1 = sigma3 at the end of consolidation (Pa). Default 200e3")
       .def_readwrite("plate_thickness", &BiaxialConfig::plate_thickness, "(m). Default 0.01")
+      .def_readwrite("plate_density", &BiaxialConfig::plate_density,
+                     "(kg/m^3); 0: the particles'. In static mode it only scales the plates' inertia\n"
+                     "regulariser, which a moving side plate carries on top of its servo force: 26.5 (a hundredth\n"
+                     "of the grains') holds sigma3 within 1 %, the grains' lets it swing by up to 30 %. Default 0")
       .def_readwrite("plate_overhang", &BiaxialConfig::plate_overhang,
                      "plates extend this fraction of the specimen size beyond it (-). Default 0.5")
       .def_readwrite("consolidation_tolerance", &BiaxialConfig::consolidation_tolerance,

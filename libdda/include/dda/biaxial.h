@@ -52,6 +52,14 @@ struct BiaxialConfig {
   double sigma3 = 200e3;                 // lateral stress held by the side plates (Pa)
   double consolidation_stress = 200e3;   // sigma1 = sigma3 at the end of consolidation (Pa)
   double plate_thickness = 0.01;         // (m)
+  // Density of the plates (kg/m^3; 0, the default: the particles'). In static mode a plate's
+  // mass only sets its inertia regulariser 2 m / dt^2, which a servo-loaded side plate carries
+  // on top of its servo force while it moves (delta in a step costs 2 m delta / dt^2 more):
+  // plates of the grains' density let sigma3 swing 139-209 kPa while the paper's specimen is
+  // loaded to 1 %, plates of a hundredth of it hold sigma3 within 1 % (test
+  // LightPlatesHoldSigma3DuringLoading). Light plates also move 100x farther in a step before
+  // they touch the grains (compact_specimen keeps the grains' density for that reason).
+  double plate_density = 0;
   double plate_overhang = 0.5;           // plates extend this fraction of the specimen size beyond it
   // Consolidation equilibrium: both stresses within `consolidation_tolerance` of the target
   // and the largest displacement per step below `equilibrium_displacement` * w0, for
