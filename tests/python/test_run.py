@@ -208,6 +208,10 @@ def test_script_defaults_are_biaxial_sands():
     assert c.protocol == d.protocol and c.particle_model == dda.BlockModel.Deformable
     c2 = script.config_from_args(script.build_parser().parse_args(["--fill-paper-box-2mm", "--rigid"]))
     assert (c2.layout.long_row, c2.layout.rows, c2.particle_model) == (50, 111, dda.BlockModel.Rigid)
+    assert (c.consolidation_velocity_ratio, c.plate_density) == (d.consolidation_velocity_ratio, d.plate_density)
+    c3 = script.config_from_args(script.build_parser().parse_args(
+        ["--consolidation-velocity-ratio", "0.9", "--plate-density", "26.5"]))
+    assert (c3.consolidation_velocity_ratio, c3.plate_density) == (0.9, 26.5)
 
 
 def _cpp_biaxial_sand() -> Path | None:

@@ -67,6 +67,11 @@ def build_parser() -> argparse.ArgumentParser:
     a("--plate-friction", type=float, default=c.plate_friction_deg, help="particle-plate friction angle (deg)")
     a("--sigma3", type=float, default=c.sigma3, help="lateral stress (Pa)")
     a("--consolidation", type=float, default=c.consolidation_stress, help="isotropic consolidation stress (Pa)")
+    a("--consolidation-velocity-ratio", type=float, default=c.consolidation_velocity_ratio,
+      help="0: consolidate in static mode (the paper); in (0, 1]: a damped dynamic consolidation "
+           "carrying this fraction of the velocity between steps")
+    a("--plate-density", type=float, default=c.plate_density,
+      help="plate density (kg/m^3; 0: the particles'); heavier plates let sigma3 drift in static mode")
     a("--strain-per-step", type=float, default=c.strain_per_step, help="axial strain increment per step")
     a("--penetration-target", type=float, default=c.settings.penetration_target,
       help="g3 of the adaptive penalty (times w0)")
@@ -98,6 +103,8 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.sigma3 = args.sigma3
     c.consolidation_stress = args.consolidation
     c.strain_per_step = args.strain_per_step
+    c.consolidation_velocity_ratio = args.consolidation_velocity_ratio
+    c.plate_density = args.plate_density
     c.settings.penetration_target = args.penetration_target
     c.settings.penalty_factor = args.penalty_factor
     c.settings.max_displacement_ratio = args.max_displacement_ratio
