@@ -68,6 +68,11 @@ std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, const 
       lo = lo.cwiseMin(box[i].lo);
       hi = hi.cwiseMax(box[i].hi);
     }
+    // A block flung far away (by a huge time step, say) must not make the grid huge: at most
+    // about 4 cells per block a side squared. Larger cells keep the 3x3 rule below exact, and the
+    // pairs are sorted at the end, so the result does not depend on the cell size.
+    const double side = std::sqrt(4.0 * static_cast<double>(small.size()) + 16);
+    cell = std::max({cell, (hi.x() - lo.x()) / side, (hi.y() - lo.y()) / side});
     const int nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / cell)));
     const int ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell)));
     auto cell_of = [&](const Vec2& p) {

@@ -605,6 +605,22 @@ TEST(HardCases, DensePackingThousandGrainsHighStress) {
 //     off: either the stack ends resting in order on the base (base reaction = weight to 1e-6,
 //     top block at 5 m minus the contact penetrations, no settlement over the last 100 steps,
 //     no overlap beyond the penetration limit), or the run stops with a SolverError.
+// A block flung far away (a huge time step, say) must not make the broad phase's grid huge:
+// with a uniform grid over the blocks' span, a square 1e7 m from two others asked for 1e14
+// cells (std::bad_alloc). The candidate pairs are those of any grid.
+TEST(HardCases, BroadPhaseGridStaysSmallWithABlockFarAway) {
+  Scene s;
+  s.add_block(BlockSpec{rectangle(0, 0, 1, 1)});
+  s.add_block(BlockSpec{rectangle(1.001, 0, 2.001, 1)});
+  s.add_block(BlockSpec{rectangle(1e7, 1e7, 1e7 + 1, 1e7 + 1)});
+  s.add_block(BlockSpec{rectangle(1e7 + 1.0005, 1e7, 1e7 + 2, 1e7 + 1)});
+  const World world(s);
+  const auto pairs = find_candidate_pairs(world, 0.01);
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0], std::make_pair(0, 1));
+  EXPECT_EQ(pairs[1], std::make_pair(2, 3));
+}
+
 TEST(HardCases, LargeTimeStepStaticStack) {
   const int count = 5;
   const double weight = count * 2000 * 9.81 * 1.0;
