@@ -81,8 +81,8 @@ void reassemble_slot(const World& world, const StepContext& ctx, SolverState& sy
       sys.rewritten.push_back(pos);
     }
   const std::vector<Contact>& contacts = world.contacts();
-  const auto [lo, hi] = sys.slots[slot];
-  const bool diagonal = lo == hi;
+  const int lo = sys.slots[slot].first;  // (plain ints: clang 14 does not capture structured bindings)
+  const bool diagonal = lo == sys.slots[slot].second;
   const std::vector<int>& list = diagonal ? sys.block_contacts : sys.slot_contacts;
   const int begin = diagonal ? sys.block_contact_begin[lo] : sys.slot_contact_begin[slot];
   const int end = diagonal ? sys.block_contact_begin[lo + 1] : sys.slot_contact_begin[slot + 1];
