@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     std::string csv = history_csv_header();
     for (const BiaxialSample& s : test.history()) csv += history_csv_row(s);
-    double last_print = -1;
+    double last_print = -1, shear_start = -1;  // (s of elapsed())
     const double final_strain = c.protocol.back().target;
     auto write_frame = [&](const BiaxialSample& s) {
       char name[64];
@@ -140,13 +140,19 @@ int main(int argc, char** argv) {
         elastic_at_peak = mean_particle_axial_strain(test);
       }
       if (checkpoint_every > 0 && (s.step + 1) % checkpoint_every == 0) write_checkpoint(checkpoint_path);
+      if (s.segment >= 0 && shear_start < 0) shear_start = elapsed();
       if (!quiet && elapsed() - last_print > 2) {
         last_print = elapsed();
-        // Time left from the strain still to travel, counting unloading strain twice.
-        const double done = std::max(1e-9, s.eps1);
-        std::fprintf(stderr, "\r  step %7ld  %s  eps1 %6.3f %%  q %9.1f kPa  %6.1f s elapsed, about %5.0f s left   ",
-                     s.step, s.segment < 0 ? "consolidating" : "shearing     ", 100 * s.eps1, s.q / 1e3, elapsed(),
-                     s.segment < 0 ? 0.0 : elapsed() * std::max(0.0, final_strain - done) / done);
+        if (s.segment < 0) {
+          // No time to go: consolidation ends on a criterion, not at a known step.
+          std::fprintf(stderr, "\r  step %7ld  consolidating  sigma1 %7.1f  sigma3 %7.1f kPa  porosity %.4f  %6.1f s elapsed   ",
+                       s.step, s.sigma1 / 1e3, s.sigma3 / 1e3, s.porosity, elapsed());
+        } else {
+          // Time left from the strain still to travel at the shearing's pace so far.
+          const double done = std::max(1e-9, s.eps1), sheared = elapsed() - shear_start;
+          std::fprintf(stderr, "\r  step %7ld  shearing       eps1 %6.3f %%  q %9.1f kPa  %6.1f s elapsed, about %5.0f s left   ",
+                       s.step, 100 * s.eps1, s.q / 1e3, elapsed(), sheared * std::max(0.0, final_strain - done) / done);
+        }
       }
     };
     // A first checkpoint before any step, so that a run killed at any moment after it
