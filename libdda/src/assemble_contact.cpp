@@ -8,18 +8,19 @@
 namespace dda {
 
 namespace {
+[[noreturn]] void throw_outside_pattern(const World& world, size_t c, const ContactKinematics& k, const char* what) {
+  throw SolverError("contact " + std::to_string(c) + " (blocks " + std::to_string(k.a) + ", " + std::to_string(k.b) + ") " +
+                        what + " but its block pair is not in the matrix pattern (internal error)",
+                    world.step_count());
+}
+
 // Adds the spring stiffness * (r r^T) and load -stiffness * r0 * r of the scalar measure
 // m(D) = r0 + r_a . D_a + r_b . D_b (`part`: its K entries, its F terms, or both).
 void add_spring(SolverState& sys, const StepContext& ctx, const ContactKinematics& k, const Vec6& ra, const Vec6& rb,
                 double r0, double stiffness, CouplingPart part) {
-  // A coupling moves to F only stiffness x known displacement: nothing (but zeros) unless one of
-  // its blocks has a prescribed move this step, so the F half skips the others.
-  const bool rhs_only = part == CouplingPart::RhsOnly;
-  const bool moves_a = !rhs_only || !(ctx.prescribed_d[k.a].array() == 0).all();
-  const bool moves_b = !rhs_only || !(ctx.prescribed_d[k.b].array() == 0).all();
-  if (moves_a) add_outer_coupling(sys, ctx, sys.diagonal_slot[k.a], k.a, k.a, stiffness, ra, ra, part);
-  if (moves_b) add_outer_coupling(sys, ctx, sys.diagonal_slot[k.b], k.b, k.b, stiffness, rb, rb, part);
-  if (moves_a || moves_b) add_outer_coupling(sys, ctx, k.pair_slot, k.a, k.b, stiffness, ra, rb, part);
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[k.a], k.a, k.a, stiffness, ra, ra, part);
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[k.b], k.b, k.b, stiffness, rb, rb, part);
+  add_outer_coupling(sys, ctx, k.pair_slot, k.a, k.b, stiffness, ra, rb, part);
   if (part == CouplingPart::MatrixOnly) return;
   add_load(sys, k.a, -stiffness * r0 * ra);
   add_load(sys, k.b, -stiffness * r0 * rb);
@@ -32,10 +33,7 @@ void add_contact_terms(const World& world, const StepContext& ctx, SolverState& 
     const Contact& con = contacts[c];
     const ContactKinematics& k = ctx.kin[c];
     if (con.state == ContactState::Open) continue;
-    if (k.pair_slot < 0)  // World grows the pattern before a closed contact is assembled
-      throw SolverError("contact " + std::to_string(c) + " (blocks " + std::to_string(k.a) + ", " + std::to_string(k.b) +
-                            ") is closed but its block pair is not in the matrix pattern (internal error)",
-                        world.step_count());
+    if (k.pair_slot < 0) throw_outside_pattern(world, c, k, "is closed");  // World grows the pattern first
     add_spring(sys, ctx, k, k.normal_a, k.normal_b, k.gap0, ctx.penalty, part);
     if (con.state == ContactState::Locked) {
       add_spring(sys, ctx, k, k.tangent_a, k.tangent_b, k.shear0, ctx.shear_penalty, part);
@@ -44,30 +42,6 @@ void add_contact_terms(const World& world, const StepContext& ctx, SolverState& 
       add_load(sys, k.a, -ff * k.tangent_a);
       add_load(sys, k.b, -ff * k.tangent_b);
     }
-  }
-}
-
-// CSR lists of the contacts (increasing index) of each block and of each pair slot.
-void index_contacts(const StepContext& ctx, SolverState& sys, int blocks) {
-  const size_t n = ctx.kin.size(), slots = sys.slots.size();
-  sys.block_contact_begin.assign(blocks + 1, 0);
-  sys.slot_contact_begin.assign(slots + 1, 0);
-  for (const ContactKinematics& k : ctx.kin) {
-    ++sys.block_contact_begin[k.a + 1];
-    ++sys.block_contact_begin[k.b + 1];
-    if (k.pair_slot >= 0) ++sys.slot_contact_begin[k.pair_slot + 1];
-  }
-  for (int i = 0; i < blocks; ++i) sys.block_contact_begin[i + 1] += sys.block_contact_begin[i];
-  for (size_t s = 0; s < slots; ++s) sys.slot_contact_begin[s + 1] += sys.slot_contact_begin[s];
-  sys.block_contacts.resize(2 * n);
-  sys.slot_contacts.resize(sys.slot_contact_begin[slots]);
-  std::vector<int> at_block(sys.block_contact_begin.begin(), sys.block_contact_begin.end() - 1);
-  std::vector<int> at_slot(sys.slot_contact_begin.begin(), sys.slot_contact_begin.end() - 1);
-  for (size_t c = 0; c < n; ++c) {
-    const ContactKinematics& k = ctx.kin[c];
-    sys.block_contacts[at_block[k.a]++] = static_cast<int>(c);
-    sys.block_contacts[at_block[k.b]++] = static_cast<int>(c);
-    if (k.pair_slot >= 0) sys.slot_contacts[at_slot[k.pair_slot]++] = static_cast<int>(c);
   }
 }
 
@@ -111,7 +85,6 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     std::copy(sys.base_values.begin(), sys.base_values.end(), sys.K.valuePtr());
     sys.F = sys.base_rhs;
     add_contact_terms(world, ctx, sys, CouplingPart::Both);
-    index_contacts(ctx, sys, world.blocks().count());
     sys.rewrote_all = true;
   } else {
     // Since the last assembly (same pattern, block terms, pn) only state changes moved K: the
@@ -121,10 +94,7 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     for (size_t c = 0; c < n; ++c) {
       if (contacts[c].state == sys.assembled_states[c]) continue;
       const ContactKinematics& k = ctx.kin[c];
-      if (k.pair_slot < 0)
-        throw SolverError("contact " + std::to_string(c) + " (blocks " + std::to_string(k.a) + ", " + std::to_string(k.b) +
-                              ") changed state but its block pair is not in the matrix pattern (internal error)",
-                          world.step_count());
+      if (k.pair_slot < 0) throw_outside_pattern(world, c, k, "changed state");
       dirty.push_back(sys.diagonal_slot[k.a]);
       dirty.push_back(sys.diagonal_slot[k.b]);
       dirty.push_back(k.pair_slot);

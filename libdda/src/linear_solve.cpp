@@ -173,6 +173,20 @@ bool grown_positions(const std::vector<int>& old_outer, const std::vector<int>& 
 }
 }  // namespace
 
+namespace {
+// Counting sort of (key, value) pairs by key in [0, buckets), stable: the values of key k are
+// items[begin[k] .. begin[k + 1]), in input order.
+void group_by_key(int buckets, const std::vector<std::pair<int, int>>& key_value, std::vector<int>& begin,
+                  std::vector<int>& items) {
+  begin.assign(buckets + 1, 0);
+  for (const auto& kv : key_value) ++begin[kv.first + 1];
+  for (int k = 0; k < buckets; ++k) begin[k + 1] += begin[k];
+  items.resize(key_value.size());
+  std::vector<int> at(begin.begin(), begin.end() - 1);
+  for (const auto& kv : key_value) items[at[kv.first]++] = kv.second;
+}
+}  // namespace
+
 void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys) {
   const Blocks& b = world.blocks();
   const int n = b.count();
@@ -206,14 +220,8 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   // Column structure of the lower triangle, block by block: unknowns are numbered block after
   // block, so the rows of a column of block j are j's own unknowns from the diagonal down, then
   // the unknowns of each higher block paired with j, in block order (sorted as they come).
-  std::vector<int> higher_begin(n + 1, 0), higher;
-  for (size_t s = n; s < slots.size(); ++s) ++higher_begin[slots[s].first + 1];
-  for (int i = 0; i < n; ++i) higher_begin[i + 1] += higher_begin[i];
-  higher.resize(higher_begin[n]);
-  {
-    std::vector<int> at(higher_begin.begin(), higher_begin.end() - 1);
-    for (size_t s = n; s < slots.size(); ++s) higher[at[slots[s].first]++] = slots[s].second;
-  }
+  std::vector<int> higher_begin, higher;
+  group_by_key(n, std::vector<std::pair<int, int>>(slots.begin() + n, slots.end()), higher_begin, higher);
   std::vector<int> outer(next + 1, 0), inner;
   for (int j = 0; j < n; ++j) {
     std::sort(higher.begin() + higher_begin[j], higher.begin() + higher_begin[j + 1]);
@@ -284,6 +292,17 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
       }
     }
   }
+  // The contacts of each block and of each pair slot, for assemble_contact's rewrites.
+  std::vector<std::pair<int, int>> by_block, by_slot;
+  by_block.reserve(2 * ctx.kin.size());
+  for (size_t c = 0; c < ctx.kin.size(); ++c) {
+    const ContactKinematics& k = ctx.kin[c];
+    by_block.emplace_back(k.a, static_cast<int>(c));
+    by_block.emplace_back(k.b, static_cast<int>(c));
+    if (k.pair_slot >= 0) by_slot.emplace_back(k.pair_slot, static_cast<int>(c));
+  }
+  group_by_key(n, by_block, sys.block_contact_begin, sys.block_contacts);
+  group_by_key(static_cast<int>(slots.size()), by_slot, sys.slot_contact_begin, sys.slot_contacts);
   sys.F.setZero(next);
   sys.assembled_states.clear();  // new slots: the contact terms are placed afresh
 }
@@ -306,6 +325,10 @@ template <class Entries>
 void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Entries& kij,
                           CouplingPart part = CouplingPart::Both) {
   const bool to_k = part != CouplingPart::RhsOnly, to_f = part != CouplingPart::MatrixOnly;
+  // A coupling moves to F only stiffness x known displacement: nothing (but zeros) unless one of
+  // its blocks has a prescribed move this step, so the F half of the others is skipped.
+  auto still = [&](int blk) { return (ctx.prescribed_d[blk].array() == 0).all(); };
+  if (!to_k && still(i) && still(j)) return;
   // The slot stores (lo, hi) block order; kij is given with rows of i and columns of j.
   const bool swapped = i > j;
   const std::array<int, 6>& di = sys.dof_index[i];

@@ -100,7 +100,8 @@ struct SolverState {
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
   // Contact assembly's memory (assemble_contact.cpp): each contact's state when K last got its
   // contact terms (empty: K must be assembled afresh; load_block_terms and build_system_pattern
-  // empty it), and the contacts of each block and of each pair slot (CSR, increasing index).
+  // empty it), and, from build_system_pattern, the contacts of each block and of each pair slot
+  // (CSR, increasing index).
   std::vector<ContactState> assembled_states;
   std::vector<int> block_contact_begin, block_contacts, slot_contact_begin, slot_contacts;
   // Positions of K that the last assembly rewrote, when it rewrote only some (after a few
