@@ -250,6 +250,27 @@ TEST(RandomSpecimen, CompactionReachesTargetPorosityThenConsolidates) {
   for (const Contact& ct : t.world().contacts()) EXPECT_LT(-ct.gap, t.world().penetration_limit());
 }
 
+// A compaction whose very first step fails has no state to return: the SolverError reaches
+// the caller (before, history().back() read an empty history). The first step here moves the
+// plates far past the search distance with dt held fixed.
+TEST(RandomSpecimen, CompactionPassesOnAFirstStepFailure) {
+  RandomSpecimenSpec r;
+  r.count = 20;
+  r.width = 0.04;
+  r.d_min = 0.006;
+  r.d_max = 0.012;
+  BiaxialConfig c;
+  c.settings.adapt_time_step = false;
+  c.settings.time_step = c.settings.max_time_step = 1.0;  // x10 in compact_specimen
+  try {
+    compact_specimen(random_specimen(r), c, 0.2);
+    ADD_FAILURE() << "no SolverError";
+  } catch (const SolverError& e) {
+    std::printf("[measured] %s\n", e.what());
+    EXPECT_EQ(e.step(), 0);
+  }
+}
+
 // The first consolidation step of a freshly compacted random specimen sets friction and the
 // 200 kPa servo on at once, and a wave of state changes runs through it. At the smallest time
 // step the open-close loop goes on while it is still settling instead of stopping at
