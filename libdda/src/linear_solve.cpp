@@ -104,6 +104,8 @@ struct CholmodFactor {
   bool symbolic_covers_k = false;  // L was analysed for K's current pattern (not grown since)
   bool used_update = false;      // the last factor_cholmod updated instead of factorising
   int last_rank = -1;            // columns of the last update
+  double last_path_work = -1;    // path work of the last rank past the rank limit (-1: not counted)
+  int last_new_pairs = -1;       // and its springs of pairs added after the analysis
   const char* why_full = "";     // why the last factor_cholmod did not update (trace)
   double full_residual = 0;      // residual of the last solve with a fresh factor
   // What the current factor was built for: step, attempt, pn, ks and the contact states.
@@ -120,6 +122,10 @@ struct CholmodFactor {
   // (told by the entry count). `on_path` is scratch, n, kept zero.
   std::vector<int> parent;
   size_t tree_entries = 0;  // entries of Lu when `parent` was taken
+  // Per column of L (factor order): the entries of L on its elimination-tree path to the root,
+  // itself included; taken from L after the analysis's first factorisation (empty until then).
+  std::vector<double> path_entries;
+  std::vector<long long> analysed_pairs;  // block pairs of K's pattern at the analysis, sorted
   std::vector<char> on_path;
   explicit CholmodFactor(double supernodal_switch) {
     cholmod_start(&common);
@@ -596,15 +602,29 @@ bool update_enabled() {
   }();
   return on;
 }
-int update_max_rank(int n) {
+// When an update pays (try_update). For springs of block pairs that were in K at the analysis, the work of
+// cholmod_updown is, per spring, the entries of L on the tree path from its rows to the root
+// (Davis and Hager 1999): summed over the springs (`path_work`) it is set against the
+// analysis's factorisation flops. Measured on this 2-core Xeon VM (OpenBLAS, simplicial
+// LDL^T): an update costs 1.0-1.9e-9 s per unit of path work, a factorisation 0.7-1.6e-9 s per
+// flop, at 493 grains (8e6 flops), 5,495 (2e8) and 20,034 (6e7), so an update pays up to about
+// half of the flops; kUpdateWorkShare leaves a margin for the factor's copy and the pivot
+// check. A dense d = 2 mm loading step flips 400-1,100 springs in its first iterations (path
+// work 0.15-0.35 of the flops): updates of 0.05-0.12 s instead of factorisations of 0.12-0.24 s.
+// A spring of a pair that came in after the analysis adds fill the path count does not see (a
+// loose 20,034-grain state, where most are new: 228 springs 0.17 s against a 0.04 s
+// factorisation); a dense state has one or two among hundreds, which cost as counted. Beyond
+// kNewPairSprings of them the rank alone decides, as before: at most max(64, n / 80) springs
+// (which also go as an update whatever their path work). DDA_UPDATE_MAX_RANK=r replaces both
+// rules by a fixed rank limit (for measurements).
+constexpr double kUpdateWorkShare = 0.4;
+constexpr int kNewPairSprings = 8;
+int fixed_update_rank() {
   static const int fixed = [] {
     const char* v = env("DDA_UPDATE_MAX_RANK");
     return v ? std::atoi(v) : -1;
   }();
-  // Measured with reference BLAS: a rank-one update costs 0.55 ms at 33k unknowns (full
-  // factorisation 0.63 s) and 5 ms at 120k (14 s); break-even near n/30 and n/45. Half of that
-  // leaves room for a faster BLAS, which speeds up the factorisation but not the updates.
-  return fixed >= 0 ? fixed : std::max(64, n / 80);
+  return fixed;
 }
 
 struct Spring {
@@ -646,6 +666,35 @@ std::vector<int> simplicial_etree(const cholmod_factor* L) {
     for (int p = lp[k]; p < lp[k] + nz[k]; ++p)
       if (li[p] > k && (parent[k] < 0 || li[p] < parent[k])) parent[k] = li[p];
   return parent;
+}
+
+// Entries of L on the elimination-tree path from each column to the root (factor order), from a
+// numeric factor, simplicial or supernodal. A column's parent is its first row below the
+// diagonal; in a supernode, the next column, and for the last one the supernode's first row
+// below its own columns. Parents come after their children, so one pass from the end sums.
+std::vector<double> path_entries_of(const cholmod_factor* L) {
+  const int n = static_cast<int>(L->n);
+  std::vector<int> parent(n, -1);
+  std::vector<double> count(n, 0);
+  if (L->is_super) {
+    const int* super = static_cast<const int*>(L->super);
+    const int* pi = static_cast<const int*>(L->pi);
+    const int* ls = static_cast<const int*>(L->s);
+    for (size_t sn = 0; sn < L->nsuper; ++sn) {
+      const int k1 = super[sn], k2 = super[sn + 1], rows = pi[sn + 1] - pi[sn];
+      for (int j = k1; j < k2; ++j) {
+        count[j] = rows - (j - k1);
+        parent[j] = j + 1 < k2 ? j + 1 : (rows > k2 - k1 ? ls[pi[sn] + (k2 - k1)] : -1);
+      }
+    }
+  } else {
+    parent = simplicial_etree(L);
+    const int* nz = static_cast<const int*>(L->nz);
+    for (int j = 0; j < n; ++j) count[j] = nz[j];
+  }
+  std::vector<double> path(n, 0);
+  for (int j = n - 1; j >= 0; --j) path[j] = count[j] + (parent[j] >= 0 ? path[parent[j]] : 0);
+  return path;
 }
 
 // The pivot test of first_bad_pivot on the columns of the updated factor f.Lu that the update
@@ -699,7 +748,38 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     if (t0 != t1)
       springs.push_back({kin.a, kin.b, &kin.tangent_a, &kin.tangent_b, t1 ? ctx.shear_penalty : -ctx.shear_penalty});
   }
-  if (static_cast<int>(springs.size()) > update_max_rank(n)) {
+  if (f.inverse_perm.size() != static_cast<size_t>(n)) {
+    const int* perm = static_cast<const int*>(f.L->Perm);
+    f.inverse_perm.assign(n, 0);
+    for (int k = 0; k < n; ++k) f.inverse_perm[perm[k]] = k;
+  }
+  const int rank = static_cast<int>(springs.size());
+  bool pays = rank <= (fixed_update_rank() >= 0 ? fixed_update_rank() : std::max(64, n / 80));
+  f.last_path_work = -1;
+  f.last_new_pairs = -1;
+  if (!pays && fixed_update_rank() < 0) {
+    // A spring's path work: the longer of its two blocks' paths, each from the block's first
+    // unknown in factor order (the two paths meet on the way up).
+    if (f.path_entries.size() != static_cast<size_t>(n)) f.path_entries = path_entries_of(f.L);
+    double path_work = 0;
+    int new_pair_springs = 0;
+    for (const Spring& sp : springs) {
+      const long long key = pair_key(std::min(sp.a, sp.b), std::max(sp.a, sp.b));
+      new_pair_springs += !std::binary_search(f.analysed_pairs.begin(), f.analysed_pairs.end(), key);
+      double longest = 0;
+      for (int block : {sp.a, sp.b}) {
+        int first = n;
+        for (int k = 0; k < 6; ++k)
+          if (sys.dof_index[block][k] >= 0) first = std::min(first, f.inverse_perm[sys.dof_index[block][k]]);
+        if (first < n) longest = std::max(longest, f.path_entries[first]);
+      }
+      path_work += longest;
+    }
+    f.last_path_work = path_work;
+    f.last_new_pairs = new_pair_springs;
+    pays = new_pair_springs <= kNewPairSprings && path_work <= kUpdateWorkShare * sys.factor_flops;
+  }
+  if (!pays) {
     f.why_full = "many contacts changed";
     return false;
   }
@@ -738,11 +818,6 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     return false;
   }
   if (!springs.empty()) {
-    if (f.inverse_perm.size() != static_cast<size_t>(n)) {
-      const int* perm = static_cast<const int*>(f.L->Perm);
-      f.inverse_perm.assign(n, 0);
-      for (int k = 0; k < n; ++k) f.inverse_perm[perm[k]] = k;
-    }
     if (!f.Lu) {
       f.Lu = cholmod_copy_factor(f.L, &c);
       if (!f.Lu || !cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, f.Lu, &c)) {
@@ -850,6 +925,10 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     }
     if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
     f.parent.clear();
+    f.path_entries.clear();
+    f.analysed_pairs.clear();
+    for (const auto& entry : sys.pair_slot) f.analysed_pairs.push_back(entry.first);
+    std::sort(f.analysed_pairs.begin(), f.analysed_pairs.end());
     f.symbolic_covers_k = true;
     sys.analysed = true;
     ++sys.analyses;
@@ -959,8 +1038,8 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
     if (use_cholmod) {
       CholmodFactor& f = *sys.cholmod;
       if (trace_solver())
-        std::fprintf(stderr, "libdda solver: step %ld %s (%s) rank %d residual %.3e, %.4f s + solve %.4f s\n", world.step_count(),
-                     f.used_update ? "update" : "factorize", f.why_full, f.last_rank, residual, factor_s, seconds_since(t0));
+        std::fprintf(stderr, "libdda solver: step %ld %s (%s) rank %d residual %.3e, %.4f s + solve %.4f s (path work %.3g of %.3g flops, %d new-pair springs)\n", world.step_count(),
+                     f.used_update ? "update" : "factorize", f.why_full, f.last_rank, residual, factor_s, seconds_since(t0), f.last_path_work, sys.factor_flops, f.last_new_pairs);
       // An updated factor must solve about as well as a fresh one; else factorise afresh.
       if (f.used_update && !(residual <= std::max(kUpdateResidualFloor, 1e2 * f.full_residual))) continue;
       if (!f.used_update) f.full_residual = residual;

@@ -86,10 +86,10 @@ struct Synthetic {
   }
 };
 
-// The paper's specimen after 5 consolidation steps, and the next step's contacts detected into
+// The paper's specimen (or `config`'s) after 5 consolidation steps, and the next step's contacts detected into
 // ctx with its dt, pn and ks, as World::step has them before the open-close loop.
-BiaxialTest consolidating_specimen(StepContext& ctx) {
-  BiaxialTest test{BiaxialConfig{}};
+BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config = {}) {
+  BiaxialTest test{config};
   World& world = test.world();
   world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
   for (int k = 0; k < 5; ++k) {
@@ -255,6 +255,78 @@ TEST_P(LowRankUpdates, MatchFreshFactorisations) {
     EXPECT_GE(updated.updates, 4);
   }
   EXPECT_EQ(updated.analyses, 1);
+}
+
+// Which changes go as an update (linear_solve.cpp, update_pays): up to max(64, n / 80) springs
+// always; more only while their tree-path work stays below kUpdateWorkShare of a
+// factorisation's flops and they bring at most a few pairs the analysis did not see. Here every
+// locked contact of a consolidating specimen slides (one shear spring each, more than 64, all
+// inside the analysed pattern): an update, whose answer matches a fresh factorisation. The same
+// springs with the pattern grown by a dozen new pairs' springs: a full factorisation.
+TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  if (std::getenv("DDA_UPDATE") || std::getenv("DDA_UPDATE_MAX_RANK")) GTEST_SKIP() << "update rule replaced by the environment";
+  StepContext ctx;
+  BiaxialConfig config;
+  config.layout = layout_filling(0.100, 0.193, 0.008);  // 300-odd grains of 8 mm in the paper's box
+  BiaxialTest test = consolidating_specimen(ctx, config);
+  World& world = test.world();
+  std::vector<Contact>& contacts = world.mutable_contacts();
+  ctx.in_pattern.assign(contacts.size(), 0);
+  for (size_t c = 0; c < contacts.size(); ++c) ctx.in_pattern[c] = contacts[c].state != ContactState::Open;
+  SolverState sys(LinearSolverKind::CholmodSupernodal);
+  build_system_pattern(world, ctx, sys);
+  assemble_block(world, ctx);
+  load_block_terms(world, ctx, sys);
+  assemble_contact(world, ctx, sys);
+  linear_solve(world, ctx, sys);
+  ASSERT_EQ(sys.factorizations, 1);
+  int locked = 0;
+  for (Contact& con : contacts)
+    if (con.state == ContactState::Locked) {
+      con.state = ContactState::Sliding;
+      con.slip_sign = 1;
+      ++locked;
+    }
+  std::printf("[measured] %d unknowns, %d locked contacts set sliding\n", sys.unknowns, locked);
+  ASSERT_GT(locked, std::max(64, sys.unknowns / 80));
+  assemble_contact(world, ctx, sys);
+  const double residual = linear_solve(world, ctx, sys);
+  const auto [diff, scale] = difference_from_fresh(world, ctx);
+  std::printf("[measured] %ld factorisations, %ld updates; residual %.2e, |d - d_fresh| / |d| = %.2e\n",
+              sys.factorizations, sys.updates, residual, diff / scale);
+  EXPECT_EQ(sys.factorizations, 1);
+  EXPECT_EQ(sys.updates, 1);
+  EXPECT_LT(residual, 1e-12);
+  EXPECT_LT(diff, 1e-9 * scale);
+  // Back to locked, and a dozen open contacts outside the pattern closed (locked: a normal and a
+  // shear spring of a new pair each).
+  for (Contact& con : contacts)
+    if (con.state == ContactState::Sliding) {
+      con.state = ContactState::Locked;
+      con.slip_sign = 0;
+    }
+  int added = 0;
+  for (size_t c = 0; c < contacts.size() && added < 12; ++c)
+    if (contacts[c].state == ContactState::Open && !ctx.in_pattern[c] &&
+        !sys.pair_slot.count(static_cast<long long>(std::min(ctx.kin[c].a, ctx.kin[c].b)) << 32 |
+                             static_cast<unsigned>(std::max(ctx.kin[c].a, ctx.kin[c].b)))) {
+      contacts[c].state = ContactState::Locked;
+      ctx.in_pattern[c] = 1;
+      ++added;
+    }
+  ASSERT_EQ(added, 12);
+  build_system_pattern(world, ctx, sys);
+  load_block_terms(world, ctx, sys);
+  assemble_contact(world, ctx, sys);
+  const double residual2 = linear_solve(world, ctx, sys);
+  const auto [diff2, scale2] = difference_from_fresh(world, ctx);
+  std::printf("[measured] with 12 new pairs: %ld factorisations, %ld updates; residual %.2e, |d - d_fresh| / |d| = %.2e\n",
+              sys.factorizations, sys.updates, residual2, diff2 / scale2);
+  EXPECT_EQ(sys.factorizations, 2);
+  EXPECT_EQ(sys.updates, 1);
+  EXPECT_LT(residual2, 1e-12);
+  EXPECT_LT(diff2, 1e-9 * scale2);
 }
 
 // Within an attempt assemble_contact rewrites only the slots of contacts that changed state and

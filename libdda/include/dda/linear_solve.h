@@ -15,8 +15,10 @@
 //    smaller and every block's unknowns stay together. Within the open-close loop of one
 //    attempt only the contacts that changed state change K: their springs are applied as
 //    rank-one updates / downdates of the factor (cholmod_updown) instead of a new factorisation,
-//    after checking that they account for the whole change of K; the solve's residual is
-//    checked too, and a full factorisation is done whenever either check fails;
+//    when that costs less (a few springs, or many whose tree-path work is a small share of a
+//    factorisation's flops) and after checking that they account for the whole change of K;
+//    the solve's residual is checked too, and a full factorisation is done whenever either
+//    check fails;
 //  - ldlt: Eigen's SimplicialLDLT with AMD ordering over the unknowns, one numeric
 //    factorisation per open-close iteration (the engine's original solver).
 // Either way the symbolic analysis is reused while the sparsity pattern is unchanged.
