@@ -138,7 +138,10 @@ struct CholmodFactor {
     // another run, against 0.074-0.114 s on one thread either way for simplicial; converting
     // the supernodal factor for the updates cost 7-16 ms more a step, the simplicial copy
     // 4-12 ms. The loose state (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s.
-    // Denser factors than ratio 90 were not measured; 200 leaves them to BLAS.
+    // Denser d = 2 mm states, one BLAS thread, beside another run: at ratio 128 (2.0e8 flops,
+    // nnz(L) 1.6e6) 0.13-0.15 s either way, and the updates 10-20 % slower after a supernodal
+    // one; at ratio 174 (the consolidated specimen in loading, 4.5e8 flops, nnz(L) 2.6e6)
+    // supernodal 0.17-0.19 s against 0.28-0.31 s, the updates the same. Hence 150.
     common.supernodal = CHOLMOD_AUTO;
     common.supernodal_switch = supernodal_switch;
     common.final_ll = false;

@@ -45,7 +45,7 @@ namespace dda {
 constexpr int kAutoCholmodUnknowns = 1000;
 // CHOLMOD factorises supernodally (LL^T, BLAS on dense blocks) from this ratio of flops to
 // nnz(L) up, else simplicial LDL^T (CHOLMOD's own default is 40; see linear_solve.cpp).
-constexpr double kSupernodalSwitch = 200;
+constexpr double kSupernodalSwitch = 150;
 // Fill-reducing ordering of the CHOLMOD path: METIS nested dissection, AMD or CHOLMOD's
 // nested dissection (NESDIS) on the block graph, or CHOLMOD's own choice on the scalar graph.
 enum class FillOrdering { BlockMetis, BlockAmd, BlockNesdis, Scalar };
