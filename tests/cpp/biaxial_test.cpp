@@ -251,8 +251,9 @@ TEST(RandomSpecimen, CompactionReachesTargetPorosityThenConsolidates) {
 }
 
 // A compaction whose very first step fails has no state to return: the SolverError reaches
-// the caller (before, history().back() read an empty history). The first step here moves the
-// plates far past the search distance with dt held fixed.
+// the caller (before, history().back() read an empty history). Here a pseudo time step of 10 s
+// leaves the static regulariser 2M/dt^2 too weak to hold a free grain: the first solve stops
+// on a singular system.
 TEST(RandomSpecimen, CompactionPassesOnAFirstStepFailure) {
   RandomSpecimenSpec r;
   r.count = 20;

@@ -290,15 +290,20 @@ TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
     }
   std::printf("[measured] %d unknowns, %d locked contacts set sliding\n", sys.unknowns, locked);
   ASSERT_GT(locked, std::max(64, sys.unknowns / 80));
-  assemble_contact(world, ctx, sys);
-  const double residual = linear_solve(world, ctx, sys);
-  const auto [diff, scale] = difference_from_fresh(world, ctx);
-  std::printf("[measured] %ld factorisations, %ld updates; residual %.2e, |d - d_fresh| / |d| = %.2e\n",
-              sys.factorizations, sys.updates, residual, diff / scale);
-  EXPECT_EQ(sys.factorizations, 1);
-  EXPECT_EQ(sys.updates, 1);
-  EXPECT_LT(residual, 1e-12);
-  EXPECT_LT(diff, 1e-9 * scale);
+  // Solves the current states; the counts of factorisations and updates so far, and the answer
+  // against a fresh factorisation.
+  auto solve_and_expect = [&](const char* what, long factorizations, long updates) {
+    assemble_contact(world, ctx, sys);
+    const double residual = linear_solve(world, ctx, sys);
+    const auto [diff, scale] = difference_from_fresh(world, ctx);
+    std::printf("[measured] %s: %ld factorisations, %ld updates; residual %.2e, |d - d_fresh| / |d| = %.2e\n", what,
+                sys.factorizations, sys.updates, residual, diff / scale);
+    EXPECT_EQ(sys.factorizations, factorizations) << what;
+    EXPECT_EQ(sys.updates, updates) << what;
+    EXPECT_LT(residual, 1e-12) << what;
+    EXPECT_LT(diff, 1e-9 * scale) << what;
+  };
+  solve_and_expect("all locked contacts sliding", 1, 1);
   // Back to locked, and a dozen open contacts outside the pattern closed (locked: a normal and a
   // shear spring of a new pair each).
   for (Contact& con : contacts)
@@ -318,15 +323,7 @@ TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
   ASSERT_EQ(added, 12);
   build_system_pattern(world, ctx, sys);
   load_block_terms(world, ctx, sys);
-  assemble_contact(world, ctx, sys);
-  const double residual2 = linear_solve(world, ctx, sys);
-  const auto [diff2, scale2] = difference_from_fresh(world, ctx);
-  std::printf("[measured] with 12 new pairs: %ld factorisations, %ld updates; residual %.2e, |d - d_fresh| / |d| = %.2e\n",
-              sys.factorizations, sys.updates, residual2, diff2 / scale2);
-  EXPECT_EQ(sys.factorizations, 2);
-  EXPECT_EQ(sys.updates, 1);
-  EXPECT_LT(residual2, 1e-12);
-  EXPECT_LT(diff2, 1e-9 * scale2);
+  solve_and_expect("back to locked, 12 new pairs", 2, 1);
 }
 
 // Within an attempt assemble_contact rewrites only the slots of contacts that changed state and
