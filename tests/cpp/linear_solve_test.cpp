@@ -106,6 +106,17 @@ BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config
   return test;
 }
 
+// The pattern of the closed contacts' pairs only (as World::step flags them, here without the
+// closing ones) and the block terms loaded into `sys`: the contact assembly and solve come next.
+void closed_pairs_system(World& world, StepContext& ctx, SolverState& sys) {
+  const std::vector<Contact>& contacts = world.contacts();
+  ctx.in_pattern.assign(contacts.size(), 0);
+  for (size_t c = 0; c < contacts.size(); ++c) ctx.in_pattern[c] = contacts[c].state != ContactState::Open;
+  build_system_pattern(world, ctx, sys);
+  assemble_block(world, ctx);
+  load_block_terms(world, ctx, sys);
+}
+
 // ctx.d (m, rad, strain per block) against a fresh CHOLMOD factorisation of the same contact
 // states over every candidate pair: {largest |difference|, largest |d| of the fresh solve}.
 std::pair<double, double> difference_from_fresh(const World& world, const StepContext& ctx) {
@@ -272,12 +283,8 @@ TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
   BiaxialTest test = consolidating_specimen(ctx, config);
   World& world = test.world();
   std::vector<Contact>& contacts = world.mutable_contacts();
-  ctx.in_pattern.assign(contacts.size(), 0);
-  for (size_t c = 0; c < contacts.size(); ++c) ctx.in_pattern[c] = contacts[c].state != ContactState::Open;
   SolverState sys(LinearSolverKind::CholmodSupernodal);
-  build_system_pattern(world, ctx, sys);
-  assemble_block(world, ctx);
-  load_block_terms(world, ctx, sys);
+  closed_pairs_system(world, ctx, sys);
   assemble_contact(world, ctx, sys);
   linear_solve(world, ctx, sys);
   ASSERT_EQ(sys.factorizations, 1);
@@ -387,12 +394,8 @@ TEST(LinearSolve, GrownPatternKeepsTheFactor) {
   BiaxialTest test = consolidating_specimen(ctx);
   World& world = test.world();
   std::vector<Contact>& contacts = world.mutable_contacts();
-  ctx.in_pattern.assign(contacts.size(), 0);
-  for (size_t c = 0; c < contacts.size(); ++c) ctx.in_pattern[c] = contacts[c].state != ContactState::Open;
   SolverState sys(LinearSolverKind::CholmodSupernodal);
-  build_system_pattern(world, ctx, sys);
-  assemble_block(world, ctx);
-  load_block_terms(world, ctx, sys);
+  closed_pairs_system(world, ctx, sys);
   // Solves the current states, checks the answer against a fresh full-pattern factorisation.
   auto solve_and_compare = [&](const char* what) {
     assemble_contact(world, ctx, sys);
