@@ -28,6 +28,8 @@
 //   build/examples/bench_scaling --sizes 5500 --load --consolidate --cache runs/bench_cache
 //   build/examples/bench_scaling --sizes 5500 --load --consolidate --consolidation-velocity-ratio 0.9
 //       --cache runs/bench_cache      (the d = 2 mm specimen consolidated, damped dynamic)
+//   build/examples/bench_scaling --load --from-checkpoint runs/d2mm/checkpoint.bin --steps 9
+//                                     (loading steps from a biaxial_sand run's checkpoint)
 #include <sys/resource.h>
 #include <time.h>
 
@@ -228,7 +230,7 @@ int main(int argc, char** argv) {
   int steps = 0, warmup = 2, open_close_limit = 0;
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0;
-  std::string solver_name = "auto", cache_dir;
+  std::string solver_name = "auto", cache_dir, checkpoint_path;
   bool consolidate = false;
   po::options_description opt(
       "bench_scaling: step cost of the biaxial scene against the particle count N\n"
@@ -259,6 +261,9 @@ int main(int argc, char** argv) {
        "--consolidate as a damped dynamic consolidation carrying this fraction of the velocity "
        "(BiaxialConfig::consolidation_velocity_ratio; 0: static, the paper's)")
       ("cache", po::value(&cache_dir), "keep / reuse the prepared state (--consolidate, or more than 10 warm-up steps) as a checkpoint in this folder")
+      ("from-checkpoint", po::value(&checkpoint_path),
+       "time the steps from this biaxial checkpoint (biaxial_sand's OUT/checkpoint.bin, or a --cache file) instead of a "
+       "prepared size; --sizes and the preparation options are then unused")
       ("budget", po::value(&budget)->default_value(budget), "stop timing a size after this many seconds (at least one step is timed)")
       ("json", po::value(&json_path), "also write the results as JSON to this file");
   po::variables_map vm;
@@ -275,7 +280,8 @@ int main(int argc, char** argv) {
   }
   std::vector<int> sizes;
   try {
-    sizes = parse_sizes(sizes_text);
+    sizes = checkpoint_path.empty() ? parse_sizes(sizes_text) : std::vector<int>{0};
+    if (!checkpoint_path.empty()) warmup = 0;  // the checkpoint is the prepared state
   } catch (const std::exception&) {
     std::cerr << "bench_scaling: --sizes expects integers separated by commas, got '" << sizes_text << "'\n";
     return 2;
@@ -316,7 +322,20 @@ int main(int argc, char** argv) {
     StageSamples s;
     std::optional<BiaxialTest> prepared;
     try {
-      prepared.emplace(make_test(c, consolidate, warmup, cache_dir));
+      if (checkpoint_path.empty()) {
+        prepared.emplace(make_test(c, consolidate, warmup, cache_dir));
+      } else {
+        std::ifstream in(checkpoint_path, std::ios::binary);
+        if (!in) {
+          std::cerr << "bench_scaling: --from-checkpoint: cannot read " << checkpoint_path << "\n";
+          return 2;
+        }
+        prepared.emplace(BiaxialTest::load_checkpoint(in));
+        res.target = prepared->particles();
+        res.diameter = prepared->config().layout.diameter;
+        std::fprintf(stderr, "  N = %d: state from %s (step %ld)\n", prepared->particles(), checkpoint_path.c_str(),
+                     prepared->world().step_count());
+      }
     } catch (const SolverError& e) {
       res.note = std::string("stopped in the preparation: ") + e.what();
       results.push_back(res);

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# bench_scaling --from-checkpoint times steps from a biaxial_sand run's checkpoint: the row is
+# the run's specimen (50 particles), and a missing file is an error that names it.
+# Usage: bench_from_checkpoint.sh path/to/biaxial_sand path/to/bench_scaling
+set -euo pipefail
+sand=$1
+bench=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+echo '{"segments": [{"load_to_strain": 0.002}]}' > "$work/protocol.json"
+"$sand" -o "$work/run" --protocol "$work/protocol.json" --strain-per-step 5e-5 --checkpoint-every 20 -q > /dev/null 2>&1
+[ -f "$work/run/checkpoint.bin" ] || { echo "FAIL: the run wrote no checkpoint"; exit 1; }
+out=$("$bench" --load --from-checkpoint "$work/run/checkpoint.bin" --steps 2 2> "$work/err")
+grep -q "state from $work/run/checkpoint.bin" "$work/err" || { echo "FAIL: no 'state from' line"; cat "$work/err"; exit 1; }
+row=$(echo "$out" | awk '$1 == 50 && $5 == 2')
+[ -n "$row" ] || { echo "FAIL: no row of 50 particles and 2 steps in:"; echo "$out"; exit 1; }
+echo "[measured] $row"
+if "$bench" --from-checkpoint "$work/none.bin" > /dev/null 2> "$work/err2"; then
+  echo "FAIL: a missing checkpoint was accepted"; exit 1
+fi
+grep -q "cannot read $work/none.bin" "$work/err2" || { echo "FAIL: the error does not name the file"; cat "$work/err2"; exit 1; }
+echo "1 passed, 0 failed"
