@@ -281,11 +281,11 @@ int main(int argc, char** argv) {
   std::vector<int> sizes;
   try {
     sizes = checkpoint_path.empty() ? parse_sizes(sizes_text) : std::vector<int>{0};
-    if (!checkpoint_path.empty()) warmup = 0;  // the checkpoint is the prepared state
   } catch (const std::exception&) {
     std::cerr << "bench_scaling: --sizes expects integers separated by commas, got '" << sizes_text << "'\n";
     return 2;
   }
+  if (!checkpoint_path.empty()) warmup = 0;  // the checkpoint is the prepared state
   LinearSolverKind solver = LinearSolverKind::Auto;
   if (!parse_linear_solver(solver_name, solver)) {
     std::cerr << "bench_scaling: --solver must be auto, ldlt or cholmod, got '" << solver_name << "'\n";
@@ -307,8 +307,8 @@ int main(int argc, char** argv) {
   for (int target : sizes) {
     SizeResult res;
     res.target = target;
-    BiaxialConfig c;
-    c.layout = layout_for(target);
+    BiaxialConfig c;  // the prepared size's (a checkpoint brings its own)
+    if (checkpoint_path.empty()) c.layout = layout_for(target);
     c.strain_per_step = strain_per_step;
     if (rigid) c.particle_model = BlockModel::Rigid;
     c.consolidation_velocity_ratio = velocity_ratio;
@@ -318,7 +318,7 @@ int main(int argc, char** argv) {
     const auto tb = Clock::now();
     c.settings.linear_solver = solver;
     if (search_factor > 0) c.settings.search_distance = search_factor * c.layout.diameter;
-    if (shi_search) c.settings.search_distance = shi_search_distance(biaxial_scene(c));
+    if (shi_search && checkpoint_path.empty()) c.settings.search_distance = shi_search_distance(biaxial_scene(c));
     StageSamples s;
     std::optional<BiaxialTest> prepared;
     try {
@@ -358,7 +358,7 @@ int main(int argc, char** argv) {
           w.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, r);
           test.set_servo_loads(0);
         } else {
-          test.set_servo_loads(c.consolidation_stress);
+          test.set_servo_loads(test.config().consolidation_stress);
         }
         const auto t0 = Clock::now();
         const double c0 = cpu_seconds();

@@ -122,9 +122,10 @@ struct CholmodFactor {
   // (told by the entry count). `on_path` is scratch, n, kept zero.
   std::vector<int> parent;
   size_t tree_entries = 0;  // entries of Lu when `parent` was taken
-  // Per column of L (factor order): the entries of L on its elimination-tree path to the root,
-  // itself included; taken from L after the analysis's first factorisation (empty until then).
-  std::vector<double> path_entries;
+  // Per block: the entries of L on the elimination-tree path from the block's first unknown
+  // (factor order) to the root, 0 for a block without free unknowns; taken from L after the
+  // analysis's first factorisation, when an update first needs it (empty until then).
+  std::vector<double> block_path_work;
   std::vector<long long> analysed_pairs;  // block pairs of K's pattern at the analysis, sorted
   std::vector<char> on_path;
   explicit CholmodFactor(double supernodal_switch) {
@@ -605,9 +606,9 @@ bool update_enabled() {
   }();
   return on;
 }
-// When an update pays (try_update). For springs of block pairs that were in K at the analysis, the work of
-// cholmod_updown is, per spring, the entries of L on the tree path from its rows to the root
-// (Davis and Hager 1999): summed over the springs (`path_work`) it is set against the
+// When an update pays (try_update). For springs of block pairs that were in K at the analysis,
+// the work of cholmod_updown is, per spring, the entries of L on the tree paths from its rows
+// to the root (Davis and Hager 1999): summed over the springs (`path_work`) it is set against the
 // analysis's factorisation flops. Measured on this 2-core Xeon VM (OpenBLAS, simplicial
 // LDL^T): an update costs 1.0-1.9e-9 s per unit of path work, a factorisation 0.7-1.6e-9 s per
 // flop, at 493 grains (8e6 flops), 5,495 (2e8) and 20,034 (6e7), so an update pays up to about
@@ -671,14 +672,16 @@ std::vector<int> simplicial_etree(const cholmod_factor* L) {
   return parent;
 }
 
-// Entries of L on the elimination-tree path from each column to the root (factor order), from a
-// numeric factor, simplicial or supernodal. A column's parent is its first row below the
-// diagonal; in a supernode, the next column, and for the last one the supernode's first row
-// below its own columns. Parents come after their children, so one pass from the end sums.
-std::vector<double> path_entries_of(const cholmod_factor* L) {
+// Per block: the entries of L on the elimination-tree path from the block's first unknown in
+// factor order to the root (`inverse_perm`: factor position of each unknown), from a numeric
+// factor, simplicial or supernodal. A column's parent is its first row below the diagonal; in a
+// supernode, the next column, and for the last one the supernode's first row below its own
+// columns. Parents come after their children, so one pass from the end sums the paths.
+std::vector<double> block_path_work_of(const cholmod_factor* L, const SolverState& sys,
+                                       const std::vector<int>& inverse_perm) {
   const int n = static_cast<int>(L->n);
   std::vector<int> parent(n, -1);
-  std::vector<double> count(n, 0);
+  std::vector<double> path(n, 0);  // the column's own entries, then its path's
   if (L->is_super) {
     const int* super = static_cast<const int*>(L->super);
     const int* pi = static_cast<const int*>(L->pi);
@@ -686,18 +689,25 @@ std::vector<double> path_entries_of(const cholmod_factor* L) {
     for (size_t sn = 0; sn < L->nsuper; ++sn) {
       const int k1 = super[sn], k2 = super[sn + 1], rows = pi[sn + 1] - pi[sn];
       for (int j = k1; j < k2; ++j) {
-        count[j] = rows - (j - k1);
+        path[j] = rows - (j - k1);
         parent[j] = j + 1 < k2 ? j + 1 : (rows > k2 - k1 ? ls[pi[sn] + (k2 - k1)] : -1);
       }
     }
   } else {
     parent = simplicial_etree(L);
     const int* nz = static_cast<const int*>(L->nz);
-    for (int j = 0; j < n; ++j) count[j] = nz[j];
+    for (int j = 0; j < n; ++j) path[j] = nz[j];
   }
-  std::vector<double> path(n, 0);
-  for (int j = n - 1; j >= 0; --j) path[j] = count[j] + (parent[j] >= 0 ? path[parent[j]] : 0);
-  return path;
+  for (int j = n - 1; j >= 0; --j)
+    if (parent[j] >= 0) path[j] += path[parent[j]];
+  std::vector<double> work(sys.dof_index.size(), 0);
+  for (size_t b = 0; b < sys.dof_index.size(); ++b) {
+    int first = n;
+    for (int u : sys.dof_index[b])
+      if (u >= 0) first = std::min(first, inverse_perm[u]);
+    if (first < n) work[b] = path[first];
+  }
+  return work;
 }
 
 // The pivot test of first_bad_pivot on the columns of the updated factor f.Lu that the update
@@ -757,26 +767,17 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     for (int k = 0; k < n; ++k) f.inverse_perm[perm[k]] = k;
   }
   const int rank = static_cast<int>(springs.size());
-  bool pays = rank <= (fixed_update_rank() >= 0 ? fixed_update_rank() : std::max(64, n / 80));
-  f.last_path_work = -1;
-  f.last_new_pairs = -1;
-  if (!pays && fixed_update_rank() < 0) {
-    // A spring's path work: the longer of its two blocks' paths, each from the block's first
-    // unknown in factor order (the two paths meet on the way up).
-    if (f.path_entries.size() != static_cast<size_t>(n)) f.path_entries = path_entries_of(f.L);
+  const int fixed_rank = fixed_update_rank();
+  bool pays = rank <= (fixed_rank >= 0 ? fixed_rank : std::max(64, n / 80));
+  if (!pays && fixed_rank < 0) {
+    // A spring's path work: the longer of its two blocks' paths (the two meet on the way up).
+    if (f.block_path_work.empty()) f.block_path_work = block_path_work_of(f.L, sys, f.inverse_perm);
     double path_work = 0;
     int new_pair_springs = 0;
     for (const Spring& sp : springs) {
       const long long key = pair_key(std::min(sp.a, sp.b), std::max(sp.a, sp.b));
       new_pair_springs += !std::binary_search(f.analysed_pairs.begin(), f.analysed_pairs.end(), key);
-      double longest = 0;
-      for (int block : {sp.a, sp.b}) {
-        int first = n;
-        for (int k = 0; k < 6; ++k)
-          if (sys.dof_index[block][k] >= 0) first = std::min(first, f.inverse_perm[sys.dof_index[block][k]]);
-        if (first < n) longest = std::max(longest, f.path_entries[first]);
-      }
-      path_work += longest;
+      path_work += std::max(f.block_path_work[sp.a], f.block_path_work[sp.b]);
     }
     f.last_path_work = path_work;
     f.last_new_pairs = new_pair_springs;
@@ -904,6 +905,8 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     sys.grown_positions.clear();
   }
   f.last_rank = -1;
+  f.last_path_work = -1;
+  f.last_new_pairs = -1;
   f.why_full = !allow_update ? "residual" : !sys.analysed || !f.valid ? "no factor" : "";
   if (allow_update && sys.analysed && f.valid && update_enabled() && try_update(world, ctx, sys)) {
     f.used_update = true;
@@ -928,7 +931,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     }
     if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
     f.parent.clear();
-    f.path_entries.clear();
+    f.block_path_work.clear();
     f.analysed_pairs.clear();
     for (const auto& entry : sys.pair_slot) f.analysed_pairs.push_back(entry.first);
     std::sort(f.analysed_pairs.begin(), f.analysed_pairs.end());
@@ -1040,9 +1043,14 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
 #ifdef DDA_HAVE_CHOLMOD
     if (use_cholmod) {
       CholmodFactor& f = *sys.cholmod;
-      if (trace_solver())
-        std::fprintf(stderr, "libdda solver: step %ld %s (%s) rank %d residual %.3e, %.4f s + solve %.4f s (path work %.3g of %.3g flops, %d new-pair springs)\n", world.step_count(),
-                     f.used_update ? "update" : "factorize", f.why_full, f.last_rank, residual, factor_s, seconds_since(t0), f.last_path_work, sys.factor_flops, f.last_new_pairs);
+      if (trace_solver()) {
+        std::fprintf(stderr, "libdda solver: step %ld %s (%s) rank %d residual %.3e, %.4f s + solve %.4f s", world.step_count(),
+                     f.used_update ? "update" : "factorize", f.why_full, f.last_rank, residual, factor_s, seconds_since(t0));
+        if (f.last_path_work >= 0)  // counted past the rank limit (try_update)
+          std::fprintf(stderr, " (path work %.3g of %.3g flops, %d new-pair springs)", f.last_path_work, sys.factor_flops,
+                       f.last_new_pairs);
+        std::fprintf(stderr, "\n");
+      }
       // An updated factor must solve about as well as a fresh one; else factorise afresh.
       if (f.used_update && !(residual <= std::max(kUpdateResidualFloor, 1e2 * f.full_residual))) continue;
       if (!f.used_update) f.full_residual = residual;
