@@ -108,7 +108,7 @@ SpecimenLayout layout_for(int target) {
 struct StageSamples {
   std::vector<double> total, cpu, broad, detect, ablock, acontact, factorize, solve, open_close, update;
   std::vector<double> iterations, total_iterations, attempts, contacts, closed;
-  int unconverged = 0;
+  int unconverged = 0, cut = 0;  // steps accepted unconverged; steps that needed more than one attempt
   void add(const StepReport& r, double wall, double cpu_s) {
     total.push_back(wall);
     cpu.push_back(cpu_s);
@@ -126,6 +126,7 @@ struct StageSamples {
     contacts.push_back(r.contacts);
     closed.push_back(r.contacts - r.open);
     unconverged += !r.converged;
+    cut += r.attempts > 1;
   }
 };
 
@@ -133,13 +134,23 @@ struct SizeResult {
   int target = 0, particles = 0, unknowns = 0;
   double diameter = 0;
   int steps = 0;
-  double step = 0, cpu = 0, factor_per_iteration = 0, mem_mb = 0, build_seconds = 0;
+  double step = 0, mean_step = 0, cpu = 0, factor_per_iteration = 0, mem_mb = 0, build_seconds = 0;
   double broad = 0, detect = 0, ablock = 0, acontact = 0, factorize = 0, solve = 0, open_close = 0, update = 0;
   double iterations = 0, total_iterations = 0, attempts = 0, contacts = 0, closed = 0;
-  int pattern_reused = 0, pattern_growths = 0, unconverged = 0;
+  int pattern_reused = 0, pattern_growths = 0, unconverged = 0, cut = 0;
   std::uint64_t hash = 0;  // World::state_hash() after the timed steps (run-to-run determinism)
   std::string note;
 };
+
+// Largest circumscribed diameter of the test's particles (m): twice the farthest vertex from
+// the centroid.
+double largest_circumscribed_diameter(const BiaxialTest& test) {
+  const Blocks& b = test.world().blocks();
+  double d = 0;
+  for (int i = 0; i < test.particles(); ++i)
+    for (int k = 0; k < b.vertex_count(i); ++k) d = std::max(d, 2 * (b.vertex(i, k) - b.centroid[i]).norm());
+  return d;
+}
 
 // log-log least squares slope of y over x.
 double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) {
@@ -227,10 +238,10 @@ BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, cons
 
 int main(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
-  int steps = 0, warmup = 2, open_close_limit = 0;
+  int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1;
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0;
-  std::string solver_name = "auto", cache_dir, checkpoint_path;
+  std::string solver_name = "auto", cache_dir, checkpoint_path, history_path;
   bool consolidate = false;
   po::options_description opt(
       "bench_scaling: step cost of the biaxial scene against the particle count N\n"
@@ -251,6 +262,9 @@ int main(int argc, char** argv) {
        "factorisation (Settings::linear_solver): auto (LDL^T below 1,000 unknowns, else CHOLMOD), ldlt or cholmod")
       ("open-close-limit", po::value(&open_close_limit)->default_value(open_close_limit),
        "open-close iterations per attempt before a time-step cut (0: the biaxial default, 8)")
+      ("time-step-hold", po::value(&hold_iterations)->default_value(hold_iterations),
+       "Settings::time_step_hold_iterations: dt does not grow after a step that needed more open-close "
+       "iterations than this, or a cut (0: off, [N]'s rule; -1: as the prepared state or checkpoint has it)")
       ("strict", po::bool_switch(&strict),
        "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
        "smallest dt stops the size); by default such a step is accepted, flagged and counted")
@@ -265,7 +279,10 @@ int main(int argc, char** argv) {
        "time the steps from this biaxial checkpoint (biaxial_sand's OUT/checkpoint.bin, or a --cache file) instead of a "
        "prepared size; --sizes and the preparation options are then unused")
       ("budget", po::value(&budget)->default_value(budget), "stop timing a size after this many seconds (at least one step is timed)")
-      ("json", po::value(&json_path), "also write the results as JSON to this file");
+      ("json", po::value(&json_path), "also write the results as JSON to this file")
+      ("history", po::value(&history_path),
+       "also write one CSV row per timed step to this file (particles, step, wall and CPU seconds, open-close "
+       "iterations, attempts, dt, and with --load the specimen's q, sigma3 and eps1)");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opt), vm);
@@ -303,6 +320,16 @@ int main(int argc, char** argv) {
               load ? "loading" : "consolidation", to_string(solver),
               cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD", rigid ? "rigid" : "deformable", search);
 
+  std::ofstream history;
+  if (!history_path.empty()) {
+    history.open(history_path);
+    if (!history) {
+      std::cerr << "bench_scaling: --history: cannot write " << history_path << "\n";
+      return 2;
+    }
+    history << "particles,step,wall_s,cpu_s,open_close_iterations,total_iterations,attempts,converged,dt_s,q_Pa,sigma3_Pa,eps1\n";
+    history.precision(9);
+  }
   std::vector<SizeResult> results;
   for (int target : sizes) {
     SizeResult res;
@@ -332,7 +359,7 @@ int main(int argc, char** argv) {
         }
         prepared.emplace(BiaxialTest::load_checkpoint(in));
         res.target = prepared->particles();
-        res.diameter = prepared->config().layout.diameter;
+        res.diameter = largest_circumscribed_diameter(*prepared);  // (a checkpoint keeps no layout)
         std::fprintf(stderr, "  N = %d: state from %s (step %ld)\n", prepared->particles(), checkpoint_path.c_str(),
                      prepared->world().step_count());
       }
@@ -342,6 +369,7 @@ int main(int argc, char** argv) {
       continue;
     }
     BiaxialTest& test = *prepared;
+    if (hold_iterations >= 0) test.world().set_time_step_hold(hold_iterations);
     res.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
     res.particles = test.particles();
     World& w = test.world();
@@ -364,7 +392,14 @@ int main(int argc, char** argv) {
         const double c0 = cpu_seconds();
         const StepReport r = w.step();
         const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-        s.add(r, wall, cpu_seconds() - c0);
+        const double cpu = cpu_seconds() - c0;
+        s.add(r, wall, cpu);
+        if (history) {
+          const BiaxialSample b = test.sample(r);
+          history << res.particles << ',' << r.step << ',' << wall << ',' << cpu << ',' << r.open_close_iterations << ','
+                  << r.total_iterations << ',' << r.attempts << ',' << r.converged << ',' << r.dt << ',' << b.q << ','
+                  << b.sigma3 << ',' << b.eps1 << '\n';
+        }
         res.unknowns = r.unknowns;
         res.pattern_reused += r.pattern_reused;
         res.pattern_growths += r.pattern_growths;
@@ -378,6 +413,8 @@ int main(int argc, char** argv) {
     }
     res.hash = w.state_hash();
     res.unconverged = s.unconverged;
+    res.cut = s.cut;
+    for (double t : s.total) res.mean_step += t / s.total.size();
     res.steps = static_cast<int>(s.total.size());
     res.step = median(s.total);
     res.cpu = median(s.cpu);
@@ -409,18 +446,19 @@ int main(int argc, char** argv) {
   }
 
   // Table: medians over the timed steps (stage medians need not add up to the step median).
-  std::printf("\n%7s %7s %7s %6s %6s | %8s %8s | %7s %7s %7s %7s %8s %7s %7s %7s | %6s %7s %8s %7s\n", "N", "unknwns",
-              "contcts", "closed", "steps", "step s", "cpu s", "broad", "detect", "asm_blk", "asm_con", "factor", "solve",
+  std::printf("\n%7s %7s %7s %6s %6s %4s | %8s %8s %8s | %7s %7s %7s %7s %8s %7s %7s %7s | %6s %7s %8s %7s\n", "N",
+              "unknwns", "contcts", "closed", "steps", "cuts", "step s", "mean s", "cpu s", "broad", "detect", "asm_blk", "asm_con", "factor", "solve",
               "op_cl", "update", "iters", "fac/it", "s/1%eps", "rss MB");
   for (const SizeResult& r : results) {
-    std::printf("%7d %7d %7.0f %6.0f %6d | %8.4f %8.4f | %7.4f %7.4f %7.4f %7.4f %8.4f %7.4f %7.4f %7.4f | %6.1f %7.4f %8.1f %7.0f\n",
-                r.particles, r.unknowns, r.contacts, r.closed, r.steps, r.step, r.cpu, r.broad, r.detect, r.ablock, r.acontact,
+    std::printf("%7d %7d %7.0f %6.0f %6d %4d | %8.4f %8.4f %8.4f | %7.4f %7.4f %7.4f %7.4f %8.4f %7.4f %7.4f %7.4f | %6.1f %7.4f %8.1f %7.0f\n",
+                r.particles, r.unknowns, r.contacts, r.closed, r.steps, r.cut, r.step, r.mean_step, r.cpu, r.broad, r.detect, r.ablock, r.acontact,
                 r.factorize, r.solve, r.open_close, r.update, r.total_iterations, r.factor_per_iteration,
-                r.step * 0.01 / strain_per_step, r.mem_mb);
+                r.mean_step * 0.01 / strain_per_step, r.mem_mb);
   }
-  std::printf("(seconds; medians over the timed steps; step = wall time, cpu = process CPU time of the step;\n"
+  std::printf("(seconds; medians over the timed steps but mean s; step = wall time, cpu = process CPU time of the step;\n"
+              " cuts = timed steps redone at a smaller dt (more than one attempt), whose time the mean carries;\n"
               " stage times are wall times from StepReport::times; iters = open-close solves per step over all attempts;\n"
-              " fac/it = factorisation seconds per solve; s/1%%eps = step time x %.0f loading steps per 1 %% axial strain;\n"
+              " fac/it = factorisation seconds per solve; s/1%%eps = mean step time x %.0f loading steps per 1 %% axial strain;\n"
               " rss = peak resident memory of the process so far)\n",
               0.01 / strain_per_step);
   for (const SizeResult& r : results) {
@@ -463,7 +501,7 @@ int main(int argc, char** argv) {
     for (const SizeResult& r : results) {
       j["sizes"].push_back({{"particles", r.particles}, {"diameter", r.diameter}, {"unknowns", r.unknowns},
                             {"contacts", r.contacts}, {"closed", r.closed}, {"steps", r.steps},
-                            {"step_seconds", r.step}, {"step_cpu_seconds", r.cpu}, {"broad_phase", r.broad}, {"contact_detect", r.detect},
+                            {"step_seconds", r.step}, {"mean_step_seconds", r.mean_step}, {"cut_steps", r.cut}, {"step_cpu_seconds", r.cpu}, {"broad_phase", r.broad}, {"contact_detect", r.detect},
                             {"assemble_block", r.ablock}, {"assemble_contact", r.acontact}, {"factorize", r.factorize},
                             {"solve", r.solve}, {"open_close", r.open_close}, {"update", r.update},
                             {"open_close_iterations", r.iterations}, {"total_iterations", r.total_iterations},

@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
       ("penetration-target", po::value(&c.settings.penetration_target)->default_value(c.settings.penetration_target), "g3 of the adaptive penalty (times w0)")
       ("penalty-factor", po::value(&c.settings.penalty_factor)->default_value(c.settings.penalty_factor), "initial penalty / E_max")
       ("max-displacement-ratio", po::value(&c.settings.max_displacement_ratio)->default_value(c.settings.max_displacement_ratio), "g2")
+      ("time-step-hold", po::value(&c.settings.time_step_hold_iterations)->default_value(c.settings.time_step_hold_iterations),
+       "Settings::time_step_hold_iterations: N > 0 holds dt (no growth) after a step that needed more than N "
+       "open-close iterations or was cut; 0: off ([N]'s x 1.3 growth). Given with --resume, it applies from there on")
       ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns) instead of deformable (6)")
       ("protocol", po::value(&protocol_file), "protocol JSON file: {\"segments\": [{\"load_to_strain\": 0.006}, {\"unload_to_deviator\": 20000}, ...]}")
       ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames)")
@@ -91,6 +94,7 @@ int main(int argc, char** argv) {
       std::istringstream ex(extra);
       ex >> peak_q >> elastic_at_peak >> elastic_at_start >> consolidation_steps;
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
+      if (!vm["time-step-hold"].defaulted()) owned->world().set_time_step_hold(c.settings.time_step_hold_iterations);
     } else {
       if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
       if (rigid) c.particle_model = BlockModel::Rigid;

@@ -29,11 +29,13 @@ double max_displacement_ratio(const Blocks& b, const std::vector<Vec6>& d, doubl
   return (moves.empty() ? 0.0 : *std::max_element(moves.begin(), moves.end())) / w0;
 }
 
-double next_time_step(const Settings& s, double dt, double ratio) {
+double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations, int attempts) {
   if (!s.adapt_time_step) return std::min(dt, s.max_time_step);
   const double g2 = s.max_displacement_ratio;
   double factor = 1.3;
   if (ratio > 0) factor = std::min(1.3, std::sqrt(g2 / ratio));
+  const int hold = s.time_step_hold_iterations;
+  if (hold > 0 && (open_close_iterations > hold || attempts > 1)) factor = std::min(factor, 1.0);
   return std::min(s.max_time_step, dt * factor);
 }
 

@@ -73,6 +73,7 @@ void validate_settings(const Settings& s) {
   if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
     refuse("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
   if (s.max_step_cuts < 0) refuse("settings.max_step_cuts must be >= 0");
+  if (s.time_step_hold_iterations < 0) refuse("settings.time_step_hold_iterations must be >= 0 (0 = off)");
   if (!s.gravity.allFinite()) refuse("settings.gravity must be finite");
 }
 
@@ -345,6 +346,13 @@ void World::set_analysis_mode(AnalysisMode mode, double velocity_ratio) {
   scene_.settings = s;
 }
 
+void World::set_time_step_hold(int iterations) {
+  Settings s = scene_.settings;
+  s.time_step_hold_iterations = iterations;
+  validate_settings(s);
+  scene_.settings = s;
+}
+
 void World::set_penalty(double pn) {
   check_positive(pn, "penalty");
   penalty_ = pn;
@@ -546,7 +554,7 @@ StepReport World::step() {
   time_ += dt;
   ctx.report.time = time_;
   ++step_;
-  dt_ = next_time_step(s, dt, ratio);
+  dt_ = next_time_step(s, dt, ratio, ctx.report.open_close_iterations, ctx.report.attempts);
   penalty_ = next_pn;
   if (!ctx.report.cuts.empty() || !ctx.report.converged) cut_log_.push_back(ctx.report);
   return ctx.report;

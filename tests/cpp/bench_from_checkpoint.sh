@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # bench_scaling --from-checkpoint times steps from a biaxial_sand run's checkpoint: the row is
-# the run's specimen (50 particles), and a missing file is an error that names it.
+# the run's specimen (50 particles of d = 10 mm), --history writes a row per timed step, and a
+# missing file is an error that names it.
 # Usage: bench_from_checkpoint.sh path/to/biaxial_sand path/to/bench_scaling
 set -euo pipefail
 sand=$1
@@ -8,10 +9,13 @@ bench=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo '{"segments": [{"load_to_strain": 0.002}]}' > "$work/protocol.json"
-"$sand" -o "$work/run" --protocol "$work/protocol.json" --strain-per-step 5e-5 --checkpoint-every 20 -q > /dev/null 2>&1
+"$sand" -o "$work/run" --diameter 0.01 --protocol "$work/protocol.json" --strain-per-step 5e-5 --checkpoint-every 20 -q > /dev/null 2>&1
 [ -f "$work/run/checkpoint.bin" ] || { echo "FAIL: the run wrote no checkpoint"; exit 1; }
-out=$("$bench" --load --from-checkpoint "$work/run/checkpoint.bin" --steps 2 2> "$work/err")
+out=$("$bench" --load --from-checkpoint "$work/run/checkpoint.bin" --steps 2 --time-step-hold 6 --history "$work/h.csv" 2> "$work/err")
 grep -q "state from $work/run/checkpoint.bin" "$work/err" || { echo "FAIL: no 'state from' line"; cat "$work/err"; exit 1; }
+grep -q "(d = 10 mm" "$work/err" || { echo "FAIL: the particle diameter is not the checkpoint's 10 mm"; cat "$work/err"; exit 1; }
+head -1 "$work/h.csv" | grep -q "^particles,step,wall_s,.*,q_Pa,sigma3_Pa,eps1$" || { echo "FAIL: history header"; cat "$work/h.csv"; exit 1; }
+[ "$(awk -F, 'NR > 1 && $1 == 50 && $10 > 0' "$work/h.csv" | wc -l)" = 2 ] || { echo "FAIL: not 2 history rows of 50 particles with q > 0"; cat "$work/h.csv"; exit 1; }
 row=$(echo "$out" | awk '$1 == 50 && $5 == 2')
 [ -n "$row" ] || { echo "FAIL: no row of 50 particles and 2 steps in:"; echo "$out"; exit 1; }
 echo "[measured] $row"

@@ -339,3 +339,25 @@ def test_linear_solver_and_wave_limit_settings():
     bad = text.replace('"linear_solver": "ldlt"', '"linear_solver": "superlu"')
     with pytest.raises(ValueError, match="settings.linear_solver"):
         dda.scene_from_json(bad)
+
+
+def test_time_step_hold_setting():
+    """Settings.time_step_hold_iterations (0: off) is kept in scene files, can be set between
+    steps, and holds dt after a step past the count or a cut."""
+    scene = dda.scenes.granular_box(10, 10)
+    assert scene.settings.time_step_hold_iterations == 0
+    scene.settings.time_step_hold_iterations = 1
+    back = dda.scene_from_json(dda.scene_to_json(scene))
+    assert back.settings.time_step_hold_iterations == 1
+    world = dda.World(back)
+    hard = 0
+    for _ in range(30):
+        r = world.step()
+        if r.open_close_iterations > 1 or r.attempts > 1:
+            hard += 1
+            assert world.time_step <= r.dt
+    assert hard > 0
+    world.set_time_step_hold(0)
+    assert world.settings.time_step_hold_iterations == 0
+    with pytest.raises(ValueError, match="time_step_hold_iterations"):
+        world.set_time_step_hold(-1)

@@ -218,8 +218,9 @@ def _cpp_biaxial_sand() -> Path | None:
     exe = Path(os.environ.get("DDA_CPP_BUILD_DIR", REPO / "build")) / "examples" / "biaxial_sand"
     if not exe.is_file() or not os.access(exe, os.X_OK):
         return None
-    sources = [p for d in ("libdda/src", "libdda/include/dda", "examples") for p in (REPO / d).glob("*")
-               if p.is_file() and p.suffix in (".cpp", ".h")]  # the C++ sources only (examples/ has scripts too)
+    # biaxial_sand's own sources (another example's edit relinks only that example)
+    sources = [p for d in ("libdda/src", "libdda/include/dda") for p in (REPO / d).glob("*")
+               if p.is_file() and p.suffix in (".cpp", ".h")] + [REPO / "examples" / "biaxial_sand.cpp"]
     if sources and max(p.stat().st_mtime for p in sources) > exe.stat().st_mtime:
         return None  # stale
     return exe

@@ -237,6 +237,10 @@ void init_scene(py::module_& m) {
                      "On a step's last attempt (dt at its floor) the loop runs on to 4 x this limit")
       .def_readwrite("step_cut_factor", &Settings::step_cut_factor, "dt multiplier on a cut (-), in (0, 1). Default 0.3")
       .def_readwrite("max_step_cuts", &Settings::max_step_cuts, "attempts per step. Default 12")
+      .def_readwrite("time_step_hold_iterations", &Settings::time_step_hold_iterations,
+                     "N > 0: dt does not grow after a step that needed more than N open-close iterations or "
+                     "was cut (more than one attempt); 0 (default): off, dt grows x 1.3 a step as g2 allows "
+                     "([N]'s rule). Fewer redone steps in dense packings; it changes the run's path")
       .def_readwrite("min_time_step", &Settings::min_time_step,
                      "dt is never cut below this (s); 0 means max_time_step / 100")
       .def_readwrite("fail_on_unconverged", &Settings::fail_on_unconverged,

@@ -216,6 +216,8 @@ void init_world(py::module_& m) {
       .def("set_time_step", &World::set_time_step, py::arg("dt"),
            "Sets dt for the next step (s), capped at max_time_step.")
       .def("set_penalty", &World::set_penalty, py::arg("pn"), "Sets pn for the next step (N/m per m).")
+      .def("set_time_step_hold", &World::set_time_step_hold, py::arg("iterations"),
+           "Sets Settings.time_step_hold_iterations between steps (>= 0; 0: off), e.g. for a resumed run.")
       .def("set_analysis_mode", &World::set_analysis_mode, py::arg("mode"), py::arg("velocity_ratio") = 1.0,
            "Switches the AnalysisMode from the next step on; velocity_ratio in [0, 1] is the fraction of\n"
            "velocity carried between steps in dynamic mode (1 = undamped). Leaving dynamic mode zeroes\n"

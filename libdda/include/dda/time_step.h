@@ -12,9 +12,12 @@ double max_displacement_ratio(const Blocks& blocks, const std::vector<Vec6>& d, 
 // block (the unknowns of [S88] eq. 2.3).
 std::vector<double> largest_vertex_moves(const Blocks& blocks, const std::vector<Vec6>& d);
 
-// The time step after an accepted step with displacement ratio `ratio` (s): it grows at most
-// 1.3 x and shrinks as sqrt(g2 / ratio) when the ratio exceeded g2, never above max_time_step.
-double next_time_step(const Settings& s, double dt, double ratio);
+// The time step after an accepted step of `dt` (s) with displacement ratio `ratio` (-): it grows
+// at most 1.3 x and shrinks as sqrt(g2 / ratio) when the ratio exceeded g2, never above
+// max_time_step. With Settings::time_step_hold_iterations = N > 0 it does not grow after a
+// step whose last attempt took more than N open-close iterations (`open_close_iterations`) or
+// that took more than one attempt (`attempts`).
+double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations = 0, int attempts = 1);
 
 // When a step moves a vertex farther than the search distance d0, a pair of blocks that was
 // no candidate at the start may come into reach unseen (blocks falling through each other).

@@ -142,6 +142,8 @@ class World {
   void set_prescribed(int block, std::uint8_t mask, const Vec6& rate);
   void set_time_step(double dt);
   void set_penalty(double pn);
+  // Settings::time_step_hold_iterations between steps (>= 0; 0: off), e.g. for a resumed run.
+  void set_time_step_hold(int iterations);
   // Switches the analysis mode between steps (a damped dynamic consolidation before a static
   // test, say): `velocity_ratio` in [0, 1] is Settings::velocity_ratio (read in dynamic mode).
   // Leaving dynamic mode zeroes every velocity, so that a later return starts from rest.
