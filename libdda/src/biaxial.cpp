@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -176,10 +177,15 @@ double BiaxialTest::sigma3() const {
   return 0.5 * (b.contact_force[right_plate()].x() - b.contact_force[left_plate()].x()) / height();
 }
 
+double BiaxialTest::sigma1_bottom() const {
+  return -world_.blocks().contact_force[bottom_plate()].y() / width();  // the grains push it down
+}
+
 BiaxialSample BiaxialTest::sample(const StepReport& r) const {
   BiaxialSample s;
   s.step = r.step;
   s.sigma1 = sigma1();
+  s.sigma1_bottom = sigma1_bottom();
   s.sigma3 = sigma3();
   s.q = s.sigma1 - s.sigma3;
   s.width = width();
@@ -428,7 +434,7 @@ BiaxialTest::BiaxialTest(const BiaxialConfig& config, World&& world)
 void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) const {
   dda::save_checkpoint(world_, out);
   BinaryWriter w(out);
-  w.text("libdda-biaxial 2");
+  w.text("libdda-biaxial 3");
   const BiaxialConfig& c = config_;
   for (double v : {c.sigma3, c.consolidation_stress, c.consolidation_tolerance, c.equilibrium_displacement,
                    c.consolidation_stop_porosity, c.strain_per_step, c.particle.youngs_modulus, c.particle.poisson_ratio,
@@ -450,12 +456,52 @@ void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) c
   w.text(extra);
 }
 
+namespace {
+// BiaxialSample as checkpoint versions 1 and 2 stored it (the same fields, without sigma1_bottom).
+struct SampleV2 {
+  long step;
+  int segment;
+  double sigma1, sigma3, q, eps1, eps3, eps_v, width, height, porosity;
+  int contacts, open, sliding, locked, open_close_iterations, attempts;
+  bool converged;
+  double max_penetration, penalty, step_seconds;
+};
+static_assert(sizeof(SampleV2) + sizeof(double) == sizeof(BiaxialSample), "BiaxialSample is SampleV2 + sigma1_bottom");
+BiaxialSample from_v2(const SampleV2& o) {
+  BiaxialSample s;
+  s.step = o.step;
+  s.segment = o.segment;
+  s.sigma1 = o.sigma1;
+  s.sigma3 = o.sigma3;
+  s.q = o.q;
+  s.eps1 = o.eps1;
+  s.eps3 = o.eps3;
+  s.eps_v = o.eps_v;
+  s.width = o.width;
+  s.height = o.height;
+  s.porosity = o.porosity;
+  s.contacts = o.contacts;
+  s.open = o.open;
+  s.sliding = o.sliding;
+  s.locked = o.locked;
+  s.open_close_iterations = o.open_close_iterations;
+  s.attempts = o.attempts;
+  s.converged = o.converged;
+  s.max_penetration = o.max_penetration;
+  s.penalty = o.penalty;
+  s.step_seconds = o.step_seconds;
+  s.sigma1_bottom = std::numeric_limits<double>::quiet_NaN();  // not recorded then
+  return s;
+}
+}  // namespace
+
 BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   World world = dda::load_checkpoint(in);
   BinaryReader r(in);
-  // Version 1 (before consolidation_velocity_ratio) reads with that ratio 0.
+  // Version 1 (before consolidation_velocity_ratio) reads with that ratio 0; versions 1 and 2
+  // (before BiaxialSample::sigma1_bottom) read their history with sigma1_bottom NaN.
   const std::string version = r.text();
-  if (version != "libdda-biaxial 1" && version != "libdda-biaxial 2")
+  if (version != "libdda-biaxial 1" && version != "libdda-biaxial 2" && version != "libdda-biaxial 3")
     r.fail("no biaxial section of a known version (a plain World checkpoint?)");
   BiaxialConfig c;
   double* doubles[] = {&c.sigma3, &c.consolidation_stress, &c.consolidation_tolerance, &c.equilibrium_displacement,
@@ -464,7 +510,7 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   const double h0 = r.f64(), w0 = r.f64(), area = r.f64(), ratio = r.f64();
   double protocol_velocity_ratio = 1;
   std::uint64_t protocol_mode = 0;
-  const bool v2 = version == "libdda-biaxial 2";
+  const bool v2 = version != "libdda-biaxial 1";  // 2 or 3
   if (v2) {
     c.consolidation_velocity_ratio = r.f64();
     protocol_velocity_ratio = r.f64();
@@ -502,7 +548,11 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   t.segment_ = segment;
   t.segment_steps_ = segment_steps;
   t.calm_ = calm;
-  t.history_ = r.pod_vector<BiaxialSample>();
+  if (version == "libdda-biaxial 3") {
+    t.history_ = r.pod_vector<BiaxialSample>();
+  } else {
+    for (const SampleV2& old : r.pod_vector<SampleV2>()) t.history_.push_back(from_v2(old));
+  }
   const std::uint64_t nw = r.u64();
   if (nw > 100000) r.fail("too many warnings");
   for (std::uint64_t k = 0; k < nw; ++k) t.warnings_.push_back(r.text());

@@ -1,6 +1,8 @@
 // Checkpoint and restart: a resumed run is bit-identical to an uninterrupted one.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "dda/biaxial.h"
@@ -103,4 +105,39 @@ TEST(Checkpoint, RefusesForeignOrTruncatedData) {
   const std::string full = blob.str();
   std::stringstream cut(full.substr(0, full.size() / 2));
   EXPECT_THROW(load_checkpoint(cut), InputError);
+}
+
+// A checkpoint of format version 2 (before BiaxialSample::sigma1_bottom): written by
+// `biaxial_sand --diameter 0.02 --protocol {load_to_strain 0.002} --strain-per-step 5e-5
+// --checkpoint-every 20` at 977bdac, after 120 steps of that run (the last sample is step 119). Its history reads with
+// sigma1_bottom NaN and the other fields as the run's history.csv printed them; the test goes
+// on from it, and new samples carry the bottom plate's sigma1.
+TEST(Checkpoint, VersionTwoReadsWithoutTheBottomPlatesSigma1) {
+  std::ifstream in(DDA_TEST_DATA_DIR "/biaxial_checkpoint_v2.bin", std::ios::binary);
+  ASSERT_TRUE(in) << "missing fixture " << DDA_TEST_DATA_DIR "/biaxial_checkpoint_v2.bin";
+  BiaxialTest t = BiaxialTest::load_checkpoint(in);
+  ASSERT_FALSE(t.history().empty());
+  const BiaxialSample& last = t.history().back();
+  EXPECT_EQ(last.step, 119);
+  EXPECT_NEAR(last.sigma1, 495271.999, 1e-3);  // history.csv, row of step 119 (9 digits)
+  EXPECT_NEAR(last.q, 295162.353, 1e-3);
+  EXPECT_NEAR(last.eps1, 0.00123, 1e-9);
+  EXPECT_EQ(last.contacts, 146);
+  EXPECT_EQ(last.open, 20);
+  EXPECT_EQ(last.locked, 80);
+  for (const BiaxialSample& s : t.history()) EXPECT_TRUE(std::isnan(s.sigma1_bottom)) << "step " << s.step;
+  const size_t old_rows = t.history().size();
+  t.run_protocol();
+  ASSERT_GT(t.history().size(), old_rows);
+  for (size_t k = old_rows; k < t.history().size(); ++k) {
+    const BiaxialSample& s = t.history()[k];
+    EXPECT_GT(s.sigma1_bottom, 0) << "step " << s.step;
+    EXPECT_LT(s.sigma1_bottom, s.sigma1 * 1.01) << "step " << s.step;  // friction and inertia take their share
+  }
+  // Written again (version 3), the bottom plate's sigma1 comes back bit for bit.
+  std::stringstream again;
+  t.save_checkpoint(again);
+  const BiaxialTest back = BiaxialTest::load_checkpoint(again);
+  EXPECT_EQ(back.history().back().sigma1_bottom, t.history().back().sigma1_bottom);
+  EXPECT_EQ(back.world().state_hash(), t.world().state_hash());
 }

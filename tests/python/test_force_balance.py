@@ -57,3 +57,41 @@ def test_example_prints_the_balance(tmp_path):
     print(out)
     assert out.count("= inertia") == 2
     assert "step 3 " in out and "step 4 " in out
+
+
+def test_loading_faster_than_the_inertia_term_lets_through(tmp_path):
+    """--load: in the paper's consolidated specimen at the run's time step nearly all of the top
+    plate's load reaches the bottom plate; at a time step 100x smaller (1e-5 s, that of the d = 2 mm
+    run), the same plate travel per step goes largely into the grains' inertia term (static mode's
+    drag 2 m d / dt^2): measured 0.7 % and 44 % of the top load."""
+    test = dda.BiaxialTest(dda.BiaxialConfig())
+    test.consolidate()
+    path = tmp_path / "consolidated.bin"
+    dda.save_biaxial_checkpoint(test, str(path))
+
+    def bottom_share(dt=None):
+        t, _ = dda.load_biaxial_checkpoint(str(path))
+        w = t.world
+        if dt is not None:
+            w.set_time_step(dt)
+        rate = np.zeros(6)
+        rate[int(dda.Dof.V0)] = -t.config.strain_per_step * t.initial_height / w.time_step
+        w.set_prescribed(t.top_plate, 1 << int(dda.Dof.U0) | 1 << int(dda.Dof.V0) | 1 << int(dda.Dof.R0), rate)
+        t.set_servo_loads(0)
+        report = w.step()
+        b = force_balance(t, report)
+        assert abs(b["residual"][1]) < 1e-2 * abs(b["top"][1])
+        assert t.sigma1_bottom == b["bottom"][1] / t.width  # BiaxialSample.sigma1_bottom's source
+        assert t.sample(report).sigma1_bottom == t.sigma1_bottom
+        return -b["bottom"][1] / b["top"][1], b["inertia"][1] / b["top"][1], b["dt"]
+
+    run_share, run_inertia, run_dt = bottom_share()
+    small_share, small_inertia, small_dt = bottom_share(run_dt / 100)
+    print(f"[measured] dt {run_dt:.3e} s: bottom / top {run_share:.3f}, inertia / top {run_inertia:.3f}; "
+          f"dt {small_dt:.3e} s: bottom / top {small_share:.3f}, inertia / top {small_inertia:.3f}")
+    assert run_share > 0.8 and abs(run_inertia) < 0.1
+    assert small_inertia > 0.3 and small_share < 0.6
+    out = subprocess.run([sys.executable, str(ROOT / "examples" / "force_balance.py"), str(path), "--steps", "2", "--load"],
+                         capture_output=True, text=True, check=True).stdout
+    print(out)
+    assert "loading" in out and out.count("bottom / top") == 2

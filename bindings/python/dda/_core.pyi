@@ -635,6 +635,7 @@ class BiaxialSample:
     max_penetration: float  # m
     penalty: float
     step_seconds: float  # s
+    sigma1_bottom: float  # Pa, the bottom plate's; NaN from a checkpoint that predates it
     dtype: ClassVar[np.dtype[Any]]  # structured dtype of BiaxialTest.history
     def __init__(self, **fields: Any) -> None: ...
     def __copy__(self) -> BiaxialSample: ...
@@ -664,6 +665,8 @@ class BiaxialTest:
     def sigma1(self) -> float: ...  # Pa
     @property
     def sigma3(self) -> float: ...  # Pa
+    @property
+    def sigma1_bottom(self) -> float: ...  # Pa, the bottom plate's
     def set_servo_loads(self, sigma_top: float) -> None: ...  # Pa
     def sample(self, report: StepReport) -> BiaxialSample: ...
     def consolidate(self, observer: Callable[[BiaxialSample], Any] | None = None) -> int: ...

@@ -10,7 +10,8 @@ numpy arrays; ``Run.snapshot(i)`` the analysis ``Snapshot`` of it.
 
 History columns keep the file's names, units in the name: step, segment, sigma1_Pa,
 sigma3_Pa, q_Pa, eps1, eps3, eps_v, width_m, height_m, porosity, contacts, open, sliding,
-locked, open_close_iterations, attempts, converged, max_penetration_m, penalty, step_seconds.
+locked, open_close_iterations, attempts, converged, max_penetration_m, penalty,
+sigma1_bottom_Pa (the bottom plate's sigma1; absent from runs written before it), step_seconds.
 """
 from __future__ import annotations
 
@@ -46,6 +47,7 @@ CSV_TO_FIELD = {
     "max_penetration_m": "max_penetration",
     "penalty": "penalty",
     "step_seconds": "step_seconds",
+    "sigma1_bottom_Pa": "sigma1_bottom",
 }
 FIELD_TO_CSV = {v: k for k, v in CSV_TO_FIELD.items()}
 _INT_COLUMNS = {"step", "segment", "contacts", "open", "sliding", "locked", "open_close_iterations", "attempts"}
@@ -75,10 +77,12 @@ def history_columns(history: Any) -> dict[str, np.ndarray]:
 
 def history_to_samples(history: Any) -> np.ndarray:
     """The history as a structured array of ``BiaxialSample.dtype`` (as ``BiaxialTest.history``),
-    e.g. for ``dda.summarize`` on a saved run. Columns absent from the input are zero."""
+    e.g. for ``dda.summarize`` on a saved run. Columns absent from the input are zero, but
+    sigma1_bottom, which is NaN (not recorded)."""
     cols = history_columns(history)
     n = len(next(iter(cols.values()))) if cols else 0
     out = np.zeros(n, dtype=_core.BiaxialSample.dtype)
+    out["sigma1_bottom"] = np.nan
     for csv, field in CSV_TO_FIELD.items():
         if csv in cols:
             if len(cols[csv]) != n:

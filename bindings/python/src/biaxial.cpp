@@ -105,7 +105,7 @@ void init_biaxial(py::module_& m) {
   // The history as a numpy structured array: one record per step, the fields of BiaxialSample.
   PYBIND11_NUMPY_DTYPE(BiaxialSample, step, segment, sigma1, sigma3, q, eps1, eps3, eps_v, width, height, porosity,
                        contacts, open, sliding, locked, open_close_iterations, attempts, converged, max_penetration,
-                       penalty, step_seconds);
+                       penalty, step_seconds, sigma1_bottom);
 
   // Specimen ------------------------------------------------------------------------------
   py::class_<SpecimenLayout> layout(
@@ -345,6 +345,10 @@ void init_biaxial(py::module_& m) {
       .def_readwrite("max_penetration", &BiaxialSample::max_penetration, "largest penetration (m)")
       .def_readwrite("penalty", &BiaxialSample::penalty, "pn of the step (N/m per m)")
       .def_readwrite("step_seconds", &BiaxialSample::step_seconds, "wall time of the step (s)")
+      .def_readwrite("sigma1_bottom", &BiaxialSample::sigma1_bottom,
+                     "bottom plate contact force / width (Pa): sigma1 at the base, short of sigma1 by the side "
+                     "plates' friction and the grains' inertia term (static mode's drag); NaN from a checkpoint "
+                     "that predates it")
       .def_property_readonly_static(
           "dtype", [](const py::object&) { return py::dtype::of<BiaxialSample>(); },
           "numpy structured dtype of one record of BiaxialTest.history (the fields above)")
@@ -374,6 +378,8 @@ void init_biaxial(py::module_& m) {
                              "distance between the bottom and top plates' inner faces (m)")
       .def_property_readonly("sigma1", &BiaxialTest::sigma1, "top plate contact force / width (Pa)")
       .def_property_readonly("sigma3", &BiaxialTest::sigma3, "mean of the side plates' contact forces / height (Pa)")
+      .def_property_readonly("sigma1_bottom", &BiaxialTest::sigma1_bottom,
+                             "bottom plate contact force / width (Pa): sigma1 at the specimen's base")
       .def("set_servo_loads", &BiaxialTest::set_servo_loads, py::arg("sigma_top"),
            "The plates' servo loads for the next step, as consolidate() sets them before each step:\n"
            "the top plate pushed down with sigma_top * width (skipped when sigma_top <= 0, Pa), the\n"

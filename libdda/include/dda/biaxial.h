@@ -100,6 +100,12 @@ struct BiaxialSample {
   double max_penetration = 0;            // (m)
   double penalty = 0;
   double step_seconds = 0;               // wall time of the step (s)
+  // The bottom plate's contact force / width (Pa): sigma1 at the specimen's base. It falls
+  // short of sigma1 (the top plate's) by what the side plates' friction and the grains'
+  // inertia term take; in static mode that term is a drag 2 m d / dt^2 on every grain, which
+  // a loading faster than the time step lets through reads as strength at the top plate
+  // (README, "The d = 2 mm test"). NaN in a history read from a checkpoint that predates it.
+  double sigma1_bottom = 0;
 };
 
 class BiaxialTest {
@@ -119,6 +125,7 @@ class BiaxialTest {
   double height() const;   // distance between the bottom and top plates' inner faces (m)
   double sigma1() const;   // top plate contact force / width (Pa)
   double sigma3() const;   // mean of the side plates' contact forces / height (Pa)
+  double sigma1_bottom() const;  // bottom plate contact force / width (Pa; BiaxialSample::sigma1_bottom)
   BiaxialSample sample(const StepReport& r) const;
 
   // The plates' servo loads for the next step, as consolidate() sets them before each step:
