@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
       ("json", po::value(&json_path), "also write the results as JSON to this file")
       ("history", po::value(&history_path),
        "also write one CSV row per timed step to this file (particles, step, wall and CPU seconds, open-close "
-       "iterations, attempts, dt, and with --load the specimen's q, sigma3 and eps1)");
+       "iterations, attempts, dt, and with --load the specimen's q, sigma3, eps1 and the bottom plate's sigma1)");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opt), vm);
@@ -327,7 +327,7 @@ int main(int argc, char** argv) {
       std::cerr << "bench_scaling: --history: cannot write " << history_path << "\n";
       return 2;
     }
-    history << "particles,step,wall_s,cpu_s,open_close_iterations,total_iterations,attempts,converged,dt_s,q_Pa,sigma3_Pa,eps1\n";
+    history << "particles,step,wall_s,cpu_s,open_close_iterations,total_iterations,attempts,converged,dt_s,q_Pa,sigma3_Pa,eps1,sigma1_bottom_Pa\n";
     history.precision(9);
   }
   std::vector<SizeResult> results;
@@ -398,7 +398,7 @@ int main(int argc, char** argv) {
           const BiaxialSample b = test.sample(r);
           history << res.particles << ',' << r.step << ',' << wall << ',' << cpu << ',' << r.open_close_iterations << ','
                   << r.total_iterations << ',' << r.attempts << ',' << r.converged << ',' << r.dt << ',' << b.q << ','
-                  << b.sigma3 << ',' << b.eps1 << '\n';
+                  << b.sigma3 << ',' << b.eps1 << ',' << b.sigma1_bottom << '\n';
         }
         res.unknowns = r.unknowns;
         res.pattern_reused += r.pattern_reused;
