@@ -264,6 +264,10 @@ def test_stress_strain_figure_content(run):
     v = np.concatenate([ln.get_ydata() for ln in axv.get_lines() if ln.get_linestyle() == "-" and len(ln.get_xdata()) > 1])
     assert v.min() == pytest.approx(100 * h["eps_v"][shear].min()) and v.max() == pytest.approx(100 * h["eps_v"][shear].max())
     assert [t.get_text() for t in axq.texts] == ["loop 1"]
+    (bottom,) = [ln for ln in axq.get_lines() if ln.get_linestyle() == "--"]  # the bottom plate's q
+    rows = np.arange(np.argmax(shear), len(h["segment"]))
+    assert np.allclose(bottom.get_ydata(), (h["sigma1_bottom_Pa"][rows] - h["sigma3_Pa"][rows]) / 1e3)
+    assert np.all(bottom.get_ydata()[1:] < y.max() * 1.01)
     colors = {ln.get_color() for ln in curves}
     assert colors == {"tab:blue", "tab:orange"}
     plt.close(fig)

@@ -273,7 +273,9 @@ def stress_strain(history: Any, *, out: str | Path | None = None, title: str | N
     """Figure 4: deviator q (kPa, top) and volume strain eps_v (%, bottom, compression
     positive, dilation negative) against axial strain eps1 (%), shear part only. One line per
     protocol segment (loading blue, unloading orange); the start of each unloading (the
-    loops, as dda.summarize counts them) circled and numbered; the peak marked."""
+    loops, as dda.summarize counts them) circled and numbered; the peak marked. Where the
+    history has the bottom plate's sigma1 (sigma1_bottom_Pa), its q is drawn dashed grey: the
+    gap to the top plate's is the side plates' friction and the grains' inertia drag."""
     h = history_columns(history)
     seg = np.asarray(h["segment"])
     shear = seg >= 0
@@ -299,6 +301,10 @@ def stress_strain(history: Any, *, out: str | Path | None = None, title: str | N
         drawn.add(kind)
         axq.plot(e1[a:b_ext], q[a:b_ext], color=color, linewidth=1.2, label=label)
         axv.plot(e1[a:b_ext], ev[a:b_ext], color=color, linewidth=1.2, label=label)
+    if "sigma1_bottom_Pa" in h:
+        qb = (np.asarray(h["sigma1_bottom_Pa"], dtype=float)[rows] - np.asarray(h["sigma3_Pa"])[rows]) / 1e3
+        if np.isfinite(qb).any():  # NaN where read from a checkpoint that predates the column
+            axq.plot(e1, qb, "--", color="0.45", linewidth=0.9, label="q from the bottom plate")
     ip = int(np.argmax(np.where(sg >= 0, q, -np.inf)))
     axq.plot([e1[ip]], [q[ip]], "v", color="k", markersize=6, label=f"peak {q[ip]:.0f} kPa")
     axv.plot([e1[ip]], [ev[ip]], "v", color="k", markersize=6)
