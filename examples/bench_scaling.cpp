@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
   int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1;
   bool load = false, rigid = false, strict = false, shi_search = false;
-  double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0;
+  double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0, loading_velocity_ratio = 0;
   std::string solver_name = "auto", cache_dir, checkpoint_path, history_path;
   bool consolidate = false;
   po::options_description opt(
@@ -262,6 +262,9 @@ int main(int argc, char** argv) {
        "factorisation (Settings::linear_solver): auto (LDL^T below 1,000 unknowns, else CHOLMOD), ldlt or cholmod")
       ("open-close-limit", po::value(&open_close_limit)->default_value(open_close_limit),
        "open-close iterations per attempt before a time-step cut (0: the biaxial default, 8)")
+      ("loading-velocity-ratio", po::value(&loading_velocity_ratio)->default_value(loading_velocity_ratio),
+       "--load steps in dynamic mode carrying this fraction of the velocity (0: static mode, whose inertia term "
+       "is a drag 2 m d / dt^2 on every grain)")
       ("time-step-hold", po::value(&hold_iterations)->default_value(hold_iterations),
        "Settings::time_step_hold_iterations: dt does not grow after a step that needed more open-close "
        "iterations than this, or a cut (0: off, [N]'s rule; -1: as the prepared state or checkpoint has it)")
@@ -370,6 +373,7 @@ int main(int argc, char** argv) {
     }
     BiaxialTest& test = *prepared;
     if (hold_iterations >= 0) test.world().set_time_step_hold(hold_iterations);
+    if (load && loading_velocity_ratio > 0) test.world().set_analysis_mode(AnalysisMode::Dynamic, loading_velocity_ratio);
     res.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
     res.particles = test.particles();
     World& w = test.world();

@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
       ("plate-density", po::value(&c.plate_density)->default_value(c.plate_density),
        "plate density (kg/m^3; 0: the particles'); heavier plates let sigma3 drift in static mode")
       ("strain-per-step", po::value(&c.strain_per_step)->default_value(c.strain_per_step), "axial strain increment per step")
+      ("loading-velocity-ratio", po::value(&c.loading_velocity_ratio)->default_value(c.loading_velocity_ratio),
+       "0: the protocol in static mode (the paper), whose inertia term is a drag on every grain; in (0, 1]: "
+       "in dynamic mode carrying this fraction of the velocity between steps. Given with --resume, it applies from there on")
       ("penetration-target", po::value(&c.settings.penetration_target)->default_value(c.settings.penetration_target), "g3 of the adaptive penalty (times w0)")
       ("penalty-factor", po::value(&c.settings.penalty_factor)->default_value(c.settings.penalty_factor), "initial penalty / E_max")
       ("max-displacement-ratio", po::value(&c.settings.max_displacement_ratio)->default_value(c.settings.max_displacement_ratio), "g2")
@@ -95,6 +98,12 @@ int main(int argc, char** argv) {
       ex >> peak_q >> elastic_at_peak >> elastic_at_start >> consolidation_steps;
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
       if (!vm["time-step-hold"].defaulted()) owned->world().set_time_step_hold(c.settings.time_step_hold_iterations);
+      if (!vm["loading-velocity-ratio"].defaulted())
+        owned->set_protocol_mode(c.loading_velocity_ratio > 0 ? AnalysisMode::Dynamic : AnalysisMode::Static,
+                                 c.loading_velocity_ratio > 0 ? c.loading_velocity_ratio : owned->config().settings.velocity_ratio);
+      if (checkpoint_every == 0)
+        std::fprintf(stderr, "biaxial_sand: note: no --checkpoint-every given, so this resumed run writes no checkpoint "
+                             "and no history.csv until it ends (the option is not kept in the checkpoint)\n");
     } else {
       if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
       if (rigid) c.particle_model = BlockModel::Rigid;

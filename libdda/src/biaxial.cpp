@@ -89,6 +89,9 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
   if (!(c.consolidation_velocity_ratio >= 0 && c.consolidation_velocity_ratio <= 1))
     throw InputError("consolidation_velocity_ratio must be in [0, 1] (0 = consolidate in settings.mode), got " +
                      std::to_string(c.consolidation_velocity_ratio));
+  if (!(c.loading_velocity_ratio >= 0 && c.loading_velocity_ratio <= 1))
+    throw InputError("loading_velocity_ratio must be in [0, 1] (0 = the protocol in settings.mode), got " +
+                     std::to_string(c.loading_velocity_ratio));
   for (size_t k = 0; k < c.protocol.size(); ++k)
     if (c.protocol[k].kind == ProtocolSegment::Kind::Unload && !(c.protocol[k].target > -c.sigma3))
       throw InputError("protocol segment " + std::to_string(k) + ": unloading to q = " +
@@ -150,6 +153,11 @@ Scene build(const BiaxialConfig& c, int& n) { return biaxial_scene(c, &n); }
 BiaxialTest::BiaxialTest(const BiaxialConfig& config)
     : config_(config), world_(build(config_, particles_)) {
   for (int i = 0; i < particles_; ++i) particle_area_ += world_.blocks().area[i];
+  // The protocol's mode; the world consolidates first in the mode it was built with.
+  if (config_.loading_velocity_ratio > 0) {
+    config_.settings.mode = AnalysisMode::Dynamic;
+    config_.settings.velocity_ratio = config_.loading_velocity_ratio;
+  }
 }
 
 namespace {
@@ -226,6 +234,15 @@ BiaxialSample BiaxialTest::advance(int segment) {
   return s;
 }
 
+void BiaxialTest::set_protocol_mode(AnalysisMode mode, double velocity_ratio) {
+  if (!(velocity_ratio >= 0 && velocity_ratio <= 1))
+    throw InputError("set_protocol_mode: velocity_ratio must be in [0, 1], got " + std::to_string(velocity_ratio));
+  if (consolidated_) world_.set_analysis_mode(mode, velocity_ratio);  // validates as a scene setting
+  config_.settings.mode = mode;
+  config_.settings.velocity_ratio = velocity_ratio;
+  config_.loading_velocity_ratio = mode == AnalysisMode::Dynamic ? velocity_ratio : 0;
+}
+
 int BiaxialTest::consolidate(const Observer& observe) {
   const double target = config_.consolidation_stress;
   // The top plate is load-controlled during consolidation.
@@ -245,7 +262,9 @@ int BiaxialTest::consolidate(const Observer& observe) {
     if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
       // From rest in the protocol's own mode (the velocities go with the dynamic mode).
-      if (ratio > 0) world_.set_analysis_mode(config_.settings.mode, config_.settings.velocity_ratio);
+      const Settings& now = world_.settings();
+      if (ratio > 0 || now.mode != config_.settings.mode || now.velocity_ratio != config_.settings.velocity_ratio)
+        world_.set_analysis_mode(config_.settings.mode, config_.settings.velocity_ratio);
       h0_ = height();
       w0_ = width();
       return k + 1;
@@ -536,6 +555,7 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   if (v2) {
     c.settings.mode = static_cast<AnalysisMode>(protocol_mode);
     c.settings.velocity_ratio = protocol_velocity_ratio;
+    if (c.settings.mode == AnalysisMode::Dynamic) c.loading_velocity_ratio = protocol_velocity_ratio;
   }
   BiaxialTest t(c, std::move(world));
   if (particles < 0 || particles + 4 != t.world_.blocks().count()) r.fail("particle count does not fit the world");

@@ -1,6 +1,8 @@
 // The biaxial test: specimen geometry, consolidation, loading, an unload-reload loop.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cmath>
 #include <cstdio>
 
@@ -109,6 +111,42 @@ TEST(Biaxial, DampedDynamicConsolidationEndsAtRestInStaticMode) {
   for (const Vec6& v : t.world().blocks().velocity) EXPECT_EQ(v, Vec6::Zero());
   c.consolidation_velocity_ratio = 1.5;
   EXPECT_THROW(BiaxialTest{c}, InputError);
+}
+
+// The protocol in dynamic mode: loading_velocity_ratio (it takes effect at the end of a static
+// consolidation) or set_protocol_mode while the protocol runs (at once, from rest); a
+// checkpoint keeps it; the bottom plate's sigma1 is recorded either way.
+TEST(Biaxial, ProtocolModeSetBeforeOrDuringTheProtocol) {
+  BiaxialConfig c = short_config();
+  c.loading_velocity_ratio = 0.9;  // as set_protocol_mode(Dynamic, 0.9) before consolidation
+  BiaxialTest t(c);
+  EXPECT_EQ(t.world().settings().mode, AnalysisMode::Static);  // consolidation as before
+  t.consolidate();
+  EXPECT_EQ(t.world().settings().mode, AnalysisMode::Dynamic);  // at the end of consolidation
+  EXPECT_EQ(t.world().settings().velocity_ratio, 0.9);
+  t.run_protocol();
+  bool moving = false;
+  for (const Vec6& v : t.world().blocks().velocity) moving = moving || v.squaredNorm() > 0;
+  EXPECT_TRUE(moving);  // velocities carried in the protocol
+  std::stringstream ck;
+  t.save_checkpoint(ck);
+  const BiaxialTest back = BiaxialTest::load_checkpoint(ck);
+  EXPECT_EQ(back.config().settings.mode, AnalysisMode::Dynamic);
+  EXPECT_EQ(back.config().settings.velocity_ratio, 0.9);
+  EXPECT_EQ(back.config().loading_velocity_ratio, 0.9);
+  c.loading_velocity_ratio = -0.1;
+  EXPECT_THROW(BiaxialTest{c}, InputError);
+  // Back to static mode mid-protocol: at once, and from rest.
+  BiaxialTest u(short_config());
+  u.consolidate();
+  u.set_protocol_mode(AnalysisMode::Dynamic, 0.5);
+  EXPECT_EQ(u.world().settings().mode, AnalysisMode::Dynamic);
+  u.set_protocol_mode(AnalysisMode::Static, 0.5);
+  EXPECT_EQ(u.world().settings().mode, AnalysisMode::Static);
+  for (const Vec6& v : u.world().blocks().velocity) EXPECT_EQ(v, Vec6::Zero());
+  EXPECT_THROW(u.set_protocol_mode(AnalysisMode::Dynamic, 1.5), InputError);
+  for (const BiaxialSample& s : t.history())
+    if (s.segment >= 0) EXPECT_GT(s.sigma1_bottom, 0) << "step " << s.step;
 }
 
 // Light plates (plate_density): a side plate that moves delta in a static step carries

@@ -73,6 +73,12 @@ def build_parser() -> argparse.ArgumentParser:
     a("--plate-density", type=float, default=c.plate_density,
       help="plate density (kg/m^3; 0: the particles'); heavier plates let sigma3 drift in static mode")
     a("--strain-per-step", type=float, default=c.strain_per_step, help="axial strain increment per step")
+    a("--loading-velocity-ratio", type=float, default=c.loading_velocity_ratio,
+      help="0: the protocol in static mode (the paper), whose inertia term is a drag on every grain; "
+           "in (0, 1]: in dynamic mode carrying this fraction of the velocity between steps")
+    a("--time-step-hold", type=int, default=c.settings.time_step_hold_iterations,
+      help="Settings.time_step_hold_iterations: N > 0 holds dt after a step that needed more than N "
+           "open-close iterations or was cut; 0: off")
     a("--penetration-target", type=float, default=c.settings.penetration_target,
       help="g3 of the adaptive penalty (times w0)")
     a("--penalty-factor", type=float, default=c.settings.penalty_factor, help="initial penalty / E_max")
@@ -108,6 +114,8 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.settings.penetration_target = args.penetration_target
     c.settings.penalty_factor = args.penalty_factor
     c.settings.max_displacement_ratio = args.max_displacement_ratio
+    c.settings.time_step_hold_iterations = args.time_step_hold
+    c.loading_velocity_ratio = args.loading_velocity_ratio
     if args.rigid:
         c.particle_model = _core.BlockModel.Rigid
     if args.protocol:

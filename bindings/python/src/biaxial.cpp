@@ -298,6 +298,10 @@ void init_biaxial(py::module_& m) {
                      "0 (the paper): consolidate in settings.mode. In (0, 1]: consolidate in dynamic mode\n"
                      "carrying this fraction of the velocity between steps (damped), then run the protocol\n"
                      "in settings.mode from rest (-). Default 0")
+      .def_readwrite("loading_velocity_ratio", &BiaxialConfig::loading_velocity_ratio,
+                     "0 (the paper): the protocol in settings.mode (static: the grains' inertia term is a drag\n"
+                     "2 m d / dt^2). In (0, 1]: the protocol in dynamic mode carrying this fraction of the\n"
+                     "velocity; consolidation runs as before (-). Default 0")
       .def_readwrite("strain_per_step", &BiaxialConfig::strain_per_step,
                      "axial strain increment per step of the top plate (-), in (0, 0.01). Default 2e-5")
       .def_property(
@@ -402,6 +406,11 @@ void init_biaxial(py::module_& m) {
           "Runs config.protocol from the consolidated state (ValueError if consolidate() was not\n"
           "called). observer(sample) after every step, as in consolidate(). SolverError when a\n"
           "segment cannot reach its target.")
+      .def("set_protocol_mode", &BiaxialTest::set_protocol_mode, py::arg("mode"), py::arg("velocity_ratio"),
+           "The AnalysisMode the protocol runs in and its velocity_ratio in [0, 1] (config.settings; static,\n"
+           "the paper's, by default). Static mode's inertia term is a drag 2 m d / dt^2 on every grain;\n"
+           "dynamic mode's is momentum. At once when the protocol is under way (from rest), else at the\n"
+           "end of consolidation; kept in checkpoints.")
       .def_property_readonly(
           "history", [](const BiaxialTest& t) { return history_array(t.history()); },
           "the macro history so far: a numpy structured array (a copy) of BiaxialSample.dtype, one\n"
