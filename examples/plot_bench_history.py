@@ -39,6 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    bottom = False
     for spec in args.files:
         name, _, label = spec.partition("=")
         h = read(Path(name))
@@ -47,6 +48,7 @@ def main(argv: list[str] | None = None) -> int:
         x = [100 * e for e in h["eps1"]] if strain else h["step"]
         (line,) = ax[0].plot(x, [q / 1e3 for q in h["q_Pa"]], label=label)
         if "sigma1_bottom_Pa" in h:  # the bottom plate's q: short of the top's by the inertia drag
+            bottom = True
             ax[0].plot(x, [(s1 - s3) / 1e3 for s1, s3 in zip(h["sigma1_bottom_Pa"], h["sigma3_Pa"])], "--",
                        color=line.get_color(), label=f"{label}, bottom plate")
         ax[1].plot(x, [1e6 * t for t in h["dt_s"]])
@@ -56,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{label}: {len(h['step'])} steps, {sum(a > 1 for a in h['attempts'])} cut, CPU s per step mean "
               f"{statistics.mean(h['cpu_s']):.3f} median {statistics.median(h['cpu_s']):.3f}, {per_strain}, "
               f"mean q {statistics.mean(h['q_Pa']) / 1e3:.0f} kPa")
-    ax[0].set_ylabel("q (kPa): top plate, dashed bottom")
+    ax[0].set_ylabel("q (kPa): top plate" + (", dashed bottom" if bottom else ""))
     ax[0].legend()
     ax[1].set_ylabel("dt (us)")
     ax[2].set_ylabel("CPU s per step")
