@@ -306,6 +306,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!checkpoint_path.empty()) warmup = 0;  // the checkpoint is the prepared state
+  if (!(loading_velocity_ratio >= 0 && loading_velocity_ratio <= 1) || (loading_velocity_ratio > 0 && !load)) {
+    std::cerr << "bench_scaling: --loading-velocity-ratio must be in [0, 1] and goes with --load, got "
+              << loading_velocity_ratio << (load ? "" : " without --load") << "\n";
+    return 2;
+  }
+  if (hold_iterations < -1) {
+    std::cerr << "bench_scaling: --time-step-hold must be >= 0 (or -1: as the state has it), got " << hold_iterations << "\n";
+    return 2;
+  }
   LinearSolverKind solver = LinearSolverKind::Auto;
   if (!parse_linear_solver(solver_name, solver)) {
     std::cerr << "bench_scaling: --solver must be auto, ldlt or cholmod, got '" << solver_name << "'\n";
@@ -372,8 +381,15 @@ int main(int argc, char** argv) {
       continue;
     }
     BiaxialTest& test = *prepared;
-    if (hold_iterations >= 0) test.world().set_time_step_hold(hold_iterations);
-    if (load && loading_velocity_ratio > 0) test.world().set_analysis_mode(AnalysisMode::Dynamic, loading_velocity_ratio);
+    if (hold_iterations >= 0) test.set_time_step_hold(hold_iterations);
+    if (loading_velocity_ratio > 0) {
+      if (!test.consolidated()) {
+        std::cerr << "bench_scaling: --loading-velocity-ratio needs a consolidated state (--consolidate or "
+                     "--from-checkpoint of a consolidated run)\n";
+        return 2;
+      }
+      test.set_loading_velocity_ratio(loading_velocity_ratio);
+    }
     res.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
     res.particles = test.particles();
     World& w = test.world();

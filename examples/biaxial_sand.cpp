@@ -97,10 +97,8 @@ int main(int argc, char** argv) {
       std::istringstream ex(extra);
       ex >> peak_q >> elastic_at_peak >> elastic_at_start >> consolidation_steps;
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
-      if (!vm["time-step-hold"].defaulted()) owned->world().set_time_step_hold(c.settings.time_step_hold_iterations);
-      if (!vm["loading-velocity-ratio"].defaulted())
-        owned->set_protocol_mode(c.loading_velocity_ratio > 0 ? AnalysisMode::Dynamic : AnalysisMode::Static,
-                                 c.loading_velocity_ratio > 0 ? c.loading_velocity_ratio : owned->config().settings.velocity_ratio);
+      if (!vm["time-step-hold"].defaulted()) owned->set_time_step_hold(c.settings.time_step_hold_iterations);
+      if (!vm["loading-velocity-ratio"].defaulted()) owned->set_loading_velocity_ratio(c.loading_velocity_ratio);
       if (checkpoint_every == 0)
         std::fprintf(stderr, "biaxial_sand: note: no --checkpoint-every given, so this resumed run writes no checkpoint "
                              "and no history.csv until it ends (the option is not kept in the checkpoint)\n");

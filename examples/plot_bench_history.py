@@ -38,13 +38,17 @@ def main(argv: list[str] | None = None) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    bottom = False
+    runs = []
     for spec in args.files:
         name, _, label = spec.partition("=")
         h = read(Path(name))
-        label = label or Path(name).stem
-        strain = max(h["eps1"]) > 0
+        if len(set(h["particles"])) > 1:
+            p.error(f"{name}: rows of several sizes; give bench_scaling one --sizes value per history file")
+        runs.append((label or Path(name).stem, h))
+    strain = all(max(h["eps1"]) > 0 for _, h in runs)  # by strain when every file has it (--load)
+    fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    bottom = False
+    for label, h in runs:
         x = [100 * e for e in h["eps1"]] if strain else h["step"]
         (line,) = ax[0].plot(x, [q / 1e3 for q in h["q_Pa"]], label=label)
         if "sigma1_bottom_Pa" in h:  # the bottom plate's q: short of the top's by the inertia drag
@@ -53,8 +57,9 @@ def main(argv: list[str] | None = None) -> int:
                        color=line.get_color(), label=f"{label}, bottom plate")
         ax[1].plot(x, [1e6 * t for t in h["dt_s"]])
         ax[2].plot(x, h["cpu_s"])
+        # eps1 of a row is after its step: rows 2..N took the strain from row 1's to row N's
         span = 100 * (h["eps1"][-1] - h["eps1"][0])
-        per_strain = f"{sum(h['cpu_s']) / span:.0f} CPU s per 1 % eps1" if span > 0 else "no strain"
+        per_strain = f"{sum(h['cpu_s'][1:]) / span:.0f} CPU s per 1 % eps1" if span > 0 else "no strain"
         print(f"{label}: {len(h['step'])} steps, {sum(a > 1 for a in h['attempts'])} cut, CPU s per step mean "
               f"{statistics.mean(h['cpu_s']):.3f} median {statistics.median(h['cpu_s']):.3f}, {per_strain}, "
               f"mean q {statistics.mean(h['q_Pa']) / 1e3:.0f} kPa")

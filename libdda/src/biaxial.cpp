@@ -153,12 +153,15 @@ Scene build(const BiaxialConfig& c, int& n) { return biaxial_scene(c, &n); }
 BiaxialTest::BiaxialTest(const BiaxialConfig& config)
     : config_(config), world_(build(config_, particles_)) {
   for (int i = 0; i < particles_; ++i) particle_area_ += world_.blocks().area[i];
-  // The protocol's mode; the world consolidates first in the mode it was built with.
-  if (config_.loading_velocity_ratio > 0) {
-    config_.settings.mode = AnalysisMode::Dynamic;
-    config_.settings.velocity_ratio = config_.loading_velocity_ratio;
-  }
 }
+
+namespace {
+// The mode and velocity ratio the protocol runs in (BiaxialConfig::loading_velocity_ratio).
+std::pair<AnalysisMode, double> protocol_mode(const BiaxialConfig& c) {
+  if (c.loading_velocity_ratio > 0) return {AnalysisMode::Dynamic, c.loading_velocity_ratio};
+  return {c.settings.mode, c.settings.velocity_ratio};
+}
+}  // namespace
 
 namespace {
 double extreme(const Blocks& b, int block, int axis, bool largest) {
@@ -234,13 +237,20 @@ BiaxialSample BiaxialTest::advance(int segment) {
   return s;
 }
 
-void BiaxialTest::set_protocol_mode(AnalysisMode mode, double velocity_ratio) {
-  if (!(velocity_ratio >= 0 && velocity_ratio <= 1))
-    throw InputError("set_protocol_mode: velocity_ratio must be in [0, 1], got " + std::to_string(velocity_ratio));
-  if (consolidated_) world_.set_analysis_mode(mode, velocity_ratio);  // validates as a scene setting
-  config_.settings.mode = mode;
-  config_.settings.velocity_ratio = velocity_ratio;
-  config_.loading_velocity_ratio = mode == AnalysisMode::Dynamic ? velocity_ratio : 0;
+void BiaxialTest::set_loading_velocity_ratio(double ratio) {
+  if (!(ratio >= 0 && ratio <= 1))
+    throw InputError("loading_velocity_ratio must be in [0, 1] (0 = the protocol in settings.mode), got " +
+                     std::to_string(ratio));
+  config_.loading_velocity_ratio = ratio;
+  if (consolidated_) {
+    const auto [mode, r] = protocol_mode(config_);
+    world_.set_analysis_mode(mode, r);
+  }
+}
+
+void BiaxialTest::set_time_step_hold(int iterations) {
+  world_.set_time_step_hold(iterations);  // validates
+  config_.settings.time_step_hold_iterations = iterations;
 }
 
 int BiaxialTest::consolidate(const Observer& observe) {
@@ -262,9 +272,9 @@ int BiaxialTest::consolidate(const Observer& observe) {
     if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
       // From rest in the protocol's own mode (the velocities go with the dynamic mode).
+      const auto [mode, r] = protocol_mode(config_);
       const Settings& now = world_.settings();
-      if (ratio > 0 || now.mode != config_.settings.mode || now.velocity_ratio != config_.settings.velocity_ratio)
-        world_.set_analysis_mode(config_.settings.mode, config_.settings.velocity_ratio);
+      if (ratio > 0 || now.mode != mode || now.velocity_ratio != r) world_.set_analysis_mode(mode, r);
       h0_ = height();
       w0_ = width();
       return k + 1;
@@ -459,8 +469,10 @@ void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) c
                    c.consolidation_stop_porosity, c.strain_per_step, c.particle.youngs_modulus, c.particle.poisson_ratio,
                    h0_, w0_, particle_area_, last_ratio_, c.consolidation_velocity_ratio, c.settings.velocity_ratio})
     w.f64(v);
-  // The protocol's mode: the world's may be the dynamic one of a consolidation under way.
+  // The config's mode (the world's may be the dynamic one of a consolidation under way), and
+  // (version 3) the protocol's dynamic mode.
   w.u64(static_cast<std::uint64_t>(c.settings.mode));
+  w.f64(c.loading_velocity_ratio);
   for (long v : {static_cast<long>(particles_), static_cast<long>(c.equilibrium_steps), static_cast<long>(c.consolidation_max_steps),
                  static_cast<long>(consolidated_), static_cast<long>(segment_), segment_steps_, static_cast<long>(calm_)})
     w.u64(static_cast<std::uint64_t>(v));
@@ -528,13 +540,15 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   for (double* d : doubles) *d = r.f64();
   const double h0 = r.f64(), w0 = r.f64(), area = r.f64(), ratio = r.f64();
   double protocol_velocity_ratio = 1;
-  std::uint64_t protocol_mode = 0;
+  std::uint64_t stored_mode = 0;
   const bool v2 = version != "libdda-biaxial 1";  // 2 or 3
   if (v2) {
     c.consolidation_velocity_ratio = r.f64();
     protocol_velocity_ratio = r.f64();
-    protocol_mode = r.u64();
-    if (protocol_mode > static_cast<std::uint64_t>(AnalysisMode::PureStatic)) r.fail("unknown analysis mode");
+    stored_mode = r.u64();
+    if (stored_mode > static_cast<std::uint64_t>(AnalysisMode::PureStatic)) r.fail("unknown analysis mode");
+    if (version == "libdda-biaxial 3") c.loading_velocity_ratio = r.f64();
+    if (!(c.loading_velocity_ratio >= 0 && c.loading_velocity_ratio <= 1)) r.fail("loading velocity ratio out of [0, 1]");
   }
   const long particles = static_cast<long>(r.u64());
   c.equilibrium_steps = static_cast<int>(r.u64());
@@ -553,9 +567,8 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   c.settings = world.settings();
   if (world.scene().materials.size() > 1) c.plate_density = world.scene().materials[1].density;  // as built
   if (v2) {
-    c.settings.mode = static_cast<AnalysisMode>(protocol_mode);
+    c.settings.mode = static_cast<AnalysisMode>(stored_mode);
     c.settings.velocity_ratio = protocol_velocity_ratio;
-    if (c.settings.mode == AnalysisMode::Dynamic) c.loading_velocity_ratio = protocol_velocity_ratio;
   }
   BiaxialTest t(c, std::move(world));
   if (particles < 0 || particles + 4 != t.world_.blocks().count()) r.fail("particle count does not fit the world");

@@ -113,14 +113,17 @@ TEST(Biaxial, DampedDynamicConsolidationEndsAtRestInStaticMode) {
   EXPECT_THROW(BiaxialTest{c}, InputError);
 }
 
-// The protocol in dynamic mode: loading_velocity_ratio (it takes effect at the end of a static
-// consolidation) or set_protocol_mode while the protocol runs (at once, from rest); a
-// checkpoint keeps it; the bottom plate's sigma1 is recorded either way.
-TEST(Biaxial, ProtocolModeSetBeforeOrDuringTheProtocol) {
+// The protocol in dynamic mode: loading_velocity_ratio takes effect at the end of a static
+// consolidation, set_loading_velocity_ratio while the protocol runs (at once; back to static mode
+// from rest); checkpoints keep it and config() stays what was given (a test made from it runs the
+// same way); the bottom plate's sigma1 is recorded either way.
+TEST(Biaxial, LoadingVelocityRatioRunsTheProtocolInDynamicMode) {
   BiaxialConfig c = short_config();
-  c.loading_velocity_ratio = 0.9;  // as set_protocol_mode(Dynamic, 0.9) before consolidation
+  c.loading_velocity_ratio = 0.9;
   BiaxialTest t(c);
   EXPECT_EQ(t.world().settings().mode, AnalysisMode::Static);  // consolidation as before
+  EXPECT_EQ(t.config().settings.mode, AnalysisMode::Static);
+  EXPECT_EQ(t.config().loading_velocity_ratio, 0.9);
   t.consolidate();
   EXPECT_EQ(t.world().settings().mode, AnalysisMode::Dynamic);  // at the end of consolidation
   EXPECT_EQ(t.world().settings().velocity_ratio, 0.9);
@@ -128,25 +131,39 @@ TEST(Biaxial, ProtocolModeSetBeforeOrDuringTheProtocol) {
   bool moving = false;
   for (const Vec6& v : t.world().blocks().velocity) moving = moving || v.squaredNorm() > 0;
   EXPECT_TRUE(moving);  // velocities carried in the protocol
+  for (const BiaxialSample& s : t.history()) {
+    if (s.segment >= 0) {
+      EXPECT_GT(s.sigma1_bottom, 0) << "step " << s.step;
+    }
+  }
   std::stringstream ck;
   t.save_checkpoint(ck);
   const BiaxialTest back = BiaxialTest::load_checkpoint(ck);
-  EXPECT_EQ(back.config().settings.mode, AnalysisMode::Dynamic);
-  EXPECT_EQ(back.config().settings.velocity_ratio, 0.9);
   EXPECT_EQ(back.config().loading_velocity_ratio, 0.9);
-  c.loading_velocity_ratio = -0.1;
-  EXPECT_THROW(BiaxialTest{c}, InputError);
-  // Back to static mode mid-protocol: at once, and from rest.
+  EXPECT_EQ(back.config().settings.mode, AnalysisMode::Static);
+  EXPECT_EQ(back.world().settings().mode, AnalysisMode::Dynamic);
+  // Switched mid-protocol: dynamic steps carry velocities, back to static mode zeroes them.
   BiaxialTest u(short_config());
   u.consolidate();
-  u.set_protocol_mode(AnalysisMode::Dynamic, 0.5);
+  u.set_loading_velocity_ratio(0.5);
   EXPECT_EQ(u.world().settings().mode, AnalysisMode::Dynamic);
-  u.set_protocol_mode(AnalysisMode::Static, 0.5);
+  EXPECT_EQ(u.world().settings().velocity_ratio, 0.5);
+  for (int k = 0; k < 3; ++k) {
+    u.set_servo_loads(u.config().consolidation_stress);
+    u.world().step();
+  }
+  moving = false;
+  for (const Vec6& v : u.world().blocks().velocity) moving = moving || v.squaredNorm() > 0;
+  EXPECT_TRUE(moving);
+  u.set_loading_velocity_ratio(0);
   EXPECT_EQ(u.world().settings().mode, AnalysisMode::Static);
   for (const Vec6& v : u.world().blocks().velocity) EXPECT_EQ(v, Vec6::Zero());
-  EXPECT_THROW(u.set_protocol_mode(AnalysisMode::Dynamic, 1.5), InputError);
-  for (const BiaxialSample& s : t.history())
-    if (s.segment >= 0) EXPECT_GT(s.sigma1_bottom, 0) << "step " << s.step;
+  EXPECT_THROW(u.set_loading_velocity_ratio(1.5), InputError);
+  c.loading_velocity_ratio = -0.1;
+  EXPECT_THROW(BiaxialTest{c}, InputError);
+  u.set_time_step_hold(4);
+  EXPECT_EQ(u.config().settings.time_step_hold_iterations, 4);
+  EXPECT_EQ(u.world().settings().time_step_hold_iterations, 4);
 }
 
 // Light plates (plate_density): a side plate that moves delta in a static step carries

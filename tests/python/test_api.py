@@ -343,20 +343,32 @@ def test_linear_solver_and_wave_limit_settings():
 
 def test_time_step_hold_setting():
     """Settings.time_step_hold_iterations (0: off) is kept in scene files, can be set between
-    steps, and holds dt after a step past the count or a cut."""
+    steps, and holds dt after a step past the count or a cut, where [N]'s rule grows it."""
     scene = dda.scenes.granular_box(10, 10)
     assert scene.settings.time_step_hold_iterations == 0
+    scene.settings.time_step = scene.settings.max_time_step / 100  # room to grow
     scene.settings.time_step_hold_iterations = 1
     back = dda.scene_from_json(dda.scene_to_json(scene))
     assert back.settings.time_step_hold_iterations == 1
+
+    def hard_steps_followed_by_growth(hold):
+        # the paper's specimen consolidating: steps of 1-8 open-close iterations, dt growing
+        test = dda.BiaxialTest(dda.BiaxialConfig())
+        test.set_time_step_hold(hold)
+        hard = grown = 0
+        for _ in range(150):
+            test.set_servo_loads(test.config.consolidation_stress)
+            r = test.world.step()
+            if r.open_close_iterations > 2 or r.attempts > 1:
+                hard += 1
+                grown += test.world.time_step > r.dt
+        return hard, grown
+
+    hard_off, grown_off = hard_steps_followed_by_growth(0)
+    hard_on, grown_on = hard_steps_followed_by_growth(2)
+    print(f"[measured] hold off: {grown_off} of {hard_off} hard steps followed by growth; hold 2: {grown_on} of {hard_on}")
+    assert grown_off > 0 and hard_on > 0 and grown_on == 0
     world = dda.World(back)
-    hard = 0
-    for _ in range(30):
-        r = world.step()
-        if r.open_close_iterations > 1 or r.attempts > 1:
-            hard += 1
-            assert world.time_step <= r.dt
-    assert hard > 0
     world.set_time_step_hold(0)
     assert world.settings.time_step_hold_iterations == 0
     with pytest.raises(ValueError, match="time_step_hold_iterations"):

@@ -216,8 +216,8 @@ def test_script_defaults_are_biaxial_sands():
     c4 = script.config_from_args(script.build_parser().parse_args(
         ["--loading-velocity-ratio", "0.9", "--time-step-hold", "6"]))
     assert (c4.loading_velocity_ratio, c4.settings.time_step_hold_iterations) == (0.9, 6)
-    t4 = dda.BiaxialTest(c4)  # the protocol's mode; the world consolidates in static mode first
-    assert (t4.config.settings.mode, t4.config.settings.velocity_ratio) == (dda.AnalysisMode.Dynamic, 0.9)
+    t4 = dda.BiaxialTest(c4)  # the protocol in dynamic mode; the world consolidates in static mode first
+    assert (t4.config.loading_velocity_ratio, t4.config.settings.mode) == (0.9, dda.AnalysisMode.Static)
     assert t4.world.settings.mode == dda.AnalysisMode.Static
     c4.loading_velocity_ratio = 1.5
     with pytest.raises(ValueError, match="loading_velocity_ratio"):

@@ -229,8 +229,9 @@ def force_balance(test: _core.BiaxialTest, report: _core.StepReport) -> dict[str
     its ``contact_forces`` row), their sum ``plates`` (x, y), and ``inertia``, the sum over the
     grains of the translational part of the inertia term that the step's equation holds: in
     static mode 2 m d / dt^2 (the velocities are reset every step, so it is a drag of 2 m / dt
-    on the grains' motion), in dynamic mode 2 m (v - d / dt) / dt with v the velocity after the
-    step, none in pure static mode. ``residual`` = ``plates`` - ``inertia`` is left by contact
+    on the grains' motion), in dynamic mode 2 m (v / r - d / dt) / dt with v the velocity after
+    the step and r its velocity_ratio (v = r (2 d / dt - v0); with r = 0, 2 m d / dt^2), none in
+    pure static mode. ``residual`` = ``plates`` - ``inertia`` is left by contact
     forces that lag the solve (friction from the previous iteration's normal force). A
     consolidated specimen has ``inertia`` near zero; one that is still compacting carries part
     of the top plate's load in it instead of passing it to the bottom plate."""
@@ -247,8 +248,12 @@ def force_balance(test: _core.BiaxialTest, report: _core.StepReport) -> dict[str
     if mode == _core.AnalysisMode.Static:
         inertia = (2 / dt**2 * mass[:, None] * d).sum(axis=0)
     elif mode == _core.AnalysisMode.Dynamic:
-        v = np.asarray(world.velocities)[grains, :2]
-        inertia = (2 / dt * mass[:, None] * (v - d / dt)).sum(axis=0)
+        r = world.settings.velocity_ratio
+        if r > 0:  # v = r (2 d / dt - v0): the term 2 m (d / dt - v0) / dt is 2 m (v / r - d / dt) / dt
+            v = np.asarray(world.velocities)[grains, :2] / r
+            inertia = (2 / dt * mass[:, None] * (v - d / dt)).sum(axis=0)
+        else:  # no velocity carried: v0 = 0
+            inertia = (2 / dt**2 * mass[:, None] * d).sum(axis=0)
     else:
         inertia = np.zeros(2)
     out: dict[str, Any] = {name: tuple(float(c) for c in f) for name, f in on_grains.items()}

@@ -406,11 +406,13 @@ void init_biaxial(py::module_& m) {
           "Runs config.protocol from the consolidated state (ValueError if consolidate() was not\n"
           "called). observer(sample) after every step, as in consolidate(). SolverError when a\n"
           "segment cannot reach its target.")
-      .def("set_protocol_mode", &BiaxialTest::set_protocol_mode, py::arg("mode"), py::arg("velocity_ratio"),
-           "The AnalysisMode the protocol runs in and its velocity_ratio in [0, 1] (config.settings; static,\n"
-           "the paper's, by default). Static mode's inertia term is a drag 2 m d / dt^2 on every grain;\n"
-           "dynamic mode's is momentum. At once when the protocol is under way (from rest), else at the\n"
-           "end of consolidation; kept in checkpoints.")
+      .def("set_loading_velocity_ratio", &BiaxialTest::set_loading_velocity_ratio, py::arg("ratio"),
+           "Sets config.loading_velocity_ratio (-, in [0, 1]; 0: the protocol in settings.mode, static by\n"
+           "default, whose inertia term is a drag 2 m d / dt^2 on every grain; > 0: dynamic mode at that\n"
+           "ratio). At once when the protocol is under way (leaving dynamic mode zeroes the velocities),\n"
+           "else at the end of consolidation; kept in checkpoints.")
+      .def("set_time_step_hold", &BiaxialTest::set_time_step_hold, py::arg("iterations"),
+           "Sets Settings.time_step_hold_iterations (>= 0) in config.settings and in the world.")
       .def_property_readonly(
           "history", [](const BiaxialTest& t) { return history_array(t.history()); },
           "the macro history so far: a numpy structured array (a copy) of BiaxialSample.dtype, one\n"

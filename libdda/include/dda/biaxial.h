@@ -77,12 +77,11 @@ struct BiaxialConfig {
   // speed of its grains' motion rather than creeping against static mode's inertia term; the
   // protocol then runs in settings.mode again, from rest.
   double consolidation_velocity_ratio = 0;
-  // 0 (the paper): the protocol runs in settings.mode (static), where the grains' inertia term
-  // is a drag 2 m d / dt^2 that can carry most of the top plate's load in a large specimen (the
-  // d = 2 mm one: README). In (0, 1]: it runs in dynamic mode carrying this fraction of the
-  // velocity (the constructor sets settings.mode and velocity_ratio for the protocol after
-  // building the world, so consolidation still runs as above). BiaxialTest::set_protocol_mode
-  // changes it later.
+  // (-) 0 (the paper): the protocol runs in settings.mode (static), where the grains' inertia
+  // term is a drag 2 m d / dt^2 that can carry most of the top plate's load in a large
+  // specimen (the d = 2 mm one: README). In (0, 1]: the protocol runs in dynamic mode carrying
+  // this fraction of the velocity (consolidation still runs as above, then the protocol starts
+  // from rest). BiaxialTest::set_loading_velocity_ratio changes it later.
   double loading_velocity_ratio = 0;
   double strain_per_step = 2e-5;         // axial strain increment per step of the top plate (-)
   std::vector<ProtocolSegment> protocol = default_protocol();
@@ -146,12 +145,12 @@ class BiaxialTest {
   int consolidate(const Observer& observe = {});
   // Runs the protocol from the consolidated state (call consolidate() first).
   void run_protocol(const Observer& observe = {});
-  // The mode the protocol runs in (config.settings.mode and velocity_ratio, in [0, 1]; the
-  // default static mode is the paper's). In static mode the grains' inertia term is a drag
-  // 2 m d / dt^2 (velocities reset every step); in dynamic mode it is momentum, carried at
-  // velocity_ratio. Takes effect at once when the protocol is under way (from rest, as
-  // World::set_analysis_mode), else at the end of consolidation; kept in checkpoints.
-  void set_protocol_mode(AnalysisMode mode, double velocity_ratio);
+  // Sets config.loading_velocity_ratio (-, in [0, 1]; 0: the protocol in settings.mode). Takes
+  // effect at once when the protocol is under way (World::set_analysis_mode: leaving dynamic
+  // mode zeroes the velocities), else at the end of consolidation; kept in checkpoints.
+  void set_loading_velocity_ratio(double ratio);
+  // Sets Settings::time_step_hold_iterations (>= 0) in config.settings and in the world.
+  void set_time_step_hold(int iterations);
 
   // Checkpoint: the world, the history, the protocol position and the config fields the
   // test reads while running; `extra` is any caller text stored alongside (e.g. the example's

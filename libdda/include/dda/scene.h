@@ -85,11 +85,12 @@ struct Settings {
   double max_displacement_ratio = 0.01;  // g2: target largest vertex move per step / w0
   bool adapt_time_step = true;      // grow dt (x1.3 at most) / shrink it to hold g2
   // Growth held by the open-close loop (0: off, [N]'s rule). With N > 0, dt does not grow
-  // after a step that needed more than N open-close iterations or was cut (more than one
-  // attempt): it stays as it was, and shrinks as before when the displacement ratio asks.
+  // after a step that needed more than N open-close iterations or more than one attempt (a dt
+  // cut, or a retry with pn x 10): it stays as it was, and shrinks as before when the
+  // displacement ratio asks.
   // [N]'s rule alone grows dt x 1.3 a step until the open-close loop fails, cuts it x 0.3 and
   // grows it again; in a dense 5,495-grain loading that cycle has a cut every 4-5 steps, each
-  // redoing the step (README, "Time-step hold"). A numerical choice like dt itself: it changes
+  // redoing the step (README, Performance: "the time-step hold"). A numerical choice like dt itself: it changes
   // the path a run takes (in static mode dt scales the inertia regulariser 2M/dt^2).
   int time_step_hold_iterations = 0;
 
