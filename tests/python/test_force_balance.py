@@ -95,3 +95,24 @@ def test_loading_faster_than_the_inertia_term_lets_through(tmp_path):
                          capture_output=True, text=True, check=True).stdout
     print(out)
     assert "loading" in out and out.count("bottom / top") == 2
+
+
+def test_balance_closes_in_dynamic_loading():
+    """In dynamic mode at velocity_ratio r the stored velocity is r (2 d / dt - v0): the inertia
+    term 2 m (v / r - d / dt) / dt closes the balance within 3 N/m of a 20 kN/m top load (the
+    undivided v left 60-150 N/m)."""
+    test = dda.BiaxialTest(dda.BiaxialConfig())
+    test.consolidate()
+    test.set_loading_velocity_ratio(0.5)
+    w = test.world
+    assert w.settings.mode == dda.AnalysisMode.Dynamic
+    for _ in range(4):
+        rate = np.zeros(6)
+        rate[int(dda.Dof.V0)] = -test.config.strain_per_step * test.initial_height / w.time_step
+        w.set_prescribed(test.top_plate, 1 << int(dda.Dof.U0) | 1 << int(dda.Dof.V0) | 1 << int(dda.Dof.R0), rate)
+        test.set_servo_loads(0)
+        b = force_balance(test, w.step())
+        top = abs(b["top"][1])
+        print(f"[measured] dynamic r = 0.5: top {b['top'][1]:.1f}, bottom {b['bottom'][1]:.1f}, inertia "
+              f"{b['inertia'][1]:.1f}, residual {b['residual'][1]:.2f} N/m")
+        assert abs(b["residual"][1]) < 1e-3 * top  # the undivided v left 60-150 N/m of 20,500
