@@ -25,7 +25,13 @@ def read(path: Path) -> dict[str, list[float]]:
     missing = need - set(rows[0])
     if missing:
         raise ValueError(f"{path}: not a bench_scaling --history file (missing {', '.join(sorted(missing))})")
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+    if any(v in (None, "") for v in rows[-1].values()):  # a run still writing its file
+        print(f"{path}: last row incomplete, left out")
+        rows = rows[:-1]
+    try:
+        return {k: [float(r[k]) for r in rows] for k in rows[0]}
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"{path}: a row that is not numbers ({e})") from None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -64,7 +70,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{statistics.mean(h['cpu_s']):.3f} median {statistics.median(h['cpu_s']):.3f}, {per_strain}, "
               f"mean q {statistics.mean(h['q_Pa']) / 1e3:.0f} kPa")
     ax[0].set_ylabel("q (kPa): top plate" + (", dashed bottom" if bottom else ""))
-    ax[0].legend()
+    ax[0].legend(fontsize=8)
     ax[1].set_ylabel("dt (us)")
     ax[2].set_ylabel("CPU s per step")
     ax[2].set_xlabel("axial strain eps1 (%)" if strain else "step")
