@@ -189,9 +189,20 @@ int main(int argc, char** argv) {
     const double wall = elapsed();
     if (!quiet) std::fprintf(stderr, "\n");
 
-    BiaxialSummary s = summarize(test.history(), c.sigma3, elastic_at_peak - elastic_at_start);
+    const BiaxialConfig& run = test.config();  // the checkpoint's on --resume, not the defaults in c
+    BiaxialSummary s = summarize(test.history(), run.sigma3, elastic_at_peak - elastic_at_start);
     nlohmann::json j;
     j["particles"] = test.particles();
+    // What sets the run's path beyond the specimen (python -m dda.biaxial writes the same).
+    j["run_settings"] = {{"sigma3_Pa", run.sigma3},
+                         {"consolidation_stress_Pa", run.consolidation_stress},
+                         {"strain_per_step", run.strain_per_step},
+                         {"particle_friction_deg", run.particle_friction_deg},
+                         {"plate_friction_deg", run.plate_friction_deg},
+                         {"plate_density_kg_m3", run.plate_density > 0 ? run.plate_density : run.particle.density},
+                         {"consolidation_velocity_ratio", run.consolidation_velocity_ratio},
+                         {"loading_velocity_ratio", run.loading_velocity_ratio},
+                         {"time_step_hold_iterations", test.world().settings().time_step_hold_iterations}};
     j["steps"] = s.steps;
     j["consolidation_steps"] = consolidation_steps;
     j["wall_seconds"] = wall;

@@ -105,7 +105,7 @@ def test_saved_history_matches_a_live_run(run):
 
 def test_summary_json_has_biaxial_sands_keys(run):
     s = run.summary
-    assert set(s) == {"particles", "steps", "consolidation_steps", "wall_seconds", "steps_with_cuts",
+    assert set(s) == {"particles", "run_settings", "steps", "consolidation_steps", "wall_seconds", "steps_with_cuts",
                       "unconverged_steps", "consolidated", "peak", "residual", "largest_dilation",
                       "dilatancy_onset_fraction_of_peak", "elastic_axial_strain_to_peak", "loops", "warnings", "vs_paper"}
     assert [r["quantity"] for r in s["vs_paper"]] == [q for q, _, _ in script.VS_PAPER]
@@ -115,6 +115,10 @@ def test_summary_json_has_biaxial_sands_keys(run):
     assert s["vs_paper"][0]["model"] == pytest.approx(summ.phi_peak_deg, rel=1e-6)
     assert len(s["loops"]) == len(summ.loops) == 1
     assert 0 < s["elastic_axial_strain_to_peak"] < 0.01
+    assert s["run_settings"] == {"sigma3_Pa": 200e3, "consolidation_stress_Pa": 200e3, "strain_per_step": 5e-5,
+                                 "particle_friction_deg": 25, "plate_friction_deg": 2, "plate_density_kg_m3": 2650,
+                                 "consolidation_velocity_ratio": 0, "loading_velocity_ratio": 0,
+                                 "time_step_hold_iterations": 0}
 
 
 def test_report_has_the_table_and_figures(run_dir, run):
@@ -250,6 +254,9 @@ def test_same_run_folder_as_the_cpp_example(run_dir, tmp_path):
     cpp = [line.rsplit(",", 1)[0] for line in (tmp_path / "cpp" / "history.csv").read_text().splitlines()]
     assert py == cpp
     assert (run_dir / "frames" / "frame_000040.json").read_text() == (tmp_path / "cpp" / "frames" / "frame_000040.json").read_text()
+    py_summary = json.loads((run_dir / "summary.json").read_text())
+    cpp_summary = json.loads((tmp_path / "cpp" / "summary.json").read_text())
+    assert py_summary["run_settings"] == cpp_summary["run_settings"]
 
 
 # Figures: content against the history ------------------------------------------------------------

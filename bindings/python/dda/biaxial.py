@@ -179,8 +179,17 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
     if not quiet:
         err.write("\n")
     s = _core.summarize(h, config.sigma3, state["elastic_at_peak"] - elastic_at_start)
+    run = test.config
     j: dict[str, Any] = {
         "particles": test.particles,
+        # what sets the run's path beyond the specimen (examples/biaxial_sand writes the same)
+        "run_settings": {"sigma3_Pa": run.sigma3, "consolidation_stress_Pa": run.consolidation_stress,
+                         "strain_per_step": run.strain_per_step, "particle_friction_deg": run.particle_friction_deg,
+                         "plate_friction_deg": run.plate_friction_deg,
+                         "plate_density_kg_m3": run.plate_density if run.plate_density > 0 else run.particle.density,
+                         "consolidation_velocity_ratio": run.consolidation_velocity_ratio,
+                         "loading_velocity_ratio": run.loading_velocity_ratio,
+                         "time_step_hold_iterations": test.world.settings.time_step_hold_iterations},
         "steps": s.steps,
         "consolidation_steps": consolidation_steps,
         "wall_seconds": wall,
