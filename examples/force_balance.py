@@ -40,15 +40,11 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--load needs a consolidated specimen (the checkpoint's initial_height is 0)")
     # As consolidate(): the top plate is load-controlled, free in v0 only.
     world.set_prescribed(test.top_plate, 1 << int(dda.Dof.U0) | 1 << int(dda.Dof.R0), np.zeros(6))
-    dz = test.config.strain_per_step * test.initial_height  # a loading step's plate travel (m)
     print(f"{test.particles} particles, step {world.step_count}, {'loading' if args.load else 'consolidation servo'}; "
           "forces on the grains in N/m (y up)")
     for _ in range(args.steps):
         if args.load:  # as BiaxialTest.run_protocol's loading segments
-            rate = np.zeros(6)
-            rate[int(dda.Dof.V0)] = -dz / world.time_step
-            world.set_prescribed(test.top_plate, 1 << int(dda.Dof.U0) | 1 << int(dda.Dof.V0) | 1 << int(dda.Dof.R0), rate)
-            test.set_servo_loads(0)
+            test.prescribe_shear_step()
         else:
             test.set_servo_loads(test.config.consolidation_stress)
         report = world.step()

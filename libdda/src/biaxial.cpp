@@ -78,6 +78,15 @@ Settings BiaxialConfig::default_settings() {
   return s;
 }
 
+namespace {
+// A velocity ratio of BiaxialConfig (-): in [0, 1], 0 meaning `zero_means`.
+void check_velocity_ratio(const char* name, double ratio, const char* zero_means) {
+  if (!(ratio >= 0 && ratio <= 1))
+    throw InputError(std::string(name) + " must be in [0, 1] (0 = " + zero_means + "), got " + std::to_string(ratio));
+}
+constexpr const char* kLoadingRatioZero = "the protocol in settings.mode";
+}  // namespace
+
 Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
   if (!(c.sigma3 > 0)) throw InputError("sigma3 must be positive, got " + std::to_string(c.sigma3));
   if (!(c.consolidation_stress > 0)) throw InputError("consolidation_stress must be positive");
@@ -86,12 +95,8 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
   if (!(c.plate_thickness > 0)) throw InputError("plate_thickness must be positive");
   if (!(c.plate_density >= 0 && std::isfinite(c.plate_density)))
     throw InputError("plate_density must be >= 0 (0 = the particles' density), got " + std::to_string(c.plate_density));
-  if (!(c.consolidation_velocity_ratio >= 0 && c.consolidation_velocity_ratio <= 1))
-    throw InputError("consolidation_velocity_ratio must be in [0, 1] (0 = consolidate in settings.mode), got " +
-                     std::to_string(c.consolidation_velocity_ratio));
-  if (!(c.loading_velocity_ratio >= 0 && c.loading_velocity_ratio <= 1))
-    throw InputError("loading_velocity_ratio must be in [0, 1] (0 = the protocol in settings.mode), got " +
-                     std::to_string(c.loading_velocity_ratio));
+  check_velocity_ratio("consolidation_velocity_ratio", c.consolidation_velocity_ratio, "consolidate in settings.mode");
+  check_velocity_ratio("loading_velocity_ratio", c.loading_velocity_ratio, kLoadingRatioZero);
   for (size_t k = 0; k < c.protocol.size(); ++k)
     if (c.protocol[k].kind == ProtocolSegment::Kind::Unload && !(c.protocol[k].target > -c.sigma3))
       throw InputError("protocol segment " + std::to_string(k) + ": unloading to q = " +
@@ -237,10 +242,16 @@ BiaxialSample BiaxialTest::advance(int segment) {
   return s;
 }
 
+void BiaxialTest::prescribe_shear_step(bool load) {
+  const double dz = config_.strain_per_step * h0_;  // plate travel per step (m)
+  Vec6 rate = Vec6::Zero();
+  rate[kV0] = (load ? -dz : dz) / world_.time_step();
+  world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, rate);
+  set_servo_loads(0);
+}
+
 void BiaxialTest::set_loading_velocity_ratio(double ratio) {
-  if (!(ratio >= 0 && ratio <= 1))
-    throw InputError("loading_velocity_ratio must be in [0, 1] (0 = the protocol in settings.mode), got " +
-                     std::to_string(ratio));
+  check_velocity_ratio("loading_velocity_ratio", ratio, kLoadingRatioZero);
   config_.loading_velocity_ratio = ratio;
   if (consolidated_) {
     const auto [mode, r] = protocol_mode(config_);
@@ -272,9 +283,9 @@ int BiaxialTest::consolidate(const Observer& observe) {
     if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
       // From rest in the protocol's own mode (the velocities go with the dynamic mode).
+      // (Static to static changes nothing: its velocities are zero already.)
       const auto [mode, r] = protocol_mode(config_);
-      const Settings& now = world_.settings();
-      if (ratio > 0 || now.mode != mode || now.velocity_ratio != r) world_.set_analysis_mode(mode, r);
+      world_.set_analysis_mode(mode, r);
       h0_ = height();
       w0_ = width();
       return k + 1;
@@ -288,7 +299,6 @@ int BiaxialTest::consolidate(const Observer& observe) {
 
 void BiaxialTest::run_protocol(const Observer& observe) {
   if (!consolidated_) throw InputError("run_protocol: consolidate() the specimen first");
-  const double dz = config_.strain_per_step * h0_;  // plate travel per step (m)
   if (segment_ < 0) {
     segment_ = 0;
     segment_steps_ = 0;
@@ -317,11 +327,7 @@ void BiaxialTest::run_protocol(const Observer& observe) {
       if (n > limit)
         throw SolverError("protocol segment " + std::to_string(k) + " did not reach its target in " + std::to_string(limit) +
                               " steps", world_.step_count());
-      const double rate = (load ? -dz : dz) / world_.time_step();
-      Vec6 r = Vec6::Zero();
-      r[kV0] = rate;
-      world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kV0 | 1 << kR0, r);
-      set_servo_loads(0);
+      prescribe_shear_step(load);
       const BiaxialSample s = advance(static_cast<int>(k));
       ++segment_steps_;  // before the observer, so that a checkpoint it writes is exact
       if (observe) observe(s);

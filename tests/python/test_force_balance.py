@@ -74,10 +74,7 @@ def test_loading_faster_than_the_inertia_term_lets_through(tmp_path):
         w = t.world
         if dt is not None:
             w.set_time_step(dt)
-        rate = np.zeros(6)
-        rate[int(dda.Dof.V0)] = -t.config.strain_per_step * t.initial_height / w.time_step
-        w.set_prescribed(t.top_plate, 1 << int(dda.Dof.U0) | 1 << int(dda.Dof.V0) | 1 << int(dda.Dof.R0), rate)
-        t.set_servo_loads(0)
+        t.prescribe_shear_step()
         report = w.step()
         b = force_balance(t, report)
         assert abs(b["residual"][1]) < 1e-2 * abs(b["top"][1])
@@ -107,10 +104,7 @@ def test_balance_closes_in_dynamic_loading():
     w = test.world
     assert w.settings.mode == dda.AnalysisMode.Dynamic
     for _ in range(4):
-        rate = np.zeros(6)
-        rate[int(dda.Dof.V0)] = -test.config.strain_per_step * test.initial_height / w.time_step
-        w.set_prescribed(test.top_plate, 1 << int(dda.Dof.U0) | 1 << int(dda.Dof.V0) | 1 << int(dda.Dof.R0), rate)
-        test.set_servo_loads(0)
+        test.prescribe_shear_step()
         b = force_balance(test, w.step())
         top = abs(b["top"][1])
         print(f"[measured] dynamic r = 0.5: top {b['top'][1]:.1f}, bottom {b['bottom'][1]:.1f}, inertia "

@@ -406,6 +406,10 @@ void init_biaxial(py::module_& m) {
           "Runs config.protocol from the consolidated state (ValueError if consolidate() was not\n"
           "called). observer(sample) after every step, as in consolidate(). SolverError when a\n"
           "segment cannot reach its target.")
+      .def("prescribe_shear_step", &BiaxialTest::prescribe_shear_step, py::arg("load") = true,
+           "The plates for the next step of a protocol segment, as run_protocol sets them: the top\n"
+           "plate moved strain_per_step * initial_height (m) in the step (down when load), the side\n"
+           "plates at sigma3. For diagnosis steps (examples/force_balance.py --load).")
       .def("set_loading_velocity_ratio", &BiaxialTest::set_loading_velocity_ratio, py::arg("ratio"),
            "Sets config.loading_velocity_ratio (-, in [0, 1]; 0: the protocol in settings.mode, static by\n"
            "default, whose inertia term is a drag 2 m d / dt^2 on every grain; > 0: dynamic mode at that\n"

@@ -145,6 +145,10 @@ class BiaxialTest {
   int consolidate(const Observer& observe = {});
   // Runs the protocol from the consolidated state (call consolidate() first).
   void run_protocol(const Observer& observe = {});
+  // The plates for the next step of a protocol segment, as run_protocol sets them: the top plate
+  // moved strain_per_step * initial_height (m) in the step, down when `load`, else up, free
+  // only in v0's rate; the side plates at sigma3, the top's servo off. For diagnosis steps.
+  void prescribe_shear_step(bool load = true);
   // Sets config.loading_velocity_ratio (-, in [0, 1]; 0: the protocol in settings.mode). Takes
   // effect at once when the protocol is under way (World::set_analysis_mode: leaving dynamic
   // mode zeroes the velocities), else at the end of consolidation; kept in checkpoints.
