@@ -271,7 +271,7 @@ int main(int argc, char** argv) {
       ("strict", po::bool_switch(&strict),
        "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
        "smallest dt stops the size); by default such a step is accepted, flagged and counted")
-      ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns each) instead of deformable (6)")
+      ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns each) instead of deformable (6); with --from-checkpoint the state's particles are made rigid")
       ("consolidate", po::bool_switch(&consolidate),
        "consolidate to equilibrium (BiaxialTest::consolidate) before the warm-up and timed steps")
       ("consolidation-velocity-ratio", po::value(&velocity_ratio)->default_value(velocity_ratio),
@@ -382,6 +382,7 @@ int main(int argc, char** argv) {
     }
     BiaxialTest& test = *prepared;
     if (hold_iterations >= 0) test.set_time_step_hold(hold_iterations);
+    if (rigid && !checkpoint_path.empty()) test.set_particle_model(BlockModel::Rigid);  // the state's grains, made rigid
     if (loading_velocity_ratio > 0) {
       if (!test.consolidated()) {
         std::cerr << "bench_scaling: --loading-velocity-ratio needs a consolidated state (--consolidate or "

@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
       ("time-step-hold", po::value(&c.settings.time_step_hold_iterations)->default_value(c.settings.time_step_hold_iterations),
        "Settings::time_step_hold_iterations: N > 0 holds dt (no growth) after a step that needed more than N "
        "open-close iterations or was cut; 0: off ([N]'s x 1.3 growth). Given with --resume, it applies from there on")
-      ("rigid", po::bool_switch(&rigid), "rigid particles (3 unknowns) instead of deformable (6)")
+      ("rigid", po::bool_switch(&rigid),
+       "rigid particles (3 unknowns) instead of deformable (6). Given with --resume, the checkpoint's particles are "
+       "made rigid from there on (their stress kept, no longer updated)")
       ("protocol", po::value(&protocol_file), "protocol JSON file: {\"segments\": [{\"load_to_strain\": 0.006}, {\"unload_to_deviator\": 20000}, ...]}")
       ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames)")
       ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write OUT/checkpoint.bin (and history.csv) every N steps; 0: never")
@@ -99,6 +101,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
       if (!vm["time-step-hold"].defaulted()) owned->set_time_step_hold(c.settings.time_step_hold_iterations);
       if (!vm["loading-velocity-ratio"].defaulted()) owned->set_loading_velocity_ratio(c.loading_velocity_ratio);
+      if (rigid) owned->set_particle_model(BlockModel::Rigid);
       if (checkpoint_every == 0)
         std::fprintf(stderr, "biaxial_sand: note: no --checkpoint-every given, so this resumed run writes no checkpoint "
                              "and no history.csv until it ends (the option is not kept in the checkpoint)\n");
@@ -213,7 +216,8 @@ int main(int argc, char** argv) {
     j["unconverged_steps"] = s.unconverged_steps;
     j["consolidated"] = {{"sigma1_Pa", consolidated.sigma1}, {"sigma3_Pa", consolidated.sigma3}, {"porosity", s.porosity_consolidated},
                          {"void_ratio", s.void_ratio_consolidated}, {"width_m", consolidated.width}, {"height_m", consolidated.height}};
-    j["peak"] = {{"q_Pa", s.peak_q}, {"eps1", s.peak_eps1}, {"phi_deg", s.phi_peak_deg}, {"eps_v", s.eps_v_at_peak}};
+    j["peak"] = {{"q_Pa", s.peak_q}, {"eps1", s.peak_eps1}, {"phi_deg", s.phi_peak_deg}, {"eps_v", s.eps_v_at_peak},
+                 {"bottom_over_top", s.bottom_over_top_at_peak}};  // NaN (an old checkpoint's history): null
     j["residual"] = {{"q_Pa", s.residual_q}, {"over_peak", s.residual_over_peak}, {"phi_deg", s.phi_residual_deg},
                      {"porosity", s.porosity_final}, {"void_ratio", s.void_ratio_final}};
     j["largest_dilation"] = s.largest_dilation;
@@ -224,8 +228,10 @@ int main(int argc, char** argv) {
       loops.push_back({{"unload_start_eps1", l.unload_start_strain}, {"unload_end_eps1", l.unload_end_strain},
                        {"recovered_strain", l.recovered_strain}, {"area_Pa", l.area}});
     j["loops"] = loops;
-    j["warnings"] = test.warnings();
-    for (const std::string& w : test.warnings()) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
+    std::vector<std::string> warnings = test.warnings();
+    warnings.insert(warnings.end(), s.warnings.begin(), s.warnings.end());
+    j["warnings"] = warnings;
+    for (const std::string& w : warnings) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
     j["vs_paper"] = nlohmann::json::array({
         {{"quantity", "peak friction angle (deg)"}, {"paper", 46}, {"model", s.phi_peak_deg}},
         {{"quantity", "residual / peak strength"}, {"paper", 0.466}, {"model", s.residual_over_peak}},

@@ -264,6 +264,11 @@ void BiaxialTest::set_time_step_hold(int iterations) {
   config_.settings.time_step_hold_iterations = iterations;
 }
 
+void BiaxialTest::set_particle_model(BlockModel model) {
+  for (int i = 0; i < particles_; ++i) world_.set_block_model(i, model);  // validates
+  config_.particle_model = model;
+}
+
 int BiaxialTest::consolidate(const Observer& observe) {
   const double target = config_.consolidation_stress;
   // The top plate is load-controlled during consolidation.
@@ -282,9 +287,10 @@ int BiaxialTest::consolidate(const Observer& observe) {
     const bool dense_enough = config_.consolidation_stop_porosity > 0 && s.porosity <= config_.consolidation_stop_porosity;
     if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
-      // From rest in the protocol's own mode (the velocities go with the dynamic mode).
-      // (Static to static changes nothing: its velocities are zero already.)
+      // From rest in the protocol's own mode: leaving the consolidation's mode for static zeroes
+      // the velocities, also when the protocol is dynamic too (static to static changes nothing).
       const auto [mode, r] = protocol_mode(config_);
+      world_.set_analysis_mode(AnalysisMode::Static);
       world_.set_analysis_mode(mode, r);
       h0_ = height();
       w0_ = width();
@@ -359,6 +365,16 @@ BiaxialSummary summarize(const std::vector<BiaxialSample>& h, double sigma3, dou
   s.peak_eps1 = peak->eps1;
   s.phi_peak_deg = rad_to_deg(std::asin(peak->q / (peak->sigma1 + peak->sigma3)));
   s.eps_v_at_peak = peak->eps_v;
+  s.bottom_over_top_at_peak = peak->sigma1_bottom / peak->sigma1;
+  if (s.bottom_over_top_at_peak < kBottomOverTopWarning) {
+    std::ostringstream w;
+    w.precision(3);
+    w << "at the peak the bottom plate carries " << s.bottom_over_top_at_peak
+      << " of the top plate's load: the rest is the grains' inertia term (static mode's drag 2 m d / dt^2, or "
+         "momentum), so the peak q is not the specimen's quasi-static strength; load in dynamic mode "
+         "(loading_velocity_ratio) or with a smaller strain_per_step";
+    s.warnings.push_back(w.str());
+  }
   double lo = INFINITY;
   for (const BiaxialSample* x : shear) lo = std::min(lo, x->eps_v);
   s.largest_dilation = lo;
@@ -576,6 +592,7 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
     c.settings.mode = static_cast<AnalysisMode>(stored_mode);
     c.settings.velocity_ratio = protocol_velocity_ratio;
   }
+  if (world.blocks().count() > 4) c.particle_model = world.blocks().model[0];  // as built, or as switched
   BiaxialTest t(c, std::move(world));
   if (particles < 0 || particles + 4 != t.world_.blocks().count()) r.fail("particle count does not fit the world");
   t.particles_ = static_cast<int>(particles);

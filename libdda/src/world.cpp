@@ -331,6 +331,29 @@ void World::set_prescribed(int block, std::uint8_t mask, const Vec6& rate) {
   blocks_.free_dofs[block] = model_mask & ~mask;
 }
 
+void World::set_block_model(int block, BlockModel model) {
+  if (block < 0 || block >= blocks_.count())
+    throw std::out_of_range("block " + std::to_string(block) + " does not exist");
+  const std::string name = "block " + std::to_string(block);
+  if (blocks_.model[block] == BlockModel::Fixed || model == BlockModel::Fixed)
+    refuse(name + ": set_block_model switches between deformable and rigid; a block is fixed or not from its scene");
+  if (blocks_.model[block] == model) return;
+  const std::uint8_t model_mask = model_dof_mask(model);
+  if (blocks_.prescribed[block] & ~model_mask)
+    refuse(name + ": prescribed unknowns outside the " + std::string(to_string(model)) + " model");
+  if (model == BlockModel::Rigid) {
+    blocks_.velocity[block].tail<3>().setZero();
+    blocks_.last_displacement[block].tail<3>().setZero();
+  }
+  blocks_.model[block] = model;
+  blocks_.free_dofs[block] = model_mask & ~blocks_.prescribed[block];
+  scene_.blocks[block].model = model;  // so that a checkpoint rebuilds the same unknowns
+  // The unknowns' numbering changes: no factor, analysis or pattern of the old one is kept.
+  delete solver_;
+  solver_ = nullptr;
+  solver_ = new SolverState(scene_.settings.linear_solver);
+}
+
 void World::set_time_step(double dt) {
   check_positive(dt, "time step");
   dt_ = std::min(dt, scene_.settings.max_time_step);

@@ -8,6 +8,7 @@
 
 #include "dda/biaxial.h"
 #include "dda/errors.h"
+#include "dda/linear_solve.h"
 #include "dda/specimen.h"
 
 using namespace dda;
@@ -109,6 +110,13 @@ TEST(Biaxial, DampedDynamicConsolidationEndsAtRestInStaticMode) {
   EXPECT_TRUE(t.consolidated());
   EXPECT_EQ(t.world().settings().mode, AnalysisMode::Static);
   for (const Vec6& v : t.world().blocks().velocity) EXPECT_EQ(v, Vec6::Zero());
+  // A dynamic protocol after it starts from rest too.
+  c.loading_velocity_ratio = 0.5;
+  BiaxialTest both(c);
+  both.consolidate();
+  EXPECT_EQ(both.world().settings().mode, AnalysisMode::Dynamic);
+  EXPECT_EQ(both.world().settings().velocity_ratio, 0.5);
+  for (const Vec6& v : both.world().blocks().velocity) EXPECT_EQ(v, Vec6::Zero());
   c.consolidation_velocity_ratio = 1.5;
   EXPECT_THROW(BiaxialTest{c}, InputError);
 }
@@ -164,6 +172,87 @@ TEST(Biaxial, LoadingVelocityRatioRunsTheProtocolInDynamicMode) {
   u.set_time_step_hold(4);
   EXPECT_EQ(u.config().settings.time_step_hold_iterations, 4);
   EXPECT_EQ(u.world().settings().time_step_hold_iterations, 4);
+}
+
+// Particles switched to rigid before the first step (BiaxialTest::set_particle_model) run
+// bit for bit as a test built with rigid particles: the switch leaves nothing of the
+// deformable model behind (unknowns, factor, pattern).
+TEST(Biaxial, RigidParticlesSwitchedBeforeTheFirstStepRunAsBuiltRigid) {
+  BiaxialTest switched(short_config());
+  switched.set_particle_model(BlockModel::Rigid);
+  BiaxialConfig c = short_config();
+  c.particle_model = BlockModel::Rigid;
+  BiaxialTest built(c);
+  const int a = switched.consolidate(), b = built.consolidate();
+  std::printf("[measured] rigid consolidation: %d steps switched, %d built rigid; hashes %016llx / %016llx\n", a, b,
+              static_cast<unsigned long long>(switched.world().state_hash()),
+              static_cast<unsigned long long>(built.world().state_hash()));
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(switched.world().state_hash(), built.world().state_hash());
+  EXPECT_EQ(switched.config().particle_model, BlockModel::Rigid);
+}
+
+// Particles made rigid mid-run (a consolidated specimen loaded with half the unknowns): three
+// unknowns each from the next step, no strain rate left, the stress kept and no longer updated;
+// a checkpoint rebuilds the rigid model and continues bit-identically; fixed blocks and the
+// Fixed model are refused by name. On the CHOLMOD path when linked (the large specimens' path,
+// whose factor, analysis and pattern of closed pairs are kept between steps).
+TEST(Biaxial, ParticlesMadeRigidMidRunKeepTheirStressAndCheckpoint) {
+  BiaxialConfig c = short_config();
+  c.loading_velocity_ratio = 0.9;  // velocities carried, so that zeroing the strain rates shows
+  if (cholmod_available()) c.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+  BiaxialTest t(c);
+  t.consolidate();
+  for (int k = 0; k < 5; ++k) {
+    t.prescribe_shear_step();
+    t.world().step();
+  }
+  const int n = t.particles();
+  const std::vector<Vec3> stress = t.world().blocks().stress;
+  bool straining = false;
+  for (int i = 0; i < n; ++i) straining = straining || t.world().blocks().velocity[i].tail<3>().squaredNorm() > 0;
+  EXPECT_TRUE(straining);  // deformable grains in dynamic mode carry strain rates
+  const StepReport before = t.world().step();
+  t.set_particle_model(BlockModel::Rigid);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(t.world().blocks().model[i], BlockModel::Rigid);
+    EXPECT_EQ(t.world().blocks().free_dofs[i], 0b000111);
+    EXPECT_EQ(t.world().blocks().velocity[i].tail<3>(), Vec3::Zero()) << "particle " << i;
+  }
+  const std::vector<Vec3> stress_at_switch = t.world().blocks().stress;
+  t.prescribe_shear_step();
+  const StepReport after = t.world().step();
+  EXPECT_EQ(before.unknowns - after.unknowns, 3 * n);
+  EXPECT_EQ(t.world().blocks().stress, stress_at_switch);  // a rigid block does not update it
+  EXPECT_NE(stress_at_switch, stress);                     // (it moved while deformable)
+  for (int i = 0; i < n; ++i) EXPECT_EQ(t.world().blocks().velocity[i].tail<3>(), Vec3::Zero());
+  std::stringstream ck;
+  t.save_checkpoint(ck);
+  BiaxialTest back = BiaxialTest::load_checkpoint(ck);
+  EXPECT_EQ(back.config().particle_model, BlockModel::Rigid);
+  for (int k = 0; k < 5; ++k) {
+    t.prescribe_shear_step();
+    back.prescribe_shear_step();
+    EXPECT_EQ(t.world().step().unknowns, back.world().step().unknowns);
+  }
+  EXPECT_EQ(t.world().state_hash(), back.world().state_hash());
+  // Back to deformable: six unknowns again.
+  t.set_particle_model(BlockModel::Deformable);
+  t.prescribe_shear_step();
+  EXPECT_EQ(t.world().step().unknowns, before.unknowns);
+  auto message = [&](int block, BlockModel m) {
+    try {
+      t.world().set_block_model(block, m);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string fixed_plate = message(t.bottom_plate(), BlockModel::Rigid);
+  EXPECT_NE(fixed_plate.find("block " + std::to_string(t.bottom_plate())), std::string::npos) << fixed_plate;
+  EXPECT_NE(fixed_plate.find("fixed"), std::string::npos) << fixed_plate;
+  EXPECT_NE(message(0, BlockModel::Fixed).find("block 0"), std::string::npos);
+  EXPECT_THROW(t.world().set_block_model(n + 4, BlockModel::Rigid), std::out_of_range);
 }
 
 // Light plates (plate_density): a side plate that moves delta in a static step carries

@@ -274,6 +274,27 @@ def test_damped_dynamic_consolidation_then_static_protocol():
         dda.BiaxialTest(short_config(consolidation_velocity_ratio=2.0))
 
 
+def test_particles_switched_to_rigid_and_back():
+    test = dda.BiaxialTest(short_config())
+    test.consolidate()
+    n = test.particles
+    test.prescribe_shear_step()
+    deformable = test.world.step().unknowns
+    test.set_particle_model(dda.BlockModel.Rigid)
+    assert test.config.particle_model == dda.BlockModel.Rigid
+    test.prescribe_shear_step()
+    assert deformable - test.world.step().unknowns == 3 * n
+    test.world.set_block_model(0, dda.BlockModel.Deformable)  # one grain deformable again
+    test.prescribe_shear_step()
+    assert deformable - test.world.step().unknowns == 3 * (n - 1)
+    with pytest.raises(ValueError, match=f"block {test.bottom_plate}: .*fixed"):
+        test.world.set_block_model(test.bottom_plate, dda.BlockModel.Rigid)
+    with pytest.raises(ValueError, match="block 1: "):
+        test.world.set_block_model(1, dda.BlockModel.Fixed)
+    with pytest.raises(IndexError, match="does not exist"):
+        test.world.set_block_model(n + 4, dda.BlockModel.Rigid)
+
+
 def test_plate_density_sets_the_plates_material():
     assert dda.BiaxialConfig().plate_density == 0  # the grains' density
     test = dda.BiaxialTest(short_config(plate_density=26.5))
@@ -325,6 +346,18 @@ def test_summarize_from_array_and_samples(finished):
     again = dda.summarize(seen, 200e3, 1e-4)
     assert again.peak_q == s.peak_q and again.largest_dilation == s.largest_dilation
     assert dda.mean_particle_axial_strain(test) > 0  # compressed grains
+    # the bottom plate's share at the peak, and the warning when it is small (static mode's drag)
+    assert s.bottom_over_top_at_peak == pytest.approx(shear["sigma1_bottom"][k] / shear["sigma1"][k])
+    assert s.bottom_over_top_at_peak > dda.BOTTOM_OVER_TOP_WARNING and s.warnings == []
+    dragged = h.copy()
+    dragged["sigma1_bottom"] *= 0.3 / s.bottom_over_top_at_peak
+    d = dda.summarize(dragged, 200e3)
+    assert d.bottom_over_top_at_peak == pytest.approx(0.3)
+    assert len(d.warnings) == 1 and "bottom plate carries 0.3 of the top plate's load" in d.warnings[0]
+    unrecorded = h.copy()
+    unrecorded["sigma1_bottom"] = np.nan  # a history from a checkpoint that predates the field
+    u = dda.summarize(unrecorded, 200e3)
+    assert math.isnan(u.bottom_over_top_at_peak) and u.warnings == []
 
 
 def test_summarize_errors(finished):

@@ -198,7 +198,9 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
         "consolidated": {"sigma1_Pa": float(consolidated["sigma1"]), "sigma3_Pa": float(consolidated["sigma3"]),
                          "porosity": s.porosity_consolidated, "void_ratio": s.void_ratio_consolidated,
                          "width_m": float(consolidated["width"]), "height_m": float(consolidated["height"])},
-        "peak": {"q_Pa": s.peak_q, "eps1": s.peak_eps1, "phi_deg": s.phi_peak_deg, "eps_v": s.eps_v_at_peak},
+        "peak": {"q_Pa": s.peak_q, "eps1": s.peak_eps1, "phi_deg": s.phi_peak_deg, "eps_v": s.eps_v_at_peak,
+                 # NaN (an old checkpoint's history) as null, as the C++ writer has it
+                 "bottom_over_top": None if math.isnan(s.bottom_over_top_at_peak) else s.bottom_over_top_at_peak},
         "residual": {"q_Pa": s.residual_q, "over_peak": s.residual_over_peak, "phi_deg": s.phi_residual_deg,
                      "porosity": s.porosity_final, "void_ratio": s.void_ratio_final},
         "largest_dilation": s.largest_dilation,
@@ -206,10 +208,10 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
         "elastic_axial_strain_to_peak": s.elastic_axial_strain_to_peak,
         "loops": [{"unload_start_eps1": l.unload_start_strain, "unload_end_eps1": l.unload_end_strain,
                    "recovered_strain": l.recovered_strain, "area_Pa": l.area} for l in s.loops],
-        "warnings": list(test.warnings()),
+        "warnings": list(test.warnings()) + list(s.warnings),
         "vs_paper": [{"quantity": q, "paper": p, "model": getattr(s, f)} for q, p, f in VS_PAPER],
     }
-    for w in test.warnings():
+    for w in j["warnings"]:
         err.write(f"dda.biaxial: warning: {w}\n")
     _core.write_file_atomic(str(out / "summary.json"), json.dumps(j, indent=2) + "\n")
     return j

@@ -417,6 +417,10 @@ void init_biaxial(py::module_& m) {
            "else at the end of consolidation; kept in checkpoints.")
       .def("set_time_step_hold", &BiaxialTest::set_time_step_hold, py::arg("iterations"),
            "Sets Settings.time_step_hold_iterations (>= 0) in config.settings and in the world.")
+      .def("set_particle_model", &BiaxialTest::set_particle_model, py::arg("model"),
+           "Sets config.particle_model (BlockModel.Deformable or BlockModel.Rigid) and switches every\n"
+           "particle to it from the next step on (World.set_block_model); kept in checkpoints. Rigid\n"
+           "halves the unknowns and leaves the grains' elastic strain out.")
       .def_property_readonly(
           "history", [](const BiaxialTest& t) { return history_array(t.history()); },
           "the macro history so far: a numpy structured array (a copy) of BiaxialSample.dtype, one\n"
@@ -465,6 +469,7 @@ void init_biaxial(py::module_& m) {
         return o.str();
       });
 
+  m.attr("BOTTOM_OVER_TOP_WARNING") = kBottomOverTopWarning;
   py::class_<BiaxialSummary>(m, "BiaxialSummary", "Figures of a finished run (shear part only, segment >= 0).")
       .def_readonly("peak_q", &BiaxialSummary::peak_q, "peak deviator (Pa)")
       .def_readonly("peak_eps1", &BiaxialSummary::peak_eps1, "axial strain at the peak (-)")
@@ -474,6 +479,10 @@ void init_biaxial(py::module_& m) {
       .def_readonly("residual_over_peak", &BiaxialSummary::residual_over_peak, "residual_q / peak_q (-)")
       .def_readonly("phi_residual_deg", &BiaxialSummary::phi_residual_deg, "residual friction angle (deg)")
       .def_readonly("eps_v_at_peak", &BiaxialSummary::eps_v_at_peak, "volume strain at the peak (-), dilation < 0")
+      .def_readonly("bottom_over_top_at_peak", &BiaxialSummary::bottom_over_top_at_peak,
+                    "the bottom plate's sigma1 / the top plate's at the peak (-; NaN if not recorded); below\n"
+                    "BOTTOM_OVER_TOP_WARNING (0.8) the top plate's load is largely the grains' inertia term")
+      .def_readonly("warnings", &BiaxialSummary::warnings, "what the figures should be read with (one line each)")
       .def_readonly("largest_dilation", &BiaxialSummary::largest_dilation, "smallest eps_v of the shear part (-)")
       .def_readonly("dilatancy_onset_fraction", &BiaxialSummary::dilatancy_onset_fraction,
                     "q at the largest compression of the first loading / peak q (-)")

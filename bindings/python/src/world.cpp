@@ -218,6 +218,11 @@ void init_world(py::module_& m) {
       .def("set_penalty", &World::set_penalty, py::arg("pn"), "Sets pn for the next step (N/m per m).")
       .def("set_time_step_hold", &World::set_time_step_hold, py::arg("iterations"),
            "Sets Settings.time_step_hold_iterations between steps (>= 0; 0: off), e.g. for a resumed run.")
+      .def("set_block_model", &World::set_block_model, py::arg("block"), py::arg("model"),
+           "Switches `block` between BlockModel.Deformable (6 unknowns) and BlockModel.Rigid (3) from the\n"
+           "next step on. To rigid, the strain parts of its velocity and last displacement are zeroed and\n"
+           "its stress is kept, no longer updated. ValueError for a fixed block or model Fixed, or when a\n"
+           "prescribed unknown is not in the new model; IndexError if the block does not exist.")
       .def("set_analysis_mode", &World::set_analysis_mode, py::arg("mode"), py::arg("velocity_ratio") = 1.0,
            "Switches the AnalysisMode from the next step on; velocity_ratio in [0, 1] is the fraction of\n"
            "velocity carried between steps in dynamic mode (1 = undamped). Leaving dynamic mode zeroes\n"

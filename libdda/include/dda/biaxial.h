@@ -155,6 +155,10 @@ class BiaxialTest {
   void set_loading_velocity_ratio(double ratio);
   // Sets Settings::time_step_hold_iterations (>= 0) in config.settings and in the world.
   void set_time_step_hold(int iterations);
+  // Sets config.particle_model (Deformable or Rigid) and switches every particle to it between
+  // steps (World::set_block_model); kept in checkpoints through the world's scene. Rigid halves
+  // the unknowns; the grains' elastic strain (stress / E) is then left out of the kinematics.
+  void set_particle_model(BlockModel model);
 
   // Checkpoint: the world, the history, the protocol position and the config fields the
   // test reads while running; `extra` is any caller text stored alongside (e.g. the example's
@@ -228,9 +232,18 @@ struct BiaxialSummary {
   double porosity_consolidated = 0, porosity_final = 0;
   double void_ratio_consolidated = 0, void_ratio_final = 0;
   double elastic_axial_strain_to_peak = 0;  // mean particle strain eps_y from stress, peak - start of shear
+  // The bottom plate's sigma1 over the top plate's at the peak (-; NaN when the history does not
+  // record it). Below kBottomOverTopWarning the top plate's load is largely the grains' inertia
+  // term (static mode's drag 2 m d / dt^2, or momentum in dynamic mode), not the specimen's
+  // quasi-static strength; `warnings` then says so.
+  double bottom_over_top_at_peak = 0;
   std::vector<BiaxialLoop> loops;
   long steps = 0, unconverged_steps = 0, cut_steps = 0;
+  std::vector<std::string> warnings;  // what the figures above should be read with (one line each)
 };
+// The paper's 50 grains: 0.97-0.99 at the peak; the d = 2 mm specimen in static mode 0.07-0.33
+// (README, "What the d = 2 mm top plate measures").
+constexpr double kBottomOverTopWarning = 0.8;
 // `particle_elastic_strain` is the mean particle axial strain at the start of shear and at the
 // peak (from the particle stresses), filled in by the caller that still has the states.
 BiaxialSummary summarize(const std::vector<BiaxialSample>& history, double sigma3,

@@ -148,6 +148,13 @@ class World {
   // test, say): `velocity_ratio` in [0, 1] is Settings::velocity_ratio (read in dynamic mode).
   // Leaving dynamic mode zeroes every velocity, so that a later return starts from rest.
   void set_analysis_mode(AnalysisMode mode, double velocity_ratio = 1.0);
+  // Switches a block between deformable (6 unknowns) and rigid (3) between steps, e.g. to
+  // load a consolidated specimen of stiff grains with half the unknowns. To rigid: the strain
+  // parts of its velocity and last displacement are zeroed, its stress is kept as it is (a rigid
+  // block neither reads nor updates it). The factorisation is analysed afresh at the next step.
+  // Refuses a fixed block, Fixed as the new model, and a block whose prescribed unknowns the new
+  // model does not have.
+  void set_block_model(int block, BlockModel model);
   // Current positions of the load points and anchors (m).
   Vec2 point_load_position(int load) const { return load_points_[load]; }
   Vec2 anchor_position(int anchor) const { return anchor_points_[anchor]; }
