@@ -919,11 +919,14 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     f.valid = false;
     f.inverse_perm.clear();
     const FillOrdering o = fill_ordering();
+    double ordering_seconds = 0;  // of the block graph (in the analysis's time)
     if (o == FillOrdering::Scalar) {
       c.nmethods = 0;  // CHOLMOD's default: AMD, and METIS when AMD fills badly
       f.L = cholmod_analyze(&A, &c);
     } else {
+      const auto tq = Clock::now();
       std::vector<int> perm = block_ordering(world, sys, o, c);
+      ordering_seconds = seconds_since(tq);
       c.nmethods = 1;
       c.method[0].ordering = CHOLMOD_GIVEN;
       c.postorder = true;
@@ -943,9 +946,9 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     sys.supernodal = f.L->is_super;
     sys.analyse_seconds = seconds_since(t0);
     if (trace_solver())
-      std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s\n",
+      std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)\n",
                    world.step_count(), to_string(o), sys.unknowns, static_cast<long>(sys.K.nonZeros()), c.lnz, c.fl,
-                   static_cast<size_t>(f.L->nsuper), sys.analyse_seconds);
+                   static_cast<size_t>(f.L->nsuper), sys.analyse_seconds, ordering_seconds);
   }
   f.used_update = false;
   if (f.Lu) cholmod_free_factor(&f.Lu, &c);

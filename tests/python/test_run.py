@@ -292,6 +292,28 @@ def test_stress_strain_figure_content(run):
         dplot.stress_strain({"segment": [-1, -1], "q_Pa": [0, 1], "eps1": [0, 0], "eps_v": [0, 0]})
 
 
+def test_compare_stress_strain_draws_each_run(run, tmp_path):
+    h = run.history
+    half = {k: (v * 0.5 if k in ("q_Pa", "sigma1_bottom_Pa", "sigma3_Pa") else v) for k, v in h.items()}
+    fig = dplot.compare_stress_strain({"run": run, "half": half}, out=tmp_path / "cmp.png")
+    assert (tmp_path / "cmp.png").stat().st_size > 10_000
+    axq, axv = fig.axes
+    shear = h["segment"] >= 0
+    solid = [ln for ln in axq.get_lines() if ln.get_linestyle() == "-"]
+    dashed = [ln for ln in axq.get_lines() if ln.get_linestyle() == "--"]
+    assert len(solid) == len(dashed) == 2 and len(axv.get_lines()) == 3  # (and the zero line)
+    assert np.allclose(solid[0].get_ydata(), h["q_Pa"][shear] / 1e3)
+    assert np.allclose(solid[1].get_ydata(), 0.5 * h["q_Pa"][shear] / 1e3)
+    assert np.allclose(dashed[0].get_ydata(), (h["sigma1_bottom_Pa"][shear] - h["sigma3_Pa"][shear]) / 1e3)
+    assert solid[0].get_color() == dashed[0].get_color() != solid[1].get_color()
+    assert solid[0].get_label().startswith("run (peak ")
+    plt.close(fig)
+    with pytest.raises(ValueError, match="no histories"):
+        dplot.compare_stress_strain({})
+    with pytest.raises(ValueError, match="empty: the history has no shear part"):
+        dplot.compare_stress_strain({"empty": {"segment": [-1], "q_Pa": [0], "eps1": [0], "eps_v": [0]}})
+
+
 def test_configuration_figure_content(run, tmp_path):
     s0, s1 = run.snapshot(run.key_frames()["consolidated"]), run.snapshot(-1)
     ls = an.local_strain(s0, s1)

@@ -325,6 +325,40 @@ def stress_strain(history: Any, *, out: str | Path | None = None, title: str | N
     return _finish(fig, out)
 
 
+def compare_stress_strain(histories: Mapping[str, Any], *, out: str | Path | None = None,
+                          title: str | None = None) -> Figure:
+    """Several runs on one figure: q from the top plate (solid) and, where recorded, from the
+    bottom plate (dashed), and eps_v (%), against eps1 (%), shear part only, one colour per run.
+    `histories` maps a label to anything ``history_columns`` takes (a ``Run``, a ``BiaxialTest``,
+    its history, a dict of columns), e.g. {"deformable": load_run(A), "rigid": load_run(B)}."""
+    if not histories:
+        raise ValueError("compare_stress_strain: no histories given")
+    fig, (axq, axv) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 7.0), layout="constrained")
+    for n, (label, history) in enumerate(histories.items()):
+        h = history_columns(history)
+        shear = np.asarray(h["segment"]) >= 0
+        if not shear.any():
+            raise ValueError(f"compare_stress_strain: {label}: the history has no shear part (segment >= 0)")
+        color = f"C{n % 10}"
+        e1 = 100.0 * np.asarray(h["eps1"])[shear]
+        q = np.asarray(h["q_Pa"])[shear] / 1e3
+        axq.plot(e1, q, color=color, linewidth=1.1, label=f"{label} (peak {q.max():.0f} kPa)")
+        if "sigma1_bottom_Pa" in h:
+            qb = (np.asarray(h["sigma1_bottom_Pa"], dtype=float)[shear] - np.asarray(h["sigma3_Pa"])[shear]) / 1e3
+            if np.isfinite(qb).any():
+                axq.plot(e1, qb, "--", color=color, linewidth=0.8, label=f"{label}, bottom plate")
+        axv.plot(e1, 100.0 * np.asarray(h["eps_v"])[shear], color=color, linewidth=1.1, label=label)
+    axq.set_ylabel("deviator q = sigma1 - sigma3 (kPa)")
+    axv.set_ylabel("volume strain eps_v (%), compression +")
+    axv.set_xlabel("axial strain eps1 (%)")
+    axv.axhline(0.0, color="0.6", linewidth=0.6)
+    axq.legend(fontsize=8, loc="best")
+    for ax in (axq, axv):
+        ax.grid(True, linewidth=0.3)
+    axq.set_title(title or "Deviator and volume strain against axial strain", fontsize=9)
+    return _finish(fig, out)
+
+
 # --- porosity map -----------------------------------------------------------------------------
 
 def porosity_map(snapshot: Any, *, options: Any = None, ax: Any = None, out: str | Path | None = None,
