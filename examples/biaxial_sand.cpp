@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
     std::string csv = history_csv_header();
     for (const BiaxialSample& s : test.history()) csv += history_csv_row(s);
     double last_print = -1, shear_start = -1;  // (s of elapsed())
+    double travel = 0, last_eps1 = NAN;         // axial strain travelled by this process's shearing (-)
     const double final_strain = c.protocol.back().target;
     auto write_frame = [&](const BiaxialSample& s) {
       char name[64];
@@ -155,6 +156,10 @@ int main(int argc, char** argv) {
       }
       if (checkpoint_every > 0 && (s.step + 1) % checkpoint_every == 0) write_checkpoint(checkpoint_path);
       if (s.segment >= 0 && shear_start < 0) shear_start = elapsed();
+      if (s.segment >= 0) {
+        if (!std::isnan(last_eps1)) travel += std::abs(s.eps1 - last_eps1);
+        last_eps1 = s.eps1;
+      }
       if (!quiet && elapsed() - last_print > 2) {
         last_print = elapsed();
         if (s.segment < 0) {
@@ -162,10 +167,16 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "\r  step %7ld  consolidating  sigma1 %7.1f  sigma3 %7.1f kPa  porosity %.4f  %6.1f s elapsed   ",
                        s.step, s.sigma1 / 1e3, s.sigma3 / 1e3, s.porosity, elapsed());
         } else {
-          // Time left from the strain still to travel at the shearing's pace so far.
-          const double done = std::max(1e-9, s.eps1), sheared = elapsed() - shear_start;
-          std::fprintf(stderr, "\r  step %7ld  shearing       eps1 %6.3f %%  q %9.1f kPa  %6.1f s elapsed, about %5.0f s left   ",
-                       s.step, 100 * s.eps1, s.q / 1e3, elapsed(), sheared * std::max(0.0, final_strain - done) / done);
+          // Time left: the strain from here to the protocol's last target (the unloading loops
+          // still to come not counted) at this process's pace of shearing, so a resumed run
+          // is timed by its own steps.
+          char left[48] = "";
+          if (travel > 0) {
+            const double pace = (elapsed() - shear_start) / travel;  // s per unit strain
+            std::snprintf(left, sizeof left, ", about %5.0f s left", pace * std::max(0.0, final_strain - s.eps1));
+          }
+          std::fprintf(stderr, "\r  step %7ld  shearing       eps1 %6.3f %%  q %9.1f kPa  %6.1f s elapsed%s   ", s.step,
+                       100 * s.eps1, s.q / 1e3, elapsed(), left);
         }
       }
     };
