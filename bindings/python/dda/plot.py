@@ -269,6 +269,19 @@ def _segments(seg: np.ndarray) -> list[tuple[int, int, int]]:
     return out
 
 
+def _finish_stress_strain(fig: Figure, axq: Any, axv: Any, title: str | None, out: str | Path | None) -> Figure:
+    """Labels, zero line, legend and grid of a q / eps_v against eps1 figure; saves it to `out`."""
+    axq.set_ylabel("deviator q = sigma1 - sigma3 (kPa)")
+    axv.set_ylabel("volume strain eps_v (%), compression +")
+    axv.set_xlabel("axial strain eps1 (%)")
+    axv.axhline(0.0, color="0.6", linewidth=0.6)
+    axq.legend(fontsize=8, loc="best")
+    for ax in (axq, axv):
+        ax.grid(True, linewidth=0.3)
+    axq.set_title(title or "Deviator and volume strain against axial strain", fontsize=9)
+    return _finish(fig, out)
+
+
 def stress_strain(history: Any, *, out: str | Path | None = None, title: str | None = None) -> Figure:
     """Figure 4: deviator q (kPa, top) and volume strain eps_v (%, bottom, compression
     positive, dilation negative) against axial strain eps1 (%), shear part only. One line per
@@ -314,15 +327,7 @@ def stress_strain(history: Any, *, out: str | Path | None = None, title: str | N
             ax.plot([e1[k]], [y], "o", markerfacecolor="none", markeredgecolor="tab:red", markersize=7)
             ax.annotate(f"loop {n}", (e1[k], y), textcoords="offset points", xytext=(4, 6), fontsize=8,
                         color="tab:red")
-    axq.set_ylabel("deviator q = sigma1 - sigma3 (kPa)")
-    axv.set_ylabel("volume strain eps_v (%), compression +")
-    axv.set_xlabel("axial strain eps1 (%)")
-    axv.axhline(0.0, color="0.6", linewidth=0.6)
-    axq.legend(fontsize=8, loc="best")
-    for ax in (axq, axv):
-        ax.grid(True, linewidth=0.3)
-    axq.set_title(title or "Deviator and volume strain against axial strain", fontsize=9)
-    return _finish(fig, out)
+    return _finish_stress_strain(fig, axq, axv, title, out)
 
 
 def compare_stress_strain(histories: Mapping[str, Any], *, out: str | Path | None = None,
@@ -348,15 +353,7 @@ def compare_stress_strain(histories: Mapping[str, Any], *, out: str | Path | Non
             if np.isfinite(qb).any():
                 axq.plot(e1, qb, "--", color=color, linewidth=0.8, label=f"{label}, bottom plate")
         axv.plot(e1, 100.0 * np.asarray(h["eps_v"])[shear], color=color, linewidth=1.1, label=label)
-    axq.set_ylabel("deviator q = sigma1 - sigma3 (kPa)")
-    axv.set_ylabel("volume strain eps_v (%), compression +")
-    axv.set_xlabel("axial strain eps1 (%)")
-    axv.axhline(0.0, color="0.6", linewidth=0.6)
-    axq.legend(fontsize=8, loc="best")
-    for ax in (axq, axv):
-        ax.grid(True, linewidth=0.3)
-    axq.set_title(title or "Deviator and volume strain against axial strain", fontsize=9)
-    return _finish(fig, out)
+    return _finish_stress_strain(fig, axq, axv, title, out)
 
 
 # --- porosity map -----------------------------------------------------------------------------
