@@ -314,6 +314,31 @@ def test_compare_stress_strain_draws_each_run(run, tmp_path):
         dplot.compare_stress_strain({"empty": {"segment": [-1], "q_Pa": [0], "eps1": [0], "eps_v": [0]}})
 
 
+def test_plot_runs_prints_each_plates_peak(run_dir, run, tmp_path):
+    example = Path(__file__).resolve().parents[2] / "examples" / "plot_runs.py"
+    h = run.history
+    from_step = int(h["step"][h["segment"] >= 0][10])
+    out = subprocess.run([sys.executable, str(example), f"{run_dir}=all", f"{run_dir}=late", "--from-step",
+                          str(from_step), "-o", str(tmp_path / "runs.png")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "runs.png").stat().st_size > 10_000
+    lines = out.stdout.splitlines()
+    keep = (h["segment"] >= 0) & (h["step"] >= from_step)
+    k = int(np.argmax(h["q_Pa"][keep]))
+    qb = h["sigma1_bottom_Pa"][keep] - h["sigma3_Pa"][keep]
+    kb = int(np.argmax(qb))
+    assert lines[0].startswith("all: ") and lines[1].startswith(f"late: {int(keep.sum())} steps")
+    assert (f"top plate: peak q {h['q_Pa'][keep][k] / 1e3:.0f} kPa at eps1 {100 * h['eps1'][keep][k]:.2f} %"
+            in lines[1])
+    assert f"bottom plate: peak q {qb[kb] / 1e3:.0f} kPa" in lines[1]
+    bad = subprocess.run([sys.executable, str(example), str(tmp_path / "none"), "-o", str(tmp_path / "x.png")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "does not exist" in bad.stderr
+    late = subprocess.run([sys.executable, str(example), str(run_dir), "--from-step", "10000000", "-o",
+                           str(tmp_path / "x.png")], capture_output=True, text=True)
+    assert late.returncode == 2 and "no shear steps from step 10000000 on" in late.stderr
+
+
 def test_configuration_figure_content(run, tmp_path):
     s0, s1 = run.snapshot(run.key_frames()["consolidated"]), run.snapshot(-1)
     ls = an.local_strain(s0, s1)
