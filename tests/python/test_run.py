@@ -259,6 +259,34 @@ def test_same_run_folder_as_the_cpp_example(run_dir, tmp_path):
     assert py_summary["run_settings"] == cpp_summary["run_settings"]
 
 
+def test_cpp_resume_with_rigid_grains(tmp_path):
+    """biaxial_sand --resume --rigid continues a checkpoint's run with rigid grains: the history
+    before the checkpoint is kept, the steps after it differ from the deformable run's, and the
+    run's checkpoints rebuild the rigid model."""
+    exe = _cpp_biaxial_sand()
+    if exe is None:
+        pytest.skip("examples/biaxial_sand not built (or older than the sources)")
+    proto = tmp_path / "p.json"
+    proto.write_text(json.dumps({"segments": [{"load_to_strain": 0.004}]}))
+    out = tmp_path / "run"
+    common = ["-q", "--frame-every", "0"]
+    subprocess.run([str(exe), "-o", str(out), "--strain-per-step", "5e-5", "--protocol", str(proto),
+                    "--checkpoint-every", "150", *common], check=True, capture_output=True, timeout=120)
+    straight = (out / "history.csv").read_text().splitlines()
+    test, _ = dda.load_biaxial_checkpoint(str(out / "checkpoint.bin"))
+    at = test.world.step_count  # the last checkpoint's step (within the loading)
+    assert test.config.particle_model == dda.BlockModel.Deformable and at > 100
+    subprocess.run([str(exe), "-o", str(out), "--resume", "--rigid", "--checkpoint-every", "5", *common], check=True,
+                   capture_output=True, timeout=120)
+    resumed = (out / "history.csv").read_text().splitlines()
+    cut = lambda rows: [r.rsplit(",", 1)[0] for r in rows]  # noqa: E731 (without step_seconds)
+    assert cut(resumed[:at + 1]) == cut(straight[:at + 1])  # the header and the steps before it
+    assert cut(resumed[at + 2:at + 12]) != cut(straight[at + 2:at + 12])
+    back, _ = dda.load_biaxial_checkpoint(str(out / "checkpoint.bin"))
+    assert back.config.particle_model == dda.BlockModel.Rigid and back.world.step_count > at
+    assert json.loads((out / "summary.json").read_text())["steps"] == len(resumed) - 1
+
+
 # Figures: content against the history ------------------------------------------------------------
 
 def test_stress_strain_figure_content(run):
