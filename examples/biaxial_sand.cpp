@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
     std::string csv = history_csv_header();
     for (const BiaxialSample& s : test.history()) csv += history_csv_row(s);
     double last_print = -1, shear_start = -1;  // (s of elapsed())
-    double travel = 0, last_eps1 = NAN;         // axial strain travelled by this process's shearing (-)
+    double travel = 0, last_eps1 = 0;           // axial strain travelled by this process's shearing (-)
     const double final_strain = c.protocol.back().target;
     auto write_frame = [&](const BiaxialSample& s) {
       char name[64];
@@ -155,9 +155,9 @@ int main(int argc, char** argv) {
         elastic_at_peak = mean_particle_axial_strain(test);
       }
       if (checkpoint_every > 0 && (s.step + 1) % checkpoint_every == 0) write_checkpoint(checkpoint_path);
-      if (s.segment >= 0 && shear_start < 0) shear_start = elapsed();
       if (s.segment >= 0) {
-        if (!std::isnan(last_eps1)) travel += std::abs(s.eps1 - last_eps1);
+        if (shear_start < 0) shear_start = elapsed();
+        else travel += std::abs(s.eps1 - last_eps1);
         last_eps1 = s.eps1;
       }
       if (!quiet && elapsed() - last_print > 2) {

@@ -34,7 +34,7 @@ def figures(h: dict[str, np.ndarray]) -> dict[str, float]:
     """Peak q of the top plate and of the bottom plate (Pa), eps1 and phi at each, and the mean q
     of each over the last 2 % of axial strain."""
     q, e1, s3 = h["q_Pa"], h["eps1"], h["sigma3_Pa"]
-    qb = h["sigma1_bottom_Pa"].astype(float) - s3
+    qb = dda.bottom_plate_q(h)
     out: dict[str, float] = {}
     for name, x in (("top", q), ("bottom", qb)):
         if not np.isfinite(x).any():

@@ -287,11 +287,10 @@ int BiaxialTest::consolidate(const Observer& observe) {
     const bool dense_enough = config_.consolidation_stop_porosity > 0 && s.porosity <= config_.consolidation_stop_porosity;
     if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
-      // From rest in the protocol's own mode: leaving the consolidation's mode for static zeroes
-      // the velocities, also when the protocol is dynamic too (static to static changes nothing).
+      // The protocol starts from rest, in its own mode.
       const auto [mode, r] = protocol_mode(config_);
-      world_.set_analysis_mode(AnalysisMode::Static);
       world_.set_analysis_mode(mode, r);
+      world_.zero_velocities();
       h0_ = height();
       w0_ = width();
       return k + 1;

@@ -364,9 +364,12 @@ void World::set_analysis_mode(AnalysisMode mode, double velocity_ratio) {
   s.mode = mode;
   s.velocity_ratio = velocity_ratio;
   validate_settings(s);
-  if (mode != AnalysisMode::Dynamic)
-    for (Vec6& v : blocks_.velocity) v.setZero();
+  if (mode != AnalysisMode::Dynamic) zero_velocities();
   scene_.settings = s;
+}
+
+void World::zero_velocities() {
+  for (Vec6& v : blocks_.velocity) v.setZero();
 }
 
 void World::set_time_step_hold(int iterations) {

@@ -320,6 +320,13 @@ def test_stress_strain_figure_content(run):
         dplot.stress_strain({"segment": [-1, -1], "q_Pa": [0, 1], "eps1": [0, 0], "eps_v": [0, 0]})
 
 
+def test_bottom_plate_q(run):
+    h = run.history
+    assert np.array_equal(dda.bottom_plate_q(run), h["sigma1_bottom_Pa"] - h["sigma3_Pa"])
+    bare = dda.bottom_plate_q({"segment": [0, 0], "q_Pa": [1.0, 2.0], "eps1": [0, 0], "eps_v": [0, 0]})
+    assert bare.shape == (2,) and np.isnan(bare).all()
+
+
 def test_compare_stress_strain_draws_each_run(run, tmp_path):
     h = run.history
     half = {k: (v * 0.5 if k in ("q_Pa", "sigma1_bottom_Pa", "sigma3_Pa") else v) for k, v in h.items()}

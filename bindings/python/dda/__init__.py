@@ -94,7 +94,7 @@ from ._core import (
 )
 from . import scenes
 from ._run import dof_mask, run
-from .runs import FrameData, Run, history_columns, history_to_samples, load_run, read_frame
+from .runs import FrameData, Run, bottom_plate_q, history_columns, history_to_samples, load_run, read_frame
 
 _LAZY = ("analysis", "plot", "vtk")
 
@@ -165,6 +165,7 @@ __all__ = [
     "default_protocol",
     "dof_mask",
     "frame_json",
+    "bottom_plate_q",
     "history_columns",
     "history_csv_header",
     "history_csv_row",

@@ -40,7 +40,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from . import analysis as an  # noqa: E402
-from .runs import FrameData, history_columns  # noqa: E402
+from .runs import FrameData, bottom_plate_q, history_columns  # noqa: E402
 
 MM = 1e3  # m -> mm
 DPI = 150
@@ -314,10 +314,9 @@ def stress_strain(history: Any, *, out: str | Path | None = None, title: str | N
         drawn.add(kind)
         axq.plot(e1[a:b_ext], q[a:b_ext], color=color, linewidth=1.2, label=label)
         axv.plot(e1[a:b_ext], ev[a:b_ext], color=color, linewidth=1.2, label=label)
-    if "sigma1_bottom_Pa" in h:
-        qb = (np.asarray(h["sigma1_bottom_Pa"], dtype=float)[rows] - np.asarray(h["sigma3_Pa"])[rows]) / 1e3
-        if np.isfinite(qb).any():  # NaN where read from a checkpoint that predates the column
-            axq.plot(e1, qb, "--", color="0.45", linewidth=0.9, label="q from the bottom plate")
+    qb = bottom_plate_q(h)[rows] / 1e3
+    if np.isfinite(qb).any():  # NaN where read from a checkpoint that predates the column
+        axq.plot(e1, qb, "--", color="0.45", linewidth=0.9, label="q from the bottom plate")
     ip = int(np.argmax(np.where(sg >= 0, q, -np.inf)))
     axq.plot([e1[ip]], [q[ip]], "v", color="k", markersize=6, label=f"peak {q[ip]:.0f} kPa")
     axv.plot([e1[ip]], [ev[ip]], "v", color="k", markersize=6)
@@ -348,10 +347,9 @@ def compare_stress_strain(histories: Mapping[str, Any], *, out: str | Path | Non
         e1 = 100.0 * np.asarray(h["eps1"])[shear]
         q = np.asarray(h["q_Pa"])[shear] / 1e3
         axq.plot(e1, q, color=color, linewidth=1.1, label=f"{label} (peak {q.max():.0f} kPa)")
-        if "sigma1_bottom_Pa" in h:
-            qb = (np.asarray(h["sigma1_bottom_Pa"], dtype=float)[shear] - np.asarray(h["sigma3_Pa"])[shear]) / 1e3
-            if np.isfinite(qb).any():
-                axq.plot(e1, qb, "--", color=color, linewidth=0.8, label=f"{label}, bottom plate")
+        qb = bottom_plate_q(h)[shear] / 1e3
+        if np.isfinite(qb).any():
+            axq.plot(e1, qb, "--", color=color, linewidth=0.8, label=f"{label}, bottom plate")
         axv.plot(e1, 100.0 * np.asarray(h["eps_v"])[shear], color=color, linewidth=1.1, label=label)
     return _finish_stress_strain(fig, axq, axv, title, out)
 

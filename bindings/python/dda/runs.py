@@ -75,6 +75,17 @@ def history_columns(history: Any) -> dict[str, np.ndarray]:
     raise TypeError(f"history: expected a Run, BiaxialTest, structured array or dict, got {type(history).__name__}")
 
 
+def bottom_plate_q(history: Any) -> np.ndarray:
+    """q read at the bottom plate, sigma1_bottom - sigma3 (Pa), one value per row of the history
+    (anything ``history_columns`` takes); NaN where the bottom plate's sigma1 was not recorded (all
+    NaN when the history has no such column). Short of the top plate's q by the side plates'
+    friction and the grains' inertia term."""
+    h = history_columns(history)
+    if "sigma1_bottom_Pa" not in h:
+        return np.full(len(h["q_Pa"]), np.nan)
+    return np.asarray(h["sigma1_bottom_Pa"], dtype=float) - np.asarray(h["sigma3_Pa"], dtype=float)
+
+
 def history_to_samples(history: Any) -> np.ndarray:
     """The history as a structured array of ``BiaxialSample.dtype`` (as ``BiaxialTest.history``),
     e.g. for ``dda.summarize`` on a saved run. Columns absent from the input are zero, but

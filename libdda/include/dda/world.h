@@ -148,6 +148,8 @@ class World {
   // test, say): `velocity_ratio` in [0, 1] is Settings::velocity_ratio (read in dynamic mode).
   // Leaving dynamic mode zeroes every velocity, so that a later return starts from rest.
   void set_analysis_mode(AnalysisMode mode, double velocity_ratio = 1.0);
+  // Zeroes every block's velocity (m/s, rad/s, 1/s) between steps: the next step starts from rest.
+  void zero_velocities();
   // Switches a block between deformable (6 unknowns) and rigid (3) between steps, e.g. to
   // load a consolidated specimen of stiff grains with half the unknowns. To rigid: the strain
   // parts of its velocity and last displacement are zeroed, its stress is kept as it is (a rigid
