@@ -114,10 +114,18 @@ int main(int argc, char** argv) {
         const Specimen loose = random_specimen(random);
         std::fprintf(stderr, "biaxial_sand: random specimen, %d particles, loose box %.4f x %.4f m; compacting without friction to porosity %.3f\n",
                      loose.count(), loose.width, loose.height, target_porosity);
-        const CompactionResult compacted = compact_specimen(loose, c, target_porosity);
-        std::fprintf(stderr, "biaxial_sand: compacted in %d steps to porosity %.4f (%s), box %.4f x %.4f m\n", compacted.steps,
-                     compacted.porosity, compacted.reached_target ? "target reached" : "target NOT reached: densest state at the step limit",
-                     compacted.specimen.width, compacted.specimen.height);
+        CompactionResult compacted;
+        try {
+          compacted = compact_specimen(loose, c, target_porosity);
+        } catch (const SolverError& e) {
+          // No test exists yet, so there is no state to save: say so, not "the last good state".
+          std::fprintf(stderr, "\nbiaxial_sand: numerical failure while preparing the random specimen: %s\n  nothing was written to %s\n",
+                       e.what(), out.c_str());
+          return 3;
+        }
+        std::fprintf(stderr, "biaxial_sand: compacted in %d steps to porosity %.4f (stopped by: %s%s), box %.4f x %.4f m\n",
+                     compacted.steps, compacted.porosity, compacted.stop_reason.c_str(),
+                     compacted.reached_target ? "" : "; target NOT reached", compacted.specimen.width, compacted.specimen.height);
         c.specimen = compacted.specimen;
       }
       owned = std::make_unique<BiaxialTest>(c);

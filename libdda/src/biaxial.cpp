@@ -457,15 +457,26 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   CompactionResult out;
   try {
     out.steps = t.consolidate();
-  } catch (const SolverError&) {
+  } catch (const SolverError& e) {
     // Frictionless grains keep jostling, so the strict equilibrium test may never pass:
     // the state at the step limit is the densest this preparation gives (reported below).
-    // A failure before the first step leaves nothing to report: it goes to the caller.
-    if (t.history().empty()) throw;
-    out.steps = static_cast<int>(t.history().size());
+    // Any other failure leaves a state mid-way (a d = 1.5-2.5 mm specimen's first test step
+    // diverged from one: README), so it goes to the caller, said to be the compaction's.
+    const int done = static_cast<int>(t.history().size());
+    if (done < config.consolidation_max_steps) {
+      std::ostringstream m;
+      m << "compact_specimen: the compaction failed after " << done << " of at most " << config.consolidation_max_steps
+        << " steps (";
+      if (done > 0) m << "box porosity " << t.history().back().porosity << ", ";
+      m << "target " << target_porosity << "): " << e.what();
+      throw SolverError(m.str(), e.step(), e.block(), e.contact());
+    }
+    out.steps = done;
+    out.stop_reason = "step limit";
   }
   out.porosity = t.history().back().porosity;
   out.reached_target = out.porosity <= target_porosity;
+  if (out.stop_reason.empty()) out.stop_reason = out.reached_target ? "target porosity" : "equilibrium";
   const Blocks& b = t.world().blocks();
   const double x0 = b.vertex(t.left_plate(), 1).x(), y0 = b.vertex(t.bottom_plate(), 2).y();
   for (int i = 0; i < t.particles(); ++i) {

@@ -383,6 +383,7 @@ TEST(RandomSpecimen, CompactionReachesTargetPorosityThenConsolidates) {
   std::printf("[measured] compaction: %d steps, porosity %.4f, box %.4f x %.4f m\n", res.steps, res.porosity,
               res.specimen.width, res.specimen.height);
   EXPECT_TRUE(res.reached_target);
+  EXPECT_EQ(res.stop_reason, "target porosity");
   EXPECT_LE(res.porosity, 0.24);
   EXPECT_GT(res.porosity, 0.05);
   c.specimen = res.specimen;
@@ -414,6 +415,50 @@ TEST(RandomSpecimen, CompactionPassesOnAFirstStepFailure) {
     std::printf("[measured] %s\n", e.what());
     EXPECT_EQ(e.step(), 0);
   }
+}
+
+// A compaction that fails mid-way (not at its step limit) is an error of the compaction, not a
+// specimen: before, the SolverError was taken for the step limit and the state it left (grains
+// of d = 1.5-2.5 mm overlapping by up to 4 % of d) went to the test, whose first step diverged.
+// Here the smallest time step is held at 2e-4 s (the pseudo dt is 1e-2 s), which these small
+// grains cannot take some 100 steps in.
+TEST(RandomSpecimen, CompactionThatFailsMidwayIsTheCompactionsError) {
+  RandomSpecimenSpec r;
+  r.count = 40;
+  r.width = 0.1 * std::sqrt(40.0 / 5500.0);
+  r.d_min = 0.0015;
+  r.d_max = 0.0025;
+  BiaxialConfig c;
+  c.settings.min_time_step = 2e-4;
+  c.consolidation_max_steps = 300;
+  try {
+    compact_specimen(random_specimen(r), c, 0.2);
+    ADD_FAILURE() << "no SolverError";
+  } catch (const SolverError& e) {
+    std::printf("[measured] %s\n", e.what());
+    const std::string what = e.what();
+    EXPECT_NE(what.find("compact_specimen: the compaction failed after"), std::string::npos);
+    EXPECT_NE(what.find("of at most 300 steps"), std::string::npos);
+    EXPECT_GT(e.step(), 0);
+    EXPECT_LT(e.step(), 300);
+  }
+}
+
+// The step limit is the one SolverError a compaction ends on normally: frictionless grains may
+// jostle for ever, and the state there is the densest this preparation gives.
+TEST(RandomSpecimen, CompactionStopsAtItsStepLimitAndSaysSo) {
+  RandomSpecimenSpec r;
+  r.count = 20;
+  r.width = 0.04;
+  r.d_min = 0.006;
+  r.d_max = 0.012;
+  BiaxialConfig c;
+  c.consolidation_max_steps = 5;
+  const CompactionResult res = compact_specimen(random_specimen(r), c, 0.2);
+  EXPECT_EQ(res.steps, 5);
+  EXPECT_EQ(res.stop_reason, "step limit");
+  EXPECT_FALSE(res.reached_target);
+  EXPECT_EQ(res.specimen.count(), 20);
 }
 
 // The first consolidation step of a freshly compacted random specimen sets friction and the

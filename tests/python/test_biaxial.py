@@ -426,3 +426,19 @@ def test_random_specimen_and_config_specimen():
         dda.Specimen([np.zeros((2, 2))], 1.0, 1.0)
     with pytest.raises(ValueError, match="target_porosity must be in"):
         dda.compact_specimen(a, dda.BiaxialConfig(), 1.5)
+
+
+def test_compaction_says_what_stopped_it():
+    """The step limit is a normal end (stop_reason says so); a failure mid-way is a SolverError
+    of the compaction, with its step and porosity (C++: RandomSpecimen.Compaction*)."""
+    c = dda.BiaxialConfig(consolidation_max_steps=5)
+    loose = dda.random_specimen(dda.RandomSpecimenSpec(count=20, width=0.04, d_min=0.006, d_max=0.012))
+    res = dda.compact_specimen(loose, c, 0.2)
+    assert (res.steps, res.stop_reason, res.reached_target) == (5, "step limit", False)
+    small = dda.RandomSpecimenSpec(count=40, width=0.1 * math.sqrt(40 / 5500), d_min=0.0015, d_max=0.0025)
+    c = dda.BiaxialConfig(consolidation_max_steps=300)
+    s = c.settings
+    s.min_time_step = 2e-4  # these grains cannot take the pseudo time step for long
+    c.settings = s
+    with pytest.raises(dda.SolverError, match=r"compaction failed after \d+ of at most 300 steps \(box porosity"):
+        dda.compact_specimen(dda.random_specimen(small), c, 0.2)

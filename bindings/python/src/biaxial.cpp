@@ -443,12 +443,15 @@ void init_biaxial(py::module_& m) {
       .def_readonly("porosity", &CompactionResult::porosity, "box porosity reached (-)")
       .def_readonly("steps", &CompactionResult::steps, "steps of the compaction")
       .def_readonly("reached_target", &CompactionResult::reached_target,
-                    "False: equilibrium came first (the densest state at that friction)");
+                    "False: equilibrium or the step limit came first")
+      .def_readonly("stop_reason", &CompactionResult::stop_reason,
+                    "what stopped it: 'target porosity', 'equilibrium' or 'step limit'");
   m.def("compact_specimen", &compact_specimen, py::arg("loose"), py::arg("config"), py::arg("target_porosity"),
         py::arg("compaction_friction_deg") = 0.0,
         "Stage 2 of a random specimen: isotropic compaction between the plates with reduced friction\n"
         "(deg), stopped at target_porosity (-) of the box or at equilibrium under\n"
-        "config.consolidation_stress. ValueError for a target outside [0, 1).");
+        "config.consolidation_stress, or after config.consolidation_max_steps. ValueError for a target\n"
+        "outside [0, 1); SolverError, naming the compaction's step and porosity, for any other failure.");
 
   m.def(
       "biaxial_scene", [](const BiaxialConfig& c) { return biaxial_scene(c); }, py::arg("config"),

@@ -197,12 +197,15 @@ class BiaxialTest {
 // config.consolidation_max_steps steps (dt is 10 x config's, so that the plates close the
 // loose packing faster). The
 // compacted particles are returned with the box's lower-left inner corner at the origin;
-// the shear test then consolidates them again with its own friction.
+// the shear test then consolidates them again with its own friction. Any other SolverError
+// (a step that the smallest time step does not tame) is thrown as the compaction's, with its
+// step and porosity: the state it leaves is no specimen to start a test from.
 struct CompactionResult {
   Specimen specimen;
   double porosity = 0;     // box porosity reached
   int steps = 0;
-  bool reached_target = false;  // false: equilibrium came first (the densest state at that friction)
+  bool reached_target = false;  // false: equilibrium or the step limit came first
+  std::string stop_reason;      // "target porosity", "equilibrium" or "step limit"
 };
 CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
                                   double compaction_friction_deg = 0);
