@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
       ("penetration-target", po::value(&c.settings.penetration_target)->default_value(c.settings.penetration_target), "g3 of the adaptive penalty (times w0)")
       ("penalty-factor", po::value(&c.settings.penalty_factor)->default_value(c.settings.penalty_factor), "initial penalty / E_max")
       ("max-displacement-ratio", po::value(&c.settings.max_displacement_ratio)->default_value(c.settings.max_displacement_ratio), "g2")
+      ("time-step", po::value(&c.settings.max_time_step)->default_value(c.settings.max_time_step),
+       "the first and largest time step (s; the smallest is a hundredth of it). The default is the paper's, for its 20 mm "
+       "grains; grains of 1.5-2.5 mm need 1e-4 (README). A random specimen's compaction runs at 10x")
       ("time-step-hold", po::value(&c.settings.time_step_hold_iterations)->default_value(c.settings.time_step_hold_iterations),
        "Settings::time_step_hold_iterations: N > 0 holds dt (no growth) after a step that needed more than N "
        "open-close iterations or was cut; 0: off ([N]'s x 1.3 growth). Given with --resume, it applies from there on")
@@ -83,6 +86,11 @@ int main(int argc, char** argv) {
     std::cout << opt << "\n";
     return 0;
   }
+  if (!(c.settings.max_time_step > 0)) {
+    std::cerr << "biaxial_sand: --time-step must be positive (s), got " << c.settings.max_time_step << "\n";
+    return 2;
+  }
+  c.settings.time_step = c.settings.max_time_step;
   try {
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(out) / "frames");

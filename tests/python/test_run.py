@@ -287,6 +287,24 @@ def test_cpp_resume_with_rigid_grains(tmp_path):
     assert json.loads((out / "summary.json").read_text())["steps"] == len(resumed) - 1
 
 
+def test_cpp_time_step_option(tmp_path):
+    """biaxial_sand --time-step sets the first and largest dt (grains smaller than the paper's
+    need a smaller one: README), and refuses a step that is not positive."""
+    exe = _cpp_biaxial_sand()
+    if exe is None:
+        pytest.skip("examples/biaxial_sand not built (or older than the sources)")
+    proto = tmp_path / "p.json"
+    proto.write_text(json.dumps({"segments": [{"load_to_strain": 0.001}]}))
+    out = tmp_path / "run"
+    subprocess.run([str(exe), "-o", str(out), "--time-step", "2e-4", "--protocol", str(proto), "--checkpoint-every", "20",
+                    "-q", "--frame-every", "0"], check=True, capture_output=True, timeout=120)
+    test, _ = dda.load_biaxial_checkpoint(str(out / "checkpoint.bin"))
+    assert test.config.settings.max_time_step == 2e-4 and test.world.time_step <= 2e-4
+    bad = subprocess.run([str(exe), "-o", str(tmp_path / "bad"), "--time-step", "0"], capture_output=True, text=True,
+                         timeout=30)
+    assert bad.returncode == 2 and "--time-step must be positive (s), got 0" in bad.stderr
+
+
 # Figures: content against the history ------------------------------------------------------------
 
 def test_stress_strain_figure_content(run):
