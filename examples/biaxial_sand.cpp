@@ -124,7 +124,16 @@ int main(int argc, char** argv) {
                      loose.count(), loose.width, loose.height, target_porosity);
         CompactionResult compacted;
         try {
-          compacted = compact_specimen(loose, c, target_porosity);
+          const auto t_compact = std::chrono::steady_clock::now();
+          double shown = 0;
+          compacted = compact_specimen(loose, c, target_porosity, 0, [&](const BiaxialSample& s) {
+            const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_compact).count();
+            if (quiet || t - shown < 2) return;
+            shown = t;
+            std::fprintf(stderr, "\r  compaction step %6ld  porosity %.4f (target %.3f)  sigma1 %7.1f  sigma3 %7.1f kPa  %6.1f s   ",
+                         s.step, s.porosity, target_porosity, s.sigma1 / 1e3, s.sigma3 / 1e3, t);
+          });
+          if (!quiet && shown > 0) std::fprintf(stderr, "\n");
         } catch (const SolverError& e) {
           // No test exists yet, so there is no state to save: say so, not "the last good state".
           std::fprintf(stderr, "\nbiaxial_sand: numerical failure while preparing the random specimen: %s\n  nothing was written to %s\n",

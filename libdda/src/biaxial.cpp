@@ -440,7 +440,7 @@ double mean_particle_axial_strain(const BiaxialTest& t) {
 }
 
 CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
-                                  double compaction_friction_deg) {
+                                  double compaction_friction_deg, const std::function<void(const BiaxialSample&)>& observe) {
   if (!(target_porosity >= 0 && target_porosity < 1)) throw InputError("compact_specimen: target_porosity must be in [0, 1)");
   config.specimen = loose;
   config.particle_friction_deg = compaction_friction_deg;
@@ -456,7 +456,7 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   BiaxialTest t(config);
   CompactionResult out;
   try {
-    out.steps = t.consolidate();
+    out.steps = t.consolidate(observe);
   } catch (const SolverError& e) {
     // Frictionless grains keep jostling, so the strict equilibrium test may never pass:
     // the state at the step limit is the densest this preparation gives (reported below).

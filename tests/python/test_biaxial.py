@@ -433,8 +433,10 @@ def test_compaction_says_what_stopped_it():
     of the compaction, with its step and porosity (C++: RandomSpecimen.Compaction*)."""
     c = dda.BiaxialConfig(consolidation_max_steps=5)
     loose = dda.random_specimen(dda.RandomSpecimenSpec(count=20, width=0.04, d_min=0.006, d_max=0.012))
-    res = dda.compact_specimen(loose, c, 0.2)
+    seen = []
+    res = dda.compact_specimen(loose, c, 0.2, observer=lambda s: seen.append(s.step))
     assert (res.steps, res.stop_reason, res.reached_target) == (5, "step limit", False)
+    assert seen == [0, 1, 2, 3, 4]
     small = dda.RandomSpecimenSpec(count=40, width=0.1 * math.sqrt(40 / 5500), d_min=0.0015, d_max=0.0025)
     c = dda.BiaxialConfig(consolidation_max_steps=300)
     s = c.settings

@@ -700,7 +700,8 @@ class CompactionResult:
     def stop_reason(self) -> str: ...  # 'target porosity', 'equilibrium' or 'step limit'
 
 def compact_specimen(loose: Specimen, config: BiaxialConfig, target_porosity: float,
-                     compaction_friction_deg: float = 0.0) -> CompactionResult: ...
+                     compaction_friction_deg: float = 0.0,
+                     observer: Callable[[BiaxialSample], Any] | None = None) -> CompactionResult: ...
 def biaxial_scene(config: BiaxialConfig) -> Scene: ...
 
 class BiaxialLoop:

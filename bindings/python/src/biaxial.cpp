@@ -446,12 +446,19 @@ void init_biaxial(py::module_& m) {
                     "False: equilibrium or the step limit came first")
       .def_readonly("stop_reason", &CompactionResult::stop_reason,
                     "what stopped it: 'target porosity', 'equilibrium' or 'step limit'");
-  m.def("compact_specimen", &compact_specimen, py::arg("loose"), py::arg("config"), py::arg("target_porosity"),
-        py::arg("compaction_friction_deg") = 0.0,
-        "Stage 2 of a random specimen: isotropic compaction between the plates with reduced friction\n"
-        "(deg), stopped at target_porosity (-) of the box or at equilibrium under\n"
-        "config.consolidation_stress, or after config.consolidation_max_steps. ValueError for a target\n"
-        "outside [0, 1); SolverError, naming the compaction's step and porosity, for any other failure.");
+  m.def(
+      "compact_specimen",
+      [](const Specimen& loose, const BiaxialConfig& config, double target_porosity, double friction_deg,
+         const py::object& observer) {
+        return compact_specimen(loose, config, target_porosity, friction_deg, make_observer(observer));
+      },
+      py::arg("loose"), py::arg("config"), py::arg("target_porosity"), py::arg("compaction_friction_deg") = 0.0,
+      py::arg("observer") = py::none(),
+      "Stage 2 of a random specimen: isotropic compaction between the plates with reduced friction\n"
+      "(deg), stopped at target_porosity (-) of the box or at equilibrium under\n"
+      "config.consolidation_stress, or after config.consolidation_max_steps. observer(sample) after\n"
+      "every compaction step, as in BiaxialTest.consolidate. ValueError for a target outside [0, 1);\n"
+      "SolverError, naming the compaction's step and porosity, for any other failure.");
 
   m.def(
       "biaxial_scene", [](const BiaxialConfig& c) { return biaxial_scene(c); }, py::arg("config"),

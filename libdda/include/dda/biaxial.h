@@ -207,8 +207,10 @@ struct CompactionResult {
   bool reached_target = false;  // false: equilibrium or the step limit came first
   std::string stop_reason;      // "target porosity", "equilibrium" or "step limit"
 };
+// `observe` (optional) is called after every compaction step with its sample (progress).
 CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
-                                  double compaction_friction_deg = 0);
+                                  double compaction_friction_deg = 0,
+                                  const std::function<void(const BiaxialSample&)>& observe = {});
 
 // Builds the scene of the test (specimen + plates); used by BiaxialTest.
 Scene biaxial_scene(const BiaxialConfig& config, int* particle_count = nullptr);
