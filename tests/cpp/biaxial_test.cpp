@@ -395,16 +395,22 @@ TEST(RandomSpecimen, CompactionReachesTargetPorosityThenConsolidates) {
   for (const Contact& ct : t.world().contacts()) EXPECT_LT(-ct.gap, t.world().penetration_limit());
 }
 
-// A compaction whose very first step fails has no state to return: the SolverError reaches
-// the caller (before, history().back() read an empty history). Here a pseudo time step of 10 s
-// leaves the static regulariser 2M/dt^2 too weak to hold a free grain: the first solve stops
-// on a singular system.
-TEST(RandomSpecimen, CompactionPassesOnAFirstStepFailure) {
+// 20 grains of d = 6-12 mm in a 40 mm wide loose box: the small specimen of the compaction tests.
+static RandomSpecimenSpec twenty_grains() {
   RandomSpecimenSpec r;
   r.count = 20;
   r.width = 0.04;
   r.d_min = 0.006;
   r.d_max = 0.012;
+  return r;
+}
+
+// A compaction whose very first step fails has no state to return: the SolverError reaches
+// the caller (before, history().back() read an empty history). Here a pseudo time step of 10 s
+// leaves the static regulariser 2M/dt^2 too weak to hold a free grain: the first solve stops
+// on a singular system.
+TEST(RandomSpecimen, CompactionPassesOnAFirstStepFailure) {
+  const RandomSpecimenSpec r = twenty_grains();
   BiaxialConfig c;
   c.settings.adapt_time_step = false;
   c.settings.time_step = c.settings.max_time_step = 1.0;  // x10 in compact_specimen
@@ -447,14 +453,9 @@ TEST(RandomSpecimen, CompactionThatFailsMidwayIsTheCompactionsError) {
 // The step limit is the one SolverError a compaction ends on normally: frictionless grains may
 // jostle for ever, and the state there is the densest this preparation gives.
 TEST(RandomSpecimen, CompactionStopsAtItsStepLimitAndSaysSo) {
-  RandomSpecimenSpec r;
-  r.count = 20;
-  r.width = 0.04;
-  r.d_min = 0.006;
-  r.d_max = 0.012;
   BiaxialConfig c;
   c.consolidation_max_steps = 5;
-  const CompactionResult res = compact_specimen(random_specimen(r), c, 0.2);
+  const CompactionResult res = compact_specimen(random_specimen(twenty_grains()), c, 0.2);
   EXPECT_EQ(res.steps, 5);
   EXPECT_EQ(res.stop_reason, "step limit");
   EXPECT_FALSE(res.reached_target);

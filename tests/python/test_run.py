@@ -240,6 +240,16 @@ def _cpp_biaxial_sand() -> Path | None:
     return exe
 
 
+def _cpp_biaxial_sand_and_protocol(tmp_path, strain):
+    """The fresh biaxial_sand (else the test is skipped) and a protocol file loading to `strain`."""
+    exe = _cpp_biaxial_sand()
+    if exe is None:
+        pytest.skip("examples/biaxial_sand not built (or older than the sources)")
+    proto = tmp_path / "p.json"
+    proto.write_text(json.dumps({"segments": [{"load_to_strain": strain}]}))
+    return exe, proto
+
+
 def test_same_run_folder_as_the_cpp_example(run_dir, tmp_path):
     """history.csv and the frames written through the bindings are the C++ example's, byte for
     byte (but for the step_seconds column). Runs where biaxial_sand is built and fresh."""
@@ -263,11 +273,7 @@ def test_cpp_resume_with_rigid_grains(tmp_path):
     """biaxial_sand --resume --rigid continues a checkpoint's run with rigid grains: the history
     before the checkpoint is kept, the steps after it differ from the deformable run's, and the
     run's checkpoints rebuild the rigid model."""
-    exe = _cpp_biaxial_sand()
-    if exe is None:
-        pytest.skip("examples/biaxial_sand not built (or older than the sources)")
-    proto = tmp_path / "p.json"
-    proto.write_text(json.dumps({"segments": [{"load_to_strain": 0.004}]}))
+    exe, proto = _cpp_biaxial_sand_and_protocol(tmp_path, 0.004)
     out = tmp_path / "run"
     common = ["-q", "--frame-every", "0"]
     subprocess.run([str(exe), "-o", str(out), "--strain-per-step", "5e-5", "--protocol", str(proto),
@@ -290,11 +296,7 @@ def test_cpp_resume_with_rigid_grains(tmp_path):
 def test_cpp_time_step_option(tmp_path):
     """biaxial_sand --time-step sets the first and largest dt (grains smaller than the paper's
     need a smaller one: README), and refuses a step that is not positive."""
-    exe = _cpp_biaxial_sand()
-    if exe is None:
-        pytest.skip("examples/biaxial_sand not built (or older than the sources)")
-    proto = tmp_path / "p.json"
-    proto.write_text(json.dumps({"segments": [{"load_to_strain": 0.001}]}))
+    exe, proto = _cpp_biaxial_sand_and_protocol(tmp_path, 0.001)
     out = tmp_path / "run"
     subprocess.run([str(exe), "-o", str(out), "--time-step", "2e-4", "--protocol", str(proto), "--checkpoint-every", "20",
                     "-q", "--frame-every", "0"], check=True, capture_output=True, timeout=120)
