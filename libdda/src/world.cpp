@@ -529,8 +529,16 @@ StepReport World::step() {
         restore_start_states(*this, ctx);
         std::ostringstream m;
         m << "step " << step_ << ": a vertex moved " << ratio * w0_ << " m, farther than the contact search distance d0 = "
-          << d0_ << " m, and blocks " << a << " and " << b << " came within reach unseen (they could pass through each other); "
-          << (s.adapt_time_step ? "the time step is already at its floor" : "reduce the time step or set adapt_time_step");
+          << d0_ << " m, and blocks " << a << " and " << b << " came within reach unseen (they could pass through each other); ";
+        if (!s.adapt_time_step) m << "reduce the time step or set adapt_time_step";
+        else if (dt > min_dt * (1 + 1e-12))
+          m << "the step was cut " << attempt << " times (Settings::max_step_cuts), to dt = " << dt
+            << " s; raise max_step_cuts or lower max_time_step";
+        else if (s.min_time_step > 0)
+          m << "the time step is at its floor, dt = " << dt << " s; a smaller Settings::min_time_step lets it cut further";
+        else
+          m << "the time step is at its floor, dt = " << dt << " s (max_time_step / 100); a smaller max_time_step lets it "
+               "cut further (small blocks need one: their static-mode term 2 M / dt^2 falls with their area)";
         throw SolverError(m.str(), step_, a);
       }
     }

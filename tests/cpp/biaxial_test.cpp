@@ -445,6 +445,8 @@ TEST(RandomSpecimen, CompactionThatFailsMidwayIsTheCompactionsError) {
     const std::string what = e.what();
     EXPECT_NE(what.find("compact_specimen: the compaction failed after"), std::string::npos);
     EXPECT_NE(what.find("of at most 300 steps"), std::string::npos);
+    EXPECT_NE(what.find("the time step is at its floor, dt = "), std::string::npos);  // and what to change
+    EXPECT_NE(what.find("a smaller Settings::min_time_step lets it cut further"), std::string::npos);
     EXPECT_GT(e.step(), 0);
     EXPECT_LT(e.step(), 300);
   }
