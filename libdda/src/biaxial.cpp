@@ -250,8 +250,22 @@ void BiaxialTest::prescribe_shear_step(bool load) {
   set_servo_loads(0);
 }
 
+void BiaxialTest::note_loading_change(const std::string& what) {
+  const bool sheared = std::any_of(history_.begin(), history_.end(), [](const BiaxialSample& s) { return s.segment >= 0; });
+  if (!sheared) return;
+  const long step = world_.step_count();
+  warnings_.push_back("step " + std::to_string(step) + ": " + what +
+                      " from here on; figures over the whole shear history (the summary's peak and residual) mix "
+                      "the two loadings (examples/plot_runs.py --from-step " + std::to_string(step) + " reads the part after it)");
+}
+
 void BiaxialTest::set_loading_velocity_ratio(double ratio) {
   check_velocity_ratio("loading_velocity_ratio", ratio, kLoadingRatioZero);
+  if (ratio != config_.loading_velocity_ratio) {
+    std::ostringstream w;
+    w << "loading velocity ratio " << config_.loading_velocity_ratio << " -> " << ratio;
+    note_loading_change(w.str());
+  }
   config_.loading_velocity_ratio = ratio;
   if (consolidated_) {
     const auto [mode, r] = protocol_mode(config_);
@@ -266,6 +280,8 @@ void BiaxialTest::set_time_step_hold(int iterations) {
 
 void BiaxialTest::set_particle_model(BlockModel model) {
   for (int i = 0; i < particles_; ++i) world_.set_block_model(i, model);  // validates
+  if (model != config_.particle_model)
+    note_loading_change(std::string("particles ") + to_string(config_.particle_model) + " -> " + to_string(model));
   config_.particle_model = model;
 }
 

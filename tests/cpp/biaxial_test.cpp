@@ -174,6 +174,37 @@ TEST(Biaxial, LoadingVelocityRatioRunsTheProtocolInDynamicMode) {
   EXPECT_EQ(u.world().settings().time_step_hold_iterations, 4);
 }
 
+// A loading changed once shear steps exist (a run resumed with another velocity ratio or with
+// rigid grains) is a warning, kept in checkpoints: the summary's peak is taken over the whole
+// shear history, which then mixes two loadings (a d = 2 mm run resumed at ratio 0.99 reported
+// its static-mode steps' 2,050 kPa as its peak). Before the shear, or to the same value: none.
+TEST(Biaxial, ALoadingChangedMidProtocolIsAWarning) {
+  BiaxialConfig c = short_config();
+  c.protocol = {{ProtocolSegment::Kind::Load, 0.0005}};
+  BiaxialTest t(c);
+  t.set_loading_velocity_ratio(0.5);
+  t.set_loading_velocity_ratio(0);
+  t.consolidate();
+  t.set_particle_model(BlockModel::Rigid);
+  t.set_particle_model(BlockModel::Deformable);
+  EXPECT_TRUE(t.warnings().empty());
+  t.run_protocol();
+  const size_t before = t.warnings().size();
+  t.set_loading_velocity_ratio(0);
+  t.set_particle_model(BlockModel::Deformable);
+  EXPECT_EQ(t.warnings().size(), before);
+  const std::string at = "step " + std::to_string(t.world().step_count()) + ": ";
+  t.set_loading_velocity_ratio(0.9);
+  t.set_particle_model(BlockModel::Rigid);
+  ASSERT_EQ(t.warnings().size(), before + 2);
+  EXPECT_EQ(t.warnings()[before].rfind(at + "loading velocity ratio 0 -> 0.9 from here on; figures over the whole shear history", 0), 0u)
+      << t.warnings()[before];
+  EXPECT_EQ(t.warnings()[before + 1].rfind(at + "particles deformable -> rigid from here on", 0), 0u) << t.warnings()[before + 1];
+  std::stringstream ck;
+  t.save_checkpoint(ck);
+  EXPECT_EQ(BiaxialTest::load_checkpoint(ck).warnings(), t.warnings());
+}
+
 // Particles switched to rigid before the first step (BiaxialTest::set_particle_model) run
 // bit for bit as a test built with rigid particles: the switch leaves nothing of the
 // deformable model behind (unknowns, factor, pattern).

@@ -290,7 +290,9 @@ def test_cpp_resume_with_rigid_grains(tmp_path):
     assert cut(resumed[at + 2:at + 12]) != cut(straight[at + 2:at + 12])
     back, _ = dda.load_biaxial_checkpoint(str(out / "checkpoint.bin"))
     assert back.config.particle_model == dda.BlockModel.Rigid and back.world.step_count > at
-    assert json.loads((out / "summary.json").read_text())["steps"] == len(resumed) - 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["steps"] == len(resumed) - 1
+    assert any(w.startswith(f"step {at}: particles deformable -> rigid from here on") for w in summary["warnings"])
 
 
 def test_cpp_time_step_option(tmp_path):

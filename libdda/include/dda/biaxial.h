@@ -151,7 +151,9 @@ class BiaxialTest {
   void prescribe_shear_step(bool load = true);
   // Sets config.loading_velocity_ratio (-, in [0, 1]; 0: the protocol in settings.mode). Takes
   // effect at once when the protocol is under way (World::set_analysis_mode: leaving dynamic
-  // mode zeroes the velocities), else at the end of consolidation; kept in checkpoints.
+  // mode zeroes the velocities), else at the end of consolidation; kept in checkpoints. A change
+  // once shear steps exist is added to warnings() (with set_particle_model's): figures over the
+  // whole shear history, such as the summary's peak, then mix two loadings.
   void set_loading_velocity_ratio(double ratio);
   // Sets Settings::time_step_hold_iterations (>= 0) in config.settings and in the world.
   void set_time_step_hold(int iterations);
@@ -186,6 +188,7 @@ class BiaxialTest {
   bool consolidated_ = false;
   std::vector<BiaxialSample> history_;
   std::vector<std::string> warnings_;
+  void note_loading_change(const std::string& what);  // the warning of set_loading_velocity_ratio / set_particle_model
   int segment_ = -1;           // protocol segment in progress (-1: not started)
   long segment_steps_ = 0;     // steps done in it
   int calm_ = 0;               // consecutive steps meeting the consolidation criterion
