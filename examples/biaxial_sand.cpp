@@ -229,7 +229,10 @@ int main(int argc, char** argv) {
     if (!quiet) std::fprintf(stderr, "\n");
 
     const BiaxialConfig& run = test.config();  // the checkpoint's on --resume, not the defaults in c
-    BiaxialSummary s = summarize(test.history(), run.sigma3, elastic_at_peak - elastic_at_start);
+    // Rigid grains (built so, or made so on a resume) have no elastic strain to read: their stress
+    // is zero or frozen at the switch. null in summary.json, n/a in the table.
+    const bool rigid = test.config().particle_model == BlockModel::Rigid;
+    BiaxialSummary s = summarize(test.history(), run.sigma3, rigid ? NAN : elastic_at_peak - elastic_at_start);
     nlohmann::json j;
     j["particles"] = test.particles();
     // What sets the run's path beyond the specimen (python -m dda.biaxial writes the same).
@@ -280,9 +283,13 @@ int main(int argc, char** argv) {
     });
     write_file_atomic((fs::path(out) / "summary.json").string(), j.dump(2) + "\n");
     std::printf("%-40s %12s %12s\n", "quantity", "paper", "this model");
-    for (const auto& row : j["vs_paper"])
-      std::printf("%-40s %12.4g %12.4g\n", row["quantity"].get<std::string>().c_str(), row["paper"].get<double>(),
-                  row["model"].get<double>());
+    for (const auto& row : j["vs_paper"]) {
+      // NaN (written as null): not defined for this run (the elastic strain of rigid grains)
+      char model[32] = "n/a";
+      const double v = row["model"].is_null() ? NAN : row["model"].get<double>();
+      if (!std::isnan(v)) std::snprintf(model, sizeof model, "%12.4g", v);
+      std::printf("%-40s %12.4g %12s\n", row["quantity"].get<std::string>().c_str(), row["paper"].get<double>(), model);
+    }
     std::printf("peak q %.1f kPa at eps1 %.3f %%; residual q %.1f kPa; %ld steps (%ld with step cuts, %ld unconverged) in %.1f s\n",
                 s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps, wall);
     for (size_t k = 0; k < s.loops.size(); ++k)

@@ -282,8 +282,9 @@ def test_cpp_resume_with_rigid_grains(tmp_path):
     test, _ = dda.load_biaxial_checkpoint(str(out / "checkpoint.bin"))
     at = test.world.step_count  # the last checkpoint's step (within the loading)
     assert test.config.particle_model == dda.BlockModel.Deformable and at > 100
-    subprocess.run([str(exe), "-o", str(out), "--resume", "--rigid", "--checkpoint-every", "5", *common], check=True,
-                   capture_output=True, timeout=120)
+    table = subprocess.run([str(exe), "-o", str(out), "--resume", "--rigid", "--checkpoint-every", "5", *common],
+                           check=True, capture_output=True, text=True, timeout=120).stdout
+    assert [line.split()[-1] for line in table.splitlines() if line.startswith("elastic strain")] == ["n/a"]
     resumed = (out / "history.csv").read_text().splitlines()
     cut = lambda rows: [r.rsplit(",", 1)[0] for r in rows]  # noqa: E731 (without step_seconds)
     assert cut(resumed[:at + 1]) == cut(straight[:at + 1])  # the header and the steps before it
@@ -292,7 +293,26 @@ def test_cpp_resume_with_rigid_grains(tmp_path):
     assert back.config.particle_model == dda.BlockModel.Rigid and back.world.step_count > at
     summary = json.loads((out / "summary.json").read_text())
     assert summary["steps"] == len(resumed) - 1
+    assert summary["elastic_axial_strain_to_peak"] is None  # rigid grains: no elastic strain to read
     assert any(w.startswith(f"step {at}: particles deformable -> rigid from here on") for w in summary["warnings"])
+
+
+def test_rigid_grains_have_no_elastic_strain(tmp_path, capsys):
+    """python -m dda.biaxial --rigid: the grains' elastic strain is null in summary.json (their
+    stress is zero, not a strain) and n/a in the table; the other figures are numbers."""
+    proto = tmp_path / "p.json"
+    proto.write_text(json.dumps({"segments": [{"load_to_strain": 0.001}]}))
+    out = tmp_path / "rigid"
+    assert script.main(["--out", str(out), "--rigid", "--strain-per-step", "5e-5", "--protocol", str(proto),
+                        "--frame-every", "0", "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["elastic_axial_strain_to_peak"] is None
+    rows = {r["quantity"]: r["model"] for r in summary["vs_paper"]}
+    assert rows.pop("elastic strain, consolidation to peak") is None
+    assert all(isinstance(v, float) for v in rows.values())
+    printed = capsys.readouterr().out
+    assert [line.split()[-1] for line in printed.splitlines() if line.startswith("elastic strain")] == ["n/a"]
+    assert math.isnan(dda.load_run(out).summarize().elastic_axial_strain_to_peak)
 
 
 def test_cpp_time_step_option(tmp_path):

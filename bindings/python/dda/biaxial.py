@@ -178,7 +178,9 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
     wall = time.perf_counter() - t0
     if not quiet:
         err.write("\n")
-    s = _core.summarize(h, config.sigma3, state["elastic_at_peak"] - elastic_at_start)
+    # Rigid grains have no elastic strain to read (their stress is zero): null in summary.json.
+    rigid = test.config.particle_model == _core.BlockModel.Rigid
+    s = _core.summarize(h, config.sigma3, math.nan if rigid else state["elastic_at_peak"] - elastic_at_start)
     run = test.config
     j: dict[str, Any] = {
         "particles": test.particles,
@@ -200,16 +202,16 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
                          "width_m": float(consolidated["width"]), "height_m": float(consolidated["height"])},
         "peak": {"q_Pa": s.peak_q, "eps1": s.peak_eps1, "phi_deg": s.phi_peak_deg, "eps_v": s.eps_v_at_peak,
                  # NaN (an old checkpoint's history) as null, as the C++ writer has it
-                 "bottom_over_top": None if math.isnan(s.bottom_over_top_at_peak) else s.bottom_over_top_at_peak},
+                 "bottom_over_top": _finite_or_none(s.bottom_over_top_at_peak)},
         "residual": {"q_Pa": s.residual_q, "over_peak": s.residual_over_peak, "phi_deg": s.phi_residual_deg,
                      "porosity": s.porosity_final, "void_ratio": s.void_ratio_final},
         "largest_dilation": s.largest_dilation,
         "dilatancy_onset_fraction_of_peak": s.dilatancy_onset_fraction,
-        "elastic_axial_strain_to_peak": s.elastic_axial_strain_to_peak,
+        "elastic_axial_strain_to_peak": _finite_or_none(s.elastic_axial_strain_to_peak),
         "loops": [{"unload_start_eps1": l.unload_start_strain, "unload_end_eps1": l.unload_end_strain,
                    "recovered_strain": l.recovered_strain, "area_Pa": l.area} for l in s.loops],
         "warnings": list(test.warnings()) + list(s.warnings),
-        "vs_paper": [{"quantity": q, "paper": p, "model": getattr(s, f)} for q, p, f in VS_PAPER],
+        "vs_paper": [{"quantity": q, "paper": p, "model": _finite_or_none(getattr(s, f))} for q, p, f in VS_PAPER],
     }
     for w in j["warnings"]:
         err.write(f"dda.biaxial: warning: {w}\n")
@@ -222,7 +224,8 @@ def print_table(summary: dict[str, Any], stream: TextIO | None = None) -> None:
     o = stream if stream is not None else sys.stdout
     o.write(f"{'quantity':<40} {'paper':>12} {'this model':>12}\n")
     for row in summary["vs_paper"]:
-        o.write(f"{row['quantity']:<40} {row['paper']:>12.4g} {row['model']:>12.4g}\n")
+        model = "n/a" if row["model"] is None else f"{row['model']:12.4g}"
+        o.write(f"{row['quantity']:<40} {row['paper']:>12.4g} {model:>12}\n")
     pk, rs = summary["peak"], summary["residual"]
     o.write(f"peak q {pk['q_Pa'] / 1e3:.1f} kPa at eps1 {100 * pk['eps1']:.3f} %; residual q {rs['q_Pa'] / 1e3:.1f} kPa; "
             f"{summary['steps']} steps ({summary['steps_with_cuts']} with step cuts, "
@@ -274,6 +277,11 @@ def force_balance(test: _core.BiaxialTest, report: _core.StepReport) -> dict[str
     out["dt"] = dt
     out["mean_grain_move"] = (float(d[:, 0].mean()), float(d[:, 1].mean()))
     return out
+
+
+def _finite_or_none(x: float) -> float | None:
+    """NaN (a figure this run does not define) as None, JSON null, as nlohmann writes it in C++."""
+    return None if math.isnan(x) else x
 
 
 def _deg(x: float) -> float:

@@ -16,6 +16,7 @@ sigma1_bottom_Pa (the bottom plate's sigma1; absent from runs written before it)
 from __future__ import annotations
 
 import json
+import math
 import re
 from pathlib import Path
 from typing import Any, Mapping
@@ -333,7 +334,8 @@ class Run:
             sigma3 = float(np.mean(self.history["sigma3_Pa"][first:]))
         elastic = 0.0
         if self.summary and "elastic_axial_strain_to_peak" in self.summary:
-            elastic = float(self.summary["elastic_axial_strain_to_peak"])
+            value = self.summary["elastic_axial_strain_to_peak"]  # null: rigid grains
+            elastic = math.nan if value is None else float(value)
         return _core.summarize(self.samples(), sigma3, elastic)
 
     def __repr__(self) -> str:
