@@ -143,6 +143,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "biaxial_sand: compacted in %d steps to porosity %.4f (stopped by: %s%s), box %.4f x %.4f m\n",
                      compacted.steps, compacted.porosity, compacted.stop_reason.c_str(),
                      compacted.reached_target ? "" : "; target NOT reached", compacted.specimen.width, compacted.specimen.height);
+        const CellPorosity& cells = compacted.cells;
+        std::fprintf(stderr, "biaxial_sand: porosity %.3f-%.3f in %d x %d cells of %.1f x %.1f mm\n", cells.min(), cells.max(),
+                     cells.nx, cells.ny, 1e3 * compacted.specimen.width / cells.nx, 1e3 * compacted.specimen.height / cells.ny);
+        if (cells.max() - cells.min() > kUnevenCompaction)
+          std::fprintf(stderr, "biaxial_sand: warning: the compacted specimen is uneven (cells differ by more than %.2f in porosity); "
+                               "the test will start from dense and loose parts\n", kUnevenCompaction);
         c.specimen = compacted.specimen;
       }
       owned = std::make_unique<BiaxialTest>(c);

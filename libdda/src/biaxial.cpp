@@ -502,6 +502,14 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   }
   out.specimen.width = t.width();
   out.specimen.height = t.height();
+  double diameters = 0;  // circumscribed
+  for (const std::vector<Vec2>& p : out.specimen.particles) {
+    const Vec2 c = polygon_moments(p).centroid;
+    double r = 0;
+    for (const Vec2& v : p) r = std::max(r, (v - c).norm());
+    diameters += 2 * r;
+  }
+  out.cells = cell_porosity(out.specimen, 8 * diameters / std::max<size_t>(1, out.specimen.particles.size()));
   return out;
 }
 

@@ -111,4 +111,30 @@ Specimen random_specimen(const RandomSpecimenSpec& r) {
   return s;
 }
 
+double CellPorosity::min() const { return *std::min_element(porosity.begin(), porosity.end()); }
+double CellPorosity::max() const { return *std::max_element(porosity.begin(), porosity.end()); }
+
+CellPorosity cell_porosity(const Specimen& s, double cell) {
+  if (!(cell > 0)) throw InputError("cell_porosity: cell size must be positive (m), got " + std::to_string(cell));
+  if (!(s.width > 0 && s.height > 0)) throw InputError("cell_porosity: the specimen's box must have a positive width and height");
+  CellPorosity out;
+  out.nx = std::max(1, static_cast<int>(std::lround(s.width / cell)));
+  out.ny = std::max(1, static_cast<int>(std::lround(s.height / cell)));
+  const double cx = s.width / out.nx, cy = s.height / out.ny;
+  std::vector<double> solid(static_cast<size_t>(out.nx) * out.ny, 0.0);
+  for (size_t k = 0; k < s.particles.size(); ++k) {
+    const PolygonMoments m = polygon_moments(s.particles[k]);
+    const Vec2 c = m.centroid;
+    if (!(c.x() >= 0 && c.x() <= s.width && c.y() >= 0 && c.y() <= s.height))
+      throw InputError("cell_porosity: particle " + std::to_string(k) + "'s centroid (" + std::to_string(c.x()) + ", " +
+                       std::to_string(c.y()) + ") m lies outside the specimen's box");
+    const int ix = std::clamp(static_cast<int>(m.centroid.x() / cx), 0, out.nx - 1);  // a centroid on the far edge
+    const int iy = std::clamp(static_cast<int>(m.centroid.y() / cy), 0, out.ny - 1);  // belongs to the last cell
+    solid[static_cast<size_t>(iy) * out.nx + ix] += m.area;
+  }
+  out.porosity.resize(solid.size());
+  for (size_t k = 0; k < solid.size(); ++k) out.porosity[k] = 1 - solid[k] / (cx * cy);
+  return out;
+}
+
 }  // namespace dda

@@ -8,6 +8,7 @@
 
 #include "dda/biaxial.h"
 #include "dda/errors.h"
+#include "dda/geometry.h"
 #include "dda/linear_solve.h"
 #include "dda/specimen.h"
 
@@ -415,6 +416,16 @@ TEST(RandomSpecimen, CompactionReachesTargetPorosityThenConsolidates) {
               res.specimen.width, res.specimen.height);
   EXPECT_TRUE(res.reached_target);
   EXPECT_EQ(res.stop_reason, "target porosity");
+  // Equal cells: their mean porosity is the box's, of the grains' present (compressed) area;
+  // the history's box porosity takes their undeformed area, 1.8e-4 less here.
+  ASSERT_GE(res.cells.nx * res.cells.ny, 1);
+  double mean = 0, solid = 0;
+  for (double p : res.cells.porosity) mean += p / static_cast<double>(res.cells.porosity.size());
+  for (const std::vector<Vec2>& p : res.specimen.particles) solid += signed_area(p);
+  std::printf("[measured] cells %d x %d, porosity %.3f-%.3f, mean %.6f\n", res.cells.nx, res.cells.ny, res.cells.min(),
+              res.cells.max(), mean);
+  EXPECT_NEAR(mean, 1 - solid / (res.specimen.width * res.specimen.height), 1e-12);
+  EXPECT_NEAR(mean, res.porosity, 1e-3);
   EXPECT_LE(res.porosity, 0.24);
   EXPECT_GT(res.porosity, 0.05);
   c.specimen = res.specimen;
@@ -434,6 +445,33 @@ static RandomSpecimenSpec twenty_grains() {
   r.d_min = 0.006;
   r.d_max = 0.012;
   return r;
+}
+
+// cell_porosity: a unit square filling the left cell of a 2 x 1 box leaves that cell solid and
+// the right one empty; a centroid on the far edge counts in the last cell; bad input is named.
+TEST(RandomSpecimen, CellPorosityCountsEachParticleInItsCentroidsCell) {
+  Specimen s;
+  s.width = 2;
+  s.height = 1;
+  s.particles.push_back(regular_polygon(4, std::sqrt(0.5), Vec2(0.5, 0.5), kPi / 4));
+  CellPorosity c = cell_porosity(s, 1.0);
+  ASSERT_EQ(c.nx, 2);
+  ASSERT_EQ(c.ny, 1);
+  EXPECT_NEAR(c.porosity[0], 0, 1e-12);
+  EXPECT_EQ(c.porosity[1], 1);
+  EXPECT_EQ(c.max(), 1);
+  s.particles.push_back(regular_polygon(4, 0.1, Vec2(2.0, 1.0), 0));  // centroid on the far corner
+  c = cell_porosity(s, 1.0);
+  EXPECT_NEAR(c.porosity[1], 1 - 0.02, 1e-12);
+  EXPECT_EQ(cell_porosity(s, 10.0).nx, 1);  // at least one cell
+  EXPECT_THROW(cell_porosity(s, 0.0), InputError);
+  s.particles.push_back(regular_polygon(4, 0.1, Vec2(2.5, 0.5), 0));
+  try {
+    cell_porosity(s, 1.0);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 2's centroid"), std::string::npos) << e.what();
+  }
 }
 
 // A compaction whose very first step fails has no state to return: the SolverError reaches

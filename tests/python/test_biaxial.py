@@ -437,6 +437,14 @@ def test_compaction_says_what_stopped_it():
     res = dda.compact_specimen(loose, c, 0.2, observer=lambda s: seen.append(s.step))
     assert (res.steps, res.stop_reason, res.reached_target) == (5, "step limit", False)
     assert seen == [0, 1, 2, 3, 4]
+    cells = res.cells  # cells of about 8 grain diameters over the compacted box
+    assert cells.porosity.shape == (cells.ny, cells.nx) and cells.min() <= cells.max()
+    whole = dda.cell_porosity(res.specimen, 10.0).porosity  # one cell: the box
+    solid = sum(abs(dda.signed_area(p)) for p in res.specimen.particles)
+    assert whole.shape == (1, 1) and whole[0, 0] == pytest.approx(1 - solid / (res.specimen.width * res.specimen.height))
+    with pytest.raises(ValueError, match="cell size must be positive"):
+        dda.cell_porosity(res.specimen, 0.0)
+    assert dda.UNEVEN_COMPACTION == 0.15
     small = dda.RandomSpecimenSpec(count=40, width=0.1 * math.sqrt(40 / 5500), d_min=0.0015, d_max=0.0025)
     c = dda.BiaxialConfig(consolidation_max_steps=300)
     s = c.settings

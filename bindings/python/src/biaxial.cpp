@@ -192,6 +192,25 @@ void init_biaxial(py::module_& m) {
         "The loose random specimen of a RandomSpecimenSpec (no two circles overlap). ValueError for a\n"
         "spec out of range or a particle that cannot be placed.");
 
+  py::class_<CellPorosity>(m, "CellPorosity", "A specimen's box porosity in cells (cell_porosity).")
+      .def_readonly("nx", &CellPorosity::nx, "cells across")
+      .def_readonly("ny", &CellPorosity::ny, "cells up")
+      .def_property_readonly(
+          "porosity",
+          [](const CellPorosity& c) {
+            py::array_t<double> a({c.ny, c.nx});
+            std::copy(c.porosity.begin(), c.porosity.end(), a.mutable_data());
+            return a;
+          },
+          "(ny, nx) array of porosity (-), row 0 at the bottom")
+      .def("min", &CellPorosity::min)
+      .def("max", &CellPorosity::max);
+  m.def("cell_porosity", &cell_porosity, py::arg("specimen"), py::arg("cell"),
+        "Porosity of the specimen's box in cells of about `cell` m (each particle's area in the cell of\n"
+        "its centroid), to see whether a packing is even. ValueError for a cell <= 0 or a centroid\n"
+        "outside the box.");
+  m.attr("UNEVEN_COMPACTION") = kUnevenCompaction;
+
   m.def("paper_specimen", &paper_specimen, py::arg("layout") = SpecimenLayout{},
         "The paper's layout with the lower-left corner of the circles' bounding box at the origin:\n"
         "width = long_row d, height = d + (rows - 1) d sin 60 (m). ValueError for a bad layout.");
@@ -445,7 +464,10 @@ void init_biaxial(py::module_& m) {
       .def_readonly("reached_target", &CompactionResult::reached_target,
                     "False: equilibrium or the step limit came first")
       .def_readonly("stop_reason", &CompactionResult::stop_reason,
-                    "what stopped it: 'target porosity', 'equilibrium' or 'step limit'");
+                    "what stopped it: 'target porosity', 'equilibrium' or 'step limit'")
+      .def_readonly("cells", &CompactionResult::cells,
+                    "CellPorosity of the compacted box, cells of about 8 mean grain diameters (uneven when they\n"
+                    "differ by more than UNEVEN_COMPACTION)");
   m.def(
       "compact_specimen",
       [](const Specimen& loose, const BiaxialConfig& config, double target_porosity, double friction_deg,

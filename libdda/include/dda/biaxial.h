@@ -209,7 +209,13 @@ struct CompactionResult {
   int steps = 0;
   bool reached_target = false;  // false: equilibrium or the step limit came first
   std::string stop_reason;      // "target porosity", "equilibrium" or "step limit"
+  // The compacted box's porosity in cells of about 8 mean grain diameters (cell_porosity): the
+  // compaction stops on the box's porosity, and a large specimen can end with dense and loose
+  // parts (a 5,500-grain one: a loose channel up its middle, README).
+  CellPorosity cells;
 };
+// Cells of a compaction whose porosities differ by more than this are reported as uneven (-).
+constexpr double kUnevenCompaction = 0.15;
 // `observe` (optional) is called after every compaction step with its sample (progress).
 CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
                                   double compaction_friction_deg = 0,

@@ -51,4 +51,17 @@ struct RandomSpecimenSpec {
 };
 Specimen random_specimen(const RandomSpecimenSpec& spec);
 
+// Porosity of a specimen's box [0, width] x [0, height] in cells, to see whether a packing is
+// even: nx = max(1, round(width / cell)) by ny = max(1, round(height / cell)) cells (cell in
+// m), each particle's area counted in the cell of its centroid. At a few grains a cell that is
+// noisy: cells of 5-10 grain diameters read the packing. `porosity` is row-major from the
+// bottom-left (ny rows of nx); a cell with more area than its own reads below 0.
+struct CellPorosity {
+  int nx = 0, ny = 0;
+  std::vector<double> porosity;  // (-)
+  double min() const;
+  double max() const;
+};
+CellPorosity cell_porosity(const Specimen& specimen, double cell);
+
 }  // namespace dda
