@@ -85,6 +85,13 @@ void check_velocity_ratio(const char* name, double ratio, const char* zero_means
     throw InputError(std::string(name) + " must be in [0, 1] (0 = " + zero_means + "), got " + std::to_string(ratio));
 }
 constexpr const char* kLoadingRatioZero = "the protocol in settings.mode";
+// Twice the largest distance of a vertex from the centroid (m).
+double circumscribed_diameter(const std::vector<Vec2>& vertices) {
+  const Vec2 c = polygon_moments(vertices).centroid;
+  double r = 0;
+  for (const Vec2& p : vertices) r = std::max(r, (p - c).norm());
+  return 2 * r;
+}
 }  // namespace
 
 Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
@@ -139,12 +146,7 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
     // diameter, still above the largest move a step allows (g2 w0); World::step checks that no
     // pair came within reach unseen anyway. The paper's specimen (d = 20 mm) keeps the default.
     double d_min = INFINITY;
-    for (const auto& v : sp.particles) {
-      const Vec2 c0 = polygon_moments(v).centroid;
-      double r = 0;
-      for (const Vec2& p : v) r = std::max(r, (p - c0).norm());
-      d_min = std::min(d_min, 2 * r);
-    }
+    for (const auto& v : sp.particles) d_min = std::min(d_min, circumscribed_diameter(v));
     if (0.5 * d_min < shi_search_distance(scene)) scene.settings.search_distance = 0.5 * d_min;
   }
   if (particle_count) *particle_count = sp.count();
@@ -251,8 +253,7 @@ void BiaxialTest::prescribe_shear_step(bool load) {
 }
 
 void BiaxialTest::note_loading_change(const std::string& what) {
-  const bool sheared = std::any_of(history_.begin(), history_.end(), [](const BiaxialSample& s) { return s.segment >= 0; });
-  if (!sheared) return;
+  if (segment_ < 0) return;  // the protocol (the shear) has not started
   const long step = world_.step_count();
   warnings_.push_back("step " + std::to_string(step) + ": " + what +
                       " from here on; figures over the whole shear history (the summary's peak and residual) mix "
@@ -502,13 +503,8 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   }
   out.specimen.width = t.width();
   out.specimen.height = t.height();
-  double diameters = 0;  // circumscribed
-  for (const std::vector<Vec2>& p : out.specimen.particles) {
-    const Vec2 c = polygon_moments(p).centroid;
-    double r = 0;
-    for (const Vec2& v : p) r = std::max(r, (v - c).norm());
-    diameters += 2 * r;
-  }
+  double diameters = 0;
+  for (const std::vector<Vec2>& p : out.specimen.particles) diameters += circumscribed_diameter(p);
   out.cells = cell_porosity(out.specimen, 8 * diameters / std::max<size_t>(1, out.specimen.particles.size()));
   return out;
 }

@@ -128,8 +128,8 @@ CellPorosity cell_porosity(const Specimen& s, double cell) {
     if (!(c.x() >= 0 && c.x() <= s.width && c.y() >= 0 && c.y() <= s.height))
       throw InputError("cell_porosity: particle " + std::to_string(k) + "'s centroid (" + std::to_string(c.x()) + ", " +
                        std::to_string(c.y()) + ") m lies outside the specimen's box");
-    const int ix = std::clamp(static_cast<int>(m.centroid.x() / cx), 0, out.nx - 1);  // a centroid on the far edge
-    const int iy = std::clamp(static_cast<int>(m.centroid.y() / cy), 0, out.ny - 1);  // belongs to the last cell
+    const int ix = std::clamp(static_cast<int>(c.x() / cx), 0, out.nx - 1);  // a centroid on the far edge
+    const int iy = std::clamp(static_cast<int>(c.y() / cy), 0, out.ny - 1);  // belongs to the last cell
     solid[static_cast<size_t>(iy) * out.nx + ix] += m.area;
   }
   out.porosity.resize(solid.size());

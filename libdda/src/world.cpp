@@ -432,7 +432,8 @@ StepReport World::step() {
   const double min_dt = s.min_time_step > 0 ? s.min_time_step : s.max_time_step / 100;
   for (int attempt = 0; attempt <= s.max_step_cuts; ++attempt) {
     // The last attempt: nothing is left to cut.
-    const bool at_floor = dt <= min_dt * (1 + 1e-12) || attempt == s.max_step_cuts;
+    const bool at_dt_floor = dt <= min_dt * (1 + 1e-12);
+    const bool at_floor = at_dt_floor || attempt == s.max_step_cuts;
     ctx.dt = dt;
     ctx.penalty = pn;
     ctx.shear_penalty = s.shear_stiffness_ratio * pn;
@@ -531,7 +532,7 @@ StepReport World::step() {
         m << "step " << step_ << ": a vertex moved " << ratio * w0_ << " m, farther than the contact search distance d0 = "
           << d0_ << " m, and blocks " << a << " and " << b << " came within reach unseen (they could pass through each other); ";
         if (!s.adapt_time_step) m << "reduce the time step or set adapt_time_step";
-        else if (dt > min_dt * (1 + 1e-12))
+        else if (!at_dt_floor)
           m << "the step was cut " << attempt << " times (Settings::max_step_cuts), to dt = " << dt
             << " s; raise max_step_cuts or lower max_time_step";
         else if (s.min_time_step > 0)
