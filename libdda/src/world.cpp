@@ -388,6 +388,9 @@ namespace {
 // On the last attempt of a step the open-close loop may run to this many times
 // open_close_wave_limit (Settings, scene.h).
 constexpr int kFloorIterationFactor = 4;
+// A sliding contact's direction in the trace: "+" or "-" (empty when not sliding).
+const char* slip_mark(int slip_sign) { return slip_sign > 0 ? "+" : slip_sign < 0 ? "-" : ""; }
+
 // DDA_TRACE_OPEN_CLOSE=1 prints every open-close iteration's state changes to stderr.
 bool trace_open_close() {
   static const bool on = std::getenv("DDA_TRACE_OPEN_CLOSE") != nullptr;
@@ -446,8 +449,12 @@ StepReport World::step() {
     bool converged = false;
     int it = 0;
     std::vector<ContactState> previous;
+    std::vector<int> previous_slip;
     if (trace_open_close())
-      for (const Contact& c : contacts_) previous.push_back(c.state);
+      for (const Contact& c : contacts_) {
+        previous.push_back(c.state);
+        previous_slip.push_back(c.slip_sign);
+      }
     // A few changes per iteration past the limit: a wave still running through the packing.
     const int wave_changes = std::max<int>(8, static_cast<int>(contacts_.size()) / 500);
     for (;;) {
@@ -461,11 +468,15 @@ StepReport World::step() {
       if (trace_open_close()) {
         std::fprintf(stderr, "step %ld attempt %d iteration %d: %d changes (dt %g)\n", step_, attempt, it, changes, dt);
         for (size_t c = 0; c < contacts_.size(); ++c)
-          if (contacts_[c].state != previous[c])
-            std::fprintf(stderr, "  contact %zu (%s, block %d vertex %d / block %d #%d): %s -> %s, gap %.3e m, shear %.3e m\n", c,
+          if (contacts_[c].state != previous[c] || contacts_[c].slip_sign != previous_slip[c])
+            std::fprintf(stderr, "  contact %zu (%s, block %d vertex %d / block %d #%d): %s%s -> %s%s, gap %.3e m, shear %.3e m\n", c,
                          to_string(contacts_[c].kind), contacts_[c].a, contacts_[c].va, contacts_[c].b, contacts_[c].vb,
-                         to_string(previous[c]), to_string(contacts_[c].state), ctx.kin[c].gap, ctx.kin[c].shear);
-        for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = contacts_[c].state;
+                         to_string(previous[c]), slip_mark(previous_slip[c]), to_string(contacts_[c].state),
+                         slip_mark(contacts_[c].slip_sign), ctx.kin[c].gap, ctx.kin[c].shear);
+        for (size_t c = 0; c < contacts_.size(); ++c) {
+          previous[c] = contacts_[c].state;
+          previous_slip[c] = contacts_[c].slip_sign;
+        }
       }
       ++it;
       if (changes == 0) {
