@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "dda/errors.h"
+#include "dda/linear_solve.h"
 #include "dda/scene_io.h"
 
 namespace dda {
@@ -43,7 +44,10 @@ std::string BinaryReader::text() {
 void BinaryReader::fail(const std::string& what) { throw InputError("checkpoint: " + what); }
 
 namespace {
-const char kMagic[] = "libdda-checkpoint 1\n";
+// Version 2 adds the solver's memory (SolverMemory, linear_solve.h); version 1 still reads, and
+// its resumed run analyses afresh at the first step (as every resume did before version 2).
+const char kMagic[] = "libdda-checkpoint 2\n";
+const char kMagicVersion1[] = "libdda-checkpoint 1\n";
 }
 
 struct CheckpointAccess {
@@ -81,12 +85,18 @@ struct CheckpointAccess {
     o.pod_vector(w.anchor_targets_);
     o.u64(static_cast<std::uint64_t>(w.step_));
     for (double v : {w.time_, w.dt_, w.penalty_, w.w0_, w.d0_, w.d9_, w.e_max_}) o.f64(v);
+    const SolverMemory m = solver_memory(*w.solver_);
+    o.u64(m.analysed ? 1 : 0);
+    o.u64(m.analysis_covers ? 1 : 0);
+    o.pod_vector(m.pairs);
   }
 
   static World load(BinaryReader& in) {
     char magic[sizeof kMagic - 1];
     in.bytes(magic, sizeof magic);
-    if (std::string(magic, sizeof magic) != std::string(kMagic, sizeof kMagic - 1))
+    const std::string head(magic, sizeof magic);
+    const bool version1 = head == std::string(kMagicVersion1, sizeof kMagicVersion1 - 1);
+    if (!version1 && head != std::string(kMagic, sizeof kMagic - 1))
       in.fail("not a libdda checkpoint (or another version)");
     World w(scene_from_json(in.text()));
     Blocks& b = w.blocks_;
@@ -146,6 +156,13 @@ struct CheckpointAccess {
     w.d0_ = in.f64();
     w.d9_ = in.f64();
     w.e_max_ = in.f64();
+    if (!version1) {
+      SolverMemory m;
+      m.analysed = in.u64() != 0;
+      m.analysis_covers = in.u64() != 0;
+      m.pairs = in.pod_vector<long long>();
+      restore_solver_memory(w, m, *w.solver_);
+    }
     return w;
   }
 };

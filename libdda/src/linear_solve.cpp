@@ -887,6 +887,49 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   return true;
 }
 
+// The symbolic analysis of K's current pattern: a fill-reducing ordering (fill_ordering()),
+// then CHOLMOD's analysis, which also picks simplicial or supernodal (kSupernodalSwitch).
+void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
+  cholmod_common& c = f.common;
+  cholmod_sparse A = view(sys.K);
+  const auto t0 = Clock::now();
+  if (f.Lu) cholmod_free_factor(&f.Lu, &c);
+  if (f.L) cholmod_free_factor(&f.L, &c);
+  f.valid = false;
+  f.inverse_perm.clear();
+  const FillOrdering o = fill_ordering();
+  double ordering_seconds = 0;  // of the block graph (in the analysis's time)
+  if (o == FillOrdering::Scalar) {
+    c.nmethods = 0;  // CHOLMOD's default: AMD, and METIS when AMD fills badly
+    f.L = cholmod_analyze(&A, &c);
+  } else {
+    const auto tq = Clock::now();
+    std::vector<int> perm = block_ordering(world, sys, o, c);
+    ordering_seconds = seconds_since(tq);
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    c.postorder = true;
+    f.L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
+  }
+  if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
+  f.parent.clear();
+  f.block_path_work.clear();
+  f.analysed_pairs.clear();
+  for (const auto& entry : sys.pair_slot) f.analysed_pairs.push_back(entry.first);
+  std::sort(f.analysed_pairs.begin(), f.analysed_pairs.end());
+  f.symbolic_covers_k = true;
+  sys.analysed = true;
+  ++sys.analyses;
+  sys.factor_nonzeros = c.lnz;
+  sys.factor_flops = c.fl;
+  sys.supernodal = f.L->is_super;
+  sys.analyse_seconds = seconds_since(t0);
+  if (trace_solver())
+    std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)\n",
+                 world.step_count(), to_string(o), sys.unknowns, static_cast<long>(sys.K.nonZeros()), c.lnz, c.fl,
+                 static_cast<size_t>(f.L->nsuper), sys.analyse_seconds, ordering_seconds);
+}
+
 void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys, bool allow_update) {
   if (!sys.cholmod) sys.cholmod = std::make_unique<CholmodFactor>(sys.supernodal_switch);
   CholmodFactor& f = *sys.cholmod;
@@ -912,44 +955,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
     f.used_update = true;
     return;
   }
-  if (!sys.analysed || !f.symbolic_covers_k) {
-    const auto t0 = Clock::now();
-    if (f.Lu) cholmod_free_factor(&f.Lu, &c);
-    if (f.L) cholmod_free_factor(&f.L, &c);
-    f.valid = false;
-    f.inverse_perm.clear();
-    const FillOrdering o = fill_ordering();
-    double ordering_seconds = 0;  // of the block graph (in the analysis's time)
-    if (o == FillOrdering::Scalar) {
-      c.nmethods = 0;  // CHOLMOD's default: AMD, and METIS when AMD fills badly
-      f.L = cholmod_analyze(&A, &c);
-    } else {
-      const auto tq = Clock::now();
-      std::vector<int> perm = block_ordering(world, sys, o, c);
-      ordering_seconds = seconds_since(tq);
-      c.nmethods = 1;
-      c.method[0].ordering = CHOLMOD_GIVEN;
-      c.postorder = true;
-      f.L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
-    }
-    if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
-    f.parent.clear();
-    f.block_path_work.clear();
-    f.analysed_pairs.clear();
-    for (const auto& entry : sys.pair_slot) f.analysed_pairs.push_back(entry.first);
-    std::sort(f.analysed_pairs.begin(), f.analysed_pairs.end());
-    f.symbolic_covers_k = true;
-    sys.analysed = true;
-    ++sys.analyses;
-    sys.factor_nonzeros = c.lnz;
-    sys.factor_flops = c.fl;
-    sys.supernodal = f.L->is_super;
-    sys.analyse_seconds = seconds_since(t0);
-    if (trace_solver())
-      std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)\n",
-                   world.step_count(), to_string(o), sys.unknowns, static_cast<long>(sys.K.nonZeros()), c.lnz, c.fl,
-                   static_cast<size_t>(f.L->nsuper), sys.analyse_seconds, ordering_seconds);
-  }
+  if (!sys.analysed || !f.symbolic_covers_k) analyse_cholmod(world, sys, f);
   f.used_update = false;
   if (f.Lu) cholmod_free_factor(&f.Lu, &c);
   f.valid = false;
@@ -1002,6 +1008,50 @@ LinearSolverKind resolved_solver(const SolverState& sys, int unknowns) {
   return unknowns < kAutoCholmodUnknowns ? LinearSolverKind::EigenLdlt : LinearSolverKind::CholmodSupernodal;
 }
 }  // namespace
+
+SolverMemory solver_memory(const SolverState& sys) {
+  SolverMemory m;
+#ifdef DDA_HAVE_CHOLMOD
+  if (sys.active != LinearSolverKind::CholmodSupernodal || !sys.analysed || !sys.cholmod) return m;
+  m.analysed = true;
+  m.analysis_covers = sys.cholmod->symbolic_covers_k && sys.cholmod->L;
+  m.pairs.reserve(sys.pair_slot.size());
+  for (const auto& entry : sys.pair_slot) m.pairs.push_back(entry.first);
+  std::sort(m.pairs.begin(), m.pairs.end());
+#else
+  (void)sys;
+#endif
+  return m;
+}
+
+void restore_solver_memory(const World& world, const SolverMemory& memory, SolverState& sys) {
+  if (!memory.analysed) return;
+#ifdef DDA_HAVE_CHOLMOD
+  const int n = world.blocks().count();
+  StepContext ctx;  // one "contact" per pair of the memory, all in the pattern
+  ctx.kin.resize(memory.pairs.size());
+  ctx.in_pattern.assign(memory.pairs.size(), 1);
+  for (size_t q = 0; q < memory.pairs.size(); ++q) {
+    const long long lo = memory.pairs[q] >> 32, hi = memory.pairs[q] & 0xffffffffLL;
+    if (lo < 0 || hi <= lo || hi >= n)
+      throw InputError("checkpoint: the solver's pattern pairs blocks " + std::to_string(lo) + " and " +
+                       std::to_string(hi) + ", which the scene (" + std::to_string(n) + " blocks) does not have");
+    ctx.kin[q].a = static_cast<int>(lo);
+    ctx.kin[q].b = static_cast<int>(hi);
+  }
+  build_system_pattern(world, ctx, sys);
+  // The memory is only written on the CHOLMOD path; a build without CHOLMOD, or a scene the
+  // auto rule puts on LDL^T, starts afresh (no pattern to keep).
+  if (resolved_solver(sys, sys.unknowns) != LinearSolverKind::CholmodSupernodal) return;
+  sys.active = LinearSolverKind::CholmodSupernodal;
+  sys.cholmod = std::make_unique<CholmodFactor>(sys.supernodal_switch);
+  if (memory.analysis_covers) analyse_cholmod(world, sys, *sys.cholmod);
+  sys.analysed = true;  // (not covering: the first factorisation analyses, as it would have)
+#else
+  (void)world;
+  (void)sys;
+#endif
+}
 
 bool pattern_of_flagged_pairs(const World& world, const SolverState& sys) {
   const Blocks& b = world.blocks();

@@ -8,6 +8,7 @@
 #include "dda/biaxial.h"
 #include "dda/checkpoint.h"
 #include "dda/errors.h"
+#include "dda/linear_solve.h"
 #include "dda/verification_scenes.h"
 
 using namespace dda;
@@ -92,6 +93,51 @@ TEST(Checkpoint, BiaxialResumesMidDynamicConsolidationBitIdentically) {
   EXPECT_EQ(resumed.consolidate(), steps);
   EXPECT_EQ(resumed.world().settings().mode, AnalysisMode::Static);
   resumed.run_protocol();
+  EXPECT_EQ(resumed.world().state_hash(), straight.world().state_hash());
+}
+
+// On the CHOLMOD path (here 2,889 unknowns) a step reuses the last step's matrix pattern and its
+// symbolic analysis when every closed and closing pair lies in it; the analysis fixes the fill
+// ordering, hence the factor's round-off. A checkpoint keeps that pattern, so a resumed run reuses
+// it as the uninterrupted run does (before, it analysed afresh, and from the first step after the
+// resume its last bits differed).
+TEST(Checkpoint, CholmodRunResumesBitIdentically) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  BiaxialConfig c;
+  c.layout.rows = 31;
+  c.layout.long_row = 16;
+  c.layout.diameter = 0.006;
+  struct Stop {};
+  auto consolidate_to = [](BiaxialTest& t, long last, std::ostream* save) {
+    try {
+      t.consolidate([&](const BiaxialSample& s) {
+        if (s.step < last) return;
+        if (save) t.save_checkpoint(*save);
+        throw Stop{};
+      });
+    } catch (const Stop&) {
+    }
+  };
+  BiaxialTest straight(c);
+  long kept = 0, analyses = 0;  // steps after the checkpoint's without an analysis of their own
+  try {
+    straight.consolidate([&](const BiaxialSample& s) {
+      const long now = straight.world().solver_state().analyses;
+      if (s.step > 150 && now == analyses) ++kept;
+      analyses = now;
+      if (s.step >= 200) throw Stop{};
+    });
+  } catch (const Stop&) {
+  }
+  ASSERT_EQ(straight.world().solver_state().active, LinearSolverKind::CholmodSupernodal);
+  EXPECT_GT(kept, 0) << "no step reused the pattern: the test does not reach the case it is for";
+
+  BiaxialTest first(c);
+  std::stringstream blob;
+  consolidate_to(first, 150, &blob);
+  BiaxialTest resumed = BiaxialTest::load_checkpoint(blob);
+  consolidate_to(resumed, 200, nullptr);
+  EXPECT_EQ(resumed.world().step_count(), straight.world().step_count());
   EXPECT_EQ(resumed.world().state_hash(), straight.world().state_hash());
 }
 

@@ -128,6 +128,23 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
 // one flag per contact of ctx.kin.
 void keep_last_pattern(StepContext& ctx, const SolverState& sys);
 
+// What a checkpoint keeps of the solver between steps, on the CHOLMOD path. A step reuses the
+// last step's pattern and its symbolic analysis when they still hold every closed and closing
+// pair (keep_last_pattern); the analysis fixes the fill ordering, hence the factor's last bits.
+// A resumed run given the same pattern makes the same choices and stays bit-identical to an
+// uninterrupted one; analysing afresh, it would not. Empty on the Eigen path (whose pattern is
+// every candidate pair, rebuilt each step) and before the first step.
+struct SolverMemory {
+  bool analysed = false;         // SolverState::analysed on the CHOLMOD path
+  bool analysis_covers = false;  // its symbolic analysis is of this pattern (not grown since)
+  std::vector<long long> pairs;  // off-diagonal block pairs of the pattern, lo << 32 | hi, sorted
+};
+SolverMemory solver_memory(const SolverState& sys);
+// Rebuilds the memory's pattern over `world`'s blocks and free unknowns and, when the analysis
+// covered it, analyses it again (the same pattern gives the same ordering and symbolic factor).
+// `sys` must be fresh (no step yet). InputError when a pair names a block `world` does not have.
+void restore_solver_memory(const World& world, const SolverMemory& memory, SolverState& sys);
+
 // Whether this world's system goes to CHOLMOD, whose pattern World restricts to the pairs of
 // closed and closing contacts through ctx.in_pattern (Eigen's LDL^T keeps every candidate pair,
 // so small scenes stay bit-identical to earlier releases).
