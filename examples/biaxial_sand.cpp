@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   RandomSpecimenSpec random;
   random.count = 0;
   double target_porosity = 0.2;
+  int plateau_steps = kCompactionPlateauSteps;
   po::options_description opt("biaxial_sand: DDA biaxial test of a sand model (paper defaults)");
   opt.add_options()("help,h", "show this help")
       ("out,o", po::value(&out)->default_value(out), "run folder to write")
@@ -42,7 +43,9 @@ int main(int argc, char** argv) {
       ("d-min", po::value(&random.d_min)->default_value(random.d_min), "random: smallest circumscribed diameter (m)")
       ("d-max", po::value(&random.d_max)->default_value(random.d_max), "random: largest circumscribed diameter (m)")
       ("seed", po::value(&random.seed)->default_value(random.seed), "random: seed of the specimen")
-      ("target-porosity", po::value(&target_porosity)->default_value(target_porosity), "random: box porosity at which frictionless compaction stops")
+      ("target-porosity", po::value(&target_porosity)->default_value(target_porosity), "random: box porosity at which frictionless compaction stops (0: none; it runs to equilibrium)")
+      ("compaction-plateau-steps", po::value(&plateau_steps)->default_value(plateau_steps),
+       "random: the compaction also stops when the box porosity fell by less than 2e-4 over this many steps (0: no such stop)")
       ("youngs-modulus", po::value(&c.particle.youngs_modulus)->default_value(c.particle.youngs_modulus), "particle E (Pa)")
       ("poisson", po::value(&c.particle.poisson_ratio)->default_value(c.particle.poisson_ratio), "particle Poisson's ratio")
       ("particle-friction", po::value(&c.particle_friction_deg)->default_value(c.particle_friction_deg), "inter-particle friction angle (deg)")
@@ -120,8 +123,11 @@ int main(int argc, char** argv) {
       if (random.count > 0) {
         random.order = c.layout.order;
         const Specimen loose = random_specimen(random);
-        std::fprintf(stderr, "biaxial_sand: random specimen, %d particles, loose box %.4f x %.4f m; compacting without friction to porosity %.3f\n",
-                     loose.count(), loose.width, loose.height, target_porosity);
+        char goal[64];
+        if (target_porosity > 0) std::snprintf(goal, sizeof goal, "porosity %.3f", target_porosity);
+        else std::snprintf(goal, sizeof goal, "equilibrium");
+        std::fprintf(stderr, "biaxial_sand: random specimen, %d particles, loose box %.4f x %.4f m; compacting without friction to %s\n",
+                     loose.count(), loose.width, loose.height, goal);
         CompactionResult compacted;
         try {
           const auto t_compact = std::chrono::steady_clock::now();
@@ -130,9 +136,9 @@ int main(int argc, char** argv) {
             const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_compact).count();
             if (quiet || t - shown < 2) return;
             shown = t;
-            std::fprintf(stderr, "\r  compaction step %6ld  porosity %.4f (target %.3f)  sigma1 %7.1f  sigma3 %7.1f kPa  %6.1f s   ",
-                         s.step, s.porosity, target_porosity, s.sigma1 / 1e3, s.sigma3 / 1e3, t);
-          });
+            std::fprintf(stderr, "\r  compaction step %6ld  porosity %.4f (to %s)  sigma1 %7.1f  sigma3 %7.1f kPa  %6.1f s   ",
+                         s.step, s.porosity, goal, s.sigma1 / 1e3, s.sigma3 / 1e3, t);
+          }, plateau_steps);
           if (!quiet && shown > 0) std::fprintf(stderr, "\n");
         } catch (const SolverError& e) {
           // No test exists yet, so there is no state to save: say so, not "the last good state".
@@ -142,7 +148,7 @@ int main(int argc, char** argv) {
         }
         std::fprintf(stderr, "biaxial_sand: compacted in %d steps to porosity %.4f (stopped by: %s%s), box %.4f x %.4f m\n",
                      compacted.steps, compacted.porosity, compacted.stop_reason.c_str(),
-                     compacted.reached_target ? "" : "; target NOT reached", compacted.specimen.width, compacted.specimen.height);
+                     compacted.reached_target || target_porosity == 0 ? "" : "; target NOT reached", compacted.specimen.width, compacted.specimen.height);
         const CellPorosity& cells = compacted.cells;
         std::fprintf(stderr, "biaxial_sand: porosity %.3f-%.3f in %d x %d cells of %.1f x %.1f mm\n", cells.min(), cells.max(),
                      cells.nx, cells.ny, 1e3 * compacted.specimen.width / cells.nx, 1e3 * compacted.specimen.height / cells.ny);

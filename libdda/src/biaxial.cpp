@@ -457,8 +457,10 @@ double mean_particle_axial_strain(const BiaxialTest& t) {
 }
 
 CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
-                                  double compaction_friction_deg, const std::function<void(const BiaxialSample&)>& observe) {
+                                  double compaction_friction_deg, const std::function<void(const BiaxialSample&)>& observe,
+                                  int plateau_steps) {
   if (!(target_porosity >= 0 && target_porosity < 1)) throw InputError("compact_specimen: target_porosity must be in [0, 1)");
+  if (plateau_steps < 0) throw InputError("compact_specimen: plateau_steps must be >= 0 (0: no plateau stop), got " + std::to_string(plateau_steps));
   config.specimen = loose;
   config.particle_friction_deg = compaction_friction_deg;
   config.plate_friction_deg = compaction_friction_deg;
@@ -472,8 +474,20 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   config.settings.fail_on_unconverged = false;  // frictionless grains jostle; only the end state matters
   BiaxialTest t(config);
   CompactionResult out;
+  struct Plateau {};  // thrown by the observer below, caught here
+  std::vector<double> porosity;  // box porosity after each step
   try {
-    out.steps = t.consolidate(observe);
+    out.steps = t.consolidate([&](const BiaxialSample& s) {
+      if (observe) observe(s);
+      porosity.push_back(s.porosity);
+      const size_t n = porosity.size();
+      if (plateau_steps > 0 && n > static_cast<size_t>(plateau_steps) &&
+          porosity[n - 1 - plateau_steps] - porosity[n - 1] < kCompactionPlateauPorosity)
+        throw Plateau{};
+    });
+  } catch (const Plateau&) {
+    out.steps = static_cast<int>(t.history().size());
+    out.stop_reason = "porosity plateau";
   } catch (const SolverError& e) {
     // Frictionless grains keep jostling, so the strict equilibrium test may never pass:
     // the state at the step limit is the densest this preparation gives (reported below).

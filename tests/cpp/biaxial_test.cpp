@@ -533,6 +533,38 @@ TEST(RandomSpecimen, CompactionStopsAtItsStepLimitAndSaysSo) {
   EXPECT_EQ(res.specimen.count(), 20);
 }
 
+// Compacted to equilibrium (target porosity 0), frictionless grains jostle on at their jammed
+// density and never meet the strict equilibrium test: the compaction ends at the first step where
+// the box porosity fell by less than kCompactionPlateauPorosity over kCompactionPlateauSteps steps.
+TEST(RandomSpecimen, CompactionToEquilibriumEndsWhenThePorosityStopsFalling) {
+  RandomSpecimenSpec fifty = twenty_grains();  // (twenty grains meet the strict test, at step 199)
+  fifty.count = 50;
+  fifty.width = 0.06;
+  BiaxialConfig c;
+  c.consolidation_max_steps = 3000;
+  std::vector<double> porosity;
+  const CompactionResult res = compact_specimen(random_specimen(fifty), c, 0, 0,
+                                                [&](const BiaxialSample& s) { porosity.push_back(s.porosity); });
+  std::printf("[measured] plateau after %d steps at porosity %.4f\n", res.steps, res.porosity);
+  EXPECT_EQ(res.stop_reason, "porosity plateau");
+  EXPECT_FALSE(res.reached_target);
+  ASSERT_EQ(static_cast<int>(porosity.size()), res.steps);
+  ASSERT_GT(res.steps, kCompactionPlateauSteps);
+  EXPECT_LT(res.steps, c.consolidation_max_steps);
+  EXPECT_EQ(res.porosity, porosity.back());
+  const int w = kCompactionPlateauSteps;
+  for (int k = w; k < res.steps; ++k) {
+    const bool flat = porosity[k - w] - porosity[k] < kCompactionPlateauPorosity;
+    EXPECT_EQ(flat, k == res.steps - 1) << "step " << k + 1;
+  }
+  // Without the plateau stop the same compaction runs on to its step limit.
+  c.consolidation_max_steps = res.steps + 50;
+  const CompactionResult longer = compact_specimen(random_specimen(fifty), c, 0, 0, {}, 0);
+  EXPECT_EQ(longer.stop_reason, "step limit");
+  EXPECT_EQ(longer.steps, res.steps + 50);
+  EXPECT_THROW(compact_specimen(random_specimen(fifty), c, 0, 0, {}, -1), InputError);
+}
+
 // The first consolidation step of a freshly compacted random specimen sets friction and the
 // 200 kPa servo on at once, and a wave of state changes runs through it. At the smallest time
 // step the open-close loop goes on while it is still settling instead of stopping at

@@ -428,6 +428,25 @@ def test_random_specimen_and_config_specimen():
         dda.compact_specimen(a, dda.BiaxialConfig(), 1.5)
 
 
+def test_compaction_to_equilibrium_stops_at_the_porosity_plateau():
+    """Compacted with no target, 50 frictionless grains stop when the box porosity fell by less
+    than COMPACTION_PLATEAU_POROSITY over COMPACTION_PLATEAU_STEPS steps; plateau_steps=0 runs on
+    to the step limit (C++: RandomSpecimen.CompactionToEquilibriumEndsWhenThePorosityStopsFalling)."""
+    loose = dda.random_specimen(dda.RandomSpecimenSpec(count=50, width=0.06, d_min=0.006, d_max=0.012))
+    c = dda.BiaxialConfig(consolidation_max_steps=3000)
+    seen = []
+    res = dda.compact_specimen(loose, c, 0.0, observer=lambda s: seen.append(s.porosity))
+    w = dda.COMPACTION_PLATEAU_STEPS
+    assert res.stop_reason == "porosity plateau" and not res.reached_target
+    assert w < res.steps == len(seen) < 3000
+    assert seen[-1 - w] - seen[-1] < dda.COMPACTION_PLATEAU_POROSITY
+    assert all(seen[k - w] - seen[k] >= dda.COMPACTION_PLATEAU_POROSITY for k in range(w, res.steps - 1))
+    c.consolidation_max_steps = res.steps + 20
+    assert dda.compact_specimen(loose, c, 0.0, plateau_steps=0).stop_reason == "step limit"
+    with pytest.raises(ValueError, match="plateau_steps must be >= 0"):
+        dda.compact_specimen(loose, c, 0.0, plateau_steps=-1)
+
+
 def test_compaction_says_what_stopped_it():
     """The step limit is a normal end (stop_reason says so); a failure mid-way is a SolverError
     of the compaction, with its step and porosity (C++: RandomSpecimen.Compaction*)."""

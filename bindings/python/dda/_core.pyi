@@ -697,7 +697,7 @@ class CompactionResult:
     @property
     def reached_target(self) -> bool: ...
     @property
-    def stop_reason(self) -> str: ...  # 'target porosity', 'equilibrium' or 'step limit'
+    def stop_reason(self) -> str: ...  # 'target porosity', 'equilibrium', 'porosity plateau' or 'step limit'
     @property
     def cells(self) -> CellPorosity: ...
 
@@ -713,10 +713,13 @@ class CellPorosity:
 
 def cell_porosity(specimen: Specimen, cell: float) -> CellPorosity: ...
 UNEVEN_COMPACTION: float
+COMPACTION_PLATEAU_STEPS: int
+COMPACTION_PLATEAU_POROSITY: float
 
 def compact_specimen(loose: Specimen, config: BiaxialConfig, target_porosity: float,
                      compaction_friction_deg: float = 0.0,
-                     observer: Callable[[BiaxialSample], Any] | None = None) -> CompactionResult: ...
+                     observer: Callable[[BiaxialSample], Any] | None = None,
+                     plateau_steps: int = 200) -> CompactionResult: ...
 def biaxial_scene(config: BiaxialConfig) -> Scene: ...
 
 class BiaxialLoop:

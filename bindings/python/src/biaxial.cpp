@@ -210,6 +210,8 @@ void init_biaxial(py::module_& m) {
         "its centroid), to see whether a packing is even. ValueError for a cell <= 0 or a centroid\n"
         "outside the box.");
   m.attr("UNEVEN_COMPACTION") = kUnevenCompaction;
+  m.attr("COMPACTION_PLATEAU_STEPS") = kCompactionPlateauSteps;
+  m.attr("COMPACTION_PLATEAU_POROSITY") = kCompactionPlateauPorosity;
 
   m.def("paper_specimen", &paper_specimen, py::arg("layout") = SpecimenLayout{},
         "The paper's layout with the lower-left corner of the circles' bounding box at the origin:\n"
@@ -462,24 +464,27 @@ void init_biaxial(py::module_& m) {
       .def_readonly("porosity", &CompactionResult::porosity, "box porosity reached (-)")
       .def_readonly("steps", &CompactionResult::steps, "steps of the compaction")
       .def_readonly("reached_target", &CompactionResult::reached_target,
-                    "False: equilibrium or the step limit came first")
+                    "False: equilibrium, the porosity plateau or the step limit came first")
       .def_readonly("stop_reason", &CompactionResult::stop_reason,
-                    "what stopped it: 'target porosity', 'equilibrium' or 'step limit'")
+                    "what stopped it: 'target porosity', 'equilibrium', 'porosity plateau' (the box porosity fell by\n"
+                    "less than COMPACTION_PLATEAU_POROSITY over the last COMPACTION_PLATEAU_STEPS steps) or 'step limit'")
       .def_readonly("cells", &CompactionResult::cells,
                     "CellPorosity of the compacted box, cells of about 8 mean grain diameters (uneven when they\n"
                     "differ by more than UNEVEN_COMPACTION)");
   m.def(
       "compact_specimen",
       [](const Specimen& loose, const BiaxialConfig& config, double target_porosity, double friction_deg,
-         const py::object& observer) {
-        return compact_specimen(loose, config, target_porosity, friction_deg, make_observer(observer));
+         const py::object& observer, int plateau_steps) {
+        return compact_specimen(loose, config, target_porosity, friction_deg, make_observer(observer), plateau_steps);
       },
       py::arg("loose"), py::arg("config"), py::arg("target_porosity"), py::arg("compaction_friction_deg") = 0.0,
-      py::arg("observer") = py::none(),
+      py::arg("observer") = py::none(), py::arg("plateau_steps") = kCompactionPlateauSteps,
       "Stage 2 of a random specimen: isotropic compaction between the plates with reduced friction\n"
-      "(deg), stopped at target_porosity (-) of the box or at equilibrium under\n"
-      "config.consolidation_stress, or after config.consolidation_max_steps. observer(sample) after\n"
-      "every compaction step, as in BiaxialTest.consolidate. ValueError for a target outside [0, 1);\n"
+      "(deg), stopped at target_porosity (-) of the box, at equilibrium under\n"
+      "config.consolidation_stress, when the box porosity fell by less than COMPACTION_PLATEAU_POROSITY\n"
+      "over the last plateau_steps steps (0: no such stop; a plateau is a jam that a longer run may\n"
+      "leave), or after config.consolidation_max_steps. observer(sample) after every compaction step,\n"
+      "as in BiaxialTest.consolidate. ValueError for a target outside [0, 1) or plateau_steps < 0;\n"
       "SolverError, naming the compaction's step and porosity, for any other failure.");
 
   m.def(

@@ -196,7 +196,8 @@ class BiaxialTest {
 
 // Stage 2 of a random specimen's preparation: isotropic compaction between the plates with
 // reduced friction (`compaction_friction_deg` between particles and on the plates), stopped
-// at `target_porosity` of the box, at equilibrium under config.consolidation_stress, or after
+// at `target_porosity` of the box, at equilibrium under config.consolidation_stress, when the
+// box porosity has stopped falling (kCompactionPlateauSteps, below), or after
 // config.consolidation_max_steps steps (dt is 10 x config's, so that the plates close the
 // loose packing faster). The
 // compacted particles are returned with the box's lower-left inner corner at the origin;
@@ -208,7 +209,7 @@ struct CompactionResult {
   double porosity = 0;     // box porosity reached
   int steps = 0;
   bool reached_target = false;  // false: equilibrium or the step limit came first
-  std::string stop_reason;      // "target porosity", "equilibrium" or "step limit"
+  std::string stop_reason;      // "target porosity", "equilibrium", "porosity plateau" or "step limit"
   // The compacted box's porosity in cells of about 8 mean grain diameters (cell_porosity): the
   // compaction stops on the box's porosity, and a large specimen can end with dense and loose
   // parts (a 5,500-grain one: a loose channel up its middle, README).
@@ -216,10 +217,22 @@ struct CompactionResult {
 };
 // Cells of a compaction whose porosities differ by more than this are reported as uneven (-).
 constexpr double kUnevenCompaction = 0.15;
+// The compaction has stopped densifying when its box porosity fell by less than
+// kCompactionPlateauPorosity over the last kCompactionPlateauSteps steps (a rate under 1e-6 a
+// step; compact_specimen's `plateau_steps` sets the window). Frictionless grains jostle on at their jammed density and never meet the strict
+// equilibrium test, so without this a compaction to equilibrium (target porosity 0) ran to the
+// step limit: 2,000 grains of 1.5-2.5 mm sat at 0.1692-0.1693 from step 2,055 to the limit of
+// 3,000 (README).
+constexpr int kCompactionPlateauSteps = 200;
+constexpr double kCompactionPlateauPorosity = 2e-4;
 // `observe` (optional) is called after every compaction step with its sample (progress).
+// `plateau_steps`: the window of the porosity-plateau stop (0: no such stop, so a compaction to
+// equilibrium runs to the step limit). A plateau is a jam, not a final state: 50 frictionless
+// grains sat at porosity 0.2343 from step 309 to 8,000 and had reached 0.2120 by step 20,000.
 CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, double target_porosity,
                                   double compaction_friction_deg = 0,
-                                  const std::function<void(const BiaxialSample&)>& observe = {});
+                                  const std::function<void(const BiaxialSample&)>& observe = {},
+                                  int plateau_steps = kCompactionPlateauSteps);
 
 // Builds the scene of the test (specimen + plates); used by BiaxialTest.
 Scene biaxial_scene(const BiaxialConfig& config, int* particle_count = nullptr);
