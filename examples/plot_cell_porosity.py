@@ -56,7 +56,7 @@ def main(argv=None):
     from matplotlib.collections import PolyCollection
 
     aspect = spec.height / spec.width
-    fig, axes = plt.subplots(1, 2, figsize=(8, min(3.7 * aspect + 0.9, 14)), constrained_layout=True)
+    fig, axes = plt.subplots(1, 2, figsize=(8, min(3.1 * aspect + 0.9, 14)), constrained_layout=True)
     ax = axes[0]
     ax.add_collection(PolyCollection([g * 1e3 for g in spec.particles], facecolor="0.6", edgecolor="0.25", linewidth=0.2))
     ax.set_title(f"{spec.count()} grains, step {frame['step']}")
