@@ -475,14 +475,13 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
   BiaxialTest t(config);
   CompactionResult out;
   struct Plateau {};  // thrown by the observer below, caught here
-  std::vector<double> porosity;  // box porosity after each step
   try {
     out.steps = t.consolidate([&](const BiaxialSample& s) {
       if (observe) observe(s);
-      porosity.push_back(s.porosity);
-      const size_t n = porosity.size();
+      const std::vector<BiaxialSample>& h = t.history();  // every compaction step so far, s last
+      const size_t n = h.size();
       if (plateau_steps > 0 && n > static_cast<size_t>(plateau_steps) &&
-          porosity[n - 1 - plateau_steps] - porosity[n - 1] < kCompactionPlateauPorosity)
+          h[n - 1 - plateau_steps].porosity - s.porosity < kCompactionPlateauPorosity)
         throw Plateau{};
     });
   } catch (const Plateau&) {

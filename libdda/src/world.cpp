@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <utility>
 
 #include "dda/assemble_block.h"
 #include "dda/assemble_contact.h"
@@ -448,13 +449,9 @@ StepReport World::step() {
     ctx.report.times.assemble_block += since(t0);
     bool converged = false;
     int it = 0;
-    std::vector<ContactState> previous;
-    std::vector<int> previous_slip;
+    std::vector<std::pair<ContactState, int>> previous;  // (state, slip sign) per contact, for the trace
     if (trace_open_close())
-      for (const Contact& c : contacts_) {
-        previous.push_back(c.state);
-        previous_slip.push_back(c.slip_sign);
-      }
+      for (const Contact& c : contacts_) previous.emplace_back(c.state, c.slip_sign);
     // A few changes per iteration past the limit: a wave still running through the packing.
     const int wave_changes = std::max<int>(8, static_cast<int>(contacts_.size()) / 500);
     for (;;) {
@@ -468,15 +465,12 @@ StepReport World::step() {
       if (trace_open_close()) {
         std::fprintf(stderr, "step %ld attempt %d iteration %d: %d changes (dt %g)\n", step_, attempt, it, changes, dt);
         for (size_t c = 0; c < contacts_.size(); ++c)
-          if (contacts_[c].state != previous[c] || contacts_[c].slip_sign != previous_slip[c])
+          if (std::make_pair(contacts_[c].state, contacts_[c].slip_sign) != previous[c])
             std::fprintf(stderr, "  contact %zu (%s, block %d vertex %d / block %d #%d): %s%s -> %s%s, gap %.3e m, shear %.3e m\n", c,
                          to_string(contacts_[c].kind), contacts_[c].a, contacts_[c].va, contacts_[c].b, contacts_[c].vb,
-                         to_string(previous[c]), slip_mark(previous_slip[c]), to_string(contacts_[c].state),
+                         to_string(previous[c].first), slip_mark(previous[c].second), to_string(contacts_[c].state),
                          slip_mark(contacts_[c].slip_sign), ctx.kin[c].gap, ctx.kin[c].shear);
-        for (size_t c = 0; c < contacts_.size(); ++c) {
-          previous[c] = contacts_[c].state;
-          previous_slip[c] = contacts_[c].slip_sign;
-        }
+        for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = {contacts_[c].state, contacts_[c].slip_sign};
       }
       ++it;
       if (changes == 0) {

@@ -219,10 +219,10 @@ struct CompactionResult {
 constexpr double kUnevenCompaction = 0.15;
 // The compaction has stopped densifying when its box porosity fell by less than
 // kCompactionPlateauPorosity over the last kCompactionPlateauSteps steps (a rate under 1e-6 a
-// step; compact_specimen's `plateau_steps` sets the window). Frictionless grains jostle on at their jammed density and never meet the strict
-// equilibrium test, so without this a compaction to equilibrium (target porosity 0) ran to the
-// step limit: 2,000 grains of 1.5-2.5 mm sat at 0.1692-0.1693 from step 2,055 to the limit of
-// 3,000 (README).
+// step; compact_specimen's `plateau_steps` sets the window). Frictionless grains jostle on at
+// their jammed density and never meet the strict equilibrium test, so without this a compaction
+// to equilibrium (target porosity 0) ran to the step limit: 2,000 grains of 1.5-2.5 mm sat at
+// 0.1692-0.1693 from step 2,055 to the limit of 3,000 (README).
 constexpr int kCompactionPlateauSteps = 200;
 constexpr double kCompactionPlateauPorosity = 2e-4;
 // `observe` (optional) is called after every compaction step with its sample (progress).
