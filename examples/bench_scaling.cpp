@@ -238,7 +238,7 @@ BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, cons
 
 int main(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
-  int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1;
+  int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1, prediction_iterations = -1;
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0, loading_velocity_ratio = 0;
   std::string solver_name = "auto", cache_dir, checkpoint_path, history_path;
@@ -268,6 +268,9 @@ int main(int argc, char** argv) {
       ("time-step-hold", po::value(&hold_iterations)->default_value(hold_iterations),
        "Settings::time_step_hold_iterations: dt does not grow after a step that needed more open-close "
        "iterations than this, or a cut (0: off, [N]'s rule; -1: as the prepared state or checkpoint has it)")
+      ("prediction-iterations", po::value(&prediction_iterations)->default_value(prediction_iterations),
+       "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before a step's "
+       "factorisation (CHOLMOD path; 0: off; -1: as the prepared state or checkpoint has it)")
       ("strict", po::bool_switch(&strict),
        "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
        "smallest dt stops the size); by default such a step is accepted, flagged and counted")
@@ -313,6 +316,11 @@ int main(int argc, char** argv) {
   }
   if (hold_iterations < -1) {
     std::cerr << "bench_scaling: --time-step-hold must be >= 0 (or -1: as the state has it), got " << hold_iterations << "\n";
+    return 2;
+  }
+  if (prediction_iterations < -1) {
+    std::cerr << "bench_scaling: --prediction-iterations must be >= 0 (or -1: as the state has it), got "
+              << prediction_iterations << "\n";
     return 2;
   }
   LinearSolverKind solver = LinearSolverKind::Auto;
@@ -382,6 +390,7 @@ int main(int argc, char** argv) {
     }
     BiaxialTest& test = *prepared;
     if (hold_iterations >= 0) test.set_time_step_hold(hold_iterations);
+    if (prediction_iterations >= 0) test.world().set_prediction_iterations(prediction_iterations);
     if (rigid && !checkpoint_path.empty()) test.set_particle_model(BlockModel::Rigid);  // the state's grains, made rigid
     if (loading_velocity_ratio > 0) {
       if (!test.consolidated()) {

@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
       ("time-step-hold", po::value(&c.settings.time_step_hold_iterations)->default_value(c.settings.time_step_hold_iterations),
        "Settings::time_step_hold_iterations: N > 0 holds dt (no growth) after a step that needed more than N "
        "open-close iterations or was cut; 0: off ([N]'s x 1.3 growth). Given with --resume, it applies from there on")
+      ("prediction-iterations", po::value(&c.settings.prediction_iterations)->default_value(c.settings.prediction_iterations),
+       "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before each step's "
+       "factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off. Given with --resume, it applies from there on")
       ("rigid", po::bool_switch(&rigid),
        "rigid particles (3 unknowns) instead of deformable (6). Given with --resume, the checkpoint's particles are "
        "made rigid from there on (their stress kept, no longer updated)")
@@ -111,6 +114,7 @@ int main(int argc, char** argv) {
       ex >> peak_q >> elastic_at_peak >> elastic_at_start >> consolidation_steps;
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
       if (!vm["time-step-hold"].defaulted()) owned->set_time_step_hold(c.settings.time_step_hold_iterations);
+      if (!vm["prediction-iterations"].defaulted()) owned->set_prediction_iterations(c.settings.prediction_iterations);
       if (!vm["loading-velocity-ratio"].defaulted()) owned->set_loading_velocity_ratio(c.loading_velocity_ratio);
       if (rigid) owned->set_particle_model(BlockModel::Rigid);
       if (checkpoint_every == 0)
@@ -256,7 +260,8 @@ int main(int argc, char** argv) {
                          {"plate_density_kg_m3", run.plate_density > 0 ? run.plate_density : run.particle.density},
                          {"consolidation_velocity_ratio", run.consolidation_velocity_ratio},
                          {"loading_velocity_ratio", run.loading_velocity_ratio},
-                         {"time_step_hold_iterations", test.world().settings().time_step_hold_iterations}};
+                         {"time_step_hold_iterations", test.world().settings().time_step_hold_iterations},
+                         {"prediction_iterations", test.world().settings().prediction_iterations}};
     j["steps"] = s.steps;
     j["consolidation_steps"] = consolidation_steps;
     j["wall_seconds"] = wall;

@@ -279,6 +279,11 @@ void BiaxialTest::set_time_step_hold(int iterations) {
   config_.settings.time_step_hold_iterations = iterations;
 }
 
+void BiaxialTest::set_prediction_iterations(int iterations) {
+  world_.set_prediction_iterations(iterations);  // validates
+  config_.settings.prediction_iterations = iterations;
+}
+
 void BiaxialTest::set_particle_model(BlockModel model) {
   for (int i = 0; i < particles_; ++i) world_.set_block_model(i, model);  // validates
   if (model != config_.particle_model)

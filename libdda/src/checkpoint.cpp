@@ -44,9 +44,12 @@ std::string BinaryReader::text() {
 void BinaryReader::fail(const std::string& what) { throw InputError("checkpoint: " + what); }
 
 namespace {
-// Version 2 adds the solver's memory (SolverMemory, linear_solve.h); version 1 still reads, and
-// its resumed run analyses afresh at the first step (as every resume did before version 2).
-const char kMagic[] = "libdda-checkpoint 2\n";
+// Version 2 adds the solver's memory (SolverMemory, linear_solve.h), version 3 its last full
+// factorisation's pattern and matrix (for the state prediction). Versions 1 and 2 still read: a
+// run resumed from version 1 analyses afresh at its first step, one from either predicts
+// nothing at its first step (the runs that wrote them did not predict).
+const char kMagic[] = "libdda-checkpoint 3\n";
+const char kMagicVersion2[] = "libdda-checkpoint 2\n";
 const char kMagicVersion1[] = "libdda-checkpoint 1\n";
 }
 
@@ -89,6 +92,8 @@ struct CheckpointAccess {
     o.u64(m.analysed ? 1 : 0);
     o.u64(m.analysis_covers ? 1 : 0);
     o.pod_vector(m.pairs);
+    o.pod_vector(m.factor_pairs);
+    o.pod_vector(m.factor_values);
   }
 
   static World load(BinaryReader& in) {
@@ -96,7 +101,8 @@ struct CheckpointAccess {
     in.bytes(magic, sizeof magic);
     const std::string head(magic, sizeof magic);
     const bool version1 = head == std::string(kMagicVersion1, sizeof kMagicVersion1 - 1);
-    if (!version1 && head != std::string(kMagic, sizeof kMagic - 1))
+    const bool version2 = head == std::string(kMagicVersion2, sizeof kMagicVersion2 - 1);
+    if (!version1 && !version2 && head != std::string(kMagic, sizeof kMagic - 1))
       in.fail("not a libdda checkpoint (or another version)");
     World w(scene_from_json(in.text()));
     Blocks& b = w.blocks_;
@@ -161,6 +167,10 @@ struct CheckpointAccess {
       m.analysed = in.u64() != 0;
       m.analysis_covers = in.u64() != 0;
       m.pairs = in.pod_vector<long long>();
+      if (!version2) {
+        m.factor_pairs = in.pod_vector<long long>();
+        m.factor_values = in.pod_vector<double>();
+      }
       restore_solver_memory(w, m, *w.solver_);
     }
     return w;

@@ -99,6 +99,7 @@ struct CholmodFactor {
   cholmod_factor* L = nullptr;   // supernodal LL^T: symbolic of the last analysis, numeric of the last full factorisation
   cholmod_factor* Lu = nullptr;  // simplicial LDL^T copy of L after low-rank updates (null: L is current)
   std::vector<double> factored;  // values of K that the current factor is of
+  std::vector<double> full_values;  // values of K that L is of (the last full factorisation)
   std::vector<int> inverse_perm;
   bool valid = false;            // `factored` and the current factor belong together
   bool symbolic_covers_k = false;  // L was analysed for K's current pattern (not grown since)
@@ -895,6 +896,7 @@ void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
   const auto t0 = Clock::now();
   if (f.Lu) cholmod_free_factor(&f.Lu, &c);
   if (f.L) cholmod_free_factor(&f.L, &c);
+  f.full_values.clear();
   f.valid = false;
   f.inverse_perm.clear();
   const FillOrdering o = fill_ordering();
@@ -969,6 +971,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
                                   diagonal_of(sys.K), minor < n ? minor : -1);
   if (bad >= 0) throw_singular(world, sys, static_cast<const int*>(f.L->Perm)[bad]);
   f.factored.assign(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros());
+  f.full_values = f.factored;
   f.states.resize(world.contacts().size());
   for (size_t k = 0; k < world.contacts().size(); ++k) f.states[k] = world.contacts()[k].state;
   f.stamp_step = world.step_count();
@@ -1013,11 +1016,16 @@ SolverMemory solver_memory(const SolverState& sys) {
   SolverMemory m;
 #ifdef DDA_HAVE_CHOLMOD
   if (sys.active != LinearSolverKind::CholmodSupernodal || !sys.analysed || !sys.cholmod) return m;
+  const CholmodFactor& f = *sys.cholmod;
   m.analysed = true;
-  m.analysis_covers = sys.cholmod->symbolic_covers_k && sys.cholmod->L;
+  m.analysis_covers = f.symbolic_covers_k && f.L;
   m.pairs.reserve(sys.pair_slot.size());
   for (const auto& entry : sys.pair_slot) m.pairs.push_back(entry.first);
   std::sort(m.pairs.begin(), m.pairs.end());
+  if (f.L && f.L->x && !f.full_values.empty()) {
+    m.factor_pairs = f.analysed_pairs;
+    m.factor_values = f.full_values;
+  }
 #else
   (void)sys;
 #endif
@@ -1028,25 +1036,53 @@ void restore_solver_memory(const World& world, const SolverMemory& memory, Solve
   if (!memory.analysed) return;
 #ifdef DDA_HAVE_CHOLMOD
   const int n = world.blocks().count();
-  StepContext ctx;  // one "contact" per pair of the memory, all in the pattern
-  ctx.kin.resize(memory.pairs.size());
-  ctx.in_pattern.assign(memory.pairs.size(), 1);
-  for (size_t q = 0; q < memory.pairs.size(); ++q) {
-    const long long lo = memory.pairs[q] >> 32, hi = memory.pairs[q] & 0xffffffffLL;
-    if (lo < 0 || hi <= lo || hi >= n)
-      throw InputError("checkpoint: the solver's pattern pairs blocks " + std::to_string(lo) + " and " +
-                       std::to_string(hi) + ", which the scene (" + std::to_string(n) + " blocks) does not have");
-    ctx.kin[q].a = static_cast<int>(lo);
-    ctx.kin[q].b = static_cast<int>(hi);
-  }
-  build_system_pattern(world, ctx, sys);
+  auto build_pattern = [&](const std::vector<long long>& pairs) {
+    StepContext ctx;  // one "contact" per pair, all in the pattern
+    ctx.kin.resize(pairs.size());
+    ctx.in_pattern.assign(pairs.size(), 1);
+    for (size_t q = 0; q < pairs.size(); ++q) {
+      const long long lo = pairs[q] >> 32, hi = pairs[q] & 0xffffffffLL;
+      if (lo < 0 || hi <= lo || hi >= n)
+        throw InputError("checkpoint: the solver's pattern pairs blocks " + std::to_string(lo) + " and " +
+                         std::to_string(hi) + ", which the scene (" + std::to_string(n) + " blocks) does not have");
+      ctx.kin[q].a = static_cast<int>(lo);
+      ctx.kin[q].b = static_cast<int>(hi);
+    }
+    build_system_pattern(world, ctx, sys);
+  };
+  const bool with_factor = !memory.factor_values.empty();
+  build_pattern(with_factor ? memory.factor_pairs : memory.pairs);
   // The memory is only written on the CHOLMOD path; a build without CHOLMOD, or a scene the
   // auto rule puts on LDL^T, starts afresh (no pattern to keep).
   if (resolved_solver(sys, sys.unknowns) != LinearSolverKind::CholmodSupernodal) return;
   sys.active = LinearSolverKind::CholmodSupernodal;
   sys.cholmod = std::make_unique<CholmodFactor>(sys.supernodal_switch);
-  if (memory.analysis_covers) analyse_cholmod(world, sys, *sys.cholmod);
-  sys.analysed = true;  // (not covering: the first factorisation analyses, as it would have)
+  CholmodFactor& f = *sys.cholmod;
+  if (!with_factor) {
+    if (memory.analysis_covers) analyse_cholmod(world, sys, f);
+    sys.analysed = true;  // (not covering: the first factorisation analyses, as it would have)
+    return;
+  }
+  // The last full factorisation, made again from its matrix in its own pattern and analysis:
+  // the same bits, for the next step's prediction (predict_displacement).
+  if (memory.factor_values.size() != static_cast<size_t>(sys.K.nonZeros()))
+    throw InputError("checkpoint: the solver's factor has " + std::to_string(memory.factor_values.size()) +
+                     " matrix values, its pattern " + std::to_string(sys.K.nonZeros()));
+  analyse_cholmod(world, sys, f);
+  std::copy(memory.factor_values.begin(), memory.factor_values.end(), sys.K.valuePtr());
+  cholmod_sparse A = view(sys.K);
+  cholmod_factorize(&A, f.L, &f.common);
+  if (f.common.status != CHOLMOD_OK) throw InputError("checkpoint: the solver's factor matrix is not positive definite");
+  f.full_values = memory.factor_values;
+  sys.assembled_states.clear();  // K holds the factor's values, not an assembly
+  if (memory.pairs != memory.factor_pairs) {
+    // The pattern grew after the factorisation (within its step): as then, the factor stays
+    // and its analysis no longer covers the pattern.
+    build_pattern(memory.pairs);
+    if (!sys.analysed) throw InputError("checkpoint: the solver's pattern does not hold its factor's pattern");
+    sys.grown_positions.clear();
+    f.symbolic_covers_k = false;
+  }
 #else
   (void)world;
   (void)sys;
@@ -1059,6 +1095,71 @@ bool pattern_of_flagged_pairs(const World& world, const SolverState& sys) {
   for (int i = 0; i < b.count(); ++i)
     for (int k = 0; k < 6; ++k) unknowns += b.free_dofs[i] >> k & 1;
   return resolved_solver(sys, unknowns) == LinearSolverKind::CholmodSupernodal;
+}
+
+bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys) {
+#ifdef DDA_HAVE_CHOLMOD
+  const int iterations = world.settings().prediction_iterations;
+  if (iterations <= 0 || sys.active != LinearSolverKind::CholmodSupernodal || !sys.cholmod || sys.unknowns == 0)
+    return false;
+  CholmodFactor& f = *sys.cholmod;
+  // The last full factorisation, if there is one of this numbering: a factor whose pattern was
+  // analysed but not yet factorised has no values (L->x null; minor < n after a failure).
+  const cholmod_factor* L = f.L;
+  if (!L || !L->x || static_cast<int>(L->n) != sys.unknowns || L->minor < L->n) return false;
+  const auto t0 = Clock::now();
+  cholmod_common& c = f.common;
+  const int n = sys.unknowns;
+  // z = M^-1 r with M the factor's matrix (last step's K at that step's states)
+  auto precondition = [&](const Eigen::VectorXd& r) {
+    cholmod_dense B;
+    std::memset(&B, 0, sizeof B);
+    B.nrow = B.d = B.nzmax = static_cast<size_t>(n);
+    B.ncol = 1;
+    B.x = const_cast<double*>(r.data());
+    B.xtype = CHOLMOD_REAL;
+    B.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* X = cholmod_solve(CHOLMOD_A, const_cast<cholmod_factor*>(L), &B, &c);
+    if (!X) throw_cholmod(world, c, "prediction solve");
+    Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), n);
+    cholmod_free_dense(&X, &c);
+    return z;
+  };
+  // Preconditioned conjugate gradients from x0 = M^-1 F (Saad, Iterative Methods, Alg. 9.1).
+  const auto K = sys.K.selfadjointView<Eigen::Lower>();
+  Eigen::VectorXd x = precondition(sys.F);
+  Eigen::VectorXd r = sys.F - K * x;
+  Eigen::VectorXd z = precondition(r);
+  Eigen::VectorXd p = z;
+  double rz = r.dot(z);
+  for (int k = 0; k < iterations && rz > 0; ++k) {
+    const Eigen::VectorXd q = K * p;
+    const double pq = p.dot(q);
+    if (!(pq > 0)) break;  // K not positive definite along p: the factorisation will say where
+    const double alpha = rz / pq;
+    x += alpha * p;
+    if (k + 1 == iterations) break;
+    r -= alpha * q;
+    z = precondition(r);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  ctx.report.times.solve += seconds_since(t0);
+  if (!x.allFinite()) return false;
+  ++sys.predictions;
+  ctx.d = ctx.prescribed_d;
+  const Blocks& b = world.blocks();
+  for (int i = 0; i < b.count(); ++i)
+    for (int a = 0; a < 6; ++a)
+      if (sys.dof_index[i][a] >= 0) ctx.d[i][a] = x[sys.dof_index[i][a]];
+  return true;
+#else
+  (void)world;
+  (void)ctx;
+  (void)sys;
+  return false;
+#endif
 }
 
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {

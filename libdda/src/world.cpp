@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <utility>
@@ -75,6 +74,7 @@ void validate_settings(const Settings& s) {
     refuse("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
   if (s.max_step_cuts < 0) refuse("settings.max_step_cuts must be >= 0");
   if (s.time_step_hold_iterations < 0) refuse("settings.time_step_hold_iterations must be >= 0 (0 = off)");
+  if (s.prediction_iterations < 0) refuse("settings.prediction_iterations must be >= 0 (0 = off)");
   if (!s.gravity.allFinite()) refuse("settings.gravity must be finite");
 }
 
@@ -380,6 +380,13 @@ void World::set_time_step_hold(int iterations) {
   scene_.settings = s;
 }
 
+void World::set_prediction_iterations(int iterations) {
+  Settings s = scene_.settings;
+  s.prediction_iterations = iterations;
+  validate_settings(s);
+  scene_.settings = s;
+}
+
 void World::set_penalty(double pn) {
   check_positive(pn, "penalty");
   penalty_ = pn;
@@ -452,12 +459,44 @@ StepReport World::step() {
     std::vector<std::pair<ContactState, int>> previous;  // (state, slip sign) per contact, for the trace
     if (trace_open_close())
       for (const Contact& c : contacts_) previous.emplace_back(c.state, c.slip_sign);
+    // A contact closed whose pair the pattern leaves out: the pattern grows to hold it.
+    auto grow_pattern_to_closed = [&]() {
+      bool grow = false;
+      for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
+        if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
+          ctx.in_pattern[c] = 1;
+          grow = true;
+        }
+      if (!grow) return;
+      ++ctx.report.pattern_growths;
+      const auto tg = Clock::now();
+      build_system_pattern(*this, ctx, *solver_);
+      load_block_terms(*this, ctx, *solver_);
+      ctx.report.times.assemble_block += since(tg);
+    };
     // A few changes per iteration past the limit: a wave still running through the packing.
     const int wave_changes = std::max<int>(8, static_cast<int>(contacts_.size()) / 500);
     for (;;) {
       t0 = Clock::now();
       assemble_contact(*this, ctx, *solver_);
       ctx.report.times.assemble_contact += since(t0);
+      if (it == 0 && predict_displacement(*this, ctx, *solver_)) {
+        // The predicted states replace the starting ones (linear_solve.h); the prediction is
+        // not an iteration: flips and the iteration count start afresh.
+        t0 = Clock::now();
+        const int predicted = open_close(*this, ctx);
+        ctx.report.predicted_changes += predicted;
+        ctx.flips.assign(contacts_.size(), 0);
+        ctx.report.times.open_close += since(t0);
+        if (trace_open_close()) {
+          std::fprintf(stderr, "step %ld attempt %d prediction: %d changes\n", step_, attempt, predicted);
+          for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = {contacts_[c].state, contacts_[c].slip_sign};
+        }
+        grow_pattern_to_closed();
+        t0 = Clock::now();
+        assemble_contact(*this, ctx, *solver_);
+        ctx.report.times.assemble_contact += since(t0);
+      }
       ctx.report.residual = linear_solve(*this, ctx, *solver_);
       t0 = Clock::now();
       const int changes = open_close(*this, ctx);
@@ -483,20 +522,7 @@ StepReport World::step() {
       if (at_floor ? it >= kFloorIterationFactor * open_close_wave_limit_
                    : it >= s.open_close_limit && (changes > wave_changes || it >= open_close_wave_limit_))
         break;
-      // A contact closed whose pair the pattern leaves out: the pattern grows to hold it.
-      bool grow = false;
-      for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
-        if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
-          ctx.in_pattern[c] = 1;
-          grow = true;
-        }
-      if (grow) {
-        ++ctx.report.pattern_growths;
-        t0 = Clock::now();
-        build_system_pattern(*this, ctx, *solver_);
-        load_block_terms(*this, ctx, *solver_);
-        ctx.report.times.assemble_block += since(t0);
-      }
+      grow_pattern_to_closed();
     }
     ctx.report.open_close_iterations = it;
     ctx.report.total_iterations += it;

@@ -136,7 +136,17 @@ TEST(Checkpoint, CholmodRunResumesBitIdentically) {
   std::stringstream blob;
   consolidate_to(first, 150, &blob);
   BiaxialTest resumed = BiaxialTest::load_checkpoint(blob);
-  consolidate_to(resumed, 200, nullptr);
+  // The first resumed step predicts its states from the factor the checkpoint rebuilt
+  // (format 3), as the straight run did from its own.
+  long first_step_predictions = -1;
+  try {
+    resumed.consolidate([&](const BiaxialSample& s) {
+      if (first_step_predictions < 0) first_step_predictions = resumed.world().solver_state().predictions;
+      if (s.step >= 200) throw Stop{};
+    });
+  } catch (const Stop&) {
+  }
+  EXPECT_GE(first_step_predictions, 1);
   EXPECT_EQ(resumed.world().step_count(), straight.world().step_count());
   EXPECT_EQ(resumed.world().state_hash(), straight.world().state_hash());
 }
@@ -186,4 +196,32 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheBottomPlatesSigma1) {
   const BiaxialTest back = BiaxialTest::load_checkpoint(again);
   EXPECT_EQ(back.history().back().sigma1_bottom, t.history().back().sigma1_bottom);
   EXPECT_EQ(back.world().state_hash(), t.world().state_hash());
+}
+
+// Format 2 (before the state prediction) still reads: the same bytes without the last full
+// factorisation at the end. The resumed run has no factor to predict its first step from, so
+// it predicts from its second step on, and it runs.
+TEST(Checkpoint, VersionTwoReadsWithoutTheLastFactor) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  Scene s = scenes::granular_box(10, 10);
+  s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+  World w(s);
+  w.run(40);
+  const SolverMemory m = solver_memory(w.solver_state());
+  ASSERT_FALSE(m.factor_values.empty()) << "no factor to leave out: the test does not reach its case";
+  std::stringstream blob;
+  save_checkpoint(w, blob);
+  std::string bytes = blob.str();
+  const std::string v3 = "libdda-checkpoint 3\n";
+  ASSERT_EQ(bytes.compare(0, v3.size(), v3), 0);
+  bytes[v3.size() - 2] = '2';
+  bytes.resize(bytes.size() - (8 + 8 * m.factor_pairs.size()) - (8 + 8 * m.factor_values.size()));
+  std::stringstream v2(bytes);
+  World back = load_checkpoint(v2);
+  EXPECT_EQ(back.state_hash(), w.state_hash());
+  EXPECT_EQ(back.solver_state().predictions, 0);
+  back.step();
+  EXPECT_EQ(back.solver_state().predictions, 0);  // no factor yet
+  back.step();
+  EXPECT_GE(back.solver_state().predictions, 1);
 }

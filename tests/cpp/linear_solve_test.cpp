@@ -574,6 +574,9 @@ TEST(LinearSolve, PatternOfClosedPairsGivesTheFullPatternsRun) {
   auto run = [&](LinearSolverKind kind, int& growths, std::vector<std::vector<ContactState>>& states) {
     Scene s = scenes::granular_box(10, 10);
     s.settings.linear_solver = kind;
+    // The state prediction (CHOLMOD path only) starts the open-close loop elsewhere, so the
+    // loop may settle on other allowed states: this comparison of patterns runs without it.
+    s.settings.prediction_iterations = 0;
     World w(s);
     for (int k = 0; k < kSteps; ++k) {
       growths += w.step().pattern_growths;
@@ -606,4 +609,72 @@ TEST(LinearSolve, PatternOfClosedPairsGivesTheFullPatternsRun) {
   for (size_t k = 0; k < s_cholmod.size(); ++k) ASSERT_EQ(s_cholmod[k], s_ldlt[k]) << "contact states differ at step " << k;
   EXPECT_GT(moved, 1e-2);
   EXPECT_LE(differs, 1e-9 * moved);
+}
+
+// The state prediction (Settings::prediction_iterations, CHOLMOD path) only picks where the
+// open-close loop starts; the loop converges by the same rules. With CHOLMOD forced on small
+// scenes of known answer, prediction on: the block on a 30 deg incline (friction 20 deg)
+// slides its analytic distance, and a stack of ten blocks rests on the base with its weight.
+TEST(LinearSolve, StatePredictionKeepsTheAnalyticAnswers) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  {
+    Scene s = scenes::incline(30, 20, AnalysisMode::Dynamic);
+    s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+    ASSERT_GT(s.settings.prediction_iterations, 0);  // the default
+    World world(s);
+    while (world.time() < 1.0 - 1e-9) world.step();
+    EXPECT_GT(world.solver_state().predictions, 0);
+    const double a = deg_to_rad(30), phi = deg_to_rad(20), t = world.time();
+    const double exact = 0.5 * 9.81 * (std::sin(a) - std::cos(a) * std::tan(phi)) * t * t;
+    const double d = scenes::incline_displacement(world, 30);
+    std::printf("[measured] incline, CHOLMOD with prediction: d = %.8f m, analytic %.8f m\n", d, exact);
+    EXPECT_NEAR(d, exact, 0.01 * exact);
+    for (const Contact& c : world.contacts()) EXPECT_EQ(c.state, ContactState::Sliding);
+  }
+  {
+    const int count = 10;
+    Scene s = scenes::stack(count, 1.0, 9.81, 2000);
+    s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+    World world(s);
+    world.run(500);
+    EXPECT_GT(world.solver_state().predictions, 0);
+    double reaction = 0;
+    for (const Contact& c : world.contacts())
+      if (c.b == 0 || c.a == 0) {
+        const Vec2 t(-c.normal.y(), c.normal.x());
+        const Vec2 f = c.normal_force * c.normal + c.shear_force * t;  // on block a
+        reaction += c.a == 0 ? -f.y() : f.y();
+      }
+    const double weight = count * 2000 * 9.81;
+    std::printf("[measured] stack, CHOLMOD with prediction: reaction / weight - 1 = %.2e\n", reaction / weight - 1);
+    EXPECT_NEAR(reaction, weight, 1e-3 * weight);
+  }
+}
+
+// In 100 falling grains (CHOLMOD forced) the prediction takes state changes every step that
+// grains collide, each step still settles, and with prediction off (0) none is predicted.
+TEST(LinearSolve, StatePredictionPicksChangesAndStepsSettle) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  auto run = [](int iterations, long& predicted, long& solves) {
+    Scene s = scenes::granular_box(10, 10);
+    s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+    s.settings.prediction_iterations = iterations;
+    World w(s);
+    for (int k = 0; k < 120; ++k) {
+      const StepReport r = w.step();
+      EXPECT_TRUE(r.converged) << "step " << k;
+      predicted += r.predicted_changes;
+      solves += r.total_iterations;
+    }
+    return w.solver_state().predictions;
+  };
+  long predicted_on = 0, solves_on = 0, predicted_off = 0, solves_off = 0;
+  const long on = run(6, predicted_on, solves_on);
+  const long off = run(0, predicted_off, solves_off);
+  std::printf("[measured] 120 steps of 100 falling grains: %ld predictions, %ld changes predicted, %ld solves "
+              "(without prediction: %ld solves)\n", on, predicted_on, solves_on, solves_off);
+  EXPECT_GE(on, 119);  // every step but the first (no factor yet)
+  EXPECT_GT(predicted_on, 0);
+  EXPECT_EQ(off, 0);
+  EXPECT_EQ(predicted_off, 0);
 }

@@ -79,6 +79,9 @@ def build_parser() -> argparse.ArgumentParser:
     a("--time-step-hold", type=int, default=c.settings.time_step_hold_iterations,
       help="Settings.time_step_hold_iterations: N > 0 holds dt after a step that needed more than N "
            "open-close iterations or was cut; 0: off")
+    a("--prediction-iterations", type=int, default=c.settings.prediction_iterations,
+      help="Settings.prediction_iterations: conjugate-gradient iterations of the state prediction before "
+           "each step's factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off")
     a("--penetration-target", type=float, default=c.settings.penetration_target,
       help="g3 of the adaptive penalty (times w0)")
     a("--penalty-factor", type=float, default=c.settings.penalty_factor, help="initial penalty / E_max")
@@ -115,6 +118,7 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.settings.penalty_factor = args.penalty_factor
     c.settings.max_displacement_ratio = args.max_displacement_ratio
     c.settings.time_step_hold_iterations = args.time_step_hold
+    c.settings.prediction_iterations = args.prediction_iterations
     c.loading_velocity_ratio = args.loading_velocity_ratio
     if args.rigid:
         c.particle_model = _core.BlockModel.Rigid
@@ -191,7 +195,8 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
                          "plate_density_kg_m3": run.plate_density if run.plate_density > 0 else run.particle.density,
                          "consolidation_velocity_ratio": run.consolidation_velocity_ratio,
                          "loading_velocity_ratio": run.loading_velocity_ratio,
-                         "time_step_hold_iterations": test.world.settings.time_step_hold_iterations},
+                         "time_step_hold_iterations": test.world.settings.time_step_hold_iterations,
+                         "prediction_iterations": test.world.settings.prediction_iterations},
         "steps": s.steps,
         "consolidation_steps": consolidation_steps,
         "wall_seconds": wall,

@@ -241,6 +241,10 @@ void init_scene(py::module_& m) {
                      "N > 0: dt does not grow after a step that needed more than N open-close iterations or "
                      "was cut (more than one attempt); 0 (default): off, dt grows x 1.3 a step as g2 allows "
                      "([N]'s rule). Fewer redone steps in dense packings; it changes the run's path")
+      .def_readwrite("prediction_iterations", &Settings::prediction_iterations,
+                     "conjugate-gradient iterations of the state prediction before a step's factorisation "
+                     "(CHOLMOD path, 1,000 unknowns and up), preconditioned by the last step's factor; "
+                     "0: off. Default 6. It changes the run's path (the loop may settle on other allowed states)")
       .def_readwrite("min_time_step", &Settings::min_time_step,
                      "dt is never cut below this (s); 0 means max_time_step / 100")
       .def_readwrite("fail_on_unconverged", &Settings::fail_on_unconverged,

@@ -96,6 +96,9 @@ void init_world(py::module_& m) {
       .def_readonly("converged", &StepReport::converged,
                     "False: open-close did not settle even at the smallest dt")
       .def_readonly("open_close_iterations", &StepReport::open_close_iterations, "in the accepted attempt")
+      .def_readonly("predicted_changes", &StepReport::predicted_changes,
+                    "contact state changes picked by the state predictions, over all attempts (CHOLMOD path; "
+                    "Settings.prediction_iterations)")
       .def_readonly("total_iterations", &StepReport::total_iterations, "over all attempts")
       .def_readonly("contacts", &StepReport::contacts, "number of contacts")
       .def_readonly("open", &StepReport::open, "open contacts")
@@ -218,6 +221,8 @@ void init_world(py::module_& m) {
       .def("set_penalty", &World::set_penalty, py::arg("pn"), "Sets pn for the next step (N/m per m).")
       .def("set_time_step_hold", &World::set_time_step_hold, py::arg("iterations"),
            "Sets Settings.time_step_hold_iterations between steps (>= 0; 0: off), e.g. for a resumed run.")
+      .def("set_prediction_iterations", &World::set_prediction_iterations, py::arg("iterations"),
+           "Sets Settings.prediction_iterations between steps (>= 0; 0: off).")
       .def("set_block_model", &World::set_block_model, py::arg("block"), py::arg("model"),
            "Switches `block` between BlockModel.Deformable (6 unknowns) and BlockModel.Rigid (3) from the\n"
            "next step on. To rigid, the strain parts of its velocity and last displacement are zeroed and\n"

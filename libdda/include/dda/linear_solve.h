@@ -98,7 +98,7 @@ struct SolverState {
   // analyses, numeric factorisations and low-rank updates (CHOLMOD path) so far.
   double factor_nonzeros = 0, factor_flops = 0, analyse_seconds = 0;
   bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
-  long analyses = 0, factorizations = 0, updates = 0;
+  long analyses = 0, factorizations = 0, updates = 0, predictions = 0;  // predictions: predict_displacement
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
   // Contact assembly's memory (assemble_contact.cpp): each contact's state when K last got its
   // contact terms (empty: K must be assembled afresh; load_block_terms and build_system_pattern
@@ -138,10 +138,16 @@ struct SolverMemory {
   bool analysed = false;         // SolverState::analysed on the CHOLMOD path
   bool analysis_covers = false;  // its symbolic analysis is of this pattern (not grown since)
   std::vector<long long> pairs;  // off-diagonal block pairs of the pattern, lo << 32 | hi, sorted
+  // The last full factorisation, for the next step's state prediction (empty: none): the pairs
+  // of the pattern it was analysed for (as `pairs`) and the values of K it factorised, in that
+  // pattern's column-major lower-triangle order.
+  std::vector<long long> factor_pairs;
+  std::vector<double> factor_values;
 };
 SolverMemory solver_memory(const SolverState& sys);
 // Rebuilds the memory's pattern over `world`'s blocks and free unknowns and, when the analysis
-// covered it, analyses it again (the same pattern gives the same ordering and symbolic factor).
+// covered it, analyses it again (the same pattern gives the same ordering and symbolic factor);
+// with a factor, analyses the factor's pattern and factorises its values again (the same bits).
 // `sys` must be fresh (no step yet). InputError when a pair names a block `world` does not have.
 void restore_solver_memory(const World& world, const SolverMemory& memory, SolverState& sys);
 
@@ -174,5 +180,14 @@ void load_block_terms(const World& world, const StepContext& ctx, SolverState& s
 // unknown and reported as a SolverError naming them. Returns the relative residual
 // ||K D - F|| / ||F||. Times go to ctx.report.times (the analysis counts as factorize).
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys);
+
+// The state prediction (Settings::prediction_iterations, scene.h): on the CHOLMOD path, before
+// the first solve of an attempt, that many preconditioned conjugate-gradient iterations on
+// K D = F, the preconditioner being the last full factorisation (in a new step, the last
+// step's, at its own states and geometry). Writes the trial displacement to ctx.d, from which
+// World lets open_close pick the states the attempt's factorisation is made at. False (ctx.d
+// untouched) when prediction is off or there is no factor of this numbering: the first step,
+// after a switch of block model, on the LDL^T path. Its time counts as the solve stage.
+bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys);
 
 }  // namespace dda

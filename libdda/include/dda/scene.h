@@ -93,6 +93,14 @@ struct Settings {
   // redoing the step (README, Performance: "the time-step hold"). A numerical choice like dt itself: it changes
   // the path a run takes (in static mode dt scales the inertia regulariser 2M/dt^2).
   int time_step_hold_iterations = 0;
+  // Prediction of a step's contact states (CHOLMOD path, 1,000 unknowns and up; 0: off): before
+  // the first solve of an attempt, this many conjugate-gradient iterations on K D = F,
+  // preconditioned by the last full factorisation (the last step's), give a trial displacement
+  // from which the open-close rules pick the states the attempt's factorisation is made at.
+  // The largest low-rank update of a step (the 600-900 contacts that change state in the first
+  // iteration at 5,500 grains) then mostly goes (README, Performance: "The state prediction").
+  // The loop converges by the same rules; it may settle on another of the states they allow.
+  int prediction_iterations = 6;
 
   // Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if
   // adaptive, pn <- max(pm / penetration_target, 1/3) pn after each step, pm = largest

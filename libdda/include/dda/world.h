@@ -78,6 +78,7 @@ struct StepReport {
   std::vector<StepCut> cuts;  // reason of each redo, in order
   bool converged = true;          // false: open-close did not settle even at the smallest dt
   int open_close_iterations = 0;  // in the accepted attempt
+  int predicted_changes = 0;      // state changes picked by the predictions (CHOLMOD path; linear_solve.h), all attempts
   int total_iterations = 0;       // over all attempts
   int contacts = 0, open = 0, sliding = 0, locked = 0;
   double max_penetration = 0;        // largest penetration at the end of the step (m)
@@ -144,6 +145,8 @@ class World {
   void set_penalty(double pn);
   // Settings::time_step_hold_iterations between steps (>= 0; 0: off), e.g. for a resumed run.
   void set_time_step_hold(int iterations);
+  // Settings::prediction_iterations between steps (>= 0; 0: off), e.g. for a resumed run.
+  void set_prediction_iterations(int iterations);
   // Switches the analysis mode between steps (a damped dynamic consolidation before a static
   // test, say): `velocity_ratio` in [0, 1] is Settings::velocity_ratio (read in dynamic mode).
   // Leaving dynamic mode zeroes every velocity, so that a later return starts from rest.
