@@ -364,6 +364,7 @@ int main(int argc, char** argv) {
     res.diameter = c.layout.diameter;
     const auto tb = Clock::now();
     c.settings.linear_solver = solver;
+    if (prediction_iterations >= 0) c.settings.prediction_iterations = prediction_iterations;  // the preparation's steps too
     if (search_factor > 0) c.settings.search_distance = search_factor * c.layout.diameter;
     if (shi_search && checkpoint_path.empty()) c.settings.search_distance = shi_search_distance(biaxial_scene(c));
     StageSamples s;

@@ -1107,6 +1107,13 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   // analysed but not yet factorised has no values (L->x null; minor < n after a failure).
   const cholmod_factor* L = f.L;
   if (!L || !L->x || static_cast<int>(L->n) != sys.unknowns || L->minor < L->n) return false;
+  // Only in a jammed packing (mean coordination 2 closed / moving blocks >= 3), whose contact
+  // network and matrix carry over from step to step.
+  const Blocks& b = world.blocks();
+  int moving = 0, closed = 0;
+  for (int i = 0; i < b.count(); ++i) moving += b.free_dofs[i] != 0;
+  for (const Contact& con : world.contacts()) closed += con.state != ContactState::Open;
+  if (2.0 * closed < kPredictionMinCoordination * moving) return false;
   const auto t0 = Clock::now();
   cholmod_common& c = f.common;
   const int n = sys.unknowns;
@@ -1149,7 +1156,6 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   if (!x.allFinite()) return false;
   ++sys.predictions;
   ctx.d = ctx.prescribed_d;
-  const Blocks& b = world.blocks();
   for (int i = 0; i < b.count(); ++i)
     for (int a = 0; a < 6; ++a)
       if (sys.dof_index[i][a] >= 0) ctx.d[i][a] = x[sys.dof_index[i][a]];

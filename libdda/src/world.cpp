@@ -482,9 +482,20 @@ StepReport World::step() {
       ctx.report.times.assemble_contact += since(t0);
       if (it == 0 && predict_displacement(*this, ctx, *solver_)) {
         // The predicted states replace the starting ones (linear_solve.h); the prediction is
-        // not an iteration: flips and the iteration count start afresh.
+        // not an iteration: flips and the iteration count start afresh. A contact it would
+        // close outside the pattern stays open: the last step's factor is a poor guide where
+        // the packing is loose, and such closings would grow the pattern for nothing (measured
+        // on falling grains: a factorisation of 20x the flops). The exact solves close it if it
+        // closes.
         t0 = Clock::now();
-        const int predicted = open_close(*this, ctx);
+        int predicted = open_close(*this, ctx);
+        for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
+          if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
+            contacts_[c].state = ContactState::Open;
+            contacts_[c].slip_sign = 0;
+            ctx.kin[c].normal_force_prev = 0;
+            --predicted;
+          }
         ctx.report.predicted_changes += predicted;
         ctx.flips.assign(contacts_.size(), 0);
         ctx.report.times.open_close += since(t0);
@@ -492,7 +503,6 @@ StepReport World::step() {
           std::fprintf(stderr, "step %ld attempt %d prediction: %d changes\n", step_, attempt, predicted);
           for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = {contacts_[c].state, contacts_[c].slip_sign};
         }
-        grow_pattern_to_closed();
         t0 = Clock::now();
         assemble_contact(*this, ctx, *solver_);
         ctx.report.times.assemble_contact += since(t0);

@@ -203,7 +203,7 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheBottomPlatesSigma1) {
 // it predicts from its second step on, and it runs.
 TEST(Checkpoint, VersionTwoReadsWithoutTheLastFactor) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  Scene s = scenes::granular_box(10, 10);
+  Scene s = scenes::stack(10);  // jammed: the prediction runs (kPredictionMinCoordination)
   s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
   World w(s);
   w.run(40);

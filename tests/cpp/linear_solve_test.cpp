@@ -651,29 +651,40 @@ TEST(LinearSolve, StatePredictionKeepsTheAnalyticAnswers) {
   }
 }
 
-// In 100 falling grains (CHOLMOD forced) the prediction takes state changes every step that
-// grains collide, each step still settles, and with prediction off (0) none is predicted.
-TEST(LinearSolve, StatePredictionPicksChangesAndStepsSettle) {
+// The prediction runs in a jammed packing and not in a loose one (kPredictionMinCoordination):
+// 100 grains falling into a box (CHOLMOD forced) predict nothing in their first 60 steps; the
+// paper's 50 grains, consolidated and sheared (CHOLMOD forced), predict state changes in their
+// loading steps, and every step settles. With prediction off (0) nothing is predicted.
+TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  auto run = [](int iterations, long& predicted, long& solves) {
+  {
     Scene s = scenes::granular_box(10, 10);
     s.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
-    s.settings.prediction_iterations = iterations;
     World w(s);
-    for (int k = 0; k < 120; ++k) {
-      const StepReport r = w.step();
-      EXPECT_TRUE(r.converged) << "step " << k;
+    w.run(60);
+    EXPECT_EQ(w.solver_state().predictions, 0);
+  }
+  auto shear = [](int iterations, long& predicted) {
+    BiaxialConfig c;
+    c.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+    c.settings.prediction_iterations = iterations;
+    BiaxialTest t(c);
+    t.consolidate();
+    const long before = t.world().solver_state().predictions;
+    for (int k = 0; k < 60; ++k) {
+      t.prescribe_shear_step();
+      const StepReport r = t.world().step();
+      EXPECT_TRUE(r.converged) << "step " << r.step;
       predicted += r.predicted_changes;
-      solves += r.total_iterations;
     }
-    return w.solver_state().predictions;
+    return t.world().solver_state().predictions - before;
   };
-  long predicted_on = 0, solves_on = 0, predicted_off = 0, solves_off = 0;
-  const long on = run(6, predicted_on, solves_on);
-  const long off = run(0, predicted_off, solves_off);
-  std::printf("[measured] 120 steps of 100 falling grains: %ld predictions, %ld changes predicted, %ld solves "
-              "(without prediction: %ld solves)\n", on, predicted_on, solves_on, solves_off);
-  EXPECT_GE(on, 119);  // every step but the first (no factor yet)
+  long predicted_on = 0, predicted_off = 0;
+  const long on = shear(6, predicted_on);
+  const long off = shear(0, predicted_off);
+  std::printf("[measured] 60 loading steps of the paper's 50 grains on CHOLMOD: %ld predictions, %ld state changes "
+              "predicted\n", on, predicted_on);
+  EXPECT_GE(on, 60);  // one per attempt
   EXPECT_GT(predicted_on, 0);
   EXPECT_EQ(off, 0);
   EXPECT_EQ(predicted_off, 0);

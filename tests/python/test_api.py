@@ -377,26 +377,33 @@ def test_time_step_hold_setting():
 
 def test_prediction_iterations_setting():
     """Settings.prediction_iterations (default 6; 0: off) is kept in scene files, can be set
-    between steps, and on the CHOLMOD path predicts each step's states from the last factor."""
+    between steps, and on the CHOLMOD path predicts a jammed packing's states from the last
+    factor (the paper's 50 grains with CHOLMOD forced, consolidated, then sheared)."""
     scene = dda.scenes.granular_box(10, 10)
     assert scene.settings.prediction_iterations == 6
-    scene.settings.linear_solver = dda.LinearSolverKind.CholmodSupernodal
     scene.settings.prediction_iterations = 3
     back = dda.scene_from_json(dda.scene_to_json(scene))
     assert back.settings.prediction_iterations == 3
 
     def predicted_changes(iterations):
-        world = dda.World(back)
-        world.set_prediction_iterations(iterations)
-        assert world.settings.prediction_iterations == iterations
-        return sum(world.step().predicted_changes for _ in range(60))
+        config = dda.BiaxialConfig()
+        config.settings.linear_solver = dda.LinearSolverKind.CholmodSupernodal
+        test = dda.BiaxialTest(config)
+        test.set_prediction_iterations(iterations)
+        assert test.config.settings.prediction_iterations == iterations
+        assert test.world.settings.prediction_iterations == iterations
+        test.consolidate()
+        total = 0
+        for _ in range(30):
+            test.prescribe_shear_step()
+            total += test.world.step().predicted_changes
+        return total
 
-    on, off = predicted_changes(3), predicted_changes(0)
-    print(f"[measured] 60 steps of 100 falling grains: {on} state changes predicted (0 with prediction off)")
+    on, off = predicted_changes(6), predicted_changes(0)
+    print(f"[measured] 30 loading steps of the paper's grains on CHOLMOD: {on} state changes predicted (0 off)")
     assert on > 0 and off == 0
     world = dda.World(back)
+    world.set_prediction_iterations(0)
+    assert world.settings.prediction_iterations == 0
     with pytest.raises(ValueError, match="prediction_iterations"):
         world.set_prediction_iterations(-1)
-    test = dda.BiaxialTest(dda.BiaxialConfig())
-    test.set_prediction_iterations(0)
-    assert test.config.settings.prediction_iterations == 0 and test.world.settings.prediction_iterations == 0

@@ -186,8 +186,14 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys);
 // K D = F, the preconditioner being the last full factorisation (in a new step, the last
 // step's, at its own states and geometry). Writes the trial displacement to ctx.d, from which
 // World lets open_close pick the states the attempt's factorisation is made at. False (ctx.d
-// untouched) when prediction is off or there is no factor of this numbering: the first step,
-// after a switch of block model, on the LDL^T path. Its time counts as the solve stage.
+// untouched) when prediction is off or there is no factor of this numbering (the first step,
+// after a switch of block model, on the LDL^T path), and in a packing that is not jammed: mean
+// coordination 2 x closed contacts / blocks with free unknowns below
+// kPredictionMinCoordination. In loose or falling grains the contact network changes from step
+// to step, the last factor predicts poorly, and the prediction cost more than it saved
+// (measured: bench_scaling's loose states, 493-20,034 grains, 10 -> 13 solves a step at 5,495).
+// Its time counts as the solve stage.
+constexpr double kPredictionMinCoordination = 3;
 bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys);
 
 }  // namespace dda

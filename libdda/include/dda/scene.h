@@ -100,6 +100,7 @@ struct Settings {
   // The largest low-rank update of a step (the 600-900 contacts that change state in the first
   // iteration at 5,500 grains) then mostly goes (README, Performance: "The state prediction").
   // The loop converges by the same rules; it may settle on another of the states they allow.
+  // Only in jammed packings (mean coordination 3 or more; linear_solve.h).
   int prediction_iterations = 6;
 
   // Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if
