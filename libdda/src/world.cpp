@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <utility>
@@ -459,21 +460,6 @@ StepReport World::step() {
     std::vector<std::pair<ContactState, int>> previous;  // (state, slip sign) per contact, for the trace
     if (trace_open_close())
       for (const Contact& c : contacts_) previous.emplace_back(c.state, c.slip_sign);
-    // A contact closed whose pair the pattern leaves out: the pattern grows to hold it.
-    auto grow_pattern_to_closed = [&]() {
-      bool grow = false;
-      for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
-        if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
-          ctx.in_pattern[c] = 1;
-          grow = true;
-        }
-      if (!grow) return;
-      ++ctx.report.pattern_growths;
-      const auto tg = Clock::now();
-      build_system_pattern(*this, ctx, *solver_);
-      load_block_terms(*this, ctx, *solver_);
-      ctx.report.times.assemble_block += since(tg);
-    };
     // A few changes per iteration past the limit: a wave still running through the packing.
     const int wave_changes = std::max<int>(8, static_cast<int>(contacts_.size()) / 500);
     for (;;) {
@@ -532,7 +518,20 @@ StepReport World::step() {
       if (at_floor ? it >= kFloorIterationFactor * open_close_wave_limit_
                    : it >= s.open_close_limit && (changes > wave_changes || it >= open_close_wave_limit_))
         break;
-      grow_pattern_to_closed();
+      // A contact closed whose pair the pattern leaves out: the pattern grows to hold it.
+      bool grow = false;
+      for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
+        if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
+          ctx.in_pattern[c] = 1;
+          grow = true;
+        }
+      if (grow) {
+        ++ctx.report.pattern_growths;
+        t0 = Clock::now();
+        build_system_pattern(*this, ctx, *solver_);
+        load_block_terms(*this, ctx, *solver_);
+        ctx.report.times.assemble_block += since(t0);
+      }
     }
     ctx.report.open_close_iterations = it;
     ctx.report.total_iterations += it;
