@@ -391,7 +391,7 @@ int main(int argc, char** argv) {
     }
     BiaxialTest& test = *prepared;
     if (hold_iterations >= 0) test.set_time_step_hold(hold_iterations);
-    if (prediction_iterations >= 0) test.world().set_prediction_iterations(prediction_iterations);
+    if (prediction_iterations >= 0) test.set_prediction_iterations(prediction_iterations);  // a checkpoint's too
     if (rigid && !checkpoint_path.empty()) test.set_particle_model(BlockModel::Rigid);  // the state's grains, made rigid
     if (loading_velocity_ratio > 0) {
       if (!test.consolidated()) {

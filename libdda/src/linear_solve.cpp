@@ -981,22 +981,27 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.valid = true;
 }
 
-Eigen::VectorXd solve_cholmod(const World& world, SolverState& sys) {
-  CholmodFactor& f = *sys.cholmod;
-  cholmod_common& c = f.common;
-  const int n = static_cast<int>(f.L->n);
+// x = A^-1 b with A the matrix that factor L is of (b: one value per unknown; `what` names the
+// solve in a SolverError).
+Eigen::VectorXd solve_with_factor(const World& world, cholmod_factor* L, cholmod_common& c, const Eigen::VectorXd& b,
+                                  const char* what) {
   cholmod_dense B;
   std::memset(&B, 0, sizeof B);
-  B.nrow = B.d = B.nzmax = static_cast<size_t>(sys.F.size());
+  B.nrow = B.d = B.nzmax = static_cast<size_t>(b.size());
   B.ncol = 1;
-  B.x = sys.F.data();
+  B.x = const_cast<double*>(b.data());  // (cholmod_solve reads B only)
   B.xtype = CHOLMOD_REAL;
   B.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* X = cholmod_solve(CHOLMOD_A, f.Lu ? f.Lu : f.L, &B, &c);
-  if (!X) throw_cholmod(world, c, "solve");
-  Eigen::VectorXd out = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), n);
+  cholmod_dense* X = cholmod_solve(CHOLMOD_A, L, &B, &c);
+  if (!X) throw_cholmod(world, c, what);
+  Eigen::VectorXd out = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), static_cast<int>(L->n));
   cholmod_free_dense(&X, &c);
   return out;
+}
+
+Eigen::VectorXd solve_cholmod(const World& world, SolverState& sys) {
+  CholmodFactor& f = *sys.cholmod;
+  return solve_with_factor(world, f.Lu ? f.Lu : f.L, f.common, sys.F, "solve");
 }
 
 #endif  // DDA_HAVE_CHOLMOD
@@ -1105,7 +1110,7 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   CholmodFactor& f = *sys.cholmod;
   // The last full factorisation, if there is one of this numbering: a factor whose pattern was
   // analysed but not yet factorised has no values (L->x null; minor < n after a failure).
-  const cholmod_factor* L = f.L;
+  cholmod_factor* L = f.L;
   if (!L || !L->x || static_cast<int>(L->n) != sys.unknowns || L->minor < L->n) return false;
   // Only in a jammed packing (mean coordination 2 closed / moving blocks >= 3), whose contact
   // network and matrix carry over from step to step.
@@ -1115,23 +1120,8 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   for (const Contact& con : world.contacts()) closed += con.state != ContactState::Open;
   if (2.0 * closed < kPredictionMinCoordination * moving) return false;
   const auto t0 = Clock::now();
-  cholmod_common& c = f.common;
-  const int n = sys.unknowns;
   // z = M^-1 r with M the factor's matrix (last step's K at that step's states)
-  auto precondition = [&](const Eigen::VectorXd& r) {
-    cholmod_dense B;
-    std::memset(&B, 0, sizeof B);
-    B.nrow = B.d = B.nzmax = static_cast<size_t>(n);
-    B.ncol = 1;
-    B.x = const_cast<double*>(r.data());
-    B.xtype = CHOLMOD_REAL;
-    B.dtype = CHOLMOD_DOUBLE;
-    cholmod_dense* X = cholmod_solve(CHOLMOD_A, const_cast<cholmod_factor*>(L), &B, &c);
-    if (!X) throw_cholmod(world, c, "prediction solve");
-    Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), n);
-    cholmod_free_dense(&X, &c);
-    return z;
-  };
+  auto precondition = [&](const Eigen::VectorXd& r) { return solve_with_factor(world, L, f.common, r, "prediction solve"); };
   // Preconditioned conjugate gradients from x0 = M^-1 F (Saad, Iterative Methods, Alg. 9.1).
   const auto K = sys.K.selfadjointView<Eigen::Lower>();
   Eigen::VectorXd x = precondition(sys.F);
