@@ -238,7 +238,8 @@ BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, cons
 
 int main(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
-  int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1, prediction_iterations = -1;
+  int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1, prediction_iterations = -1,
+      solver_threads = 0;
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0, loading_velocity_ratio = 0;
   std::string solver_name = "auto", cache_dir, checkpoint_path, history_path;
@@ -271,6 +272,9 @@ int main(int argc, char** argv) {
       ("prediction-iterations", po::value(&prediction_iterations)->default_value(prediction_iterations),
        "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before a step's "
        "factorisation (CHOLMOD path; 0: off; -1: as the prepared state or checkpoint has it)")
+      ("solver-threads", po::value(&solver_threads)->default_value(solver_threads),
+       "Settings::solver_threads: BLAS threads of CHOLMOD's supernodal factorisation (0: as the prepared state or "
+       "checkpoint has it, 1 unless set); the factor's last bits, hence the state hash, depend on it")
       ("strict", po::bool_switch(&strict),
        "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
        "smallest dt stops the size); by default such a step is accepted, flagged and counted")
@@ -323,6 +327,10 @@ int main(int argc, char** argv) {
               << prediction_iterations << "\n";
     return 2;
   }
+  if (solver_threads < 0) {
+    std::cerr << "bench_scaling: --solver-threads must be >= 1 (or 0: as the state has it), got " << solver_threads << "\n";
+    return 2;
+  }
   LinearSolverKind solver = LinearSolverKind::Auto;
   if (!parse_linear_solver(solver_name, solver)) {
     std::cerr << "bench_scaling: --solver must be auto, ldlt or cholmod, got '" << solver_name << "'\n";
@@ -339,6 +347,8 @@ int main(int argc, char** argv) {
   std::printf("bench_scaling: biaxial scene, %s steps, solver %s (%s), %s particles, search distance %s\n",
               load ? "loading" : "consolidation", to_string(solver),
               cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD", rigid ? "rigid" : "deformable", search);
+  std::printf("  BLAS: %s; supernodal factors on %s thread(s) (--solver-threads)\n", blas_description().c_str(),
+              solver_threads > 0 ? std::to_string(solver_threads).c_str() : "the state's");
 
   std::ofstream history;
   if (!history_path.empty()) {
@@ -365,6 +375,7 @@ int main(int argc, char** argv) {
     const auto tb = Clock::now();
     c.settings.linear_solver = solver;
     if (prediction_iterations >= 0) c.settings.prediction_iterations = prediction_iterations;  // the preparation's steps too
+    if (solver_threads > 0) c.settings.solver_threads = solver_threads;
     if (search_factor > 0) c.settings.search_distance = search_factor * c.layout.diameter;
     if (shi_search && checkpoint_path.empty()) c.settings.search_distance = shi_search_distance(biaxial_scene(c));
     StageSamples s;
@@ -392,6 +403,7 @@ int main(int argc, char** argv) {
     BiaxialTest& test = *prepared;
     if (hold_iterations >= 0) test.set_time_step_hold(hold_iterations);
     if (prediction_iterations >= 0) test.set_prediction_iterations(prediction_iterations);  // a checkpoint's too
+    if (solver_threads > 0) test.set_solver_threads(solver_threads);
     if (rigid && !checkpoint_path.empty()) test.set_particle_model(BlockModel::Rigid);  // the state's grains, made rigid
     if (loading_velocity_ratio > 0) {
       if (!test.consolidated()) {
@@ -528,6 +540,8 @@ int main(int argc, char** argv) {
     j["solver"] = to_string(solver);
     j["search"] = search;
     j["phase"] = load ? "load" : "consolidation";
+    j["blas"] = blas_description();
+    j["solver_threads"] = solver_threads;  // 0: as each state had it
     j["growth_exponent"] = xn.size() >= 2 ? e_step : 0.0;
     for (const SizeResult& r : results) {
       j["sizes"].push_back({{"particles", r.particles}, {"diameter", r.diameter}, {"unknowns", r.unknowns},

@@ -15,6 +15,7 @@
 #include "dda/biaxial.h"
 #include "dda/checkpoint.h"
 #include "dda/errors.h"
+#include "dda/linear_solve.h"
 #include "dda/run_output.h"
 
 namespace po = boost::program_options;
@@ -72,6 +73,9 @@ int main(int argc, char** argv) {
       ("prediction-iterations", po::value(&c.settings.prediction_iterations)->default_value(c.settings.prediction_iterations),
        "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before each step's "
        "factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off. Given with --resume, it applies from there on")
+      ("solver-threads", po::value(&c.settings.solver_threads)->default_value(c.settings.solver_threads),
+       "Settings::solver_threads: BLAS threads of CHOLMOD's supernodal factorisation (dense packings of thousands "
+       "of grains); the factor's last bits depend on it. Given with --resume, it applies from there on")
       ("rigid", po::bool_switch(&rigid),
        "rigid particles (3 unknowns) instead of deformable (6). Given with --resume, the checkpoint's particles are "
        "made rigid from there on (their stress kept, no longer updated)")
@@ -115,6 +119,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
       if (!vm["time-step-hold"].defaulted()) owned->set_time_step_hold(c.settings.time_step_hold_iterations);
       if (!vm["prediction-iterations"].defaulted()) owned->set_prediction_iterations(c.settings.prediction_iterations);
+      if (!vm["solver-threads"].defaulted()) owned->set_solver_threads(c.settings.solver_threads);
       if (!vm["loading-velocity-ratio"].defaulted()) owned->set_loading_velocity_ratio(c.loading_velocity_ratio);
       if (rigid) owned->set_particle_model(BlockModel::Rigid);
       if (checkpoint_every == 0)
@@ -261,7 +266,9 @@ int main(int argc, char** argv) {
                          {"consolidation_velocity_ratio", run.consolidation_velocity_ratio},
                          {"loading_velocity_ratio", run.loading_velocity_ratio},
                          {"time_step_hold_iterations", test.world().settings().time_step_hold_iterations},
-                         {"prediction_iterations", test.world().settings().prediction_iterations}};
+                         {"prediction_iterations", test.world().settings().prediction_iterations},
+                         {"solver_threads", test.world().settings().solver_threads},
+                         {"blas", blas_description()}};
     j["steps"] = s.steps;
     j["consolidation_steps"] = consolidation_steps;
     j["wall_seconds"] = wall;

@@ -279,6 +279,11 @@ void BiaxialTest::set_time_step_hold(int iterations) {
   config_.settings.time_step_hold_iterations = iterations;
 }
 
+void BiaxialTest::set_solver_threads(int threads) {
+  world_.set_solver_threads(threads);  // validates
+  config_.settings.solver_threads = threads;
+}
+
 void BiaxialTest::set_prediction_iterations(int iterations) {
   world_.set_prediction_iterations(iterations);  // validates
   config_.settings.prediction_iterations = iterations;

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <sstream>
 
+#include <dlfcn.h>
+
 #include "dda/errors.h"
 
 #ifdef DDA_HAVE_CHOLMOD
@@ -40,6 +42,56 @@ bool cholmod_available() {
 #else
   return false;
 #endif
+}
+
+namespace {
+// OpenBLAS's thread calls, looked up in the process (RTLD_DEFAULT) so that libdda links only
+// libblas.so.3, whichever BLAS it is. All null for a BLAS without them.
+struct BlasThreadCalls {
+  void (*set)(int) = nullptr;
+  int (*get)() = nullptr;
+  char* (*config)() = nullptr;
+};
+const BlasThreadCalls& blas_thread_calls() {
+  static const BlasThreadCalls calls = [] {
+    BlasThreadCalls c;
+    c.set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    c.get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    c.config = reinterpret_cast<char* (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+    if (!c.set || !c.get) c = BlasThreadCalls{};
+    return c;
+  }();
+  return calls;
+}
+}  // namespace
+
+std::string blas_description() {
+  const BlasThreadCalls& c = blas_thread_calls();
+  if (!c.set) return "a BLAS without thread control (taken as single-threaded)";
+  return c.config ? c.config() : "OpenBLAS";
+}
+
+bool blas_thread_control() { return blas_thread_calls().set != nullptr; }
+
+int blas_threads() {
+  const BlasThreadCalls& c = blas_thread_calls();
+  return c.get ? c.get() : 1;
+}
+
+void use_blas_threads(int threads) {
+  if (threads < 1)
+    throw InputError("settings.solver_threads = " + std::to_string(threads) + ": must be at least 1");
+  const BlasThreadCalls& c = blas_thread_calls();
+  if (!c.set) {
+    if (threads == 1) return;
+    throw InputError("settings.solver_threads = " + std::to_string(threads) + ": the BLAS under CHOLMOD (" +
+                     blas_description() + ") offers no thread control; use 1");
+  }
+  if (c.get() == threads) return;
+  c.set(threads);
+  if (c.get() != threads)
+    throw InputError("settings.solver_threads = " + std::to_string(threads) + ": the BLAS (" + blas_description() +
+                     ") runs at most " + std::to_string(c.get()) + " threads");
 }
 
 LinearSolverKind available_solver(LinearSolverKind requested) {
@@ -1040,6 +1092,7 @@ SolverMemory solver_memory(const SolverState& sys) {
 void restore_solver_memory(const World& world, const SolverMemory& memory, SolverState& sys) {
   if (!memory.analysed) return;
 #ifdef DDA_HAVE_CHOLMOD
+  use_blas_threads(world.settings().solver_threads);  // the refactorisation's bits depend on it
   const int n = world.blocks().count();
   auto build_pattern = [&](const std::vector<long long>& pairs) {
     StepContext ctx;  // one "contact" per pair, all in the pattern
@@ -1119,6 +1172,7 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   for (int i = 0; i < b.count(); ++i) moving += b.free_dofs[i] != 0;
   for (const Contact& con : world.contacts()) closed += con.state != ContactState::Open;
   if (2.0 * closed < kPredictionMinCoordination * moving) return false;
+  use_blas_threads(world.settings().solver_threads);  // solves with a supernodal factor use the BLAS
   const auto t0 = Clock::now();
   // z = M^-1 r with M the factor's matrix (last step's K at that step's states)
   auto precondition = [&](const Eigen::VectorXd& r) { return solve_with_factor(world, L, f.common, r, "prediction solve"); };
@@ -1172,7 +1226,10 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
       if (sys.active != LinearSolverKind::CholmodSupernodal) sys.cholmod.reset();
     }
     const bool use_cholmod = sys.active == LinearSolverKind::CholmodSupernodal;
-    if (use_cholmod) factor_cholmod(world, ctx, sys, allow_update);
+    if (use_cholmod) {
+      use_blas_threads(world.settings().solver_threads);  // the factor's bits depend on it
+      factor_cholmod(world, ctx, sys, allow_update);
+    }
     else
 #else
     (void)allow_update;

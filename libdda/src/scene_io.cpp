@@ -98,7 +98,8 @@ const IntField kInts[] = {{"open_close_limit", &Settings::open_close_limit},
                           {"open_close_wave_limit", &Settings::open_close_wave_limit},
                           {"max_step_cuts", &Settings::max_step_cuts},
                           {"time_step_hold_iterations", &Settings::time_step_hold_iterations},
-                          {"prediction_iterations", &Settings::prediction_iterations}};
+                          {"prediction_iterations", &Settings::prediction_iterations},
+                          {"solver_threads", &Settings::solver_threads}};
 const BoolField kBools[] = {{"adapt_time_step", &Settings::adapt_time_step}, {"adaptive_penalty", &Settings::adaptive_penalty},
                             {"fail_on_unconverged", &Settings::fail_on_unconverged}, {"exact_rotation", &Settings::exact_rotation}};
 

@@ -76,6 +76,10 @@ void validate_settings(const Settings& s) {
   if (s.max_step_cuts < 0) refuse("settings.max_step_cuts must be >= 0");
   if (s.time_step_hold_iterations < 0) refuse("settings.time_step_hold_iterations must be >= 0 (0 = off)");
   if (s.prediction_iterations < 0) refuse("settings.prediction_iterations must be >= 0 (0 = off)");
+  if (s.solver_threads < 1) refuse("settings.solver_threads must be at least 1");
+  if (s.solver_threads > 1 && !blas_thread_control())
+    refuse("settings.solver_threads is " + std::to_string(s.solver_threads) + ", but the BLAS under CHOLMOD (" +
+           blas_description() + ") offers no thread control; use 1");
   if (!s.gravity.allFinite()) refuse("settings.gravity must be finite");
 }
 
@@ -384,6 +388,13 @@ void World::set_time_step_hold(int iterations) {
 void World::set_prediction_iterations(int iterations) {
   Settings s = scene_.settings;
   s.prediction_iterations = iterations;
+  validate_settings(s);
+  scene_.settings = s;
+}
+
+void World::set_solver_threads(int threads) {
+  Settings s = scene_.settings;
+  s.solver_threads = threads;
   validate_settings(s);
   scene_.settings = s;
 }

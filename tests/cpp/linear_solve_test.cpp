@@ -689,3 +689,65 @@ TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
   EXPECT_EQ(off, 0);
   EXPECT_EQ(predicted_off, 0);
 }
+
+// Settings::solver_threads fixes the BLAS thread count under a supernodal factor: a threaded
+// BLAS (OpenBLAS) splits its dense kernels by that count, so the factor's last bits depend on
+// it, and without the setting on the machine's core count or OPENBLAS_NUM_THREADS. Here the
+// BLAS is left at 2 threads, as either would leave it, and a solve at solver_threads 1 must
+// still give the bits of a solve at 1; one at 2 gives other bits of the same answer.
+TEST(LinearSolve, SolverThreadsFixTheSupernodalFactorsBits) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  if (!blas_thread_control()) GTEST_SKIP() << "the BLAS has no thread control: " << blas_description();
+  std::printf("[measured] BLAS: %s\n", blas_description().c_str());
+  StepContext ctx;
+  BiaxialTest test = consolidating_specimen(ctx);
+  World& world = test.world();
+  ASSERT_EQ(world.settings().solver_threads, 1);  // the default
+  auto solve = [&] {
+    SolverState sys(LinearSolverKind::CholmodSupernodal);
+    sys.supernodal_switch = 0;  // supernodal at any size
+    StepContext c = ctx;
+    build_system_pattern(world, c, sys);
+    assemble_block(world, c);
+    load_block_terms(world, c, sys);
+    assemble_contact(world, c, sys);
+    const double residual = linear_solve(world, c, sys);
+    EXPECT_TRUE(sys.supernodal);
+    EXPECT_LT(residual, 1e-12);
+    return unknowns_of(sys, c);
+  };
+  use_blas_threads(1);
+  const Eigen::VectorXd one = solve();
+  use_blas_threads(2);  // what OPENBLAS_NUM_THREADS=2, or a world set to 2, leaves behind
+  const Eigen::VectorXd one_again = solve();
+  EXPECT_EQ(blas_threads(), 1);
+  EXPECT_EQ(one_again, one) << "a solve at solver_threads 1 after the BLAS was left at 2 threads";
+  world.set_solver_threads(2);
+  const Eigen::VectorXd two = solve();
+  EXPECT_EQ(blas_threads(), 2);
+  const double differ = (two - one).cwiseAbs().maxCoeff() / one.cwiseAbs().maxCoeff();
+  std::printf("[measured] %d unknowns, supernodal: 2 threads against 1: largest difference / largest |d| = %.2e\n",
+              static_cast<int>(one.size()), differ);
+  EXPECT_NE(two, one) << "the BLAS gave the same bits on 2 threads: this check cannot tell the setting from its absence";
+  EXPECT_LT(differ, 1e-10);
+  world.set_solver_threads(1);
+  solve();
+  EXPECT_EQ(blas_threads(), 1);
+
+  // Bad counts are refused, naming the setting.
+  try {
+    world.set_solver_threads(0);
+    ADD_FAILURE() << "solver_threads 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("settings.solver_threads"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(world.settings().solver_threads, 1);
+  try {
+    use_blas_threads(100000);
+    ADD_FAILURE() << "100,000 BLAS threads accepted";
+  } catch (const InputError& e) {
+    std::printf("[measured] %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("runs at most"), std::string::npos) << e.what();
+  }
+  use_blas_threads(1);
+}

@@ -407,3 +407,29 @@ def test_prediction_iterations_setting():
     assert world.settings.prediction_iterations == 0
     with pytest.raises(ValueError, match="prediction_iterations"):
         world.set_prediction_iterations(-1)
+
+
+def test_solver_threads_setting():
+    """Settings.solver_threads (default 1) is kept in scene files, can be set between steps
+    and on a BiaxialTest, and a bad count is refused naming it; dda.blas_description names
+    the BLAS whose thread count it sets. (That it fixes the supernodal factor's bits is
+    checked in C++: LinearSolve.SolverThreadsFixTheSupernodalFactorsBits.)"""
+    print(f"[measured] BLAS: {dda.blas_description()}")
+    assert dda.blas_description()
+    scene = dda.scenes.granular_box(10, 10)
+    assert scene.settings.solver_threads == 1
+    scene.settings.solver_threads = 2
+    back = dda.scene_from_json(dda.scene_to_json(scene))
+    assert back.settings.solver_threads == 2
+    assert '"solver_threads": 2' in dda.scene_to_json(scene)
+    world = dda.World(back)
+    world.step()
+    world.set_solver_threads(1)
+    assert world.settings.solver_threads == 1
+    with pytest.raises(ValueError, match="settings.solver_threads"):
+        world.set_solver_threads(0)
+    assert world.settings.solver_threads == 1
+    test = dda.BiaxialTest(dda.BiaxialConfig())
+    test.set_solver_threads(2)
+    assert test.config.settings.solver_threads == 2
+    assert test.world.settings.solver_threads == 2

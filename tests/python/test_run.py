@@ -118,7 +118,8 @@ def test_summary_json_has_biaxial_sands_keys(run):
     assert s["run_settings"] == {"sigma3_Pa": 200e3, "consolidation_stress_Pa": 200e3, "strain_per_step": 5e-5,
                                  "particle_friction_deg": 25, "plate_friction_deg": 2, "plate_density_kg_m3": 2650,
                                  "consolidation_velocity_ratio": 0, "loading_velocity_ratio": 0,
-                                 "time_step_hold_iterations": 0, "prediction_iterations": 6}
+                                 "time_step_hold_iterations": 0, "prediction_iterations": 6,
+                                 "solver_threads": 1, "blas": dda.blas_description()}
 
 
 def test_report_has_the_table_and_figures(run_dir, run):

@@ -82,6 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
     a("--prediction-iterations", type=int, default=c.settings.prediction_iterations,
       help="Settings.prediction_iterations: conjugate-gradient iterations of the state prediction before "
            "each step's factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off")
+    a("--solver-threads", type=int, default=c.settings.solver_threads,
+      help="Settings.solver_threads: BLAS threads of CHOLMOD's supernodal factorisation (dense packings of "
+           "thousands of grains); the factor's last bits depend on it")
     a("--penetration-target", type=float, default=c.settings.penetration_target,
       help="g3 of the adaptive penalty (times w0)")
     a("--penalty-factor", type=float, default=c.settings.penalty_factor, help="initial penalty / E_max")
@@ -119,6 +122,7 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.settings.max_displacement_ratio = args.max_displacement_ratio
     c.settings.time_step_hold_iterations = args.time_step_hold
     c.settings.prediction_iterations = args.prediction_iterations
+    c.settings.solver_threads = args.solver_threads
     c.loading_velocity_ratio = args.loading_velocity_ratio
     if args.rigid:
         c.particle_model = _core.BlockModel.Rigid
@@ -196,7 +200,9 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
                          "consolidation_velocity_ratio": run.consolidation_velocity_ratio,
                          "loading_velocity_ratio": run.loading_velocity_ratio,
                          "time_step_hold_iterations": test.world.settings.time_step_hold_iterations,
-                         "prediction_iterations": test.world.settings.prediction_iterations},
+                         "prediction_iterations": test.world.settings.prediction_iterations,
+                         "solver_threads": test.world.settings.solver_threads,
+                         "blas": _core.blas_description()},
         "steps": s.steps,
         "consolidation_steps": consolidation_steps,
         "wall_seconds": wall,

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "bindings.h"
+#include "dda/linear_solve.h"
 
 #ifndef DDA_VERSION_STRING
 #define DDA_VERSION_STRING "0.0.0"
@@ -156,6 +157,10 @@ void init_geometry(py::module_& m) {
         return s.str();
       });
 
+  m.def("blas_description", &dda::blas_description,
+        "The BLAS under CHOLMOD's supernodal factor, by its own config string (e.g. 'OpenBLAS 0.3.21 ... "
+        "MAX_THREADS=64'), or 'a BLAS without thread control (taken as single-threaded)'. Its thread count is "
+        "Settings.solver_threads, set before each CHOLMOD step.");
   m.def(
       "polygon_moments",
       [](const py::object& vertices) {

@@ -30,6 +30,7 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <memory>
+#include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -60,6 +61,24 @@ LinearSolverKind available_solver(LinearSolverKind requested);
 // the ordering changes the factor's round-off, not the model.
 FillOrdering fill_ordering();
 bool cholmod_available();  // the library was built with CHOLMOD
+
+// The BLAS under CHOLMOD's supernodal factor and solves. A threaded BLAS (OpenBLAS, which
+// libsundials-dev brings in on Debian) splits its dense kernels by its thread count, so the
+// factor's last bits depend on that count: by default the machine's core count, or
+// OPENBLAS_NUM_THREADS. Settings::solver_threads fixes it instead (scene.h). The BLAS is found
+// by name at run time (openblas_set_num_threads, whatever libblas.so.3 points to); another
+// BLAS offers no thread control here and is taken to be single-threaded (the reference BLAS).
+// Not thread-safe: the count is one per process, set before each CHOLMOD step.
+//  - blas_description: "OpenBLAS 0.3.21 ... MAX_THREADS=64" (its own config string), or
+//    "a BLAS without thread control (taken as single-threaded)";
+//  - blas_thread_control: whether the thread count can be set;
+//  - blas_threads: the count the BLAS runs with now (1 without thread control);
+//  - use_blas_threads(n), n >= 1: sets it; InputError naming settings.solver_threads when n > 1
+//    and there is no thread control, or when the BLAS runs fewer than n (its compiled maximum).
+std::string blas_description();
+bool blas_thread_control();
+int blas_threads();
+void use_blas_threads(int threads);
 const char* to_string(FillOrdering o);
 
 struct CholmodFactor;  // CHOLMOD workspace and factor (linear_solve.cpp)

@@ -102,6 +102,14 @@ struct Settings {
   // The loop converges by the same rules; it may settle on another of the states they allow.
   // Only in jammed packings (mean coordination 3 or more; linear_solve.h).
   int prediction_iterations = 6;
+  // Threads of the BLAS under CHOLMOD's supernodal factor (>= 1; linear_solve.h). A threaded
+  // BLAS splits its dense kernels by its thread count, which changes the factor's last bits,
+  // so the count is a setting, set before each CHOLMOD step, not the machine's core count.
+  // Only dense factors go supernodal (consolidated packings of thousands of grains); the
+  // paper's 50 grains (Eigen's LDL^T) and simplicial factors use no BLAS. Two threads took a
+  // 5,500-grain loading step from 0.49 to 0.43 s on this 2-core machine (README, Performance);
+  // 1 keeps ensembles of one process per core from oversubscribing.
+  int solver_threads = 1;
 
   // Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if
   // adaptive, pn <- max(pm / penetration_target, 1/3) pn after each step, pm = largest
