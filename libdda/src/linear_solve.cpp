@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <future>
+#include <optional>
 #include <sstream>
 
 #include <dlfcn.h>
@@ -181,7 +183,14 @@ struct CholmodFactor {
   std::vector<double> block_path_work;
   std::vector<long long> analysed_pairs;  // block pairs of K's pattern at the analysis, sorted
   std::vector<char> on_path;
+  // A second workspace, for an analysis run on another thread beside a solve in `common`
+  // (predict_displacement); set up the same way.
+  cholmod_common ahead_common;
   explicit CholmodFactor(double supernodal_switch) {
+    configure(common, supernodal_switch);
+    configure(ahead_common, supernodal_switch);
+  }
+  static void configure(cholmod_common& common, double supernodal_switch) {
     cholmod_start(&common);
     common.print = 0;  // failures are reported through SolverError, not printed
     // Supernodal only when the factor is dense enough for BLAS to pay (flops / nnz(L) >=
@@ -204,6 +213,7 @@ struct CholmodFactor {
     if (Lu) cholmod_free_factor(&Lu, &common);
     if (L) cholmod_free_factor(&L, &common);
     cholmod_finish(&common);
+    cholmod_finish(&ahead_common);
   }
   CholmodFactor(const CholmodFactor&) = delete;
   CholmodFactor& operator=(const CholmodFactor&) = delete;
@@ -940,32 +950,73 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   return true;
 }
 
-// The symbolic analysis of K's current pattern: a fill-reducing ordering (fill_ordering()),
-// then CHOLMOD's analysis, which also picks simplicial or supernodal (kSupernodalSwitch).
-void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
-  cholmod_common& c = f.common;
-  cholmod_sparse A = view(sys.K);
+// The symbolic analysis of K's current pattern, in workspace `c`: a fill-reducing ordering
+// (fill_ordering()), then CHOLMOD's analysis, which also picks simplicial or supernodal
+// (kSupernodalSwitch). It reads only K's pattern, the blocks' unknowns and the pair slots, so
+// it may run on another thread beside a solve in another workspace. The factor it makes
+// belongs to `c` and is freed with it when not taken (install_analysis copies it).
+struct PatternAnalysis {
+  cholmod_common* c = nullptr;
+  cholmod_factor* L = nullptr;  // symbolic
+  FillOrdering ordering = FillOrdering::BlockMetis;
+  double ordering_seconds = 0, seconds = 0, lnz = 0, flops = 0;
+  PatternAnalysis() = default;
+  PatternAnalysis(PatternAnalysis&& o) noexcept { *this = std::move(o); }
+  PatternAnalysis& operator=(PatternAnalysis&& o) noexcept {
+    std::swap(c, o.c);
+    std::swap(L, o.L);
+    ordering = o.ordering;
+    ordering_seconds = o.ordering_seconds;
+    seconds = o.seconds;
+    lnz = o.lnz;
+    flops = o.flops;
+    return *this;
+  }
+  ~PatternAnalysis() {
+    if (L) cholmod_free_factor(&L, c);
+  }
+};
+
+PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, cholmod_common& c) {
+  SolverState::SparseMatrix& K = const_cast<SolverState::SparseMatrix&>(sys.K);  // (read only)
+  cholmod_sparse A = view(K);
   const auto t0 = Clock::now();
-  if (f.Lu) cholmod_free_factor(&f.Lu, &c);
-  if (f.L) cholmod_free_factor(&f.L, &c);
-  f.full_values.clear();
-  f.valid = false;
-  f.inverse_perm.clear();
-  const FillOrdering o = fill_ordering();
-  double ordering_seconds = 0;  // of the block graph (in the analysis's time)
-  if (o == FillOrdering::Scalar) {
+  PatternAnalysis a;
+  a.c = &c;
+  a.ordering = fill_ordering();
+  if (a.ordering == FillOrdering::Scalar) {
     c.nmethods = 0;  // CHOLMOD's default: AMD, and METIS when AMD fills badly
-    f.L = cholmod_analyze(&A, &c);
+    a.L = cholmod_analyze(&A, &c);
   } else {
     const auto tq = Clock::now();
-    std::vector<int> perm = block_ordering(world, sys, o, c);
-    ordering_seconds = seconds_since(tq);
+    std::vector<int> perm = block_ordering(world, sys, a.ordering, c);
+    a.ordering_seconds = seconds_since(tq);
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_GIVEN;
     c.postorder = true;
-    f.L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
+    a.L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
   }
-  if (!f.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
+  if (!a.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
+  a.lnz = c.lnz;
+  a.flops = c.fl;
+  a.seconds = seconds_since(t0);
+  return a;
+}
+
+// Makes `a` the factor's analysis: the last factor (and its record) goes.
+void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, PatternAnalysis a) {
+  cholmod_common& c = f.common;
+  if (f.Lu) cholmod_free_factor(&f.Lu, &c);
+  if (f.L) cholmod_free_factor(&f.L, &c);
+  if (a.c == &c) {
+    std::swap(f.L, a.L);
+  } else {
+    f.L = cholmod_copy_factor(a.L, &c);  // into this workspace (symbolic: small)
+    if (!f.L) throw_cholmod(world, c, "analysis copy");
+  }
+  f.full_values.clear();
+  f.valid = false;
+  f.inverse_perm.clear();
   f.parent.clear();
   f.block_path_work.clear();
   f.analysed_pairs.clear();
@@ -974,14 +1025,19 @@ void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
   f.symbolic_covers_k = true;
   sys.analysed = true;
   ++sys.analyses;
-  sys.factor_nonzeros = c.lnz;
-  sys.factor_flops = c.fl;
+  sys.factor_nonzeros = a.lnz;
+  sys.factor_flops = a.flops;
   sys.supernodal = f.L->is_super;
-  sys.analyse_seconds = seconds_since(t0);
+  sys.analyse_seconds = a.seconds;
   if (trace_solver())
-    std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)\n",
-                 world.step_count(), to_string(o), sys.unknowns, static_cast<long>(sys.K.nonZeros()), c.lnz, c.fl,
-                 static_cast<size_t>(f.L->nsuper), sys.analyse_seconds, ordering_seconds);
+    std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)%s\n",
+                 world.step_count(), to_string(a.ordering), sys.unknowns, static_cast<long>(sys.K.nonZeros()), a.lnz,
+                 a.flops, static_cast<size_t>(f.L->nsuper), a.seconds, a.ordering_seconds,
+                 a.c == &c ? "" : ", beside the prediction");
+}
+
+void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
+  install_analysis(world, sys, f, analyse_pattern(world, sys, f.common));
 }
 
 void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys, bool allow_update) {
@@ -1174,6 +1230,15 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   if (2.0 * closed < kPredictionMinCoordination * moving) return false;
   use_blas_threads(world.settings().solver_threads);  // solves with a supernodal factor use the BLAS
   const auto t0 = Clock::now();
+  // A new pattern's analysis needs only the pattern, which the prediction does not change (its
+  // closings outside the pattern are undone): it runs on another thread, in its own workspace,
+  // while the conjugate gradients run with the last factor, instead of at the attempt's first
+  // factorisation. The same pattern gives the same analysis, so the bits are the same.
+  // DDA_ANALYSIS_AHEAD=0 (read at each call) keeps it at the factorisation: a diagnosis knob.
+  std::optional<std::future<PatternAnalysis>> ahead;
+  const char* ahead_env = env("DDA_ANALYSIS_AHEAD");
+  if (!sys.analysed && sys.grown_positions.empty() && !(ahead_env && std::strcmp(ahead_env, "0") == 0))
+    ahead = std::async(std::launch::async, [&] { return analyse_pattern(world, sys, f.ahead_common); });
   // z = M^-1 r with M the factor's matrix (last step's K at that step's states)
   auto precondition = [&](const Eigen::VectorXd& r) { return solve_with_factor(world, L, f.common, r, "prediction solve"); };
   // Preconditioned conjugate gradients from x0 = M^-1 F (Saad, Iterative Methods, Alg. 9.1).
@@ -1195,6 +1260,10 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
     const double rz_next = r.dot(z);
     p = z + (rz_next / rz) * p;
     rz = rz_next;
+  }
+  if (ahead) {
+    install_analysis(world, sys, f, ahead->get());  // (L is the new symbolic factor from here)
+    ++sys.analyses_beside_prediction;
   }
   ctx.report.times.solve += seconds_since(t0);
   if (!x.allFinite()) return false;

@@ -751,3 +751,58 @@ TEST(LinearSolve, SolverThreadsFixTheSupernodalFactorsBits) {
   }
   use_blas_threads(1);
 }
+
+// A new pattern's symbolic analysis runs on another thread beside the state prediction
+// (linear_solve.h). It reads only the pattern, so the attempt's factorisation gives the bits
+// of one that analyses there (DDA_ANALYSIS_AHEAD=0). The paper's 50 grains, CHOLMOD forced,
+// consolidated (jammed, so the prediction runs), at a loading step's contacts: a factor of
+// every candidate pair's pattern, then the closed pairs' pattern (new, so analysed), the
+// prediction and the solve; twice, with the analysis beside the prediction and without.
+TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  BiaxialConfig config;
+  config.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+  BiaxialTest test{config};
+  test.consolidate();
+  test.prescribe_shear_step();
+  World& world = test.world();
+  StepContext ctx;
+  broad_phase(world, ctx);
+  contact_detect(world, ctx);
+  ctx.dt = world.time_step();
+  ctx.penalty = world.penalty();
+  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  auto solve = [&](bool beside, long& analyses_beside) {
+    SolverState sys(LinearSolverKind::CholmodSupernodal);
+    StepContext c = ctx;
+    build_system_pattern(world, c, sys);  // (c.in_pattern empty: every candidate pair)
+    assemble_block(world, c);
+    load_block_terms(world, c, sys);
+    assemble_contact(world, c, sys);
+    linear_solve(world, c, sys);  // the last factor, of every candidate pair's pattern
+    closed_pairs_system(world, c, sys);  // a new pattern, not a grown one: to analyse
+    EXPECT_FALSE(sys.analysed);
+    assemble_contact(world, c, sys);
+    if (!beside) setenv("DDA_ANALYSIS_AHEAD", "0", 1);
+    EXPECT_TRUE(predict_displacement(world, c, sys));
+    unsetenv("DDA_ANALYSIS_AHEAD");
+    const Eigen::VectorXd predicted = unknowns_of(sys, c);
+    EXPECT_EQ(sys.analysed, beside);  // done beside the prediction, or still to do
+    const double residual = linear_solve(world, c, sys);
+    EXPECT_LT(residual, 1e-12);
+    EXPECT_EQ(sys.analyses, 2);
+    analyses_beside = sys.analyses_beside_prediction;
+    Eigen::VectorXd out(2 * sys.unknowns);
+    out << predicted, unknowns_of(sys, c);
+    return out;
+  };
+  long beside = -1, beside_off = -1;
+  const Eigen::VectorXd with = solve(true, beside);
+  const Eigen::VectorXd without = solve(false, beside_off);
+  std::printf("[measured] %d unknowns: analyses beside the prediction %ld (%ld with DDA_ANALYSIS_AHEAD=0); the "
+              "prediction and the solve bit for bit equal: %s\n",
+              static_cast<int>(with.size() / 2), beside, beside_off, with == without ? "yes" : "no");
+  EXPECT_EQ(beside, 1);
+  EXPECT_EQ(beside_off, 0);
+  EXPECT_EQ(with, without);
+}

@@ -409,7 +409,7 @@ def test_prediction_iterations_setting():
         world.set_prediction_iterations(-1)
 
 
-def test_solver_threads_setting():
+def test_solver_threads_setting(tmp_path):
     """Settings.solver_threads (default 1) is kept in scene files, can be set between steps
     and on a BiaxialTest, and a bad count is refused naming it; dda.blas_description names
     the BLAS whose thread count it sets. (That it fixes the supernodal factor's bits is
@@ -433,3 +433,7 @@ def test_solver_threads_setting():
     test.set_solver_threads(2)
     assert test.config.settings.solver_threads == 2
     assert test.world.settings.solver_threads == 2
+    path = tmp_path / "threads.bin"
+    dda.save_biaxial_checkpoint(test, str(path))
+    resumed, _ = dda.load_biaxial_checkpoint(str(path))
+    assert resumed.world.settings.solver_threads == 2  # a resumed run keeps the count, hence the bits

@@ -118,6 +118,7 @@ struct SolverState {
   double factor_nonzeros = 0, factor_flops = 0, analyse_seconds = 0;
   bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
   long analyses = 0, factorizations = 0, updates = 0, predictions = 0;  // predictions: predict_displacement
+  long analyses_beside_prediction = 0;  // of `analyses`: run on another thread during a prediction
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
   // Contact assembly's memory (assemble_contact.cpp): each contact's state when K last got its
   // contact terms (empty: K must be assembled afresh; load_block_terms and build_system_pattern
@@ -211,7 +212,11 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys);
 // kPredictionMinCoordination. In loose or falling grains the contact network changes from step
 // to step, the last factor predicts poorly, and the prediction cost more than it saved
 // (measured: bench_scaling's loose states, 493-20,034 grains, 10 -> 13 solves a step at 5,495).
-// Its time counts as the solve stage.
+// Its time counts as the solve stage. When the step's pattern is new (not analysed, not only
+// grown), its symbolic analysis runs meanwhile on another thread, in a second CHOLMOD
+// workspace: it needs only the pattern, which the prediction leaves as it is, so the attempt's
+// factorisation finds it done and the bits are those of an analysis at the factorisation
+// (SolverState::analyses_beside_prediction counts them; DDA_ANALYSIS_AHEAD=0 turns it off).
 constexpr double kPredictionMinCoordination = 3;
 bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys);
 
