@@ -24,7 +24,8 @@
 // Either way the symbolic analysis is reused while the sparsity pattern is unchanged.
 // Environment (read once per process; benchmarking and diagnosis only): DDA_ORDERING=metis|amd|
 // nesdis|scalar, DDA_UPDATE=0 (no low-rank updates), DDA_UPDATE_MAX_RANK=n, DDA_TRACE_SOLVER=1
-// (one line per analysis and per solve on stderr).
+// (one line per analysis and per solve on stderr); DDA_ANALYSIS_AHEAD=0 (read at each
+// prediction: the analysis at the factorisation, not beside the prediction).
 #pragma once
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
