@@ -955,26 +955,14 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
 // (kSupernodalSwitch). It reads only K's pattern, the blocks' unknowns and the pair slots, so
 // it may run on another thread beside a solve in another workspace. The factor it makes
 // belongs to `c` and is freed with it when not taken (install_analysis copies it).
-struct PatternAnalysis {
+struct FreeFactor {  // frees a factor in the workspace that made it
   cholmod_common* c = nullptr;
-  cholmod_factor* L = nullptr;  // symbolic
+  void operator()(cholmod_factor* L) const { cholmod_free_factor(&L, c); }
+};
+struct PatternAnalysis {
+  std::unique_ptr<cholmod_factor, FreeFactor> L;  // symbolic, of workspace L.get_deleter().c
   FillOrdering ordering = FillOrdering::BlockMetis;
   double ordering_seconds = 0, seconds = 0, lnz = 0, flops = 0;
-  PatternAnalysis() = default;
-  PatternAnalysis(PatternAnalysis&& o) noexcept { *this = std::move(o); }
-  PatternAnalysis& operator=(PatternAnalysis&& o) noexcept {
-    std::swap(c, o.c);
-    std::swap(L, o.L);
-    ordering = o.ordering;
-    ordering_seconds = o.ordering_seconds;
-    seconds = o.seconds;
-    lnz = o.lnz;
-    flops = o.flops;
-    return *this;
-  }
-  ~PatternAnalysis() {
-    if (L) cholmod_free_factor(&L, c);
-  }
 };
 
 PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, cholmod_common& c) {
@@ -982,11 +970,11 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
   cholmod_sparse A = view(K);
   const auto t0 = Clock::now();
   PatternAnalysis a;
-  a.c = &c;
   a.ordering = fill_ordering();
+  cholmod_factor* L = nullptr;
   if (a.ordering == FillOrdering::Scalar) {
     c.nmethods = 0;  // CHOLMOD's default: AMD, and METIS when AMD fills badly
-    a.L = cholmod_analyze(&A, &c);
+    L = cholmod_analyze(&A, &c);
   } else {
     const auto tq = Clock::now();
     std::vector<int> perm = block_ordering(world, sys, a.ordering, c);
@@ -994,9 +982,10 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_GIVEN;
     c.postorder = true;
-    a.L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
+    L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
   }
-  if (!a.L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
+  a.L = std::unique_ptr<cholmod_factor, FreeFactor>(L, FreeFactor{&c});
+  if (!L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
   a.lnz = c.lnz;
   a.flops = c.fl;
   a.seconds = seconds_since(t0);
@@ -1008,11 +997,12 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
   cholmod_common& c = f.common;
   if (f.Lu) cholmod_free_factor(&f.Lu, &c);
   if (f.L) cholmod_free_factor(&f.L, &c);
-  if (a.c == &c) {
-    std::swap(f.L, a.L);
-  } else {
-    f.L = cholmod_copy_factor(a.L, &c);  // into this workspace (symbolic: small)
+  const bool beside = a.L.get_deleter().c != &c;
+  if (beside) {
+    f.L = cholmod_copy_factor(a.L.get(), &c);  // into this workspace (symbolic: small)
     if (!f.L) throw_cholmod(world, c, "analysis copy");
+  } else {
+    f.L = a.L.release();
   }
   f.full_values.clear();
   f.valid = false;
@@ -1033,7 +1023,7 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
     std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)%s\n",
                  world.step_count(), to_string(a.ordering), sys.unknowns, static_cast<long>(sys.K.nonZeros()), a.lnz,
                  a.flops, static_cast<size_t>(f.L->nsuper), a.seconds, a.ordering_seconds,
-                 a.c == &c ? "" : ", beside the prediction");
+                 beside ? ", beside the prediction" : "");
 }
 
 void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
