@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <unordered_map>
 
 #include "dda/broad_phase.h"
@@ -195,8 +196,23 @@ void contact_detect(World& world, StepContext& ctx) {
   const Settings& s = world.settings();
   const double h1 = deg_to_rad(s.angle_tolerance_deg);
   std::vector<DetectedContact> found;
-  for (auto [i, j] : ctx.pairs) {
-    detect_pair_contacts(blocks, i, j, world.search_distance(), world.penetration_limit(), h1, found);
+  auto detect_range = [&](size_t from, size_t to, std::vector<DetectedContact>& out) {
+    for (size_t q = from; q < to; ++q) {
+      const auto [i, j] = ctx.pairs[q];
+      detect_pair_contacts(blocks, i, j, world.search_distance(), world.penetration_limit(), h1, out);
+    }
+  };
+  if (ctx.pairs.size() >= kTwoThreadDetectionPairs) {
+    // The second half of the pairs on another thread, into its own list, appended after the
+    // first half's: the pairs' contacts in the same order as on one thread.
+    const size_t half = ctx.pairs.size() / 2;
+    std::vector<DetectedContact> second;
+    auto rest = std::async(std::launch::async, [&] { detect_range(half, ctx.pairs.size(), second); });
+    detect_range(0, half, found);
+    rest.get();
+    found.insert(found.end(), second.begin(), second.end());
+  } else {
+    detect_range(0, ctx.pairs.size(), found);
   }
   // Memory lookups: exact key, then the same vertex against the same block (a vertex that
   // slid onto the next edge, or a vertex-vertex contact that became vertex-edge).
@@ -209,81 +225,96 @@ void contact_detect(World& world, StepContext& ctx) {
     if (c.kind == ContactKind::VertexVertex)
       by_vertex.emplace(contact_key(ContactKind::VertexEdge, c.b, c.vb, c.a, -1), k);
   }
+  // Which remembered contact each found one continues: in found order, first come first served.
   std::vector<char> used(old.size(), 0);
-  std::vector<Contact> next;
-  next.reserve(found.size());
-  ctx.kin.clear();
-  ctx.kin.reserve(found.size());
-  for (const DetectedContact& d : found) {
-    Contact c;
-    c.kind = d.kind;
-    c.a = d.a;
-    c.va = d.va;
-    c.b = d.b;
-    c.vb = d.vb;
-    c.point = d.point;
-    c.normal = d.normal;
-    c.length = d.length;
-    c.gap = d.gap;
+  std::vector<int> previous(found.size(), -1);
+  for (size_t q = 0; q < found.size(); ++q) {
+    const DetectedContact& d = found[q];
     int prev = -1;
     if (auto it = by_key.find(contact_key(d.kind, d.a, d.va, d.b, d.vb)); it != by_key.end() && !used[it->second])
       prev = it->second;
     else if (auto it2 = by_vertex.find(contact_key(ContactKind::VertexEdge, d.a, d.va, d.b, -1));
              it2 != by_vertex.end() && !used[it2->second])
       prev = it2->second;
-    const JointProperties& joint = world.joint(d.a, d.b);
-    if (prev >= 0) {
-      const Contact& o = old[prev];
-      used[prev] = 1;
-      c.state = o.state;
-      c.slip_sign = o.slip_sign;
-      c.shear_elastic = o.shear_elastic;
-      c.normal_force = o.normal_force;
-      c.shear_force = o.shear_force;
-      c.bonded = o.bonded;
-    } else {
-      // A new contact already penetrating starts closed (locked, checked by open-close).
-      c.state = d.gap < 0 ? ContactState::Locked : ContactState::Open;
-      c.bonded = world.step_count() == 0 && (joint.cohesion > 0 || joint.tensile_strength > 0);
+    if (prev >= 0) used[prev] = 1;
+    previous[q] = prev;
+  }
+  std::vector<Contact> next(found.size());
+  ctx.kin.assign(found.size(), ContactKinematics{});
+  // Each contact's state and linearised kinematics from its own inputs only.
+  auto build_range = [&](size_t from, size_t to) {
+    for (size_t q = from; q < to; ++q) {
+      const DetectedContact& d = found[q];
+      Contact& c = next[q];
+      c.kind = d.kind;
+      c.a = d.a;
+      c.va = d.va;
+      c.b = d.b;
+      c.vb = d.vb;
+      c.point = d.point;
+      c.normal = d.normal;
+      c.length = d.length;
+      c.gap = d.gap;
+      const int prev = previous[q];
+      const JointProperties& joint = world.joint(d.a, d.b);
+      if (prev >= 0) {
+        const Contact& o = old[prev];
+        c.state = o.state;
+        c.slip_sign = o.slip_sign;
+        c.shear_elastic = o.shear_elastic;
+        c.normal_force = o.normal_force;
+        c.shear_force = o.shear_force;
+        c.bonded = o.bonded;
+      } else {
+        // A new contact already penetrating starts closed (locked, checked by open-close).
+        c.state = d.gap < 0 ? ContactState::Locked : ContactState::Open;
+        c.bonded = world.step_count() == 0 && (joint.cohesion > 0 || joint.tensile_strength > 0);
+      }
+      // Linearised kinematics over the step.
+      ContactKinematics& k = ctx.kin[q];
+      k.a = d.a;
+      k.b = d.b;
+      const Vec2 ca = blocks.centroid[d.a], cb = blocks.centroid[d.b];
+      auto T = [](const Vec2& x, const Vec2& c0) { return displacement_matrix(x.x() - c0.x(), x.y() - c0.y()); };
+      const Vec2 t(-d.normal.y(), d.normal.x());
+      if (d.kind == ContactKind::VertexEdge) {
+        const int nb = blocks.vertex_count(d.b);
+        const Vec2 P = d.point, Q0 = blocks.vertex(d.b, d.vb), Q1 = blocks.vertex(d.b, (d.vb + 1) % nb);
+        const double l = (Q1 - Q0).norm();
+        // Gradients of A = cross(P - Q0, Q1 - Q0), the doubled signed triangle area.
+        const Vec2 dA_dP(Q1.y() - Q0.y(), -(Q1.x() - Q0.x()));
+        const Vec2 dA_dQ0(P.y() - Q1.y(), Q1.x() - P.x());
+        const Vec2 dA_dQ1(Q0.y() - P.y(), P.x() - Q0.x());
+        k.normal_a = (dA_dP.transpose() * T(P, ca)).transpose() / l;
+        k.normal_b = (dA_dQ0.transpose() * T(Q0, cb) + dA_dQ1.transpose() * T(Q1, cb)).transpose() / l;
+        const double w = d.edge_ratio;
+        k.tangent_a = (t.transpose() * T(P, ca)).transpose();
+        k.tangent_b = -(t.transpose() * ((1 - w) * T(Q0, cb) + w * T(Q1, cb))).transpose();
+        c.point = (1 - w) * Q0 + w * Q1;
+      } else {
+        const Vec2 P = d.point, Q = blocks.vertex(d.b, d.vb);
+        k.normal_a = (d.normal.transpose() * T(P, ca)).transpose();
+        k.normal_b = -(d.normal.transpose() * T(Q, cb)).transpose();
+        k.tangent_a = (t.transpose() * T(P, ca)).transpose();
+        k.tangent_b = -(t.transpose() * T(Q, cb)).transpose();
+        c.point = 0.5 * (P + Q);
+      }
+      k.gap0 = d.gap;
+      k.shear0 = c.state == ContactState::Open ? 0.0 : c.shear_elastic;
+      k.friction_tan = std::tan(deg_to_rad(joint.friction_deg));
+      k.cohesion_force = c.bonded ? joint.cohesion * c.length : 0.0;
+      k.tensile_force = c.bonded ? joint.tensile_strength * c.length : 0.0;
+      k.gap = d.gap;
+      k.normal_force_prev = c.state == ContactState::Open ? 0.0 : c.normal_force;
     }
-    // Linearised kinematics over the step.
-    ContactKinematics k;
-    k.a = d.a;
-    k.b = d.b;
-    const Vec2 ca = blocks.centroid[d.a], cb = blocks.centroid[d.b];
-    auto T = [](const Vec2& x, const Vec2& c0) { return displacement_matrix(x.x() - c0.x(), x.y() - c0.y()); };
-    const Vec2 t(-d.normal.y(), d.normal.x());
-    if (d.kind == ContactKind::VertexEdge) {
-      const int nb = blocks.vertex_count(d.b);
-      const Vec2 P = d.point, Q0 = blocks.vertex(d.b, d.vb), Q1 = blocks.vertex(d.b, (d.vb + 1) % nb);
-      const double l = (Q1 - Q0).norm();
-      // Gradients of A = cross(P - Q0, Q1 - Q0), the doubled signed triangle area.
-      const Vec2 dA_dP(Q1.y() - Q0.y(), -(Q1.x() - Q0.x()));
-      const Vec2 dA_dQ0(P.y() - Q1.y(), Q1.x() - P.x());
-      const Vec2 dA_dQ1(Q0.y() - P.y(), P.x() - Q0.x());
-      k.normal_a = (dA_dP.transpose() * T(P, ca)).transpose() / l;
-      k.normal_b = (dA_dQ0.transpose() * T(Q0, cb) + dA_dQ1.transpose() * T(Q1, cb)).transpose() / l;
-      const double w = d.edge_ratio;
-      k.tangent_a = (t.transpose() * T(P, ca)).transpose();
-      k.tangent_b = -(t.transpose() * ((1 - w) * T(Q0, cb) + w * T(Q1, cb))).transpose();
-      c.point = (1 - w) * Q0 + w * Q1;
-    } else {
-      const Vec2 P = d.point, Q = blocks.vertex(d.b, d.vb);
-      k.normal_a = (d.normal.transpose() * T(P, ca)).transpose();
-      k.normal_b = -(d.normal.transpose() * T(Q, cb)).transpose();
-      k.tangent_a = (t.transpose() * T(P, ca)).transpose();
-      k.tangent_b = -(t.transpose() * T(Q, cb)).transpose();
-      c.point = 0.5 * (P + Q);
-    }
-    k.gap0 = d.gap;
-    k.shear0 = c.state == ContactState::Open ? 0.0 : c.shear_elastic;
-    k.friction_tan = std::tan(deg_to_rad(joint.friction_deg));
-    k.cohesion_force = c.bonded ? joint.cohesion * c.length : 0.0;
-    k.tensile_force = c.bonded ? joint.tensile_strength * c.length : 0.0;
-    k.gap = d.gap;
-    k.normal_force_prev = c.state == ContactState::Open ? 0.0 : c.normal_force;
-    next.push_back(c);
-    ctx.kin.push_back(k);
+  };
+  if (ctx.pairs.size() >= kTwoThreadDetectionPairs) {
+    const size_t half = found.size() / 2;
+    auto rest = std::async(std::launch::async, [&] { build_range(half, found.size()); });
+    build_range(0, half);
+    rest.get();
+  } else {
+    build_range(0, found.size());
   }
   world.mutable_contacts() = std::move(next);
   ctx.start_state.resize(world.contacts().size());

@@ -38,5 +38,11 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
 // Detects contacts for ctx.pairs, replaces world.contacts() keeping the memory of contacts
 // found again (same key, or same vertex against the same block), and fills ctx.kin.
 void contact_detect(World& world, StepContext& ctx);
+// From this many candidate pairs up, contact_detect tests the second half of the pairs, and
+// builds the second half of the contacts' kinematics, on another thread: the same contacts,
+// in the same order, with the same bits. Detection is the largest stage of a loose packing's
+// step (bench_scaling at 20,034 grains: 0.134 -> 0.085 s, the step 0.206 -> 0.157 s).
+// The contacts' memory (which earlier contact each continues) stays on one thread, in order.
+constexpr size_t kTwoThreadDetectionPairs = 2000;
 
 }  // namespace dda
