@@ -249,8 +249,8 @@ void init_scene(py::module_& m) {
                      "threads of the BLAS under CHOLMOD's supernodal factorisation (>= 1, default 1). A "
                      "threaded BLAS splits its kernels by this count, which changes the factor's last bits, so "
                      "it is a setting, not the machine's core count. Only dense factors of thousands of grains "
-                     "go supernodal; 2 took a 5,500-grain loading step from 0.49 to 0.43 s on 2 cores "
-                     "(README). dda.blas_description() names the BLAS")
+                     "go supernodal; 2 took about 5 % off a 5,500-grain loading step on 2 cores, for 40 % more "
+                     "CPU (README). dda.blas_description() names the BLAS")
       .def_readwrite("min_time_step", &Settings::min_time_step,
                      "dt is never cut below this (s); 0 means max_time_step / 100")
       .def_readwrite("fail_on_unconverged", &Settings::fail_on_unconverged,

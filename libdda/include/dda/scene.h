@@ -106,9 +106,10 @@ struct Settings {
   // BLAS splits its dense kernels by its thread count, which changes the factor's last bits,
   // so the count is a setting, set before each CHOLMOD step, not the machine's core count.
   // Only dense factors go supernodal (consolidated packings of thousands of grains); the
-  // paper's 50 grains (Eigen's LDL^T) and simplicial factors use no BLAS. Two threads took a
-  // 5,500-grain loading step from 0.49 to 0.43 s on this 2-core machine (README, Performance);
-  // 1 keeps ensembles of one process per core from oversubscribing.
+  // paper's 50 grains (Eigen's LDL^T) and simplicial factors use no BLAS. Two threads took
+  // 4-5 % off a 5,500-grain loading step on this 2-core machine (median 0.511 -> 0.487 s, four
+  // alternating pairs; README, Performance) for 40 % more CPU; 1 keeps ensembles of one
+  // process per core from oversubscribing.
   int solver_threads = 1;
 
   // Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if
