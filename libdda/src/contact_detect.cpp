@@ -185,6 +185,85 @@ struct KeyHash {
   }
 };
 
+// The step's contact for a found one, `c` (with the state, shear and forces of `prev`, the
+// earlier contact it continues, or none), and its kinematics linearised over the step, `k`.
+void continue_contact(const World& world, const DetectedContact& d, const Contact* prev, Contact& c,
+                      ContactKinematics& k) {
+  const Blocks& blocks = world.blocks();
+  c.kind = d.kind;
+  c.a = d.a;
+  c.va = d.va;
+  c.b = d.b;
+  c.vb = d.vb;
+  c.point = d.point;
+  c.normal = d.normal;
+  c.length = d.length;
+  c.gap = d.gap;
+  const JointProperties& joint = world.joint(d.a, d.b);
+  if (prev) {
+    const Contact& o = *prev;
+    c.state = o.state;
+    c.slip_sign = o.slip_sign;
+    c.shear_elastic = o.shear_elastic;
+    c.normal_force = o.normal_force;
+    c.shear_force = o.shear_force;
+    c.bonded = o.bonded;
+  } else {
+    // A new contact already penetrating starts closed (locked, checked by open-close).
+    c.state = d.gap < 0 ? ContactState::Locked : ContactState::Open;
+    c.bonded = world.step_count() == 0 && (joint.cohesion > 0 || joint.tensile_strength > 0);
+  }
+  // Linearised kinematics over the step.
+  k.a = d.a;
+  k.b = d.b;
+  const Vec2 ca = blocks.centroid[d.a], cb = blocks.centroid[d.b];
+  auto T = [](const Vec2& x, const Vec2& c0) { return displacement_matrix(x.x() - c0.x(), x.y() - c0.y()); };
+  const Vec2 t(-d.normal.y(), d.normal.x());
+  if (d.kind == ContactKind::VertexEdge) {
+    const int nb = blocks.vertex_count(d.b);
+    const Vec2 P = d.point, Q0 = blocks.vertex(d.b, d.vb), Q1 = blocks.vertex(d.b, (d.vb + 1) % nb);
+    const double l = (Q1 - Q0).norm();
+    // Gradients of A = cross(P - Q0, Q1 - Q0), the doubled signed triangle area.
+    const Vec2 dA_dP(Q1.y() - Q0.y(), -(Q1.x() - Q0.x()));
+    const Vec2 dA_dQ0(P.y() - Q1.y(), Q1.x() - P.x());
+    const Vec2 dA_dQ1(Q0.y() - P.y(), P.x() - Q0.x());
+    k.normal_a = (dA_dP.transpose() * T(P, ca)).transpose() / l;
+    k.normal_b = (dA_dQ0.transpose() * T(Q0, cb) + dA_dQ1.transpose() * T(Q1, cb)).transpose() / l;
+    const double w = d.edge_ratio;
+    k.tangent_a = (t.transpose() * T(P, ca)).transpose();
+    k.tangent_b = -(t.transpose() * ((1 - w) * T(Q0, cb) + w * T(Q1, cb))).transpose();
+    c.point = (1 - w) * Q0 + w * Q1;
+  } else {
+    const Vec2 P = d.point, Q = blocks.vertex(d.b, d.vb);
+    k.normal_a = (d.normal.transpose() * T(P, ca)).transpose();
+    k.normal_b = -(d.normal.transpose() * T(Q, cb)).transpose();
+    k.tangent_a = (t.transpose() * T(P, ca)).transpose();
+    k.tangent_b = -(t.transpose() * T(Q, cb)).transpose();
+    c.point = 0.5 * (P + Q);
+  }
+  k.gap0 = d.gap;
+  k.shear0 = c.state == ContactState::Open ? 0.0 : c.shear_elastic;
+  k.friction_tan = std::tan(deg_to_rad(joint.friction_deg));
+  k.cohesion_force = c.bonded ? joint.cohesion * c.length : 0.0;
+  k.tensile_force = c.bonded ? joint.tensile_strength * c.length : 0.0;
+  k.gap = d.gap;
+  k.normal_force_prev = c.state == ContactState::Open ? 0.0 : c.normal_force;
+}
+
+// body(from, to, half) over [0, n) in two halves, half 0 then half 1; with `two`, half 1 runs
+// on another thread meanwhile (the halves must not share what they write).
+template <class Body>
+void in_two_halves(size_t n, bool two, Body body) {
+  if (!two) {
+    body(size_t{0}, n, 0);
+    return;
+  }
+  const size_t mid = n / 2;
+  auto rest = std::async(std::launch::async, [&] { body(mid, n, 1); });
+  body(size_t{0}, mid, 0);
+  rest.get();
+}
+
 std::array<int, 5> contact_key(ContactKind kind, int a, int va, int b, int vb) {
   return {static_cast<int>(kind), a, va, b, vb};
 }
@@ -202,18 +281,13 @@ void contact_detect(World& world, StepContext& ctx) {
       detect_pair_contacts(blocks, i, j, world.search_distance(), world.penetration_limit(), h1, out);
     }
   };
-  if (ctx.pairs.size() >= kTwoThreadDetectionPairs) {
-    // The second half of the pairs on another thread, into its own list, appended after the
-    // first half's: the pairs' contacts in the same order as on one thread.
-    const size_t half = ctx.pairs.size() / 2;
-    std::vector<DetectedContact> second;
-    auto rest = std::async(std::launch::async, [&] { detect_range(half, ctx.pairs.size(), second); });
-    detect_range(0, half, found);
-    rest.get();
-    found.insert(found.end(), second.begin(), second.end());
-  } else {
-    detect_range(0, ctx.pairs.size(), found);
-  }
+  // Each half of the pairs into its own list, the second appended after the first: the pairs'
+  // contacts in the same order as on one thread.
+  const bool two_threads = ctx.pairs.size() >= kTwoThreadDetectionPairs;
+  std::vector<DetectedContact> second;
+  in_two_halves(ctx.pairs.size(), two_threads,
+                [&](size_t from, size_t to, int half) { detect_range(from, to, half == 0 ? found : second); });
+  found.insert(found.end(), second.begin(), second.end());
   // Memory lookups: exact key, then the same vertex against the same block (a vertex that
   // slid onto the next edge, or a vertex-vertex contact that became vertex-edge).
   const std::vector<Contact>& old = world.contacts();
@@ -241,81 +315,10 @@ void contact_detect(World& world, StepContext& ctx) {
   }
   std::vector<Contact> next(found.size());
   ctx.kin.assign(found.size(), ContactKinematics{});
-  // Each contact's state and linearised kinematics from its own inputs only.
-  auto build_range = [&](size_t from, size_t to) {
-    for (size_t q = from; q < to; ++q) {
-      const DetectedContact& d = found[q];
-      Contact& c = next[q];
-      c.kind = d.kind;
-      c.a = d.a;
-      c.va = d.va;
-      c.b = d.b;
-      c.vb = d.vb;
-      c.point = d.point;
-      c.normal = d.normal;
-      c.length = d.length;
-      c.gap = d.gap;
-      const int prev = previous[q];
-      const JointProperties& joint = world.joint(d.a, d.b);
-      if (prev >= 0) {
-        const Contact& o = old[prev];
-        c.state = o.state;
-        c.slip_sign = o.slip_sign;
-        c.shear_elastic = o.shear_elastic;
-        c.normal_force = o.normal_force;
-        c.shear_force = o.shear_force;
-        c.bonded = o.bonded;
-      } else {
-        // A new contact already penetrating starts closed (locked, checked by open-close).
-        c.state = d.gap < 0 ? ContactState::Locked : ContactState::Open;
-        c.bonded = world.step_count() == 0 && (joint.cohesion > 0 || joint.tensile_strength > 0);
-      }
-      // Linearised kinematics over the step.
-      ContactKinematics& k = ctx.kin[q];
-      k.a = d.a;
-      k.b = d.b;
-      const Vec2 ca = blocks.centroid[d.a], cb = blocks.centroid[d.b];
-      auto T = [](const Vec2& x, const Vec2& c0) { return displacement_matrix(x.x() - c0.x(), x.y() - c0.y()); };
-      const Vec2 t(-d.normal.y(), d.normal.x());
-      if (d.kind == ContactKind::VertexEdge) {
-        const int nb = blocks.vertex_count(d.b);
-        const Vec2 P = d.point, Q0 = blocks.vertex(d.b, d.vb), Q1 = blocks.vertex(d.b, (d.vb + 1) % nb);
-        const double l = (Q1 - Q0).norm();
-        // Gradients of A = cross(P - Q0, Q1 - Q0), the doubled signed triangle area.
-        const Vec2 dA_dP(Q1.y() - Q0.y(), -(Q1.x() - Q0.x()));
-        const Vec2 dA_dQ0(P.y() - Q1.y(), Q1.x() - P.x());
-        const Vec2 dA_dQ1(Q0.y() - P.y(), P.x() - Q0.x());
-        k.normal_a = (dA_dP.transpose() * T(P, ca)).transpose() / l;
-        k.normal_b = (dA_dQ0.transpose() * T(Q0, cb) + dA_dQ1.transpose() * T(Q1, cb)).transpose() / l;
-        const double w = d.edge_ratio;
-        k.tangent_a = (t.transpose() * T(P, ca)).transpose();
-        k.tangent_b = -(t.transpose() * ((1 - w) * T(Q0, cb) + w * T(Q1, cb))).transpose();
-        c.point = (1 - w) * Q0 + w * Q1;
-      } else {
-        const Vec2 P = d.point, Q = blocks.vertex(d.b, d.vb);
-        k.normal_a = (d.normal.transpose() * T(P, ca)).transpose();
-        k.normal_b = -(d.normal.transpose() * T(Q, cb)).transpose();
-        k.tangent_a = (t.transpose() * T(P, ca)).transpose();
-        k.tangent_b = -(t.transpose() * T(Q, cb)).transpose();
-        c.point = 0.5 * (P + Q);
-      }
-      k.gap0 = d.gap;
-      k.shear0 = c.state == ContactState::Open ? 0.0 : c.shear_elastic;
-      k.friction_tan = std::tan(deg_to_rad(joint.friction_deg));
-      k.cohesion_force = c.bonded ? joint.cohesion * c.length : 0.0;
-      k.tensile_force = c.bonded ? joint.tensile_strength * c.length : 0.0;
-      k.gap = d.gap;
-      k.normal_force_prev = c.state == ContactState::Open ? 0.0 : c.normal_force;
-    }
-  };
-  if (ctx.pairs.size() >= kTwoThreadDetectionPairs) {
-    const size_t half = found.size() / 2;
-    auto rest = std::async(std::launch::async, [&] { build_range(half, found.size()); });
-    build_range(0, half);
-    rest.get();
-  } else {
-    build_range(0, found.size());
-  }
+  in_two_halves(found.size(), two_threads, [&](size_t from, size_t to, int) {
+    for (size_t q = from; q < to; ++q)
+      continue_contact(world, found[q], previous[q] >= 0 ? &old[previous[q]] : nullptr, next[q], ctx.kin[q]);
+  });
   world.mutable_contacts() = std::move(next);
   ctx.start_state.resize(world.contacts().size());
   ctx.start_slip.resize(world.contacts().size());

@@ -80,16 +80,18 @@ int blas_threads() {
   return c.get ? c.get() : 1;
 }
 
+std::string solver_threads_problem(int threads) {
+  const std::string head = "settings.solver_threads = " + std::to_string(threads) + ": ";
+  if (threads < 1) return head + "must be at least 1";
+  if (threads > 1 && !blas_thread_control())
+    return head + "the BLAS under CHOLMOD (" + blas_description() + ") offers no thread control; use 1";
+  return "";
+}
+
 void use_blas_threads(int threads) {
-  if (threads < 1)
-    throw InputError("settings.solver_threads = " + std::to_string(threads) + ": must be at least 1");
+  if (const std::string why = solver_threads_problem(threads); !why.empty()) throw InputError(why);
   const BlasThreadCalls& c = blas_thread_calls();
-  if (!c.set) {
-    if (threads == 1) return;
-    throw InputError("settings.solver_threads = " + std::to_string(threads) + ": the BLAS under CHOLMOD (" +
-                     blas_description() + ") offers no thread control; use 1");
-  }
-  if (c.get() == threads) return;
+  if (!c.set || c.get() == threads) return;  // (without thread control, threads is 1)
   c.set(threads);
   if (c.get() != threads)
     throw InputError("settings.solver_threads = " + std::to_string(threads) + ": the BLAS (" + blas_description() +
@@ -1201,6 +1203,15 @@ bool pattern_of_flagged_pairs(const World& world, const SolverState& sys) {
   return resolved_solver(sys, unknowns) == LinearSolverKind::CholmodSupernodal;
 }
 
+namespace {
+// The free unknowns x (one per unknown) into ctx.d; prescribed entries are left as they are.
+void write_unknowns(const SolverState& sys, const Eigen::VectorXd& x, StepContext& ctx) {
+  for (size_t i = 0; i < sys.dof_index.size(); ++i)
+    for (int a = 0; a < 6; ++a)
+      if (sys.dof_index[i][a] >= 0) ctx.d[i][a] = x[sys.dof_index[i][a]];
+}
+}  // namespace
+
 bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys) {
 #ifdef DDA_HAVE_CHOLMOD
   const int iterations = world.settings().prediction_iterations;
@@ -1259,9 +1270,7 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   if (!x.allFinite()) return false;
   ++sys.predictions;
   ctx.d = ctx.prescribed_d;
-  for (int i = 0; i < b.count(); ++i)
-    for (int a = 0; a < 6; ++a)
-      if (sys.dof_index[i][a] >= 0) ctx.d[i][a] = x[sys.dof_index[i][a]];
+  write_unknowns(sys, x, ctx);
   return true;
 #else
   (void)world;
@@ -1272,7 +1281,6 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
 }
 
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
-  const Blocks& b = world.blocks();
   ctx.d = ctx.prescribed_d;
   if (sys.unknowns == 0) return 0;
   Eigen::VectorXd x;
@@ -1324,9 +1332,7 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
 #endif
     break;
   }
-  for (int i = 0; i < b.count(); ++i)
-    for (int a = 0; a < 6; ++a)
-      if (sys.dof_index[i][a] >= 0) ctx.d[i][a] = x[sys.dof_index[i][a]];
+  write_unknowns(sys, x, ctx);
   if (!x.allFinite()) {
     throw SolverError("non-finite displacement in the solve at step " + std::to_string(world.step_count()),
                       world.step_count());

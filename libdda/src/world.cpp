@@ -76,10 +76,7 @@ void validate_settings(const Settings& s) {
   if (s.max_step_cuts < 0) refuse("settings.max_step_cuts must be >= 0");
   if (s.time_step_hold_iterations < 0) refuse("settings.time_step_hold_iterations must be >= 0 (0 = off)");
   if (s.prediction_iterations < 0) refuse("settings.prediction_iterations must be >= 0 (0 = off)");
-  if (s.solver_threads < 1) refuse("settings.solver_threads must be at least 1");
-  if (s.solver_threads > 1 && !blas_thread_control())
-    refuse("settings.solver_threads is " + std::to_string(s.solver_threads) + ", but the BLAS under CHOLMOD (" +
-           blas_description() + ") offers no thread control; use 1");
+  if (const std::string why = solver_threads_problem(s.solver_threads); !why.empty()) refuse(why);
   if (!s.gravity.allFinite()) refuse("settings.gravity must be finite");
 }
 
@@ -378,26 +375,26 @@ void World::zero_velocities() {
   for (Vec6& v : blocks_.velocity) v.setZero();
 }
 
-void World::set_time_step_hold(int iterations) {
-  Settings s = scene_.settings;
-  s.time_step_hold_iterations = iterations;
+namespace {
+// One setting changed between steps: `settings` keeps its old value when the new one is refused.
+template <class T>
+void set_validated(Settings& settings, T Settings::*field, T value) {
+  Settings s = settings;
+  s.*field = value;
   validate_settings(s);
-  scene_.settings = s;
+  settings = s;
+}
+}  // namespace
+
+void World::set_time_step_hold(int iterations) {
+  set_validated(scene_.settings, &Settings::time_step_hold_iterations, iterations);
 }
 
 void World::set_prediction_iterations(int iterations) {
-  Settings s = scene_.settings;
-  s.prediction_iterations = iterations;
-  validate_settings(s);
-  scene_.settings = s;
+  set_validated(scene_.settings, &Settings::prediction_iterations, iterations);
 }
 
-void World::set_solver_threads(int threads) {
-  Settings s = scene_.settings;
-  s.solver_threads = threads;
-  validate_settings(s);
-  scene_.settings = s;
-}
+void World::set_solver_threads(int threads) { set_validated(scene_.settings, &Settings::solver_threads, threads); }
 
 void World::set_penalty(double pn) {
   check_positive(pn, "penalty");

@@ -86,6 +86,16 @@ struct Synthetic {
   }
 };
 
+// The next step's contacts detected into ctx with its dt, pn and ks, as World::step has them
+// before the open-close loop.
+void detect_next_step(World& world, StepContext& ctx) {
+  broad_phase(world, ctx);
+  contact_detect(world, ctx);
+  ctx.dt = world.time_step();
+  ctx.penalty = world.penalty();
+  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+}
+
 // The paper's specimen (or `config`'s) after 5 consolidation steps, and the next step's contacts detected into
 // ctx with its dt, pn and ks, as World::step has them before the open-close loop.
 BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config = {}) {
@@ -98,11 +108,7 @@ BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config
     world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
     world.step();
   }
-  broad_phase(world, ctx);
-  contact_detect(world, ctx);
-  ctx.dt = world.time_step();
-  ctx.penalty = world.penalty();
-  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  detect_next_step(world, ctx);
   return test;
 }
 
@@ -767,11 +773,7 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
   test.prescribe_shear_step();
   World& world = test.world();
   StepContext ctx;
-  broad_phase(world, ctx);
-  contact_detect(world, ctx);
-  ctx.dt = world.time_step();
-  ctx.penalty = world.penalty();
-  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  detect_next_step(world, ctx);
   auto solve = [&](bool beside, long& analyses_beside) {
     SolverState sys(LinearSolverKind::CholmodSupernodal);
     StepContext c = ctx;

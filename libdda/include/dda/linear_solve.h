@@ -74,11 +74,14 @@ bool cholmod_available();  // the library was built with CHOLMOD
 //    "a BLAS without thread control (taken as single-threaded)";
 //  - blas_thread_control: whether the thread count can be set;
 //  - blas_threads: the count the BLAS runs with now (1 without thread control);
-//  - use_blas_threads(n), n >= 1: sets it; InputError naming settings.solver_threads when n > 1
-//    and there is no thread control, or when the BLAS runs fewer than n (its compiled maximum).
+//  - solver_threads_problem(n): "" when the BLAS can be asked for n threads (n >= 1; more than
+//    1 needs thread control), else what is wrong, naming settings.solver_threads;
+//  - use_blas_threads(n): sets it; InputError with that text, or when the BLAS runs fewer than
+//    n (its compiled maximum).
 std::string blas_description();
 bool blas_thread_control();
 int blas_threads();
+std::string solver_threads_problem(int threads);
 void use_blas_threads(int threads);
 const char* to_string(FillOrdering o);
 
