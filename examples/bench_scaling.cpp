@@ -273,8 +273,8 @@ int main(int argc, char** argv) {
        "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before a step's "
        "factorisation (CHOLMOD path; 0: off; -1: as the prepared state or checkpoint has it)")
       ("solver-threads", po::value(&solver_threads)->default_value(solver_threads),
-       "Settings::solver_threads: BLAS threads of CHOLMOD's supernodal factorisation (0: as the prepared state or "
-       "checkpoint has it, 1 unless set); the factor's last bits, hence the state hash, depend on it")
+       "Settings::solver_threads: threads of the supernodal factorisation (0: as the prepared state or "
+       "checkpoint has it, 1 unless set); the state hash does not depend on it")
       ("strict", po::bool_switch(&strict),
        "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
        "smallest dt stops the size); by default such a step is accepted, flagged and counted")

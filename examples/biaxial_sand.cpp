@@ -74,8 +74,8 @@ int main(int argc, char** argv) {
        "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before each step's "
        "factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off. Given with --resume, it applies from there on")
       ("solver-threads", po::value(&c.settings.solver_threads)->default_value(c.settings.solver_threads),
-       "Settings::solver_threads: BLAS threads of CHOLMOD's supernodal factorisation (dense packings of thousands "
-       "of grains); the factor's last bits depend on it. Given with --resume, it applies from there on")
+       "Settings::solver_threads: threads of the supernodal factorisation (dense packings of thousands of grains; "
+       "1 to 64); the results do not depend on it. Given with --resume, it applies from there on")
       ("rigid", po::bool_switch(&rigid),
        "rigid particles (3 unknowns) instead of deformable (6). Given with --resume, the checkpoint's particles are "
        "made rigid from there on (their stress kept, no longer updated)")

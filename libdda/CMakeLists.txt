@@ -23,6 +23,10 @@ if(DDA_WITH_CHOLMOD)
     if(SUITESPARSECONFIG_LIBRARY)
       target_link_libraries(dda PUBLIC ${SUITESPARSECONFIG_LIBRARY})
     endif()
+    # The BLAS and LAPACK under CHOLMOD, which the engine's own supernodal factorisation calls
+    # too (src/supernodal_factor.cpp): libsuitesparse-dev depends on both.
+    find_package(LAPACK REQUIRED)
+    target_link_libraries(dda PUBLIC LAPACK::LAPACK)
     target_compile_definitions(dda PRIVATE DDA_HAVE_CHOLMOD)
   else()
     message(STATUS "libdda: CHOLMOD not found, linear solve uses Eigen SimplicialLDLT")

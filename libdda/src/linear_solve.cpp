@@ -16,6 +16,8 @@
 
 #ifdef DDA_HAVE_CHOLMOD
 #include <cholmod.h>
+
+#include "supernodal_factor.h"
 #endif
 
 namespace dda {
@@ -81,21 +83,23 @@ int blas_threads() {
 }
 
 std::string solver_threads_problem(int threads) {
-  const std::string head = "settings.solver_threads = " + std::to_string(threads) + ": ";
-  if (threads < 1) return head + "must be at least 1";
-  if (threads > 1 && !blas_thread_control())
-    return head + "the BLAS under CHOLMOD (" + blas_description() + ") offers no thread control; use 1";
-  return "";
+  if (threads >= 1 && threads <= kMaxSolverThreads) return "";
+  return "settings.solver_threads = " + std::to_string(threads) + ": must be 1 to " + std::to_string(kMaxSolverThreads) +
+         " (threads of the supernodal factorisation)";
 }
 
 void use_blas_threads(int threads) {
-  if (const std::string why = solver_threads_problem(threads); !why.empty()) throw InputError(why);
+  const std::string head = "BLAS threads " + std::to_string(threads) + ": ";
+  if (threads < 1) throw InputError(head + "must be at least 1");
   const BlasThreadCalls& c = blas_thread_calls();
-  if (!c.set || c.get() == threads) return;  // (without thread control, threads is 1)
+  if (!c.set) {
+    if (threads > 1) throw InputError(head + "the BLAS (" + blas_description() + ") offers no thread control");
+    return;
+  }
+  if (c.get() == threads) return;
   c.set(threads);
   if (c.get() != threads)
-    throw InputError("settings.solver_threads = " + std::to_string(threads) + ": the BLAS (" + blas_description() +
-                     ") runs at most " + std::to_string(c.get()) + " threads");
+    throw InputError(head + "the BLAS (" + blas_description() + ") runs at most " + std::to_string(c.get()) + " threads");
 }
 
 LinearSolverKind available_solver(LinearSolverKind requested) {
@@ -185,6 +189,8 @@ struct CholmodFactor {
   std::vector<double> block_path_work;
   std::vector<long long> analysed_pairs;  // block pairs of K's pattern at the analysis, sorted
   std::vector<char> on_path;
+  // The numeric plan of L's analysis (supernodal_factor.h), made at its first factorisation.
+  SupernodalPlan plan;
   // A second workspace, for an analysis run on another thread beside a solve in `common`
   // (predict_displacement); set up the same way.
   cholmod_common ahead_common;
@@ -686,7 +692,16 @@ bool update_enabled() {
 // kNewPairSprings of them the rank alone decides, as before: at most max(64, n / 80) springs
 // (which also go as an update whatever their path work). DDA_UPDATE_MAX_RANK=r replaces both
 // rules by a fixed rank limit (for measurements).
+// A supernodal factor of a pattern that still covers K is refactorised by factorize_supernodal
+// (supernodal_factor.h), about 6 times faster per flop than cholmod_factorize here: an update
+// of any rank pays when kUpdateFlopsPerPathWork x its path work is below that factorisation's
+// flops. Measured on a dense 5,500-grain loading step (3.7e8 flops, 0.026-0.031 s a
+// factorisation on one thread): updates of 78-196 springs took 6.6-8e-10 s per unit of path
+// work, factorisations 7.6e-11 s per flop, so one unit is worth about 9 flops. (An update's
+// first use of a factor also copies it into simplicial form, 0.017 s there; later updates then
+// cost only their path work, so the copy is not charged to the first.)
 constexpr double kUpdateWorkShare = 0.4;
+constexpr double kUpdateFlopsPerPathWork = 9;
 constexpr int kNewPairSprings = 8;
 int fixed_update_rank() {
   static const int fixed = [] {
@@ -805,6 +820,14 @@ bool updated_pivots_positive(CholmodFactor& f, const std::vector<int>& rows, con
   return ok;
 }
 
+bool own_supernodal_numeric() { return !std::getenv("DDA_CHOLMOD_NUMERIC"); }
+
+// A refactorisation of the current pattern by factorize_supernodal: L supernodal, analysed for
+// K's current pattern (not grown since) and already factorised so (its plan made).
+bool own_refactorisation(const CholmodFactor& f) {
+  return own_supernodal_numeric() && f.L && f.L->is_super && f.L->x && f.symbolic_covers_k && f.plan.nsuper > 0;
+}
+
 bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   CholmodFactor& f = *sys.cholmod;
   cholmod_common& c = f.common;
@@ -834,7 +857,8 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   const int rank = static_cast<int>(springs.size());
   const int fixed_rank = fixed_update_rank();
   bool pays = rank <= (fixed_rank >= 0 ? fixed_rank : std::max(64, n / 80));
-  if (!pays && fixed_rank < 0) {
+  const bool own = fixed_rank < 0 && own_refactorisation(f);
+  if (fixed_rank < 0 && (own || !pays)) {
     // A spring's path work: the longer of its two blocks' paths (the two meet on the way up).
     if (f.block_path_work.empty()) f.block_path_work = block_path_work_of(f.L, sys, f.inverse_perm);
     double path_work = 0;
@@ -846,7 +870,9 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     }
     f.last_path_work = path_work;
     f.last_new_pairs = new_pair_springs;
-    pays = new_pair_springs <= kNewPairSprings && path_work <= kUpdateWorkShare * sys.factor_flops;
+    // (own: every spring's pair is in the analysed pattern, which still covers K)
+    pays = own ? kUpdateFlopsPerPathWork * path_work <= f.plan.total_flops
+               : new_pair_springs <= kNewPairSprings && path_work <= kUpdateWorkShare * sys.factor_flops;
   }
   if (!pays) {
     f.why_full = "many contacts changed";
@@ -1007,6 +1033,7 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
     f.L = a.L.release();
   }
   f.full_values.clear();
+  f.plan = SupernodalPlan{};
   f.valid = false;
   f.inverse_perm.clear();
   f.parent.clear();
@@ -1020,6 +1047,7 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
   sys.factor_nonzeros = a.lnz;
   sys.factor_flops = a.flops;
   sys.supernodal = f.L->is_super;
+  sys.supernodes = f.L->is_super ? static_cast<long>(f.L->nsuper) : 0;
   sys.analyse_seconds = a.seconds;
   if (trace_solver())
     std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)%s\n",
@@ -1032,11 +1060,31 @@ void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
   install_analysis(world, sys, f, analyse_pattern(world, sys, f.common));
 }
 
+// The numeric factorisation of K into f.L (analysed for K's pattern): a supernodal factor by
+// factorize_supernodal on `threads` threads, a simplicial one by CHOLMOD. When K is not
+// positive definite the supernodal factor is made again by cholmod_factorize, whose status and
+// L->minor the caller diagnoses. DDA_CHOLMOD_NUMERIC=1 (read at each call) makes every factor
+// with cholmod_factorize: a diagnosis knob (other bits, the same answer to round-off).
+void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
+  cholmod_common& c = f.common;
+  cholmod_sparse A = view(sys.K);
+  cholmod_factor* L = f.L;
+  if (L->is_super && own_supernodal_numeric()) {
+    if (f.plan.k_nonzeros != static_cast<size_t>(sys.K.nonZeros()) || f.plan.nsuper != static_cast<int>(L->nsuper))
+      f.plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
+    if (!L->x && !cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, L, &c)) return;  // status says why
+    if (factorize_supernodal(f.plan, sys.K.valuePtr(), L, threads) < 0) {
+      c.status = CHOLMOD_OK;
+      return;
+    }
+  }
+  cholmod_factorize(&A, L, &c);
+}
+
 void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys, bool allow_update) {
   if (!sys.cholmod) sys.cholmod = std::make_unique<CholmodFactor>(sys.supernodal_switch);
   CholmodFactor& f = *sys.cholmod;
   cholmod_common& c = f.common;
-  cholmod_sparse A = view(sys.K);
   if (!sys.grown_positions.empty()) {
     // K's pattern grew: the factor stays the factor of the recorded K, now placed in the new
     // pattern (zero on the new entries), so the new pairs' springs come in as updates. L's
@@ -1061,7 +1109,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.used_update = false;
   if (f.Lu) cholmod_free_factor(&f.Lu, &c);
   f.valid = false;
-  cholmod_factorize(&A, f.L, &c);
+  numeric_factor(sys, f, world.settings().solver_threads);
   ++sys.factorizations;
   if (c.status < CHOLMOD_OK) throw_cholmod(world, c, "factorisation");
   const int n = static_cast<int>(f.L->n);
@@ -1140,7 +1188,7 @@ SolverMemory solver_memory(const SolverState& sys) {
 void restore_solver_memory(const World& world, const SolverMemory& memory, SolverState& sys) {
   if (!memory.analysed) return;
 #ifdef DDA_HAVE_CHOLMOD
-  use_blas_threads(world.settings().solver_threads);  // the refactorisation's bits depend on it
+  use_blas_threads(1);  // (see blas_description)
   const int n = world.blocks().count();
   auto build_pattern = [&](const std::vector<long long>& pairs) {
     StepContext ctx;  // one "contact" per pair, all in the pattern
@@ -1176,8 +1224,7 @@ void restore_solver_memory(const World& world, const SolverMemory& memory, Solve
                      " matrix values, its pattern " + std::to_string(sys.K.nonZeros()));
   analyse_cholmod(world, sys, f);
   std::copy(memory.factor_values.begin(), memory.factor_values.end(), sys.K.valuePtr());
-  cholmod_sparse A = view(sys.K);
-  cholmod_factorize(&A, f.L, &f.common);
+  numeric_factor(sys, f, world.settings().solver_threads);
   if (f.common.status != CHOLMOD_OK) throw InputError("checkpoint: the solver's factor matrix is not positive definite");
   f.full_values = memory.factor_values;
   sys.assembled_states.clear();  // K holds the factor's values, not an assembly
@@ -1229,7 +1276,7 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   for (int i = 0; i < b.count(); ++i) moving += b.free_dofs[i] != 0;
   for (const Contact& con : world.contacts()) closed += con.state != ContactState::Open;
   if (2.0 * closed < kPredictionMinCoordination * moving) return false;
-  use_blas_threads(world.settings().solver_threads);  // solves with a supernodal factor use the BLAS
+  use_blas_threads(1);  // solves with a supernodal factor use the BLAS
   const auto t0 = Clock::now();
   // A new pattern's analysis needs only the pattern, which the prediction does not change (its
   // closings outside the pattern are undone): it runs on another thread, in its own workspace,
@@ -1294,7 +1341,7 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
     }
     const bool use_cholmod = sys.active == LinearSolverKind::CholmodSupernodal;
     if (use_cholmod) {
-      use_blas_threads(world.settings().solver_threads);  // the factor's bits depend on it
+      use_blas_threads(1);  // the factor's bits would depend on its thread count
       factor_cholmod(world, ctx, sys, allow_update);
     }
     else

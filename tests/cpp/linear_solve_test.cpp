@@ -251,8 +251,11 @@ TEST_P(LowRankUpdates, MatchFreshFactorisations) {
     EXPECT_LT(residual, 1e-12) << "iteration " << it;
     EXPECT_LT(diff, 1e-9 * scale) << "iteration " << it;
     // Change some states by hand (as the open-close iteration would): cycle open -> locked ->
-    // sliding -> open on every fifth contact, shifted each iteration.
-    for (size_t c = it % 5; c < contacts.size(); c += 5) {
+    // sliding -> open on every fifth contact, shifted each iteration. A supernodal factor of a
+    // pattern that still covers K is refactorised when an update's path work exceeds about a
+    // ninth of its flops (try_update), which here a few springs do: every 40th contact.
+    const size_t stride = GetParam() == 0 ? 40 : 5;
+    for (size_t c = it % stride; c < contacts.size(); c += stride) {
       Contact& con = contacts[c];
       if (con.state == ContactState::Open) {
         con.state = ContactState::Locked;
@@ -696,19 +699,22 @@ TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
   EXPECT_EQ(predicted_off, 0);
 }
 
-// Settings::solver_threads fixes the BLAS thread count under a supernodal factor: a threaded
-// BLAS (OpenBLAS) splits its dense kernels by that count, so the factor's last bits depend on
-// it, and without the setting on the machine's core count or OPENBLAS_NUM_THREADS. Here the
-// BLAS is left at 2 threads, as either would leave it, and a solve at solver_threads 1 must
-// still give the bits of a solve at 1; one at 2 gives other bits of the same answer.
-TEST(LinearSolve, SolverThreadsFixTheSupernodalFactorsBits) {
+// Supernodal factors are made by factorize_supernodal (supernodal_factor.h) on
+// Settings::solver_threads threads, the BLAS under them on one: each supernode takes its
+// descendants' updates in a fixed order, so the bits are those of one thread whatever the
+// count and whichever thread finishes first (run repeatedly here to vary the schedule), and
+// whatever thread count the BLAS was left at (OPENBLAS_NUM_THREADS=2 would leave 2). The answer
+// is cholmod_factorize's to round-off (DDA_CHOLMOD_NUMERIC=1 makes the factor with it).
+TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  if (!blas_thread_control()) GTEST_SKIP() << "the BLAS has no thread control: " << blas_description();
   std::printf("[measured] BLAS: %s\n", blas_description().c_str());
   StepContext ctx;
-  BiaxialTest test = consolidating_specimen(ctx);
+  BiaxialConfig config;
+  config.layout = layout_filling(0.100, 0.193, 0.008);  // 300-odd grains of 8 mm in the paper's box
+  BiaxialTest test = consolidating_specimen(ctx, config);
   World& world = test.world();
   ASSERT_EQ(world.settings().solver_threads, 1);  // the default
+  size_t supernodes = 0;
   auto solve = [&] {
     SolverState sys(LinearSolverKind::CholmodSupernodal);
     sys.supernodal_switch = 0;  // supernodal at any size
@@ -720,42 +726,53 @@ TEST(LinearSolve, SolverThreadsFixTheSupernodalFactorsBits) {
     const double residual = linear_solve(world, c, sys);
     EXPECT_TRUE(sys.supernodal);
     EXPECT_LT(residual, 1e-12);
+    supernodes = static_cast<size_t>(sys.supernodes);
     return unknowns_of(sys, c);
   };
-  use_blas_threads(1);
   const Eigen::VectorXd one = solve();
-  use_blas_threads(2);  // what OPENBLAS_NUM_THREADS=2, or a world set to 2, leaves behind
-  const Eigen::VectorXd one_again = solve();
-  EXPECT_EQ(blas_threads(), 1);
-  EXPECT_EQ(one_again, one) << "a solve at solver_threads 1 after the BLAS was left at 2 threads";
+  ASSERT_GT(supernodes, 100u) << "too few supernodes for the threads to share";
+  if (blas_thread_control()) {
+    use_blas_threads(2);
+    EXPECT_EQ(solve(), one) << "after the BLAS was left at 2 threads";
+    EXPECT_EQ(blas_threads(), 1);
+  }
   world.set_solver_threads(2);
-  const Eigen::VectorXd two = solve();
-  EXPECT_EQ(blas_threads(), 2);
-  const double differ = (two - one).cwiseAbs().maxCoeff() / one.cwiseAbs().maxCoeff();
-  std::printf("[measured] %d unknowns, supernodal: 2 threads against 1: largest difference / largest |d| = %.2e\n",
-              static_cast<int>(one.size()), differ);
-  EXPECT_NE(two, one) << "the BLAS gave the same bits on 2 threads: this check cannot tell the setting from its absence";
-  EXPECT_LT(differ, 1e-10);
+  int same = 0;
+  for (int k = 0; k < 10; ++k) same += solve() == one;
+  EXPECT_EQ(same, 10) << "solves on 2 threads with the bits of 1";
+  world.set_solver_threads(3);
+  EXPECT_EQ(solve(), one) << "on 3 threads";
   world.set_solver_threads(1);
-  solve();
-  EXPECT_EQ(blas_threads(), 1);
+  setenv("DDA_CHOLMOD_NUMERIC", "1", 1);
+  const Eigen::VectorXd cholmod = solve();
+  unsetenv("DDA_CHOLMOD_NUMERIC");
+  const double differ = (cholmod - one).cwiseAbs().maxCoeff() / one.cwiseAbs().maxCoeff();
+  std::printf("[measured] %d unknowns, %zu supernodes: 2 and 3 threads give the bits of 1 (%d of 10 repeats); "
+              "cholmod_factorize against factorize_supernodal: largest difference / largest |d| = %.2e\n",
+              static_cast<int>(one.size()), supernodes, same, differ);
+  EXPECT_LT(differ, 1e-10);
 
   // Bad counts are refused, naming the setting.
-  try {
-    world.set_solver_threads(0);
-    ADD_FAILURE() << "solver_threads 0 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("settings.solver_threads"), std::string::npos) << e.what();
+  for (int bad : {0, kMaxSolverThreads + 1}) {
+    try {
+      world.set_solver_threads(bad);
+      ADD_FAILURE() << "solver_threads " << bad << " accepted";
+    } catch (const InputError& e) {
+      std::printf("[measured] %s\n", e.what());
+      EXPECT_NE(std::string(e.what()).find("settings.solver_threads"), std::string::npos) << e.what();
+    }
   }
   EXPECT_EQ(world.settings().solver_threads, 1);
-  try {
-    use_blas_threads(100000);
-    ADD_FAILURE() << "100,000 BLAS threads accepted";
-  } catch (const InputError& e) {
-    std::printf("[measured] %s\n", e.what());
-    EXPECT_NE(std::string(e.what()).find("runs at most"), std::string::npos) << e.what();
+  if (blas_thread_control()) {
+    try {
+      use_blas_threads(100000);
+      ADD_FAILURE() << "100,000 BLAS threads accepted";
+    } catch (const InputError& e) {
+      std::printf("[measured] %s\n", e.what());
+      EXPECT_NE(std::string(e.what()).find("runs at most"), std::string::npos) << e.what();
+    }
+    use_blas_threads(1);
   }
-  use_blas_threads(1);
 }
 
 // A new pattern's symbolic analysis runs on another thread beside the state prediction

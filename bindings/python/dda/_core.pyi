@@ -230,7 +230,7 @@ class Settings:
     max_step_cuts: int
     time_step_hold_iterations: int  # 0 = off; N: no dt growth after > N open-close iterations or a cut
     prediction_iterations: int  # CG iterations of the state prediction (CHOLMOD path); 0 = off
-    solver_threads: int  # BLAS threads of CHOLMOD's supernodal factor (>= 1); the factor's bits depend on it
+    solver_threads: int  # threads of the supernodal factorisation (1 to 64); the bits do not depend on it
     min_time_step: float  # s; 0 = max_time_step / 100
     fail_on_unconverged: bool
     exact_rotation: bool

@@ -83,8 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
       help="Settings.prediction_iterations: conjugate-gradient iterations of the state prediction before "
            "each step's factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off")
     a("--solver-threads", type=int, default=c.settings.solver_threads,
-      help="Settings.solver_threads: BLAS threads of CHOLMOD's supernodal factorisation (dense packings of "
-           "thousands of grains); the factor's last bits depend on it")
+      help="Settings.solver_threads: threads of the supernodal factorisation (dense packings of "
+           "thousands of grains; 1 to 64); the results do not depend on it")
     a("--penetration-target", type=float, default=c.settings.penetration_target,
       help="g3 of the adaptive penalty (times w0)")
     a("--penalty-factor", type=float, default=c.settings.penalty_factor, help="initial penalty / E_max")

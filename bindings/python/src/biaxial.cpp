@@ -441,7 +441,7 @@ void init_biaxial(py::module_& m) {
       .def("set_prediction_iterations", &BiaxialTest::set_prediction_iterations, py::arg("iterations"),
            "Sets Settings.prediction_iterations (>= 0; 0: off) in config.settings and in the world.")
       .def("set_solver_threads", &BiaxialTest::set_solver_threads, py::arg("threads"),
-           "Sets Settings.solver_threads (>= 1) in config.settings and in the world.")
+           "Sets Settings.solver_threads (1 to 64) in config.settings and in the world.")
       .def("set_particle_model", &BiaxialTest::set_particle_model, py::arg("model"),
            "Sets config.particle_model (BlockModel.Deformable or BlockModel.Rigid) and switches every\n"
            "particle to it from the next step on (World.set_block_model); kept in checkpoints. Rigid\n"

@@ -158,9 +158,10 @@ void init_geometry(py::module_& m) {
       });
 
   m.def("blas_description", &dda::blas_description,
-        "The BLAS under CHOLMOD's supernodal factor, by its own config string (e.g. 'OpenBLAS 0.3.21 ... "
-        "MAX_THREADS=64'), or 'a BLAS without thread control (taken as single-threaded)'. Its thread count is "
-        "Settings.solver_threads, set before each CHOLMOD step.");
+        "The BLAS under the supernodal factorisation and CHOLMOD's solves, by its own config string (e.g. "
+        "'OpenBLAS 0.3.21 ... MAX_THREADS=64'), or 'a BLAS without thread control (taken as single-threaded)'. "
+        "The engine runs it on one thread (set before each CHOLMOD step) and threads the factorisation "
+        "itself (Settings.solver_threads).");
   m.def(
       "polygon_moments",
       [](const py::object& vertices) {

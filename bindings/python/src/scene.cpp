@@ -246,11 +246,10 @@ void init_scene(py::module_& m) {
                      "(CHOLMOD path, 1,000 unknowns and up), preconditioned by the last step's factor; "
                      "0: off. Default 6. It changes the run's path (the loop may settle on other allowed states)")
       .def_readwrite("solver_threads", &Settings::solver_threads,
-                     "threads of the BLAS under CHOLMOD's supernodal factorisation (>= 1, default 1). A "
-                     "threaded BLAS splits its kernels by this count, which changes the factor's last bits, so "
-                     "it is a setting, not the machine's core count. Only dense factors of thousands of grains "
-                     "go supernodal; 2 took about 5 % off a 5,500-grain loading step on 2 cores, for 40 % more "
-                     "CPU (README). dda.blas_description() names the BLAS")
+                     "threads of the supernodal factorisation (1 to 64, default 1): independent subtrees of "
+                     "the elimination tree are factorised side by side, the BLAS under them on one thread. "
+                     "The bits do not depend on the count. Only dense factors of thousands of grains go "
+                     "supernodal (README, Performance). dda.blas_description() names the BLAS")
       .def_readwrite("min_time_step", &Settings::min_time_step,
                      "dt is never cut below this (s); 0 means max_time_step / 100")
       .def_readwrite("fail_on_unconverged", &Settings::fail_on_unconverged,

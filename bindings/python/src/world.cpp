@@ -224,7 +224,7 @@ void init_world(py::module_& m) {
       .def("set_prediction_iterations", &World::set_prediction_iterations, py::arg("iterations"),
            "Sets Settings.prediction_iterations between steps (>= 0; 0: off).")
       .def("set_solver_threads", &World::set_solver_threads, py::arg("threads"),
-           "Sets Settings.solver_threads between steps (>= 1): BLAS threads of CHOLMOD's supernodal factor.")
+           "Sets Settings.solver_threads between steps (1 to 64): threads of the supernodal factorisation.")
       .def("set_block_model", &World::set_block_model, py::arg("block"), py::arg("model"),
            "Switches `block` between BlockModel.Deformable (6 unknowns) and BlockModel.Rigid (3) from the\n"
            "next step on. To rigid, the strain parts of its velocity and last displacement are zeroed and\n"

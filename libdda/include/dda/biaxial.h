@@ -159,7 +159,7 @@ class BiaxialTest {
   void set_time_step_hold(int iterations);
   // Sets Settings::prediction_iterations (>= 0; 0: off) in config.settings and in the world.
   void set_prediction_iterations(int iterations);
-  // Sets Settings::solver_threads (>= 1) in config.settings and in the world.
+  // Sets Settings::solver_threads (1 to kMaxSolverThreads) in config.settings and in the world.
   void set_solver_threads(int threads);
   // Sets config.particle_model (Deformable or Rigid) and switches every particle to it between
   // steps (World::set_block_model); kept in checkpoints through the world's scene. Rigid halves

@@ -63,21 +63,23 @@ LinearSolverKind available_solver(LinearSolverKind requested);
 FillOrdering fill_ordering();
 bool cholmod_available();  // the library was built with CHOLMOD
 
-// The BLAS under CHOLMOD's supernodal factor and solves. A threaded BLAS (OpenBLAS, which
-// libsundials-dev brings in on Debian) splits its dense kernels by its thread count, so the
-// factor's last bits depend on that count: by default the machine's core count, or
-// OPENBLAS_NUM_THREADS. Settings::solver_threads fixes it instead (scene.h). The BLAS is found
-// by name at run time (openblas_set_num_threads, whatever libblas.so.3 points to); another
-// BLAS offers no thread control here and is taken to be single-threaded (the reference BLAS).
-// Not thread-safe: the count is one per process, set before each CHOLMOD step.
+// The BLAS under the supernodal factorisation and CHOLMOD's solves. A threaded BLAS (OpenBLAS,
+// which libsundials-dev brings in on Debian) splits its dense kernels by its thread count, so a
+// factor's last bits would depend on that count: by default the machine's core count, or
+// OPENBLAS_NUM_THREADS. The solver sets it to 1 before each CHOLMOD step instead, and threads
+// the factorisation itself by subtrees (Settings::solver_threads, scene.h), whose bits do not
+// depend on the count. The BLAS is found by name at run time (openblas_set_num_threads,
+// whatever libblas.so.3 points to); another BLAS offers no thread control here and is taken to
+// be single-threaded (the reference BLAS). Not thread-safe: the count is one per process.
 //  - blas_description: "OpenBLAS 0.3.21 ... MAX_THREADS=64" (its own config string), or
 //    "a BLAS without thread control (taken as single-threaded)";
 //  - blas_thread_control: whether the thread count can be set;
 //  - blas_threads: the count the BLAS runs with now (1 without thread control);
-//  - solver_threads_problem(n): "" when the BLAS can be asked for n threads (n >= 1; more than
-//    1 needs thread control), else what is wrong, naming settings.solver_threads;
-//  - use_blas_threads(n): sets it; InputError with that text, or when the BLAS runs fewer than
-//    n (its compiled maximum).
+//  - use_blas_threads(n): sets it (n >= 1; more than 1 needs thread control); InputError when
+//    that cannot be, or when the BLAS runs fewer than n (its compiled maximum);
+//  - solver_threads_problem(n): "" when Settings::solver_threads may be n (1 to
+//    kMaxSolverThreads), else what is wrong, naming settings.solver_threads.
+constexpr int kMaxSolverThreads = 64;
 std::string blas_description();
 bool blas_thread_control();
 int blas_threads();
@@ -121,6 +123,7 @@ struct SolverState {
   // analyses, numeric factorisations and low-rank updates (CHOLMOD path) so far.
   double factor_nonzeros = 0, factor_flops = 0, analyse_seconds = 0;
   bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
+  long supernodes = 0;      // and its supernodes (0: simplicial)
   long analyses = 0, factorizations = 0, updates = 0, predictions = 0;  // predictions: predict_displacement
   long analyses_beside_prediction = 0;  // of `analyses`: run on another thread during a prediction
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis

@@ -102,14 +102,13 @@ struct Settings {
   // The loop converges by the same rules; it may settle on another of the states they allow.
   // Only in jammed packings (mean coordination 3 or more; linear_solve.h).
   int prediction_iterations = 6;
-  // Threads of the BLAS under CHOLMOD's supernodal factor (>= 1; linear_solve.h). A threaded
-  // BLAS splits its dense kernels by its thread count, which changes the factor's last bits,
-  // so the count is a setting, set before each CHOLMOD step, not the machine's core count.
-  // Only dense factors go supernodal (consolidated packings of thousands of grains); the
-  // paper's 50 grains (Eigen's LDL^T) and simplicial factors use no BLAS. Two threads took
-  // 4-5 % off a 5,500-grain loading step on this 2-core machine (median 0.511 -> 0.487 s, four
-  // alternating pairs; README, Performance) for 40 % more CPU; 1 keeps ensembles of one
-  // process per core from oversubscribing.
+  // Threads of the supernodal factorisation (1 to kMaxSolverThreads; linear_solve.h): the
+  // independent subtrees of the elimination tree are factorised side by side, the BLAS under
+  // them on one thread each. The bits do not depend on the count (supernodal_factor.h). Only
+  // dense factors go supernodal (consolidated packings of thousands of grains); the paper's 50
+  // grains (Eigen's LDL^T) and simplicial factors use one thread whatever this is. 1 keeps
+  // ensembles of one process per core from oversubscribing; 2 on this 2-core machine (README,
+  // Performance: "The engine's own supernodal factorisation").
   int solver_threads = 1;
 
   // Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if

@@ -147,7 +147,8 @@ class World {
   void set_time_step_hold(int iterations);
   // Settings::prediction_iterations between steps (>= 0; 0: off), e.g. for a resumed run.
   void set_prediction_iterations(int iterations);
-  // Settings::solver_threads between steps (>= 1; the BLAS threads of CHOLMOD's supernodal factor).
+  // Settings::solver_threads between steps (1 to kMaxSolverThreads; threads of the supernodal
+  // factorisation, which do not change its bits).
   void set_solver_threads(int threads);
   // Switches the analysis mode between steps (a damped dynamic consolidation before a static
   // test, say): `velocity_ratio` in [0, 1] is Settings::velocity_ratio (read in dynamic mode).

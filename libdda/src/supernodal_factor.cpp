@@ -1,0 +1,243 @@
+#include "supernodal_factor.h"
+
+#ifdef DDA_HAVE_CHOLMOD
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <queue>
+#include <thread>
+
+extern "C" {  // the BLAS and LAPACK that CHOLMOD links (Fortran calling convention)
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
+            const int* lda, const double* beta, double* c, const int* ldc);
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
+            const int* ldc);
+void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
+            const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+}
+
+namespace dda {
+
+namespace {
+
+struct Layout {  // CHOLMOD's supernodal arrays (int indices)
+  const int* super;  // first column of each supernode, nsuper + 1
+  const int* pi;     // start of each supernode's row indices in s, nsuper + 1
+  const int* px;     // start of each supernode's values in x, nsuper + 1
+  const int* s;      // row indices
+  explicit Layout(const cholmod_factor* L)
+      : super(static_cast<const int*>(L->super)),
+        pi(static_cast<const int*>(L->pi)),
+        px(static_cast<const int*>(L->px)),
+        s(static_cast<const int*>(L->s)) {}
+  int columns(int k) const { return super[k + 1] - super[k]; }
+  int rows(int k) const { return pi[k + 1] - pi[k]; }
+};
+
+// Counting sort of (key, item) pairs into CSR: begin (keys + 1) and the items in key order,
+// each key's items in the order given.
+void bucket(int keys, const std::vector<std::pair<int, int>>& key_item, std::vector<int>& begin, std::vector<int>& items) {
+  begin.assign(static_cast<size_t>(keys) + 1, 0);
+  for (const auto& [key, item] : key_item) ++begin[key + 1];
+  for (int k = 0; k < keys; ++k) begin[k + 1] += begin[k];
+  items.resize(key_item.size());
+  std::vector<int> at(begin.begin(), begin.end() - 1);
+  for (const auto& [key, item] : key_item) items[at[key]++] = item;
+}
+
+}  // namespace
+
+SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const int* inner) {
+  const Layout lay(L);
+  SupernodalPlan plan;
+  plan.n = static_cast<int>(L->n);
+  plan.nsuper = static_cast<int>(L->nsuper);
+  const int n = plan.n, ns = plan.nsuper;
+  plan.column_super.resize(n);
+  for (int k = 0; k < ns; ++k)
+    for (int j = lay.super[k]; j < lay.super[k + 1]; ++j) plan.column_super[j] = k;
+  // Tree and update lists: d updates every supernode that holds one of its rows below its own
+  // columns; the first of them is its parent.
+  plan.parent.assign(ns, -1);
+  std::vector<std::pair<int, int>> by_target, row_of;  // (s, d), (s, position in d)
+  for (int d = 0; d < ns; ++d) {
+    const int first = lay.pi[d] + lay.columns(d), end = lay.pi[d + 1];
+    int last = -1;
+    for (int q = first; q < end; ++q) {
+      const int s = plan.column_super[lay.s[q]];
+      if (s == last) continue;
+      if (last < 0) plan.parent[d] = s;
+      last = s;
+      by_target.emplace_back(s, d);
+      row_of.emplace_back(s, q - lay.pi[d]);
+    }
+  }
+  bucket(ns, by_target, plan.update_begin, plan.update_from);
+  std::vector<int> unused;
+  bucket(ns, row_of, unused, plan.update_row);
+  // Cost of each supernode, and the largest update buffer.
+  plan.flops.assign(ns, 0.0);
+  for (int s = 0; s < ns; ++s) {
+    const double c = lay.columns(s), r = lay.rows(s);
+    double f = c * c * c / 3 + (r - c) * c * c;  // potrf, trsm
+    for (int u = plan.update_begin[s]; u < plan.update_begin[s + 1]; ++u) {
+      const int d = plan.update_from[u], pos = plan.update_row[u];
+      const int* rows = lay.s + lay.pi[d];
+      int inside = pos;
+      while (inside < lay.rows(d) && rows[inside] < lay.super[s + 1]) ++inside;
+      const double r1 = inside - pos, r2 = lay.rows(d) - pos;
+      f += 2.0 * lay.columns(d) * r1 * (r2 - r1 / 2);
+      plan.update_buffer = std::max(plan.update_buffer, static_cast<size_t>(r1 * r2));
+    }
+    plan.flops[s] = f;
+    plan.total_flops += f;
+  }
+  // K's values by supernode, with their places in L->x: entry (r, c) of K (r >= c) is entry
+  // (max, min) of P K P^T in the factor's numbering.
+  const int* perm = static_cast<const int*>(L->Perm);
+  std::vector<int> inverse(n);
+  for (int k = 0; k < n; ++k) inverse[perm[k]] = k;
+  plan.k_nonzeros = static_cast<size_t>(outer[n]);
+  std::vector<int> factor_row(plan.k_nonzeros);
+  std::vector<std::pair<int, int>> by_column;  // (factor column, value index)
+  by_column.reserve(plan.k_nonzeros);
+  for (int c = 0; c < n; ++c)
+    for (int p = outer[c]; p < outer[c + 1]; ++p) {
+      const int a = inverse[inner[p]], b = inverse[c];
+      by_column.emplace_back(std::min(a, b), p);
+      factor_row[p] = std::max(a, b);
+    }
+  std::vector<int> column_begin, column_values;
+  bucket(n, by_column, column_begin, column_values);
+  std::vector<int> position(n, -1);  // row -> its place in the current supernode's row list
+  plan.entry_begin.assign(static_cast<size_t>(ns) + 1, 0);
+  plan.entry_value.reserve(plan.k_nonzeros);
+  plan.entry_target.reserve(plan.k_nonzeros);
+  for (int s = 0; s < ns; ++s) {
+    const int* rows = lay.s + lay.pi[s];
+    const int nsrow = lay.rows(s);
+    for (int q = 0; q < nsrow; ++q) position[rows[q]] = q;
+    for (int j = lay.super[s]; j < lay.super[s + 1]; ++j)
+      for (int e = column_begin[j]; e < column_begin[j + 1]; ++e) {
+        const int p = column_values[e];
+        plan.entry_value.push_back(p);
+        plan.entry_target.push_back(lay.px[s] + static_cast<long>(j - lay.super[s]) * nsrow + position[factor_row[p]]);
+      }
+    plan.entry_begin[s + 1] = static_cast<int>(plan.entry_value.size());
+  }
+  return plan;
+}
+
+namespace {
+
+// One thread's scratch: each row's place in the supernode being computed, and the buffer of a
+// descendant's update.
+struct Workspace {
+  std::vector<int> position;
+  std::vector<double> update;
+};
+
+// Computes supernode s of L from K's values and its (final) descendants: L(s) = K(s) - sum over
+// descendants d of L(d rows in s and below) L(d rows in s)^T, then the Cholesky factor of the
+// diagonal block and the triangular solve below it. False when the diagonal block is not
+// positive definite (*bad_column: its first bad column, factor order).
+bool compute_supernode(const SupernodalPlan& plan, const Layout& lay, const double* values, double* x, int s,
+                       Workspace& w, int* bad_column) {
+  const int k1 = lay.super[s], k2 = lay.super[s + 1], nscol = k2 - k1, nsrow = lay.rows(s);
+  const int* rows = lay.s + lay.pi[s];
+  double* ls = x + lay.px[s];
+  std::fill(ls, ls + static_cast<size_t>(nsrow) * nscol, 0.0);
+  for (int e = plan.entry_begin[s]; e < plan.entry_begin[s + 1]; ++e) x[plan.entry_target[e]] = values[plan.entry_value[e]];
+  for (int q = 0; q < nsrow; ++q) w.position[rows[q]] = q;
+  const double one = 1, zero = 0;
+  for (int u = plan.update_begin[s]; u < plan.update_begin[s + 1]; ++u) {
+    const int d = plan.update_from[u], pos = plan.update_row[u];
+    const int ndcol = lay.columns(d), ndrow = lay.rows(d);
+    const int* drows = lay.s + lay.pi[d];
+    int inside = pos;
+    while (inside < ndrow && drows[inside] < k2) ++inside;
+    const int r1 = inside - pos, r2 = ndrow - pos, r3 = r2 - r1;
+    const double* ld = x + lay.px[d] + pos;  // rows pos.. of d, leading dimension ndrow
+    double* c = w.update.data();             // r2 x r1, leading dimension r2
+    dsyrk_("L", "N", &r1, &ndcol, &one, ld, &ndrow, &zero, c, &r2);
+    if (r3 > 0) dgemm_("N", "T", &r3, &r1, &ndcol, &one, ld + r1, &ndrow, ld, &ndrow, &zero, c + r1, &r2);
+    for (int j = 0; j < r1; ++j) {
+      double* target = ls + static_cast<size_t>(drows[pos + j] - k1) * nsrow;
+      const double* cj = c + static_cast<size_t>(j) * r2;
+      for (int i = j; i < r2; ++i) target[w.position[drows[pos + i]]] -= cj[i];
+    }
+  }
+  int info = 0;
+  dpotrf_("L", &nscol, ls, &nsrow, &info);
+  if (info != 0) {
+    *bad_column = k1 + std::max(0, info - 1);
+    return false;
+  }
+  const int below = nsrow - nscol;
+  if (below > 0) dtrsm_("R", "L", "T", "N", &below, &nscol, &one, ls, &nsrow, ls + nscol, &nsrow);
+  return true;
+}
+
+}  // namespace
+
+int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, int threads) {
+  const Layout lay(L);
+  double* x = static_cast<double*>(L->x);
+  const int ns = plan.nsuper;
+  // A supernode is ready when every child it waits for is done (left-looking: it reads only
+  // its descendants, each final once computed).
+  std::vector<int> waiting(ns, 0);
+  const int to_do = ns;
+  for (int s = 0; s < ns; ++s)
+    if (plan.parent[s] >= 0) ++waiting[plan.parent[s]];
+  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;  // lowest first: postorder
+  for (int s = 0; s < ns; ++s)
+    if (waiting[s] == 0) ready.push(s);
+  std::mutex m;
+  std::condition_variable cv;
+  int done = 0, bad = -1;
+  auto work = [&] {
+    Workspace w;
+    w.position.assign(plan.n, 0);
+    w.update.resize(std::max<size_t>(plan.update_buffer, 1));
+    std::unique_lock<std::mutex> lock(m);
+    for (;;) {
+      cv.wait(lock, [&] { return !ready.empty() || done == to_do || bad >= 0; });
+      if (done == to_do || bad >= 0) return;
+      const int s = ready.top();
+      ready.pop();
+      lock.unlock();
+      int bad_column = -1;
+      const bool ok = compute_supernode(plan, lay, values, x, s, w, &bad_column);
+      lock.lock();
+      if (!ok) {
+        bad = bad < 0 ? bad_column : std::min(bad, bad_column);
+        cv.notify_all();
+        return;
+      }
+      ++done;
+      const int p = plan.parent[s];
+      if (p >= 0 && --waiting[p] == 0) ready.push(p);
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads && t < to_do; ++t) helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers) t.join();
+  if (bad >= 0) {
+    L->minor = static_cast<size_t>(bad);
+    return bad;
+  }
+  L->minor = L->n;
+  return -1;
+}
+
+}  // namespace dda
+
+#endif  // DDA_HAVE_CHOLMOD

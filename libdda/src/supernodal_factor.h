@@ -1,0 +1,62 @@
+// The numeric supernodal Cholesky factorisation K = L L^T over a CHOLMOD symbolic analysis
+// (internal to linear_solve.cpp; built with CHOLMOD only).
+//
+// The same left-looking supernodal method as CHOLMOD's cholmod_factorize (Ng and Peyton 1993):
+// each supernode gathers the updates of its descendants, then factorises its diagonal block
+// (potrf) and solves the block below it (trsm). Two differences:
+//  - each supernode takes its descendants' updates in a fixed order (ascending), so the bits do
+//    not depend on the order in which supernodes finish, and the independent subtrees of the
+//    supernodal elimination tree are factorised on several threads with the bits of one;
+//  - the scatter of K into L and the descendant lists are planned once per analysis
+//    (plan_supernodal), where CHOLMOD transposes and permutes K and builds its lists at every
+//    factorisation. Measured on a dense 5,500-grain loading step (33,002 unknowns, 3.7e8
+//    flops, 3,000 supernodes): 0.026-0.030 s a factorisation on one thread, against 0.15-0.19 s
+//    for cholmod_factorize with OpenBLAS on one thread.
+// The factor stays a CHOLMOD factor: cholmod_solve, cholmod_copy_factor and
+// cholmod_change_factor read it as they read one of cholmod_factorize.
+#pragma once
+
+#ifdef DDA_HAVE_CHOLMOD
+
+#include <cholmod.h>
+
+#include <vector>
+
+namespace dda {
+
+// What the numeric factorisation needs of a symbolic supernodal factor and K's pattern, made
+// once per analysis (plan_supernodal).
+struct SupernodalPlan {
+  int n = 0;       // unknowns
+  int nsuper = 0;  // supernodes
+  std::vector<int> parent;        // per supernode: its parent in the supernodal elimination tree, -1 at a root
+  std::vector<int> column_super;  // per column (factor order): its supernode
+  // Per supernode s (CSR over s): the descendants d whose columns update s, ascending, and the
+  // position in d's row list of d's first row inside s.
+  std::vector<int> update_begin, update_from, update_row;
+  // Per supernode s (CSR over s): the values of K (index into K's value array) that fall in s's
+  // columns, and where each goes in L->x (the lower triangle of P K P^T).
+  std::vector<int> entry_begin, entry_value;
+  std::vector<long> entry_target;
+  std::vector<double> flops;  // per supernode: flops to compute it (its updates, potrf, trsm)
+  double total_flops = 0;
+  size_t update_buffer = 0;   // largest descendant update (doubles)
+  size_t k_nonzeros = 0;      // values of K the plan was made for
+};
+
+// The plan for symbolic supernodal factor L (cholmod_analyze of K's pattern; L->Perm its
+// ordering) and K's lower-triangle pattern, CSC in the original numbering: outer (n + 1) and
+// inner (outer[n]) indices.
+SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const int* inner);
+
+// Factorises K (values: K's value array, in the plan's pattern) into L, which must be the
+// plan's factor in CHOLMOD's numeric supernodal LL^T form (L->x allocated). `threads` >= 1
+// threads share the independent subtrees; the BLAS under them must run on one thread
+// (use_blas_threads(1)). The bits do not depend on `threads`. Returns -1 on success (L->minor
+// = n), else a column (factor order) of a supernode whose diagonal block is not positive
+// definite, L then being partly overwritten.
+int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, int threads);
+
+}  // namespace dda
+
+#endif  // DDA_HAVE_CHOLMOD
