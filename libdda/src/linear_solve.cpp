@@ -980,8 +980,9 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
 
 // The symbolic analysis of K's current pattern, in workspace `c`: a fill-reducing ordering
 // (fill_ordering()), then CHOLMOD's analysis, which also picks simplicial or supernodal
-// (kSupernodalSwitch). It reads only K's pattern, the blocks' unknowns and the pair slots, so
-// it may run on another thread beside a solve in another workspace. The factor it makes
+// (kSupernodalSwitch), and for a supernodal factor the plan of factorize_supernodal. It reads
+// only K's pattern, the blocks' unknowns and the pair slots, so it may run on another thread
+// beside a solve in another workspace. The factor it makes
 // belongs to `c` and is freed with it when not taken (install_analysis copies it).
 struct FreeFactor {  // frees a factor in the workspace that made it
   cholmod_common* c = nullptr;
@@ -991,6 +992,7 @@ struct PatternAnalysis {
   std::unique_ptr<cholmod_factor, FreeFactor> L;  // symbolic, of workspace L.get_deleter().c
   FillOrdering ordering = FillOrdering::BlockMetis;
   double ordering_seconds = 0, seconds = 0, lnz = 0, flops = 0;
+  SupernodalPlan plan;  // of a supernodal L (factorize_supernodal), which needs only the pattern too
 };
 
 PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, cholmod_common& c) {
@@ -1016,6 +1018,7 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
   if (!L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
   a.lnz = c.lnz;
   a.flops = c.fl;
+  if (L->is_super && own_supernodal_numeric()) a.plan = plan_supernodal(L, K.outerIndexPtr(), K.innerIndexPtr());
   a.seconds = seconds_since(t0);
   return a;
 }
@@ -1033,7 +1036,7 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
     f.L = a.L.release();
   }
   f.full_values.clear();
-  f.plan = SupernodalPlan{};
+  f.plan = std::move(a.plan);
   f.valid = false;
   f.inverse_perm.clear();
   f.parent.clear();
