@@ -212,7 +212,12 @@ struct CholmodFactor {
     // Denser d = 2 mm states, one BLAS thread, beside another run: at ratio 128 (2.0e8 flops,
     // nnz(L) 1.6e6) 0.13-0.15 s either way, and the updates 10-20 % slower after a supernodal
     // one; at ratio 174 (the consolidated specimen in loading, 4.5e8 flops, nnz(L) 2.6e6)
-    // supernodal 0.17-0.19 s against 0.28-0.31 s, the updates the same. Hence 150.
+    // supernodal 0.17-0.19 s against 0.28-0.31 s, the updates the same. Hence 150, with
+    // cholmod_factorize. Since the engine makes supernodal factors itself (supernodal_factor.h),
+    // 0.026-0.031 s at ratio 150-165 on the random 5,500-grain specimen, whose analyses fall on
+    // either side of 150: the simplicial ones cost 0.14-0.15 s. 30 loading steps there, median
+    // 0.341 s a step at 150, 0.239 s at 80, 0.244 s at 40; the default benchmark's loose
+    // states (ratio about 33) the same at 150, 40 and 10. Hence CHOLMOD's own default, 40.
     common.supernodal = CHOLMOD_AUTO;
     common.supernodal_switch = supernodal_switch;
     common.final_ll = false;
@@ -232,6 +237,7 @@ struct CholmodFactor {};
 
 SolverState::SolverState(LinearSolverKind k) : kind(available_solver(k)) {
   active = kind == LinearSolverKind::Auto ? LinearSolverKind::EigenLdlt : kind;
+  if (const char* v = env("DDA_SUPERNODAL_SWITCH")) supernodal_switch = std::atof(v);
 }
 SolverState::~SolverState() = default;
 

@@ -45,9 +45,11 @@ namespace dda {
 // Below this size CHOLMOD is no faster (measured: 303 unknowns, 0.6 ms per factorisation
 // either way) and Eigen's LDL^T keeps small scenes bit-identical to earlier releases.
 constexpr int kAutoCholmodUnknowns = 1000;
-// CHOLMOD factorises supernodally (LL^T, BLAS on dense blocks) from this ratio of flops to
-// nnz(L) up, else simplicial LDL^T (CHOLMOD's own default is 40; see linear_solve.cpp).
-constexpr double kSupernodalSwitch = 150;
+// Supernodal factors (LL^T, BLAS on dense blocks; supernodal_factor.h) from this ratio of
+// flops to nnz(L) up, else CHOLMOD's simplicial LDL^T (40 is CHOLMOD's own default; see
+// linear_solve.cpp). DDA_SUPERNODAL_SWITCH=r replaces it (read when a SolverState is made; a
+// measurement knob).
+constexpr double kSupernodalSwitch = 40;
 // Fill-reducing ordering of the CHOLMOD path: METIS nested dissection, AMD or CHOLMOD's
 // nested dissection (NESDIS) on the block graph, or CHOLMOD's own choice on the scalar graph.
 enum class FillOrdering { BlockMetis, BlockAmd, BlockNesdis, Scalar };
