@@ -135,6 +135,10 @@ TEST(Checkpoint, CholmodRunResumesBitIdentically) {
   BiaxialTest first(c);
   std::stringstream blob;
   consolidate_to(first, 150, &blob);
+  // A supernodal factor at the checkpoint: the rebuilt one is factorize_supernodal's, whose bits
+  // the resumed run must get again.
+  EXPECT_TRUE(first.world().solver_state().supernodal);
+  std::printf("[measured] the checkpoint's factor: %ld supernodes\n", first.world().solver_state().supernodes);
   BiaxialTest resumed = BiaxialTest::load_checkpoint(blob);
   // The first resumed step predicts its states from the factor the checkpoint rebuilt
   // (format 3), as the straight run did from its own.
