@@ -201,10 +201,13 @@ int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholm
   std::mutex m;
   std::condition_variable cv;
   int done = 0, bad = -1;
-  auto work = [&] {
-    Workspace w;
+  const int workers = std::max(1, std::min(threads, to_do));
+  std::vector<Workspace> spaces(workers);  // allocated here: a helper thread must not throw
+  for (Workspace& w : spaces) {
     w.position.assign(plan.n, 0);
     w.update.resize(std::max<size_t>(plan.update_buffer, 1));
+  }
+  auto work = [&](Workspace& w) {
     std::unique_lock<std::mutex> lock(m);
     for (;;) {
       cv.wait(lock, [&] { return !ready.empty() || done == to_do || bad >= 0; });
@@ -227,8 +230,8 @@ int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholm
     }
   };
   std::vector<std::thread> helpers;
-  for (int t = 1; t < threads && t < to_do; ++t) helpers.emplace_back(work);
-  work();
+  for (int t = 1; t < workers; ++t) helpers.emplace_back(work, std::ref(spaces[t]));
+  work(spaces[0]);
   for (std::thread& t : helpers) t.join();
   if (bad >= 0) {
     L->minor = static_cast<size_t>(bad);
