@@ -347,7 +347,8 @@ int main(int argc, char** argv) {
   std::printf("bench_scaling: biaxial scene, %s steps, solver %s (%s), %s particles, search distance %s\n",
               load ? "loading" : "consolidation", to_string(solver),
               cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD", rigid ? "rigid" : "deformable", search);
-  std::printf("  BLAS: %s; supernodal factors on %s thread(s) (--solver-threads)\n", blas_description().c_str(),
+  std::printf("  BLAS: %s, on one thread; supernodal factorisations on %s thread(s) (--solver-threads)\n",
+              blas_description().c_str(),
               solver_threads > 0 ? std::to_string(solver_threads).c_str() : "the state's");
 
   std::ofstream history;
