@@ -189,7 +189,7 @@ struct CholmodFactor {
   std::vector<double> block_path_work;
   std::vector<long long> analysed_pairs;  // block pairs of K's pattern at the analysis, sorted
   std::vector<char> on_path;
-  // The numeric plan of L's analysis (supernodal_factor.h), made at its first factorisation.
+  // The numeric plan of L's analysis (supernodal_factor.h), made with it (empty: simplicial).
   SupernodalPlan plan;
   // A second workspace, for an analysis run on another thread beside a solve in `common`
   // (predict_displacement); set up the same way.
@@ -1078,9 +1078,10 @@ void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
   cholmod_common& c = f.common;
   cholmod_sparse A = view(sys.K);
   cholmod_factor* L = f.L;
+  use_blas_threads(1);  // the factor's bits would depend on the BLAS's thread count
   if (L->is_super && own_supernodal_numeric()) {
-    if (f.plan.k_nonzeros != static_cast<size_t>(sys.K.nonZeros()) || f.plan.nsuper != static_cast<int>(L->nsuper))
-      f.plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
+    // (no plan: the analysis was made with DDA_CHOLMOD_NUMERIC set)
+    if (f.plan.nsuper == 0) f.plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
     if (!L->x && !cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, L, &c)) return;  // status says why
     if (factorize_supernodal(f.plan, sys.K.valuePtr(), L, threads) < 0) {
       c.status = CHOLMOD_OK;
@@ -1142,6 +1143,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
 // solve in a SolverError).
 Eigen::VectorXd solve_with_factor(const World& world, cholmod_factor* L, cholmod_common& c, const Eigen::VectorXd& b,
                                   const char* what) {
+  use_blas_threads(1);  // solves with a supernodal factor use the BLAS
   cholmod_dense B;
   std::memset(&B, 0, sizeof B);
   B.nrow = B.d = B.nzmax = static_cast<size_t>(b.size());
@@ -1197,7 +1199,6 @@ SolverMemory solver_memory(const SolverState& sys) {
 void restore_solver_memory(const World& world, const SolverMemory& memory, SolverState& sys) {
   if (!memory.analysed) return;
 #ifdef DDA_HAVE_CHOLMOD
-  use_blas_threads(1);  // (see blas_description)
   const int n = world.blocks().count();
   auto build_pattern = [&](const std::vector<long long>& pairs) {
     StepContext ctx;  // one "contact" per pair, all in the pattern
@@ -1285,7 +1286,6 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   for (int i = 0; i < b.count(); ++i) moving += b.free_dofs[i] != 0;
   for (const Contact& con : world.contacts()) closed += con.state != ContactState::Open;
   if (2.0 * closed < kPredictionMinCoordination * moving) return false;
-  use_blas_threads(1);  // solves with a supernodal factor use the BLAS
   const auto t0 = Clock::now();
   // A new pattern's analysis needs only the pattern, which the prediction does not change (its
   // closings outside the pattern are undone): it runs on another thread, in its own workspace,
@@ -1349,10 +1349,8 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
       if (sys.active != LinearSolverKind::CholmodSupernodal) sys.cholmod.reset();
     }
     const bool use_cholmod = sys.active == LinearSolverKind::CholmodSupernodal;
-    if (use_cholmod) {
-      use_blas_threads(1);  // the factor's bits would depend on its thread count
+    if (use_cholmod)
       factor_cholmod(world, ctx, sys, allow_update);
-    }
     else
 #else
     (void)allow_update;

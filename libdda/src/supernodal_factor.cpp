@@ -3,7 +3,6 @@
 #ifdef DDA_HAVE_CHOLMOD
 
 #include <algorithm>
-#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -41,7 +40,8 @@ struct Layout {  // CHOLMOD's supernodal arrays (int indices)
 
 // Counting sort of (key, item) pairs into CSR: begin (keys + 1) and the items in key order,
 // each key's items in the order given.
-void bucket(int keys, const std::vector<std::pair<int, int>>& key_item, std::vector<int>& begin, std::vector<int>& items) {
+void bucket(int keys, const std::vector<std::pair<int, int>>& key_item, std::vector<int>& begin,
+            std::vector<int>& items) {
   begin.assign(static_cast<size_t>(keys) + 1, 0);
   for (const auto& [key, item] : key_item) ++begin[key + 1];
   for (int k = 0; k < keys; ++k) begin[k + 1] += begin[k];
@@ -58,43 +58,48 @@ SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const 
   plan.n = static_cast<int>(L->n);
   plan.nsuper = static_cast<int>(L->nsuper);
   const int n = plan.n, ns = plan.nsuper;
-  plan.column_super.resize(n);
+  std::vector<int> column_super(n);  // per column (factor order): its supernode
   for (int k = 0; k < ns; ++k)
-    for (int j = lay.super[k]; j < lay.super[k + 1]; ++j) plan.column_super[j] = k;
+    for (int j = lay.super[k]; j < lay.super[k + 1]; ++j) column_super[j] = k;
   // Tree and update lists: d updates every supernode that holds one of its rows below its own
-  // columns; the first of them is its parent.
+  // columns (its rows ascend, so those in one supernode form one run); the first of them is
+  // its parent. Found with d ascending, which each target's list keeps.
+  struct Update {
+    int d, row, inside;
+  };
+  std::vector<Update> found;
+  std::vector<std::pair<int, int>> by_target;  // (s, index into found)
   plan.parent.assign(ns, -1);
-  std::vector<std::pair<int, int>> by_target, row_of;  // (s, d), (s, position in d)
   for (int d = 0; d < ns; ++d) {
-    const int first = lay.pi[d] + lay.columns(d), end = lay.pi[d + 1];
-    int last = -1;
-    for (int q = first; q < end; ++q) {
-      const int s = plan.column_super[lay.s[q]];
-      if (s == last) continue;
-      if (last < 0) plan.parent[d] = s;
-      last = s;
-      by_target.emplace_back(s, d);
-      row_of.emplace_back(s, q - lay.pi[d]);
+    const int* rows = lay.s + lay.pi[d];
+    for (int q = lay.columns(d); q < lay.rows(d);) {
+      const int s = column_super[rows[q]];
+      const int first = q;
+      while (q < lay.rows(d) && rows[q] < lay.super[s + 1]) ++q;
+      if (plan.parent[d] < 0) plan.parent[d] = s;
+      by_target.emplace_back(s, static_cast<int>(found.size()));
+      found.push_back({d, first, q - first});
     }
   }
-  bucket(ns, by_target, plan.update_begin, plan.update_from);
-  std::vector<int> unused;
-  bucket(ns, row_of, unused, plan.update_row);
-  // Cost of each supernode, and the largest update buffer.
-  plan.flops.assign(ns, 0.0);
+  std::vector<int> order;
+  bucket(ns, by_target, plan.update_begin, order);
+  plan.update_from.resize(order.size());
+  plan.update_row.resize(order.size());
+  plan.update_inside.resize(order.size());
+  // Each update's place, the largest update buffer, and the flops of the whole factorisation:
+  // per supernode its potrf and trsm, then the syrk and gemm of its updates.
   for (int s = 0; s < ns; ++s) {
     const double c = lay.columns(s), r = lay.rows(s);
-    double f = c * c * c / 3 + (r - c) * c * c;  // potrf, trsm
+    double f = c * c * c / 3 + (r - c) * c * c;
     for (int u = plan.update_begin[s]; u < plan.update_begin[s + 1]; ++u) {
-      const int d = plan.update_from[u], pos = plan.update_row[u];
-      const int* rows = lay.s + lay.pi[d];
-      int inside = pos;
-      while (inside < lay.rows(d) && rows[inside] < lay.super[s + 1]) ++inside;
-      const double r1 = inside - pos, r2 = lay.rows(d) - pos;
-      f += 2.0 * lay.columns(d) * r1 * (r2 - r1 / 2);
+      const Update& up = found[order[u]];
+      plan.update_from[u] = up.d;
+      plan.update_row[u] = up.row;
+      plan.update_inside[u] = up.inside;
+      const double r1 = up.inside, r2 = lay.rows(up.d) - up.row;
+      f += 2.0 * lay.columns(up.d) * r1 * (r2 - r1 / 2);
       plan.update_buffer = std::max(plan.update_buffer, static_cast<size_t>(r1 * r2));
     }
-    plan.flops[s] = f;
     plan.total_flops += f;
   }
   // K's values by supernode, with their places in L->x: entry (r, c) of K (r >= c) is entry
@@ -102,10 +107,10 @@ SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const 
   const int* perm = static_cast<const int*>(L->Perm);
   std::vector<int> inverse(n);
   for (int k = 0; k < n; ++k) inverse[perm[k]] = k;
-  plan.k_nonzeros = static_cast<size_t>(outer[n]);
-  std::vector<int> factor_row(plan.k_nonzeros);
+  const size_t k_nonzeros = static_cast<size_t>(outer[n]);
+  std::vector<int> factor_row(k_nonzeros);
   std::vector<std::pair<int, int>> by_column;  // (factor column, value index)
-  by_column.reserve(plan.k_nonzeros);
+  by_column.reserve(k_nonzeros);
   for (int c = 0; c < n; ++c)
     for (int p = outer[c]; p < outer[c + 1]; ++p) {
       const int a = inverse[inner[p]], b = inverse[c];
@@ -116,8 +121,8 @@ SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const 
   bucket(n, by_column, column_begin, column_values);
   std::vector<int> position(n, -1);  // row -> its place in the current supernode's row list
   plan.entry_begin.assign(static_cast<size_t>(ns) + 1, 0);
-  plan.entry_value.reserve(plan.k_nonzeros);
-  plan.entry_target.reserve(plan.k_nonzeros);
+  plan.entry_value.reserve(k_nonzeros);
+  plan.entry_target.reserve(k_nonzeros);
   for (int s = 0; s < ns; ++s) {
     const int* rows = lay.s + lay.pi[s];
     const int nsrow = lay.rows(s);
@@ -159,9 +164,7 @@ bool compute_supernode(const SupernodalPlan& plan, const Layout& lay, const doub
     const int d = plan.update_from[u], pos = plan.update_row[u];
     const int ndcol = lay.columns(d), ndrow = lay.rows(d);
     const int* drows = lay.s + lay.pi[d];
-    int inside = pos;
-    while (inside < ndrow && drows[inside] < k2) ++inside;
-    const int r1 = inside - pos, r2 = ndrow - pos, r3 = r2 - r1;
+    const int r1 = plan.update_inside[u], r2 = ndrow - pos, r3 = r2 - r1;
     const double* ld = x + lay.px[d] + pos;  // rows pos.. of d, leading dimension ndrow
     double* c = w.update.data();             // r2 x r1, leading dimension r2
     dsyrk_("L", "N", &r1, &ndcol, &one, ld, &ndrow, &zero, c, &r2);

@@ -29,19 +29,16 @@ namespace dda {
 struct SupernodalPlan {
   int n = 0;       // unknowns
   int nsuper = 0;  // supernodes
-  std::vector<int> parent;        // per supernode: its parent in the supernodal elimination tree, -1 at a root
-  std::vector<int> column_super;  // per column (factor order): its supernode
-  // Per supernode s (CSR over s): the descendants d whose columns update s, ascending, and the
-  // position in d's row list of d's first row inside s.
-  std::vector<int> update_begin, update_from, update_row;
+  std::vector<int> parent;  // per supernode: its parent in the supernodal elimination tree, -1 at a root
+  // Per supernode s (CSR over s): the descendants d whose columns update s, ascending, the
+  // position in d's row list of d's first row inside s, and how many of d's rows are inside s.
+  std::vector<int> update_begin, update_from, update_row, update_inside;
   // Per supernode s (CSR over s): the values of K (index into K's value array) that fall in s's
   // columns, and where each goes in L->x (the lower triangle of P K P^T).
   std::vector<int> entry_begin, entry_value;
   std::vector<long> entry_target;
-  std::vector<double> flops;  // per supernode: flops to compute it (its updates, potrf, trsm)
-  double total_flops = 0;
-  size_t update_buffer = 0;   // largest descendant update (doubles)
-  size_t k_nonzeros = 0;      // values of K the plan was made for
+  double total_flops = 0;    // of the whole factorisation (updates, potrf, trsm)
+  size_t update_buffer = 0;  // largest descendant update (doubles)
 };
 
 // The plan for symbolic supernodal factor L (cholmod_analyze of K's pattern; L->Perm its

@@ -68,9 +68,9 @@ bool cholmod_available();  // the library was built with CHOLMOD
 // The BLAS under the supernodal factorisation and CHOLMOD's solves. A threaded BLAS (OpenBLAS,
 // which libsundials-dev brings in on Debian) splits its dense kernels by its thread count, so a
 // factor's last bits would depend on that count: by default the machine's core count, or
-// OPENBLAS_NUM_THREADS. The solver sets it to 1 before each CHOLMOD step instead, and threads
-// the factorisation itself by subtrees (Settings::solver_threads, scene.h), whose bits do not
-// depend on the count. The BLAS is found by name at run time (openblas_set_num_threads,
+// OPENBLAS_NUM_THREADS. The solver sets it to 1 before each factorisation and solve instead,
+// and threads the factorisation itself by subtrees (Settings::solver_threads, scene.h), whose
+// bits do not depend on the count. The BLAS is found by name at run time (openblas_set_num_threads,
 // whatever libblas.so.3 points to); another BLAS offers no thread control here and is taken to
 // be single-threaded (the reference BLAS). Not thread-safe: the count is one per process.
 //  - blas_description: "OpenBLAS 0.3.21 ... MAX_THREADS=64" (its own config string), or
