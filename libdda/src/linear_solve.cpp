@@ -154,6 +154,12 @@ const char* to_string(FillOrdering o) {
 }
 
 #ifdef DDA_HAVE_CHOLMOD
+// DDA_FRESH_FACTOR_MEMORY=1 (read at each use) allocates every supernodal factor's value array
+// afresh and has CHOLMOD copy and convert it for the updates (cholmod_copy_factor,
+// cholmod_change_factor), as before the engine kept them (CholmodFactor): a diagnosis knob, the
+// same bits.
+bool fresh_factor_memory() { return env("DDA_FRESH_FACTOR_MEMORY") != nullptr; }
+
 struct CholmodFactor {
   cholmod_common common;
   cholmod_factor* L = nullptr;   // supernodal LL^T: symbolic of the last analysis, numeric of the last full factorisation
@@ -167,6 +173,7 @@ struct CholmodFactor {
   int last_rank = -1;            // columns of the last update
   double last_path_work = -1;    // path work of the last rank past the rank limit (-1: not counted)
   int last_new_pairs = -1;       // and its springs of pairs added after the analysis
+  double last_conversion_seconds = -1;  // the last update's copy of L into Lu (-1: none made)
   const char* why_full = "";     // why the last factor_cholmod did not update (trace)
   double full_residual = 0;      // residual of the last solve with a fresh factor
   // What the current factor was built for: step, attempt, pn, ks and the contact states.
@@ -191,6 +198,14 @@ struct CholmodFactor {
   std::vector<char> on_path;
   // The numeric plan of L's analysis (supernodal_factor.h), made with it (empty: simplicial).
   SupernodalPlan plan;
+  // Memory kept from one factor to the next: nearly every step makes a new analysis, and both
+  // its value array (L->x, 18-22 MB on 5,500 grains) and the simplicial copy's arrays were
+  // allocated afresh, each page faulted in at its first use (the first factorisation after an
+  // analysis 0.038-0.043 s against 0.031 s for the next). All in `common` (cholmod_malloc).
+  double* spare_values = nullptr;  // the value array of a retired supernodal L
+  size_t spare_capacity = 0;       // its size (doubles)
+  size_t values_capacity = 0;      // the size of L->x while L is numeric supernodal (>= L->xsize)
+  cholmod_factor* spare_copy = nullptr;  // a retired Lu, its arrays kept for the next copy
   // A second workspace, for an analysis run on another thread beside a solve in `common`
   // (predict_displacement); set up the same way.
   cholmod_common ahead_common;
@@ -223,13 +238,88 @@ struct CholmodFactor {
     common.final_ll = false;
   }
   ~CholmodFactor() {
-    if (Lu) cholmod_free_factor(&Lu, &common);
-    if (L) cholmod_free_factor(&L, &common);
+    retire_copy();
+    retire_factor();
+    if (spare_copy) cholmod_free_factor(&spare_copy, &common);
+    free_spare_values();
     cholmod_finish(&common);
     cholmod_finish(&ahead_common);
   }
   CholmodFactor(const CholmodFactor&) = delete;
   CholmodFactor& operator=(const CholmodFactor&) = delete;
+
+  void free_spare_values() {
+    if (spare_values) cholmod_free(spare_capacity, sizeof(double), spare_values, &common);
+    spare_values = nullptr;
+    spare_capacity = 0;
+  }
+  // Keeps the larger of the spare value array and `values` (`capacity` doubles), freeing the
+  // other.
+  void keep_values(double* values, size_t capacity) {
+    if (capacity < spare_capacity) std::swap(values, spare_values), std::swap(capacity, spare_capacity);
+    free_spare_values();
+    spare_values = values;
+    spare_capacity = capacity;
+  }
+  // Frees L, keeping its value array if it has one.
+  void retire_factor() {
+    if (!L) return;
+    if (L->is_super && L->x) {
+      keep_values(static_cast<double*>(L->x), values_capacity);
+      L->x = nullptr;  // (cholmod_free_factor frees only what is left)
+      L->xtype = CHOLMOD_PATTERN;
+    }
+    cholmod_free_factor(&L, &common);
+  }
+  // Gives the symbolic supernodal L its value array (uninitialised, as cholmod_change_factor
+  // would allocate it): the spare one if large enough, else a new one with 10 % room, so that
+  // the next analyses, whose factors differ by a few per cent, fit in it. False when out of
+  // memory (common.status says so).
+  bool give_values(long& kept) {
+    if (fresh_factor_memory() || spare_capacity < L->xsize) {
+      free_spare_values();
+      const size_t capacity = L->xsize + L->xsize / 10;
+      L->x = cholmod_malloc(capacity, sizeof(double), &common);
+      if (!L->x) return false;
+      values_capacity = capacity;
+    } else {
+      L->x = spare_values;
+      values_capacity = spare_capacity;
+      spare_values = nullptr;
+      spare_capacity = 0;
+      ++kept;
+    }
+    L->xtype = CHOLMOD_REAL;
+    L->dtype = CHOLMOD_DOUBLE;
+    L->minor = L->n;
+    return true;
+  }
+  // Retires Lu (L is current again), keeping its arrays.
+  void retire_copy() {
+    if (!Lu) return;
+    if (spare_copy) cholmod_free_factor(&spare_copy, &common);
+    spare_copy = Lu;
+    Lu = nullptr;
+  }
+  // Makes Lu the simplicial LDL^T copy of the numeric supernodal L (copy_to_simplicial_ldl), in
+  // the spare copy's arrays if they fit, else in new ones with 10 % room. False when out of
+  // memory.
+  bool make_copy(long& kept) {
+    cholmod_factor* copy = spare_copy;
+    spare_copy = nullptr;
+    // (an update may have reallocated the arrays: CHOLMOD keeps nzmax and the pointers so)
+    if (copy && (copy->n != L->n || copy->nzmax < L->xsize || copy->is_super || copy->xtype != CHOLMOD_REAL ||
+                 !copy->p || !copy->i || !copy->x || !copy->nz || !copy->next || !copy->prev))
+      cholmod_free_factor(&copy, &common);
+    if (copy)
+      ++kept;
+    else
+      copy = allocate_simplicial_ldl(L->n, L->xsize + L->xsize / 10, &common);
+    if (!copy) return false;
+    copy_to_simplicial_ldl(L, copy);
+    Lu = copy;
+    return true;
+  }
 };
 #else
 struct CholmodFactor {};
@@ -920,12 +1010,16 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   }
   if (!springs.empty()) {
     if (!f.Lu) {
-      f.Lu = cholmod_copy_factor(f.L, &c);
-      if (!f.Lu || !cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, f.Lu, &c)) {
+      const auto tc = Clock::now();
+      // (a simplicial L is LDL^T already: CHOLMOD copies it as it is)
+      if (f.L->is_super && !fresh_factor_memory() ? !f.make_copy(sys.kept_copy_arrays)
+                        : !(f.Lu = cholmod_copy_factor(f.L, &c)) ||
+                              !cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, f.Lu, &c)) {
         if (f.Lu) cholmod_free_factor(&f.Lu, &c);
         f.why_full = "conversion failed";
         return false;
       }
+      f.last_conversion_seconds = seconds_since(tc);
     }
     // One column per spring: sqrt(k) r over the free unknowns, rows in the factor's order.
     std::vector<int> rows;  // every row of every column: where the changed tree paths start
@@ -968,13 +1062,13 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     // Updates first, so that the intermediate matrix stays positive definite.
     if (!apply(true) || !apply(false)) {
       f.why_full = "downdate failed";
-      cholmod_free_factor(&f.Lu, &c);
+      f.retire_copy();
       return false;
     }
     if (!updated_pivots_positive(f, rows, sys.K)) {
       // the full path diagnoses it
       f.why_full = "small pivot";
-      cholmod_free_factor(&f.Lu, &c);
+      f.retire_copy();
       return false;
     }
   }
@@ -1032,8 +1126,8 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
 // Makes `a` the factor's analysis: the last factor (and its record) goes.
 void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, PatternAnalysis a) {
   cholmod_common& c = f.common;
-  if (f.Lu) cholmod_free_factor(&f.Lu, &c);
-  if (f.L) cholmod_free_factor(&f.L, &c);
+  f.retire_copy();
+  f.retire_factor();
   const bool beside = a.L.get_deleter().c != &c;
   if (beside) {
     f.L = cholmod_copy_factor(a.L.get(), &c);  // into this workspace (symbolic: small)
@@ -1079,10 +1173,10 @@ void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
   cholmod_sparse A = view(sys.K);
   cholmod_factor* L = f.L;
   use_blas_threads(1);  // the factor's bits would depend on the BLAS's thread count
+  if (L->is_super && !L->x && !f.give_values(sys.kept_value_arrays)) return;  // status says why
   if (L->is_super && own_supernodal_numeric()) {
     // (no plan: the analysis was made with DDA_CHOLMOD_NUMERIC set)
     if (f.plan.nsuper == 0) f.plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
-    if (!L->x && !cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, L, &c)) return;  // status says why
     if (factorize_supernodal(f.plan, sys.K.valuePtr(), L, threads) < 0) {
       c.status = CHOLMOD_OK;
       return;
@@ -1110,6 +1204,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.last_rank = -1;
   f.last_path_work = -1;
   f.last_new_pairs = -1;
+  f.last_conversion_seconds = -1;
   f.why_full = !allow_update ? "residual" : !sys.analysed || !f.valid ? "no factor" : "";
   if (allow_update && sys.analysed && f.valid && update_enabled() && try_update(world, ctx, sys)) {
     f.used_update = true;
@@ -1117,7 +1212,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   }
   if (!sys.analysed || !f.symbolic_covers_k) analyse_cholmod(world, sys, f);
   f.used_update = false;
-  if (f.Lu) cholmod_free_factor(&f.Lu, &c);
+  f.retire_copy();
   f.valid = false;
   numeric_factor(sys, f, world.settings().solver_threads);
   ++sys.factorizations;
@@ -1377,6 +1472,7 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
         if (f.last_path_work >= 0)  // counted past the rank limit (try_update)
           std::fprintf(stderr, " (path work %.3g of %.3g flops, %d new-pair springs)", f.last_path_work, sys.factor_flops,
                        f.last_new_pairs);
+        if (f.last_conversion_seconds >= 0) std::fprintf(stderr, " (copy into Lu %.4f s)", f.last_conversion_seconds);
         std::fprintf(stderr, "\n");
       }
       // An updated factor must solve about as well as a fresh one; else factorise afresh.

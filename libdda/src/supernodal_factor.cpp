@@ -244,6 +244,75 @@ int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholm
   return -1;
 }
 
+cholmod_factor* allocate_simplicial_ldl(size_t n, size_t capacity, cholmod_common* c) {
+  cholmod_factor* F = cholmod_allocate_factor(n, c);  // simplicial symbolic: Perm and ColCount
+  if (!F) return nullptr;
+  F->p = cholmod_malloc(n + 1, sizeof(int), c);
+  F->nz = cholmod_malloc(n, sizeof(int), c);
+  F->next = cholmod_malloc(n + 2, sizeof(int), c);
+  F->prev = cholmod_malloc(n + 2, sizeof(int), c);
+  F->i = cholmod_malloc(capacity, sizeof(int), c);
+  F->x = cholmod_malloc(capacity, sizeof(double), c);
+  F->nzmax = capacity;  // (cholmod_free_factor frees i and x by it)
+  F->xtype = CHOLMOD_REAL;
+  F->dtype = CHOLMOD_DOUBLE;
+  F->is_ll = false;
+  F->is_super = false;
+  if (c->status < CHOLMOD_OK) cholmod_free_factor(&F, c);
+  return F;
+}
+
+void copy_to_simplicial_ldl(const cholmod_factor* L, cholmod_factor* Lu) {
+  const Layout lay(L);
+  const int n = static_cast<int>(L->n);
+  std::copy_n(static_cast<const int*>(L->Perm), n, static_cast<int*>(Lu->Perm));
+  std::copy_n(static_cast<const int*>(L->ColCount), n, static_cast<int*>(Lu->ColCount));
+  Lu->ordering = L->ordering;
+  Lu->minor = L->minor;
+  Lu->is_ll = false;
+  Lu->is_super = false;
+  Lu->is_monotonic = true;
+  // The columns in their natural order: a doubly linked list with head n + 1 and tail n.
+  int* next = static_cast<int*>(Lu->next);
+  int* prev = static_cast<int*>(Lu->prev);
+  for (int j = 0; j < n; ++j) {
+    next[j] = j + 1;
+    prev[j] = j - 1;
+  }
+  next[n + 1] = 0;
+  prev[n + 1] = -1;
+  next[n] = -1;
+  prev[n] = n - 1;
+  prev[0] = n + 1;
+  int* lp = static_cast<int*>(Lu->p);
+  int* li = static_cast<int*>(Lu->i);
+  int* lnz = static_cast<int*>(Lu->nz);
+  double* to = static_cast<double*>(Lu->x);
+  const double* from = static_cast<const double*>(L->x);
+  for (int s = 0; s < static_cast<int>(L->nsuper); ++s) {
+    const int k1 = lay.super[s], nscol = lay.columns(s), nsrow = lay.rows(s), psi = lay.pi[s], psx = lay.px[s];
+    for (int jj = 0; jj < nscol; ++jj) {
+      const int j = k1 + jj;
+      const int p = psx + jj + jj * nsrow;  // L(j, j), first in column j
+      double ljj = from[p];
+      if (ljj <= 0) {
+        to[p] = ljj;  // not positive definite: copied undivided, as CHOLMOD does
+        ljj = 1;
+      } else {
+        to[p] = ljj * ljj;
+      }
+      lp[j] = p;
+      li[p] = j;
+      lnz[j] = nsrow - jj;
+      for (int ii = jj + 1; ii < nsrow; ++ii) {
+        li[p + ii - jj] = lay.s[psi + ii];
+        to[p + ii - jj] = from[p + ii - jj] / ljj;
+      }
+    }
+  }
+  lp[n] = static_cast<int>(L->xsize);  // the end of the columns' space (where a moved column would go)
+}
+
 }  // namespace dda
 
 #endif  // DDA_HAVE_CHOLMOD

@@ -54,6 +54,20 @@ SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const 
 // definite, L then being partly overwritten.
 int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, int threads);
 
+// A simplicial numeric LDL^T factor of n unknowns, real, with room for `capacity` entries
+// (nzmax), its arrays allocated in `c` and not yet filled (copy_to_simplicial_ldl fills them).
+// Null if memory ran out (c->status says so).
+cholmod_factor* allocate_simplicial_ldl(size_t n, size_t capacity, cholmod_common* c);
+
+// Writes the numeric supernodal LL^T factor L into Lu as the simplicial LDL^T factor, unpacked
+// and monotonic, that cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, ...) makes
+// of cholmod_copy_factor(L): the same layout (column j at its diagonal's place in L->x), the
+// same operations (D(j) = L(j,j)^2, L(i,j) / L(j,j)), so the same bits; but into Lu's arrays,
+// which are kept from one copy to the next instead of allocated afresh (the copy and
+// conversion, 20 MB a step on 5,500 grains, took 0.020 s of page faults and copying). Lu: from
+// allocate_simplicial_ldl, Lu->n == L->n, Lu->nzmax >= L->xsize.
+void copy_to_simplicial_ldl(const cholmod_factor* L, cholmod_factor* Lu);
+
 }  // namespace dda
 
 #endif  // DDA_HAVE_CHOLMOD

@@ -277,6 +277,73 @@ TEST_P(LowRankUpdates, MatchFreshFactorisations) {
   EXPECT_EQ(updated.analyses, 1);
 }
 
+// A supernodal factor's value array and the simplicial copy that updates work on are kept from
+// one factor to the next, and the copy is written by the engine (copy_to_simplicial_ldl), not
+// by cholmod_copy_factor and cholmod_change_factor (linear_solve.cpp). Over patterns that
+// shrink (to the closed pairs: a new analysis) and grow again (to every candidate pair: the
+// factor kept, the new pairs' springs as updates), four times, each solved three times with
+// contact states changed between: the bits of the same sequence run with fresh memory and
+// CHOLMOD's copies (DDA_FRESH_FACTOR_MEMORY=1), at every solve.
+TEST(LinearSolve, KeptFactorMemoryGivesTheBitsOfFreshMemory) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  if (std::getenv("DDA_UPDATE") || std::getenv("DDA_CHOLMOD_NUMERIC")) GTEST_SKIP() << "factor path replaced by the environment";
+  StepContext ctx;
+  BiaxialTest test = consolidating_specimen(ctx);
+  World& world = test.world();
+  std::vector<Contact>& contacts = world.mutable_contacts();
+  const std::vector<Contact> initial = contacts;
+  auto run = [&](SolverState& sys) {
+    contacts = initial;
+    sys.supernodal_switch = 0;  // supernodal at any size
+    std::vector<Eigen::VectorXd> out;
+    for (int round = 0; round < 8; ++round) {
+      StepContext c = ctx;
+      if (round % 2 == 0) {
+        c.in_pattern.clear();  // every candidate pair
+        build_system_pattern(world, c, sys);
+        assemble_block(world, c);
+        load_block_terms(world, c, sys);
+      } else {
+        closed_pairs_system(world, c, sys);
+      }
+      for (int it = 0; it < 3; ++it) {
+        assemble_contact(world, c, sys);
+        EXPECT_LT(linear_solve(world, c, sys), 1e-12) << "round " << round << ", solve " << it;
+        EXPECT_TRUE(sys.supernodal);
+        out.push_back(unknowns_of(sys, c));
+        // A few closed contacts change between locked and sliding (inside either pattern).
+        int closed = 0;
+        for (Contact& con : contacts) {
+          if (con.state == ContactState::Open || closed++ % 40 != (round + it) % 40) continue;
+          con.slip_sign = con.state == ContactState::Locked ? 1 : 0;
+          con.state = con.state == ContactState::Locked ? ContactState::Sliding : ContactState::Locked;
+        }
+      }
+    }
+    return out;
+  };
+  SolverState kept(LinearSolverKind::CholmodSupernodal), fresh(LinearSolverKind::CholmodSupernodal);
+  const std::vector<Eigen::VectorXd> a = run(kept);
+  setenv("DDA_FRESH_FACTOR_MEMORY", "1", 1);
+  const std::vector<Eigen::VectorXd> b = run(fresh);
+  unsetenv("DDA_FRESH_FACTOR_MEMORY");
+  int same = 0;
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) same += a[k] == b[k];
+  std::printf("[measured] 8 patterns (%d unknowns at the last), %ld analyses, %ld factorisations, %ld updates; factorisations "
+              "into a kept value array %ld, copies into kept arrays %ld; solves with the bits of fresh memory: %d of %zu\n",
+              kept.unknowns, kept.analyses, kept.factorizations, kept.updates, kept.kept_value_arrays,
+              kept.kept_copy_arrays, same, a.size());
+  EXPECT_EQ(kept.analyses, 5);  // the first pattern's and each shrunk one's
+  EXPECT_EQ(kept.analyses, fresh.analyses);
+  EXPECT_EQ(kept.updates, fresh.updates);
+  EXPECT_GE(kept.updates, 8);
+  EXPECT_GE(kept.kept_value_arrays, 4);  // (the first pattern's is the largest)
+  EXPECT_GE(kept.kept_copy_arrays, 4);
+  EXPECT_EQ(fresh.kept_value_arrays + fresh.kept_copy_arrays, 0);
+  EXPECT_EQ(same, static_cast<int>(a.size()));
+}
+
 // Which changes go as an update (linear_solve.cpp, update_pays): up to max(64, n / 80) springs
 // always; more only while their tree-path work stays below kUpdateWorkShare of a
 // factorisation's flops and they bring at most a few pairs the analysis did not see. Here every

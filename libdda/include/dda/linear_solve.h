@@ -129,6 +129,10 @@ struct SolverState {
   long analyses = 0, factorizations = 0, updates = 0, predictions = 0;  // predictions: predict_displacement
   long analyses_beside_prediction = 0;  // of `analyses`: run on another thread during a prediction
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
+  // CHOLMOD path, supernodal factors: numeric factorisations into a value array kept from an
+  // earlier factor, and simplicial copies for updates made into arrays kept from an earlier copy
+  // (instead of allocated afresh).
+  long kept_value_arrays = 0, kept_copy_arrays = 0;
   // Contact assembly's memory (assemble_contact.cpp): each contact's state when K last got its
   // contact terms (empty: K must be assembled afresh; load_block_terms and build_system_pattern
   // empty it), and, from build_system_pattern, the contacts of each block and of each pair slot
