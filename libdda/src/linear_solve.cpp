@@ -837,6 +837,32 @@ size_t simplicial_entries(const cholmod_factor* L) {
   for (size_t k = 0; k < L->n; ++k) total += static_cast<size_t>(nz[k]);
   return total;
 }
+// The elimination tree of a supernodal L's pattern, from its supernodes alone: within a
+// supernode each column's parent is the next column; the last one's is the first row below the
+// diagonal block (-1 at a root). Also the tree of a simplicial copy of L (copy_to_simplicial_ldl)
+// whose columns have not grown.
+std::vector<int> supernodal_etree(const cholmod_factor* L) {
+  const int* super = static_cast<const int*>(L->super);
+  const int* pi = static_cast<const int*>(L->pi);
+  const int* ls = static_cast<const int*>(L->s);
+  std::vector<int> parent(L->n, -1);
+  for (size_t sn = 0; sn < L->nsuper; ++sn) {
+    const int k1 = super[sn], k2 = super[sn + 1], rows = pi[sn + 1] - pi[sn];
+    for (int j = k1; j < k2; ++j) parent[j] = j + 1 < k2 ? j + 1 : (rows > k2 - k1 ? ls[pi[sn] + (k2 - k1)] : -1);
+  }
+  return parent;
+}
+// The entries of a simplicial copy of supernodal L: each supernode's lower trapezoid.
+size_t supernodal_entries(const cholmod_factor* L) {
+  const int* super = static_cast<const int*>(L->super);
+  const int* pi = static_cast<const int*>(L->pi);
+  size_t total = 0;
+  for (size_t sn = 0; sn < L->nsuper; ++sn) {
+    const size_t c = super[sn + 1] - super[sn], r = pi[sn + 1] - pi[sn];
+    total += c * r - c * (c - 1) / 2;
+  }
+  return total;
+}
 std::vector<int> simplicial_etree(const cholmod_factor* L) {
   const int* lp = static_cast<const int*>(L->p);
   const int* li = static_cast<const int*>(L->i);
@@ -856,19 +882,14 @@ std::vector<int> simplicial_etree(const cholmod_factor* L) {
 std::vector<double> block_path_work_of(const cholmod_factor* L, const SolverState& sys,
                                        const std::vector<int>& inverse_perm) {
   const int n = static_cast<int>(L->n);
-  std::vector<int> parent(n, -1);
+  std::vector<int> parent;
   std::vector<double> path(n, 0);  // the column's own entries, then its path's
   if (L->is_super) {
+    parent = supernodal_etree(L);
     const int* super = static_cast<const int*>(L->super);
     const int* pi = static_cast<const int*>(L->pi);
-    const int* ls = static_cast<const int*>(L->s);
-    for (size_t sn = 0; sn < L->nsuper; ++sn) {
-      const int k1 = super[sn], k2 = super[sn + 1], rows = pi[sn + 1] - pi[sn];
-      for (int j = k1; j < k2; ++j) {
-        path[j] = rows - (j - k1);
-        parent[j] = j + 1 < k2 ? j + 1 : (rows > k2 - k1 ? ls[pi[sn] + (k2 - k1)] : -1);
-      }
-    }
+    for (size_t sn = 0; sn < L->nsuper; ++sn)
+      for (int j = super[sn]; j < super[sn + 1]; ++j) path[j] = pi[sn + 1] - pi[sn] - (j - super[sn]);
   } else {
     parent = simplicial_etree(L);
     const int* nz = static_cast<const int*>(L->nz);
@@ -895,7 +916,8 @@ bool updated_pivots_positive(CholmodFactor& f, const std::vector<int>& rows, con
   const cholmod_factor* L = f.Lu;
   const size_t entries = simplicial_entries(L);
   if (f.parent.size() != L->n || entries != f.tree_entries) {
-    f.parent = simplicial_etree(L);
+    // (a copy of supernodal f.L whose columns have not grown has f.L's tree: O(n), not O(nnz))
+    f.parent = f.L->is_super && entries == supernodal_entries(f.L) ? supernodal_etree(f.L) : simplicial_etree(L);
     f.tree_entries = entries;
     return first_bad_pivot(factor_pivots(L, static_cast<int>(L->n)), static_cast<const int*>(L->Perm), diagonal_of(K), -1) < 0;
   }
