@@ -160,6 +160,18 @@ const char* to_string(FillOrdering o) {
 // same bits.
 bool fresh_factor_memory() { return env("DDA_FRESH_FACTOR_MEMORY") != nullptr; }
 
+// A symbolic analysis (analyse_pattern) and the factor it made, in the workspace that made it.
+struct FreeFactor {  // frees a factor in the workspace that made it
+  cholmod_common* c = nullptr;
+  void operator()(cholmod_factor* L) const { cholmod_free_factor(&L, c); }
+};
+struct PatternAnalysis {
+  std::unique_ptr<cholmod_factor, FreeFactor> L;  // symbolic, of workspace L.get_deleter().c
+  FillOrdering ordering = FillOrdering::BlockMetis;
+  double ordering_seconds = 0, seconds = 0, lnz = 0, flops = 0;
+  SupernodalPlan plan;  // of a supernodal L (factorize_supernodal), which needs only the pattern too
+};
+
 struct CholmodFactor {
   cholmod_common common;
   cholmod_factor* L = nullptr;   // supernodal LL^T: symbolic of the last analysis, numeric of the last full factorisation
@@ -206,9 +218,10 @@ struct CholmodFactor {
   size_t spare_capacity = 0;       // its size (doubles)
   size_t values_capacity = 0;      // the size of L->x while L is numeric supernodal (>= L->xsize)
   cholmod_factor* spare_copy = nullptr;  // a retired Lu, its arrays kept for the next copy
-  // A second workspace, for an analysis run on another thread beside a solve in `common`
-  // (predict_displacement); set up the same way.
+  // A second workspace, for an analysis run on another thread (start_analysis_ahead) while
+  // the main thread assembles, predicts and solves in `common`; set up the same way.
   cholmod_common ahead_common;
+  std::future<PatternAnalysis> ahead;  // that analysis, while it is pending (valid())
   explicit CholmodFactor(double supernodal_switch) {
     configure(common, supernodal_switch);
     configure(ahead_common, supernodal_switch);
@@ -238,6 +251,8 @@ struct CholmodFactor {
     common.final_ll = false;
   }
   ~CholmodFactor() {
+    if (ahead.valid()) ahead.wait();  // (its factor is freed with the future, in ahead_common)
+    ahead = {};
     retire_copy();
     retire_factor();
     if (spare_copy) cholmod_free_factor(&spare_copy, &common);
@@ -364,7 +379,14 @@ void group_by_key(int buckets, const std::vector<std::pair<int, int>>& key_value
 }
 }  // namespace
 
+namespace {
+LinearSolverKind resolved_solver(const SolverState& sys, int unknowns);
+void drop_analysis_ahead(SolverState& sys);
+void start_analysis_ahead(const World& world, SolverState& sys);
+}  // namespace
+
 void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys) {
+  drop_analysis_ahead(sys);  // (an analysis of the last pattern must not read it as it changes)
   const Blocks& b = world.blocks();
   const int n = b.count();
   sys.dof_index.assign(n, {-1, -1, -1, -1, -1, -1});
@@ -482,6 +504,7 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   group_by_key(static_cast<int>(slots.size()), by_slot, sys.slot_contact_begin, sys.slot_contacts);
   sys.F.setZero(next);
   sys.assembled_states.clear();  // new slots: the contact terms are placed afresh
+  start_analysis_ahead(world, sys);  // (a new pattern, on the CHOLMOD path)
 }
 
 void keep_last_pattern(StepContext& ctx, const SolverState& sys) {
@@ -1106,17 +1129,6 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
 // only K's pattern, the blocks' unknowns and the pair slots, so it may run on another thread
 // beside a solve in another workspace. The factor it makes
 // belongs to `c` and is freed with it when not taken (install_analysis copies it).
-struct FreeFactor {  // frees a factor in the workspace that made it
-  cholmod_common* c = nullptr;
-  void operator()(cholmod_factor* L) const { cholmod_free_factor(&L, c); }
-};
-struct PatternAnalysis {
-  std::unique_ptr<cholmod_factor, FreeFactor> L;  // symbolic, of workspace L.get_deleter().c
-  FillOrdering ordering = FillOrdering::BlockMetis;
-  double ordering_seconds = 0, seconds = 0, lnz = 0, flops = 0;
-  SupernodalPlan plan;  // of a supernodal L (factorize_supernodal), which needs only the pattern too
-};
-
 PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, cholmod_common& c) {
   SolverState::SparseMatrix& K = const_cast<SolverState::SparseMatrix&>(sys.K);  // (read only)
   cholmod_sparse A = view(K);
@@ -1181,8 +1193,40 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
                  beside ? ", beside the prediction" : "");
 }
 
+// Makes K's current pattern the factor's analysis: the one started ahead if there is one (the
+// same analysis, made meanwhile on another thread), else one made here.
 void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
+  if (f.ahead.valid()) {
+    install_analysis(world, sys, f, f.ahead.get());  // (rethrows the analysis's SolverError)
+    ++sys.analyses_ahead;
+    return;
+  }
   install_analysis(world, sys, f, analyse_pattern(world, sys, f.common));
+}
+
+// Waits for and discards an analysis started ahead, before K's pattern changes under it.
+void drop_analysis_ahead(SolverState& sys) {
+  if (!sys.cholmod || !sys.cholmod->ahead.valid()) return;
+  sys.cholmod->ahead.wait();
+  sys.cholmod->ahead = {};
+}
+
+// Starts the analysis of a new pattern on another thread as soon as the pattern is built: it
+// reads only K's pattern, the blocks' unknowns and the pair slots, which nothing changes until
+// the next build_system_pattern (drop_analysis_ahead), while the main thread assembles K's
+// values, predicts and solves with the last factor (predict_displacement), and then takes it
+// at the attempt's first factorisation (analyse_cholmod). The same pattern gives the same
+// analysis, so the bits are the same. Only on the CHOLMOD path, once it has a factor
+// workspace. DDA_ANALYSIS_AHEAD=0 (read at each pattern) analyses at the factorisation: a
+// diagnosis knob.
+void start_analysis_ahead(const World& world, SolverState& sys) {
+  const char* knob = env("DDA_ANALYSIS_AHEAD");
+  if (knob && std::strcmp(knob, "0") == 0) return;
+  if (sys.analysed || !sys.cholmod || sys.unknowns == 0 || sys.cholmod->ahead.valid() ||
+      resolved_solver(sys, sys.unknowns) != LinearSolverKind::CholmodSupernodal)
+    return;
+  CholmodFactor& f = *sys.cholmod;
+  f.ahead = std::async(std::launch::async, [&world, &sys, &f] { return analyse_pattern(world, sys, f.ahead_common); });
 }
 
 // The numeric factorisation of K into f.L (analysed for K's pattern): a supernodal factor by
@@ -1280,6 +1324,9 @@ Eigen::VectorXd solve_cholmod(const World& world, SolverState& sys) {
   return solve_with_factor(world, f.Lu ? f.Lu : f.L, f.common, sys.F, "solve");
 }
 
+#else
+void drop_analysis_ahead(SolverState&) {}
+void start_analysis_ahead(const World&, SolverState&) {}
 #endif  // DDA_HAVE_CHOLMOD
 
 }  // namespace
@@ -1404,15 +1451,6 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
   for (const Contact& con : world.contacts()) closed += con.state != ContactState::Open;
   if (2.0 * closed < kPredictionMinCoordination * moving) return false;
   const auto t0 = Clock::now();
-  // A new pattern's analysis needs only the pattern, which the prediction does not change (its
-  // closings outside the pattern are undone): it runs on another thread, in its own workspace,
-  // while the conjugate gradients run with the last factor, instead of at the attempt's first
-  // factorisation. The same pattern gives the same analysis, so the bits are the same.
-  // DDA_ANALYSIS_AHEAD=0 (read at each call) keeps it at the factorisation: a diagnosis knob.
-  std::optional<std::future<PatternAnalysis>> ahead;
-  const char* ahead_env = env("DDA_ANALYSIS_AHEAD");
-  if (!sys.analysed && sys.grown_positions.empty() && !(ahead_env && std::strcmp(ahead_env, "0") == 0))
-    ahead = std::async(std::launch::async, [&] { return analyse_pattern(world, sys, f.ahead_common); });
   // z = M^-1 r with M the factor's matrix (last step's K at that step's states)
   auto precondition = [&](const Eigen::VectorXd& r) { return solve_with_factor(world, L, f.common, r, "prediction solve"); };
   // Preconditioned conjugate gradients from x0 = M^-1 F (Saad, Iterative Methods, Alg. 9.1).
@@ -1435,8 +1473,10 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
     p = z + (rz_next / rz) * p;
     rz = rz_next;
   }
-  if (ahead) {
-    install_analysis(world, sys, f, ahead->get());  // (L is the new symbolic factor from here)
+  // A new pattern's analysis, started when the pattern was built, ran meanwhile
+  // (start_analysis_ahead): L is the new symbolic factor from here.
+  if (f.ahead.valid() && sys.grown_positions.empty()) {
+    analyse_cholmod(world, sys, f);
     ++sys.analyses_beside_prediction;
   }
   ctx.report.times.solve += seconds_since(t0);

@@ -842,12 +842,14 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   }
 }
 
-// A new pattern's symbolic analysis runs on another thread beside the state prediction
-// (linear_solve.h). It reads only the pattern, so the attempt's factorisation gives the bits
-// of one that analyses there (DDA_ANALYSIS_AHEAD=0). The paper's 50 grains, CHOLMOD forced,
-// consolidated (jammed, so the prediction runs), at a loading step's contacts: a factor of
-// every candidate pair's pattern, then the closed pairs' pattern (new, so analysed), the
-// prediction and the solve; twice, with the analysis beside the prediction and without.
+// A new pattern's symbolic analysis runs on another thread from the moment the pattern is
+// built, beside the assembly and the state prediction (linear_solve.h). It reads only the
+// pattern, so the attempt's factorisation gives the bits of one that analyses there
+// (DDA_ANALYSIS_AHEAD=0). The paper's 50 grains, CHOLMOD forced, consolidated (jammed, so the
+// prediction runs), at a loading step's contacts: a factor of every candidate pair's pattern,
+// then the closed pairs' pattern (new, so analysed), the prediction and the solve; twice, with
+// the analysis ahead and without. Then a pattern built and rebuilt before any factorisation:
+// the analysis of the first is dropped, the second's taken at the factorisation.
 TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
   BiaxialConfig config;
@@ -866,17 +868,18 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
     load_block_terms(world, c, sys);
     assemble_contact(world, c, sys);
     linear_solve(world, c, sys);  // the last factor, of every candidate pair's pattern
+    if (!beside) setenv("DDA_ANALYSIS_AHEAD", "0", 1);
     closed_pairs_system(world, c, sys);  // a new pattern, not a grown one: to analyse
+    unsetenv("DDA_ANALYSIS_AHEAD");
     EXPECT_FALSE(sys.analysed);
     assemble_contact(world, c, sys);
-    if (!beside) setenv("DDA_ANALYSIS_AHEAD", "0", 1);
     EXPECT_TRUE(predict_displacement(world, c, sys));
-    unsetenv("DDA_ANALYSIS_AHEAD");
     const Eigen::VectorXd predicted = unknowns_of(sys, c);
     EXPECT_EQ(sys.analysed, beside);  // done beside the prediction, or still to do
     const double residual = linear_solve(world, c, sys);
     EXPECT_LT(residual, 1e-12);
     EXPECT_EQ(sys.analyses, 2);
+    EXPECT_EQ(sys.analyses_ahead, sys.analyses_beside_prediction);
     analyses_beside = sys.analyses_beside_prediction;
     Eigen::VectorXd out(2 * sys.unknowns);
     out << predicted, unknowns_of(sys, c);
@@ -891,4 +894,33 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
   EXPECT_EQ(beside, 1);
   EXPECT_EQ(beside_off, 0);
   EXPECT_EQ(with, without);
+
+  // Built twice before a factorisation (no prediction): the first pattern's analysis is
+  // dropped unused, the second's is taken by the factorisation, with the bits of one made there.
+  auto rebuilt = [&](bool ahead, long& taken) {
+    SolverState sys(LinearSolverKind::CholmodSupernodal);
+    StepContext c = ctx;
+    build_system_pattern(world, c, sys);
+    assemble_block(world, c);
+    load_block_terms(world, c, sys);
+    assemble_contact(world, c, sys);
+    linear_solve(world, c, sys);  // (makes the factor workspace)
+    if (!ahead) setenv("DDA_ANALYSIS_AHEAD", "0", 1);
+    closed_pairs_system(world, c, sys);  // not yet factorised, so the next is not a growth
+    closed_pairs_system(world, c, sys);
+    unsetenv("DDA_ANALYSIS_AHEAD");
+    assemble_contact(world, c, sys);
+    EXPECT_LT(linear_solve(world, c, sys), 1e-12);
+    EXPECT_EQ(sys.analyses, 2);
+    taken = sys.analyses_ahead;
+    return unknowns_of(sys, c);
+  };
+  long taken = -1, taken_off = -1;
+  const Eigen::VectorXd twice = rebuilt(true, taken), twice_off = rebuilt(false, taken_off);
+  std::printf("[measured] pattern built twice before its factorisation: analyses taken from ahead %ld (%ld with "
+              "DDA_ANALYSIS_AHEAD=0); the solve bit for bit equal: %s\n",
+              taken, taken_off, twice == twice_off ? "yes" : "no");
+  EXPECT_EQ(taken, 1);
+  EXPECT_EQ(taken_off, 0);
+  EXPECT_EQ(twice, twice_off);
 }

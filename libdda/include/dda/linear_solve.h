@@ -127,7 +127,9 @@ struct SolverState {
   bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
   long supernodes = 0;      // and its supernodes (0: simplicial)
   long analyses = 0, factorizations = 0, updates = 0, predictions = 0;  // predictions: predict_displacement
-  long analyses_beside_prediction = 0;  // of `analyses`: run on another thread during a prediction
+  // Of `analyses`: made on another thread from the moment the pattern was built
+  // (analyses_ahead), and of those, taken at the end of a prediction (beside it).
+  long analyses_ahead = 0, analyses_beside_prediction = 0;
   long factorizations_since_analysis = 0;  // LDLT path: numeric factorisations of the current analysis
   // CHOLMOD path, supernodal factors: numeric factorisations into a value array kept from an
   // earlier factor, and simplicial copies for updates made into arrays kept from an earlier copy
@@ -226,10 +228,11 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys);
 // to step, the last factor predicts poorly, and the prediction cost more than it saved
 // (measured: bench_scaling's loose states, 493-20,034 grains, 10 -> 13 solves a step at 5,495).
 // Its time counts as the solve stage. When the step's pattern is new (not analysed, not only
-// grown), its symbolic analysis runs meanwhile on another thread, in a second CHOLMOD
-// workspace: it needs only the pattern, which the prediction leaves as it is, so the attempt's
-// factorisation finds it done and the bits are those of an analysis at the factorisation
-// (SolverState::analyses_beside_prediction counts them; DDA_ANALYSIS_AHEAD=0 turns it off).
+// grown), its symbolic analysis has been running on another thread, in a second CHOLMOD
+// workspace, since build_system_pattern made the pattern (it needs only the pattern, which the
+// assembly and the prediction leave as they are); the prediction takes it at its end, and the
+// bits are those of an analysis at the factorisation (SolverState::analyses_ahead and
+// analyses_beside_prediction count them; DDA_ANALYSIS_AHEAD=0 analyses at the factorisation).
 constexpr double kPredictionMinCoordination = 3;
 bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys);
 
