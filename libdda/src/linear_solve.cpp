@@ -218,6 +218,8 @@ struct CholmodFactor {
   size_t spare_capacity = 0;       // its size (doubles)
   size_t values_capacity = 0;      // the size of L->x while L is numeric supernodal (>= L->xsize)
   cholmod_factor* spare_copy = nullptr;  // a retired Lu, its arrays kept for the next copy
+  std::future<void> copy_ahead;          // start_copy_ahead's copy of L into pending_copy
+  cholmod_factor* pending_copy = nullptr;
   // A second workspace, for an analysis run on another thread (start_analysis_ahead) while
   // the main thread assembles, predicts and solves in `common`; set up the same way.
   cholmod_common ahead_common;
@@ -253,6 +255,7 @@ struct CholmodFactor {
   ~CholmodFactor() {
     if (ahead.valid()) ahead.wait();  // (its factor is freed with the future, in ahead_common)
     ahead = {};
+    drop_copy_ahead();
     retire_copy();
     retire_factor();
     if (spare_copy) cholmod_free_factor(&spare_copy, &common);
@@ -278,6 +281,7 @@ struct CholmodFactor {
   }
   // Frees L, keeping its value array if it has one.
   void retire_factor() {
+    drop_copy_ahead();  // (it reads L)
     if (!L) return;
     if (L->is_super && L->x) {
       keep_values(static_cast<double*>(L->x), values_capacity);
@@ -320,20 +324,57 @@ struct CholmodFactor {
   // the spare copy's arrays if they fit, else in new ones with 10 % room. False when out of
   // memory.
   bool make_copy(long& kept) {
+    cholmod_factor* copy = take_copy_ahead();
+    if (!copy) {
+      copy = spare_fitting_copy();
+      if (copy)
+        ++kept;
+      else
+        copy = allocate_simplicial_ldl(L->n, L->xsize + L->xsize / 10, &common);
+      if (!copy) return false;
+      copy_to_simplicial_ldl(L, copy);
+    }
+    Lu = copy;
+    return true;
+  }
+  // The spare copy's arrays if they fit L's copy, else null (a spare that does not fit is freed).
+  cholmod_factor* spare_fitting_copy() {
     cholmod_factor* copy = spare_copy;
     spare_copy = nullptr;
     // (an update may have reallocated the arrays: CHOLMOD keeps nzmax and the pointers so)
     if (copy && (copy->n != L->n || copy->nzmax < L->xsize || copy->is_super || copy->xtype != CHOLMOD_REAL ||
                  !copy->p || !copy->i || !copy->x || !copy->nz || !copy->next || !copy->prev))
       cholmod_free_factor(&copy, &common);
-    if (copy)
-      ++kept;
-    else
-      copy = allocate_simplicial_ldl(L->n, L->xsize + L->xsize / 10, &common);
-    if (!copy) return false;
-    copy_to_simplicial_ldl(L, copy);
-    Lu = copy;
-    return true;
+    return copy;
+  }
+  // After a full supernodal factorisation, the simplicial copy that a low-rank update would need
+  // is written on the second thread into the spare copy's arrays (if they fit; nothing is
+  // allocated there) while the main thread solves with L and checks the contacts: L is only
+  // read until the next numeric factorisation or analysis, which first wait for it
+  // (drop_copy_ahead). The same copy, so the same bits. About 0.005 s a step off the main
+  // thread at 5,500 grains.
+  void start_copy_ahead(long& kept) {
+    if (!L || !L->is_super || !L->x || Lu || copy_ahead.valid() || fresh_factor_memory()) return;
+    pending_copy = spare_fitting_copy();
+    if (!pending_copy) return;
+    ++kept;
+    cholmod_factor* to = pending_copy;
+    const cholmod_factor* from = L;
+    copy_ahead = std::async(std::launch::async, [from, to] { copy_to_simplicial_ldl(from, to); });
+  }
+  cholmod_factor* take_copy_ahead() {
+    if (!copy_ahead.valid()) return nullptr;
+    copy_ahead.get();
+    cholmod_factor* copy = pending_copy;
+    pending_copy = nullptr;
+    return copy;
+  }
+  // Waits for a copy made ahead and gives its arrays back to the spare copy.
+  void drop_copy_ahead() {
+    cholmod_factor* copy = take_copy_ahead();
+    if (!copy) return;
+    if (spare_copy) cholmod_free_factor(&spare_copy, &common);
+    spare_copy = copy;
   }
 };
 #else
@@ -1239,6 +1280,7 @@ void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
   cholmod_sparse A = view(sys.K);
   cholmod_factor* L = f.L;
   use_blas_threads(1);  // the factor's bits would depend on the BLAS's thread count
+  f.drop_copy_ahead();  // (it reads L->x, which this rewrites)
   if (L->is_super && !L->x && !f.give_values(sys.kept_value_arrays)) return;  // status says why
   if (L->is_super && own_supernodal_numeric()) {
     // (no plan: the analysis was made with DDA_CHOLMOD_NUMERIC set)
@@ -1298,6 +1340,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.stamp_pn = ctx.penalty;
   f.stamp_ks = ctx.shear_penalty;
   f.valid = true;
+  if (own_supernodal_numeric()) f.start_copy_ahead(sys.kept_copy_arrays);
 }
 
 // x = A^-1 b with A the matrix that factor L is of (b: one value per unknown; `what` names the
