@@ -1231,7 +1231,7 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
     std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)%s\n",
                  world.step_count(), to_string(a.ordering), sys.unknowns, static_cast<long>(sys.K.nonZeros()), a.lnz,
                  a.flops, static_cast<size_t>(f.L->nsuper), a.seconds, a.ordering_seconds,
-                 beside ? ", beside the prediction" : "");
+                 beside ? ", made ahead" : "");
 }
 
 // Makes K's current pattern the factor's analysis: the one started ahead if there is one (the
@@ -1256,14 +1256,16 @@ void drop_analysis_ahead(SolverState& sys) {
 // reads only K's pattern, the blocks' unknowns and the pair slots, which nothing changes until
 // the next build_system_pattern (drop_analysis_ahead), while the main thread assembles K's
 // values, predicts and solves with the last factor (predict_displacement), and then takes it
-// at the attempt's first factorisation (analyse_cholmod). The same pattern gives the same
-// analysis, so the bits are the same. Only on the CHOLMOD path, once it has a factor
-// workspace. DDA_ANALYSIS_AHEAD=0 (read at each pattern) analyses at the factorisation: a
-// diagnosis knob.
+// at the attempt's first factorisation (analyse_cholmod). A pattern that only grew keeps its
+// factor for updates, but its next full factorisation needs the grown pattern's analysis: that
+// one starts too. The same pattern gives the same analysis, so the bits are the same. Only on
+// the CHOLMOD path, once it has a factor workspace. DDA_ANALYSIS_AHEAD=0 (read at each
+// pattern) analyses at the factorisation: a diagnosis knob.
 void start_analysis_ahead(const World& world, SolverState& sys) {
   const char* knob = env("DDA_ANALYSIS_AHEAD");
   if (knob && std::strcmp(knob, "0") == 0) return;
-  if (sys.analysed || !sys.cholmod || sys.unknowns == 0 || sys.cholmod->ahead.valid() ||
+  const bool grown = sys.analysed && !sys.grown_positions.empty();
+  if ((sys.analysed && !grown) || !sys.cholmod || sys.unknowns == 0 || sys.cholmod->ahead.valid() ||
       resolved_solver(sys, sys.unknowns) != LinearSolverKind::CholmodSupernodal)
     return;
   CholmodFactor& f = *sys.cholmod;

@@ -462,8 +462,9 @@ TEST(LinearSolve, IncrementalContactAssemblyEqualsAFreshOneBitForBit) {
 // The pattern of closed pairs grown within a step (World::step does this when a contact closes
 // outside it): the CHOLMOD factor is kept and the springs of the pairs that came in are applied as
 // updates in the old ordering, without a new analysis; the first full factorisation after that
-// (a new attempt here) analyses the grown pattern. Each solve is compared with a fresh
-// factorisation of the matrix over every candidate pair.
+// (a new attempt here) takes the grown pattern's analysis, made on the second thread since the
+// growth (start_analysis_ahead). Each solve is compared with a fresh factorisation of the
+// matrix over every candidate pair.
 TEST(LinearSolve, GrownPatternKeepsTheFactor) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
   StepContext ctx;
@@ -509,6 +510,9 @@ TEST(LinearSolve, GrownPatternKeepsTheFactor) {
   ctx.report.attempts += 1;
   solve_and_compare("new attempt");
   EXPECT_EQ(sys.analyses, 2);
+  const char* ahead_knob = std::getenv("DDA_ANALYSIS_AHEAD");
+  // (the first pattern came before the factor workspace)
+  EXPECT_EQ(sys.analyses_ahead, ahead_knob && std::string(ahead_knob) == "0" ? 0 : 1);
   EXPECT_EQ(sys.factorizations, 2);
   std::printf("[measured] %d contacts closed outside the pattern; K grew from %ld to %ld entries\n", closed,
               static_cast<long>(entries_before), static_cast<long>(sys.K.nonZeros()));
