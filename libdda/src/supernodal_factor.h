@@ -13,7 +13,9 @@
 //    flops, 3,000 supernodes): 0.026-0.030 s a factorisation on one thread, against 0.15-0.19 s
 //    for cholmod_factorize with OpenBLAS on one thread.
 // The factor stays a CHOLMOD factor: cholmod_solve, cholmod_copy_factor and
-// cholmod_change_factor read it as they read one of cholmod_factorize.
+// cholmod_change_factor read it as they read one of cholmod_factorize. The simplicial copy
+// that the low-rank updates need is written here too (copy_to_simplicial_ldl), into kept
+// arrays.
 #pragma once
 
 #ifdef DDA_HAVE_CHOLMOD

@@ -24,8 +24,10 @@
 // Either way the symbolic analysis is reused while the sparsity pattern is unchanged.
 // Environment (read once per process; benchmarking and diagnosis only): DDA_ORDERING=metis|amd|
 // nesdis|scalar, DDA_UPDATE=0 (no low-rank updates), DDA_UPDATE_MAX_RANK=n, DDA_TRACE_SOLVER=1
-// (one line per analysis and per solve on stderr); DDA_ANALYSIS_AHEAD=0 (read at each
-// prediction: the analysis at the factorisation, not beside the prediction).
+// (one line per analysis and per solve on stderr); DDA_ANALYSIS_AHEAD=0 (read at each new
+// pattern: the analysis at the factorisation, not on the second thread from the pattern on);
+// DDA_CHOLMOD_NUMERIC=1 and DDA_FRESH_FACTOR_MEMORY=1 (read at each use: CHOLMOD's numeric
+// factorisation, and CHOLMOD's copies into fresh arrays, as before the engine's own).
 #pragma once
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
