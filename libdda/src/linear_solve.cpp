@@ -13,6 +13,7 @@
 #include <dlfcn.h>
 
 #include "dda/errors.h"
+#include "group_by_key.h"
 
 #ifdef DDA_HAVE_CHOLMOD
 #include <cholmod.h>
@@ -290,14 +291,16 @@ struct CholmodFactor {
     }
     cholmod_free_factor(&L, &common);
   }
+  // A new array's size for `entries`: 10 % more, so that the next analyses, whose factors
+  // differ by a few per cent, fit in it.
+  static size_t with_room(size_t entries) { return entries + entries / 10; }
   // Gives the symbolic supernodal L its value array (uninitialised, as cholmod_change_factor
-  // would allocate it): the spare one if large enough, else a new one with 10 % room, so that
-  // the next analyses, whose factors differ by a few per cent, fit in it. False when out of
-  // memory (common.status says so).
+  // would allocate it): the spare one if large enough, else a new one with room. False when out
+  // of memory (common.status says so).
   bool give_values(long& kept) {
     if (fresh_factor_memory() || spare_capacity < L->xsize) {
       free_spare_values();
-      const size_t capacity = L->xsize + L->xsize / 10;
+      const size_t capacity = with_room(L->xsize);
       L->x = cholmod_malloc(capacity, sizeof(double), &common);
       if (!L->x) return false;
       values_capacity = capacity;
@@ -320,17 +323,25 @@ struct CholmodFactor {
     spare_copy = Lu;
     Lu = nullptr;
   }
-  // Makes Lu the simplicial LDL^T copy of the numeric supernodal L (copy_to_simplicial_ldl), in
-  // the spare copy's arrays if they fit, else in new ones with 10 % room. False when out of
-  // memory.
+  // Makes Lu the simplicial LDL^T copy of L that the updates work on. Of a numeric supernodal
+  // L: copy_to_simplicial_ldl's, made ahead or now, in the spare copy's arrays if they fit,
+  // else in new ones with room. Of a simplicial L (LDL^T already), or with
+  // DDA_FRESH_FACTOR_MEMORY: CHOLMOD's copy and conversion. False when that fails (out of
+  // memory; Lu stays null).
   bool make_copy(long& kept) {
+    if (!L->is_super || fresh_factor_memory()) {
+      Lu = cholmod_copy_factor(L, &common);
+      if (Lu && cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, Lu, &common)) return true;
+      if (Lu) cholmod_free_factor(&Lu, &common);
+      return false;
+    }
     cholmod_factor* copy = take_copy_ahead();
     if (!copy) {
       copy = spare_fitting_copy();
       if (copy)
         ++kept;
       else
-        copy = allocate_simplicial_ldl(L->n, L->xsize + L->xsize / 10, &common);
+        copy = allocate_simplicial_ldl(L->n, with_room(L->xsize), &common);
       if (!copy) return false;
       copy_to_simplicial_ldl(L, copy);
     }
@@ -403,20 +414,6 @@ bool grown_positions(const std::vector<int>& old_outer, const std::vector<int>& 
     }
   }
   return true;
-}
-}  // namespace
-
-namespace {
-// Counting sort of (key, value) pairs by key in [0, buckets), stable: the values of key k are
-// items[begin[k] .. begin[k + 1]), in input order.
-void group_by_key(int buckets, const std::vector<std::pair<int, int>>& key_value, std::vector<int>& begin,
-                  std::vector<int>& items) {
-  begin.assign(buckets + 1, 0);
-  for (const auto& kv : key_value) ++begin[kv.first + 1];
-  for (int k = 0; k < buckets; ++k) begin[k + 1] += begin[k];
-  items.resize(key_value.size());
-  std::vector<int> at(begin.begin(), begin.end() - 1);
-  for (const auto& kv : key_value) items[at[kv.first]++] = kv.second;
 }
 }  // namespace
 
@@ -1097,11 +1094,7 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   if (!springs.empty()) {
     if (!f.Lu) {
       const auto tc = Clock::now();
-      // (a simplicial L is LDL^T already: CHOLMOD copies it as it is)
-      if (f.L->is_super && !fresh_factor_memory() ? !f.make_copy(sys.kept_copy_arrays)
-                        : !(f.Lu = cholmod_copy_factor(f.L, &c)) ||
-                              !cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, f.Lu, &c)) {
-        if (f.Lu) cholmod_free_factor(&f.Lu, &c);
+      if (!f.make_copy(sys.kept_copy_arrays)) {
         f.why_full = "conversion failed";
         return false;
       }
@@ -1342,7 +1335,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.stamp_pn = ctx.penalty;
   f.stamp_ks = ctx.shear_penalty;
   f.valid = true;
-  if (own_supernodal_numeric()) f.start_copy_ahead(sys.kept_copy_arrays);
+  f.start_copy_ahead(sys.kept_copy_arrays);
 }
 
 // x = A^-1 b with A the matrix that factor L is of (b: one value per unknown; `what` names the
@@ -1519,7 +1512,8 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
     rz = rz_next;
   }
   // A new pattern's analysis, started when the pattern was built, ran meanwhile
-  // (start_analysis_ahead): L is the new symbolic factor from here.
+  // (start_analysis_ahead): L is the new symbolic factor from here. (A pattern that only grew
+  // keeps its factor for the updates: its analysis waits for the next full factorisation.)
   if (f.ahead.valid() && sys.grown_positions.empty()) {
     analyse_cholmod(world, sys, f);
     ++sys.analyses_beside_prediction;

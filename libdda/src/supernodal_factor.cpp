@@ -9,6 +9,8 @@
 #include <queue>
 #include <thread>
 
+#include "group_by_key.h"
+
 extern "C" {  // the BLAS and LAPACK that CHOLMOD links (Fortran calling convention)
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
             const int* lda, const double* beta, double* c, const int* ldc);
@@ -37,18 +39,6 @@ struct Layout {  // CHOLMOD's supernodal arrays (int indices)
   int columns(int k) const { return super[k + 1] - super[k]; }
   int rows(int k) const { return pi[k + 1] - pi[k]; }
 };
-
-// Counting sort of (key, item) pairs into CSR: begin (keys + 1) and the items in key order,
-// each key's items in the order given.
-void bucket(int keys, const std::vector<std::pair<int, int>>& key_item, std::vector<int>& begin,
-            std::vector<int>& items) {
-  begin.assign(static_cast<size_t>(keys) + 1, 0);
-  for (const auto& [key, item] : key_item) ++begin[key + 1];
-  for (int k = 0; k < keys; ++k) begin[k + 1] += begin[k];
-  items.resize(key_item.size());
-  std::vector<int> at(begin.begin(), begin.end() - 1);
-  for (const auto& [key, item] : key_item) items[at[key]++] = item;
-}
 
 }  // namespace
 
@@ -82,7 +72,7 @@ SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const 
     }
   }
   std::vector<int> order;
-  bucket(ns, by_target, plan.update_begin, order);
+  group_by_key(ns, by_target, plan.update_begin, order);
   plan.update_from.resize(order.size());
   plan.update_row.resize(order.size());
   plan.update_inside.resize(order.size());
@@ -118,7 +108,7 @@ SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const 
       factor_row[p] = std::max(a, b);
     }
   std::vector<int> column_begin, column_values;
-  bucket(n, by_column, column_begin, column_values);
+  group_by_key(n, by_column, column_begin, column_values);
   std::vector<int> position(n, -1);  // row -> its place in the current supernode's row list
   plan.entry_begin.assign(static_cast<size_t>(ns) + 1, 0);
   plan.entry_value.reserve(k_nonzeros);
