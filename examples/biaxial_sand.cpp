@@ -11,15 +11,120 @@
 #include <memory>
 #include <sstream>
 #include <nlohmann/json.hpp>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+#include <vector>
 
 #include "dda/biaxial.h"
 #include "dda/checkpoint.h"
+#include "dda/ensemble_summary.h"
 #include "dda/errors.h"
 #include "dda/linear_solve.h"
 #include "dda/run_output.h"
 
 namespace po = boost::program_options;
 using namespace dda;
+
+extern char** environ;
+
+namespace {
+
+// The options that make a run an ensemble; a member gets every other option of the command line.
+bool ensemble_option(const std::string& a) {
+  for (const char* o : {"--ensemble", "--jobs", "--out", "-o", "--perturbation-seed"})
+    if (a == o || a.rfind(std::string(o) + "=", 0) == 0) return true;
+  return false;
+}
+
+// Runs `count` members as child processes of this executable, `jobs` at a time: member k with
+// --perturbation-seed first_seed + k into OUT/members/member_KKK (its log beside it), then
+// writes OUT/ensemble.json and OUT/members.csv from their summaries. Returns the exit code.
+int run_ensemble(int argc, char** argv, const std::string& out, int count, int jobs, std::uint64_t first_seed) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> common;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-q" || a == "--quiet") continue;  // every member is quiet
+    if (ensemble_option(a)) {
+      if (a.find('=') == std::string::npos) ++i;  // its value is the next word
+      continue;
+    }
+    common.push_back(a);
+  }
+  fs::create_directories(fs::path(out) / "members");
+  struct Member {
+    std::string name;
+    pid_t pid = 0;
+    int status = -1;
+  };
+  std::vector<Member> members(count);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto start = [&](int k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "member_%03d", k);
+    members[k].name = name;
+    const std::string dir = (fs::path(out) / "members" / name).string();
+    std::vector<std::string> args = {argv[0], "-o", dir, "--perturbation-seed", std::to_string(first_seed + k), "-q"};
+    args.insert(args.end(), common.begin(), common.end());
+    std::vector<char*> cargs;
+    for (std::string& a : args) cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    const std::string log = dir + ".log";
+    posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&files, 1, 2);
+    if (posix_spawn(&members[k].pid, argv[0], &files, nullptr, cargs.data(), environ) != 0)
+      throw std::runtime_error("cannot start ensemble member " + members[k].name + " (" + argv[0] + ")");
+    posix_spawn_file_actions_destroy(&files);
+  };
+  int next = 0, running = 0, done = 0;
+  while (done < count) {
+    while (running < jobs && next < count) start(next++), ++running;
+    int status = 0;
+    const pid_t pid = wait(&status);
+    if (pid < 0) throw std::runtime_error("ensemble: lost track of the member processes");
+    for (Member& m : members)
+      if (m.pid == pid) m.status = status;
+    --running;
+    ++done;
+    std::fprintf(stderr, "\r  ensemble: %d of %d members done, %.0f s elapsed   ", done, count,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::fprintf(stderr, "\n");
+  std::vector<std::string> names, texts;
+  std::vector<FailedMember> failed;
+  for (const Member& m : members) {
+    const fs::path summary = fs::path(out) / "members" / m.name / "summary.json";
+    std::ifstream in(summary);
+    if (!(WIFEXITED(m.status) && WEXITSTATUS(m.status) == 0) || !in) {
+      const std::string why = WIFEXITED(m.status) ? "exit code " + std::to_string(WEXITSTATUS(m.status)) : "killed";
+      failed.push_back({m.name, why + ", see members/" + m.name + ".log"});
+      std::fprintf(stderr, "biaxial_sand: ensemble member %s failed (%s)\n", m.name.c_str(), failed.back().reason.c_str());
+      continue;
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    names.push_back(m.name);
+    texts.push_back(text.str());
+  }
+  write_file_atomic((fs::path(out) / "ensemble.json").string(), ensemble_json(names, texts, failed));
+  write_file_atomic((fs::path(out) / "members.csv").string(), ensemble_members_csv(names, texts));
+  const nlohmann::json j = nlohmann::json::parse(ensemble_json(names, texts, failed));
+  std::printf("ensemble of %zu members (%zu failed) in %.1f s\n", names.size(), failed.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::printf("%-48s %9s %10s %9s %21s %7s\n", "quantity", "paper", "mean", "std", "95 % of members", "inside");
+  auto num = [](const nlohmann::json& x) { return x.is_number() ? x.get<double>() : NAN; };
+  for (const auto& row : j["vs_paper"])
+    std::printf("%-48s %9.4g %10.4g %9.3g [%9.4g, %9.4g] %7s\n", row["quantity"].get<std::string>().c_str(),
+                num(row["paper"]), num(row["mean"]), num(row["std"]), num(row["interval_95"][0]), num(row["interval_95"][1]),
+                row["paper_inside_interval"].is_boolean() ? (row["paper_inside_interval"].get<bool>() ? "yes" : "no") : "n/a");
+  return failed.empty() ? 0 : 4;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   BiaxialConfig c;
@@ -30,6 +135,8 @@ int main(int argc, char** argv) {
   RandomSpecimenSpec random;
   random.count = 0;
   double target_porosity = 0.2;
+  double perturbation_size = 0;
+  int ensemble = 0, jobs = 1;
   int plateau_steps = kCompactionPlateauSteps;
   po::options_description opt("biaxial_sand: DDA biaxial test of a sand model (paper defaults)");
   opt.add_options()("help,h", "show this help")
@@ -83,7 +190,16 @@ int main(int argc, char** argv) {
       ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames)")
       ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write OUT/checkpoint.bin (and history.csv) every N steps; 0: never")
       ("resume", po::bool_switch(&resume), "continue the run in OUT from OUT/checkpoint.bin (the other options are taken from it)")
-      ("quiet,q", po::bool_switch(&quiet), "no progress line");
+      ("quiet,q", po::bool_switch(&quiet), "no progress line")
+      ("perturbation", po::value(&perturbation_size)->default_value(0),
+       "move every grain by up to this much (m, in [0, 1e-3]; uniform in x and y) and turn it by up to this / (d / 2) "
+       "(rad, d: --diameter), seeded by --perturbation-seed: one member of an ensemble")
+      ("perturbation-seed", po::value(&c.perturbation.seed)->default_value(1), "seed of --perturbation (an ensemble: of its first member)")
+      ("ensemble", po::value(&ensemble)->default_value(0),
+       "N > 0: run N copies of this test, member k with --perturbation-seed SEED + k, into OUT/members/, and write "
+       "OUT/ensemble.json (every summary figure's mean, std, min, max, 95 % interval) and OUT/members.csv")
+      ("jobs", po::value(&jobs)->default_value(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+       "ensemble: members run at once (processes)");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opt), vm);
@@ -101,6 +217,26 @@ int main(int argc, char** argv) {
     return 2;
   }
   c.settings.time_step = c.settings.max_time_step;
+  if (ensemble < 0 || jobs < 1) {
+    std::cerr << "biaxial_sand: --ensemble must be >= 0 and --jobs >= 1\n";
+    return 2;
+  }
+  if (ensemble > 0 && resume) {
+    std::cerr << "biaxial_sand: --ensemble runs new members; resume a member with -o OUT/members/member_KKK --resume\n";
+    return 2;
+  }
+  if (ensemble > 0) {
+    if (!(perturbation_size > 0)) {
+      std::cerr << "biaxial_sand: --ensemble needs --perturbation SIZE > 0 (m): unperturbed members would all be the same run\n";
+      return 2;
+    }
+    try {
+      return run_ensemble(argc, argv, out, ensemble, jobs, c.perturbation.seed);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "biaxial_sand: %s\n", e.what());
+      return 1;
+    }
+  }
   try {
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(out) / "frames");
@@ -129,6 +265,8 @@ int main(int argc, char** argv) {
       if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
       if (rigid) c.particle_model = BlockModel::Rigid;
       if (!protocol_file.empty()) c.protocol = load_protocol(protocol_file);
+      c.perturbation.position = perturbation_size;
+      c.perturbation.rotation = perturbation_size / (c.layout.diameter / 2);
       if (random.count > 0) {
         random.order = c.layout.order;
         const Specimen loose = random_specimen(random);
@@ -183,7 +321,32 @@ int main(int argc, char** argv) {
       std::snprintf(name, sizeof name, "frame_%06ld.json", s.step);
       write_file_atomic((fs::path(out) / "frames" / name).string(), frame_json(test, s));
     };
+    // The frames at the first and the largest peak (PeakTracker), kept in memory while they may
+    // still be superseded and written at each checkpoint and at the end; a superseded one that
+    // is no periodic frame is removed.
+    PeakTracker peaks;
+    for (const BiaxialSample& s : test.history()) peaks.add(s);
+    struct PeakFrame {
+      long step = -1, written = -1;
+      std::string text;
+    } first_frame, largest_frame;
+    auto frame_path = [&](long step) {
+      char name[64];
+      std::snprintf(name, sizeof name, "frame_%06ld.json", step);
+      return fs::path(out) / "frames" / name;
+    };
+    auto flush_peak_frames = [&]() {
+      for (PeakFrame* f : {&first_frame, &largest_frame}) {
+        if (f->step < 0 || f->written == f->step) continue;
+        const bool periodic = [&](long k) { return frame_every > 0 && k % frame_every == 0; }(f->written);
+        const bool other = f->written == first_frame.step || f->written == largest_frame.step;
+        if (f->written >= 0 && !periodic && !other) fs::remove(frame_path(f->written));
+        write_file_atomic(frame_path(f->step).string(), f->text);
+        f->written = f->step;
+      }
+    };
     auto write_checkpoint = [&](const std::string& path) {
+      flush_peak_frames();
       std::ostringstream blob, extra;
       extra.precision(17);
       extra << peak_q << " " << elastic_at_peak << " " << elastic_at_start << " " << consolidation_steps;
@@ -196,6 +359,11 @@ int main(int argc, char** argv) {
     auto observe = [&](const BiaxialSample& s) {
       csv += history_csv_row(s);
       if (frame_every > 0 && s.step % frame_every == 0) write_frame(s);
+      if (const int found = peaks.add(s); found & (PeakTracker::kFirstPeak | PeakTracker::kLargestPeak)) {
+        const std::string text = frame_json(test, s);
+        if (found & PeakTracker::kFirstPeak) first_frame.step = s.step, first_frame.text = text;
+        if (found & PeakTracker::kLargestPeak) largest_frame.step = s.step, largest_frame.text = text;
+      }
       if (s.segment >= 0 && s.q > peak_q) {
         peak_q = s.q;
         elastic_at_peak = mean_particle_axial_strain(test);
@@ -241,10 +409,8 @@ int main(int argc, char** argv) {
       write_checkpoint((fs::path(out) / "checkpoint_failed.bin").string());
       throw;
     }
-    BiaxialSample consolidated;
-    for (const BiaxialSample& s : test.history())
-      if (s.segment < 0) consolidated = s;
     write_frame(test.history().back());
+    flush_peak_frames();
     write_file_atomic((fs::path(out) / "history.csv").string(), csv);
     const double wall = elapsed();
     if (!quiet) std::fprintf(stderr, "\n");
@@ -254,66 +420,22 @@ int main(int argc, char** argv) {
     // is zero or frozen at the switch. null in summary.json, n/a in the table.
     const bool rigid = test.config().particle_model == BlockModel::Rigid;
     BiaxialSummary s = summarize(test.history(), run.sigma3, rigid ? NAN : elastic_at_peak - elastic_at_start);
-    nlohmann::json j;
-    j["particles"] = test.particles();
-    // What sets the run's path beyond the specimen (python -m dda.biaxial writes the same).
-    j["run_settings"] = {{"sigma3_Pa", run.sigma3},
-                         {"consolidation_stress_Pa", run.consolidation_stress},
-                         {"strain_per_step", run.strain_per_step},
-                         {"particle_friction_deg", run.particle_friction_deg},
-                         {"plate_friction_deg", run.plate_friction_deg},
-                         {"plate_density_kg_m3", run.plate_density > 0 ? run.plate_density : run.particle.density},
-                         {"consolidation_velocity_ratio", run.consolidation_velocity_ratio},
-                         {"loading_velocity_ratio", run.loading_velocity_ratio},
-                         {"time_step_hold_iterations", test.world().settings().time_step_hold_iterations},
-                         {"prediction_iterations", test.world().settings().prediction_iterations},
-                         {"solver_threads", test.world().settings().solver_threads},
-                         {"blas", blas_description()}};
-    j["steps"] = s.steps;
-    j["consolidation_steps"] = consolidation_steps;
-    j["wall_seconds"] = wall;
-    char hash[32];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(test.world().state_hash()));
-    j["state_hash"] = hash;
-    j["steps_with_cuts"] = s.cut_steps;
-    j["unconverged_steps"] = s.unconverged_steps;
-    j["consolidated"] = {{"sigma1_Pa", consolidated.sigma1}, {"sigma3_Pa", consolidated.sigma3}, {"porosity", s.porosity_consolidated},
-                         {"void_ratio", s.void_ratio_consolidated}, {"width_m", consolidated.width}, {"height_m", consolidated.height}};
-    j["peak"] = {{"q_Pa", s.peak_q}, {"eps1", s.peak_eps1}, {"phi_deg", s.phi_peak_deg}, {"eps_v", s.eps_v_at_peak},
-                 {"bottom_over_top", s.bottom_over_top_at_peak}};  // NaN (an old checkpoint's history): null
-    j["residual"] = {{"q_Pa", s.residual_q}, {"over_peak", s.residual_over_peak}, {"phi_deg", s.phi_residual_deg},
-                     {"porosity", s.porosity_final}, {"void_ratio", s.void_ratio_final}};
-    j["largest_dilation"] = s.largest_dilation;
-    j["dilatancy_onset_fraction_of_peak"] = s.dilatancy_onset_fraction;
-    j["elastic_axial_strain_to_peak"] = s.elastic_axial_strain_to_peak;
-    nlohmann::json loops = nlohmann::json::array();
-    for (const BiaxialLoop& l : s.loops)
-      loops.push_back({{"unload_start_eps1", l.unload_start_strain}, {"unload_end_eps1", l.unload_end_strain},
-                       {"recovered_strain", l.recovered_strain}, {"area_Pa", l.area}});
-    j["loops"] = loops;
-    std::vector<std::string> warnings = test.warnings();
-    warnings.insert(warnings.end(), s.warnings.begin(), s.warnings.end());
-    j["warnings"] = warnings;
-    for (const std::string& w : warnings) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
-    j["vs_paper"] = nlohmann::json::array({
-        {{"quantity", "peak friction angle (deg)"}, {"paper", 46}, {"model", s.phi_peak_deg}},
-        {{"quantity", "residual / peak strength"}, {"paper", 0.466}, {"model", s.residual_over_peak}},
-        {{"quantity", "porosity after consolidation"}, {"paper", 0.19}, {"model", s.porosity_consolidated}},
-        {{"quantity", "porosity at residual"}, {"paper", 0.38}, {"model", s.porosity_final}},
-        {{"quantity", "dilatancy onset (fraction of peak q)"}, {"paper", 0.5}, {"model", s.dilatancy_onset_fraction}},
-        {{"quantity", "volume strain at peak"}, {"paper", -0.02}, {"model", s.eps_v_at_peak}},
-        {{"quantity", "largest dilation"}, {"paper", -0.12}, {"model", s.largest_dilation}},
-        {{"quantity", "elastic strain, consolidation to peak"}, {"paper", 0.001}, {"model", s.elastic_axial_strain_to_peak}},
-    });
-    write_file_atomic((fs::path(out) / "summary.json").string(), j.dump(2) + "\n");
-    std::printf("%-40s %12s %12s\n", "quantity", "paper", "this model");
-    for (const auto& row : j["vs_paper"]) {
-      // NaN (written as null): not defined for this run (the elastic strain of rigid grains)
+    const std::string text = summary_json(test, s, RunRecord{consolidation_steps, wall});
+    write_file_atomic((fs::path(out) / "summary.json").string(), text);
+    const nlohmann::json j = nlohmann::json::parse(text);
+    for (const auto& w : j["warnings"]) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.get<std::string>().c_str());
+    std::printf("%-48s %12s %12s\n", "quantity", "paper", "this model");
+    for (const PaperRow& row : paper_comparison(s)) {
+      // NaN: not defined for this run (the elastic strain of rigid grains)
       char model[32] = "n/a";
-      const double v = row["model"].is_null() ? NAN : row["model"].get<double>();
-      if (!std::isnan(v)) std::snprintf(model, sizeof model, "%12.4g", v);
-      std::printf("%-40s %12.4g %12s\n", row["quantity"].get<std::string>().c_str(), row["paper"].get<double>(), model);
+      if (!std::isnan(row.model)) std::snprintf(model, sizeof model, "%12.4g", row.model);
+      std::printf("%-48s %12.4g %12s\n", row.quantity.c_str(), row.paper, model);
     }
+    if (s.first_collapse_step >= 0)
+      std::printf("first peak q %.1f kPa at eps1 %.3f %%, first collapse at eps1 %.3f %% (%d collapses)\n", s.first_peak.q / 1e3,
+                  100 * s.first_peak.eps1, 100 * s.first_collapse_eps1, s.collapses);
+    std::printf("sigma3 servo: largest deviation %.2f %%, rms %.3f %% over the shear steps\n", 100 * s.sigma3_largest_deviation,
+                100 * s.sigma3_rms_deviation);
     std::printf("peak q %.1f kPa at eps1 %.3f %%; residual q %.1f kPa; %ld steps (%ld with step cuts, %ld unconverged) in %.1f s\n",
                 s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps, wall);
     for (size_t k = 0; k < s.loops.size(); ++k)

@@ -108,7 +108,7 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
     if (c.protocol[k].kind == ProtocolSegment::Kind::Unload && !(c.protocol[k].target > -c.sigma3))
       throw InputError("protocol segment " + std::to_string(k) + ": unloading to q = " +
                        std::to_string(c.protocol[k].target) + " Pa needs sigma1 < 0, which the top plate cannot pull");
-  const Specimen sp = c.specimen ? *c.specimen : paper_specimen(c.layout);
+  const Specimen sp = perturb_specimen(c.specimen ? *c.specimen : paper_specimen(c.layout), c.perturbation);
   Scene scene;
   scene.materials = {c.particle, Material{"plate", c.particle.youngs_modulus, c.particle.poisson_ratio,
                                           c.plate_density > 0 ? c.plate_density : c.particle.density}};
@@ -373,87 +373,6 @@ void BiaxialTest::run_protocol(const Observer& observe) {
 
 namespace dda {
 
-BiaxialSummary summarize(const std::vector<BiaxialSample>& h, double sigma3, double elastic) {
-  BiaxialSummary s;
-  s.sigma3 = sigma3;
-  s.elastic_axial_strain_to_peak = elastic;
-  std::vector<const BiaxialSample*> shear;
-  for (const BiaxialSample& x : h) {
-    if (x.segment >= 0) shear.push_back(&x);
-    if (!x.converged) ++s.unconverged_steps;
-    if (x.attempts > 1) ++s.cut_steps;
-  }
-  s.steps = static_cast<long>(h.size());
-  if (shear.empty()) return s;
-  const BiaxialSample* peak = shear.front();
-  for (const BiaxialSample* x : shear) if (x->q > peak->q) peak = x;
-  s.peak_q = peak->q;
-  s.peak_eps1 = peak->eps1;
-  s.phi_peak_deg = rad_to_deg(std::asin(peak->q / (peak->sigma1 + peak->sigma3)));
-  s.eps_v_at_peak = peak->eps_v;
-  s.bottom_over_top_at_peak = peak->sigma1_bottom / peak->sigma1;
-  if (s.bottom_over_top_at_peak < kBottomOverTopWarning) {
-    std::ostringstream w;
-    w.precision(3);
-    w << "at the peak the bottom plate carries " << s.bottom_over_top_at_peak
-      << " of the top plate's load: the rest is the grains' inertia term (static mode's drag 2 m d / dt^2, or "
-         "momentum), so the peak q is not the specimen's quasi-static strength; load in dynamic mode "
-         "(loading_velocity_ratio) or with a smaller strain_per_step";
-    s.warnings.push_back(w.str());
-  }
-  double lo = INFINITY;
-  for (const BiaxialSample* x : shear) lo = std::min(lo, x->eps_v);
-  s.largest_dilation = lo;
-  const double end = shear.back()->eps1;
-  double sum = 0, sum_phi = 0;
-  int n = 0;
-  for (const BiaxialSample* x : shear)
-    if (x->eps1 >= end - 0.02 && x->segment == shear.back()->segment) {
-      sum += x->q;
-      sum_phi += x->q / (x->sigma1 + x->sigma3);
-      ++n;
-    }
-  s.residual_q = n ? sum / n : 0;
-  s.phi_residual_deg = n ? rad_to_deg(std::asin(sum_phi / n)) : 0;
-  s.residual_over_peak = s.peak_q > 0 ? s.residual_q / s.peak_q : 0;
-  // Dilatancy onset: the largest compression of the first loading segment.
-  const BiaxialSample* most = shear.front();
-  for (const BiaxialSample* x : shear) {
-    if (x->segment != shear.front()->segment) break;
-    if (x->eps_v > most->eps_v) most = x;
-  }
-  s.dilatancy_onset_fraction = s.peak_q > 0 ? most->q / s.peak_q : 0;
-  const BiaxialSample& cons = *(shear.front() - 1 >= &h.front() ? shear.front() - 1 : shear.front());
-  s.porosity_consolidated = cons.porosity;
-  s.porosity_final = shear.back()->porosity;
-  s.void_ratio_consolidated = s.porosity_consolidated / (1 - s.porosity_consolidated);
-  s.void_ratio_final = s.porosity_final / (1 - s.porosity_final);
-  // Loops: each unloading segment and the reloading that follows it.
-  int seg = -1;
-  for (size_t k = 1; k < shear.size(); ++k) {
-    const BiaxialSample* x = shear[k];
-    if (x->segment == seg) continue;
-    seg = x->segment;
-    const bool unloading = shear[k]->eps1 < shear[k - 1]->eps1;
-    if (!unloading) continue;
-    BiaxialLoop loop;
-    loop.unload_start_strain = shear[k - 1]->eps1;
-    size_t j = k;
-    double area = 0;
-    while (j < shear.size() && shear[j]->segment == seg) ++j;
-    loop.unload_end_strain = shear[j - 1]->eps1;
-    loop.recovered_strain = loop.unload_start_strain - loop.unload_end_strain;
-    // Area: trapezoid integral of q d(eps1) around the loop until back at the start strain.
-    for (size_t m = k; m < shear.size(); ++m) {
-      area += 0.5 * (shear[m]->q + shear[m - 1]->q) * (shear[m]->eps1 - shear[m - 1]->eps1);
-      if (m > j && shear[m]->eps1 >= loop.unload_start_strain) break;
-    }
-    loop.area = -area;  // unloading (d eps < 0) at higher q than reloading gives a negative sum
-    s.loops.push_back(loop);
-  }
-  return s;
-}
-
 double mean_particle_axial_strain(const BiaxialTest& t) {
   const Material& m = t.config().particle;
   const double e = m.youngs_modulus, nu = m.poisson_ratio;
@@ -538,7 +457,7 @@ BiaxialTest::BiaxialTest(const BiaxialConfig& config, World&& world)
 void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) const {
   dda::save_checkpoint(world_, out);
   BinaryWriter w(out);
-  w.text("libdda-biaxial 3");
+  w.text("libdda-biaxial 4");
   const BiaxialConfig& c = config_;
   for (double v : {c.sigma3, c.consolidation_stress, c.consolidation_tolerance, c.equilibrium_displacement,
                    c.consolidation_stop_porosity, c.strain_per_step, c.particle.youngs_modulus, c.particle.poisson_ratio,
@@ -548,6 +467,9 @@ void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) c
   // (version 3) the protocol's dynamic mode.
   w.u64(static_cast<std::uint64_t>(c.settings.mode));
   w.f64(c.loading_velocity_ratio);
+  w.f64(c.perturbation.position);  // version 4: the specimen's perturbation, for the run's summary
+  w.f64(c.perturbation.rotation);
+  w.u64(c.perturbation.seed);
   for (long v : {static_cast<long>(particles_), static_cast<long>(c.equilibrium_steps), static_cast<long>(c.consolidation_max_steps),
                  static_cast<long>(consolidated_), static_cast<long>(segment_), segment_steps_, static_cast<long>(calm_)})
     w.u64(static_cast<std::uint64_t>(v));
@@ -607,7 +529,8 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   // Version 1 (before consolidation_velocity_ratio) reads with that ratio 0; versions 1 and 2
   // (before BiaxialSample::sigma1_bottom) read their history with sigma1_bottom NaN.
   const std::string version = r.text();
-  if (version != "libdda-biaxial 1" && version != "libdda-biaxial 2" && version != "libdda-biaxial 3")
+  const int format = version.size() == 16 && version.rfind("libdda-biaxial ", 0) == 0 ? version[15] - '0' : 0;
+  if (format < 1 || format > 4)
     r.fail("no biaxial section of a known version (a plain World checkpoint?)");
   BiaxialConfig c;
   double* doubles[] = {&c.sigma3, &c.consolidation_stress, &c.consolidation_tolerance, &c.equilibrium_displacement,
@@ -616,14 +539,24 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   const double h0 = r.f64(), w0 = r.f64(), area = r.f64(), ratio = r.f64();
   double protocol_velocity_ratio = 1;
   std::uint64_t stored_mode = 0;
-  const bool v2 = version != "libdda-biaxial 1";  // 2 or 3
+  const bool v2 = format >= 2;
   if (v2) {
     c.consolidation_velocity_ratio = r.f64();
     protocol_velocity_ratio = r.f64();
     stored_mode = r.u64();
     if (stored_mode > static_cast<std::uint64_t>(AnalysisMode::PureStatic)) r.fail("unknown analysis mode");
-    if (version == "libdda-biaxial 3") c.loading_velocity_ratio = r.f64();
+    if (format >= 3) c.loading_velocity_ratio = r.f64();
     if (!(c.loading_velocity_ratio >= 0 && c.loading_velocity_ratio <= 1)) r.fail("loading velocity ratio out of [0, 1]");
+    if (format >= 4) {
+      c.perturbation.position = r.f64();
+      c.perturbation.rotation = r.f64();
+      c.perturbation.seed = r.u64();
+      try {
+        validate_perturbation(c.perturbation);
+      } catch (const InputError& e) {
+        r.fail(e.what());
+      }
+    }
   }
   const long particles = static_cast<long>(r.u64());
   c.equilibrium_steps = static_cast<int>(r.u64());
@@ -657,7 +590,7 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   t.segment_ = segment;
   t.segment_steps_ = segment_steps;
   t.calm_ = calm;
-  if (version == "libdda-biaxial 3") {
+  if (format >= 3) {
     t.history_ = r.pod_vector<BiaxialSample>();
   } else {
     for (const SampleV2& old : r.pod_vector<SampleV2>()) t.history_.push_back(from_v2(old));

@@ -6,6 +6,7 @@
 
 #include "dda/errors.h"
 #include "dda/geometry.h"
+#include "split_mix64.h"
 
 namespace dda {
 
@@ -37,20 +38,6 @@ SpecimenLayout layout_filling(double width, double height, double diameter, int 
   l.rows = 1 + static_cast<int>(std::floor((height - diameter) / (diameter * std::sqrt(3.0) / 2) + 1e-9));
   return l;
 }
-
-namespace {
-// SplitMix64: a fixed, portable generator, so a seed gives the same specimen everywhere.
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
-};
-}  // namespace
 
 Specimen random_specimen(const RandomSpecimenSpec& r) {
   if (r.count < 1) throw InputError("random specimen: count must be at least 1");

@@ -33,19 +33,6 @@ from .runs import Run, load_run
 
 DEFAULT_OUT = "runs/biaxial_sand_py"
 
-#: The rows of biaxial_sand's vs_paper table: (quantity, paper value, BiaxialSummary field).
-VS_PAPER = [
-    ("peak friction angle (deg)", 46, "phi_peak_deg"),
-    ("residual / peak strength", 0.466, "residual_over_peak"),
-    ("porosity after consolidation", 0.19, "porosity_consolidated"),
-    ("porosity at residual", 0.38, "porosity_final"),
-    ("dilatancy onset (fraction of peak q)", 0.5, "dilatancy_onset_fraction"),
-    ("volume strain at peak", -0.02, "eps_v_at_peak"),
-    ("largest dilation", -0.12, "largest_dilation"),
-    ("elastic strain, consolidation to peak", 0.001, "elastic_axial_strain_to_peak"),
-]
-
-
 def build_parser() -> argparse.ArgumentParser:
     c = _core.BiaxialConfig()  # the defaults come from the C++ config, so they cannot drift
     p = argparse.ArgumentParser(
@@ -92,12 +79,22 @@ def build_parser() -> argparse.ArgumentParser:
     a("--rigid", action="store_true", help="rigid particles (3 unknowns) instead of deformable (6)")
     a("--protocol", help='protocol JSON file: {"segments": [{"load_to_strain": 0.006}, '
                          '{"unload_to_deviator": 20000}, ...]}')
+    a("--perturbation", type=float, default=0.0,
+      help="move every grain by up to this much (m, in [0, 1e-3]; uniform in x and y) and turn it by up to "
+           "this / (d / 2) (rad), seeded by --perturbation-seed: one member of an ensemble")
+    a("--perturbation-seed", type=int, default=1, help="seed of --perturbation")
     a("--frame-every", type=int, default=250, help="write a frame every N steps (0: only the key frames)")
     a("--quiet", "-q", action="store_true", help="no progress line")
     a("--vtk", action="store_true", help="also export the frames to VTK (RUN/vtk, ParaView .pvd)")
     a("--no-figures", action="store_true", help="no figures and no report.md")
     a("--from-run", metavar="RUN", help="do not run: make the figures and report.md of an existing run folder")
     return p
+
+
+def perturbation(size: float, seed: int, diameter: float) -> _core.SpecimenPerturbation:
+    """The perturbation of `biaxial_sand --perturbation SIZE --perturbation-seed SEED`: every grain
+    moved by up to size (m) in x and y and turned by up to size / (diameter / 2) (rad)."""
+    return _core.SpecimenPerturbation(position=size, rotation=size / (diameter / 2), seed=seed)
 
 
 def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
@@ -117,6 +114,7 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.strain_per_step = args.strain_per_step
     c.consolidation_velocity_ratio = args.consolidation_velocity_ratio
     c.plate_density = args.plate_density
+    c.perturbation = perturbation(args.perturbation, args.perturbation_seed, c.layout.diameter)
     c.settings.penetration_target = args.penetration_target
     c.settings.penalty_factor = args.penalty_factor
     c.settings.max_displacement_ratio = args.max_displacement_ratio
@@ -146,8 +144,9 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
     t0 = time.perf_counter()
     rows = [_core.history_csv_header()]
     final_strain = config.protocol[-1].target
-    state = {"last_print": -math.inf, "peak_q": -math.inf, "elastic_at_peak": 0.0, "peak_frame": None}
-
+    state = {"last_print": -math.inf, "peak_q": -math.inf, "elastic_at_peak": 0.0}
+    # the frames at the first and the largest peak (dda.PeakTracker), written at the end
+    peaks, peak_frames = _core.PeakTracker(), {}
     def write_frame(s: Any, text: str | None = None) -> None:
         _core.write_file_atomic(str(out / "frames" / f"frame_{s.step:06d}.json"),
                                 text if text is not None else _core.frame_json(test, s))
@@ -159,7 +158,10 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
         if s.segment >= 0 and s.q > state["peak_q"]:
             state["peak_q"] = s.q
             state["elastic_at_peak"] = _core.mean_particle_axial_strain(test)
-            state["peak_frame"] = (s.step, _core.frame_json(test, s))
+        found = peaks.add(s)
+        for kind in (_core.PeakTracker.FIRST_PEAK, _core.PeakTracker.LARGEST_PEAK):
+            if found & kind:
+                peak_frames[kind] = (s.step, _core.frame_json(test, s))
         elapsed = time.perf_counter() - t0
         if not quiet and elapsed - state["last_print"] > 2:
             state["last_print"] = elapsed
@@ -179,8 +181,7 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
     h = test.history
     end = _core.BiaxialSample(**{k: h[-1][k].item() for k in h.dtype.names})
     write_frame(end)
-    if state["peak_frame"] is not None:
-        step, text = state["peak_frame"]
+    for step, text in peak_frames.values():
         _core.write_file_atomic(str(out / "frames" / f"frame_{step:06d}.json"), text)
     _core.write_file_atomic(str(out / "history.csv"), "".join(rows))
     wall = time.perf_counter() - t0
@@ -189,41 +190,7 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
     # Rigid grains have no elastic strain to read (their stress is zero): null in summary.json.
     rigid = test.config.particle_model == _core.BlockModel.Rigid
     s = _core.summarize(h, config.sigma3, math.nan if rigid else state["elastic_at_peak"] - elastic_at_start)
-    run = test.config
-    j: dict[str, Any] = {
-        "particles": test.particles,
-        # what sets the run's path beyond the specimen (examples/biaxial_sand writes the same)
-        "run_settings": {"sigma3_Pa": run.sigma3, "consolidation_stress_Pa": run.consolidation_stress,
-                         "strain_per_step": run.strain_per_step, "particle_friction_deg": run.particle_friction_deg,
-                         "plate_friction_deg": run.plate_friction_deg,
-                         "plate_density_kg_m3": run.plate_density if run.plate_density > 0 else run.particle.density,
-                         "consolidation_velocity_ratio": run.consolidation_velocity_ratio,
-                         "loading_velocity_ratio": run.loading_velocity_ratio,
-                         "time_step_hold_iterations": test.world.settings.time_step_hold_iterations,
-                         "prediction_iterations": test.world.settings.prediction_iterations,
-                         "solver_threads": test.world.settings.solver_threads,
-                         "blas": _core.blas_description()},
-        "steps": s.steps,
-        "consolidation_steps": consolidation_steps,
-        "wall_seconds": wall,
-        "steps_with_cuts": s.cut_steps,
-        "unconverged_steps": s.unconverged_steps,
-        "consolidated": {"sigma1_Pa": float(consolidated["sigma1"]), "sigma3_Pa": float(consolidated["sigma3"]),
-                         "porosity": s.porosity_consolidated, "void_ratio": s.void_ratio_consolidated,
-                         "width_m": float(consolidated["width"]), "height_m": float(consolidated["height"])},
-        "peak": {"q_Pa": s.peak_q, "eps1": s.peak_eps1, "phi_deg": s.phi_peak_deg, "eps_v": s.eps_v_at_peak,
-                 # NaN (an old checkpoint's history) as null, as the C++ writer has it
-                 "bottom_over_top": _finite_or_none(s.bottom_over_top_at_peak)},
-        "residual": {"q_Pa": s.residual_q, "over_peak": s.residual_over_peak, "phi_deg": s.phi_residual_deg,
-                     "porosity": s.porosity_final, "void_ratio": s.void_ratio_final},
-        "largest_dilation": s.largest_dilation,
-        "dilatancy_onset_fraction_of_peak": s.dilatancy_onset_fraction,
-        "elastic_axial_strain_to_peak": _finite_or_none(s.elastic_axial_strain_to_peak),
-        "loops": [{"unload_start_eps1": l.unload_start_strain, "unload_end_eps1": l.unload_end_strain,
-                   "recovered_strain": l.recovered_strain, "area_Pa": l.area} for l in s.loops],
-        "warnings": list(test.warnings()) + list(s.warnings),
-        "vs_paper": [{"quantity": q, "paper": p, "model": _finite_or_none(getattr(s, f))} for q, p, f in VS_PAPER],
-    }
+    j: dict[str, Any] = json.loads(_core.summary_json(test, s, consolidation_steps, wall))
     for w in j["warnings"]:
         err.write(f"dda.biaxial: warning: {w}\n")
     _core.write_file_atomic(str(out / "summary.json"), json.dumps(j, indent=2) + "\n")

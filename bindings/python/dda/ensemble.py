@@ -23,6 +23,7 @@ def _run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     """Runs one spec on a worker; returns its summary figures and curves (numpy arrays)."""
     spec = dict(spec)
     random = spec.pop("random", None)
+    perturbation = spec.pop("perturbation", None)
     target_porosity = spec.pop("target_porosity", 0.2)
     label = spec.pop("label", None)
     protocol = spec.pop("protocol", None)
@@ -35,14 +36,22 @@ def _run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     if random is not None:
         loose = dda.random_specimen(dda.RandomSpecimenSpec(**random))
         config.specimen = dda.compact_specimen(loose, config, target_porosity).specimen
+    if perturbation is not None:
+        config.perturbation = dda.SpecimenPerturbation(**perturbation)
+    import time
+
+    t0 = time.perf_counter()
     test = dda.BiaxialTest(config)
-    test.consolidate()
+    consolidation_steps = test.consolidate()
     test.run_protocol()
     h = test.history
     shear = h[h["segment"] >= 0]
-    summary = dda.summarize(h, config.sigma3)
+    summary = dda.summarize(h, config.sigma3, float("nan"))
     return {
         "label": label,
+        "summary_json": dda.summary_json(test, summary, consolidation_steps, time.perf_counter() - t0),
+        "first_peak_q": summary.first_peak.q,
+        "first_phi_deg": summary.first_peak.phi_deg,
         "particles": test.particles,
         "steps": int(len(h)),
         "peak_q": summary.peak_q,
@@ -105,10 +114,116 @@ def run_ensemble(
         client.close()
         if cluster is not None:
             cluster.close()
-    scalar = [k for k in results[0] if k not in ("eps1", "q", "eps_v")]
+    scalar = [k for k in results[0] if k not in ("eps1", "q", "eps_v", "summary_json")]
     table = {k: np.array([r[k] for r in results]) for k in scalar}
     curves = [{"eps1": r["eps1"], "q": r["q"], "eps_v": r["eps_v"]} for r in results]
-    return {"table": table, "curves": curves}
+    import json
+
+    names = [r["label"] if r["label"] is not None else f"spec {k}" for k, r in enumerate(results)]
+    ensemble = json.loads(dda.ensemble_json(names, [r["summary_json"] for r in results]))
+    return {"table": table, "curves": curves, "ensemble": ensemble, "summaries": [r["summary_json"] for r in results]}
+
+
+def perturbed_specs(count: int, size: float, first_seed: int = 1, diameter: float = 0.02,
+                    **fields: Any) -> list[dict[str, Any]]:
+    """The specs of an ensemble of one scene: `count` members, member k with the perturbation of
+    `biaxial_sand --perturbation SIZE --perturbation-seed first_seed + k` (every grain moved by up
+    to size m in x and y, turned by up to size / (diameter / 2) rad). fields: BiaxialConfig fields
+    (and the other spec keys of run_ensemble) shared by every member."""
+    if count < 1 or not size > 0:
+        raise ValueError(f"perturbed_specs: need count >= 1 and size > 0 (m), got {count}, {size}")
+    return [dict(fields, perturbation={"position": size, "rotation": size / (diameter / 2), "seed": first_seed + k},
+                 label=f"member_{k:03d}") for k in range(count)]
+
+
+def write_ensemble_folder(result: Mapping[str, Any], folder: str) -> None:
+    """Writes run_ensemble's result as biaxial_sand --ensemble does: FOLDER/ensemble.json,
+    FOLDER/members.csv and FOLDER/members/NAME/summary.json (no histories or frames)."""
+    from pathlib import Path
+
+    out = Path(folder)
+    names = list(result["ensemble"]["members"])
+    for name, text in zip(names, result["summaries"]):
+        (out / "members" / name).mkdir(parents=True, exist_ok=True)
+        dda.write_file_atomic(str(out / "members" / name / "summary.json"), text)
+    dda.write_file_atomic(str(out / "ensemble.json"), dda.ensemble_json(names, list(result["summaries"])))
+    dda.write_file_atomic(str(out / "members.csv"), dda.ensemble_members_csv(names, list(result["summaries"])))
+
+
+def _segment_mean(members: Sequence[Mapping[str, np.ndarray]], segment: int, points: int = 100):
+    """The members' mean path through one protocol segment: eps1, q and eps_v of each member
+    resampled at `points` equal fractions of the segment's steps, then averaged."""
+    paths = []
+    for h in members:
+        sel = h["segment"] == segment
+        if np.count_nonzero(sel) < 2:
+            continue
+        t = np.linspace(0.0, 1.0, np.count_nonzero(sel))
+        u = np.linspace(0.0, 1.0, points)
+        paths.append([np.interp(u, t, h[k][sel]) for k in ("eps1", "q", "eps_v")])
+    if not paths:
+        return None
+    return np.mean(np.array(paths), axis=0)
+
+
+def plot_ensemble_folder(folder: str, out: str | None = None, title: str | None = None):
+    """Every member's q and eps_v against eps1 in grey, the ensemble's mean path on top (segment
+    by segment, so the loops are kept) with the loops' unloading marked, and the members' first
+    peaks as dots; from an ensemble folder of biaxial_sand --ensemble (members/*/history.csv)."""
+    import matplotlib
+    from pathlib import Path
+
+    if out is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    members, firsts = [], []
+    for run_dir in sorted((Path(folder) / "members").glob("member_*/")):
+        if not (run_dir / "history.csv").exists():
+            continue
+        run = dda.load_run(run_dir)
+        cols = run.history
+        sel = cols["segment"] >= 0
+        members.append({k: np.asarray(cols[c])[sel] for k, c in (("segment", "segment"), ("eps1", "eps1"),
+                                                                  ("q", "q_Pa"), ("eps_v", "eps_v"))})
+        fp = (run.summary or {}).get("first_peak", {})
+        if fp.get("eps1") is not None:
+            firsts.append((fp["eps1"], fp["q_Pa"], fp["eps_v"]))
+    if not members:
+        raise ValueError(f"plot_ensemble_folder: no member histories under {folder}/members")
+    fig, (aq, av) = plt.subplots(2, 1, sharex=True, figsize=(7.5, 7.5))
+    for h in members:
+        aq.plot(100 * h["eps1"], h["q"] / 1e3, color="0.7", lw=0.6)
+        av.plot(100 * h["eps1"], 100 * h["eps_v"], color="0.7", lw=0.6)
+    segments = sorted({int(s) for h in members for s in np.unique(h["segment"])})
+    for seg in segments:
+        mean = _segment_mean(members, seg)
+        if mean is None:
+            continue
+        unloading = mean[0][-1] < mean[0][0]
+        style = dict(color="C3", lw=2.0, ls="--") if unloading else dict(color="C0", lw=2.0)
+        label = None
+        if seg == segments[0]:
+            label = f"mean of {len(members)} members"
+        elif unloading and not any(l.get_label() == "unloading (mean)" for l in aq.lines):
+            label = "unloading (mean)"
+        aq.plot(100 * mean[0], mean[1] / 1e3, label=label, **style)
+        av.plot(100 * mean[0], 100 * mean[2], **style)
+    if firsts:
+        f = np.array(firsts)
+        aq.plot(100 * f[:, 0], f[:, 1] / 1e3, "k.", ms=4, label="first peak of each member")
+        av.plot(100 * f[:, 0], 100 * f[:, 2], "k.", ms=4)
+    aq.set_ylabel("deviator q (kPa)")
+    av.set_ylabel("volume strain eps_v (%), compression +")
+    av.set_xlabel("axial strain eps1 (%)")
+    aq.set_title(title or f"Ensemble of {len(members)} perturbed specimens")
+    for ax in (aq, av):
+        ax.grid(True, alpha=0.4)
+    aq.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    if out is not None:
+        fig.savefig(out, dpi=110)
+    return fig
 
 
 def plot_spread(result: Mapping[str, Any], out: str | None = None, grid: Sequence[float] | None = None):

@@ -11,6 +11,7 @@
 
 #include "bindings.h"
 #include "dda/biaxial.h"
+#include "dda/ensemble_summary.h"
 #include "dda/run_output.h"
 #include "dda/specimen.h"
 
@@ -128,6 +129,22 @@ void init_biaxial(py::module_& m) {
         return o.str();
       });
   add_copy<SpecimenLayout>(layout);
+
+  py::class_<SpecimenPerturbation> pert(
+      m, "SpecimenPerturbation",
+      "Seeded small moves of every grain, for ensembles (dda/specimen_perturbation.h): each grain\n"
+      "moved by position * U(-1, 1) in x and in y (m) and turned by rotation * U(-1, 1) (rad)\n"
+      "about its centroid. SpecimenPerturbation(**fields).");
+  pert.def(py::init([](const py::kwargs& kw) { return from_kwargs(SpecimenPerturbation{}, kw, "SpecimenPerturbation"); }))
+      .def_readwrite("position", &SpecimenPerturbation::position, "(m), in [0, 1e-3]. Default 0")
+      .def_readwrite("rotation", &SpecimenPerturbation::rotation, "(rad), in [0, 0.1]. Default 0")
+      .def_readwrite("seed", &SpecimenPerturbation::seed, "seed of the SplitMix64 stream. Default 0")
+      .def("__repr__", [](const SpecimenPerturbation& p) {
+        std::ostringstream o;
+        o << "SpecimenPerturbation(position=" << p.position << ", rotation=" << p.rotation << ", seed=" << p.seed << ")";
+        return o.str();
+      });
+  add_copy<SpecimenPerturbation>(pert);
 
   py::class_<Specimen>(m, "Specimen",
                        "Particles of a specimen (copies) and its box. Specimen(particles, width, height): a list of\n"
@@ -291,8 +308,12 @@ void init_biaxial(py::module_& m) {
       .def_readwrite("plate_thickness", &BiaxialConfig::plate_thickness, "(m). Default 0.01")
       .def_readwrite("plate_density", &BiaxialConfig::plate_density,
                      "(kg/m^3); 0: the particles'. In static mode it only scales the plates' inertia\n"
-                     "regulariser, which a moving side plate carries on top of its servo force: 26.5 (a hundredth\n"
-                     "of the grains') holds sigma3 within 1 %, the grains' lets it swing by up to 30 %. Default 0")
+                     "regulariser, which a moving side plate carries on top of its servo force: the default 26.5\n"
+                     "(a hundredth of the grains') holds sigma3 within 0.5 % over the paper's protocol, the\n"
+                     "grains' density lets it swing by up to 27 %. Default 26.5")
+      .def_readwrite("perturbation", &BiaxialConfig::perturbation,
+                     "SpecimenPerturbation applied to the specimen before the plates are placed (ensembles).\n"
+                     "Default: none")
       .def_readwrite("plate_overhang", &BiaxialConfig::plate_overhang,
                      "plates extend this fraction of the specimen size beyond it (-). Default 0.5")
       .def_readwrite("consolidation_tolerance", &BiaxialConfig::consolidation_tolerance,
@@ -497,7 +518,31 @@ void init_biaxial(py::module_& m) {
       "BiaxialTest builds it. ValueError names the bad parameter.");
 
   // Summary -------------------------------------------------------------------------------
+  py::class_<BiaxialPeak>(m, "BiaxialPeak", "A peak of the deviator in the shear history (dda/biaxial_summary.h).")
+      .def_readonly("step", &BiaxialPeak::step, "world step of the sample (-1: no shear history)")
+      .def_readonly("q", &BiaxialPeak::q, "deviator sigma1 - sigma3 (Pa)")
+      .def_readonly("eps1", &BiaxialPeak::eps1, "axial strain (-)")
+      .def_readonly("eps_v", &BiaxialPeak::eps_v, "volume strain (-), compression positive")
+      .def_readonly("phi_deg", &BiaxialPeak::phi_deg, "sin(phi) = q / (sigma1 + sigma3) (deg)")
+      .def_readonly("bottom_over_top", &BiaxialPeak::bottom_over_top, "bottom plate's sigma1 / the top's (-)")
+      .def_readonly("dilatancy_onset_fraction", &BiaxialPeak::dilatancy_onset_fraction,
+                    "q at the most compressed loading sample up to this peak / this peak's q (-)")
+      .def_readonly("dilatancy_onset_eps1", &BiaxialPeak::dilatancy_onset_eps1, "eps1 there (-)")
+      .def("__repr__", [](const BiaxialPeak& p) {
+        std::ostringstream o;
+        o << "BiaxialPeak(step=" << p.step << ", q=" << p.q << ", eps1=" << p.eps1 << ", phi_deg=" << p.phi_deg << ")";
+        return o.str();
+      });
   py::class_<BiaxialLoop>(m, "BiaxialLoop", "An unloading-reloading loop of a finished run.")
+      .def_readonly("steps_above_sigma3", &BiaxialLoop::steps_above_sigma3, "unloading steps with q > sigma3")
+      .def_readonly("linearity_above_sigma3", &BiaxialLoop::linearity_above_sigma3,
+                    "R^2 of a straight line q(eps1) through them (-; NaN below 3)")
+      .def_readonly("sliding_share_above_sigma3", &BiaxialLoop::sliding_share_above_sigma3,
+                    "mean sliding / closed contacts over them (-)")
+      .def_readonly("sliding_share_below_sigma3", &BiaxialLoop::sliding_share_below_sigma3,
+                    "the same over the unloading steps with q <= sigma3 (-)")
+      .def_readonly("elastic_above_sigma3", &BiaxialLoop::elastic_above_sigma3,
+                    "linearity_above_sigma3 >= ELASTIC_UNLOADING_R2")
       .def_readonly("unload_start_strain", &BiaxialLoop::unload_start_strain, "eps1 at the start of unloading (-)")
       .def_readonly("unload_end_strain", &BiaxialLoop::unload_end_strain, "eps1 at the end of unloading (-)")
       .def_readonly("recovered_strain", &BiaxialLoop::recovered_strain, "unload_start - unload_end (-)")
@@ -511,8 +556,19 @@ void init_biaxial(py::module_& m) {
       });
 
   m.attr("BOTTOM_OVER_TOP_WARNING") = kBottomOverTopWarning;
+  m.attr("COLLAPSE_DROP") = kCollapseDrop;
+  m.attr("ELASTIC_UNLOADING_R2") = kElasticUnloadingR2;
   py::class_<BiaxialSummary>(m, "BiaxialSummary", "Figures of a finished run (shear part only, segment >= 0).")
-      .def_readonly("peak_q", &BiaxialSummary::peak_q, "peak deviator (Pa)")
+      .def_readonly("first_peak", &BiaxialSummary::first_peak, "BiaxialPeak before the first collapse")
+      .def_readonly("largest_peak", &BiaxialSummary::largest_peak, "BiaxialPeak of the whole shear history")
+      .def_readonly("first_collapse_step", &BiaxialSummary::first_collapse_step, "(-1: none)")
+      .def_readonly("first_collapse_eps1", &BiaxialSummary::first_collapse_eps1, "(-)")
+      .def_readonly("collapses", &BiaxialSummary::collapses, "loading steps that start a collapse")
+      .def_readonly("residual_over_first_peak", &BiaxialSummary::residual_over_first_peak, "residual_q / first peak q (-)")
+      .def_readonly("sigma3_largest_deviation", &BiaxialSummary::sigma3_largest_deviation,
+                    "largest |sigma3 / target - 1| over the shear steps (-)")
+      .def_readonly("sigma3_rms_deviation", &BiaxialSummary::sigma3_rms_deviation, "its root mean square (-)")
+      .def_readonly("peak_q", &BiaxialSummary::peak_q, "the largest peak's deviator (Pa)")
       .def_readonly("peak_eps1", &BiaxialSummary::peak_eps1, "axial strain at the peak (-)")
       .def_readonly("sigma3", &BiaxialSummary::sigma3, "confining stress (Pa)")
       .def_readonly("phi_peak_deg", &BiaxialSummary::phi_peak_deg, "sin(phi) = q / (sigma1 + sigma3) at the peak (deg)")
@@ -526,7 +582,7 @@ void init_biaxial(py::module_& m) {
       .def_readonly("warnings", &BiaxialSummary::warnings, "what the figures should be read with (one line each)")
       .def_readonly("largest_dilation", &BiaxialSummary::largest_dilation, "smallest eps_v of the shear part (-)")
       .def_readonly("dilatancy_onset_fraction", &BiaxialSummary::dilatancy_onset_fraction,
-                    "q at the largest compression of the first loading / peak q (-)")
+                    "largest_peak.dilatancy_onset_fraction (-)")
       .def_readonly("porosity_consolidated", &BiaxialSummary::porosity_consolidated, "box porosity (-)")
       .def_readonly("porosity_final", &BiaxialSummary::porosity_final, "box porosity at the end (-)")
       .def_readonly("void_ratio_consolidated", &BiaxialSummary::void_ratio_consolidated, "e = n / (1 - n) (-)")
@@ -543,6 +599,18 @@ void init_biaxial(py::module_& m) {
           << ", residual_q=" << s.residual_q << ", loops=" << s.loops.size() << ", steps=" << s.steps << ")";
         return o.str();
       });
+
+  py::class_<PeakTracker> tracker(m, "PeakTracker",
+                                  "Follows a shear history sample by sample: the first peak (before the first collapse),\n"
+                                  "the largest peak and the collapses (dda/biaxial_summary.h). PeakTracker().");
+  tracker.def(py::init<>())
+      .def("add", &PeakTracker::add, py::arg("sample"),
+           "Takes the next BiaxialSample; returns a bit set of LARGEST_PEAK, FIRST_PEAK, COLLAPSE")
+      .def_property_readonly("collapsed", &PeakTracker::collapsed)
+      .def_property_readonly("collapses", &PeakTracker::collapses);
+  tracker.attr("LARGEST_PEAK") = static_cast<int>(PeakTracker::kLargestPeak);
+  tracker.attr("FIRST_PEAK") = static_cast<int>(PeakTracker::kFirstPeak);
+  tracker.attr("COLLAPSE") = static_cast<int>(PeakTracker::kCollapse);
 
   m.def(
       "summarize",
@@ -565,6 +633,34 @@ void init_biaxial(py::module_& m) {
         "Writes text to path through a temporary file and a rename (never half a file).");
   m.def("history_csv_header", &history_csv_header, "The header line of history.csv (with the newline).");
   m.def("history_csv_row", &history_csv_row, py::arg("sample"), "One row of history.csv (with the newline).");
+  m.def(
+      "summary_json",
+      [](const BiaxialTest& test, const BiaxialSummary& summary, int consolidation_steps, double wall_seconds) {
+        return summary_json(test, summary, RunRecord{consolidation_steps, wall_seconds});
+      },
+      py::arg("test"), py::arg("summary"), py::arg("consolidation_steps"), py::arg("wall_seconds"),
+      "The text of summary.json of a finished run (the C++ example writes the same; fields in\n"
+      "docs/biaxial_summary.md). wall_seconds (s).");
+  m.def(
+      "paper_comparison",
+      [](const BiaxialSummary& s) {
+        py::list rows;
+        for (const PaperRow& r : paper_comparison(s)) rows.append(py::make_tuple(r.quantity, r.paper, r.model));
+        return rows;
+      },
+      py::arg("summary"), "The table against the paper: a list of (quantity, paper value, model value).");
+  m.def("ensemble_json", [](const std::vector<std::string>& names, const std::vector<std::string>& summaries,
+                            const std::vector<std::pair<std::string, std::string>>& failed) {
+        std::vector<FailedMember> f;
+        for (const auto& [name, reason] : failed) f.push_back({name, reason});
+        return ensemble_json(names, summaries, f);
+      },
+      py::arg("names"), py::arg("summaries"), py::arg("failed") = std::vector<std::pair<std::string, std::string>>{},
+      "The text of ensemble.json from the members' summary.json texts (dda/ensemble_summary.h):\n"
+      "every numeric figure's mean, std, min, max, 95 % interval of the members and of the mean, and\n"
+      "the table against the paper. failed: (name, reason) of members without a summary.");
+  m.def("ensemble_members_csv", &ensemble_members_csv, py::arg("names"), py::arg("summaries"),
+        "members.csv: one row per member, one column per numeric figure of its summary.json.");
   m.def("frame_json", &frame_json, py::arg("test"), py::arg("sample"),
         "The current state of the test as the JSON text of frames/frame_NNNNNN.json (dda/run_output.h).");
 }

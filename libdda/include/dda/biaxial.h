@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "dda/specimen.h"
+#include "dda/specimen_perturbation.h"
 #include "dda/world.h"
 
 namespace dda {
@@ -45,6 +46,9 @@ struct BiaxialConfig {
   // Any other specimen (e.g. random_specimen + compact_specimen); when set, `layout` is unused.
   // Its particles must lie in [0, width] x [0, height]: the plates' inner faces go there.
   std::optional<Specimen> specimen;
+  // Applied to the specimen (layout or given) before the plates are placed: the seeded
+  // small moves of an ensemble member (specimen_perturbation.h). Default: none.
+  SpecimenPerturbation perturbation;
   Material particle{"sand grain", 1e9, 0.25, 2650};   // E = 1000 MPa, nu = 0.25
   BlockModel particle_model = BlockModel::Deformable;
   double particle_friction_deg = 25;
@@ -52,14 +56,15 @@ struct BiaxialConfig {
   double sigma3 = 200e3;                 // lateral stress held by the side plates (Pa)
   double consolidation_stress = 200e3;   // sigma1 = sigma3 at the end of consolidation (Pa)
   double plate_thickness = 0.01;         // (m)
-  // Density of the plates (kg/m^3; 0, the default: the particles'). In static mode a plate's
-  // mass only sets its inertia regulariser 2 m / dt^2, which a servo-loaded side plate carries
-  // on top of its servo force while it moves (delta in a step costs 2 m delta / dt^2 more):
-  // plates of the grains' density let sigma3 swing 139-209 kPa while the paper's specimen is
-  // loaded to 1 %, plates of a hundredth of it hold sigma3 within 1 % (test
-  // LightPlatesHoldSigma3DuringLoading). Light plates also move 100x farther in a step before
-  // they touch the grains (compact_specimen keeps the grains' density for that reason).
-  double plate_density = 0;
+  // Density of the plates (kg/m^3; 0: the particles'). In static mode a plate's mass is no
+  // physical inertia, only its regulariser 2 m / dt^2, which a servo-loaded side plate carries
+  // on top of its servo force while it moves (delta in a step costs 2 m delta / dt^2 more), so
+  // the contact force, sigma3, falls short of the servo's by that much. The default, a hundredth
+  // of the grains' density, holds sigma3 within 0.5 % of its target over the paper's whole
+  // protocol, collapses of the lattice included (plates of the grains' density: 27 %; test
+  // Sigma3HoldsOverTheFullDefaultProtocol, docs/biaxial_test.md). Light plates move farther in
+  // a step before they touch the grains (compact_specimen keeps the grains' density for that).
+  double plate_density = 26.5;
   double plate_overhang = 0.5;           // plates extend this fraction of the specimen size beyond it
   // Consolidation equilibrium: both stresses within `consolidation_tolerance` of the target
   // and the largest displacement per step below `equilibrium_displacement` * w0, for
@@ -245,43 +250,10 @@ Scene biaxial_scene(const BiaxialConfig& config, int* particle_count = nullptr);
 
 namespace dda {
 
-// Figures of a finished run, computed from the history (shear part only, segment >= 0).
-struct BiaxialLoop {
-  double unload_start_strain = 0, unload_end_strain = 0;  // eps1 at the start / end of unloading
-  double recovered_strain = 0;   // unload_start - unload_end (-)
-  double area = 0;               // hysteresis area in the q-eps1 plane, unloading + reloading
-                                 // back to the unload-start strain (Pa)
-};
-struct BiaxialSummary {
-  double peak_q = 0, peak_eps1 = 0, sigma3 = 0;
-  double phi_peak_deg = 0;           // sin(phi) = q / (sigma1 + sigma3) at the peak
-  double residual_q = 0;             // mean q over the last 2 % of axial strain
-  double residual_over_peak = 0;
-  double phi_residual_deg = 0;
-  double eps_v_at_peak = 0, largest_dilation = 0;   // compression positive, so dilation < 0
-  double dilatancy_onset_fraction = 0;  // q at the largest compression (eps_v max) / peak q, first loading
-  double porosity_consolidated = 0, porosity_final = 0;
-  double void_ratio_consolidated = 0, void_ratio_final = 0;
-  double elastic_axial_strain_to_peak = 0;  // mean particle strain eps_y from stress, peak - start of shear
-  // The bottom plate's sigma1 over the top plate's at the peak (-; NaN when the history does not
-  // record it). Below kBottomOverTopWarning the top plate's load is largely the grains' inertia
-  // term (static mode's drag 2 m d / dt^2, or momentum in dynamic mode), not the specimen's
-  // quasi-static strength; `warnings` then says so.
-  double bottom_over_top_at_peak = 0;
-  std::vector<BiaxialLoop> loops;
-  long steps = 0, unconverged_steps = 0, cut_steps = 0;
-  std::vector<std::string> warnings;  // what the figures above should be read with (one line each)
-};
-// The paper's 50 grains: 0.97-0.99 at the peak; the d = 2 mm specimen in static mode 0.07-0.33
-// (README, "What the d = 2 mm top plate measures").
-constexpr double kBottomOverTopWarning = 0.8;
-// `particle_elastic_strain` is the mean particle axial strain at the start of shear and at the
-// peak (from the particle stresses), filled in by the caller that still has the states.
-BiaxialSummary summarize(const std::vector<BiaxialSample>& history, double sigma3,
-                         double elastic_axial_strain_to_peak = 0);
-
 // Mean elastic axial strain of the particles (-), compression positive, from their stresses
 // with the plane-strain compliance: eps_y = ((1 - nu^2) sigma_y - nu (1 + nu) sigma_x) / E.
 double mean_particle_axial_strain(const BiaxialTest& test);
 
 }  // namespace dda
+
+#include "dda/biaxial_summary.h"  // summarize() and the figures of a finished run

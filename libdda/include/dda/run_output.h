@@ -7,10 +7,11 @@
 //      "contacts": {"a", "b": [M] (particle index; plates -1 bottom, -2 top, -3 left, -4 right),
 //                   "state": [M] (0 open, 1 sliding, 2 locked), "normal_force", "shear_force": [M] (N/m),
 //                   "point", "normal": [2M]}}
-//   summary.json           figures of the run beside the paper's (written by the example)
+//   summary.json           figures of the run beside the paper's (summary_json, below)
 // Files are written to a temporary name and renamed, so a killed run never leaves half a file.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "dda/biaxial.h"
 
@@ -25,5 +26,27 @@ std::string history_csv_row(const BiaxialSample& s);
 
 // One frame as JSON text (format above).
 std::string frame_json(const BiaxialTest& test, const BiaxialSample& sample);
+
+// What a run's writer knows besides the test: the steps of its consolidation and the wall
+// time of the process that finished it (s).
+struct RunRecord {
+  int consolidation_steps = 0;
+  double wall_seconds = 0;
+};
+
+// summary.json of a finished run (every field in docs/biaxial_summary.md): the run's settings
+// and perturbation, the consolidated state, the first and the largest peak, the residual, the
+// loops, the servo's deviation, the warnings (the test's and the summary's) and the table
+// against the paper (paper_comparison). NaN figures are written as null.
+std::string summary_json(const BiaxialTest& test, const BiaxialSummary& summary, const RunRecord& record);
+
+// The rows of the table against the paper: (quantity, the paper's value, the summary's
+// figure), in the order of summary.json's "vs_paper".
+struct PaperRow {
+  std::string quantity;
+  double paper = 0;
+  double model = 0;
+};
+std::vector<PaperRow> paper_comparison(const BiaxialSummary& summary);
 
 }  // namespace dda
