@@ -2,41 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "dda/errors.h"
 #include "dda/geometry.h"
 
 namespace dda {
-
-Specimen paper_specimen(const SpecimenLayout& l) {
-  if (!(l.diameter > 0)) throw InputError("specimen diameter must be positive");
-  if (l.order < 3) throw InputError("specimen polygon order must be at least 3, got " + std::to_string(l.order));
-  if (l.rows < 1) throw InputError("specimen needs at least one row");
-  if (l.long_row < 2) throw InputError("specimen long_row must be at least 2");
-  Specimen s;
-  const double d = l.diameter, pitch = d * std::sqrt(3.0) / 2;
-  for (int r = 0; r < l.rows; ++r) {
-    const bool long_row = r % 2 == 0;
-    const int count = long_row ? l.long_row : l.long_row - 1;
-    const double x0 = long_row ? d / 2 : d;
-    const double y = d / 2 + r * pitch;
-    for (int c = 0; c < count; ++c)
-      s.particles.push_back(regular_polygon(l.order, d / 2, Vec2(x0 + c * d, y), deg_to_rad(l.first_vertex_deg)));
-  }
-  s.width = l.long_row * d;
-  s.height = d + (l.rows - 1) * pitch;
-  return s;
-}
-
-SpecimenLayout layout_filling(double width, double height, double diameter, int order) {
-  SpecimenLayout l;
-  l.diameter = diameter;
-  l.order = order;
-  l.long_row = static_cast<int>(std::floor(width / diameter + 1e-9));
-  l.rows = 1 + static_cast<int>(std::floor((height - diameter) / (diameter * std::sqrt(3.0) / 2) + 1e-9));
-  return l;
-}
 
 namespace {
 // SplitMix64: a fixed, portable generator, so a seed gives the same specimen everywhere.
@@ -51,6 +23,251 @@ struct SplitMix64 {
   double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
 };
 }  // namespace
+
+const char* to_string(OrientationPattern p) {
+  switch (p) {
+    case OrientationPattern::Uniform: return "uniform";
+    case OrientationPattern::AlternateRows: return "alternate-rows";
+    case OrientationPattern::Faced: return "faced";
+  }
+  return "?";
+}
+
+namespace {
+// The separating-axis bound of one axis m (unit, pointing from A toward B): with B's centre at
+// offset o from A's, the axis separates the polygons when m . o >= h_A(m) + h_B(-m), h the
+// support functions about each centre. Both polygons are given about their own centres.
+double support(const std::vector<Vec2>& p, const Vec2& m) {
+  double h = -INFINITY;
+  for (const Vec2& v : p) h = std::max(h, v.dot(m));
+  return h;
+}
+// Outward unit edge normals of A and the inward ones of B: the candidate separating axes from A
+// toward B (for an odd polygon -m_B is no normal of B's own, so both sets are needed).
+std::vector<Vec2> axes(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  std::vector<Vec2> out;
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::vector<Vec2>& p = pass == 0 ? a : b;
+    for (size_t k = 0; k < p.size(); ++k) {
+      const Vec2 e = p[(k + 1) % p.size()] - p[k];
+      const Vec2 m = Vec2(e.y(), -e.x()).normalized();  // outward for counter-clockwise vertices
+      out.push_back(pass == 0 ? m : Vec2(-m));
+    }
+  }
+  return out;
+}
+std::vector<Vec2> centred(int order, double circumradius, double angle) {
+  return regular_polygon(order, circumradius, Vec2::Zero(), angle);
+}
+// Smallest y-offset h with B at (x, h) from A clear of A: the union over axes with m_y > 0 of
+// h >= (c_m - m_x x) / m_y, so the least of those bounds.
+double lowest_clear_offset(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double x) {
+  double best = INFINITY;
+  for (const Vec2& m : axes(a, b)) {
+    if (m.y() <= 1e-12) continue;
+    const double c = support(a, m) + support(b, -m);
+    best = std::min(best, (c - m.x() * x) / m.y());
+  }
+  return best;
+}
+// The grains' turns from first_vertex_deg (rad) for even and odd rows.
+std::pair<double, double> row_turns(const SpecimenLayout& l) {
+  switch (l.orientation) {
+    case OrientationPattern::Uniform: return {0.0, 0.0};
+    case OrientationPattern::AlternateRows: return {0.0, kPi / l.order};
+    case OrientationPattern::Faced: return faced_orientation(l.order, deg_to_rad(l.first_vertex_deg));
+  }
+  return {0.0, 0.0};
+}
+// Touching distance of two polygons about their centres, B moved along the unit vector u.
+double touch(const std::vector<Vec2>& a, const std::vector<Vec2>& b, const Vec2& u) {
+  double best = INFINITY;
+  for (const Vec2& m : axes(a, b)) {
+    const double mu = m.dot(u);
+    if (mu <= 1e-12) continue;
+    best = std::min(best, (support(a, m) + support(b, -m)) / mu);
+  }
+  return best;
+}
+// The smallest spacing of a regular 60 deg lattice whose even rows' grains are `a` and odd
+// rows' `b` (about their centres): the largest of the touching distances of its bonds (along
+// each row; from an even row up to the odd one at 60 and 120 deg, and from an odd row up).
+double uniform_lattice_spacing(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  const double sixty = kPi / 3;
+  const Vec2 row(1, 0);
+  double t = std::max(touch(a, a, row), touch(b, b, row));
+  for (double dir : {sixty, 2 * sixty}) {
+    const Vec2 u(std::cos(dir), std::sin(dir));
+    t = std::max({t, touch(a, b, u), touch(b, a, u)});
+  }
+  return t;
+}
+void check_layout(const SpecimenLayout& l) {
+  auto num = [](double x) { return std::to_string(x); };
+  if (!(l.diameter > 0 && std::isfinite(l.diameter))) throw InputError("specimen diameter must be positive (m), got " + num(l.diameter));
+  if (l.order < 3) throw InputError("specimen polygon order must be at least 3, got " + std::to_string(l.order));
+  if (l.rows < 1) throw InputError("specimen needs at least one row");
+  if (l.long_row < 2) throw InputError("specimen long_row must be at least 2");
+  const double d = l.diameter;
+  if (!(l.spacing == 0 || (l.spacing > 0 && l.spacing <= 2 * d)))
+    throw InputError("specimen spacing must be 0 (= d) or in (0, 2 d] = (0, " + num(2 * d) + "] m, got " + num(l.spacing));
+  if (!(l.row_pitch == 0 || (l.row_pitch > 0 && l.row_pitch <= 2 * d)))
+    throw InputError("specimen row_pitch must be 0 (= spacing sin 60) or in (0, 2 d] = (0, " + num(2 * d) + "] m, got " +
+                     num(l.row_pitch));
+  if (!(l.odd_row == 0 || l.odd_row == l.long_row - 1 || l.odd_row == l.long_row))
+    throw InputError("specimen odd_row must be 0 (= long_row - 1), long_row - 1 or long_row (" + std::to_string(l.long_row) +
+                     "), got " + std::to_string(l.odd_row));
+  if (!(l.orientation_jitter_deg >= 0 && l.orientation_jitter_deg <= 180.0 / l.order))
+    throw InputError("specimen orientation_jitter_deg must be in [0, 180 / n] = [0, " + num(180.0 / l.order) + "] deg, got " +
+                     num(l.orientation_jitter_deg));
+  if (!(l.position_jitter >= 0 && l.position_jitter <= d / 100))
+    throw InputError("specimen position_jitter must be in [0, d / 100] = [0, " + num(d / 100) + "] m, got " +
+                     num(l.position_jitter));
+  if (!std::isfinite(l.first_vertex_deg)) throw InputError("specimen first_vertex_deg must be finite");
+}
+}  // namespace
+
+double touching_distance(int n, double r, double angle_a, double angle_b, double direction) {
+  if (n < 3) throw InputError("touching_distance: order must be at least 3, got " + std::to_string(n));
+  if (!(r > 0)) throw InputError("touching_distance: circumradius must be positive (m), got " + std::to_string(r));
+  return touch(centred(n, r, angle_a), centred(n, r, angle_b), Vec2(std::cos(direction), std::sin(direction)));
+}
+
+std::pair<double, double> faced_orientation(int n, double first_vertex_angle) {
+  if (n < 3) throw InputError("faced_orientation: order must be at least 3, got " + std::to_string(n));
+  constexpr int kSteps = 64;  // even, so the grid holds the half turn pi/n
+  const double step = 2 * kPi / n / kSteps;
+  std::vector<std::vector<Vec2>> turned(kSteps);
+  for (int i = 0; i < kSteps; ++i) turned[i] = centred(n, 0.5, first_vertex_angle + i * step);
+  std::pair<double, double> best{0, 0};
+  double best_t = INFINITY;
+  for (int i = 0; i < kSteps; ++i)
+    for (int j = 0; j < kSteps; ++j) {
+      const double t = uniform_lattice_spacing(turned[i], turned[j]);
+      if (t < best_t * (1 - 1e-12)) {  // strictly better: ties keep the smaller turns
+        best_t = t;
+        best = {i * step, j * step};
+      }
+    }
+  return best;
+}
+
+Specimen paper_specimen(const SpecimenLayout& l) {
+  check_layout(l);
+  Specimen s;
+  const double d = l.diameter;
+  const double sp = l.spacing > 0 ? l.spacing : d;
+  const double pitch = l.row_pitch > 0 ? l.row_pitch : sp * std::sqrt(3.0) / 2;
+  const int odd_count = l.odd_row > 0 ? l.odd_row : l.long_row - 1;
+  const auto [even_turn, odd_turn] = row_turns(l);
+  const double base = deg_to_rad(l.first_vertex_deg);
+  const double jp = l.position_jitter, jr = deg_to_rad(l.orientation_jitter_deg);
+  SplitMix64 rng{l.seed};
+  for (int r = 0; r < l.rows; ++r) {
+    const bool long_row = r % 2 == 0;
+    const int count = long_row ? l.long_row : odd_count;
+    // The odd rows sit in the even rows' hollows, shifted by half a spacing; the 4-grain odd rows
+    // of the paper keep half a spacing to each side plate, a full odd row touches the right one.
+    const double x0 = long_row ? d / 2 : d / 2 + sp / 2;
+    const double y = d / 2 + r * pitch;
+    const double turn = base + (long_row ? even_turn : odd_turn);
+    for (int c = 0; c < count; ++c) {
+      Vec2 centre(x0 + c * sp, y);
+      double angle = turn;
+      if (jp > 0 || jr > 0) {
+        // Three draws per grain, always, so that one perturbation does not move the other's stream.
+        const double ux = rng.uniform(), uy = rng.uniform(), ua = rng.uniform();
+        centre += Vec2(jp + jp * (2 * ux - 1), jp + jp * (2 * uy - 1));
+        angle += jr * (2 * ua - 1);
+      }
+      s.particles.push_back(regular_polygon(l.order, d / 2, centre, angle));
+    }
+  }
+  // At spacing d these are the paper's long_row d and d + (rows - 1) d sin 60, to the bit.
+  s.width = sp == d && odd_count < l.long_row ? l.long_row * d : (l.long_row - 1) * sp + d;
+  if (odd_count == l.long_row) s.width += sp / 2;
+  s.height = d + (l.rows - 1) * pitch;
+  s.width += 2 * jp;
+  s.height += 2 * jp;
+  // Refused beyond round-off: a touching layout (lattice_touching) meets at zero gap, which the
+  // separating-axis sums reproduce to a few ulps of d.
+  const SpecimenOverlap o = deepest_overlap(s);
+  if (o.depth > 1e-9 * d) {
+    std::ostringstream m;
+    m << "specimen layout: grains " << o.a << " and " << o.b << " overlap by " << o.depth << " m at spacing " << sp
+      << " m and row pitch " << pitch << " m (" << to_string(l.orientation) << " orientation); the smallest overlap-free "
+      << "spacing along a row is " << lattice_touching(l).row_spacing << " m (lattice_touching)";
+    throw InputError(m.str());
+  }
+  return s;
+}
+
+LatticeTouching lattice_touching(const SpecimenLayout& l) {
+  check_layout(l);
+  LatticeTouching t;
+  const int n = l.order;
+  const double d = l.diameter, r = d / 2;
+  const auto [even_turn, odd_turn] = row_turns(l);
+  const double base = deg_to_rad(l.first_vertex_deg);
+  const double a = base + even_turn, b = base + odd_turn;
+  t.row_spacing = std::max(touching_distance(n, r, a, a, 0), touching_distance(n, r, b, b, 0));
+  const std::vector<Vec2> pa = centred(n, r, a), pb = centred(n, r, b);
+  t.uniform_spacing = uniform_lattice_spacing(pa, pb);
+  t.spacing_used = l.spacing > 0 ? l.spacing : d;
+  const double half = t.spacing_used / 2;
+  // An odd row's grain above an even row's has its neighbours below at -x/2 and +x/2, and so
+  // does an even row's above an odd row's.
+  t.pitch = std::max({lowest_clear_offset(pa, pb, half), lowest_clear_offset(pa, pb, -half),
+                      lowest_clear_offset(pb, pa, half), lowest_clear_offset(pb, pa, -half)});
+  return t;
+}
+
+SpecimenOverlap deepest_overlap(const Specimen& s) {
+  SpecimenOverlap out;
+  const int n = s.count();
+  std::vector<Vec2> centre(n);
+  std::vector<double> radius(n);
+  std::vector<std::vector<Vec2>> local(n);
+  for (int i = 0; i < n; ++i) {
+    centre[i] = polygon_moments(s.particles[i]).centroid;
+    radius[i] = 0;
+    for (const Vec2& v : s.particles[i]) {
+      local[i].push_back(v - centre[i]);
+      radius[i] = std::max(radius[i], (v - centre[i]).norm());
+    }
+  }
+  // Sweep in x: only pairs whose circumscribed circles overlap can overlap.
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int p, int q) { return centre[p].x() < centre[q].x(); });
+  const double r_max = n ? *std::max_element(radius.begin(), radius.end()) : 0;
+  for (int p = 0; p < n; ++p) {
+    const int i = order[p];
+    for (int q = p + 1; q < n; ++q) {
+      const int j = order[q];
+      if (centre[j].x() - centre[i].x() > radius[i] + r_max) break;
+      const Vec2 o = centre[j] - centre[i];
+      if (o.norm() >= radius[i] + radius[j]) continue;
+      // Overlap depth along an axis: h_A(m) + h_B(-m) - m . o; the pair is clear when any axis
+      // leaves no overlap, and otherwise overlaps by the least of them.
+      double depth = INFINITY;
+      for (const Vec2& m : axes(local[i], local[j]))
+        depth = std::min(depth, support(local[i], m) + support(local[j], -m) - m.dot(o));
+      if (depth > out.depth) out = {std::min(i, j), std::max(i, j), depth};
+    }
+  }
+  return out;
+}
+
+SpecimenLayout layout_filling(double width, double height, double diameter, int order) {
+  SpecimenLayout l;
+  l.diameter = diameter;
+  l.order = order;
+  l.long_row = static_cast<int>(std::floor(width / diameter + 1e-9));
+  l.rows = 1 + static_cast<int>(std::floor((height - diameter) / (diameter * std::sqrt(3.0) / 2) + 1e-9));
+  return l;
+}
+
 
 Specimen random_specimen(const RandomSpecimenSpec& r) {
   if (r.count < 1) throw InputError("random specimen: count must be at least 1");

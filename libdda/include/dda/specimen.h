@@ -1,21 +1,61 @@
 // Specimen generators for the biaxial test.
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "dda/types.h"
 
 namespace dda {
 
-// The paper's layout: a triangular stack of regular polygons, rows alternately of
-// `long_row` and `long_row - 1` particles, centre spacing = circumscribed diameter d both
-// along a row and between rows' centre lines at 60 deg (row pitch d sin 60).
+// How the grains of a SpecimenLayout are turned. An odd polygon is not centrally symmetric: the
+// vertex opposite an edge makes its width across vary with direction (an 11-gon's is
+// R (1 + cos(pi/11)) = 0.9797 d across a vertex and the edge opposite), so which sides face
+// across a lattice bond sets how close two grains can come.
+enum class OrientationPattern {
+  // Every grain's first vertex at first_vertex_deg (the paper: straight up).
+  Uniform,
+  // Rows 1, 3, ... turned by pi/n from rows 0, 2, ...: for odd n that is the point reflection of
+  // the polygon, so a bond between rows pairs a grain with its mirror image and two edges can
+  // face each other (2 R cos(pi/n) = 0.9595 d for n = 11).
+  AlternateRows,
+  // Each row parity turned (even rows by a, odd rows by b, both in [0, 2 pi/n) from
+  // first_vertex_deg) so that lattice neighbours face each other as well as possible: (a, b) is
+  // the pair, on a grid of 64 steps of 2 pi/n / 64 each, whose regular 60 deg lattice has the
+  // smallest overlap-free spacing (lattice_touching().uniform_spacing); ties go to the smaller
+  // turns. faced_orientation() returns the pair.
+  Faced,
+};
+const char* to_string(OrientationPattern p);
+
+// The paper's layout, a triangular stack of regular polygons: rows alternately of `long_row` and
+// `odd_row` particles, centre spacing `spacing` along a row, rows `row_pitch` apart, the odd rows
+// shifted by spacing / 2. The defaults are the paper's: spacing d (the circumscribed circles
+// touch, the polygons do not: 34 of 146 contacts stay open after consolidation), pitch d sin 60,
+// rows of 5 and 4, every first vertex straight up.
 struct SpecimenLayout {
   double diameter = 0.02;   // d (m), circumscribed
   int order = 11;           // polygon order n (vertices per particle)
   int rows = 11;            // number of rows
-  int long_row = 5;         // particles in the bottom row (the next has one fewer)
+  int long_row = 5;         // particles in the bottom row and every even row
   double first_vertex_deg = 90;  // direction of the first vertex from the centroid (deg)
+  // Centre spacing along a row (m); 0: d. Any value in (0, 2 d]; a spacing at which neighbours
+  // overlap is refused by paper_specimen (lattice_touching gives the smallest that is not).
+  double spacing = 0;
+  // Distance between the centre lines of neighbouring rows (m); 0: spacing sin 60 (a regular
+  // 60 deg lattice). In (0, 2 d]: a lower pitch lets the bonds between rows close when the
+  // bonds along a row already touch (lattice_touching().pitch).
+  double row_pitch = 0;
+  // Particles in rows 1, 3, ...; 0: long_row - 1 (the paper's 5 / 4). long_row - 1 or long_row.
+  int odd_row = 0;
+  OrientationPattern orientation = OrientationPattern::Uniform;
+  // Seeded perturbations on top of the pattern (0: none). Each grain is turned by a rotation
+  // uniform in [-orientation_jitter_deg, orientation_jitter_deg] (deg, in [0, 180 / n]) and its
+  // centre moved by a displacement uniform in [-position_jitter, position_jitter]^2 (m, in
+  // [0, d / 100]); the box grows by position_jitter on every side so the grains stay inside.
+  double orientation_jitter_deg = 0;
+  double position_jitter = 0;
+  std::uint64_t seed = 1;   // of the perturbations (SplitMix64, the same everywhere)
 };
 
 struct Specimen {
@@ -24,9 +64,45 @@ struct Specimen {
   int count() const { return static_cast<int>(particles.size()); }
 };
 
-// Paper layout with its lower-left corner (of the circles' bounding box) at the origin:
-// width = long_row d, height = d + (rows - 1) d sin 60.
+// The layout with its lower-left corner (of the circles' bounding box) at the origin:
+// width = (long_row - 1) s + d (+ s / 2 when odd_row = long_row), height = d + (rows - 1) p,
+// s the spacing and p the row pitch (the paper: width = long_row d, height = d + (rows - 1) d sin 60),
+// both + 2 position_jitter. Throws InputError naming the field that is out of range, and when two
+// grains overlap (polygons, not circles) by more than 1e-9 d: the pair, the depth, the spacing and
+// pitch used.
 Specimen paper_specimen(const SpecimenLayout& layout = {});
+
+// The overlap-free limits of a layout's lattice for its orientation pattern (perturbations left
+// out), from the exact separating-axis distance of two regular polygons (touching_distance):
+//   row_spacing     smallest centre spacing along a row (m): the bond along a row touches;
+//   uniform_spacing smallest spacing of the regular 60 deg lattice (pitch s sin 60, m): the
+//                   tightest of the three bond directions touches, the others keep a gap;
+//   pitch           smallest row pitch at spacing_used (m): the bonds between rows touch too;
+//   spacing_used    the layout's effective spacing (m; d when layout.spacing is 0).
+// The touching lattice with every bond closed: spacing = row_spacing, then row_pitch = the pitch
+// of lattice_touching at that spacing (two calls).
+struct LatticeTouching {
+  double row_spacing = 0, uniform_spacing = 0, pitch = 0, spacing_used = 0;
+};
+LatticeTouching lattice_touching(const SpecimenLayout& layout);
+
+// Centre distance (m) at which two regular n-gons of circumradius R (m), first vertices at
+// angle_a and angle_b (rad), B moved from A's centre along `direction` (rad), first touch: the
+// smallest t with the polygons' interiors disjoint, min over separating axes (the edge normals
+// of both) of (h_A(m) + h_B(-m)) / (m . u). Between 2 R cos(pi/n) (two edges face) and 2 R.
+double touching_distance(int order, double circumradius, double angle_a, double angle_b, double direction);
+
+// The turns (a, b) (rad, in [0, 2 pi / order), counter-clockwise from first_vertex_angle, rad) of
+// the even and odd rows that OrientationPattern::Faced uses for polygons of this order.
+std::pair<double, double> faced_orientation(int order, double first_vertex_angle);
+
+// The most overlapping pair of convex particles of a specimen: depth is the smallest
+// separating-axis overlap (m; 0 when no two particles overlap), a and b their indices (-1: none).
+struct SpecimenOverlap {
+  int a = -1, b = -1;
+  double depth = 0;
+};
+SpecimenOverlap deepest_overlap(const Specimen& specimen);
 
 // The layout that fills a width x height box with particles of diameter d (same pattern):
 // long_row = floor(width / d), rows = 1 + floor((height - d) / (d sin 60)).
