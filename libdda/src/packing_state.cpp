@@ -23,6 +23,7 @@ PackingState packing_state(const World& world, int grains, double box_porosity, 
   s.lattice_porosity = lattice_porosity;
   // Closed neighbours as sorted lists: a pair may hold several records, each counted once.
   std::vector<std::vector<int>> grain_nb(grains), plate_nb(grains);
+  std::vector<std::pair<std::pair<int, int>, double>> open_gaps;  // (pair, gap) of open grain-grain records
   for (const Contact& c : world.contacts()) {
     const bool ga = c.a < grains, gb = c.b < grains;
     if (!ga && !gb) continue;  // plate-plate: no such contacts, kept out anyway
@@ -36,6 +37,8 @@ PackingState packing_state(const World& world, int grains, double box_porosity, 
       if (closed) {
         grain_nb[c.a].push_back(c.b);
         grain_nb[c.b].push_back(c.a);
+      } else {
+        open_gaps.push_back({{std::min(c.a, c.b), std::max(c.a, c.b)}, c.gap});
       }
     } else {
       ++s.grain_plate;
@@ -68,6 +71,7 @@ PackingState packing_state(const World& world, int grains, double box_porosity, 
     s.plate_coordination = static_cast<double>(sum_plates) / grains;
   }
   if (s.interior_grains > 0) s.coordination_interior = static_cast<double>(sum_interior) / s.interior_grains;
+  std::sort(open_gaps.begin(), open_gaps.end());  // by pair, then gap: a pair's smallest gap first
   if (bond_length > 0) {
     // All pairs: bonds are counted once per consolidated state, and a specimen read this way has
     // tens to a few thousand grains; a sweep in x keeps it near linear.
@@ -81,7 +85,14 @@ PackingState packing_state(const World& world, int grains, double box_porosity, 
         if (b.initial_centroid[j].x() - b.initial_centroid[i].x() >= bond_length) break;
         if ((b.initial_centroid[j] - b.initial_centroid[i]).norm() >= bond_length) continue;
         ++s.lattice_bonds;
-        if (std::binary_search(grain_nb[i].begin(), grain_nb[i].end(), j)) ++s.lattice_bonds_closed;
+        if (std::binary_search(grain_nb[i].begin(), grain_nb[i].end(), j)) {
+          ++s.lattice_bonds_closed;
+          continue;
+        }
+        const std::pair<int, int> key{std::min(i, j), std::max(i, j)};
+        const auto it = std::lower_bound(open_gaps.begin(), open_gaps.end(), std::make_pair(key, -std::numeric_limits<double>::infinity()));
+        const double gap = it != open_gaps.end() && it->first == key ? it->second : INFINITY;
+        s.open_bond_gap_max = std::max(s.open_bond_gap_max, gap);
       }
   }
   return s;

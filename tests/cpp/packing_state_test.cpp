@@ -32,8 +32,9 @@ World hand_made_world() {
   }
   return World(s);
 }
-Contact record(int a, int b, ContactState state) {
+Contact record(int a, int b, ContactState state, double gap = 0) {
   Contact c;
+  c.gap = gap;
   c.a = a;
   c.b = b;
   c.state = state;
@@ -46,18 +47,19 @@ TEST(PackingState, HandMadeContactsCountedByHand) {
   using S = ContactState;
   w.mutable_contacts() = {
       record(0, 1, S::Locked), record(1, 0, S::Sliding),  // one pair, two records: one neighbour
-      record(1, 2, S::Open),   record(3, 1, S::Locked),
+      record(1, 2, S::Open, 2e-3), record(2, 1, S::Open, 1e-3),  // the open bond: smallest gap 1 mm
+      record(3, 1, S::Locked), record(0, 3, S::Open, 5e-3),  // 0-3 is no lattice bond: its gap is not read
       record(0, 4, S::Locked), record(2, 4, S::Open),     record(1, 4, S::Sliding),  // on the bottom plate
       record(2, 5, S::Open),                                                          // open on the side plate
   };
   const PackingState p = packing_state(w, 4, 0.25, 0.1, 1.2);
   EXPECT_EQ(p.grains, 4);
-  EXPECT_EQ(p.contacts, 8);
-  EXPECT_EQ(p.open, 3);
+  EXPECT_EQ(p.contacts, 10);
+  EXPECT_EQ(p.open, 5);
   EXPECT_EQ(p.sliding, 2);
   EXPECT_EQ(p.locked, 3);
-  EXPECT_EQ(p.grain_grain, 4);
-  EXPECT_EQ(p.gg_open, 1);
+  EXPECT_EQ(p.grain_grain, 6);
+  EXPECT_EQ(p.gg_open, 3);
   EXPECT_EQ(p.gg_sliding, 1);
   EXPECT_EQ(p.gg_locked, 2);
   EXPECT_EQ(p.grain_plate, 4);
@@ -76,6 +78,10 @@ TEST(PackingState, HandMadeContactsCountedByHand) {
   // Initial centres within 1.2: 0-1, 1-2, 1-3 (0-3 is sqrt 2 apart); 0-1 and 1-3 are closed.
   EXPECT_EQ(p.lattice_bonds, 3);
   EXPECT_EQ(p.lattice_bonds_closed, 2);
+  EXPECT_DOUBLE_EQ(p.open_bond_gap_max, 1e-3);
+  // Without the open bond's records the bond is beyond reach: +inf.
+  w.mutable_contacts().erase(w.mutable_contacts().begin() + 2, w.mutable_contacts().begin() + 4);
+  EXPECT_EQ(packing_state(w, 4, 0.25, 0.1, 1.2).open_bond_gap_max, INFINITY);
   EXPECT_DOUBLE_EQ(p.box_porosity, 0.25);
   EXPECT_DOUBLE_EQ(p.lattice_porosity, 0.1);
 }

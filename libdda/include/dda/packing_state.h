@@ -29,6 +29,12 @@ struct PackingState {
   // Lattice bonds: grain pairs whose initial centres lay within the bond length (0 when none was
   // given) and how many of them hold a closed record now.
   int lattice_bonds = 0, lattice_bonds_closed = 0;
+  // How open the open lattice bonds are (m): over the bonds without a closed record, the largest
+  // of each pair's smallest record gap (Contact::gap, end of the last step); 0 when every bond is
+  // closed, +inf when an open bond holds no record at all (its grains are beyond the search
+  // distance). A bond open by a micrometre and one open by a millimetre count alike in the
+  // coordination; this tells them apart.
+  double open_bond_gap_max = 0;
   double box_porosity = 0;      // 1 - grain area / (W H) between the plates' inner faces (-)
   double lattice_porosity = 0;  // 1 - polygon area / lattice cell area of the layout (-); NaN: no regular layout
   // Per grain: distinct closed neighbour grains, and whether the grain touches a plate.
