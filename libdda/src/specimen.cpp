@@ -114,6 +114,10 @@ void check_layout(const SpecimenLayout& l) {
   if (!(l.row_pitch == 0 || (l.row_pitch > 0 && l.row_pitch <= 2 * d)))
     throw InputError("specimen row_pitch must be 0 (= spacing sin 60) or in (0, 2 d] = (0, " + num(2 * d) + "] m, got " +
                      num(l.row_pitch));
+  const double sp = l.spacing > 0 ? l.spacing : d;
+  if (!(l.row_shift == 0 || (l.row_shift > 0 && l.row_shift < sp)))
+    throw InputError("specimen row_shift must be 0 (= spacing / 2) or in (0, spacing) = (0, " + num(sp) + ") m, got " +
+                     num(l.row_shift));
   if (!(l.odd_row == 0 || l.odd_row == l.long_row - 1 || l.odd_row == l.long_row))
     throw InputError("specimen odd_row must be 0 (= long_row - 1), long_row - 1 or long_row (" + std::to_string(l.long_row) +
                      "), got " + std::to_string(l.odd_row));
@@ -159,6 +163,7 @@ Specimen paper_specimen(const SpecimenLayout& l) {
   const double sp = l.spacing > 0 ? l.spacing : d;
   const double pitch = l.row_pitch > 0 ? l.row_pitch : sp * std::sqrt(3.0) / 2;
   const int odd_count = l.odd_row > 0 ? l.odd_row : l.long_row - 1;
+  const double shift = l.row_shift > 0 ? l.row_shift : sp / 2;
   const auto [even_turn, odd_turn] = row_turns(l);
   const double base = deg_to_rad(l.first_vertex_deg);
   const double jp = l.position_jitter, jr = deg_to_rad(l.orientation_jitter_deg);
@@ -168,7 +173,7 @@ Specimen paper_specimen(const SpecimenLayout& l) {
     const int count = long_row ? l.long_row : odd_count;
     // The odd rows sit in the even rows' hollows, shifted by half a spacing; the 4-grain odd rows
     // of the paper keep half a spacing to each side plate, a full odd row touches the right one.
-    const double x0 = long_row ? d / 2 : d / 2 + sp / 2;
+    const double x0 = long_row ? d / 2 : d / 2 + shift;
     const double y = d / 2 + r * pitch;
     const double turn = base + (long_row ? even_turn : odd_turn);
     for (int c = 0; c < count; ++c) {
@@ -184,8 +189,8 @@ Specimen paper_specimen(const SpecimenLayout& l) {
     }
   }
   // At spacing d these are the paper's long_row d and d + (rows - 1) d sin 60, to the bit.
-  s.width = sp == d && odd_count < l.long_row ? l.long_row * d : (l.long_row - 1) * sp + d;
-  if (odd_count == l.long_row) s.width += sp / 2;
+  s.width = sp == d && l.row_shift == 0 && odd_count < l.long_row ? l.long_row * d : (l.long_row - 1) * sp + d;
+  if (l.rows > 1) s.width = std::max(s.width, (odd_count - 1) * sp + shift + d);
   s.height = d + (l.rows - 1) * pitch;
   s.width += 2 * jp;
   s.height += 2 * jp;
@@ -195,7 +200,7 @@ Specimen paper_specimen(const SpecimenLayout& l) {
   if (o.depth > 1e-9 * d) {
     std::ostringstream m;
     m << "specimen layout: grains " << o.a << " and " << o.b << " overlap by " << o.depth << " m at spacing " << sp
-      << " m and row pitch " << pitch << " m (" << to_string(l.orientation) << " orientation); the smallest overlap-free "
+      << " m, row pitch " << pitch << " m and row shift " << shift << " m (" << to_string(l.orientation) << " orientation); the smallest overlap-free "
       << "spacing along a row is " << lattice_touching(l).row_spacing << " m (lattice_touching)";
     throw InputError(m.str());
   }
@@ -213,12 +218,34 @@ LatticeTouching lattice_touching(const SpecimenLayout& l) {
   t.row_spacing = std::max(touching_distance(n, r, a, a, 0), touching_distance(n, r, b, b, 0));
   const std::vector<Vec2> pa = centred(n, r, a), pb = centred(n, r, b);
   t.uniform_spacing = uniform_lattice_spacing(pa, pb);
-  t.spacing_used = l.spacing > 0 ? l.spacing : d;
-  const double half = t.spacing_used / 2;
-  // An odd row's grain above an even row's has its neighbours below at -x/2 and +x/2, and so
-  // does an even row's above an odd row's.
-  t.pitch = std::max({lowest_clear_offset(pa, pb, half), lowest_clear_offset(pa, pb, -half),
-                      lowest_clear_offset(pb, pa, half), lowest_clear_offset(pb, pa, -half)});
+  const double s = t.spacing_used = l.spacing > 0 ? l.spacing : d;
+  // An odd row's grain at shift x above an even row's has its neighbours below at -x and s - x;
+  // an even row's grain above an odd row's at x - s and x.
+  auto pitch_at = [&](double x) {
+    return std::max({lowest_clear_offset(pa, pb, x), lowest_clear_offset(pa, pb, x - s),
+                     lowest_clear_offset(pb, pa, s - x), lowest_clear_offset(pb, pa, -x)});
+  };
+  t.pitch = pitch_at(l.row_shift > 0 ? l.row_shift : s / 2);
+  constexpr int kScan = 2000;
+  double best_x = s / 2, best_h = pitch_at(best_x);
+  for (int k = 1; k < kScan; ++k) {
+    const double x = s * k / kScan, h = pitch_at(x);
+    if (h < best_h * (1 - 1e-12)) best_x = x, best_h = h;
+  }
+  // The pitch is a maximum of piecewise-smooth bounds: unimodal near its minimum, so a ternary
+  // search within one scan step of the best scanned shift refines it.
+  double lo = std::max(best_x - s / kScan, 0.0), hi = std::min(best_x + s / kScan, s);
+  while (hi - lo > 1e-12 * s) {
+    const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+    if (pitch_at(m1) <= pitch_at(m2))
+      hi = m2;
+    else
+      lo = m1;
+  }
+  const double x = 0.5 * (lo + hi);
+  if (pitch_at(x) < best_h) best_x = x, best_h = pitch_at(x);
+  t.best_shift = best_x;
+  t.shifted_pitch = best_h;
   return t;
 }
 

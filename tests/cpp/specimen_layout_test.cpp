@@ -113,6 +113,18 @@ TEST(SpecimenLayout, FacedTurnsPutVerticesAgainstEdges) {
   EXPECT_NEAR(t.uniform_spacing, 0.01 * (1 + std::cos(kPi / 11)), 1e-15);
   l.spacing = t.uniform_spacing;
   expect_inside_box(paper_specimen(l));
+  // Between mirror images the two bonds of a hollow differ, so a shift off the middle lowers the
+  // rows onto both: a lower pitch than at spacing / 2, and the shifted lattice is overlap-free.
+  l.spacing = t.row_spacing;
+  const LatticeTouching at_row = lattice_touching(l);
+  EXPECT_LT(at_row.shifted_pitch, at_row.pitch - 1e-5);
+  EXPECT_NE(at_row.best_shift, l.spacing / 2);
+  l.row_shift = at_row.best_shift;
+  l.row_pitch = at_row.shifted_pitch;
+  const Specimen s = paper_specimen(l);
+  EXPECT_LT(deepest_overlap(s).depth, 1e-9 * 0.02);
+  expect_inside_box(s);
+  EXPECT_NEAR(lattice_touching(l).pitch, at_row.shifted_pitch, 1e-15);
 }
 
 TEST(SpecimenLayout, VariantsStayInTheirBox) {
@@ -148,4 +160,7 @@ TEST(SpecimenLayout, BadFieldsAreNamed) {
   l = {};
   l.orientation_jitter_deg = 20;
   expect_refused(l, "orientation_jitter_deg");
+  l = {};
+  l.row_shift = 0.02;
+  expect_refused(l, "row_shift");
 }

@@ -46,6 +46,11 @@ struct SpecimenLayout {
   // 60 deg lattice). In (0, 2 d]: a lower pitch lets the bonds between rows close when the
   // bonds along a row already touch (lattice_touching().pitch).
   double row_pitch = 0;
+  // Shift of rows 1, 3, ... along a row from rows 0, 2, ... (m); 0: spacing / 2 (the hollows of a
+  // regular lattice). In (0, spacing): with unequal bonds on the two sides of a hollow (an odd
+  // polygon in alternate rows) a shift off the middle lets both diagonal bonds close
+  // (lattice_touching().best_shift).
+  double row_shift = 0;
   // Particles in rows 1, 3, ...; 0: long_row - 1 (the paper's 5 / 4). long_row - 1 or long_row.
   int odd_row = 0;
   OrientationPattern orientation = OrientationPattern::Uniform;
@@ -65,8 +70,8 @@ struct Specimen {
 };
 
 // The layout with its lower-left corner (of the circles' bounding box) at the origin:
-// width = (long_row - 1) s + d (+ s / 2 when odd_row = long_row), height = d + (rows - 1) p,
-// s the spacing and p the row pitch (the paper: width = long_row d, height = d + (rows - 1) d sin 60),
+// width = (long_row - 1) s + d, or the odd rows' extent (odd_row - 1) s + x + d when wider (x the
+// row shift), height = d + (rows - 1) p, s the spacing and p the row pitch (the paper: width = long_row d, height = d + (rows - 1) d sin 60),
 // both + 2 position_jitter. Throws InputError naming the field that is out of range, and when two
 // grains overlap (polygons, not circles) by more than 1e-9 d: the pair, the depth, the spacing and
 // pitch used.
@@ -77,12 +82,15 @@ Specimen paper_specimen(const SpecimenLayout& layout = {});
 //   row_spacing     smallest centre spacing along a row (m): the bond along a row touches;
 //   uniform_spacing smallest spacing of the regular 60 deg lattice (pitch s sin 60, m): the
 //                   tightest of the three bond directions touches, the others keep a gap;
-//   pitch           smallest row pitch at spacing_used (m): the bonds between rows touch too;
-//   spacing_used    the layout's effective spacing (m; d when layout.spacing is 0).
+//   pitch           smallest row pitch at spacing_used and the layout's row shift (m): the
+//                   bonds between rows touch too;
+//   spacing_used    the layout's effective spacing (m; d when layout.spacing is 0);
+//   best_shift, shifted_pitch  the row shift in (0, spacing_used) (m) with the smallest pitch,
+//                   and that pitch (m): a scan of 2,000 shifts refined to 1e-12 of the spacing.
 // The touching lattice with every bond closed: spacing = row_spacing, then row_pitch = the pitch
 // of lattice_touching at that spacing (two calls).
 struct LatticeTouching {
-  double row_spacing = 0, uniform_spacing = 0, pitch = 0, spacing_used = 0;
+  double row_spacing = 0, uniform_spacing = 0, pitch = 0, spacing_used = 0, best_shift = 0, shifted_pitch = 0;
 };
 LatticeTouching lattice_touching(const SpecimenLayout& layout);
 
