@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   std::string out = "runs/biaxial_sand", protocol_file;
   int frame_every = 250, checkpoint_every = 0;
   bool resume = false;
-  bool fill_2mm = false, rigid = false, quiet = false;
+  bool fill_2mm = false, rigid = false, quiet = false, circles_layout = false;
   RandomSpecimenSpec random;
   random.count = 0;
   double target_porosity = 0.2;
@@ -145,6 +145,9 @@ int main(int argc, char** argv) {
       ("order", po::value(&c.layout.order)->default_value(c.layout.order), "polygon order (vertices per particle)")
       ("rows", po::value(&c.layout.rows)->default_value(c.layout.rows), "rows of particles")
       ("long-row", po::value(&c.layout.long_row)->default_value(c.layout.long_row), "particles in the bottom row (next rows alternate with one fewer)")
+      ("circles-layout", po::bool_switch(&circles_layout),
+       "the layout at spacing d and pitch d sin 60 (the circumscribed circles touch, the polygons do not; 34 of 146 "
+       "contacts stay open after consolidation) instead of the default closed lattice (docs/specimen.md)")
       ("fill-paper-box-2mm", po::bool_switch(&fill_2mm), "the d = 2 mm reading: fill the paper's 0.100 x 0.193 m box (about 5,500 particles)")
       ("random", po::value(&random.count)->default_value(0), "N > 0: a random polydisperse specimen of N particles instead of the paper's layout")
       ("random-width", po::value(&random.width)->default_value(random.width), "random: width of the loose packing's box (m)")
@@ -263,6 +266,7 @@ int main(int argc, char** argv) {
                              "and no history.csv until it ends (the option is not kept in the checkpoint)\n");
     } else {
       if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
+      c.layout.closed_lattice = !circles_layout;
       if (rigid) c.particle_model = BlockModel::Rigid;
       if (!protocol_file.empty()) c.protocol = load_protocol(protocol_file);
       c.perturbation.position = perturbation_size;
@@ -431,6 +435,11 @@ int main(int argc, char** argv) {
       if (!std::isnan(row.model)) std::snprintf(model, sizeof model, "%12.4g", row.model);
       std::printf("%-48s %12.4g %12s\n", row.quantity.c_str(), row.paper, model);
     }
+    if (const auto& p = test.consolidated_packing())
+      std::printf("consolidated: %d contacts (%d open, %d sliding, %d locked), coordination %.3f (interior %.3f), "
+                  "lattice bonds closed %d of %d, box porosity %.4f (the lattice's own %.4f)\n",
+                  p->contacts, p->open, p->sliding, p->locked, p->coordination_all, p->coordination_interior,
+                  p->lattice_bonds_closed, p->lattice_bonds, p->box_porosity, p->lattice_porosity);
     if (s.first_collapse_step >= 0)
       std::printf("first peak q %.1f kPa at eps1 %.3f %%, first collapse at eps1 %.3f %% (%d collapses)\n", s.first_peak.q / 1e3,
                   100 * s.first_peak.eps1, 100 * s.first_collapse_eps1, s.collapses);

@@ -109,6 +109,11 @@ Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
       throw InputError("protocol segment " + std::to_string(k) + ": unloading to q = " +
                        std::to_string(c.protocol[k].target) + " Pa needs sigma1 < 0, which the top plate cannot pull");
   const Specimen sp = perturb_specimen(c.specimen ? *c.specimen : paper_specimen(c.layout), c.perturbation);
+  if (c.perturbation.active())
+    if (const SpecimenOverlap o = deepest_overlap(sp); o.depth > 0)
+      throw InputError("perturbation: grains " + std::to_string(o.a) + " and " + std::to_string(o.b) + " overlap by " +
+                       std::to_string(o.depth) + " m once moved; use a smaller perturbation (a closed lattice's grains start " +
+                       "closure_clearance d apart)");
   Scene scene;
   scene.materials = {c.particle, Material{"plate", c.particle.youngs_modulus, c.particle.poisson_ratio,
                                           c.plate_density > 0 ? c.plate_density : c.particle.density}};
@@ -314,6 +319,9 @@ int BiaxialTest::consolidate(const Observer& observe) {
     const bool dense_enough = config_.consolidation_stop_porosity > 0 && s.porosity <= config_.consolidation_stop_porosity;
     if (calm >= config_.equilibrium_steps || dense_enough) {
       consolidated_ = true;
+      packing_ = packing_state(*this);
+      packing_->neighbours.clear();
+      packing_->on_plate.clear();
       // The protocol starts from rest, in its own mode.
       const auto [mode, r] = protocol_mode(config_);
       world_.set_analysis_mode(mode, r);
@@ -470,6 +478,17 @@ void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) c
   w.f64(c.perturbation.position);  // version 4: the specimen's perturbation, for the run's summary
   w.f64(c.perturbation.rotation);
   w.u64(c.perturbation.seed);
+  w.u64(packing_ ? 1 : 0);  // version 4: the consolidated packing's figures
+  if (packing_) {
+    const PackingState& p = *packing_;
+    for (int v : {p.grains, p.interior_grains, p.contacts, p.open, p.sliding, p.locked, p.grain_grain, p.gg_open,
+                  p.gg_sliding, p.gg_locked, p.grain_plate, p.gp_open, p.gp_sliding, p.gp_locked, p.rattlers,
+                  p.lattice_bonds, p.lattice_bonds_closed})
+      w.u64(static_cast<std::uint64_t>(v));
+    for (double v : {p.coordination_all, p.coordination_interior, p.plate_coordination, p.open_bond_gap_max,
+                     p.box_porosity, p.lattice_porosity})
+      w.f64(v);
+  }
   for (long v : {static_cast<long>(particles_), static_cast<long>(c.equilibrium_steps), static_cast<long>(c.consolidation_max_steps),
                  static_cast<long>(consolidated_), static_cast<long>(segment_), segment_steps_, static_cast<long>(calm_)})
     w.u64(static_cast<std::uint64_t>(v));
@@ -538,6 +557,7 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   for (double* d : doubles) *d = r.f64();
   const double h0 = r.f64(), w0 = r.f64(), area = r.f64(), ratio = r.f64();
   double protocol_velocity_ratio = 1;
+  std::optional<PackingState> packing;
   std::uint64_t stored_mode = 0;
   const bool v2 = format >= 2;
   if (v2) {
@@ -555,6 +575,20 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
         validate_perturbation(c.perturbation);
       } catch (const InputError& e) {
         r.fail(e.what());
+      }
+      if (r.u64() != 0) {
+        PackingState p;
+        for (int* v : {&p.grains, &p.interior_grains, &p.contacts, &p.open, &p.sliding, &p.locked, &p.grain_grain,
+                       &p.gg_open, &p.gg_sliding, &p.gg_locked, &p.grain_plate, &p.gp_open, &p.gp_sliding, &p.gp_locked,
+                       &p.rattlers, &p.lattice_bonds, &p.lattice_bonds_closed}) {
+          const std::uint64_t x = r.u64();
+          if (x > (1u << 30)) r.fail("consolidated packing: a count out of range");
+          *v = static_cast<int>(x);
+        }
+        for (double* v : {&p.coordination_all, &p.coordination_interior, &p.plate_coordination, &p.open_bond_gap_max,
+                          &p.box_porosity, &p.lattice_porosity})
+          *v = r.f64();
+        packing = p;
       }
     }
   }
@@ -590,6 +624,7 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
   t.segment_ = segment;
   t.segment_steps_ = segment_steps;
   t.calm_ = calm;
+  t.packing_ = packing;
   if (format >= 3) {
     t.history_ = r.pod_vector<BiaxialSample>();
   } else {

@@ -98,8 +98,9 @@ PackingState packing_state(const World& world, int grains, double box_porosity, 
   return s;
 }
 
-double lattice_porosity(const SpecimenLayout& l) {
-  if (!(l.diameter > 0) || l.order < 3) throw InputError("lattice_porosity: needs diameter > 0 (m) and order >= 3");
+double lattice_porosity(const SpecimenLayout& layout) {
+  if (!(layout.diameter > 0) || layout.order < 3) throw InputError("lattice_porosity: needs diameter > 0 (m) and order >= 3");
+  const SpecimenLayout l = resolved_layout(layout);
   const double s = l.spacing > 0 ? l.spacing : l.diameter;
   const double p = l.row_pitch > 0 ? l.row_pitch : s * std::sqrt(3.0) / 2;
   const double r = l.diameter / 2;
@@ -114,7 +115,7 @@ PackingState packing_state(const BiaxialTest& test) {
   const double box = 1 - area / (test.width() * test.height());
   const BiaxialConfig& c = test.config();
   if (c.specimen) return packing_state(test.world(), n, box, std::numeric_limits<double>::quiet_NaN(), 0);
-  const SpecimenLayout& l = c.layout;
+  const SpecimenLayout l = resolved_layout(c.layout);
   const double s = l.spacing > 0 ? l.spacing : l.diameter;
   const double p = l.row_pitch > 0 ? l.row_pitch : s * std::sqrt(3.0) / 2;
   const double bond = 1.2 * std::max(s, std::hypot(s / 2, p));

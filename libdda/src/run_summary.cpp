@@ -80,6 +80,27 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
   j["consolidated"] = {{"sigma1_Pa", consolidated.sigma1}, {"sigma3_Pa", consolidated.sigma3},
                        {"porosity", s.porosity_consolidated}, {"void_ratio", s.void_ratio_consolidated},
                        {"width_m", consolidated.width}, {"height_m", consolidated.height}};
+  if (const auto& p = test.consolidated_packing()) {
+    j["consolidated"]["packing"] = {
+        {"grains", p->grains}, {"interior_grains", p->interior_grains},
+        {"contacts", p->contacts}, {"open", p->open}, {"sliding", p->sliding}, {"locked", p->locked},
+        {"grain_grain", {{"open", p->gg_open}, {"sliding", p->gg_sliding}, {"locked", p->gg_locked}}},
+        {"grain_plate", {{"open", p->gp_open}, {"sliding", p->gp_sliding}, {"locked", p->gp_locked}}},
+        {"coordination_all", p->coordination_all}, {"coordination_interior", p->coordination_interior},
+        {"plate_coordination", p->plate_coordination}, {"rattlers", p->rattlers},
+        {"lattice_bonds", p->lattice_bonds}, {"lattice_bonds_closed", p->lattice_bonds_closed},
+        {"open_bond_gap_max_m", number(p->open_bond_gap_max)},
+        {"box_porosity", p->box_porosity}, {"lattice_porosity", number(p->lattice_porosity)}};
+  } else {
+    j["consolidated"]["packing"] = nullptr;  // a run resumed from a checkpoint that predates it
+  }
+  if (!run.specimen) {
+    const SpecimenLayout l = resolved_layout(run.layout);
+    const double spacing = l.spacing > 0 ? l.spacing : l.diameter;
+    j["run_settings"]["layout"] = {{"closed_lattice", l.closed_lattice}, {"spacing_m", spacing},
+                                   {"row_pitch_m", l.row_pitch > 0 ? l.row_pitch : spacing * std::sqrt(3.0) / 2}, {"diameter_m", l.diameter}, {"order", l.order},
+                                   {"rows", l.rows}, {"long_row", l.long_row}};
+  }
   j["first_peak"] = peak_json(s.first_peak);
   j["peak"] = peak_json(s.largest_peak);  // the largest peak
   j["first_collapse"] = {{"step", s.first_collapse_step}, {"eps1", s.first_collapse_step >= 0 ? json(s.first_collapse_eps1) : json(nullptr)},

@@ -95,6 +95,8 @@ void check_layout(const SpecimenLayout& l) {
   if (l.order < 3) throw InputError("specimen polygon order must be at least 3, got " + std::to_string(l.order));
   if (l.rows < 1) throw InputError("specimen needs at least one row");
   if (l.long_row < 2) throw InputError("specimen long_row must be at least 2");
+  if (!(l.closure_clearance >= 0 && l.closure_clearance <= 0.01))
+    throw InputError("specimen closure_clearance must be in [0, 0.01] (fraction of d), got " + num(l.closure_clearance));
   const double d = l.diameter;
   if (!(l.spacing == 0 || (l.spacing > 0 && l.spacing <= 2 * d)))
     throw InputError("specimen spacing must be 0 (= d) or in (0, 2 d] = (0, " + num(2 * d) + "] m, got " + num(l.spacing));
@@ -143,8 +145,22 @@ std::pair<double, double> faced_orientation(int n, double first_vertex_angle) {
   return best;
 }
 
-Specimen paper_specimen(const SpecimenLayout& l) {
-  check_layout(l);
+SpecimenLayout resolved_layout(const SpecimenLayout& layout) {
+  check_layout(layout);
+  SpecimenLayout l = layout;
+  if (!l.closed_lattice) return l;
+  const double grow = 1 + l.closure_clearance;
+  if (l.spacing == 0) {
+    SpecimenLayout tight = l;
+    tight.spacing = 0;
+    l.spacing = lattice_touching(tight).row_spacing * grow;
+  }
+  if (l.row_pitch == 0) l.row_pitch = lattice_touching(l).pitch * grow;
+  return l;
+}
+
+Specimen paper_specimen(const SpecimenLayout& layout) {
+  const SpecimenLayout l = resolved_layout(layout);
   Specimen s;
   const double d = l.diameter;
   const double sp = l.spacing > 0 ? l.spacing : d;

@@ -14,8 +14,21 @@
 
 using namespace dda;
 
-TEST(Specimen, PaperLayoutGeometry) {
+TEST(Specimen, ClosedLatticeFitsThePapersBox) {
+  // The default: the touching spacing d cos(pi/22) and a lower pitch, inside the paper's box.
   const Specimen s = paper_specimen();
+  ASSERT_EQ(s.count(), 50);
+  EXPECT_LT(s.width, 0.100);
+  EXPECT_GT(s.width, 0.099);
+  EXPECT_LT(s.height, 0.1932);
+  EXPECT_GT(s.height, 0.189);
+}
+
+// The layout of the circles (closed_lattice false): the paper's box to the bit.
+TEST(Specimen, PaperLayoutGeometry) {
+  SpecimenLayout circles;
+  circles.closed_lattice = false;
+  const Specimen s = paper_specimen(circles);
   ASSERT_EQ(s.count(), 50);  // 11 rows, alternately 5 and 4
   EXPECT_NEAR(s.width, 0.100, 1e-15);
   EXPECT_NEAR(s.height, 0.02 + 10 * 0.02 * std::sin(kPi / 3), 1e-15);
@@ -287,9 +300,38 @@ TEST(Biaxial, ParticlesMadeRigidMidRunKeepTheirStressAndCheckpoint) {
   EXPECT_THROW(t.world().set_block_model(n + 4, BlockModel::Rigid), std::out_of_range);
 }
 
+// The default test over its whole protocol (collapses of the lattice included): the
+// consolidated specimen is the closed lattice that docs/specimen.md states (every lattice bond
+// closed, no open contact, coordination 4.76 / 5.69 inside, box porosity 0.2045), and the side
+// plates' servo holds sigma3 within 2 % at every shear step, 0.5 % in RMS (docs/biaxial_test.md).
+TEST(Biaxial, DefaultProtocolHoldsSigma3OnTheClosedLattice) {
+  BiaxialTest t{BiaxialConfig{}};
+  t.consolidate();
+  ASSERT_TRUE(t.consolidated_packing().has_value());
+  const PackingState& p = *t.consolidated_packing();
+  std::printf("[measured] consolidated: %d contacts, %d open, %d sliding, %d locked; coordination %.4f, interior %.4f; "
+              "bonds %d / %d; box porosity %.5f, lattice %.5f\n",
+              p.contacts, p.open, p.sliding, p.locked, p.coordination_all, p.coordination_interior, p.lattice_bonds_closed,
+              p.lattice_bonds, p.box_porosity, p.lattice_porosity);
+  EXPECT_EQ(p.lattice_bonds, 119);
+  EXPECT_EQ(p.lattice_bonds_closed, 119);
+  EXPECT_EQ(p.open, 0);
+  EXPECT_NEAR(p.coordination_all, 238.0 / 50, 1e-12);      // 119 bonds, each counted at both grains
+  EXPECT_NEAR(p.coordination_interior, 182.0 / 32, 1e-12);  // the most a 5/4 x 11 stack allows inside
+  EXPECT_NEAR(p.box_porosity, 0.2045, 5e-4);
+  EXPECT_NEAR(p.lattice_porosity, 0.1129, 5e-4);
+  t.run_protocol();
+  const BiaxialSummary s = summarize(t.history(), t.config().sigma3);
+  std::printf("[measured] sigma3 over %ld shear steps: largest deviation %.3f %%, rms %.4f %%; %d collapses\n",
+              s.steps, 100 * s.sigma3_largest_deviation, 100 * s.sigma3_rms_deviation, s.collapses);
+  EXPECT_GE(t.history().back().eps1, 0.13);  // the whole protocol ran
+  EXPECT_LT(s.sigma3_largest_deviation, 0.02);
+  EXPECT_LT(s.sigma3_rms_deviation, 0.005);
+}
+
 // Light plates (plate_density): a side plate that moves delta in a static step carries
 // 2 m delta / dt^2 on top of its servo force, so heavy plates let sigma3 drift while the
-// specimen dilates; plates of a hundredth of the grains' density hold it within 1 %.
+// specimen dilates; the default plates, a hundredth of the grains' density, hold it within 1 %.
 TEST(Biaxial, LightPlatesHoldSigma3DuringLoading) {
   auto sigma3_range = [](double plate_density) {
     BiaxialConfig c;
@@ -308,6 +350,7 @@ TEST(Biaxial, LightPlatesHoldSigma3DuringLoading) {
     EXPECT_DOUBLE_EQ(t.world().scene().materials[1].density, plate_density > 0 ? plate_density : 2650.0);
     return std::make_pair(lo, hi);
   };
+  EXPECT_EQ(BiaxialConfig{}.plate_density, 26.5);
   const auto [lo_light, hi_light] = sigma3_range(26.5);
   const auto [lo_heavy, hi_heavy] = sigma3_range(0);
   std::printf("[measured] sigma3 while loading to 1 %%: plates of 26.5 kg/m^3 %.1f-%.1f kPa, of the grains' 2650 %.1f-%.1f kPa\n",

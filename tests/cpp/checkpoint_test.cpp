@@ -107,6 +107,7 @@ TEST(Checkpoint, CholmodRunResumesBitIdentically) {
   c.layout.rows = 31;
   c.layout.long_row = 16;
   c.layout.diameter = 0.006;
+  c.layout.closed_lattice = false;  // the circles' layout: its consolidation runs past step 200
   struct Stop {};
   auto consolidate_to = [](BiaxialTest& t, long last, std::ostream* save) {
     try {

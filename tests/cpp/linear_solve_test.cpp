@@ -98,7 +98,14 @@ void detect_next_step(World& world, StepContext& ctx) {
 
 // The paper's specimen (or `config`'s) after 5 consolidation steps, and the next step's contacts detected into
 // ctx with its dt, pn and ks, as World::step has them before the open-close loop.
-BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config = {}) {
+// The solver tests' fixture is the circles' layout (closed_lattice false), whose consolidation
+// closes its contacts over many steps: the state changes these tests are for.
+BiaxialConfig circles_config() {
+  BiaxialConfig c;
+  c.layout.closed_lattice = false;
+  return c;
+}
+BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config = circles_config()) {
   BiaxialTest test{config};
   World& world = test.world();
   world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
@@ -356,6 +363,7 @@ TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
   StepContext ctx;
   BiaxialConfig config;
   config.layout = layout_filling(0.100, 0.193, 0.008);  // 300-odd grains of 8 mm in the paper's box
+  config.layout.closed_lattice = false;
   BiaxialTest test = consolidating_specimen(ctx, config);
   World& world = test.world();
   std::vector<Contact>& contacts = world.mutable_contacts();
@@ -745,7 +753,7 @@ TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
     EXPECT_EQ(w.solver_state().predictions, 0);
   }
   auto shear = [](int iterations, long& predicted) {
-    BiaxialConfig c;
+    BiaxialConfig c = circles_config();
     c.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
     c.settings.prediction_iterations = iterations;
     BiaxialTest t(c);
@@ -782,6 +790,7 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   StepContext ctx;
   BiaxialConfig config;
   config.layout = layout_filling(0.100, 0.193, 0.008);  // 300-odd grains of 8 mm in the paper's box
+  config.layout.closed_lattice = false;
   BiaxialTest test = consolidating_specimen(ctx, config);
   World& world = test.world();
   ASSERT_EQ(world.settings().solver_threads, 1);  // the default
@@ -856,7 +865,7 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
 // the analysis of the first is dropped, the second's taken at the factorisation.
 TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  BiaxialConfig config;
+  BiaxialConfig config = circles_config();
   config.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
   BiaxialTest test{config};
   test.consolidate();

@@ -98,10 +98,15 @@ TEST(PackingState, RefusesBadArguments) {
 }
 
 TEST(PackingState, LatticePorosityOfThePapersLayout) {
-  // 11-gon of R = 10 mm: A = 5.5 R^2 sin(2 pi / 11); the cell d^2 sin 60.
+  // 11-gon of R = 10 mm: A = 5.5 R^2 sin(2 pi / 11); the circles' cell d^2 sin 60.
   const double area = 5.5 * 1e-4 * std::sin(2 * kPi / 11);
-  EXPECT_NEAR(lattice_porosity(SpecimenLayout{}), 1 - area / (4e-4 * std::sqrt(3.0) / 2), 1e-15);
-  EXPECT_NEAR(lattice_porosity(SpecimenLayout{}), 0.1417, 1e-4);
+  SpecimenLayout circles;
+  circles.closed_lattice = false;
+  EXPECT_NEAR(lattice_porosity(circles), 1 - area / (4e-4 * std::sqrt(3.0) / 2), 1e-15);
+  EXPECT_NEAR(lattice_porosity(circles), 0.1417, 1e-4);
+  // The closed lattice's cell: its resolved spacing times its pitch.
+  const SpecimenLayout closed = resolved_layout(SpecimenLayout{});
+  EXPECT_NEAR(lattice_porosity(SpecimenLayout{}), 1 - area / (closed.spacing * closed.row_pitch), 1e-15);
   SpecimenLayout l;
   l.spacing = 0.019;
   l.row_pitch = 0.016;
@@ -110,7 +115,9 @@ TEST(PackingState, LatticePorosityOfThePapersLayout) {
 
 TEST(PackingState, FromAFreshBiaxialTestNothingIsClosed) {
   // Before any step the world holds no contact records: every grain is interior with 0 neighbours.
-  const BiaxialTest t{BiaxialConfig{}};
+  BiaxialConfig c;
+  c.layout.closed_lattice = false;
+  const BiaxialTest t{c};
   const PackingState p = packing_state(t);
   EXPECT_EQ(p.grains, 50);
   EXPECT_EQ(p.contacts, 0);

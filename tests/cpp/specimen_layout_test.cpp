@@ -59,13 +59,38 @@ void expect_refused(const SpecimenLayout& l, const std::string& word) {
 }
 }  // namespace
 
-TEST(SpecimenLayout, DefaultIsThePapersToTheBit) {
-  expect_same_bits(paper_specimen(), reference_paper(SpecimenLayout{}));
-  const SpecimenLayout two_mm = layout_filling(0.100, 0.193, 0.002);
+TEST(SpecimenLayout, CirclesLayoutIsThePapersToTheBit) {
+  SpecimenLayout circles;
+  circles.closed_lattice = false;
+  expect_same_bits(paper_specimen(circles), reference_paper(circles));
+  SpecimenLayout two_mm = layout_filling(0.100, 0.193, 0.002);
+  two_mm.closed_lattice = false;
   expect_same_bits(paper_specimen(two_mm), reference_paper(two_mm));
   SpecimenLayout explicit_d;
-  explicit_d.spacing = 0.02;  // spacing d given explicitly: the same specimen
-  expect_same_bits(paper_specimen(explicit_d), reference_paper(SpecimenLayout{}));
+  explicit_d.spacing = 0.02;  // spacing d given explicitly: the same specimen, closed or not
+  explicit_d.row_pitch = 0.02 * std::sqrt(3.0) / 2;
+  expect_same_bits(paper_specimen(explicit_d), reference_paper(circles));
+}
+
+TEST(SpecimenLayout, DefaultIsTheClosedLatticeWithItsClearance) {
+  const SpecimenLayout l = resolved_layout(SpecimenLayout{});
+  const double grow = 1 + SpecimenLayout{}.closure_clearance;
+  EXPECT_NEAR(l.spacing, 0.02 * std::cos(kPi / 22) * grow, 1e-15);  // vertex to vertex along a row
+  SpecimenLayout at_spacing;
+  at_spacing.spacing = l.spacing;
+  EXPECT_NEAR(l.row_pitch, lattice_touching(at_spacing).pitch * grow, 1e-15);
+  const Specimen s = paper_specimen();
+  EXPECT_EQ(s.count(), 50);
+  EXPECT_EQ(deepest_overlap(s).depth, 0);
+  EXPECT_NEAR(s.width, 4 * l.spacing + 0.02, 1e-15);
+  EXPECT_NEAR(s.height, 10 * l.row_pitch + 0.02, 1e-15);
+  // Without the clearance the grains touch: the layout is at the overlap limit.
+  SpecimenLayout tight;
+  tight.closure_clearance = 0;
+  EXPECT_LT(deepest_overlap(paper_specimen(tight)).depth, 1e-9 * 0.02);
+  SpecimenLayout bad;
+  bad.closure_clearance = -1;
+  EXPECT_THROW(paper_specimen(bad), InputError);
 }
 
 TEST(SpecimenLayout, TouchingDistancesOfTheElevenGon) {
@@ -129,6 +154,7 @@ TEST(SpecimenLayout, FacedTurnsPutVerticesAgainstEdges) {
 
 TEST(SpecimenLayout, VariantsStayInTheirBox) {
   SpecimenLayout l;
+  l.closed_lattice = false;  // jitters on a touching lattice overlap, and are refused
   l.orientation = OrientationPattern::AlternateRows;
   l.odd_row = 5;
   l.position_jitter = 1e-5;

@@ -46,6 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
     a("--rows", type=int, default=c.layout.rows, help="rows of particles")
     a("--long-row", type=int, default=c.layout.long_row,
       help="particles in the bottom row (next rows alternate with one fewer)")
+    a("--circles-layout", action="store_true",
+      help="the layout at spacing d and pitch d sin 60 (the polygons do not touch) instead of the default "
+           "closed lattice")
     a("--fill-paper-box-2mm", action="store_true",
       help="the d = 2 mm reading: fill the paper's 0.100 x 0.193 m box (about 5,500 particles)")
     a("--youngs-modulus", type=float, default=c.particle.youngs_modulus, help="particle E (Pa)")
@@ -105,6 +108,7 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.layout.long_row = args.long_row
     if args.fill_paper_box_2mm:
         c.layout = _core.layout_filling(0.100, 0.193, 0.002, args.order)
+    c.layout.closed_lattice = not args.circles_layout
     c.particle.youngs_modulus = args.youngs_modulus
     c.particle.poisson_ratio = args.poisson
     c.particle_friction_deg = args.particle_friction

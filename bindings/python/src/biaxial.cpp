@@ -122,13 +122,26 @@ void init_biaxial(py::module_& m) {
                      "particles in the bottom row (the next has one fewer). Default 5")
       .def_readwrite("first_vertex_deg", &SpecimenLayout::first_vertex_deg,
                      "direction of the first vertex from the centroid (deg). Default 90 (straight up)")
+      .def_readwrite("closed_lattice", &SpecimenLayout::closed_lattice,
+                     "True (default): spacing and row_pitch left at 0 are the lattice's touching distances\n"
+                     "times (1 + closure_clearance), so consolidation closes every lattice bond; False: d and\n"
+                     "d sin 60 (the circles touch, the polygons do not)")
+      .def_readwrite("closure_clearance", &SpecimenLayout::closure_clearance,
+                     "gap of a closed lattice, fraction of d in [0, 0.01]. Default 5e-5")
+      .def_readwrite("spacing", &SpecimenLayout::spacing, "centre spacing along a row (m); 0: see closed_lattice")
+      .def_readwrite("row_pitch", &SpecimenLayout::row_pitch, "distance between rows' centre lines (m); 0: see closed_lattice")
+      .def_readwrite("row_shift", &SpecimenLayout::row_shift, "shift of the odd rows (m); 0: spacing / 2")
+      .def_readwrite("odd_row", &SpecimenLayout::odd_row, "particles in the odd rows; 0: long_row - 1")
       .def("__repr__", [](const SpecimenLayout& l) {
         std::ostringstream o;
         o << "SpecimenLayout(diameter=" << l.diameter << ", order=" << l.order << ", rows=" << l.rows
-          << ", long_row=" << l.long_row << ", first_vertex_deg=" << l.first_vertex_deg << ")";
+          << ", long_row=" << l.long_row << ", first_vertex_deg=" << l.first_vertex_deg
+          << ", closed_lattice=" << (l.closed_lattice ? "True" : "False") << ")";
         return o.str();
       });
   add_copy<SpecimenLayout>(layout);
+  m.def("resolved_layout", &resolved_layout, py::arg("layout"),
+        "The layout with the spacing and row pitch paper_specimen builds it with (closed_lattice).");
 
   py::class_<SpecimenPerturbation> pert(
       m, "SpecimenPerturbation",

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "dda/packing_state.h"
 #include "dda/specimen.h"
 #include "dda/specimen_perturbation.h"
 #include "dda/world.h"
@@ -184,6 +185,10 @@ class BiaxialTest {
   // unloading to q = 20 kPa after the specimen had collapsed below it), one line each.
   const std::vector<std::string>& warnings() const { return warnings_; }
   bool consolidated() const { return consolidated_; }
+  // The packing at the end of consolidation (packing_state: contacts by state, coordination of
+  // all and interior grains, lattice bonds closed, box and lattice porosity; its per-grain lists
+  // left empty), kept in checkpoints for the run's summary; empty before consolidation ends.
+  const std::optional<PackingState>& consolidated_packing() const { return packing_; }
   double initial_height() const { return h0_; }
   double initial_width() const { return w0_; }
 
@@ -201,6 +206,7 @@ class BiaxialTest {
   int segment_ = -1;           // protocol segment in progress (-1: not started)
   long segment_steps_ = 0;     // steps done in it
   int calm_ = 0;               // consecutive steps meeting the consolidation criterion
+  std::optional<PackingState> packing_;
 };
 
 // Stage 2 of a random specimen's preparation: isotropic compaction between the plates with

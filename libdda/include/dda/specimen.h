@@ -30,9 +30,12 @@ const char* to_string(OrientationPattern p);
 
 // The paper's layout, a triangular stack of regular polygons: rows alternately of `long_row` and
 // `odd_row` particles, centre spacing `spacing` along a row, rows `row_pitch` apart, the odd rows
-// shifted by spacing / 2. The defaults are the paper's: spacing d (the circumscribed circles
-// touch, the polygons do not: 34 of 146 contacts stay open after consolidation), pitch d sin 60,
-// rows of 5 and 4, every first vertex straight up.
+// shifted by spacing / 2; rows of 5 and 4, every first vertex straight up.
+// By default (closed_lattice) the spacing and the pitch are the lattice's touching distances, so
+// that consolidation closes every lattice bond: the paper's "most compact state with almost
+// triangle layout" (docs/specimen.md: 0 open contacts of 146 after consolidation, mean
+// coordination 4.76, 5.69 inside). With closed_lattice false they are the circles' (spacing d,
+// pitch d sin 60): the polygons do not touch, and 34 of 146 contacts stay open.
 struct SpecimenLayout {
   double diameter = 0.02;   // d (m), circumscribed
   int order = 11;           // polygon order n (vertices per particle)
@@ -42,6 +45,12 @@ struct SpecimenLayout {
   // Centre spacing along a row (m); 0: d. Any value in (0, 2 d]; a spacing at which neighbours
   // overlap is refused by paper_specimen (lattice_touching gives the smallest that is not).
   double spacing = 0;
+  // true: a spacing and a row pitch left at 0 are the touching ones (lattice_touching: first
+  // the row spacing, then the pitch at which the bonds between rows touch too), each times
+  // (1 + closure_clearance) so that the grains start apart and perturbations of an ensemble
+  // up to closure_clearance d / 4 cannot make them overlap. false: they are d and d sin 60.
+  bool closed_lattice = true;
+  double closure_clearance = 5e-5;  // (-), fraction of d, in [0, 0.01]
   // Distance between the centre lines of neighbouring rows (m); 0: spacing sin 60 (a regular
   // 60 deg lattice). In (0, 2 d]: a lower pitch lets the bonds between rows close when the
   // bonds along a row already touch (lattice_touching().pitch).
@@ -76,6 +85,11 @@ struct Specimen {
 // grains overlap (polygons, not circles) by more than 1e-9 d: the pair, the depth, the spacing and
 // pitch used.
 Specimen paper_specimen(const SpecimenLayout& layout = {});
+
+// The layout with the spacing and row pitch that paper_specimen builds it with: for a closed
+// lattice whose spacing or pitch is 0, the touching ones times (1 + closure_clearance);
+// otherwise the layout as it is (0 still meaning d and spacing sin 60).
+SpecimenLayout resolved_layout(const SpecimenLayout& layout);
 
 // The overlap-free limits of a layout's lattice for its orientation pattern (perturbations left
 // out), from the exact separating-axis distance of two regular polygons (touching_distance):
