@@ -150,6 +150,7 @@ std::vector<Candidate> candidates(bool quick) {
     for (int odd : {0, 5}) {
       if (odd == 5 && quick) continue;
       SpecimenLayout base;
+      base.closed_lattice = false;  // each candidate's spacing and pitch as given (0: d and s sin 60)
       base.orientation = pt.o;
       base.first_vertex_deg = pt.first_vertex_deg;
       base.orientation_jitter_deg = pt.jitter_deg;
@@ -250,7 +251,10 @@ int main(int argc, char** argv) {
   header();
   std::vector<Candidate> refs = {all[best].c};
   if (densest != best) refs.push_back(all[densest].c);
-  refs.push_back({"paper", SpecimenLayout{}});
+  SpecimenLayout circles;
+  circles.closed_lattice = false;
+  refs.push_back({"circles", circles});
+  refs.push_back({"default", resolved_layout(SpecimenLayout{})});
   for (const Candidate& ref : refs) {
     Candidate base = ref;
     SpecimenLayout& l = base.layout;

@@ -37,7 +37,10 @@ def finished():
 def test_paper_specimen_is_the_papers_layout():
     layout = dda.SpecimenLayout()
     assert (layout.diameter, layout.order, layout.rows, layout.long_row, layout.first_vertex_deg) == (0.02, 11, 11, 5, 90)
-    sp = dda.paper_specimen()
+    assert layout.closed_lattice  # the default: the touching lattice, every bond closed by consolidation
+    closed = dda.paper_specimen()
+    assert len(closed) == 50 and 0.099 < closed.width < 0.1 and closed.height < 0.1932
+    sp = dda.paper_specimen(dda.SpecimenLayout(closed_lattice=False))  # the circles' layout: the paper's box
     assert len(sp) == sp.count() == 50
     assert sp.width == pytest.approx(0.1)
     assert sp.height == pytest.approx(0.02 + 10 * 0.02 * math.sin(math.radians(60)))  # 0.19320508 m
@@ -296,10 +299,9 @@ def test_particles_switched_to_rigid_and_back():
 
 
 def test_plate_density_sets_the_plates_material():
-    assert dda.BiaxialConfig().plate_density == 0  # the grains' density
-    test = dda.BiaxialTest(short_config(plate_density=26.5))
-    assert test.world.scene.materials[1].density == 26.5
-    assert dda.BiaxialTest(short_config()).world.scene.materials[1].density == 2650
+    assert dda.BiaxialConfig().plate_density == 26.5  # a hundredth of the grains' density
+    assert dda.BiaxialTest(short_config()).world.scene.materials[1].density == 26.5
+    assert dda.BiaxialTest(short_config(plate_density=0.0)).world.scene.materials[1].density == 2650  # the grains' 
     with pytest.raises(ValueError, match="plate_density"):
         dda.BiaxialTest(short_config(plate_density=-1.0))
 

@@ -105,27 +105,35 @@ def test_saved_history_matches_a_live_run(run):
 
 def test_summary_json_has_biaxial_sands_keys(run):
     s = run.summary
-    assert set(s) == {"particles", "run_settings", "steps", "consolidation_steps", "wall_seconds", "steps_with_cuts",
-                      "unconverged_steps", "consolidated", "peak", "residual", "largest_dilation",
-                      "dilatancy_onset_fraction_of_peak", "elastic_axial_strain_to_peak", "loops", "warnings", "vs_paper"}
-    assert [r["quantity"] for r in s["vs_paper"]] == [q for q, _, _ in script.VS_PAPER]
-    assert [r["paper"] for r in s["vs_paper"]] == [46, 0.466, 0.19, 0.38, 0.5, -0.02, -0.12, 0.001]
+    assert set(s) == {"particles", "run_settings", "steps", "consolidation_steps", "wall_seconds", "state_hash",
+                      "steps_with_cuts", "unconverged_steps", "consolidated", "first_peak", "peak", "first_collapse",
+                      "residual", "largest_dilation", "dilatancy_onset_fraction_of_peak",
+                      "elastic_axial_strain_to_peak", "sigma3_servo", "loops", "warnings", "vs_paper"}
     summ = run.summarize(200e3)
+    rows = dda.paper_comparison(summ)
+    assert [r["quantity"] for r in s["vs_paper"]] == [q for q, _, _ in rows]
+    assert [r["paper"] for r in s["vs_paper"]] == [46, 46, 0.466, 0.466, 0.19, 0.38, 0.5, 0.5, -0.02, -0.02, -0.12, 0.001]
     assert s["peak"]["q_Pa"] == pytest.approx(summ.peak_q, rel=1e-6)
-    assert s["vs_paper"][0]["model"] == pytest.approx(summ.phi_peak_deg, rel=1e-6)
+    assert s["first_peak"]["q_Pa"] == pytest.approx(summ.first_peak.q, rel=1e-6)
+    assert s["vs_paper"][1]["model"] == pytest.approx(summ.phi_peak_deg, rel=1e-6)
+    assert s["consolidated"]["packing"]["lattice_bonds_closed"] == s["consolidated"]["packing"]["lattice_bonds"] == 119
+    assert s["sigma3_servo"]["largest_deviation"] < 0.02
     assert len(s["loops"]) == len(summ.loops) == 1
     assert 0 < s["elastic_axial_strain_to_peak"] < 0.01
     assert s["run_settings"] == {"sigma3_Pa": 200e3, "consolidation_stress_Pa": 200e3, "strain_per_step": 5e-5,
-                                 "particle_friction_deg": 25, "plate_friction_deg": 2, "plate_density_kg_m3": 2650,
+                                 "particle_friction_deg": 25, "plate_friction_deg": 2, "plate_density_kg_m3": 26.5,
                                  "consolidation_velocity_ratio": 0, "loading_velocity_ratio": 0,
                                  "time_step_hold_iterations": 0, "prediction_iterations": 6,
-                                 "solver_threads": 1, "blas": dda.blas_description()}
+                                 "solver_threads": 1, "blas": dda.blas_description(),
+                                 "perturbation": {"position_m": 0, "rotation_rad": 0, "seed": 1},
+                                 "layout": s["run_settings"]["layout"]}
+    assert s["run_settings"]["layout"]["closed_lattice"] is True
 
 
 def test_report_has_the_table_and_figures(run_dir, run):
     text = (run_dir / "report.md").read_text()
     assert "| quantity | paper | this model |" in text
-    for q, paper, _ in script.VS_PAPER:
+    for q, paper, _ in dda.paper_comparison(run.summarize(200e3)):
         assert f"| {q} | " in text
     for name in FIGURES:
         assert f"![{name}]({name})" in text
@@ -180,7 +188,7 @@ def test_load_run_errors(tmp_path, run_dir):
     del data["contacts"]["normal"]
     (copy / "frames" / "frame_000040.json").write_text(json.dumps(data))
     with pytest.raises(ValueError, match='contacts: missing array "normal"'):
-        dda.load_run(copy).frame(1)
+        dda.load_run(copy).frame(list(r.frames).index(40))
     noframes = tmp_path / "noframes"
     noframes.mkdir()
     shutil.copy(run_dir / "history.csv", noframes / "history.csv")
@@ -278,11 +286,11 @@ def test_cpp_resume_with_rigid_grains(tmp_path):
     out = tmp_path / "run"
     common = ["-q", "--frame-every", "0"]
     subprocess.run([str(exe), "-o", str(out), "--strain-per-step", "5e-5", "--protocol", str(proto),
-                    "--checkpoint-every", "150", *common], check=True, capture_output=True, timeout=120)
+                    "--checkpoint-every", "50", *common], check=True, capture_output=True, timeout=120)
     straight = (out / "history.csv").read_text().splitlines()
     test, _ = dda.load_biaxial_checkpoint(str(out / "checkpoint.bin"))
     at = test.world.step_count  # the last checkpoint's step (within the loading)
-    assert test.config.particle_model == dda.BlockModel.Deformable and at > 100
+    assert test.config.particle_model == dda.BlockModel.Deformable and at >= 100
     table = subprocess.run([str(exe), "-o", str(out), "--resume", "--rigid", "--checkpoint-every", "5", *common],
                            check=True, capture_output=True, text=True, timeout=120).stdout
     assert [line.split()[-1] for line in table.splitlines() if line.startswith("elastic strain")] == ["n/a"]
@@ -309,7 +317,7 @@ def test_rigid_grains_have_no_elastic_strain(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["elastic_axial_strain_to_peak"] is None
     rows = {r["quantity"]: r["model"] for r in summary["vs_paper"]}
-    assert rows.pop("elastic strain, consolidation to peak") is None
+    assert rows.pop("elastic strain, consolidation to largest peak") is None
     assert all(isinstance(v, float) for v in rows.values())
     printed = capsys.readouterr().out
     assert [line.split()[-1] for line in printed.splitlines() if line.startswith("elastic strain")] == ["n/a"]

@@ -204,10 +204,23 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
 def print_table(summary: dict[str, Any], stream: TextIO | None = None) -> None:
     """The table against the paper and the run's figures, as biaxial_sand prints them."""
     o = stream if stream is not None else sys.stdout
-    o.write(f"{'quantity':<40} {'paper':>12} {'this model':>12}\n")
+    o.write(f"{'quantity':<48} {'paper':>12} {'this model':>12}\n")
     for row in summary["vs_paper"]:
         model = "n/a" if row["model"] is None else f"{row['model']:12.4g}"
-        o.write(f"{row['quantity']:<40} {row['paper']:>12.4g} {model:>12}\n")
+        o.write(f"{row['quantity']:<48} {row['paper']:>12.4g} {model:>12}\n")
+    p = summary.get("consolidated", {}).get("packing")
+    if p:
+        o.write(f"consolidated: {p['contacts']} contacts ({p['open']} open, {p['sliding']} sliding, {p['locked']} locked), "
+                f"coordination {p['coordination_all']:.3f} (interior {p['coordination_interior']:.3f}), lattice bonds "
+                f"closed {p['lattice_bonds_closed']} of {p['lattice_bonds']}, box porosity {p['box_porosity']:.4f}\n")
+    fp, fc = summary.get("first_peak"), summary.get("first_collapse", {})
+    if fp and fc.get("step", -1) >= 0:
+        o.write(f"first peak q {fp['q_Pa'] / 1e3:.1f} kPa at eps1 {100 * fp['eps1']:.3f} %, first collapse at eps1 "
+                f"{100 * fc['eps1']:.3f} % ({fc['collapses']} collapses)\n")
+    if "sigma3_servo" in summary:
+        sv = summary["sigma3_servo"]
+        o.write(f"sigma3 servo: largest deviation {100 * sv['largest_deviation']:.2f} %, rms "
+                f"{100 * sv['rms_deviation']:.3f} % over the shear steps\n")
     pk, rs = summary["peak"], summary["residual"]
     o.write(f"peak q {pk['q_Pa'] / 1e3:.1f} kPa at eps1 {100 * pk['eps1']:.3f} %; residual q {rs['q_Pa'] / 1e3:.1f} kPa; "
             f"{summary['steps']} steps ({summary['steps_with_cuts']} with step cuts, "
