@@ -105,32 +105,30 @@ std::vector<BiaxialLoop> loops_of(const Shear& shear, double sigma3) {
 int PeakTracker::add(const BiaxialSample& x) {
   if (x.segment < 0) return kNothing;
   int found = kNothing;
-  if (count_ == 0 || x.segment != segment_) {
-    segment_ = x.segment;
-    segment_max_ = -INFINITY;
-    in_collapse_ = false;
-  }
-  const bool loading = count_ > 0 && x.eps1 > last_eps1_;
+  if (count_ > 0) travel_ += std::abs(x.eps1 - last_eps1_);
   if (largest_ < 0 || x.q > largest_q_) {
     largest_ = count_;
     largest_q_ = x.q;
     largest_sample_ = x;
     found |= kLargestPeak;
   }
+  // The compaction over the window (the header's rule), against the sample W before this one.
+  const int slot = static_cast<int>(count_ % kCollapseWindow);
+  if (count_ >= kCollapseWindow) {
+    const double compaction = x.eps_v - window_eps_v_[slot], travelled = travel_ - window_travel_[slot];
+    const bool fast = compaction > std::max(kCollapseCompaction, kCollapseRate * travelled);
+    if (fast && !in_collapse_) {
+      if (collapses_++ == 0) collapse_sample_ = x;
+      found |= kCollapse;
+    }
+    in_collapse_ = fast;
+  }
+  window_eps_v_[slot] = x.eps_v;
+  window_travel_[slot] = travel_;
   if (collapses_ == 0 && (first_ < 0 || x.q > first_q_)) {
     first_ = count_;
     first_q_ = x.q;
     found |= kFirstPeak;
-  }
-  if (x.q >= segment_max_) {
-    segment_max_ = x.q;
-    in_collapse_ = false;
-  }
-  // max_{segment so far} q - q > kCollapseDrop * max_{shear so far} q, while loading
-  if (loading && !in_collapse_ && segment_max_ - x.q > kCollapseDrop * largest_q_) {
-    in_collapse_ = true;
-    if (collapses_++ == 0) collapse_sample_ = x;
-    found |= kCollapse;
   }
   last_eps1_ = x.eps1;
   ++count_;

@@ -58,18 +58,46 @@ TEST(BiaxialSummary, WithoutACollapseTheFirstPeakIsTheLargest) {
 TEST(BiaxialSummary, ACollapseSeparatesTheFirstPeakFromTheLargest) {
   History x;
   double e = 0;
-  for (int k = 1; k <= 10; ++k) x.add(0, e += 1e-4, 100e3 * k);        // to 1 MPa
-  for (int k = 1; k <= 3; ++k) x.add(0, e += 1e-4, 1e6 - 300e3 * k);   // collapse to 100 kPa
-  for (int k = 1; k <= 20; ++k) x.add(0, e += 1e-4, 100e3 + 70e3 * k); // re-jams to 1.5 MPa
+  double v = 0;
+  for (int k = 1; k <= 10; ++k) x.add(0, e += 1e-5, 100e3 * k, v -= 1e-5);          // to 1 MPa, dilating
+  for (int k = 1; k <= 3; ++k) x.add(0, e += 1e-5, 1e6 - 300e3 * k, v += 4e-4 * k);  // collapse: compacts 0.24 %
+  for (int k = 1; k <= 20; ++k) x.add(0, e += 1e-5, 100e3 + 70e3 * k, v -= 1e-5);   // re-jams to 1.5 MPa
   const BiaxialSummary s = summarize(x.h, kSigma3);
   EXPECT_DOUBLE_EQ(s.first_peak.q, 1e6);
   EXPECT_EQ(s.first_peak.step, 10);
   EXPECT_DOUBLE_EQ(s.largest_peak.q, 1.5e6);
   EXPECT_EQ(s.collapses, 1);
-  // 1 MPa - 400 kPa = 600 kPa > 0.5 x 1 MPa at the second falling step.
+  // Over the 10 samples to step 13: eps_v rose 2.4e-3 - 7e-5 against 3 x 1e-4 travelled.
+  // At step 12 it had risen 1.2e-3 - 8e-5 (> 1e-3 and > 3e-4): the collapse starts there.
   EXPECT_EQ(s.first_collapse_step, 12);
-  EXPECT_NEAR(s.first_collapse_eps1, 12e-4, 1e-15);
+  EXPECT_NEAR(s.first_collapse_eps1, 12e-5, 1e-15);
   EXPECT_NEAR(s.residual_over_first_peak, s.residual_q / 1e6, 1e-15);
+}
+
+TEST(BiaxialSummary, SofteningWithoutCompactionIsNoCollapse) {
+  History x;
+  double e = 0, v = 0;
+  for (int k = 1; k <= 10; ++k) x.add(0, e += 1e-4, 100e3 * k, v += 5e-5);  // compresses at half the strain
+  for (int k = 1; k <= 40; ++k) x.add(0, e += 1e-4, 1e6 - 20e3 * k, v -= 1e-4);  // softens to 20 %, dilating
+  const BiaxialSummary s = summarize(x.h, kSigma3);
+  EXPECT_EQ(s.collapses, 0);
+  EXPECT_EQ(s.first_peak.step, 10);
+  EXPECT_EQ(s.largest_peak.step, 10);
+}
+
+TEST(BiaxialSummary, ACollapseDuringAnUnloadingEndsTheFirstPeak) {
+  // The lattice can give way while it is unloaded: q falls, and the specimen compacts by far more
+  // than the strain it recovers; the reloading then carries more than the first loading did.
+  History x;
+  double e = 0, v = 0;
+  for (int k = 1; k <= 10; ++k) x.add(0, e += 2e-5, 70e3 * k, v += 1e-5);
+  for (int k = 1; k <= 10; ++k) x.add(1, e -= 2e-5, 700e3 - 68e3 * k, v += k > 7 ? 1e-3 : -1e-6);
+  for (int k = 1; k <= 30; ++k) x.add(2, e += 2e-5, -100e3 + 50e3 * k, v -= 1e-5);
+  const BiaxialSummary s = summarize(x.h, kSigma3);
+  EXPECT_EQ(s.collapses, 1);
+  EXPECT_DOUBLE_EQ(s.first_peak.q, 700e3);
+  EXPECT_DOUBLE_EQ(s.largest_peak.q, 1.4e6);
+  EXPECT_EQ(x.h[static_cast<size_t>(s.first_collapse_step)].segment, 1);
 }
 
 TEST(BiaxialSummary, UnloadingAndReloadingAreNoCollapse) {
@@ -111,6 +139,7 @@ TEST(BiaxialSummary, DilatancyOnsetIsMeasuredAgainstEachPeak) {
   x.add(0, e += 1e-4, 500e3, 1e-2);
   x.add(0, e += 1e-4, 100e3, 1.5e-2);
   for (int k = 1; k <= 19; ++k) x.add(0, e += 1e-4, 100e3 + 100e3 * k, 1.5e-2 - 1e-3 * k);
+  ASSERT_EQ(summarize(x.h, kSigma3).collapses, 1);
   const BiaxialSummary s = summarize(x.h, kSigma3);
   EXPECT_DOUBLE_EQ(s.first_peak.q, 1e6);
   EXPECT_NEAR(s.first_peak.dilatancy_onset_fraction, 0.4, 1e-15);
@@ -131,17 +160,18 @@ TEST(BiaxialSummary, Sigma3DeviationOverTheShearSteps) {
 TEST(BiaxialSummary, PeakTrackerFlagsWhatEachSampleIs) {
   History x;
   double e = 0;
-  for (int k = 1; k <= 4; ++k) x.add(0, e += 1e-4, 100e3 * k);
-  x.add(0, e += 1e-4, 50e3);   // a collapse: 400 - 50 > 0.5 x 400 kPa
-  x.add(0, e += 1e-4, 500e3);  // a new largest peak, no longer a first one
+  for (int k = 1; k <= 12; ++k) x.add(0, e += 1e-5, 100e3 * k);
+  x.add(0, e += 1e-5, 50e3, 2e-3);   // a collapse: eps_v up 0.2 % in 1e-4 of strain
+  x.add(0, e += 1e-5, 1.5e6, 2e-3);  // a new largest peak, no longer a first one
   PeakTracker t;
   std::vector<int> found;
   for (const BiaxialSample& s : x.h) found.push_back(t.add(s));
   EXPECT_EQ(found[0], PeakTracker::kNothing);  // consolidation
   EXPECT_EQ(found[1], PeakTracker::kLargestPeak | PeakTracker::kFirstPeak);
-  EXPECT_EQ(found[4], PeakTracker::kLargestPeak | PeakTracker::kFirstPeak);
-  EXPECT_EQ(found[5], PeakTracker::kCollapse);
-  EXPECT_EQ(found[6], PeakTracker::kLargestPeak);
-  EXPECT_EQ(t.first_index(), 3);
-  EXPECT_EQ(t.largest_index(), 5);
+  EXPECT_EQ(found[12], PeakTracker::kLargestPeak | PeakTracker::kFirstPeak);
+  EXPECT_EQ(found[13], PeakTracker::kCollapse);
+  EXPECT_EQ(found[14], PeakTracker::kLargestPeak);  // still compacted fast over the window: no new collapse
+  EXPECT_EQ(t.first_index(), 11);
+  EXPECT_EQ(t.largest_index(), 13);
+  EXPECT_EQ(t.collapses(), 1);
 }

@@ -776,7 +776,9 @@ class BiaxialPeak:
     @property
     def dilatancy_onset_eps1(self) -> float: ...
 
-COLLAPSE_DROP: float
+COLLAPSE_WINDOW: int
+COLLAPSE_RATE: float
+COLLAPSE_COMPACTION: float
 ELASTIC_UNLOADING_R2: float
 
 class PeakTracker:

@@ -569,7 +569,9 @@ void init_biaxial(py::module_& m) {
       });
 
   m.attr("BOTTOM_OVER_TOP_WARNING") = kBottomOverTopWarning;
-  m.attr("COLLAPSE_DROP") = kCollapseDrop;
+  m.attr("COLLAPSE_WINDOW") = kCollapseWindow;
+  m.attr("COLLAPSE_RATE") = kCollapseRate;
+  m.attr("COLLAPSE_COMPACTION") = kCollapseCompaction;
   m.attr("ELASTIC_UNLOADING_R2") = kElasticUnloadingR2;
   py::class_<BiaxialSummary>(m, "BiaxialSummary", "Figures of a finished run (shear part only, segment >= 0).")
       .def_readonly("first_peak", &BiaxialSummary::first_peak, "BiaxialPeak before the first collapse")

@@ -1,15 +1,18 @@
 // Figures of a finished biaxial run, computed from its macro history (the shear part,
 // segment >= 0). Each quantity is defined once, here and in docs/biaxial_summary.md.
 //
-// A perfect lattice of identical grains first carries load as a lattice, then collapses
-// (q falls to a fraction of what it had reached while the top plate still loads) and
-// re-jams on a branch that round-off picks. So the summary keeps two peaks apart:
+// A perfect lattice of identical grains first carries load as a lattice, then collapses: its
+// rows give way, the specimen compacts by about 1 % within a few hundredths of a per cent of
+// axial strain, and q falls to near zero; it then re-jams on a branch that round-off picks. So
+// the summary keeps two peaks apart:
 //   first peak:   the largest q before the first collapse, the lattice's own strength;
 //   largest peak: the largest q of the whole shear history (after any re-jamming).
-// A collapse is a loading step at which q has fallen by more than kCollapseDrop times the
-// largest q reached so far, below the largest q of the current loading segment:
-//   max_{segment so far} q - q > kCollapseDrop * max_{shear so far} q.
-// Unloading segments never count as a collapse. A specimen without a collapse has one peak.
+// A collapse is a sample at which the specimen has compacted fast over the last
+// kCollapseWindow samples: with eps_v compression positive and |d eps1| the axial strain
+// travelled (loading or unloading),
+//   eps_v(k) - eps_v(k - W) > max(kCollapseCompaction, kCollapseRate * sum_{j in (k-W, k]} |d eps1_j|).
+// A collapse lasts while that holds; the next one starts after it has stopped holding. A
+// specimen without a collapse has one peak.
 #pragma once
 #include <vector>
 
@@ -17,11 +20,14 @@
 
 namespace dda {
 
-// The fraction of the largest q so far that q must lose within one loading segment to count
-// as a collapse (-). Softening after a sand's peak (residual / peak 0.4-0.9) loses less than
-// half its peak over the whole test, so a collapse by this rule is a loss of the load-bearing
-// structure, not softening; the lattice's collapses take q to 0-10 % of its peak.
-constexpr double kCollapseDrop = 0.5;
+// Shear changes a packing's volume at most about as fast as its axial strain (elastic loading:
+// eps_v / eps1 below 1; dilation is negative); the lattice's collapses compact it 16-48 times
+// as fast (32 perturbed runs of the paper's circles layout), by 1-1.7 %. A compaction three times
+// the strain travelled, and of at least 0.1 %, over 10 samples (0.02 % of axial strain at the
+// paper's step) is a collapse, not shear.
+constexpr int kCollapseWindow = 10;             // samples
+constexpr double kCollapseRate = 3;             // (-) eps_v rise per unit of axial strain travelled
+constexpr double kCollapseCompaction = 1e-3;    // (-) the smallest eps_v rise over the window
 // An unloading is called elastic above sigma3 when q against eps1 over its steps with
 // q > sigma3 is a straight line to this coefficient of determination R^2 (-).
 constexpr double kElasticUnloadingR2 = 0.99;
@@ -106,9 +112,11 @@ class PeakTracker {
 
  private:
   long count_ = 0, largest_ = -1, first_ = -1;
-  int collapses_ = 0, segment_ = -1;
-  double segment_max_ = 0, last_eps1_ = 0, largest_q_ = 0, first_q_ = 0;
+  int collapses_ = 0;
+  double last_eps1_ = 0, travel_ = 0, largest_q_ = 0, first_q_ = 0;
   bool in_collapse_ = false;
+  // The last kCollapseWindow samples' eps_v and the axial strain travelled up to each (ring).
+  double window_eps_v_[kCollapseWindow] = {}, window_travel_[kCollapseWindow] = {};
   BiaxialSample largest_sample_, collapse_sample_;
 };
 

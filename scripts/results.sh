@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Regenerates every results page and figure: runs the paper's ensembles of both layouts and the
+# layout study into RUNS (default runs/results), then scripts/results.py writes docs/results/,
+# docs/figures/ensemble_*.png and the README's table from them.
+#   bash scripts/results.sh            # the full runs (about 10 minutes on 2 cores)
+#   bash scripts/results.sh --quick    # no runs: the pages from docs/results/data/, checked
+# MEMBERS=N sets the ensembles' size (default 32).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--quick" ]; then
+  exec python3 scripts/results.py --check
+fi
+build=${DDA_BUILD_DIR:-build}
+runs=${RUNS:-runs/results}
+members=${MEMBERS:-32}
+exe="$build/examples/biaxial_sand"
+[ -x "$exe" ] || { echo "results: $exe is not built (bash scripts/test.sh builds it)" >&2; exit 2; }
+mkdir -p "$runs"
+commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- libdda examples || echo "+changes")
+machine="$(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+prov="$runs/provenance.json"
+echo "{" > "$prov"
+record() {  # name, command...
+  local name=$1; shift
+  local t0=$SECONDS
+  "$@"
+  printf '  "%s": {"command": "%s", "commit": "%s", "machine": "%s", "date": "%s", "wall_seconds": %s},\n' \
+    "$name" "${*/#$build\//}" "$commit" "$machine" "$(date -u +%Y-%m-%d)" "$((SECONDS - t0))" >> "$prov"
+}
+rm -rf "$runs/ensemble_closed" "$runs/ensemble_circles"
+record ensemble_closed "$exe" --ensemble "$members" --perturbation 1e-7 --frame-every 0 -o "$runs/ensemble_closed"
+record ensemble_circles "$exe" --ensemble "$members" --perturbation 1e-7 --frame-every 0 --circles-layout -o "$runs/ensemble_circles"
+record layout_study bash -c "$build/examples/layout_study > $runs/layout_study.txt"
+sed -i '$ s/,$//' "$prov"
+echo "}" >> "$prov"
+python3 scripts/results.py --runs "$runs"
