@@ -56,12 +56,23 @@ void assemble_block(const World& world, StepContext& ctx) {
       K.block<3, 3>(3, 3) += S * elastic_matrix(mat.youngs_modulus, mat.poisson_ratio, s.elastic);
       F.segment<3>(3) -= S * b.stress[i];
     }
+    // Mass is conserved: a block of density rho (the material's, at the start) and initial
+    // area S0 has mass m = rho S0 however it strains. Shi's mass matrix ([S88] Eq. 2.57)
+    // M = rho integral(T^T T) dA over the current shape, with rho the material density, as his
+    // code takes it, would make the mass rho S follow the strained area. Shi's strain is
+    // uniform within a block, so the material's current density is uniform too, rho S0 / S
+    // (S / S0 is the Jacobian of the block's map), and the consistent mass matrix is Eq. 2.57
+    // with that density: M = rho (S0 / S) integral(T^T T) dA. All terms scale alike: the
+    // rotational and strain terms (Sxx, Syy, Sxy) are the current shape's moments of the same
+    // conserved mass, i.e. the block's true rotational inertia about its current centroid.
+    // The body force rho S0 g is the weight of that mass.
+    const double density = mat.density * b.initial_area[i] / S;
     if (inertia) {
-      const Mat6 M = mat.density * mass_matrix(S, b.sxx[i], b.syy[i], b.sxy[i]);
+      const Mat6 M = density * mass_matrix(S, b.sxx[i], b.syy[i], b.sxy[i]);
       K += (2 / (dt * dt)) * M;
       if (dynamic) F += (2 / dt) * M * b.velocity[i];
     }
-    if (gravity) F.head<2>() += mat.density * S * s.gravity;
+    if (gravity) F.head<2>() += mat.density * b.initial_area[i] * s.gravity;
   }
   for (size_t l = 0; l < scene.point_loads.size(); ++l) {
     const PointLoad& pl = scene.point_loads[l];

@@ -1,5 +1,6 @@
 #include "dda/checkpoint.h"
 
+#include <cmath>
 #include <istream>
 #include <ostream>
 
@@ -45,10 +46,15 @@ void BinaryReader::fail(const std::string& what) { throw InputError("checkpoint:
 
 namespace {
 // Version 2 adds the solver's memory (SolverMemory, linear_solve.h), version 3 its last full
-// factorisation's pattern and matrix (for the state prediction). Versions 1 and 2 still read: a
-// run resumed from version 1 analyses afresh at its first step, one from either predicts
-// nothing at its first step (the runs that wrote them did not predict).
-const char kMagic[] = "libdda-checkpoint 3\n";
+// factorisation's pattern and matrix (for the state prediction), version 4 each block's initial
+// area S0 (its mass is rho S0, assemble_block.cpp). Versions 1 to 3 still read: a run resumed
+// from version 1 analyses afresh at its first step, one from 1 or 2 predicts nothing at its
+// first step (the runs that wrote them did not predict), and one from 1 to 3 takes S0 from the
+// scene's vertices, the blocks' shapes at the start of that run (the same S0 version 4 stores;
+// the run that wrote it weighed its blocks by their current area, so it does not continue
+// bit-identically).
+const char kMagic[] = "libdda-checkpoint 4\n";
+const char kMagicVersion3[] = "libdda-checkpoint 3\n";
 const char kMagicVersion2[] = "libdda-checkpoint 2\n";
 const char kMagicVersion1[] = "libdda-checkpoint 1\n";
 }
@@ -74,6 +80,7 @@ struct CheckpointAccess {
     o.pod_vector(b.initial_centroid);
     o.pod_vector(b.contact_force);
     o.pod_vector(b.last_displacement);
+    o.pod_vector(b.initial_area);
     o.u64(w.contacts_.size());
     for (const Contact& c : w.contacts_) {
       const std::int64_t ints[7] = {static_cast<int>(c.kind), c.a, c.va, c.b, c.vb, static_cast<int>(c.state), c.slip_sign};
@@ -102,7 +109,8 @@ struct CheckpointAccess {
     const std::string head(magic, sizeof magic);
     const bool version1 = head == std::string(kMagicVersion1, sizeof kMagicVersion1 - 1);
     const bool version2 = head == std::string(kMagicVersion2, sizeof kMagicVersion2 - 1);
-    if (!version1 && !version2 && head != std::string(kMagic, sizeof kMagic - 1))
+    const bool version3 = head == std::string(kMagicVersion3, sizeof kMagicVersion3 - 1);
+    if (!version1 && !version2 && !version3 && head != std::string(kMagic, sizeof kMagic - 1))
       in.fail("not a libdda checkpoint (or another version)");
     World w(scene_from_json(in.text()));
     Blocks& b = w.blocks_;
@@ -126,6 +134,12 @@ struct CheckpointAccess {
     same(in.pod_vector<Vec2>(), b.initial_centroid, "initial_centroid");
     same(in.pod_vector<Vec2>(), b.contact_force, "contact_force");
     same(in.pod_vector<Vec6>(), b.last_displacement, "last_displacement");
+    if (!version1 && !version2 && !version3) {
+      same(in.pod_vector<double>(), b.initial_area, "initial_area");
+      for (size_t i = 0; i < b.initial_area.size(); ++i)
+        if (!(b.initial_area[i] > 0) || !std::isfinite(b.initial_area[i]))
+          in.fail("block " + std::to_string(i) + " has a non-positive or non-finite initial area");
+    }
     const std::uint64_t nc = in.u64();
     if (nc > (std::uint64_t{1} << 28)) in.fail("too many contacts");
     w.contacts_.resize(nc);

@@ -168,6 +168,7 @@ World::World(const Scene& scene) : scene_(scene) {
     b.centroid.push_back(m.centroid);
     b.initial_centroid.push_back(m.centroid);
     b.area.push_back(m.area);
+    b.initial_area.push_back(m.area);
     b.sxx.push_back(m.sxx);
     b.syy.push_back(m.syy);
     b.sxy.push_back(m.sxy);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -202,6 +203,57 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheBottomPlatesSigma1) {
   EXPECT_EQ(back.world().state_hash(), t.world().state_hash());
 }
 
+// The bytes of format 4 without its section of initial areas: those of format 3 and before.
+void remove_initial_area_section(std::string& bytes, const World& w) {
+  const std::vector<double>& s0 = w.blocks().initial_area;
+  std::string section(8 + 8 * s0.size(), '\0');
+  const std::uint64_t n = s0.size();
+  std::memcpy(section.data(), &n, 8);
+  std::memcpy(section.data() + 8, s0.data(), 8 * s0.size());
+  const size_t at = bytes.find(section);
+  ASSERT_NE(at, std::string::npos);
+  bytes.erase(at, section.size());
+}
+
+// Format 3 (before the initial areas) still reads: each block's initial area comes from the
+// scene, the shapes the run started from; the rest of the state is as it was saved.
+TEST(Checkpoint, VersionThreeReadsWithTheScenesInitialAreas) {
+  Scene s = scenes::stack(3);
+  s.materials[0].youngs_modulus = 1e7;  // soft, so that the current areas differ from the initial ones
+  for (size_t i = 1; i < s.blocks.size(); ++i) s.blocks[i].model = BlockModel::Deformable;
+  World w(s);
+  w.run(20);
+  ASSERT_NE(w.blocks().area[1], w.blocks().initial_area[1]);
+  std::stringstream blob;
+  save_checkpoint(w, blob);
+  std::string bytes = blob.str();
+  const std::string v4 = "libdda-checkpoint 4\n";
+  ASSERT_EQ(bytes.compare(0, v4.size(), v4), 0);
+  bytes[v4.size() - 2] = '3';
+  remove_initial_area_section(bytes, w);
+  std::stringstream v3(bytes);
+  World back = load_checkpoint(v3);
+  EXPECT_EQ(back.blocks().initial_area, w.blocks().initial_area);
+  EXPECT_EQ(back.state_hash(), w.state_hash());
+  back.step();
+  w.step();
+  EXPECT_EQ(back.state_hash(), w.state_hash());
+  // A version 4 blob carries them: a corrupted initial area is refused by name.
+  std::string bad = blob.str();
+  const std::vector<double>& s0 = w.blocks().initial_area;
+  const size_t at = bad.find(std::string(reinterpret_cast<const char*>(s0.data()), 8 * s0.size()));
+  ASSERT_NE(at, std::string::npos);
+  const double negative = -1;
+  std::memcpy(bad.data() + at + 8, &negative, 8);  // block 1
+  std::stringstream corrupt(bad);
+  try {
+    load_checkpoint(corrupt);
+    ADD_FAILURE() << "a negative initial area was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("block 1"), std::string::npos) << e.what();
+  }
+}
+
 // Format 2 (before the state prediction) still reads: the same bytes without the last full
 // factorisation at the end. The resumed run has no factor to predict its first step from, so
 // it predicts from its second step on, and it runs.
@@ -216,10 +268,11 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheLastFactor) {
   std::stringstream blob;
   save_checkpoint(w, blob);
   std::string bytes = blob.str();
-  const std::string v3 = "libdda-checkpoint 3\n";
-  ASSERT_EQ(bytes.compare(0, v3.size(), v3), 0);
-  bytes[v3.size() - 2] = '2';
+  const std::string v4 = "libdda-checkpoint 4\n";
+  ASSERT_EQ(bytes.compare(0, v4.size(), v4), 0);
+  bytes[v4.size() - 2] = '2';
   bytes.resize(bytes.size() - (8 + 8 * m.factor_pairs.size()) - (8 + 8 * m.factor_values.size()));
+  remove_initial_area_section(bytes, w);
   std::stringstream v2(bytes);
   World back = load_checkpoint(v2);
   EXPECT_EQ(back.state_hash(), w.state_hash());

@@ -166,3 +166,36 @@ TEST(Verification, DiamondsCornerToCorner) {
   EXPECT_LT(std::abs(drift.x()), 1e-9);
   EXPECT_LT(std::abs(world.blocks().rotation[1]), 1e-9);
 }
+
+// 7. Five deformable blocks stacked on a fixed base under gravity: after the column settles,
+//    the total contact force across each interface equals the weight of the blocks above it,
+//    rho x INITIAL area x g, to 1e-9. Mass is conserved while the blocks strain (a soft
+//    material, so that the strained area differs from the initial one by about 1e-3).
+TEST(Verification, DeformableColumnInterfaceForcesEqualWeightAbove) {
+  const int count = 5;
+  const double size = 1.0, g = 9.81, rho = 2000;
+  Scene scene = scenes::stack(count, size, g, rho);
+  scene.materials[0].youngs_modulus = 1e8;
+  scene.settings.adaptive_penalty = false;  // a fixed pn, so that the column comes to rest
+  for (int i = 1; i <= count; ++i) scene.blocks[i].model = BlockModel::Deformable;
+  World world(scene);
+  world.run(300);
+  double worst = 0, strained = 0;
+  for (int k = 0; k < count; ++k) {  // interface between block k (below) and k + 1
+    double carried = 0;
+    for (const Contact& c : world.contacts()) {
+      if (!((c.a == k && c.b == k + 1) || (c.a == k + 1 && c.b == k))) continue;
+      const Vec2 t(-c.normal.y(), c.normal.x());
+      const Vec2 f = c.normal_force * c.normal + c.shear_force * t;  // on block a
+      carried += c.a == k + 1 ? f.y() : -f.y();
+    }
+    const double above = (count - k) * rho * size * size * g;
+    worst = std::max(worst, std::abs(carried / above - 1));
+    strained = std::max(strained, std::abs(world.blocks().area[k + 1] / (size * size) - 1));
+  }
+  std::printf("[measured] deformable column: worst interface force / weight above - 1 = %.2e; largest |S/S0 - 1| %.2e\n",
+              worst, strained);
+  EXPECT_GT(strained, 1e-4);  // the blocks did strain: the test can tell current from initial area
+  EXPECT_LT(worst, 1e-9);
+  for (int i = 1; i <= count; ++i) EXPECT_EQ(world.blocks().initial_area[i], size * size);
+}

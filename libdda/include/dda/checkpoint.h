@@ -3,7 +3,7 @@
 // count, and the scene with its current loads) in one binary blob. A world resumed from a
 // checkpoint continues bit-identically to the one that wrote it (tested by state hash).
 //
-// Format: the line "libdda-checkpoint 1\n", then length-prefixed sections (little-endian
+// Format: the line "libdda-checkpoint N\n" (N = 4), then length-prefixed sections (little-endian
 // 64-bit sizes, raw IEEE doubles), the scene as its JSON file text first. Doubles are stored
 // as their bytes, never printed, so nothing is rounded.
 #pragma once

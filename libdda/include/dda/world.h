@@ -16,7 +16,10 @@ struct Blocks {
   std::vector<double> xy;          // all vertices, flat (m)
   std::vector<int> vertex_begin;   // size count()+1
   std::vector<Vec2> centroid;      // (m)
-  std::vector<double> area;        // S (m^2)
+  std::vector<double> area;        // S (m^2), current
+  // S0 (m^2): the area the block starts with. Its mass is rho S0 for the whole run, whatever
+  // its strain (assemble_block.cpp); Shi's code takes rho S, the current area, instead.
+  std::vector<double> initial_area;
   std::vector<double> sxx, syy, sxy;  // central second moments (m^4)
   std::vector<BlockModel> model;
   std::vector<std::uint8_t> free_dofs;   // bit k: unknown k is solved for
