@@ -270,6 +270,10 @@ int main(int argc, char** argv) {
                          {"solver_threads", test.world().settings().solver_threads},
                          {"blas", blas_description()}};
     j["steps"] = s.steps;
+    // The time the steps covered (s) and the dt set (s): with adapt_time_step off, steps cut when
+    // the open-close loop did not settle run at a smaller dt until it has grown back.
+    j["simulated_time_s"] = test.world().time();
+    j["set_time_step_s"] = test.world().set_time_step_value();
     j["consolidation_steps"] = consolidation_steps;
     j["wall_seconds"] = wall;
     char hash[32];
@@ -314,8 +318,10 @@ int main(int argc, char** argv) {
       if (!std::isnan(v)) std::snprintf(model, sizeof model, "%12.4g", v);
       std::printf("%-40s %12.4g %12s\n", row["quantity"].get<std::string>().c_str(), row["paper"].get<double>(), model);
     }
-    std::printf("peak q %.1f kPa at eps1 %.3f %%; residual q %.1f kPa; %ld steps (%ld with step cuts, %ld unconverged) in %.1f s\n",
-                s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps, wall);
+    std::printf("peak q %.1f kPa at eps1 %.3f %%; residual q %.1f kPa; %ld steps (%ld with step cuts, %ld unconverged) "
+                "covering %.6g s in %.1f s\n",
+                s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps,
+                test.world().time(), wall);
     for (size_t k = 0; k < s.loops.size(); ++k)
       std::printf("loop %zu: unload from eps1 %.3f %%, recovered %.4f %%, area %.1f Pa\n", k + 1,
                   100 * s.loops[k].unload_start_strain, 100 * s.loops[k].recovered_strain, s.loops[k].area);

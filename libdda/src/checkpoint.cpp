@@ -47,12 +47,13 @@ void BinaryReader::fail(const std::string& what) { throw InputError("checkpoint:
 namespace {
 // Version 2 adds the solver's memory (SolverMemory, linear_solve.h), version 3 its last full
 // factorisation's pattern and matrix (for the state prediction), version 4 each block's initial
-// area S0 (its mass is rho S0, assemble_block.cpp). Versions 1 to 3 still read: a run resumed
-// from version 1 analyses afresh at its first step, one from 1 or 2 predicts nothing at its
-// first step (the runs that wrote them did not predict), and one from 1 to 3 takes S0 from the
-// scene's vertices, the blocks' shapes at the start of that run (the same S0 version 4 stores;
-// the run that wrote it weighed its blocks by their current area, so it does not continue
-// bit-identically).
+// area S0 (its mass is rho S0, assemble_block.cpp) and the run's set time step (World::
+// set_time_step_value). Versions 1 to 3 still read: a run resumed from version 1 analyses
+// afresh at its first step, one from 1 or 2 predicts nothing at its first step (the runs that
+// wrote them did not predict), and one from 1 to 3 takes S0 from the scene's vertices, the
+// blocks' shapes at the start of that run (the same S0 version 4 stores; the run that wrote it
+// weighed its blocks by their current area, so it does not continue bit-identically), and its
+// set time step from the scene's settings (a set_time_step() of that run is not known).
 const char kMagic[] = "libdda-checkpoint 4\n";
 const char kMagicVersion3[] = "libdda-checkpoint 3\n";
 const char kMagicVersion2[] = "libdda-checkpoint 2\n";
@@ -95,6 +96,7 @@ struct CheckpointAccess {
     o.pod_vector(w.anchor_targets_);
     o.u64(static_cast<std::uint64_t>(w.step_));
     for (double v : {w.time_, w.dt_, w.penalty_, w.w0_, w.d0_, w.d9_, w.e_max_}) o.f64(v);
+    o.f64(w.set_dt_);
     const SolverMemory m = solver_memory(*w.solver_);
     o.u64(m.analysed ? 1 : 0);
     o.u64(m.analysis_covers ? 1 : 0);
@@ -176,6 +178,10 @@ struct CheckpointAccess {
     w.d0_ = in.f64();
     w.d9_ = in.f64();
     w.e_max_ = in.f64();
+    if (!version1 && !version2 && !version3) {
+      w.set_dt_ = in.f64();
+      if (!(w.set_dt_ > 0) || !std::isfinite(w.set_dt_)) in.fail("the set time step is not positive and finite");
+    }
     if (!version1) {
       SolverMemory m;
       m.analysed = in.u64() != 0;

@@ -29,13 +29,24 @@ double max_displacement_ratio(const Blocks& b, const std::vector<Vec6>& d, doubl
   return (moves.empty() ? 0.0 : *std::max_element(moves.begin(), moves.end())) / w0;
 }
 
-double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations, int attempts) {
-  if (!s.adapt_time_step) return std::min(dt, s.max_time_step);
+double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations, int attempts,
+                      double set_dt) {
+  const int hold = s.time_step_hold_iterations;
+  const bool held = hold > 0 && (open_close_iterations > hold || attempts > 1);
+  if (!s.adapt_time_step) {
+    // A fixed dt is still cut when the open-close loop does not settle (World::step), but only
+    // for the steps that need it: it grows back to its set value, x 1.3 a step like the
+    // adaptive rule at most. Not straight back: the cut step sits in a transient (an impact, a
+    // collapse) that lasts a few steps, and a step redone at the set dt costs a whole failed
+    // open-close loop (open_close_limit solves) on top of the cut attempt; x 1.3 undoes a cut
+    // of x 0.3 in 5 steps.
+    const double target = std::min(set_dt > 0 ? set_dt : s.time_step, s.max_time_step);
+    return std::min(target, held ? dt : dt * 1.3);
+  }
   const double g2 = s.max_displacement_ratio;
   double factor = 1.3;
   if (ratio > 0) factor = std::min(1.3, std::sqrt(g2 / ratio));
-  const int hold = s.time_step_hold_iterations;
-  if (hold > 0 && (open_close_iterations > hold || attempts > 1)) factor = std::min(factor, 1.0);
+  if (held) factor = std::min(factor, 1.0);
   return std::min(s.max_time_step, dt * factor);
 }
 

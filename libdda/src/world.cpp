@@ -208,7 +208,7 @@ World::World(const Scene& scene) : scene_(scene) {
   d0_ = s.search_distance > 0 ? s.search_distance : shi_search_distance(sc);
   d9_ = s.penetration_limit > 0 ? s.penetration_limit
                                 : std::max(0.3 * d0_, 3 * s.penetration_target * w0_);
-  dt_ = std::min(s.time_step, s.max_time_step);
+  dt_ = set_dt_ = std::min(s.time_step, s.max_time_step);
   penalty_ = s.penalty_factor * e_max_;
   refuse_initial_overlaps();
   open_close_wave_limit_ =
@@ -303,6 +303,7 @@ World& World::operator=(World&& o) noexcept {
   step_ = o.step_;
   time_ = o.time_;
   dt_ = o.dt_;
+  set_dt_ = o.set_dt_;
   penalty_ = o.penalty_;
   w0_ = o.w0_;
   d0_ = o.d0_;
@@ -360,7 +361,7 @@ void World::set_block_model(int block, BlockModel model) {
 
 void World::set_time_step(double dt) {
   check_positive(dt, "time step");
-  dt_ = std::min(dt, scene_.settings.max_time_step);
+  dt_ = set_dt_ = std::min(dt, scene_.settings.max_time_step);
 }
 
 void World::set_analysis_mode(AnalysisMode mode, double velocity_ratio) {
@@ -638,7 +639,7 @@ StepReport World::step() {
   time_ += dt;
   ctx.report.time = time_;
   ++step_;
-  dt_ = next_time_step(s, dt, ratio, ctx.report.open_close_iterations, ctx.report.attempts);
+  dt_ = next_time_step(s, dt, ratio, ctx.report.open_close_iterations, ctx.report.attempts, set_dt_);
   penalty_ = next_pn;
   if (!ctx.report.cuts.empty() || !ctx.report.converged) cut_log_.push_back(ctx.report);
   return ctx.report;
@@ -669,6 +670,7 @@ std::uint64_t World::state_hash() const {
   }
   mix(penalty_);
   mix(dt_);
+  mix(set_dt_);
   mix(time_);
   return h;
 }

@@ -203,20 +203,28 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheBottomPlatesSigma1) {
   EXPECT_EQ(back.world().state_hash(), t.world().state_hash());
 }
 
-// The bytes of format 4 without its section of initial areas: those of format 3 and before.
-void remove_initial_area_section(std::string& bytes, const World& w) {
+// The bytes of format 4 without what it added, each block's initial area and the set time
+// step: those of format 3 and before.
+void remove_version_four_sections(std::string& bytes, const World& w) {
+  auto erase = [&](const std::string& found, size_t from, size_t count) {
+    const size_t at = bytes.find(found);
+    ASSERT_NE(at, std::string::npos);
+    bytes.erase(at + from, count);
+  };
   const std::vector<double>& s0 = w.blocks().initial_area;
   std::string section(8 + 8 * s0.size(), '\0');
   const std::uint64_t n = s0.size();
   std::memcpy(section.data(), &n, 8);
   std::memcpy(section.data() + 8, s0.data(), 8 * s0.size());
-  const size_t at = bytes.find(section);
-  ASSERT_NE(at, std::string::npos);
-  bytes.erase(at, section.size());
+  erase(section, 0, section.size());
+  const double tail[8] = {w.time(), w.time_step(), w.penalty(), w.w0(), w.search_distance(), w.penetration_limit(),
+                          w.max_youngs_modulus(), w.set_time_step_value()};
+  erase(std::string(reinterpret_cast<const char*>(tail), sizeof tail), 7 * 8, 8);
 }
 
-// Format 3 (before the initial areas) still reads: each block's initial area comes from the
-// scene, the shapes the run started from; the rest of the state is as it was saved.
+// Format 3 (before the initial areas and the set time step) still reads: each block's initial
+// area comes from the scene, the shapes the run started from, and so does the set time step;
+// the rest of the state is as it was saved.
 TEST(Checkpoint, VersionThreeReadsWithTheScenesInitialAreas) {
   Scene s = scenes::stack(3);
   s.materials[0].youngs_modulus = 1e7;  // soft, so that the current areas differ from the initial ones
@@ -230,7 +238,7 @@ TEST(Checkpoint, VersionThreeReadsWithTheScenesInitialAreas) {
   const std::string v4 = "libdda-checkpoint 4\n";
   ASSERT_EQ(bytes.compare(0, v4.size(), v4), 0);
   bytes[v4.size() - 2] = '3';
-  remove_initial_area_section(bytes, w);
+  remove_version_four_sections(bytes, w);
   std::stringstream v3(bytes);
   World back = load_checkpoint(v3);
   EXPECT_EQ(back.blocks().initial_area, w.blocks().initial_area);
@@ -272,7 +280,7 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheLastFactor) {
   ASSERT_EQ(bytes.compare(0, v4.size(), v4), 0);
   bytes[v4.size() - 2] = '2';
   bytes.resize(bytes.size() - (8 + 8 * m.factor_pairs.size()) - (8 + 8 * m.factor_values.size()));
-  remove_initial_area_section(bytes, w);
+  remove_version_four_sections(bytes, w);
   std::stringstream v2(bytes);
   World back = load_checkpoint(v2);
   EXPECT_EQ(back.state_hash(), w.state_hash());

@@ -2,10 +2,13 @@
 // (Settings::time_step_hold_iterations).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "dda/biaxial.h"
 #include "dda/errors.h"
 #include "dda/scene_io.h"
 #include "dda/time_step.h"
+#include "dda/verification_scenes.h"
 
 using namespace dda;
 
@@ -30,6 +33,21 @@ TEST(NextTimeStep, HoldKeepsDtAfterManyIterationsOrACut) {
   EXPECT_DOUBLE_EQ(next_time_step(s, 1e-3, 1e-4, 2, 2), 1e-3);     // a cut step: held
   // The hold never stops a shrink that g2 asks for.
   EXPECT_DOUBLE_EQ(next_time_step(s, 1e-3, 0.04, 7, 1), 1e-3 * std::sqrt(0.01 / 0.04));
+}
+
+TEST(NextTimeStep, FixedStepGrowsBackToItsSetValue) {
+  Settings s;
+  s.adapt_time_step = false;
+  s.time_step = 1e-3;
+  s.max_time_step = 2e-3;
+  EXPECT_DOUBLE_EQ(next_time_step(s, 1e-3, 0.5), 1e-3);          // at its value: stays, whatever the ratio
+  EXPECT_DOUBLE_EQ(next_time_step(s, 3e-4, 1e-4), 3e-4 * 1.3);   // after a cut: x 1.3
+  EXPECT_DOUBLE_EQ(next_time_step(s, 9e-4, 1e-4), 1e-3);         // never past it
+  EXPECT_DOUBLE_EQ(next_time_step(s, 3e-4, 1e-4, 2, 1, 5e-4), 3e-4 * 1.3);  // a value from set_time_step
+  EXPECT_DOUBLE_EQ(next_time_step(s, 4e-4, 1e-4, 2, 1, 5e-4), 5e-4);
+  s.time_step_hold_iterations = 6;
+  EXPECT_DOUBLE_EQ(next_time_step(s, 3e-4, 1e-4, 2, 2), 3e-4);   // held after a cut step, as the adaptive growth
+  EXPECT_DOUBLE_EQ(next_time_step(s, 3e-4, 1e-4, 2, 1), 3e-4 * 1.3);
 }
 
 TEST(TimeStepHold, SettingIsValidatedAndKeptInTheSceneFile) {
@@ -79,4 +97,42 @@ TEST(TimeStepHold, WorldHoldsDtAfterAHardStep) {
   EXPECT_GT(grown_off, 0);
   EXPECT_GT(hard_on, 0);
   EXPECT_EQ(grown_on, 0);
+}
+
+// A fixed time step (adapt_time_step off) is cut like any other when the open-close loop does
+// not settle, and comes back: it grows x 1.3 a step (the adaptive rule's largest growth) to its
+// set value, so that one cut (x 0.3) is undone within 5 steps. The grains falling into a box
+// have their steps cut at impacts; before, dt stayed at its first cut's value for good. The
+// time covered is the sum of the steps' dt.
+TEST(FixedTimeStep, ReturnsToItsSetValueAfterACut) {
+  Scene s = scenes::granular_box(6, 6);
+  s.settings.adapt_time_step = false;
+  s.settings.time_step = s.settings.max_time_step = 1e-3;
+  World w(s);
+  const double set = w.time_step();
+  std::vector<double> dt;
+  std::vector<int> cuts;
+  double covered = 0;
+  long solves = 0;
+  for (int k = 0; k < 250; ++k) {
+    const StepReport r = w.step();
+    covered += r.dt;
+    solves += r.total_iterations;
+    dt.push_back(r.dt);
+    if (r.attempts > 1) cuts.push_back(k);
+  }
+  std::printf("[measured] fixed dt %g s: %zu steps cut, the last at step %d; dt now %g s; %zu steps covered %.6g s\n", set,
+              cuts.size(), cuts.empty() ? -1 : cuts.back(), w.time_step(), dt.size(), w.time());
+  ASSERT_GT(cuts.size(), 0u) << "no cut: the test does not reach its case";
+  EXPECT_EQ(dt[0], set);
+  // A step done in one attempt takes the dt the rule gave it: the last step's x 1.3, at most the
+  // set value.
+  int reduced = 0;
+  for (size_t k = 1; k < dt.size(); ++k) {
+    if (dt[k] < set) ++reduced;
+    if (std::find(cuts.begin(), cuts.end(), static_cast<int>(k)) == cuts.end())
+      EXPECT_EQ(dt[k], std::min(set, dt[k - 1] * 1.3)) << "step " << k;
+  }
+  std::printf("[measured] %d of %zu steps below the set dt; %ld open-close iterations in all\n", reduced, dt.size(), solves);
+  EXPECT_NEAR(w.time(), covered, 1e-12 * covered);
 }

@@ -204,6 +204,9 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
                          "solver_threads": test.world.settings.solver_threads,
                          "blas": _core.blas_description()},
         "steps": s.steps,
+        # the time the steps covered and the dt set (s; cut steps run at less until dt grows back)
+        "simulated_time_s": test.world.time,
+        "set_time_step_s": test.world.set_time_step_value,
         "consolidation_steps": consolidation_steps,
         "wall_seconds": wall,
         "steps_with_cuts": s.cut_steps,
@@ -240,7 +243,8 @@ def print_table(summary: dict[str, Any], stream: TextIO | None = None) -> None:
     pk, rs = summary["peak"], summary["residual"]
     o.write(f"peak q {pk['q_Pa'] / 1e3:.1f} kPa at eps1 {100 * pk['eps1']:.3f} %; residual q {rs['q_Pa'] / 1e3:.1f} kPa; "
             f"{summary['steps']} steps ({summary['steps_with_cuts']} with step cuts, "
-            f"{summary['unconverged_steps']} unconverged) in {summary['wall_seconds']:.1f} s\n")
+            f"{summary['unconverged_steps']} unconverged) covering {summary.get('simulated_time_s', float('nan')):.6g} s "
+            f"in {summary['wall_seconds']:.1f} s\n")
     for k, l in enumerate(summary["loops"], start=1):
         o.write(f"loop {k}: unload from eps1 {100 * l['unload_start_eps1']:.3f} %, recovered "
                 f"{100 * l['recovered_strain']:.4f} %, area {l['area_Pa']:.1f} Pa\n")

@@ -178,6 +178,9 @@ void init_world(py::module_& m) {
           "dda.run(world, steps, progress=True, callback=None) adds a progress line and a per-step callback.")
       .def_property_readonly("time", &World::time, "simulated time (s)")
       .def_property_readonly("time_step", &World::time_step, "dt for the next step (s)")
+      .def_property_readonly("set_time_step_value", &World::set_time_step_value,
+                             "the dt the run is set to (s): Settings.time_step capped by max_time_step, or the last "
+                             "set_time_step(); with adapt_time_step off dt grows back to it after a step cut")
       .def_property_readonly("penalty", &World::penalty, "pn for the next step (N/m per m)")
       .def_property_readonly("w0", &World::w0, "half the largest model extent (m)")
       .def_property_readonly("step_count", &World::step_count, "steps taken so far")

@@ -16,8 +16,11 @@ std::vector<double> largest_vertex_moves(const Blocks& blocks, const std::vector
 // at most 1.3 x and shrinks as sqrt(g2 / ratio) when the ratio exceeded g2, never above
 // max_time_step. With Settings::time_step_hold_iterations = N > 0 it does not grow after a
 // step whose last attempt took more than N open-close iterations (`open_close_iterations`) or
-// that took more than one attempt (`attempts`).
-double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations = 0, int attempts = 1);
+// that took more than one attempt (`attempts`). With adapt_time_step off, dt is the run's set
+// value `set_dt` (s; 0: Settings::time_step), capped by max_time_step, except after a step cut:
+// it then grows back to it, x 1.3 a step (held like the adaptive growth).
+double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations = 0, int attempts = 1,
+                      double set_dt = 0);
 
 // When a step moves a vertex farther than the search distance d0, a pair of blocks that was
 // no candidate at the start may come into reach unseen (blocks falling through each other).

@@ -129,6 +129,10 @@ class World {
   long step_count() const { return step_; }
   double time() const { return time_; }
   double time_step() const { return dt_; }    // dt for the next step (s)
+  // The dt the run is set to (s): Settings::time_step capped by max_time_step, or the last
+  // set_time_step(). With adapt_time_step off every step takes it, except after a step cut,
+  // from which dt grows back to it (time_step.h); time() is the time the steps covered.
+  double set_time_step_value() const { return set_dt_; }
   double penalty() const { return penalty_; } // pn for the next step
   double w0() const { return w0_; }           // half the largest model extent (m)
   double search_distance() const { return d0_; }
@@ -197,7 +201,7 @@ class World {
   std::vector<StepReport> cut_log_;
   SolverState* solver_ = nullptr;
   long step_ = 0;
-  double time_ = 0, dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
+  double time_ = 0, dt_ = 0, set_dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
   int open_close_wave_limit_ = 8;
 };
 
