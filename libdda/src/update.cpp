@@ -18,6 +18,25 @@ Vec2 move_point(const Vec2& x, const Vec2& c, const Vec6& d, bool exact_rotation
   return c + Vec2(d[kU0], d[kV0]) + Vec2(cr * s.x() - sr * s.y(), sr * s.x() + cr * s.y());
 }
 
+double block_map_determinant(const Vec6& d, bool exact_rotation) {
+  const double strain = (1 + d[kEpsX]) * (1 + d[kEpsY]) - d[kGammaXY] * d[kGammaXY] / 4;
+  return exact_rotation ? strain : strain + d[kR0] * d[kR0];
+}
+
+int first_inverted_block(const World& world, const StepContext& ctx, double* det) {
+  const Blocks& b = world.blocks();
+  const bool exact = world.settings().exact_rotation;
+  for (int i = 0; i < b.count(); ++i) {
+    if (b.model[i] != BlockModel::Deformable) continue;
+    const double j = block_map_determinant(ctx.d[i], exact);
+    if (!(j > 0) || !std::isfinite(j)) {
+      if (det) *det = j;
+      return i;
+    }
+  }
+  return -1;
+}
+
 double max_penetration(const World& world, const StepContext& ctx) {
   double worst = 0;
   const std::vector<Contact>& contacts = world.contacts();

@@ -33,6 +33,7 @@ const char* to_string(StepCut c) {
     case StepCut::OpenCloseLimit: return "open-close limit";
     case StepCut::DisplacementRatio: return "displacement ratio";
     case StepCut::Penetration: return "penetration";
+    case StepCut::Inversion: return "block inverted";
   }
   return "?";
 }
@@ -592,6 +593,23 @@ StepReport World::step() {
                "cut further (small blocks need one: their static-mode term 2 M / dt^2 falls with their area)";
         throw SolverError(m.str(), step_, a);
       }
+    }
+    // Nothing inverted is accepted: cut the step, which shrinks the strain increments (the inertia
+    // term 2M/dt^2 grows, prescribed moves shrink); at the smallest step, refuse it.
+    double det = 0;
+    if (const int inverted = first_inverted_block(*this, ctx, &det); inverted >= 0) {
+      if (!at_floor) {
+        ctx.report.cuts.push_back(StepCut::Inversion);
+        dt = std::max(min_dt, dt * s.step_cut_factor);
+        continue;
+      }
+      restore_start_states(*this, ctx);
+      std::ostringstream m;
+      m << "step " << step_ << ": block " << inverted << " would turn inside out (its strain increment maps its area "
+        << blocks_.area[inverted] << " m^2 by the factor " << det << " <= 0) even at dt = " << dt
+        << " s after " << attempt << " cuts; the block is too soft for its load at this step (raise its Young's modulus "
+        << "or lower the load rate)";
+      throw SolverError(m.str(), step_, inverted);
     }
     penetration = max_penetration(*this, ctx);
     if (penetration > d9_) {

@@ -127,7 +127,8 @@ void init_enums(py::module_& m) {
   py::enum_<dda::StepCut>(m, "StepCut", "Why an attempt at a step was redone.")
       .value("OpenCloseLimit", dda::StepCut::OpenCloseLimit)
       .value("DisplacementRatio", dda::StepCut::DisplacementRatio)
-      .value("Penetration", dda::StepCut::Penetration);
+      .value("Penetration", dda::StepCut::Penetration)
+      .value("Inversion", dda::StepCut::Inversion);
   py::enum_<dda::Dof>(m, "Dof", py::arithmetic(),
                       "Index of each of Shi's six block unknowns D = [u0, v0, r0, eps_x, eps_y, "
                       "gamma_xy]; bit k of a prescribed-DOF mask is unknown k.")

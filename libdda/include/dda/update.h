@@ -18,6 +18,20 @@ namespace dda {
 // Maps a point x of block i by the step's displacement D (exact or linear rotation).
 Vec2 move_point(const Vec2& x, const Vec2& centroid, const Vec6& d, bool exact_rotation);
 
+// Determinant of the linear part of a block's map over a step with displacement D: with exact
+// rotation det(I + E) = (1 + eps_x)(1 + eps_y) - gamma_xy^2 / 4 (a rotation keeps it); with the
+// linear map det(I + E + W) = that + r0^2. The map is affine within the block, so the moved
+// polygon's area is det times the old one, and a simple counter-clockwise polygon stays simple
+// and counter-clockwise exactly when det > 0 (det < 0 mirrors it, det = 0 flattens it).
+double block_map_determinant(const Vec6& d, bool exact_rotation);
+
+// The first deformable block whose map over the step (ctx.d) has det <= 0 (or not finite), so
+// that the update would make its area non-positive, turning it inside out; -1 if none. Rigid and
+// fixed blocks keep their shape. O(1) per block: no polygon test is needed, since every block
+// starts simple and counter-clockwise (World's validation) and each accepted step keeps it so.
+// `det` (if given) receives the offending block's determinant.
+int first_inverted_block(const World& world, const StepContext& ctx, double* det = nullptr);
+
 // Largest penetration among closed contacts at the trial solution (m).
 double max_penetration(const World& world, const StepContext& ctx);
 

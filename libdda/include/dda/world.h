@@ -70,7 +70,8 @@ struct StageTimes {  // seconds spent in each pipeline stage during one step
 };
 
 // Why an attempt at a step was redone.
-enum class StepCut : std::uint8_t { OpenCloseLimit, DisplacementRatio, Penetration };
+// Inversion: the step's map would turn a deformable block inside out (update.h).
+enum class StepCut : std::uint8_t { OpenCloseLimit, DisplacementRatio, Penetration, Inversion };
 const char* to_string(StepCut c);
 
 struct StepReport {
