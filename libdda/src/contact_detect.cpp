@@ -185,6 +185,21 @@ struct KeyHash {
   }
 };
 
+}  // namespace
+
+double initial_closed_gap(const World& world) {
+  // f0 w0 is the gap up to which a closed contact stays closed (open_close.cpp), so a contact
+  // this close is one the open-close rules would keep closed: starting it so adds no state they
+  // would not hold. It is far below the penetration a loaded contact settles at (g3 w0 = 4e-4
+  // w0 under the adaptive penalty), so the closed spring's pull over it is negligible beside
+  // the load. s0 w0 when larger: [N]'s setInitialLocks closes every contact within its
+  // open-to-close tolerance (s0 = 2e-4 there), which an open contact must penetrate to close.
+  const Settings& s = world.settings();
+  return std::max(s.open_to_close_tolerance, s.close_to_open_tolerance) * world.w0();
+}
+
+namespace {
+
 // The step's contact for a found one, `c` (with the state, shear and forces of `prev`, the
 // earlier contact it continues, or none), and its kinematics linearised over the step, `k`.
 void continue_contact(const World& world, const DetectedContact& d, const Contact* prev, Contact& c,
@@ -209,8 +224,14 @@ void continue_contact(const World& world, const DetectedContact& d, const Contac
     c.shear_force = o.shear_force;
     c.bonded = o.bonded;
   } else {
-    // A new contact already penetrating starts closed (locked, checked by open-close).
-    c.state = d.gap < 0 ? ContactState::Locked : ContactState::Open;
+    // A new contact already penetrating starts closed (locked, checked by open-close). So does
+    // one found at the start of a run touching within the open-close tolerance, as Shi's initial
+    // locks ([N] setInitialLocks) have it: a block placed on a surface at zero gap (or 1e-12 m
+    // off it) would otherwise fall freely for the whole first step, no spring holding it, and
+    // land with a bounce (an error of first order in dt on an incline). It starts locked, and
+    // the open-close loop makes it slide where friction cannot hold it.
+    const bool touching = world.step_count() == 0 && d.gap <= initial_closed_gap(world);
+    c.state = d.gap < 0 || touching ? ContactState::Locked : ContactState::Open;
     c.bonded = world.step_count() == 0 && (joint.cohesion > 0 || joint.tensile_strength > 0);
   }
   // Linearised kinematics over the step.

@@ -26,6 +26,25 @@ Scene incline(double slope_deg, double friction_deg, AnalysisMode mode, double g
   return s;
 }
 
+Scene level_incline(double slope_deg, double friction_deg, double gap, double size, double g, double length,
+                    double start) {
+  Scene s;
+  s.materials[0] = Material{"rock", 1e9, 0.25, 2000};
+  BlockSpec plank{rectangle(0, -0.5, length, 0)};
+  plank.model = BlockModel::Fixed;
+  s.add_block(plank);
+  BlockSpec block{rectangle(start, gap, start + size, gap + size)};
+  block.model = BlockModel::Rigid;
+  s.add_block(block);
+  s.default_joint.friction_deg = friction_deg;
+  const double a = deg_to_rad(slope_deg);
+  s.settings.mode = AnalysisMode::Dynamic;
+  s.settings.gravity = Vec2(g * std::sin(a), -g * std::cos(a));
+  s.settings.time_step = s.settings.max_time_step = 1e-3;
+  s.settings.adaptive_penalty = false;
+  return s;
+}
+
 double incline_displacement(const World& world, double slope_deg) {
   const double a = deg_to_rad(slope_deg);
   const Vec2 d = world.blocks().centroid[1] - world.blocks().initial_centroid[1];

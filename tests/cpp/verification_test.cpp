@@ -199,3 +199,38 @@ TEST(Verification, DeformableColumnInterfaceForcesEqualWeightAbove) {
   EXPECT_LT(worst, 1e-9);
   for (int i = 1; i <= count; ++i) EXPECT_EQ(world.blocks().initial_area[i], size * size);
 }
+
+// 8. A 1 m block placed exactly on the slope (30 deg, friction 20 deg, dynamic, the incline
+//    scene's settings but the time step): its contacts start closed, as Shi's initial locks
+//    have them, so it slides from the first step with friction and follows
+//    s = g (sin a - cos a tan phi) t^2 / 2 within 0.1 % at t = 1 s, at zero gap and moved 1e-12 m
+//    into or off the slope, at every dt. An open start let it fall freely for the first step and
+//    land with a bounce (3.4 % at dt 1e-2). The scene's penalty is fixed: the adaptive rule's
+//    first steps divide pn by 3 a step, and the block sinks, held locked, for about 30 steps.
+TEST(Verification, InclineAtZeroGapSlidesFromTheFirstStep) {
+  const double g = 9.81, a = deg_to_rad(30), phi = deg_to_rad(20);
+  const double exact = 0.5 * g * (std::sin(a) - std::cos(a) * std::tan(phi));  // at t = 1 s
+  EXPECT_NEAR(exact, 0.906407, 5e-7);
+  for (bool level : {true, false}) {
+    for (double gap : {0.0, 1e-12, -1e-12}) {
+      for (double dt : {1e-2, 5e-3, 1e-3, 1e-4}) {
+        // Level: the plank level and gravity tilted, an exact gap. Tilted: the plank rotated by
+        // the slope, the block moved `gap` along the slope's normal (round-off adds 1e-16 m).
+        Scene scene = level ? scenes::level_incline(30, 20, gap, 1.0, g)
+                            : scenes::incline(30, 20, AnalysisMode::Dynamic, g, 1.0, 4.0, 2.5);
+        if (!level)
+          for (Vec2& v : scene.blocks[1].vertices) v += gap * Vec2(-std::sin(a), std::cos(a));
+        scene.settings.time_step = scene.settings.max_time_step = dt;
+        World world(scene);
+        while (world.time() < 1.0 - 1e-9) world.step();
+        const double t = world.time();
+        const double d = level ? world.blocks().centroid[1].x() - world.blocks().initial_centroid[1].x()
+                               : scenes::incline_displacement(world, 30);
+        const double error = d / (exact * t * t) - 1;
+        std::printf("[measured] %s incline at gap %+.0e m, dt %.0e s: s(%.4f s) = %.6f m, relative error %+.2e\n",
+                    level ? "level" : "tilted", gap, dt, t, d, error);
+        EXPECT_LT(std::abs(error), 1e-3) << (level ? "level" : "tilted") << ", gap " << gap << " m, dt " << dt << " s";
+      }
+    }
+  }
+}

@@ -36,8 +36,11 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
                           double angle_tolerance, std::vector<DetectedContact>& out);
 
 // Detects contacts for ctx.pairs, replaces world.contacts() keeping the memory of contacts
-// found again (same key, or same vertex against the same block), and fills ctx.kin.
+// found again (same key, or same vertex against the same block), and fills ctx.kin. A new
+// contact starts locked when it penetrates, or at the run's first step when its gap is at most
+// initial_closed_gap (Shi's initial locks); otherwise open.
 void contact_detect(World& world, StepContext& ctx);
+double initial_closed_gap(const World& world);  // (m) max(s0, f0) w0, see contact_detect.cpp
 // From this many candidate pairs up, contact_detect tests the second half of the pairs, and
 // builds the second half of the contacts' kinematics, on another thread: the same contacts,
 // in the same order, with the same bits. Detection is the largest stage of a loose packing's

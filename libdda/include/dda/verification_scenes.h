@@ -17,6 +17,15 @@ namespace dda::scenes {
 Scene incline(double slope_deg, double friction_deg, AnalysisMode mode, double g = 9.81,
               double size = 0.5, double length = 4.0, double start = 3.0);
 
+// The same incline in the slope's own frame: a level fixed plank (block 0, top face y = 0,
+// x in [0, length]) and gravity tilted by the slope, g (sin a, -cos a), so that down the slope
+// is +x. The square block (block 1, rigid, side `size`) sits `gap` (m) above the plank, its
+// left face at x = `start`: level coordinates place it at an exact gap (0 exactly, or 1e-12 m
+// either way), which rotated ones cannot (round-off puts a vertex 1e-16 m in or out).
+// Its displacement down the slope is the centroid's x displacement.
+Scene level_incline(double slope_deg, double friction_deg, double gap, double size = 1.0, double g = 9.81,
+                    double length = 40.0, double start = 1.0);
+
 // Displacement of the block along the slope, down-slope positive (m), from its centroid.
 double incline_displacement(const World& world, double slope_deg);
 
