@@ -234,3 +234,27 @@ TEST(Verification, InclineAtZeroGapSlidesFromTheFirstStep) {
     }
   }
 }
+
+// 8b. The same with ntdda's open-to-close tolerance s0 = 2e-4: an open contact closes only
+//     2e-4 w0 deep, so a block starting open at zero gap sank, then was thrown off the slope
+//     (3.5 m up at dt 1e-3). Contacts within s0 w0 at the start start closed, as in [N].
+TEST(Verification, InclineAtZeroGapWithShisOpenCloseTolerance) {
+  const double g = 9.81, a = deg_to_rad(30), phi = deg_to_rad(20);
+  const double exact = 0.5 * g * (std::sin(a) - std::cos(a) * std::tan(phi));
+  for (double dt : {1e-2, 1e-3}) {
+    Scene scene = scenes::level_incline(30, 20, 0.0, 1.0, g);
+    scene.settings.time_step = scene.settings.max_time_step = dt;
+    scene.settings.open_to_close_tolerance = 2e-4;
+    World world(scene);
+    double lift = 0;
+    while (world.time() < 1.0 - 1e-9) {
+      world.step();
+      lift = std::max(lift, world.blocks().centroid[1].y() - world.blocks().initial_centroid[1].y());
+    }
+    const double t = world.time();
+    const double error = (world.blocks().centroid[1].x() - world.blocks().initial_centroid[1].x()) / (exact * t * t) - 1;
+    std::printf("[measured] level incline, s0 = 2e-4, dt %.0e s: relative error %+.2e, largest lift %.2e m\n", dt, error, lift);
+    EXPECT_LT(std::abs(error), 1e-3) << "dt " << dt << " s";
+    EXPECT_LE(lift, 0);
+  }
+}
