@@ -1,11 +1,14 @@
-# The engine: Eigen, and CHOLMOD (SuiteSparse) when found. No CGAL, no GSL, no Python here.
+# The engine: Eigen, Boost.Geometry (headers), and CHOLMOD (SuiteSparse) when found. No CGAL, no GSL, no Python here.
 file(GLOB DDA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(dda STATIC ${DDA_SOURCES})
 add_library(dda::dda ALIAS dda)
 target_include_directories(dda PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(dda PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+# Boost.Geometry (headers only, Debian libboost-dev): the polygon intersection of the scene's
+# overlap check (geometry.h: polygon_overlap).
+find_package(Boost 1.70 REQUIRED)
+target_link_libraries(dda PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Boost::headers)
 
 # CHOLMOD (SuiteSparse, Debian libsuitesparse-dev) for the supernodal factorisation of the
 # global system; without it the engine falls back to Eigen's SimplicialLDLT (linear_solve.h).

@@ -1,5 +1,6 @@
 #include "dda/geometry.h"
 
+#include <boost/geometry.hpp>
 #include <cmath>
 #include <sstream>
 
@@ -129,6 +130,20 @@ std::string validate_polygon(const std::vector<Vec2>& v, double min_edge) {
     return msg.str();
   }
   return "";
+}
+
+PolygonOverlap polygon_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  namespace bg = boost::geometry;
+  using Point = bg::model::d2::point_xy<double>;
+  using Polygon = bg::model::polygon<Point, /*clockwise=*/false, /*closed=*/false>;
+  auto to_polygon = [](const std::vector<Vec2>& v) {
+    Polygon p;
+    for (const Vec2& x : v) p.outer().emplace_back(x.x(), x.y());
+    return p;
+  };
+  bg::model::multi_polygon<Polygon> common;
+  bg::intersection(to_polygon(a), to_polygon(b), common);
+  return {static_cast<double>(bg::area(common)), static_cast<double>(bg::perimeter(common))};
 }
 
 std::vector<Vec2> regular_polygon(int n, double circumradius, Vec2 center,

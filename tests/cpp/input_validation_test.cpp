@@ -59,6 +59,38 @@ TEST(InputValidation, OverlappingBlocksNamePairAndDepth) {
   EXPECT_EQ(refusal(t), "");
 }
 
+// Overlaps no vertex of either block reveals: the blocks' true intersection is checked. Two
+// crossing bars (no vertex inside the other), two identical blocks and two squares overlapping
+// by half (vertices on the other's boundary) are refused, naming both blocks and the overlap
+// area; blocks touching along a face, at a corner, or 1e-12 m into each other are accepted.
+TEST(InputValidation, OverlapsWithoutAVertexInsideAreRefused) {
+  auto two = [](std::vector<Vec2> a, std::vector<Vec2> b) {
+    Scene s;
+    s.add_block(BlockSpec{std::move(a)});
+    s.add_block(BlockSpec{std::move(b)});
+    return s;
+  };
+  const std::vector<Vec2> square = rectangle(0, 0, 1, 1);
+  expect_mentions(refusal(two(rectangle(-1, -0.05, 1, 0.05), rectangle(-0.05, -1, 0.05, 1))),
+                  {"blocks 0 and 1 overlap", "0.01 m^2"});
+  expect_mentions(refusal(two(square, square)), {"blocks 0 and 1 overlap", "area 1 m^2"});
+  expect_mentions(refusal(two(square, rectangle(0.5, 0, 1.5, 1))), {"blocks 0 and 1 overlap", "area 0.5 m^2"});
+  // A concave block (a U) around a bar through its notch: no vertex inside, still an overlap.
+  expect_mentions(refusal(two({{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}},
+                              rectangle(-1, 1.5, 4, 1.8))),
+                  {"blocks 0 and 1 overlap"});
+  // Touching: along a face, corner to corner, and a bar in the U's notch touching its walls.
+  EXPECT_EQ(refusal(two(square, rectangle(1, 0, 2, 1))), "");
+  EXPECT_EQ(refusal(two(square, rectangle(1, 1, 2, 2))), "");
+  EXPECT_EQ(refusal(two({{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, rectangle(1, 1, 2, 3))), "");
+  // Within the accepted penetration: a contact the penalty can carry.
+  EXPECT_EQ(refusal(two(square, rectangle(0, 1 - 1e-12, 1, 2))), "");
+  // Pairs that never interact (two fixed blocks) are not checked.
+  Scene fixed = two(square, square);
+  fixed.blocks[0].model = fixed.blocks[1].model = BlockModel::Fixed;
+  EXPECT_EQ(refusal(fixed), "");
+}
+
 TEST(InputValidation, MaterialsJointsAndSettings) {
   Scene s = scenes::stack(2);
   s.materials[0].youngs_modulus = 0;

@@ -34,6 +34,14 @@ double signed_area(const std::vector<Vec2>& vertices);
 // names the offending vertex or edge (block index filled in by the caller).
 std::string validate_polygon(const std::vector<Vec2>& vertices, double min_edge = 0.0);
 
+// The intersection of two simple counter-clockwise polygons (Boost.Geometry's overlay, which
+// takes concave ones as they are): its area (m^2) and perimeter (m), both 0 when they are
+// disjoint or only touch.
+struct PolygonOverlap {
+  double area = 0, perimeter = 0;
+};
+PolygonOverlap polygon_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
+
 // Regular n-gon, counter-clockwise, centred at `center` (m), circumscribed radius R (m);
 // the first vertex lies at angle `first_vertex_angle` (rad) from the x axis, pi/2 = straight up.
 std::vector<Vec2> regular_polygon(int n, double circumradius, Vec2 center,
