@@ -67,6 +67,7 @@ class StepCut(_Enum):
     OpenCloseLimit: ClassVar[StepCut]
     DisplacementRatio: ClassVar[StepCut]
     Penetration: ClassVar[StepCut]
+    Inversion: ClassVar[StepCut]
 
 class Dof(_Enum):
     """Shi's block unknowns D = [u0, v0, r0, eps_x, eps_y, gamma_xy]; bit k of a mask = Dof k."""
@@ -455,6 +456,8 @@ class World:
     def time(self) -> float: ...  # s
     @property
     def time_step(self) -> float: ...  # s
+    @property
+    def set_time_step_value(self) -> float: ...  # s: the dt set; a cut dt grows back to it
     @property
     def penalty(self) -> float: ...  # N/m
     @property
