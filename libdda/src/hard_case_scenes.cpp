@@ -169,12 +169,12 @@ Scene settling_stack(int count, double gap, double size) {
   return s;
 }
 
-Scene pushed_row(int count, double push) {
+Scene pushed_row(int count, double push, double gap) {
   Scene s;
   const double dt = 1e-3;
   for (int k = 0; k < count; ++k) {
-    const double y0 = 0.1 * (k % 2);
-    BlockSpec b{rectangle(k, y0, k + 1, y0 + 1)};
+    const double y0 = 0.1 * (k % 2), x0 = k * (1 + gap);
+    BlockSpec b{rectangle(x0, y0, x0 + 1, y0 + 1)};
     b.model = BlockModel::Rigid;
     if (k == 0) {
       b.prescribed_dofs = 1 << kU0 | 1 << kV0 | 1 << kR0;

@@ -806,15 +806,16 @@ TEST(HardCases, ImpactOnStackEnergyDoesNotGrow) {
   EXPECT_NEAR(lowest, top_of_stack, 2 * world.penetration_limit());
 }
 
-// A wave of contact changes through a row: block 0 is driven into 30 touching squares, and each
-// open-close iteration closes the next face (two contacts). With the iteration cap of 8 alone
+// A wave of contact changes through a row: block 0 is driven 3 mm into 30 squares 5 um apart
+// (open at the start: touching faces would start closed), and each open-close iteration closes
+// the next face (two contacts). With the iteration cap of 8 alone
 // the step cannot settle (time-step cuts, then an unconverged step at the smallest dt); with
 // the wave rule (Settings::open_close_wave_limit) the loop goes on while few contacts change
 // and the step settles in its first attempt with every face closed.
 TEST(HardCases, OpenCloseWaveAlongARowSettlesWithoutCuts) {
   const int count = 30;
   for (int wave_limit : {8, 64}) {
-    Scene s = scenes::pushed_row(count);
+    Scene s = scenes::pushed_row(count, 3e-3, 5e-6);
     s.settings.open_close_wave_limit = wave_limit;
     s.settings.max_step_cuts = 3;
     World w(s);
@@ -836,7 +837,7 @@ TEST(HardCases, OpenCloseWaveAlongARowSettlesWithoutCuts) {
       // every block was pushed (a chain of springs and inertias: the move falls along the row)
       double previous = INFINITY;
       for (int k = 1; k < count; ++k) {
-        const double moved = w.blocks().vertex(k, 0).x() - k;
+        const double moved = w.blocks().vertex(k, 0).x() - k * (1 + 5e-6);
         EXPECT_GT(moved, 0) << "block " << k;
         EXPECT_LT(moved, previous) << "block " << k;
         previous = moved;

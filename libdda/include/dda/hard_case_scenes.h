@@ -79,12 +79,14 @@ Scene settling_stack(int count, double gap, double size = 1.0);
 // Blocks: 0 base, 1..count the stack from the bottom up, count + 1 the falling block.
 Scene drop_on_stack(int count, double drop_height, double size = 0.5, double offset = 0.1);
 
-// `count` rigid unit squares in a row along x, touching face to face (every other one raised by
-// 0.1 m so that no corners coincide), no gravity, static mode, and block 0 driven into the row
-// at `push` m per step (prescribed u0; v0, r0 held). The first step closes the faces one after
-// the other: each open-close iteration finds the next face penetrated, a wave of two contact
-// changes per iteration along the row. Blocks: 0 the driver, 1..count-1 the row.
-Scene pushed_row(int count, double push = 1e-4);
+// `count` rigid unit squares in a row along x, `gap` (m) apart face to face (every other one
+// raised by 0.1 m so that no corners coincide), no gravity, static mode, and block 0 driven into
+// the row at `push` m per step (prescribed u0; v0, r0 held). With gaps wider than the contacts'
+// initial closing band (contact_detect.h: initial_closed_gap) and a push that closes them all,
+// the first step closes the faces one after the other: each open-close iteration finds the next
+// face penetrated, a wave of two contact changes per iteration along the row. Touching faces
+// (gap 0) start closed instead. Blocks: 0 the driver, 1..count-1 the row.
+Scene pushed_row(int count, double push = 1e-4, double gap = 0);
 
 // Housner's rocking block: a rigid rectangle of half-width `b` and half-height `h` (m) on a
 // fixed floor, tilted by `tilt` (rad, 0 < tilt < atan(b / h)) about its bottom-right corner,
