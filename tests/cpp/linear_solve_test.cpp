@@ -744,7 +744,8 @@ TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
     w.run(60);
     EXPECT_EQ(w.solver_state().predictions, 0);
   }
-  auto shear = [](int iterations, long& predicted) {
+  long attempts = 0;
+  auto shear = [&attempts](int iterations, long& predicted) {
     BiaxialConfig c;
     c.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
     c.settings.prediction_iterations = iterations;
@@ -756,15 +757,18 @@ TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
       const StepReport r = t.world().step();
       EXPECT_TRUE(r.converged) << "step " << r.step;
       predicted += r.predicted_changes;
+      if (iterations > 0) attempts += r.attempts;
     }
     return t.world().solver_state().predictions - before;
   };
   long predicted_on = 0, predicted_off = 0;
   const long on = shear(6, predicted_on);
   const long off = shear(0, predicted_off);
-  std::printf("[measured] 60 loading steps of the paper's 50 grains on CHOLMOD: %ld predictions, %ld state changes "
-              "predicted\n", on, predicted_on);
-  EXPECT_GE(on, 60);  // one per attempt
+  std::printf("[measured] 60 loading steps of the paper's 50 grains on CHOLMOD: %ld predictions in %ld attempts, %ld state "
+              "changes predicted\n", on, attempts, predicted_on);
+  // One per attempt but the first loading step's: its top plate goes from load to displacement
+  // control (v0 prescribed), a new numbering of the unknowns, with no factor to predict from.
+  EXPECT_GE(on, attempts - 1);
   EXPECT_GT(predicted_on, 0);
   EXPECT_EQ(off, 0);
   EXPECT_EQ(predicted_off, 0);
