@@ -66,6 +66,20 @@ std::pair<int, int> pair_reached_unseen(const World& world, const StepContext& c
   }
   for (const auto& p : find_candidate_pairs(world, boxes))
     if (!std::binary_search(ctx.pairs.begin(), ctx.pairs.end(), p)) return p;
+  // A candidate pair whose blocks moved towards each other by more than d0 in all may have closed
+  // a gap the contact search (gaps up to d0) did not see. Every contact it saw ends the step
+  // closed, or open without penetrating, its penetration at most d9 (World::step), so moved
+  // polygons overlapping by a mean width 2A/P beyond d9 met where no contact was.
+  const std::vector<double> moves = largest_vertex_moves(b, ctx.d);
+  const double d0 = world.search_distance(), d9 = world.penetration_limit();
+  for (const auto& [i, j] : ctx.pairs) {
+    if (moves[i] + moves[j] <= d0) continue;
+    std::vector<Vec2> vi = b.vertices(i), vj = b.vertices(j);
+    for (Vec2& x : vi) x = move_point(x, b.centroid[i], ctx.d[i], exact);
+    for (Vec2& x : vj) x = move_point(x, b.centroid[j], ctx.d[j], exact);
+    const PolygonOverlap common = polygon_overlap(vi, vj);
+    if (common.perimeter > 0 && 2 * common.area / common.perimeter > d9) return {i, j};
+  }
   return {-1, -1};
 }
 

@@ -496,41 +496,9 @@ StepReport World::step() {
       }
       ctx.report.converged = false;
     }
-    ratio = max_displacement_ratio(blocks_, ctx.d, w0_);
-    if (displacement_too_large(s, ratio)) {
-      ctx.report.cuts.push_back(StepCut::DisplacementRatio);
-      if (!at_floor) {
-        dt = std::max(min_dt, dt * std::max(0.1, std::sqrt(s.max_displacement_ratio / ratio)));
-        continue;
-      }
-      ctx.report.cuts.pop_back();  // at the smallest step: accept the move, it is reported
-    }
-    if (ratio * w0_ > d0_) {
-      const auto [a, b] = pair_reached_unseen(*this, ctx);
-      if (a >= 0) {
-        if (s.adapt_time_step && !at_floor) {
-          ctx.report.cuts.push_back(StepCut::DisplacementRatio);
-          dt = std::max(min_dt, dt * 0.5 * d0_ / (ratio * w0_));
-          continue;
-        }
-        restore_start_states(*this, ctx);
-        std::ostringstream m;
-        m << "step " << step_ << ": a vertex moved " << ratio * w0_ << " m, farther than the contact search distance d0 = "
-          << d0_ << " m, and blocks " << a << " and " << b << " came within reach unseen (they could pass through each other); ";
-        if (!s.adapt_time_step) m << "reduce the time step or set adapt_time_step";
-        else if (!at_dt_floor)
-          m << "the step was cut " << attempt << " times (Settings::max_step_cuts), to dt = " << dt
-            << " s; raise max_step_cuts or lower max_time_step";
-        else if (s.min_time_step > 0)
-          m << "the time step is at its floor, dt = " << dt << " s; a smaller Settings::min_time_step lets it cut further";
-        else
-          m << "the time step is at its floor, dt = " << dt << " s (max_time_step / 100); a smaller max_time_step lets it "
-               "cut further (small blocks need one: their static-mode term 2 M / dt^2 falls with their area)";
-        throw SolverError(m.str(), step_, a);
-      }
-    }
     // Nothing inverted is accepted: cut the step, which shrinks the strain increments (the inertia
-    // term 2M/dt^2 grows, prescribed moves shrink); at the smallest step, refuse it.
+    // term 2M/dt^2 grows, prescribed moves shrink); at the smallest step, refuse it. First of the
+    // checks: the moves and overlaps the others measure mean nothing for a block inside out.
     double det = 0;
     if (const int inverted = first_inverted_block(*this, ctx, &det); inverted >= 0) {
       if (!at_floor) {
@@ -545,6 +513,40 @@ StepReport World::step() {
         << " s after " << attempt << " cuts; the block is too soft for its load at this step (raise its Young's modulus "
         << "or lower the load rate)";
       throw SolverError(m.str(), step_, inverted);
+    }
+    ratio = max_displacement_ratio(blocks_, ctx.d, w0_);
+    if (displacement_too_large(s, ratio)) {
+      ctx.report.cuts.push_back(StepCut::DisplacementRatio);
+      if (!at_floor) {
+        dt = std::max(min_dt, dt * std::max(0.1, std::sqrt(s.max_displacement_ratio / ratio)));
+        continue;
+      }
+      ctx.report.cuts.pop_back();  // at the smallest step: accept the move, it is reported
+    }
+    if (2 * ratio * w0_ > d0_) {  // two blocks, each moving ratio w0, may close 2 ratio w0
+      const auto [a, b] = pair_reached_unseen(*this, ctx);
+      if (a >= 0) {
+        if (s.adapt_time_step && !at_floor) {
+          ctx.report.cuts.push_back(StepCut::DisplacementRatio);
+          dt = std::max(min_dt, dt * std::min(0.5, 0.5 * d0_ / (ratio * w0_)));
+          continue;
+        }
+        restore_start_states(*this, ctx);
+        std::ostringstream m;
+        m << "step " << step_ << ": vertices moved up to " << ratio * w0_ << " m (two blocks close up to twice that), "
+          << "beyond the contact search distance d0 = " << d0_ << " m, and blocks " << a << " and " << b
+          << " came within reach unseen (they could pass through each other); ";
+        if (!s.adapt_time_step) m << "reduce the time step or set adapt_time_step";
+        else if (!at_dt_floor)
+          m << "the step was cut " << attempt << " times (Settings::max_step_cuts), to dt = " << dt
+            << " s; raise max_step_cuts or lower max_time_step";
+        else if (s.min_time_step > 0)
+          m << "the time step is at its floor, dt = " << dt << " s; a smaller Settings::min_time_step lets it cut further";
+        else
+          m << "the time step is at its floor, dt = " << dt << " s (max_time_step / 100); a smaller max_time_step lets it "
+               "cut further (small blocks need one: their static-mode term 2 M / dt^2 falls with their area)";
+        throw SolverError(m.str(), step_, a);
+      }
     }
     penetration = max_penetration(*this, ctx);
     if (penetration > d9_) {

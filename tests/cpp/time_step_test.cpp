@@ -7,6 +7,7 @@
 #include "dda/biaxial.h"
 #include "dda/errors.h"
 #include "dda/scene_io.h"
+#include "dda/geometry.h"
 #include "dda/time_step.h"
 #include "dda/verification_scenes.h"
 
@@ -135,4 +136,49 @@ TEST(FixedTimeStep, ReturnsToItsSetValueAfterACut) {
   }
   std::printf("[measured] %d of %zu steps below the set dt; %ld open-close iterations in all\n", reduced, dt.size(), solves);
   EXPECT_NEAR(w.time(), covered, 1e-12 * covered);
+}
+
+// Two blocks flying at each other, each moving 0.8 d0 a step across a gap of 1.2 d0: no contact
+// is found at the start of the step (gaps beyond d0 are not searched), and one step would take
+// them 0.4 d0 into each other. The step is cut (adaptive dt), so that they meet through
+// contacts and never overlap beyond d9; with a fixed dt the step is refused naming the pair.
+TEST(UnseenContact, BlocksClosingAGapBeyondTheSearchDistanceAreCut) {
+  auto scene = [](bool adapt) {
+    Scene s;
+    s.materials[0].density = 2000;
+    const double d0 = 2.5 * 0.01 * 1.0;  // Shi's d0 = 2.5 g2 w0, w0 = 1 m (half of the 2.03 m box, nearly)
+    const double gap = 1.2 * d0, move = 0.8 * d0, dt = 1e-3;
+    for (int k = 0; k < 2; ++k) {
+      const double x0 = k == 0 ? 0.0 : 1 + gap;
+      BlockSpec b{rectangle(x0, 0, x0 + 1, 1)};
+      b.model = BlockModel::Rigid;
+      b.initial_velocity[kU0] = (k == 0 ? 1 : -1) * move / dt;
+      s.add_block(b);
+    }
+    s.settings.mode = AnalysisMode::Dynamic;
+    s.settings.time_step = s.settings.max_time_step = dt;
+    s.settings.adapt_time_step = adapt;
+    return s;
+  };
+  World w(scene(true));
+  ASSERT_GT(w.blocks().vertex(1, 0).x() - w.blocks().vertex(0, 1).x(), w.search_distance());
+  int cuts = 0;
+  double worst = 0;
+  for (int k = 0; k < 20; ++k) {
+    const StepReport r = w.step();
+    for (StepCut c : r.cuts) cuts += c == StepCut::DisplacementRatio;
+    const PolygonOverlap o = polygon_overlap(w.blocks().vertices(0), w.blocks().vertices(1));
+    worst = std::max(worst, o.perimeter > 0 ? 2 * o.area / o.perimeter : 0.0);
+  }
+  std::printf("[measured] blocks closing 1.6 d0 a step across 1.2 d0: %d cuts, worst overlap width %.3e m (d9 %.3e m)\n",
+              cuts, worst, w.penetration_limit());
+  EXPECT_GT(cuts, 0);
+  EXPECT_LE(worst, w.penetration_limit());
+  World fixed(scene(false));
+  try {
+    fixed.step();
+    ADD_FAILURE() << "the step through each other was accepted";
+  } catch (const SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("blocks 0 and 1 came within reach unseen"), std::string::npos) << e.what();
+  }
 }

@@ -22,10 +22,12 @@ std::vector<double> largest_vertex_moves(const Blocks& blocks, const std::vector
 double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations = 0, int attempts = 1,
                       double set_dt = 0);
 
-// When a step moves a vertex farther than the search distance d0, a pair of blocks that was
-// no candidate at the start may come into reach unseen (blocks falling through each other).
-// Returns the first pair that is a candidate in the moved geometry but was not in ctx.pairs,
-// or (-1, -1) if there is none.
+// When two blocks' vertices move farther than the search distance d0 in all, a pair of blocks
+// may come into contact unseen (blocks falling through each other): a pair that was no
+// candidate at the start, or a candidate pair whose gap exceeded d0 where they met. Returns the
+// first pair that is a candidate in the moved geometry but was not in ctx.pairs, else the first
+// candidate pair moved by more than d0 in all whose moved polygons overlap by a mean width
+// 2A/P beyond the accepted penetration d9, or (-1, -1) if there is none.
 std::pair<int, int> pair_reached_unseen(const World& world, const StepContext& ctx);
 
 // Whether an attempt moved too far and must be redone: ratio > 3 g2.
