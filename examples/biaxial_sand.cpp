@@ -445,8 +445,10 @@ int main(int argc, char** argv) {
                   100 * s.first_peak.eps1, 100 * s.first_collapse_eps1, s.collapses);
     std::printf("sigma3 servo: largest deviation %.2f %%, rms %.3f %% over the shear steps\n", 100 * s.sigma3_largest_deviation,
                 100 * s.sigma3_rms_deviation);
-    std::printf("peak q %.1f kPa at eps1 %.3f %%; residual q %.1f kPa; %ld steps (%ld with step cuts, %ld unconverged) in %.1f s\n",
-                s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps, wall);
+    std::printf("peak q %.1f kPa at eps1 %.3f %%; residual q %.1f kPa; %ld steps (%ld with step cuts, %ld unconverged) "
+                "covering %.6g s in %.1f s\n",
+                s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps,
+                test.world().time(), wall);
     for (size_t k = 0; k < s.loops.size(); ++k)
       std::printf("loop %zu: unload from eps1 %.3f %%, recovered %.4f %%, area %.1f Pa\n", k + 1,
                   100 * s.loops[k].unload_start_strain, 100 * s.loops[k].recovered_strain, s.loops[k].area);

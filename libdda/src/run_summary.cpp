@@ -67,6 +67,10 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
                                          {"rotation_rad", run.perturbation.rotation},
                                          {"seed", run.perturbation.seed}}}};
   j["steps"] = s.steps;
+  // The time the steps covered and the dt set (s): with adapt_time_step off, steps cut when the
+  // open-close loop did not settle run at a smaller dt until it has grown back.
+  j["simulated_time_s"] = test.world().time();
+  j["set_time_step_s"] = test.world().set_time_step_value();
   j["consolidation_steps"] = record.consolidation_steps;
   j["wall_seconds"] = record.wall_seconds;
   char hash[32];

@@ -33,6 +33,7 @@ const char* to_string(StepCut c) {
     case StepCut::OpenCloseLimit: return "open-close limit";
     case StepCut::DisplacementRatio: return "displacement ratio";
     case StepCut::Penetration: return "penetration";
+    case StepCut::Inversion: return "block inverted";
   }
   return "?";
 }
@@ -168,6 +169,7 @@ World::World(const Scene& scene) : scene_(scene) {
     b.centroid.push_back(m.centroid);
     b.initial_centroid.push_back(m.centroid);
     b.area.push_back(m.area);
+    b.initial_area.push_back(m.area);
     b.sxx.push_back(m.sxx);
     b.syy.push_back(m.syy);
     b.sxy.push_back(m.sxy);
@@ -207,7 +209,7 @@ World::World(const Scene& scene) : scene_(scene) {
   d0_ = s.search_distance > 0 ? s.search_distance : shi_search_distance(sc);
   d9_ = s.penetration_limit > 0 ? s.penetration_limit
                                 : std::max(0.3 * d0_, 3 * s.penetration_target * w0_);
-  dt_ = std::min(s.time_step, s.max_time_step);
+  dt_ = set_dt_ = std::min(s.time_step, s.max_time_step);
   penalty_ = s.penalty_factor * e_max_;
   refuse_initial_overlaps();
   open_close_wave_limit_ =
@@ -215,71 +217,6 @@ World::World(const Scene& scene) : scene_(scene) {
                                        ? s.open_close_wave_limit
                                        : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
   solver_ = new SolverState(s.linear_solver);
-}
-
-namespace {
-// Winding-number test: p strictly inside the counter-clockwise polygon v.
-bool inside(const std::vector<Vec2>& v, const Vec2& p) {
-  int w = 0;
-  for (size_t k = 0; k < v.size(); ++k) {
-    const Vec2& a = v[k];
-    const Vec2& b = v[(k + 1) % v.size()];
-    const double c = cross(b - a, p - a);
-    if (a.y() <= p.y()) {
-      if (b.y() > p.y() && c > 0) ++w;
-    } else if (b.y() <= p.y() && c < 0) {
-      --w;
-    }
-  }
-  return w != 0;
-}
-double distance_to_boundary(const std::vector<Vec2>& v, const Vec2& p) {
-  double best = INFINITY;
-  for (size_t k = 0; k < v.size(); ++k) {
-    const Vec2& a = v[k];
-    const Vec2 e = v[(k + 1) % v.size()] - a;
-    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (a + t * e - p).norm());
-  }
-  return best;
-}
-}  // namespace
-
-void World::refuse_initial_overlaps() const {
-  // Blocks that may interact must not start overlapping deeper than the accepted
-  // penetration d9: the contact search would not see such an overlap, and it would never heal.
-  std::ostringstream msg;
-  int found = 0;
-  for (auto [i, j] : find_candidate_pairs(*this, 0.0)) {
-    const std::vector<Vec2> vi = blocks_.vertices(i), vj = blocks_.vertices(j);
-    double depth = 0;
-    int vertex = -1, owner = -1;
-    for (int pass = 0; pass < 2; ++pass) {
-      const std::vector<Vec2>& a = pass == 0 ? vi : vj;
-      const std::vector<Vec2>& b = pass == 0 ? vj : vi;
-      for (size_t k = 0; k < a.size(); ++k) {
-        if (!inside(b, a[k])) continue;
-        const double d = distance_to_boundary(b, a[k]);
-        if (d > depth) {
-          depth = d;
-          vertex = static_cast<int>(k);
-          owner = pass == 0 ? i : j;
-        }
-      }
-    }
-    if (depth > d9_) {
-      if (found < 5)
-        msg << (found ? "; " : "") << "blocks " << i << " and " << j << " overlap: vertex " << vertex << " of block " << owner
-            << " lies " << depth << " m inside the other";
-      ++found;
-    }
-  }
-  if (found) {
-    std::ostringstream all;
-    all << found << " pair" << (found > 1 ? "s" : "") << " of blocks overlap at the start beyond the accepted penetration "
-        << d9_ << " m: " << msg.str() << (found > 5 ? "; ..." : "");
-    throw InputError(all.str());
-  }
 }
 
 World::~World() { delete solver_; }
@@ -302,6 +239,7 @@ World& World::operator=(World&& o) noexcept {
   step_ = o.step_;
   time_ = o.time_;
   dt_ = o.dt_;
+  set_dt_ = o.set_dt_;
   penalty_ = o.penalty_;
   w0_ = o.w0_;
   d0_ = o.d0_;
@@ -359,7 +297,7 @@ void World::set_block_model(int block, BlockModel model) {
 
 void World::set_time_step(double dt) {
   check_positive(dt, "time step");
-  dt_ = std::min(dt, scene_.settings.max_time_step);
+  dt_ = set_dt_ = std::min(dt, scene_.settings.max_time_step);
 }
 
 void World::set_analysis_mode(AnalysisMode mode, double velocity_ratio) {
@@ -558,6 +496,24 @@ StepReport World::step() {
       }
       ctx.report.converged = false;
     }
+    // Nothing inverted is accepted: cut the step, which shrinks the strain increments (the inertia
+    // term 2M/dt^2 grows, prescribed moves shrink); at the smallest step, refuse it. First of the
+    // checks: the moves and overlaps the others measure mean nothing for a block inside out.
+    double det = 0;
+    if (const int inverted = first_inverted_block(*this, ctx, &det); inverted >= 0) {
+      if (!at_floor) {
+        ctx.report.cuts.push_back(StepCut::Inversion);
+        dt = std::max(min_dt, dt * s.step_cut_factor);
+        continue;
+      }
+      restore_start_states(*this, ctx);
+      std::ostringstream m;
+      m << "step " << step_ << ": block " << inverted << " would turn inside out (its strain increment maps its area "
+        << blocks_.area[inverted] << " m^2 by the factor " << det << " <= 0) even at dt = " << dt
+        << " s after " << attempt << " cuts; the block is too soft for its load at this step (raise its Young's modulus "
+        << "or lower the load rate)";
+      throw SolverError(m.str(), step_, inverted);
+    }
     ratio = max_displacement_ratio(blocks_, ctx.d, w0_);
     if (displacement_too_large(s, ratio)) {
       ctx.report.cuts.push_back(StepCut::DisplacementRatio);
@@ -567,18 +523,19 @@ StepReport World::step() {
       }
       ctx.report.cuts.pop_back();  // at the smallest step: accept the move, it is reported
     }
-    if (ratio * w0_ > d0_) {
+    if (2 * ratio * w0_ > d0_) {  // two blocks, each moving ratio w0, may close 2 ratio w0
       const auto [a, b] = pair_reached_unseen(*this, ctx);
       if (a >= 0) {
         if (s.adapt_time_step && !at_floor) {
           ctx.report.cuts.push_back(StepCut::DisplacementRatio);
-          dt = std::max(min_dt, dt * 0.5 * d0_ / (ratio * w0_));
+          dt = std::max(min_dt, dt * std::min(0.5, 0.5 * d0_ / (ratio * w0_)));
           continue;
         }
         restore_start_states(*this, ctx);
         std::ostringstream m;
-        m << "step " << step_ << ": a vertex moved " << ratio * w0_ << " m, farther than the contact search distance d0 = "
-          << d0_ << " m, and blocks " << a << " and " << b << " came within reach unseen (they could pass through each other); ";
+        m << "step " << step_ << ": vertices moved up to " << ratio * w0_ << " m (two blocks close up to twice that), "
+          << "beyond the contact search distance d0 = " << d0_ << " m, and blocks " << a << " and " << b
+          << " came within reach unseen (they could pass through each other); ";
         if (!s.adapt_time_step) m << "reduce the time step or set adapt_time_step";
         else if (!at_dt_floor)
           m << "the step was cut " << attempt << " times (Settings::max_step_cuts), to dt = " << dt
@@ -637,7 +594,7 @@ StepReport World::step() {
   time_ += dt;
   ctx.report.time = time_;
   ++step_;
-  dt_ = next_time_step(s, dt, ratio, ctx.report.open_close_iterations, ctx.report.attempts);
+  dt_ = next_time_step(s, dt, ratio, ctx.report.open_close_iterations, ctx.report.attempts, set_dt_);
   penalty_ = next_pn;
   if (!ctx.report.cuts.empty() || !ctx.report.converged) cut_log_.push_back(ctx.report);
   return ctx.report;
@@ -668,6 +625,7 @@ std::uint64_t World::state_hash() const {
   }
   mix(penalty_);
   mix(dt_);
+  mix(set_dt_);
   mix(time_);
   return h;
 }

@@ -166,3 +166,95 @@ TEST(Verification, DiamondsCornerToCorner) {
   EXPECT_LT(std::abs(drift.x()), 1e-9);
   EXPECT_LT(std::abs(world.blocks().rotation[1]), 1e-9);
 }
+
+// 7. Five deformable blocks stacked on a fixed base under gravity: after the column settles,
+//    the total contact force across each interface equals the weight of the blocks above it,
+//    rho x INITIAL area x g, to 1e-9. Mass is conserved while the blocks strain (a soft
+//    material, so that the strained area differs from the initial one by about 1e-3).
+TEST(Verification, DeformableColumnInterfaceForcesEqualWeightAbove) {
+  const int count = 5;
+  const double size = 1.0, g = 9.81, rho = 2000;
+  Scene scene = scenes::stack(count, size, g, rho);
+  scene.materials[0].youngs_modulus = 1e8;
+  scene.settings.adaptive_penalty = false;  // a fixed pn, so that the column comes to rest
+  for (int i = 1; i <= count; ++i) scene.blocks[i].model = BlockModel::Deformable;
+  World world(scene);
+  world.run(300);
+  double worst = 0, strained = 0;
+  for (int k = 0; k < count; ++k) {  // interface between block k (below) and k + 1
+    double carried = 0;
+    for (const Contact& c : world.contacts()) {
+      if (!((c.a == k && c.b == k + 1) || (c.a == k + 1 && c.b == k))) continue;
+      const Vec2 t(-c.normal.y(), c.normal.x());
+      const Vec2 f = c.normal_force * c.normal + c.shear_force * t;  // on block a
+      carried += c.a == k + 1 ? f.y() : -f.y();
+    }
+    const double above = (count - k) * rho * size * size * g;
+    worst = std::max(worst, std::abs(carried / above - 1));
+    strained = std::max(strained, std::abs(world.blocks().area[k + 1] / (size * size) - 1));
+  }
+  std::printf("[measured] deformable column: worst interface force / weight above - 1 = %.2e; largest |S/S0 - 1| %.2e\n",
+              worst, strained);
+  EXPECT_GT(strained, 1e-4);  // the blocks did strain: the test can tell current from initial area
+  EXPECT_LT(worst, 1e-9);
+  for (int i = 1; i <= count; ++i) EXPECT_EQ(world.blocks().initial_area[i], size * size);
+}
+
+// 8. A 1 m block placed exactly on the slope (30 deg, friction 20 deg, dynamic, the incline
+//    scene's settings but the time step): its contacts start closed, as Shi's initial locks
+//    have them, so it slides from the first step with friction and follows
+//    s = g (sin a - cos a tan phi) t^2 / 2 within 0.1 % at t = 1 s, at zero gap and moved 1e-12 m
+//    into or off the slope, at every dt. An open start let it fall freely for the first step and
+//    land with a bounce (3.4 % at dt 1e-2). The scene's penalty is fixed: the adaptive rule's
+//    first steps divide pn by 3 a step, and the block sinks, held locked, for about 30 steps.
+TEST(Verification, InclineAtZeroGapSlidesFromTheFirstStep) {
+  const double g = 9.81, a = deg_to_rad(30), phi = deg_to_rad(20);
+  const double exact = 0.5 * g * (std::sin(a) - std::cos(a) * std::tan(phi));  // at t = 1 s
+  EXPECT_NEAR(exact, 0.906407, 5e-7);
+  for (bool level : {true, false}) {
+    for (double gap : {0.0, 1e-12, -1e-12}) {
+      for (double dt : {1e-2, 5e-3, 1e-3, 1e-4}) {
+        // Level: the plank level and gravity tilted, an exact gap. Tilted: the plank rotated by
+        // the slope, the block moved `gap` along the slope's normal (round-off adds 1e-16 m).
+        Scene scene = level ? scenes::level_incline(30, 20, gap, 1.0, g)
+                            : scenes::incline(30, 20, AnalysisMode::Dynamic, g, 1.0, 4.0, 2.5);
+        if (!level)
+          for (Vec2& v : scene.blocks[1].vertices) v += gap * Vec2(-std::sin(a), std::cos(a));
+        scene.settings.time_step = scene.settings.max_time_step = dt;
+        World world(scene);
+        while (world.time() < 1.0 - 1e-9) world.step();
+        const double t = world.time();
+        const double d = level ? world.blocks().centroid[1].x() - world.blocks().initial_centroid[1].x()
+                               : scenes::incline_displacement(world, 30);
+        const double error = d / (exact * t * t) - 1;
+        std::printf("[measured] %s incline at gap %+.0e m, dt %.0e s: s(%.4f s) = %.6f m, relative error %+.2e\n",
+                    level ? "level" : "tilted", gap, dt, t, d, error);
+        EXPECT_LT(std::abs(error), 1e-3) << (level ? "level" : "tilted") << ", gap " << gap << " m, dt " << dt << " s";
+      }
+    }
+  }
+}
+
+// 8b. The same with ntdda's open-to-close tolerance s0 = 2e-4: an open contact closes only
+//     2e-4 w0 deep, so a block starting open at zero gap sank, then was thrown off the slope
+//     (3.5 m up at dt 1e-3). Contacts within s0 w0 at the start start closed, as in [N].
+TEST(Verification, InclineAtZeroGapWithShisOpenCloseTolerance) {
+  const double g = 9.81, a = deg_to_rad(30), phi = deg_to_rad(20);
+  const double exact = 0.5 * g * (std::sin(a) - std::cos(a) * std::tan(phi));
+  for (double dt : {1e-2, 1e-3}) {
+    Scene scene = scenes::level_incline(30, 20, 0.0, 1.0, g);
+    scene.settings.time_step = scene.settings.max_time_step = dt;
+    scene.settings.open_to_close_tolerance = 2e-4;
+    World world(scene);
+    double lift = 0;
+    while (world.time() < 1.0 - 1e-9) {
+      world.step();
+      lift = std::max(lift, world.blocks().centroid[1].y() - world.blocks().initial_centroid[1].y());
+    }
+    const double t = world.time();
+    const double error = (world.blocks().centroid[1].x() - world.blocks().initial_centroid[1].x()) / (exact * t * t) - 1;
+    std::printf("[measured] level incline, s0 = 2e-4, dt %.0e s: relative error %+.2e, largest lift %.2e m\n", dt, error, lift);
+    EXPECT_LT(std::abs(error), 1e-3) << "dt " << dt << " s";
+    EXPECT_LE(lift, 0);
+  }
+}

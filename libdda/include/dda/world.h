@@ -16,7 +16,10 @@ struct Blocks {
   std::vector<double> xy;          // all vertices, flat (m)
   std::vector<int> vertex_begin;   // size count()+1
   std::vector<Vec2> centroid;      // (m)
-  std::vector<double> area;        // S (m^2)
+  std::vector<double> area;        // S (m^2), current
+  // S0 (m^2): the area the block starts with. Its mass is rho S0 for the whole run, whatever
+  // its strain (assemble_block.cpp); Shi's code takes rho S, the current area, instead.
+  std::vector<double> initial_area;
   std::vector<double> sxx, syy, sxy;  // central second moments (m^4)
   std::vector<BlockModel> model;
   std::vector<std::uint8_t> free_dofs;   // bit k: unknown k is solved for
@@ -67,7 +70,8 @@ struct StageTimes {  // seconds spent in each pipeline stage during one step
 };
 
 // Why an attempt at a step was redone.
-enum class StepCut : std::uint8_t { OpenCloseLimit, DisplacementRatio, Penetration };
+// Inversion: the step's map would turn a deformable block inside out (update.h).
+enum class StepCut : std::uint8_t { OpenCloseLimit, DisplacementRatio, Penetration, Inversion };
 const char* to_string(StepCut c);
 
 struct StepReport {
@@ -126,6 +130,10 @@ class World {
   long step_count() const { return step_; }
   double time() const { return time_; }
   double time_step() const { return dt_; }    // dt for the next step (s)
+  // The dt the run is set to (s): Settings::time_step capped by max_time_step, or the last
+  // set_time_step(). With adapt_time_step off every step takes it, except after a step cut,
+  // from which dt grows back to it (time_step.h); time() is the time the steps covered.
+  double set_time_step_value() const { return set_dt_; }
   double penalty() const { return penalty_; } // pn for the next step
   double w0() const { return w0_; }           // half the largest model extent (m)
   double search_distance() const { return d0_; }
@@ -194,7 +202,7 @@ class World {
   std::vector<StepReport> cut_log_;
   SolverState* solver_ = nullptr;
   long step_ = 0;
-  double time_ = 0, dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
+  double time_ = 0, dt_ = 0, set_dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
   int open_close_wave_limit_ = 8;
 };
 
