@@ -16,6 +16,7 @@ add_library(dda_analysis STATIC
   src/voronoi_porosity.cpp
   src/local_strain.cpp
   src/shear_band.cpp
+  src/shear_band_significance.cpp
   src/macro.cpp
   src/force_balance.cpp
   src/run_reader.cpp)

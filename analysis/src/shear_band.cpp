@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "dda/analysis/neighbours.h"
+#include "shear_band_detail.h"
 
 namespace dda::analysis {
 namespace {
@@ -24,10 +25,7 @@ struct Point {
   int index;
 };
 
-struct Rect {
-  double xmin, xmax, ymin, ymax;
-  bool contains(double x, double y) const { return x >= xmin && x <= xmax && y >= ymin && y <= ymax; }
-};
+using detail::Rect;
 
 // A line through (cx, cy) with direction t = (cos theta, sin theta), normal n = (-sin theta, cos theta).
 struct Line {
@@ -84,6 +82,9 @@ std::optional<Line> hough(const std::vector<Point>& pts, double W, double step, 
                           double min_separation) {
   if (pts.empty()) return std::nullopt;
   std::vector<std::pair<double, double>> proj(pts.size());
+  std::vector<int> order(pts.size());
+  std::iota(order.begin(), order.end(), 0);
+  bool first_angle = true;
   double best = -1;
   Line line;
   const int steps = std::max(1, static_cast<int>(std::ceil(pi / step)));
@@ -91,8 +92,38 @@ std::optional<Line> hough(const std::vector<Point>& pts, double W, double step, 
     const double theta = a * pi / steps;
     if (avoid && angle_distance(theta, *avoid) < min_separation) continue;
     const double nx = -std::sin(theta), ny = std::cos(theta);
-    for (std::size_t i = 0; i < pts.size(); ++i) proj[i] = {pts[i].x * nx + pts[i].y * ny, pts[i].w};
-    std::sort(proj.begin(), proj.end());
+    // The projections stay in the previous angle's order and are insertion-sorted: from one
+    // angle to the next only nearly collinear pairs swap, so this costs about m, not
+    // m log m (the scan runs once per permutation of the significance test).
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Point& p = pts[order[i]];
+      proj[i] = {p.x * nx + p.y * ny, p.w};
+    }
+    if (first_angle) {  // the first order comes from a full sort
+      std::vector<std::size_t> perm(proj.size());
+      std::iota(perm.begin(), perm.end(), std::size_t{0});
+      std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return proj[a] < proj[b]; });
+      std::vector<std::pair<double, double>> p2(proj.size());
+      std::vector<int> o2(proj.size());
+      for (std::size_t i = 0; i < perm.size(); ++i) {
+        p2[i] = proj[perm[i]];
+        o2[i] = order[perm[i]];
+      }
+      proj.swap(p2);
+      order.swap(o2);
+      first_angle = false;
+    }
+    for (std::size_t i = 1; i < proj.size(); ++i) {
+      const auto key = proj[i];
+      const int ki = order[i];
+      std::size_t j = i;
+      for (; j > 0 && key < proj[j - 1]; --j) {
+        proj[j] = proj[j - 1];
+        order[j] = order[j - 1];
+      }
+      proj[j] = key;
+      order[j] = ki;
+    }
     double sum = 0, wrho = 0;
     std::size_t lo = 0;
     for (std::size_t hi = 0; hi < proj.size(); ++hi) {
@@ -345,42 +376,64 @@ ShearBandResult detect_shear_bands(std::span<const double> xy, std::span<const d
   if (options.threshold_rule != ThresholdRule::otsu &&
       !(options.threshold_parameter >= 0 && options.threshold_parameter <= 1))
     throw std::invalid_argument("detect_shear_bands: threshold_parameter must lie in [0, 1]");
+  if (!(options.permutations >= 0 && options.permutations <= 1000000))
+    throw std::invalid_argument("detect_shear_bands: permutations must lie in [0, 1e6]");
+  if (!(options.significance_level > 0 && options.significance_level < 1))
+    throw std::invalid_argument("detect_shear_bands: significance_level must lie in (0, 1)");
+  if (!(options.max_thickness_fraction > 0))
+    throw std::invalid_argument("detect_shear_bands: max_thickness_fraction must be > 0");
 
   const std::size_t n = field.size();
   const Adjacency adj = delaunay_neighbours(xy);  // checks finiteness and coincident points
-  ShearBandResult out;
-  out.selected.assign(n, 0);
-  std::vector<double> values;
   Rect domain{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
               std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  std::size_t finite = 0;
   for (std::size_t i = 0; i < n; ++i) {
     domain.xmin = std::min(domain.xmin, xy[2 * i]);
     domain.xmax = std::max(domain.xmax, xy[2 * i]);
     domain.ymin = std::min(domain.ymin, xy[2 * i + 1]);
     domain.ymax = std::max(domain.ymax, xy[2 * i + 1]);
-    if (std::isfinite(field[i])) values.push_back(field[i]);
-  }
-  if (values.size() < 3) {
-    out.threshold = nan;
-    return out;
+    if (std::isfinite(field[i])) ++finite;
   }
   // Strip width: 3 x median nearest-neighbour distance (the nearest neighbour is a Delaunay neighbour).
   double W = options.window_width;
-  if (W == 0) {
+  if (W == 0 && finite >= 3) {
     std::vector<double> nn;
     for (std::size_t i = 0; i < n; ++i) {
       double d = std::numeric_limits<double>::infinity();
       for (int j : adj.of(i)) d = std::min(d, std::hypot(xy[2 * j] - xy[2 * i], xy[2 * j + 1] - xy[2 * i + 1]));
       if (std::isfinite(d)) nn.push_back(d);
     }
-    if (nn.empty()) {
-      out.threshold = nan;
-      return out;
+    if (!nn.empty()) {
+      std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
+      W = 3.0 * nn[nn.size() / 2];
     }
-    std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
-    W = 3.0 * nn[nn.size() / 2];
   }
+  ShearBandResult out;
+  if (finite < 3 || W == 0) {
+    out.selected.assign(n, 0);
+    out.threshold = nan;
+  } else {
+    out = detail::detect_candidates(xy, field, options, W, domain);
+  }
+  detail::assess_significance(xy, field, options, W, domain, out);
+  return out;
+}
 
+namespace detail {
+
+ShearBandResult detect_candidates(std::span<const double> xy, std::span<const double> field,
+                                  const ShearBandOptions& options, double W, const Rect& domain) {
+  const std::size_t n = field.size();
+  ShearBandResult out;
+  out.selected.assign(n, 0);
+  std::vector<double> values;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isfinite(field[i])) values.push_back(field[i]);
+  if (values.size() < 3) {
+    out.threshold = nan;
+    return out;
+  }
   switch (options.threshold_rule) {
     case ThresholdRule::otsu: out.threshold = otsu_threshold(values); break;
     case ThresholdRule::fraction_of_max:
@@ -445,6 +498,8 @@ ShearBandResult detect_shear_bands(std::span<const double> xy, std::span<const d
   out.bands.push_back(std::move(s2));
   return out;
 }
+
+}  // namespace detail
 
 BandTheory band_theory_angles(double phi, double psi) {
   if (!std::isfinite(phi) || !std::isfinite(psi))

@@ -1,7 +1,10 @@
 // Shear band detection (dda/analysis/shear_band.h) on synthetic displacement fields with
 // known bands: one band at 0..180 deg (every 7.5 deg, so the mirror angles 180 - theta are
 // covered) and two conjugate bands, recovered within 1 deg through the whole chain
-// positions -> local strain (Delaunay) -> indicator -> detection.
+// positions -> local strain (Delaunay) -> indicator -> detection. The significance test
+// (step 7): homogeneous deformations (simple shear, pure shear, a uniform field plus
+// noise) give a fitted candidate but no significant band; noisy synthetic bands are
+// significant at their angle and width; a band as wide as the specimen is diffuse.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +12,7 @@
 #include <cstdint>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dda/analysis/shear_band.h"
@@ -66,6 +70,19 @@ Field banded_field(const std::vector<double>& band_angles, double thickness, dou
   return f;
 }
 
+// The same packing deformed homogeneously, u = L (x - 0.5) with L (2x2, row-major), plus
+// displacement noise as in banded_field (noise x gamma x spacing, gamma = 0.01).
+Field affine_field(const std::vector<double>& L, double noise, std::uint64_t seed) {
+  Field f = banded_field({}, 0.1, 0.0, seed);
+  Lcg rng{seed + 1000};
+  for (std::size_t k = 0; k < f.before.size() / 2; ++k) {
+    const double x = f.before[2 * k] - 0.5, y = f.before[2 * k + 1] - 0.5;
+    f.after[2 * k] += L[0] * x + L[1] * y + noise * 0.01 * f.spacing * (rng() - 0.5);
+    f.after[2 * k + 1] += L[2] * x + L[3] * y + noise * 0.01 * f.spacing * (rng() - 0.5);
+  }
+  return f;
+}
+
 double angle_error(double a, double b) {
   double d = std::fmod(std::abs(a - b), pi);
   return std::min(d, pi - d);
@@ -79,7 +96,8 @@ TEST(AnalysisShearBand, SingleBandRecoveredWithinOneDegreeAtAllAngles) {
     const double theta = 7.5 * k * deg;  // 0 .. 172.5 deg: 0..90 and the mirrors 180 - theta
     const Field f = banded_field({theta}, T, 0.5, 42 + k);
     const da::LocalStrain s = da::local_strain(f.before, f.after);
-    const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s));
+    // Geometry only: the significance of such bands is NoisySyntheticBandsAre... below.
+    const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s), {.permutations = 0});
     ASSERT_EQ(r.bands.size(), 1u) << theta / deg;
     const da::ShearBand& b = r.bands[0];
     EXPECT_LT(angle_error(b.angle, theta), 1.0 * deg) << "band at " << theta / deg << " deg found at " << b.angle / deg;
@@ -126,8 +144,9 @@ TEST(AnalysisShearBand, TwoConjugateBandsRecoveredWithinOneDegree) {
     const double theta = theta_deg * deg;
     const Field f = banded_field({theta, pi - theta}, 0.1, 0.5, 100 + static_cast<int>(theta_deg));
     const da::LocalStrain s = da::local_strain(f.before, f.after);
-    const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s), {.bands = 2});
+    const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s), {.bands = 2, .permutations = 99});
     ASSERT_EQ(r.bands.size(), 2u) << theta_deg;
+    EXPECT_TRUE(r.bands[0].significant && r.bands[1].significant) << theta_deg << ": " << r.reason;
     const double a0 = r.bands[0].angle, a1 = r.bands[1].angle;
     const double e_direct = std::max(angle_error(a0, theta), angle_error(a1, pi - theta));
     const double e_swapped = std::max(angle_error(a1, theta), angle_error(a0, pi - theta));
@@ -147,9 +166,12 @@ TEST(AnalysisShearBand, NoiseWithoutBandIsNotElongated) {
   const da::ShearBandResult r = da::detect_shear_bands(f.before, field);
   ASSERT_EQ(r.bands.size(), 1u);
   EXPECT_LT(r.bands[0].elongation, 0.8);
+  EXPECT_FALSE(r.significant) << r.p_value;
   // A uniform field selects nothing.
   const da::ShearBandResult u = da::detect_shear_bands(f.before, std::vector<double>(field.size(), 0.01));
   EXPECT_TRUE(u.bands.empty());
+  EXPECT_FALSE(u.significant);
+  EXPECT_NE(u.reason.find("uniform"), std::string::npos) << u.reason;
 }
 
 TEST(AnalysisShearBand, ThresholdRules) {
@@ -178,4 +200,101 @@ TEST(AnalysisShearBand, ClassicalBandAngles) {
   EXPECT_NEAR(da::inclination_to_minor_axis(128 * deg), 52 * deg, 1e-14);
   EXPECT_NEAR(da::inclination_to_minor_axis(52 * deg), 52 * deg, 1e-15);
   EXPECT_NEAR(da::inclination_to_minor_axis(-52 * deg), 52 * deg, 1e-14);
+}
+
+// A homogeneous field has no band: the detector still fits its strongest strip (the
+// candidate, which is what it used to report as the band), but the permutation test finds
+// it within what shuffled fields give, and says why.
+void expect_no_band(const da::ShearBandResult& r, const char* what) {
+  ASSERT_FALSE(r.bands.empty()) << what << ": a candidate strip is fitted";
+  EXPECT_FALSE(r.significant) << what << ": p = " << r.p_value << ", R2 = " << r.statistic << ", thickness "
+                              << r.bands[0].thickness;
+  EXPECT_FALSE(r.bands[0].significant) << what;
+  EXPECT_GT(r.p_value, 0.01) << what;
+  EXPECT_EQ(r.permutations, 199) << what;
+  EXPECT_NE(r.reason.find("no localisation"), std::string::npos) << what << ": " << r.reason;
+}
+
+TEST(AnalysisShearBand, HomogeneousDeformationsHaveNoSignificantBand) {
+  for (std::uint64_t seed : {11u, 12u}) {
+    // Uniform simple shear gamma = 0.01 and pure shear +-0.005, with displacement noise.
+    const Field simple = affine_field({0, 0.01, 0, 0}, 0.5, seed);
+    expect_no_band(da::detect_shear_bands(simple.before, da::band_indicator(da::local_strain(simple.before, simple.after))),
+                   "simple shear");
+    const Field pure = affine_field({0.005, 0, 0, -0.005}, 0.5, seed);
+    expect_no_band(da::detect_shear_bands(pure.before, da::band_indicator(da::local_strain(pure.before, pure.after))),
+                   "pure shear");
+    // A uniform indicator plus 20 % noise.
+    Lcg rng{seed};
+    std::vector<double> field(simple.before.size() / 2);
+    for (double& v : field) v = 0.01 * (1.0 + 0.2 * (rng() - 0.5));
+    expect_no_band(da::detect_shear_bands(simple.before, field), "uniform plus noise");
+  }
+  // Exact simple shear: the strain is uniform to rounding, whose pattern is no band either.
+  const Field exact = affine_field({0, 0.01, 0, 0}, 0.0, 5);
+  const da::ShearBandResult r =
+      da::detect_shear_bands(exact.before, da::band_indicator(da::local_strain(exact.before, exact.after)));
+  EXPECT_FALSE(r.significant) << r.p_value;
+  EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(AnalysisShearBand, NoisySyntheticBandsAreSignificantAtTheirAngleAndWidth) {
+  for (double theta_deg : {30.0, 52.0, 60.0, 128.0}) {
+    for (double T : {0.08, 0.15}) {
+      const double theta = theta_deg * deg;
+      const Field f = banded_field({theta}, T, 1.0, 300 + static_cast<int>(theta_deg));
+      const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(da::local_strain(f.before, f.after)));
+      ASSERT_EQ(r.bands.size(), 1u);
+      const da::ShearBand& b = r.bands[0];
+      EXPECT_TRUE(r.significant) << theta_deg << " " << T << ": " << r.reason;
+      EXPECT_TRUE(b.significant);
+      EXPECT_TRUE(r.reason.empty()) << r.reason;
+      EXPECT_DOUBLE_EQ(r.p_value, 1.0 / 200);  // no shuffle comes close
+      EXPECT_GT(r.statistic, 2 * r.null_q99) << theta_deg;
+      EXPECT_LE(r.null_median, r.null_q95);
+      EXPECT_LE(r.null_q95, r.null_q99);
+      EXPECT_LT(angle_error(b.angle, theta), 2.0 * deg) << theta_deg << " found at " << b.angle / deg;
+      EXPECT_NEAR(b.thickness, T, 2 * f.spacing) << theta_deg;
+      EXPECT_NEAR(r.specimen_size, 1.0, 2 * f.spacing);
+    }
+  }
+}
+
+TEST(AnalysisShearBand, ABandAsWideAsTheSpecimenIsDiffuse) {
+  // A horizontal band 0.7 thick in the unit square: far from homogeneous (p minimal), but
+  // wider than half the specimen: no localisation, for that reason only.
+  const Field f = banded_field({0.0}, 0.7, 0.5, 21);
+  const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(da::local_strain(f.before, f.after)));
+  ASSERT_EQ(r.bands.size(), 1u);
+  EXPECT_GT(r.bands[0].thickness, 0.5 * r.specimen_size);
+  EXPECT_DOUBLE_EQ(r.p_value, 1.0 / 200);
+  EXPECT_FALSE(r.significant);
+  EXPECT_NE(r.reason.find("thickness"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.reason.find("p ="), std::string::npos) << r.reason;
+  // The same band passes when the rule allows it.
+  EXPECT_TRUE(da::detect_shear_bands(f.before, da::band_indicator(da::local_strain(f.before, f.after)),
+                                     {.max_thickness_fraction = 0.9})
+                  .significant);
+}
+
+TEST(AnalysisShearBand, SignificanceIsSeededAndDeterministic) {
+  const Field f = affine_field({0, 0.01, 0, 0}, 0.5, 31);
+  const std::vector<double> field = da::band_indicator(da::local_strain(f.before, f.after));
+  const da::ShearBandResult a = da::detect_shear_bands(f.before, field, {.permutations = 49});
+  const da::ShearBandResult b = da::detect_shear_bands(f.before, field, {.permutations = 49});
+  EXPECT_EQ(a.p_value, b.p_value);
+  EXPECT_EQ(a.null_median, b.null_median);
+  EXPECT_EQ(a.null_q99, b.null_q99);
+  const da::ShearBandResult c = da::detect_shear_bands(f.before, field, {.permutations = 49, .seed = 2});
+  EXPECT_NE(a.null_median, c.null_median);  // another seed, other shuffles
+  // No permutations: the candidate is fitted, its R^2 known, but nothing is called a band.
+  const da::ShearBandResult s = da::detect_shear_bands(f.before, field, {.permutations = 0});
+  ASSERT_EQ(s.bands.size(), 1u);
+  EXPECT_TRUE(std::isnan(s.p_value));
+  EXPECT_FALSE(s.significant);
+  EXPECT_NE(s.reason.find("not tested"), std::string::npos);
+  EXPECT_GT(s.statistic, 0);
+  EXPECT_THROW(da::detect_shear_bands(f.before, field, {.permutations = -1}), std::invalid_argument);
+  EXPECT_THROW(da::detect_shear_bands(f.before, field, {.significance_level = 0}), std::invalid_argument);
+  EXPECT_THROW(da::detect_shear_bands(f.before, field, {.max_thickness_fraction = 0}), std::invalid_argument);
 }

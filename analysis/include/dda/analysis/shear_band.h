@@ -35,14 +35,27 @@
 // pairs overlap over most of the specimen and come out as one wide band (measured on a
 // square of ~1900 grains: pairs at 22.5/157.5 .. 67.5/112.5 deg recovered within 0.6 deg,
 // pairs 15 or 30 deg apart not separated).
+//  7. Significance (docs/shear_band.md): every fitted band is only a candidate, since steps
+//     2-4 find the strongest strip of any field, noise included. The statistic is the share
+//     of the field's variance that the band explains, R^2 of the two-level model "one mean
+//     inside the strip |r| <= t/2, another outside" (0 if the inside mean is not the higher);
+//     the null model is a homogeneous field: the same values at the same positions, shuffled
+//     among the particles (seeded, `permutations` times), each shuffle run through steps 2-6,
+//     so the null carries the search over all angles, offsets and widths. p = (1 + #{R2* >=
+//     R2}) / (N + 1). A band is significant if p <= significance_level and its thickness is
+//     at most max_thickness_fraction of the specimen's smaller side: a "band" as wide as the
+//     specimen is diffuse deformation, not localisation.
 // Resolution: the angle error is set by how many grain spacings the band spans; on ~1900
 // grains (band 4 spacings thick) it is below 0.35 deg, on the paper's 50 grains several
 // degrees (the reported angle_std_error says so).
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "dda/analysis/local_strain.h"
@@ -73,6 +86,18 @@ struct ShearBandOptions {
   double window_width = 0;
   // Smallest angle between two conjugate bands (rad).
   double min_separation = 20.0 * std::numbers::pi / 180.0;
+  // Permutation test (step 7). N shuffles of the field; 0 skips the test (then no band is
+  // significant). 199 resolves p down to 0.005, enough to decide at the 1 % level.
+  int permutations = 199;
+  // A band is significant at p <= this. 1 %, not 5 %: a run is read over tens of strain
+  // windows, and at 5 % one in twenty homogeneous windows would show a "band".
+  double significance_level = 0.01;
+  // Seed of the shuffles (std::mt19937_64): the same input and seed give the same p-value.
+  std::uint64_t seed = 1;
+  // Largest band thickness, as a fraction of the smaller side of the particles' bounding
+  // rectangle, that still counts as localisation (0.5: the band is no thicker than the
+  // undeformed material beside it).
+  double max_thickness_fraction = 0.5;
 };
 
 struct ShearBand {
@@ -86,18 +111,38 @@ struct ShearBand {
   double weight_share = 0;      // members' weight / total selected weight
   int slices_used = 0;          // slices in the final line fit (0: PCA fallback)
   std::vector<int> members;     // particle indices
+  // R^2 in [0, 1]: share of the field's variance explained by "inside |r| <= thickness/2
+  // vs outside" (step 7; 0 when the inside mean is not the higher).
+  double explained_variance = 0;
+  double p_value = std::numeric_limits<double>::quiet_NaN();  // permutation p; NaN if not tested
+  bool significant = false;     // p <= significance_level and thickness within the width rule
 };
 
 struct ShearBandResult {
   double threshold = 0;             // the field value that separates selected particles
   std::vector<char> selected;       // #particles 1 if f_i > threshold
-  std::vector<ShearBand> bands;     // 1 or 2 bands (strongest first); empty if nothing selected
+  // 1 or 2 candidate bands (strongest first); empty if nothing selected. A candidate is a
+  // band only if its `significant` is set.
+  std::vector<ShearBand> bands;
+  bool significant = false;         // at least one band is significant
+  // Of bands[0] (NaN if there is none or the test was skipped): R^2 and its p-value.
+  double statistic = std::numeric_limits<double>::quiet_NaN();
+  double p_value = std::numeric_limits<double>::quiet_NaN();
+  // Quantiles 0.5, 0.95, 0.99 of the null distribution of R^2 (the strongest band of each
+  // shuffled field); NaN if the test was skipped.
+  double null_median = std::numeric_limits<double>::quiet_NaN();
+  double null_q95 = std::numeric_limits<double>::quiet_NaN();
+  double null_q99 = std::numeric_limits<double>::quiet_NaN();
+  int permutations = 0;             // shuffles run
+  double specimen_size = 0;         // smaller side of the particles' bounding rectangle (m)
+  std::string reason;               // why there is no localisation; empty if significant
 };
 
 // Detects bands from #particles*2 positions xy (m; use the reference positions of the
-// strain window) and #particles indicator values. Throws std::invalid_argument for
-// mismatched sizes, non-finite positions, coincident points, bands not 1 or 2, or an
-// option out of range.
+// strain window) and #particles indicator values (any unit; NaN ignored), and tests each
+// against a homogeneous field (step 7; cost about (permutations + 1) detections).
+// Throws std::invalid_argument for mismatched sizes, non-finite positions, coincident
+// points, bands not 1 or 2, or an option out of range.
 ShearBandResult detect_shear_bands(std::span<const double> xy, std::span<const double> field,
                                    const ShearBandOptions& options = {});
 
