@@ -280,6 +280,60 @@ def test_shear_band_of_a_simple_shear_band():
         an.band_indicator(ls, np.zeros(3), 1.0)
 
 
+def _grid_with_noise(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    g = np.linspace(0, 1, 31)
+    return np.array([[u, v] for u in g for v in g]) + rng.uniform(-0.005, 0.005, size=(31 * 31, 2))
+
+
+@pytest.mark.parametrize("kind", ["simple shear", "pure shear", "uniform plus noise"])
+def test_homogeneous_fields_have_no_significant_band(kind):
+    """Homogeneous deformation: a candidate strip is fitted (what the detector used to report
+    as the band) but the permutation test finds it within shuffled fields' and says why."""
+    rng = np.random.default_rng(7)
+    x = _grid_with_noise(5)
+    if kind == "uniform plus noise":
+        field = 0.01 * (1 + 0.2 * rng.uniform(-0.5, 0.5, len(x)))
+    else:
+        L = np.array([[0, 0.01], [0, 0]]) if kind == "simple shear" else np.array([[0.005, 0], [0, -0.005]])
+        y = x + (x - 0.5) @ L.T + 0.01 * (1 / 30) * 0.5 * rng.uniform(-0.5, 0.5, size=x.shape)
+        field = an.band_indicator(an.local_strain(x, y))
+    res = an.detect_shear_bands(x, field)
+    assert len(res.bands) == 1  # the candidate
+    assert not res.significant and not res.bands[0].significant
+    assert res.p_value > 0.01 and res.permutations == 199
+    assert res.reason.startswith("no localisation")
+    assert 0 <= res.null_median <= res.null_q95 <= res.null_q99 <= 1
+    assert res.specimen_size == pytest.approx(1.0, abs=0.02)
+
+
+@pytest.mark.parametrize("theta_deg", [30, 52, 60])
+def test_noisy_band_is_significant_at_its_angle_and_width(theta_deg):
+    x = _grid_with_noise(theta_deg)
+    theta = math.radians(theta_deg)
+    t, n = np.array([math.cos(theta), math.sin(theta)]), np.array([-math.sin(theta), math.cos(theta)])
+    h = 0.12
+    slip = np.clip((x - 0.5) @ n + h / 2, 0, h) * 0.02
+    rng = np.random.default_rng(theta_deg)
+    y = x + slip[:, None] * t[None, :] + 0.02 * (1 / 30) * rng.uniform(-0.5, 0.5, size=x.shape)
+    res = an.detect_shear_bands(x, an.band_indicator(an.local_strain(x, y)))
+    b = res.bands[0]
+    assert res.significant and b.significant and res.reason == ""
+    assert res.p_value == pytest.approx(1 / 200) and b.p_value == res.p_value
+    assert res.statistic == b.explained_variance > 2 * res.null_q99
+    assert math.degrees(an.inclination_to_minor_axis(b.angle)) == pytest.approx(theta_deg, abs=2.0)
+    assert b.thickness == pytest.approx(h, abs=2 / 30)
+    # Seeded: the same call gives the same null; permutations=0 tests nothing.
+    again = an.detect_shear_bands(x, an.band_indicator(an.local_strain(x, y)))
+    assert (again.null_median, again.null_q99) == (res.null_median, res.null_q99)
+    off = an.detect_shear_bands(x, an.band_indicator(an.local_strain(x, y)), an.ShearBandOptions(permutations=0))
+    assert not off.significant and math.isnan(off.p_value) and "not tested" in off.reason
+    # The width rule: the same band is diffuse in a specimen rule of 10 % of its side.
+    narrow = an.detect_shear_bands(x, an.band_indicator(an.local_strain(x, y)),
+                                   an.ShearBandOptions(max_thickness_fraction=0.1, permutations=19))
+    assert not narrow.significant and "thickness" in narrow.reason
+
+
 # Macro and force balance ----------------------------------------------------------------------
 
 def test_macro_angles():

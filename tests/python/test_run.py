@@ -545,8 +545,19 @@ def test_shear_zone_script(run_dir, capsys):
     start = run.key_frames()["consolidated"]
     assert len(rows) - 1 == len(range(start, len(run.frames) - 2, 2))
     assert rows[0].startswith("step_before,step_after,eps1_before")
+    header = rows[0].split(",")
+    for col in ("significant", "p_value", "statistic", "null_median", "null_q95", "null_q99", "reason"):
+        assert col in header
+    import csv
+    table = list(csv.DictReader((out / "bands.csv").read_text().splitlines()))
+    assert all(r["significant"] in ("0", "1") for r in table)
+    assert all((r["significant"] == "1") == (r["reason"] == "") for r in table)
+    n_sig = sum(r["significant"] == "1" for r in table)
+    printed = capsys.readouterr().out
+    assert f"{len(table)} windows, a significant band in {n_sig} (a candidate in" in printed
     text = (out / "report.md").read_text()
     assert "| steps | eps1 (%) |" in text and "![shear_band_evolution.png]" in text
+    assert f"A significant band in {n_sig} of {len(table)} windows" in text
     assert "45 + phi/2" in text
     res = shear_zone.band_over_windows(run, 1)
     fig = dplot.shear_band_evolution([r["eps1_mid"] for r in res], [r["inclination_deg"] for r in res],

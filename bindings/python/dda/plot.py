@@ -435,17 +435,26 @@ def packing_histograms(states: Mapping[str, Any] | Iterable[tuple[str, Any]], *,
 
 def shear_band_evolution(eps1: Sequence[float], inclination_deg: Sequence[float], thickness_m: Sequence[float], *,
                          std_error_deg: Sequence[float] | None = None, theory_deg: Mapping[str, float] | None = None,
-                         paper_deg: float | None = 52.0, out: str | Path | None = None,
-                         title: str | None = None) -> Figure:
+                         paper_deg: float | None = 52.0, significant: Sequence[bool] | None = None,
+                         out: str | Path | None = None, title: str | None = None) -> Figure:
     """Band inclination to the horizontal (deg, top; error bars = the fit's standard error) and
     thickness (mm, bottom) against the axial strain at the middle of each window (%), with
-    the classical predictions (``theory_deg``: label -> angle) and the paper's 52 deg."""
+    the classical predictions (``theory_deg``: label -> angle) and the paper's 52 deg. With
+    ``significant`` (one bool per window), the windows without a significant band are drawn
+    as hollow grey markers ("no localisation": the fitted candidate only)."""
     e = 100.0 * np.asarray(eps1, dtype=float)
     inc = np.asarray(inclination_deg, dtype=float)
     t = np.asarray(thickness_m, dtype=float) * MM
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
     err = None if std_error_deg is None else np.nan_to_num(np.asarray(std_error_deg, dtype=float))
-    ax1.errorbar(e, inc, yerr=err, fmt="o-", color="tab:red", markersize=4, capsize=2, label="detected band")
+    sig = np.ones(len(e), dtype=bool) if significant is None else np.asarray(significant, dtype=bool)
+    if significant is not None and (~sig).any():
+        ax1.plot(e[~sig], inc[~sig], "o", color="0.6", markerfacecolor="none", markersize=4,
+                 label="no localisation (candidate)")
+        ax2.plot(e[~sig], t[~sig], "s", color="0.6", markerfacecolor="none", markersize=4)
+    inc_s, t_s = np.where(sig, inc, np.nan), np.where(sig, t, np.nan)
+    ax1.errorbar(e, inc_s, yerr=err, fmt="o-", color="tab:red", markersize=4, capsize=2,
+                 label="significant band" if significant is not None else "detected band")
     styles = iter(["--", "-.", ":", (0, (5, 1))])
     for label, val in (theory_deg or {}).items():
         ax1.axhline(val, color="0.35", linestyle=next(styles, "--"), linewidth=0.9, label=f"{label}: {val:.1f} deg")
@@ -454,7 +463,7 @@ def shear_band_evolution(eps1: Sequence[float], inclination_deg: Sequence[float]
     ax1.set_ylabel("band inclination to horizontal (deg)")
     ax1.set_ylim(0, 90)
     ax1.legend(fontsize=7, loc="lower right")
-    ax2.plot(e, t, "s-", color="tab:blue", markersize=4)
+    ax2.plot(e, t_s, "s-", color="tab:blue", markersize=4)
     ax2.set_ylabel("band thickness (mm)")
     ax2.set_xlabel("axial strain eps1 at the middle of the window (%)")
     ax2.set_ylim(bottom=0)

@@ -2,6 +2,7 @@
 
     python -m dda.shear_zone RUN [--window K] [--bands 1|2] [--rotation-weight W]
                                  [--threshold otsu|fraction|quantile] [--threshold-parameter P]
+                                 [--permutations N] [--alpha A] [--max-thickness-fraction F]
                                  [--out DIR]
 
 Each window is a pair of frames of the shear part, K frames apart (consecutive windows do not
@@ -9,7 +10,12 @@ overlap). Over a window the local strain of every particle (best-fit displacemen
 over its Delaunay neighbours) and its rotation give the indicator f = eps_d + W |d theta -
 median|; the band is detected as examples/analyze_run does (Otsu threshold, Hough strip,
 slice line fit) on the window's final positions. For each window: the band's inclination to
-the horizontal, its thickness, the angle's standard error, elongation and contrast.
+the horizontal, its thickness, the angle's standard error, elongation and contrast, and
+whether it is a band at all (docs/shear_band.md): the share R^2 of the field's variance it
+explains against the same field shuffled among the particles N times (permutation p-value,
+null quantiles), significant at p <= A and a thickness at most F of the specimen's smaller
+side; otherwise the reason. Only the significant windows enter the inclination statistics
+and the "clearest band" figures.
 
 Writes into DIR (default RUN/shear_zone): ``bands.csv``, ``shear_band_evolution.png`` (angle
 and thickness against axial strain, with 45 + phi/2, 45 + psi/2, Arthur's and the paper's
@@ -45,15 +51,20 @@ def windows(run: Run, window: int = 1) -> list[tuple[int, int]]:
 
 
 def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight: float = 0.0,
-                      threshold: str = "otsu", threshold_parameter: float = 0.5) -> list[dict[str, Any]]:
+                      threshold: str = "otsu", threshold_parameter: float = 0.5, permutations: int = 199,
+                      alpha: float = 0.01, max_thickness_fraction: float = 0.5) -> list[dict[str, Any]]:
     """One row per window: steps, eps1 at both ends and in the middle, q at the end, loading or
-    unloading, and the strongest band (NaN when none is found)."""
+    unloading, the strongest candidate band (NaN when none is found) and its test: significant
+    (bool), p_value, statistic (R^2), null_median / null_q95 / null_q99, reason ('' when
+    significant). `permutations` shuffles per window (seeded, so the rows are reproducible),
+    `alpha` the significance level, `max_thickness_fraction` of the specimen's smaller side."""
     from . import analysis as an
 
     if threshold not in RULES:
         raise ValueError(f"threshold must be one of {', '.join(RULES)}, got {threshold!r}")
     opts = an.ShearBandOptions(bands=bands, threshold_rule=getattr(an.ThresholdRule, RULES[threshold]),
-                               threshold_parameter=threshold_parameter)
+                               threshold_parameter=threshold_parameter, permutations=permutations,
+                               significance_level=alpha, max_thickness_fraction=max_thickness_fraction)
     rows = []
     for i, j in windows(run, window):
         fb, fa = run.frame(i), run.frame(j)
@@ -66,6 +77,13 @@ def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight
                                "mean_deviatoric": float(np.nanmean(ls.deviatoric)) if np.isfinite(ls.deviatoric).any()
                                else float("nan")}
         res = an.detect_shear_bands(after.centroid, field, opts) if np.isfinite(field).any() else None
+        row.update(significant=bool(res is not None and res.significant),
+                   p_value=res.p_value if res is not None else float("nan"),
+                   statistic=res.statistic if res is not None else float("nan"),
+                   null_median=res.null_median if res is not None else float("nan"),
+                   null_q95=res.null_q95 if res is not None else float("nan"),
+                   null_q99=res.null_q99 if res is not None else float("nan"),
+                   reason=res.reason if res is not None else "no localisation: no valid local strain")
         if res is not None and res.bands:
             b = res.bands[0]
             row.update(angle_deg=math.degrees(b.angle),
@@ -83,30 +101,44 @@ def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight
 
 CSV_COLUMNS = ["step_before", "step_after", "eps1_before", "eps1_after", "eps1_mid", "q_after_Pa", "direction",
                "mean_deviatoric", "bands_found", "angle_deg", "inclination_deg", "std_error_deg", "thickness_m",
-               "elongation", "contrast", "members"]
+               "elongation", "contrast", "members", "significant", "p_value", "statistic", "null_median", "null_q95",
+               "null_q99", "reason"]
+
+
+def _cell(x: Any) -> str:
+    if isinstance(x, bool):
+        return "1" if x else "0"
+    if isinstance(x, str):  # quoted when it holds a comma or a quote (RFC 4180)
+        return '"' + x.replace('"', '""') + '"' if ("," in x or '"' in x) else x
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    return f"{x:.9g}"
 
 
 def write_csv(rows: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    """bands.csv: one line per window, CSV_COLUMNS; significant as 1 / 0, reason quoted."""
     path = Path(path)
     lines = [",".join(CSV_COLUMNS)]
     for r in rows:
-        lines.append(",".join(str(r[c]) if isinstance(r[c], str) else f"{r[c]:.9g}" for c in CSV_COLUMNS))
+        lines.append(",".join(_cell(r[c]) for c in CSV_COLUMNS))
     path.write_text("\n".join(lines) + "\n")
     return path
 
 
 def strongest(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
-    """The loading window whose band is the clearest (largest contrast x elongation)."""
-    cand = [r for r in rows if r["bands_found"] and r["direction"] == "loading" and math.isfinite(r["contrast"])]
-    if not cand:
-        cand = [r for r in rows if r["bands_found"] and math.isfinite(r["contrast"])]
+    """The loading window whose significant band is the clearest (largest contrast x
+    elongation), else any window's; None when no window has a significant band."""
+    sig = [r for r in rows if r["significant"] and math.isfinite(r["contrast"])]
+    cand = [r for r in sig if r["direction"] == "loading"] or sig
     return max(cand, key=lambda r: r["contrast"] * r["elongation"]) if cand else None
 
 
 def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 1, bands: int = 1,
-            rotation_weight: float = 0.0, threshold: str = "otsu", threshold_parameter: float = 0.5) -> dict[str, Any]:
-    """Runs the window analysis and writes bands.csv, the figures and report.md; returns
-    {"rows", "report", "figures", "theory_deg", "phi_deg", "psi_deg"}."""
+            rotation_weight: float = 0.0, threshold: str = "otsu", threshold_parameter: float = 0.5,
+            permutations: int = 199, alpha: float = 0.01, max_thickness_fraction: float = 0.5) -> dict[str, Any]:
+    """Runs the window analysis (arguments as band_over_windows) and writes bands.csv, the
+    figures and report.md; returns {"rows", "report", "figures", "theory_deg", "phi_deg",
+    "psi_deg"}."""
     import matplotlib.pyplot as plt
 
     from . import analysis as an
@@ -117,7 +149,8 @@ def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 
         run = load_run(run)
     out = Path(out) if out is not None else run.path / "shear_zone"
     out.mkdir(parents=True, exist_ok=True)
-    rows = band_over_windows(run, window, bands, rotation_weight, threshold, threshold_parameter)
+    rows = band_over_windows(run, window, bands, rotation_weight, threshold, threshold_parameter, permutations, alpha,
+                             max_thickness_fraction)
     angles = peak_angles(run)
     th = an.band_theory_angles(math.radians(angles["phi_deg"]), math.radians(angles["psi_deg"]))
     theory = {"45 + phi/2": math.degrees(th.mohr_coulomb), "45 + psi/2": math.degrees(th.roscoe),
@@ -126,11 +159,12 @@ def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 
     figures = []
     fig = plot.shear_band_evolution([r["eps1_mid"] for r in rows], [r["inclination_deg"] for r in rows],
                                     [r["thickness_m"] for r in rows], std_error_deg=[r["std_error_deg"] for r in rows],
-                                    theory_deg=theory, title=f"Shear band over windows of {window} frame(s): {run.path.name}")
+                                    theory_deg=theory, significant=[r["significant"] for r in rows], title=f"Shear band over windows of {window} frame(s): {run.path.name}")
     fig.savefig(out / "shear_band_evolution.png", dpi=plot.DPI)
     plt.close(fig)
     figures.append(("shear_band_evolution.png", "Band inclination to the horizontal (error bars: standard error of "
-                    "the fit) and thickness against the axial strain at the middle of each window."))
+                    "the fit) and thickness against the axial strain at the middle of each window; hollow grey: "
+                    "windows without a significant band (the fitted candidate)."))
     best = strongest(rows)
     if best is not None:
         before, after = run.snapshot(best["before"]), run.snapshot(best["after"])
@@ -148,22 +182,28 @@ def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 
          f"{len(rows)} windows of {window} frame(s); indicator eps_d + {rotation_weight:g} |d theta|, threshold "
          f"{threshold}; peak friction angle {angles['phi_deg']:.2f} deg, dilatancy angle after the peak "
          f"{angles['psi_deg']:.2f} deg.", "",
+         f"Significance (docs/shear_band.md): R^2 of the band against {permutations} shuffles of the field among the "
+         f"particles; a band at p <= {alpha:g} and a thickness at most {max_thickness_fraction:g} of the specimen's "
+         "smaller side.", "",
          "Theories: " + ", ".join(f"{k} = {v:.1f} deg" for k, v in theory.items()) + "; paper: one band at about 52 deg.", ""]
-    found = [r for r in rows if r["bands_found"]]
+    found = [r for r in rows if r["significant"]]
+    candidates = sum(1 for r in rows if r["bands_found"])
+    L += [f"A significant band in {len(found)} of {len(rows)} windows (a candidate strip was fitted in {candidates})."]
     if found:
-        inc = np.array([r["inclination_deg"] for r in found if r["direction"] == "loading"] or
-                       [r["inclination_deg"] for r in found])
-        L += [f"Band found in {len(found)} of {len(rows)} windows; inclination over the loading windows: mean "
-              f"{inc.mean():.1f} deg, median {np.median(inc):.1f} deg, range {inc.min():.1f}-{inc.max():.1f} deg.", ""]
-    L += ["| steps | eps1 (%) | q (kPa) | direction | inclination (deg) | std error (deg) | thickness (mm) | "
-          "elongation | contrast |", "|---|---|---|---|---|---|---|---|---|"]
+        loading = [r["inclination_deg"] for r in found if r["direction"] == "loading"]
+        inc = np.array(loading or [r["inclination_deg"] for r in found])
+        L += [f"Inclination over the significant {'loading ' if loading else ''}windows: mean {inc.mean():.1f} deg, "
+              f"median {np.median(inc):.1f} deg, range {inc.min():.1f}-{inc.max():.1f} deg."]
+    L += ["", "| steps | eps1 (%) | q (kPa) | direction | inclination (deg) | std error (deg) | thickness (mm) | "
+          "elongation | contrast | R^2 | null q99 | p | band |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         def f(x: float, fmt: str) -> str:
             return "-" if not math.isfinite(x) else format(x, fmt)
         L.append(f"| {r['step_before']}-{r['step_after']} | {100 * r['eps1_before']:.2f}-{100 * r['eps1_after']:.2f} | "
                  f"{r['q_after_Pa'] / 1e3:.0f} | {r['direction']} | {f(r['inclination_deg'], '.1f')} | "
                  f"{f(r['std_error_deg'], '.1f')} | {f(1e3 * r['thickness_m'], '.1f')} | {f(r['elongation'], '.2f')} | "
-                 f"{f(r['contrast'], '.2f')} |")
+                 f"{f(r['contrast'], '.2f')} | {f(r['statistic'], '.3f')} | {f(r['null_q99'], '.3f')} | "
+                 f"{f(r['p_value'], '.3f')} | {'yes' if r['significant'] else r['reason'] or 'no'} |")
     L += ["", "## Figures", ""]
     for name, caption in figures:
         L += [f"![{name}]({name})", "", caption, ""]
@@ -182,6 +222,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="weight of |rotation increment| (rad) in the indicator (default 0: strain only)")
     p.add_argument("--threshold", default="otsu", choices=sorted(RULES), help="threshold rule")
     p.add_argument("--threshold-parameter", type=float, default=0.5, help="for fraction / quantile")
+    p.add_argument("--permutations", type=int, default=199,
+                   help="shuffles of the field per window in the significance test (default 199; 0 skips it)")
+    p.add_argument("--alpha", type=float, default=0.01, help="significance level (default 0.01)")
+    p.add_argument("--max-thickness-fraction", type=float, default=0.5,
+                   help="thickest band, as a fraction of the specimen's smaller side (default 0.5)")
     p.add_argument("--out", help="output folder (default RUN/shear_zone)")
     return p
 
@@ -190,12 +235,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         res = analyse(args.run, args.out, args.window, args.bands, args.rotation_weight, args.threshold,
-                      args.threshold_parameter)
+                      args.threshold_parameter, args.permutations, args.alpha, args.max_thickness_fraction)
     except (ValueError, OSError, IndexError) as e:
         sys.stderr.write(f"dda.shear_zone: {e}\n")
         return 1
-    found = sum(1 for r in res["rows"] if r["bands_found"])
-    print(f"{len(res['rows'])} windows, a band in {found}; written {res['report']}")
+    rows = res["rows"]
+    for r in rows:
+        verdict = (f"band, inclination {r['inclination_deg']:.1f} +- {r['std_error_deg']:.1f} deg, thickness "
+                   f"{1e3 * r['thickness_m']:.1f} mm" if r["significant"] else r["reason"])
+        print(f"steps {r['step_before']}-{r['step_after']} ({r['direction']}): R2 {r['statistic']:.3f} "
+              f"(null q99 {r['null_q99']:.3f}), p {r['p_value']:.3f}: {verdict}")
+    found = sum(1 for r in rows if r["significant"])
+    candidates = sum(1 for r in rows if r["bands_found"])
+    print(f"{len(rows)} windows, a significant band in {found} (a candidate in {candidates}); written {res['report']}")
     return 0
 
 

@@ -717,7 +717,15 @@ void init_analysis(py::module_& parent) {
       .def_readwrite("window_width", &an::ShearBandOptions::window_width,
                      "strip and slice width W (m); 0 = 3 x median nearest-neighbour distance")
       .def_readwrite("min_separation", &an::ShearBandOptions::min_separation,
-                     "smallest angle between conjugate bands (rad). Default 20 deg");
+                     "smallest angle between conjugate bands (rad). Default 20 deg")
+      .def_readwrite("permutations", &an::ShearBandOptions::permutations,
+                     "shuffles of the field in the significance test; 0 skips it. Default 199")
+      .def_readwrite("significance_level", &an::ShearBandOptions::significance_level,
+                     "a band is significant at p <= this. Default 0.01")
+      .def_readwrite("seed", &an::ShearBandOptions::seed, "seed of the shuffles (mt19937_64). Default 1")
+      .def_readwrite("max_thickness_fraction", &an::ShearBandOptions::max_thickness_fraction,
+                     "largest thickness / smaller side of the particles' bounding box still called a band. "
+                     "Default 0.5");
   py::class_<an::ShearBand>(m, "ShearBand", "One detected band; angles from +x in [0, pi) (rad).")
       .def_readonly("angle", &an::ShearBand::angle, "centre-line direction (rad)")
       .def_readonly("cx", &an::ShearBand::cx, "a point of the centre line (m)")
@@ -729,13 +737,19 @@ void init_analysis(py::module_& parent) {
       .def_readonly("contrast", &an::ShearBand::contrast, "mean f of members / of non-selected")
       .def_readonly("weight_share", &an::ShearBand::weight_share, "members' share of the selected weight")
       .def_readonly("slices_used", &an::ShearBand::slices_used, "slices in the line fit (0: PCA fallback)")
+      .def_readonly("explained_variance", &an::ShearBand::explained_variance,
+                    "R^2 of inside |r| <= thickness/2 vs outside, in [0, 1]")
+      .def_readonly("p_value", &an::ShearBand::p_value, "permutation p-value; NaN if not tested")
+      .def_readonly("significant", &an::ShearBand::significant,
+                    "p <= significance_level and thickness within max_thickness_fraction")
       .def_property_readonly(
           "members", [](const py::object& s) { return vec1(s, self_as<an::ShearBand>(s).members); },
           "particle indices (int32)")
       .def("__repr__", [](const an::ShearBand& b) {
         std::ostringstream o;
         o << "ShearBand(angle=" << b.angle << ", cx=" << b.cx << ", cy=" << b.cy << ", thickness=" << b.thickness
-          << ", members=" << b.members.size() << ")";
+          << ", members=" << b.members.size() << ", p_value=" << b.p_value
+          << ", significant=" << (b.significant ? "True" : "False") << ")";
         return o.str();
       });
   py::class_<an::ShearBandResult>(m, "ShearBandResult", "Threshold, selected particles and the bands found.")
@@ -743,14 +757,29 @@ void init_analysis(py::module_& parent) {
       .def_property_readonly(
           "selected", [](const py::object& s) { return bool_view(s, self_as<an::ShearBandResult>(s).selected); },
           "(N,) bool: f_i > threshold")
-      .def_readonly("bands", &an::ShearBandResult::bands, "list of ShearBand, strongest first (may be empty)");
+      .def_readonly("bands", &an::ShearBandResult::bands,
+                    "list of candidate ShearBand, strongest first (may be empty); a band if .significant")
+      .def_readonly("significant", &an::ShearBandResult::significant, "at least one band is significant")
+      .def_readonly("statistic", &an::ShearBandResult::statistic, "R^2 of bands[0] (NaN if none)")
+      .def_readonly("p_value", &an::ShearBandResult::p_value, "p-value of bands[0] (NaN if none or not tested)")
+      .def_readonly("null_median", &an::ShearBandResult::null_median, "median of the null R^2 (NaN if not tested)")
+      .def_readonly("null_q95", &an::ShearBandResult::null_q95, "0.95 quantile of the null R^2")
+      .def_readonly("null_q99", &an::ShearBandResult::null_q99, "0.99 quantile of the null R^2")
+      .def_readonly("permutations", &an::ShearBandResult::permutations, "shuffles run")
+      .def_readonly("specimen_size", &an::ShearBandResult::specimen_size,
+                    "smaller side of the particles' bounding box (m)")
+      .def_readonly("reason", &an::ShearBandResult::reason, "why there is no localisation; '' if significant");
   m.def(
       "detect_shear_bands",
       [](const py::object& xy, const py::object& field, const an::ShearBandOptions& o) {
-        return an::detect_shear_bands(flat_points(xy, "xy"), vector_1d<double>(field, "field"), o);
+        const std::vector<double> p = flat_points(xy, "xy");
+        const std::vector<double> f = vector_1d<double>(field, "field");
+        py::gil_scoped_release release;  // the permutation test runs (permutations + 1) detections
+        return an::detect_shear_bands(p, f, o);
       },
       py::arg("xy"), py::arg("field"), py::arg("options") = an::ShearBandOptions{},
-      "Bands from (N, 2) positions (m) and an (N,) indicator field; ValueError for mismatched sizes\n"
+      "Candidate bands from (N, 2) positions (m) and an (N,) indicator field, each tested against\n"
+      "the field shuffled among the particles (docs/shear_band.md); ValueError for mismatched sizes\n"
       "or options out of range.");
   py::class_<an::BandTheory>(m, "BandTheory", "Classical band inclinations to the minor principal direction (rad).")
       .def_readonly("mohr_coulomb", &an::BandTheory::mohr_coulomb, "45 + phi/2")
