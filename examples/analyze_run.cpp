@@ -109,8 +109,11 @@ int main(int argc, char** argv) {
       std::printf("\nshear band (steps %ld-%ld): %.1f deg from +x, inclination to the horizontal %.1f deg (std error %.1f deg), thickness %.1f mm, elongation %.2f\n",
                   frames[fp].step, frames[fr].step, deg(b.angle), deg(inclination_to_minor_axis(b.angle)),
                   deg(b.angle_std_error), 1e3 * b.thickness, b.elongation);
+      std::printf("  significance: R2 %.3f against a shuffled field's 99 %% quantile %.3f, p %.3f: %s\n", band.statistic,
+                  band.null_q99, band.p_value, band.significant ? "a band" : band.reason.c_str());
       out["shear_band"] = {{"angle_deg", deg(b.angle)}, {"inclination_deg", deg(inclination_to_minor_axis(b.angle))},
-                           {"std_error_deg", deg(b.angle_std_error)}, {"thickness_m", b.thickness}, {"elongation", b.elongation}};
+                           {"std_error_deg", deg(b.angle_std_error)}, {"thickness_m", b.thickness}, {"elongation", b.elongation},
+                           {"significant", band.significant}, {"p_value", band.p_value}, {"reason", band.reason}};
     } else {
       std::printf("\nshear band: none detected over steps %ld-%ld\n", frames[fp].step, frames[fr].step);
     }

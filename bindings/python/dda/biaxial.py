@@ -348,7 +348,8 @@ def analyse_run(run: Run) -> dict[str, Any]:
             out["band"] = {"steps": (run.frames[fp], run.frames[fr]), "angle_deg": _deg(b.angle),
                            "inclination_deg": _deg(an.inclination_to_minor_axis(b.angle)),
                            "std_error_deg": _deg(b.angle_std_error), "thickness_m": b.thickness,
-                           "elongation": b.elongation}
+                           "elongation": b.elongation, "significant": result.significant,
+                           "p_value": result.p_value, "reason": result.reason}
     out["force_balance"] = [(r.label, _deg(r.alpha), _deg(r.phi), r.value, r.paper_value, r.closed_form)
                             for r in an.paper_force_balance_table()]
     return out
