@@ -119,6 +119,38 @@ def comparison_page() -> str:
         lines += paper_rows(ens) + [""] + extra_rows(ens) + [""]
         if (FIGURES / f"{name}.png").exists():
             lines += [f"![every member's q and eps_v against eps1, and the mean](../figures/{name}.png)", ""]
+    mech = json.loads((DATA / "mechanism.json").read_text()) if (DATA / "mechanism.json").exists() else {}
+    if mech:
+        lines += ["## The mechanism, from the particles", "",
+                  "The paper explains its curve by particle 3 between particles 1 and 4: triangular packing (60 deg)",
+                  "at the peak, square (45 deg) at the residual. Per state, over the members' frames at that state",
+                  "(`dda.analysis.packing_angles`; a grain is triangular or square by the angles between its",
+                  "centre lines; the angle to the loading axis is the mean half-angle of the centre lines about it):", ""]
+        for name, title in ENSEMBLES:
+            if name in mech:
+                lines += [f"### {title}", ""] + mechanism_rows(mech[name]) + [""] + force_balance_rows(mech[name]) + [""]
+        lines += ["The force balance of particle 3 is the paper's formula with the contact friction the model has",
+                  "(25 deg), and with 15 deg, the friction that reproduces all four of the paper's numbers (3.732,",
+                  "1.732, 2.748, 1.192). The model's sigma1 / sigma3 at the first peak is the lattice's strength: a",
+                  "ratio below cot(30 - 25) = 11.4 means the lattice gives way before its contacts slide as the",
+                  "formula assumes.", ""]
+    causes = [(n, what, opts, load(n)) for n, what, opts in CAUSES]
+    base = load("ensemble_closed")
+    if base is not None and any(c[3] for c in causes):
+        lines += ["## What each difference from the paper comes from", "",
+                  "Each row is an ensemble of the default specimen that changes one thing (`biaxial_sand --ensemble N",
+                  "--perturbation 1e-7 OPTION`); mean +- std of the members.", ""]
+        head = "| ensemble | members | " + " | ".join(CAUSE_ROWS) + " |"
+        lines += [head, "|" + "---|" * (len(CAUSE_ROWS) + 2)]
+        def row(label: str, ens: dict) -> str:
+            rows = {r["quantity"]: r for r in ens["vs_paper"]}
+            cells = [f"{fmt(rows[q]['mean'], 3)} +- {fmt(rows[q]['std'], 2)}" if q in rows else "n/a" for q in CAUSE_ROWS]
+            return f"| {label} | {len(ens['members'])} | " + " | ".join(cells) + " |"
+        lines.append(row("the default (closed lattice)", base))
+        for n, what, opts, ens in causes:
+            if ens is not None:
+                lines.append(row(f"{what} (`{opts}`)", ens))
+        lines.append("")
     return "\n".join(lines) + "\n"
 
 
@@ -166,6 +198,85 @@ def outputs() -> dict[Path, str]:
     return out
 
 
+# The states of the paper's mechanism, and the frame of each in a member's run folder.
+STATES = [("consolidated", "after consolidation"), ("first_peak", "at the first peak"),
+          ("largest_peak", "at the largest peak"), ("residual", "at residual (last frame)")]
+# The cause ensembles: (data name, what changes, its biaxial_sand options); scripts/results.sh runs them.
+CAUSES = [("cause_plate_friction_0", "end and side plates without friction", "--plate-friction 0"),
+          ("cause_particle_friction_15", "contact friction 15 deg (the friction the paper's force balance implies)",
+           "--particle-friction 15"),
+          ("cause_wide_box", "a box 7 grains wide (rows of 7 and 6, 76 grains)", "--long-row 7"),
+          ("cause_order_32", "32-gons instead of 11-gons", "--order 32")]
+CAUSE_ROWS = ["first peak friction angle (deg)", "largest peak friction angle (deg)", "residual / first peak strength",
+              "porosity at residual", "largest dilation", "volume strain at first peak"]
+
+
+def mechanism_of(folder: Path) -> dict:
+    """Per state, the members' packing of the centre lines (dda.analysis.packing_angles): shares of
+    triangular and square grains, the mean angle of the centre lines to the loading axis, and the
+    coordination; and the stress ratio sigma1 / sigma3 at the first and largest peak and at residual."""
+    import numpy as np
+
+    import dda
+    from dda import analysis as an
+
+    values: dict[str, dict[str, list[float]]] = {k: {} for k, _ in STATES}
+    ratios: dict[str, list[float]] = {"first_peak": [], "largest_peak": [], "residual": []}
+    for member in sorted((folder / "members").glob("member_*/")):
+        if not (member / "summary.json").exists():
+            continue
+        run = dda.load_run(member)
+        s = run.summary
+        frames = {"consolidated": run.key_frames()["consolidated"], "first_peak": run.nearest_frame(s["first_peak"]["step"]),
+                  "largest_peak": run.nearest_frame(s["peak"]["step"]), "residual": len(run.frames) - 1}
+        for state, index in frames.items():
+            snap = run.snapshot(index)
+            pack = an.summarize(an.packing_angles(snap))
+            z = an.coordination(snap)
+            for key, v in (("fraction_triangular", pack.fraction_triangular), ("fraction_square", pack.fraction_square),
+                           ("mean_axis_angle_deg", float(np.degrees(pack.mean_axis_half_angle))), ("coordination", z.z)):
+                values[state].setdefault(key, []).append(v)
+        for key, phi in (("first_peak", s["first_peak"]["phi_deg"]), ("largest_peak", s["peak"]["phi_deg"]),
+                         ("residual", s["residual"]["phi_deg"])):
+            sn = np.sin(np.radians(phi))
+            ratios[key].append(float((1 + sn) / (1 - sn)))
+    stat = lambda v: {"mean": float(np.mean(v)), "std": float(np.std(v, ddof=1)) if len(v) > 1 else 0.0,  # noqa: E731
+                      "min": float(np.min(v)), "max": float(np.max(v)), "members": len(v)}
+    return {"states": {k: {q: stat(v) for q, v in d.items()} for k, d in values.items() if d},
+            "stress_ratio": {k: stat(v) for k, v in ratios.items() if v}}
+
+
+def mechanism_rows(m: dict) -> list[str]:
+    lines = ["| state | triangular share | square share | centre lines to the loading axis (deg) | coordination |",
+             "|---|---|---|---|---|"]
+    for key, label in STATES:
+        st = m["states"].get(key)
+        if st is None:
+            continue
+        cell = lambda q, d=3: f"{st[q]['mean']:.{d}g} +- {st[q]['std']:.2g}"  # noqa: E731
+        lines.append(f"| {label} | {cell('fraction_triangular')} | {cell('fraction_square')} | "
+                     f"{cell('mean_axis_angle_deg')} | {cell('coordination')} |")
+    return lines
+
+
+def force_balance_rows(m: dict) -> list[str]:
+    """The paper's particle 3 between 1 and 4: loading needs P1 / P3 = cot(alpha - phi), with alpha
+    30 deg in the compact (triangular) packing and 45 deg in the square one; against the members'
+    sigma1 / sigma3."""
+    import math
+
+    cot = lambda a, f: 1 / math.tan(math.radians(a - f))  # noqa: E731
+    r = m["stress_ratio"]
+    lines = ["| | model: sigma1 / sigma3 (mean +- std) | cot(alpha - phi), contact friction 25 deg | with phi = 15 deg (the paper's numbers) |",
+             "|---|---|---|---|"]
+    for key, label, alpha in (("first_peak", "first peak (compact, alpha = 30 deg)", 30),
+                              ("largest_peak", "largest peak (compact, alpha = 30 deg)", 30),
+                              ("residual", "residual (square, alpha = 45 deg)", 45)):
+        if key in r:
+            lines.append(f"| {label} | {r[key]['mean']:.3g} +- {r[key]['std']:.2g} | {cot(alpha, 25):.4g} | {cot(alpha, 15):.4g} |")
+    return lines
+
+
 def take_runs(runs: Path) -> None:
     """Copies the run folders' results into docs/results/data/ and draws the ensemble figures."""
     DATA.mkdir(parents=True, exist_ok=True)
@@ -178,6 +289,11 @@ def take_runs(runs: Path) -> None:
         from dda.ensemble import plot_ensemble_folder
 
         plot_ensemble_folder(str(folder), out=str(FIGURES / f"{name}.png"), title=f"Ensemble: {title}")
+    mechanism = {name: mechanism_of(runs / name) for name, _ in ENSEMBLES}
+    (DATA / "mechanism.json").write_text(json.dumps(mechanism, indent=1) + "\n")
+    for name, _, _ in CAUSES:
+        if (runs / name / "ensemble.json").exists():
+            shutil.copyfile(runs / name / "ensemble.json", DATA / f"{name}.json")
     if (runs / "layout_study.txt").exists():
         shutil.copyfile(runs / "layout_study.txt", DATA / "layout_study.txt")
     if (runs / "provenance.json").exists():

@@ -2,9 +2,9 @@
 # Regenerates every results page and figure: runs the paper's ensembles of both layouts and the
 # layout study into RUNS (default runs/results), then scripts/results.py writes docs/results/,
 # docs/figures/ensemble_*.png and the README's table from them.
-#   bash scripts/results.sh            # the full runs (about 10 minutes on 2 cores)
+#   bash scripts/results.sh            # the full runs (about 25 minutes on 2 cores)
 #   bash scripts/results.sh --quick    # no runs: the pages from docs/results/data/, checked
-# MEMBERS=N sets the ensembles' size (default 32).
+# MEMBERS=N sets the two main ensembles' size (default 32), CAUSE_MEMBERS the others' (default 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--quick" ]; then
@@ -30,6 +30,14 @@ record() {  # name, command...
 rm -rf "$runs/ensemble_closed" "$runs/ensemble_circles"
 record ensemble_closed "$exe" --ensemble "$members" --perturbation 1e-7 --frame-every 0 -o "$runs/ensemble_closed"
 record ensemble_circles "$exe" --ensemble "$members" --perturbation 1e-7 --frame-every 0 --circles-layout -o "$runs/ensemble_circles"
+causes_members=${CAUSE_MEMBERS:-8}
+for cause in "cause_plate_friction_0:--plate-friction 0" "cause_particle_friction_15:--particle-friction 15" \
+             "cause_wide_box:--long-row 7" "cause_order_32:--order 32"; do
+  name=${cause%%:*}
+  rm -rf "$runs/$name"
+  # shellcheck disable=SC2086  # the option and its value are two words
+  record "$name" "$exe" --ensemble "$causes_members" --perturbation 1e-7 --frame-every 0 ${cause#*:} -o "$runs/$name"
+done
 record layout_study bash -c "$build/examples/layout_study > $runs/layout_study.txt"
 sed -i '$ s/,$//' "$prov"
 echo "}" >> "$prov"
