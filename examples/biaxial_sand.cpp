@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
       ("max-displacement-ratio", po::value(&c.settings.max_displacement_ratio)->default_value(c.settings.max_displacement_ratio), "g2")
       ("time-step", po::value(&c.settings.max_time_step)->default_value(c.settings.max_time_step),
        "the first and largest time step (s; the smallest is a hundredth of it). The default is the paper's, for its 20 mm "
-       "grains; grains of 1.5-2.5 mm need 1e-4 (README). A random specimen's compaction runs at 10x")
+       "grains; grains of 1.5-2.5 mm need 1e-4 (docs/d2mm.md). A random specimen's compaction runs at 10x")
       ("time-step-hold", po::value(&c.settings.time_step_hold_iterations)->default_value(c.settings.time_step_hold_iterations),
        "Settings::time_step_hold_iterations: N > 0 holds dt (no growth) after a step that needed more than N "
        "open-close iterations or was cut; 0: off ([N]'s x 1.3 growth). Given with --resume, it applies from there on")

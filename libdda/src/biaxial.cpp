@@ -428,7 +428,7 @@ CompactionResult compact_specimen(const Specimen& loose, BiaxialConfig config, d
     // Frictionless grains keep jostling, so the strict equilibrium test may never pass:
     // the state at the step limit is the densest this preparation gives (reported below).
     // Any other failure leaves a state mid-way (a d = 1.5-2.5 mm specimen's first test step
-    // diverged from one: README), so it goes to the caller, said to be the compaction's.
+    // diverged from one: docs/d2mm.md), so it goes to the caller, said to be the compaction's.
     const int done = static_cast<int>(t.history().size());
     if (done < config.consolidation_max_steps) {
       std::ostringstream m;

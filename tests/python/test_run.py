@@ -326,7 +326,7 @@ def test_rigid_grains_have_no_elastic_strain(tmp_path, capsys):
 
 def test_cpp_time_step_option(tmp_path):
     """biaxial_sand --time-step sets the first and largest dt (grains smaller than the paper's
-    need a smaller one: README), and refuses a step that is not positive."""
+    need a smaller one: docs/d2mm.md), and refuses a step that is not positive."""
     exe, proto = _cpp_biaxial_sand_and_protocol(tmp_path, 0.001)
     out = tmp_path / "run"
     subprocess.run([str(exe), "-o", str(out), "--time-step", "2e-4", "--protocol", str(proto), "--checkpoint-every", "20",

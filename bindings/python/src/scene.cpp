@@ -249,7 +249,7 @@ void init_scene(py::module_& m) {
                      "threads of the supernodal factorisation (1 to 64, default 1): independent subtrees of "
                      "the elimination tree are factorised side by side, the BLAS under them on one thread. "
                      "The bits do not depend on the count. Only dense factors of thousands of grains go "
-                     "supernodal (README, Performance). dda.blas_description() names the BLAS")
+                     "supernodal (docs/performance.md). dda.blas_description() names the BLAS")
       .def_readwrite("min_time_step", &Settings::min_time_step,
                      "dt is never cut below this (s); 0 means max_time_step / 100")
       .def_readwrite("fail_on_unconverged", &Settings::fail_on_unconverged,

@@ -85,7 +85,7 @@ struct BiaxialConfig {
   double consolidation_velocity_ratio = 0;
   // (-) 0 (the paper): the protocol runs in settings.mode (static), where the grains' inertia
   // term is a drag 2 m d / dt^2 that can carry most of the top plate's load in a large
-  // specimen (the d = 2 mm one: README). In (0, 1]: the protocol runs in dynamic mode carrying
+  // specimen (the d = 2 mm one: docs/d2mm.md). In (0, 1]: the protocol runs in dynamic mode carrying
   // this fraction of the velocity (consolidation still runs as above, then the protocol starts
   // from rest). BiaxialTest::set_loading_velocity_ratio changes it later.
   double loading_velocity_ratio = 0;
@@ -116,7 +116,7 @@ struct BiaxialSample {
   // short of sigma1 (the top plate's) by what the side plates' friction and the grains'
   // inertia term take; in static mode that term is a drag 2 m d / dt^2 on every grain, which
   // a loading faster than the time step lets through reads as strength at the top plate
-  // (README, "The d = 2 mm test"). NaN in a history read from a checkpoint that predates it.
+  // (docs/d2mm.md). NaN in a history read from a checkpoint that predates it.
   double sigma1_bottom = 0;
 };
 
@@ -227,7 +227,7 @@ struct CompactionResult {
   std::string stop_reason;      // "target porosity", "equilibrium", "porosity plateau" or "step limit"
   // The compacted box's porosity in cells of about 8 mean grain diameters (cell_porosity): the
   // compaction stops on the box's porosity, and a large specimen can end with dense and loose
-  // parts (a 5,500-grain one: a loose channel up its middle, README).
+  // parts (a 5,500-grain one: a loose channel up its middle, docs/d2mm.md).
   CellPorosity cells;
 };
 // Cells of a compaction whose porosities differ by more than this are reported as uneven (-).
@@ -237,7 +237,7 @@ constexpr double kUnevenCompaction = 0.15;
 // step; compact_specimen's `plateau_steps` sets the window). Frictionless grains jostle on at
 // their jammed density and never meet the strict equilibrium test, so without this a compaction
 // to equilibrium (target porosity 0) ran to the step limit: 2,000 grains of 1.5-2.5 mm sat at
-// 0.1692-0.1693 from step 2,055 to the limit of 3,000 (README).
+// 0.1692-0.1693 from step 2,055 to the limit of 3,000 (docs/d2mm.md).
 constexpr int kCompactionPlateauSteps = 200;
 constexpr double kCompactionPlateauPorosity = 2e-4;
 // `observe` (optional) is called after every compaction step with its sample (progress).

@@ -90,7 +90,7 @@ struct BiaxialSummary {
   std::vector<std::string> warnings;  // what the figures above should be read with (one line each)
 };
 // The paper's 50 grains: 0.97-0.99 at the peak; the d = 2 mm specimen in static mode 0.07-0.33
-// (README, "What the d = 2 mm top plate measures").
+// (docs/d2mm.md).
 constexpr double kBottomOverTopWarning = 0.8;
 
 // Follows a shear history sample by sample (segment >= 0; others are ignored): the first and

@@ -90,7 +90,7 @@ struct Settings {
   // displacement ratio asks.
   // [N]'s rule alone grows dt x 1.3 a step until the open-close loop fails, cuts it x 0.3 and
   // grows it again; in a dense 5,495-grain loading that cycle has a cut every 4-5 steps, each
-  // redoing the step (README, Performance: "the time-step hold"). A numerical choice like dt itself: it changes
+  // redoing the step (docs/performance.md, "The time-step hold"). A numerical choice like dt itself: it changes
   // the path a run takes (in static mode dt scales the inertia regulariser 2M/dt^2).
   int time_step_hold_iterations = 0;
   // Prediction of a step's contact states (CHOLMOD path, 1,000 unknowns and up; 0: off): before
@@ -98,7 +98,7 @@ struct Settings {
   // preconditioned by the last full factorisation (the last step's), give a trial displacement
   // from which the open-close rules pick the states the attempt's factorisation is made at.
   // The largest low-rank update of a step (the 600-900 contacts that change state in the first
-  // iteration at 5,500 grains) then mostly goes (README, Performance: "The state prediction").
+  // iteration at 5,500 grains) then mostly goes (docs/performance.md).
   // The loop converges by the same rules; it may settle on another of the states they allow.
   // Only in jammed packings (mean coordination 3 or more; linear_solve.h).
   int prediction_iterations = 6;
@@ -107,8 +107,8 @@ struct Settings {
   // them on one thread each. The bits do not depend on the count (supernodal_factor.h). Only
   // dense factors go supernodal (consolidated packings of thousands of grains); the paper's 50
   // grains (Eigen's LDL^T) and simplicial factors use one thread whatever this is. 1 keeps
-  // ensembles of one process per core from oversubscribing; 2 on this 2-core machine (README,
-  // Performance: "The engine's own supernodal factorisation").
+  // ensembles of one process per core from oversubscribing; 2 on this 2-core machine (docs/performance.md,
+  // "One factorisation thread by default").
   int solver_threads = 1;
 
   // Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if
