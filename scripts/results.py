@@ -288,7 +288,7 @@ def take_runs(runs: Path) -> None:
         shutil.copyfile(folder / "members.csv", DATA / f"{name}_members.csv")
         from dda.ensemble import plot_ensemble_folder
 
-        plot_ensemble_folder(str(folder), out=str(FIGURES / f"{name}.png"), title=f"Ensemble: {title}")
+        plot_ensemble_folder(str(folder), out=str(FIGURES / f"{name}.png"), title=f"Ensemble: {title.replace('`', '')}")
     mechanism = {name: mechanism_of(runs / name) for name, _ in ENSEMBLES}
     (DATA / "mechanism.json").write_text(json.dumps(mechanism, indent=1) + "\n")
     for name, _, _ in CAUSES:
