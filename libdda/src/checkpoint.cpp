@@ -1,14 +1,27 @@
 #include "dda/checkpoint.h"
 
 #include <cmath>
+#include <cstring>
 #include <istream>
+#include <iterator>
 #include <ostream>
+#include <sstream>
 
 #include "dda/errors.h"
+#include "dda/geometry.h"
 #include "dda/linear_solve.h"
 #include "dda/scene_io.h"
 
 namespace dda {
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
 
 void BinaryWriter::u64(std::uint64_t v) { bytes(&v, sizeof v); }
 void BinaryWriter::f64(double v) { bytes(&v, sizeof v); }
@@ -19,6 +32,17 @@ void BinaryWriter::bytes(const void* p, std::size_t n) {
 void BinaryWriter::text(const std::string& s) {
   u64(s.size());
   bytes(s.data(), s.size());
+}
+
+void write_framed(std::ostream& out, const std::string& head, const std::string& payload) {
+  std::string all = head;
+  const std::uint64_t n = payload.size();
+  all.append(reinterpret_cast<const char*>(&n), sizeof n);
+  all += payload;
+  const std::uint64_t sum = fnv1a64(all);
+  BinaryWriter w(out);
+  w.bytes(all.data(), all.size());
+  w.u64(sum);
 }
 
 std::uint64_t BinaryReader::u64() {
@@ -32,15 +56,39 @@ double BinaryReader::f64() {
   return v;
 }
 void BinaryReader::bytes(void* p, std::size_t n) {
-  in_.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
-  if (static_cast<std::size_t>(in_.gcount()) != n) fail("truncated");
+  if (n > remaining())
+    fail("truncated: " + std::to_string(n) + " bytes wanted at byte " + std::to_string(pos_) + ", " +
+         std::to_string(remaining()) + " left");
+  if (n) std::memcpy(p, data_.data() + pos_, n);
+  pos_ += n;
+}
+std::uint64_t BinaryReader::count(std::size_t item_bytes, const std::string& what) {
+  const std::size_t at = pos_;
+  const std::uint64_t n = u64();
+  if (n > remaining() / std::max<std::size_t>(1, item_bytes))
+    fail(what + " (at byte " + std::to_string(at) + ") claims " + std::to_string(n) + " items of " +
+         std::to_string(item_bytes) + " bytes, more than the " + std::to_string(remaining()) + " bytes left");
+  return n;
 }
 std::string BinaryReader::text() {
-  const std::uint64_t n = u64();
-  if (n > (std::uint64_t{1} << 32)) fail("text too long");
+  const std::uint64_t n = count(1, "a text");
   std::string s(n, '\0');
   if (n) bytes(s.data(), n);
   return s;
+}
+BinaryReader BinaryReader::framed(std::size_t head_start, const std::string& what) {
+  const std::uint64_t n = u64();
+  if (remaining() < 8 || n > remaining() - 8)
+    fail(what + ": the payload length " + std::to_string(n) + " does not fit the " + std::to_string(remaining()) +
+         " bytes left (a truncated or corrupted file)");
+  const std::size_t end = pos_ + n;
+  const std::uint64_t want = fnv1a64(data_.substr(head_start, end - head_start));
+  std::uint64_t stored;
+  std::memcpy(&stored, data_.data() + end, sizeof stored);
+  if (stored != want) fail(what + ": checksum mismatch (the file is corrupted)");
+  BinaryReader payload(data_.substr(pos_, n));
+  pos_ = end + 8;
+  return payload;
 }
 void BinaryReader::fail(const std::string& what) { throw InputError("checkpoint: " + what); }
 
@@ -48,21 +96,37 @@ namespace {
 // Version 2 adds the solver's memory (SolverMemory, linear_solve.h), version 3 its last full
 // factorisation's pattern and matrix (for the state prediction), version 4 each block's initial
 // area S0 (its mass is rho S0, assemble_block.cpp) and the run's set time step (World::
-// set_time_step_value). Versions 1 to 3 still read: a run resumed from version 1 analyses
-// afresh at its first step, one from 1 or 2 predicts nothing at its first step (the runs that
-// wrote them did not predict), and one from 1 to 3 takes S0 from the scene's vertices, the
-// blocks' shapes at the start of that run (the same S0 version 4 stores; the run that wrote it
-// weighed its blocks by their current area, so it does not continue bit-identically), and its
-// set time step from the scene's settings (a set_time_step() of that run is not known).
-const char kMagic[] = "libdda-checkpoint 4\n";
+// set_time_step_value), version 5 the payload's length and a checksum (same fields as 4).
+// Versions 1 to 4 still read: a run resumed from version 1 analyses afresh at its first step,
+// one from 1 or 2 predicts nothing at its first step (the runs that wrote them did not
+// predict), and one from 1 to 3 takes S0 from the scene's vertices, the blocks' shapes at the
+// start of that run (the same S0 version 4 stores; the run that wrote it weighed its blocks by
+// their current area, so it does not continue bit-identically), and its set time step from the
+// scene's settings (a set_time_step() of that run is not known). Versions 1 to 4 carry no
+// checksum: a flipped byte in one is caught only where a field check sees it.
+const char kMagic[] = "libdda-checkpoint 5\n";
+const char kMagicVersion4[] = "libdda-checkpoint 4\n";
 const char kMagicVersion3[] = "libdda-checkpoint 3\n";
 const char kMagicVersion2[] = "libdda-checkpoint 2\n";
 const char kMagicVersion1[] = "libdda-checkpoint 1\n";
+
+template <class V>
+bool all_finite(const V& values) {
+  for (const auto& x : values) {
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(x)>>) {
+      if (!std::isfinite(static_cast<double>(x))) return false;
+    } else {
+      if (!x.allFinite()) return false;
+    }
+  }
+  return true;
 }
+}  // namespace
 
 struct CheckpointAccess {
-  static void save(const World& w, BinaryWriter& o) {
-    o.bytes(kMagic, sizeof kMagic - 1);
+  static void save(const World& w, std::ostream& out) {
+    std::ostringstream payload;
+    BinaryWriter o(payload);
     o.text(scene_to_json(w.scene_));
     const Blocks& b = w.blocks_;
     o.pod_vector(b.xy);
@@ -103,61 +167,92 @@ struct CheckpointAccess {
     o.pod_vector(m.pairs);
     o.pod_vector(m.factor_pairs);
     o.pod_vector(m.factor_values);
+    write_framed(out, std::string(kMagic, sizeof kMagic - 1), payload.str());
   }
 
-  static World load(BinaryReader& in) {
+  static World load(BinaryReader& outer) {
+    const std::size_t start = outer.position();
     char magic[sizeof kMagic - 1];
-    in.bytes(magic, sizeof magic);
+    outer.bytes(magic, sizeof magic);
     const std::string head(magic, sizeof magic);
-    const bool version1 = head == std::string(kMagicVersion1, sizeof kMagicVersion1 - 1);
-    const bool version2 = head == std::string(kMagicVersion2, sizeof kMagicVersion2 - 1);
-    const bool version3 = head == std::string(kMagicVersion3, sizeof kMagicVersion3 - 1);
-    if (!version1 && !version2 && !version3 && head != std::string(kMagic, sizeof kMagic - 1))
-      in.fail("not a libdda checkpoint (or another version)");
-    World w(scene_from_json(in.text()));
+    auto is = [&](const char* m) { return head == std::string(m, sizeof kMagic - 1); };
+    int version = 0;
+    if (is(kMagic)) version = 5;
+    else if (is(kMagicVersion4)) version = 4;
+    else if (is(kMagicVersion3)) version = 3;
+    else if (is(kMagicVersion2)) version = 2;
+    else if (is(kMagicVersion1)) version = 1;
+    else outer.fail("not a libdda checkpoint (or another version)");
+    if (version < 5) return load_fields(outer, version);
+    BinaryReader in = outer.framed(start, "the World section");
+    World w = load_fields(in, version);
+    if (in.remaining() != 0)
+      in.fail("the World section has " + std::to_string(in.remaining()) + " bytes after its last field");
+    return w;
+  }
+
+  static World load_fields(BinaryReader& in, int version) {
+    World w(scene_from_json(in.text()));  // the scene passes a new World's validation
     Blocks& b = w.blocks_;
+    const std::vector<int> built_vertex_begin = b.vertex_begin;
     auto same = [&](auto&& loaded, auto& target, const char* name) {
-      if (loaded.size() != target.size()) in.fail(std::string("section ") + name + " does not fit the scene");
+      if (loaded.size() != target.size())
+        in.fail(std::string("section ") + name + " has " + std::to_string(loaded.size()) + " entries, the scene " +
+                std::to_string(target.size()));
       target = std::move(loaded);
     };
-    same(in.pod_vector<double>(), b.xy, "xy");
-    same(in.pod_vector<int>(), b.vertex_begin, "vertex_begin");
-    same(in.pod_vector<Vec2>(), b.centroid, "centroid");
-    same(in.pod_vector<double>(), b.area, "area");
-    same(in.pod_vector<double>(), b.sxx, "sxx");
-    same(in.pod_vector<double>(), b.syy, "syy");
-    same(in.pod_vector<double>(), b.sxy, "sxy");
-    same(in.pod_vector<std::uint8_t>(), b.free_dofs, "free_dofs");
-    same(in.pod_vector<std::uint8_t>(), b.prescribed, "prescribed");
-    same(in.pod_vector<Vec6>(), b.prescribed_rate, "prescribed_rate");
-    same(in.pod_vector<Vec3>(), b.stress, "stress");
-    same(in.pod_vector<Vec6>(), b.velocity, "velocity");
-    same(in.pod_vector<double>(), b.rotation, "rotation");
-    same(in.pod_vector<Vec2>(), b.initial_centroid, "initial_centroid");
-    same(in.pod_vector<Vec2>(), b.contact_force, "contact_force");
-    same(in.pod_vector<Vec6>(), b.last_displacement, "last_displacement");
-    if (!version1 && !version2 && !version3) {
-      same(in.pod_vector<double>(), b.initial_area, "initial_area");
+    same(in.pod_vector<double>("xy"), b.xy, "xy");
+    same(in.pod_vector<int>("vertex_begin"), b.vertex_begin, "vertex_begin");
+    if (b.vertex_begin != built_vertex_begin) in.fail("section vertex_begin does not fit the scene's blocks");
+    same(in.pod_vector<Vec2>("centroid"), b.centroid, "centroid");
+    same(in.pod_vector<double>("area"), b.area, "area");
+    same(in.pod_vector<double>("sxx"), b.sxx, "sxx");
+    same(in.pod_vector<double>("syy"), b.syy, "syy");
+    same(in.pod_vector<double>("sxy"), b.sxy, "sxy");
+    same(in.pod_vector<std::uint8_t>("free_dofs"), b.free_dofs, "free_dofs");
+    same(in.pod_vector<std::uint8_t>("prescribed"), b.prescribed, "prescribed");
+    same(in.pod_vector<Vec6>("prescribed_rate"), b.prescribed_rate, "prescribed_rate");
+    same(in.pod_vector<Vec3>("stress"), b.stress, "stress");
+    same(in.pod_vector<Vec6>("velocity"), b.velocity, "velocity");
+    same(in.pod_vector<double>("rotation"), b.rotation, "rotation");
+    same(in.pod_vector<Vec2>("initial_centroid"), b.initial_centroid, "initial_centroid");
+    same(in.pod_vector<Vec2>("contact_force"), b.contact_force, "contact_force");
+    same(in.pod_vector<Vec6>("last_displacement"), b.last_displacement, "last_displacement");
+    if (version >= 4) {
+      same(in.pod_vector<double>("initial_area"), b.initial_area, "initial_area");
       for (size_t i = 0; i < b.initial_area.size(); ++i)
         if (!(b.initial_area[i] > 0) || !std::isfinite(b.initial_area[i]))
           in.fail("block " + std::to_string(i) + " has a non-positive or non-finite initial area");
     }
-    const std::uint64_t nc = in.u64();
-    if (nc > (std::uint64_t{1} << 28)) in.fail("too many contacts");
+    check_blocks(in, b);
+    const std::uint64_t nc = in.count(7 * 8 + 9 * 8 + 8, "the contact count");
     w.contacts_.resize(nc);
-    for (Contact& c : w.contacts_) {
+    for (size_t k = 0; k < nc; ++k) {
+      Contact& c = w.contacts_[k];
       std::int64_t ints[7];
       in.bytes(ints, sizeof ints);
       double d[9];
       in.bytes(d, sizeof d);
+      const std::string where = "contact " + std::to_string(k) + ": ";
+      if (ints[0] < 0 || ints[0] > static_cast<int>(ContactKind::VertexVertex)) in.fail(where + "unknown kind " + std::to_string(ints[0]));
+      if (ints[5] < 0 || ints[5] > static_cast<int>(ContactState::Locked)) in.fail(where + "unknown state " + std::to_string(ints[5]));
+      if (ints[6] < -1 || ints[6] > 1) in.fail(where + "slip sign " + std::to_string(ints[6]) + " is not -1, 0 or 1");
+      const std::int64_t n = b.count();
+      if (ints[1] < 0 || ints[3] < 0 || ints[1] >= n || ints[3] >= n || ints[1] == ints[3])
+        in.fail(where + "blocks " + std::to_string(ints[1]) + " and " + std::to_string(ints[3]) + " (the scene has " +
+                std::to_string(n) + ")");
       c.kind = static_cast<ContactKind>(ints[0]);
       c.a = static_cast<int>(ints[1]);
-      c.va = static_cast<int>(ints[2]);
       c.b = static_cast<int>(ints[3]);
+      if (ints[2] < 0 || ints[2] >= b.vertex_count(c.a) || ints[4] < 0 || ints[4] >= b.vertex_count(c.b))
+        in.fail(where + "vertex " + std::to_string(ints[2]) + " of block " + std::to_string(c.a) + " or " +
+                std::to_string(ints[4]) + " of block " + std::to_string(c.b) + " does not exist");
+      c.va = static_cast<int>(ints[2]);
       c.vb = static_cast<int>(ints[4]);
       c.state = static_cast<ContactState>(ints[5]);
       c.slip_sign = static_cast<int>(ints[6]);
-      if (c.a < 0 || c.b < 0 || c.a >= b.count() || c.b >= b.count()) in.fail("contact refers to a block that does not exist");
+      for (double x : d)
+        if (!std::isfinite(x)) in.fail(where + "a non-finite force, gap or geometry");
       c.shear_elastic = d[0];
       c.gap = d[1];
       c.normal_force = d[2];
@@ -165,12 +260,18 @@ struct CheckpointAccess {
       c.point = Vec2(d[4], d[5]);
       c.normal = Vec2(d[6], d[7]);
       c.length = d[8];
-      c.bonded = in.u64() != 0;
+      const std::uint64_t bonded = in.u64();
+      if (bonded > 1) in.fail(where + "bonded flag " + std::to_string(bonded) + " is not 0 or 1");
+      c.bonded = bonded != 0;
     }
-    same(in.pod_vector<Vec2>(), w.load_points_, "load_points");
-    same(in.pod_vector<Vec2>(), w.anchor_points_, "anchor_points");
-    same(in.pod_vector<Vec2>(), w.anchor_targets_, "anchor_targets");
-    w.step_ = static_cast<long>(in.u64());
+    same(in.pod_vector<Vec2>("load_points"), w.load_points_, "load_points");
+    same(in.pod_vector<Vec2>("anchor_points"), w.anchor_points_, "anchor_points");
+    same(in.pod_vector<Vec2>("anchor_targets"), w.anchor_targets_, "anchor_targets");
+    if (!all_finite(w.load_points_) || !all_finite(w.anchor_points_) || !all_finite(w.anchor_targets_))
+      in.fail("a load point or anchor is not finite");
+    const std::uint64_t step = in.u64();
+    if (step > (std::uint64_t{1} << 40)) in.fail("step count " + std::to_string(step) + " out of range");
+    w.step_ = static_cast<long>(step);
     w.time_ = in.f64();
     w.dt_ = in.f64();
     w.penalty_ = in.f64();
@@ -178,33 +279,72 @@ struct CheckpointAccess {
     w.d0_ = in.f64();
     w.d9_ = in.f64();
     w.e_max_ = in.f64();
-    if (!version1 && !version2 && !version3) {
+    auto positive = [&](double v, const char* name) {
+      if (!(v > 0) || !std::isfinite(v)) in.fail(std::string(name) + " is not positive and finite");
+    };
+    auto non_negative = [&](double v, const char* name) {
+      if (!(v >= 0) || !std::isfinite(v)) in.fail(std::string(name) + " is not >= 0 and finite");
+    };
+    non_negative(w.time_, "the time");
+    positive(w.dt_, "the time step");
+    positive(w.penalty_, "the penalty");
+    positive(w.w0_, "w0 (half the model's size)");
+    non_negative(w.d0_, "the search distance d0");
+    non_negative(w.d9_, "the penetration limit");
+    positive(w.e_max_, "the largest Young's modulus");
+    if (version >= 4) {
       w.set_dt_ = in.f64();
-      if (!(w.set_dt_ > 0) || !std::isfinite(w.set_dt_)) in.fail("the set time step is not positive and finite");
+      positive(w.set_dt_, "the set time step");
     }
-    if (!version1) {
+    if (version >= 2) {
       SolverMemory m;
-      m.analysed = in.u64() != 0;
-      m.analysis_covers = in.u64() != 0;
-      m.pairs = in.pod_vector<long long>();
-      if (!version2) {
-        m.factor_pairs = in.pod_vector<long long>();
-        m.factor_values = in.pod_vector<double>();
+      const std::uint64_t analysed = in.u64(), covers = in.u64();
+      if (analysed > 1 || covers > 1) in.fail("the solver's flags are not 0 or 1");
+      m.analysed = analysed != 0;
+      m.analysis_covers = covers != 0;
+      m.pairs = in.pod_vector<long long>("the solver's pattern");
+      if (version >= 3) {
+        m.factor_pairs = in.pod_vector<long long>("the solver's factor pattern");
+        m.factor_values = in.pod_vector<double>("the solver's factor matrix");
+        if (!all_finite(m.factor_values)) in.fail("the solver's factor matrix is not finite");
       }
       restore_solver_memory(w, m, *w.solver_);
     }
     return w;
   }
+
+  // The restored blocks: finite, their polygons of positive area, their stored area that of
+  // their vertices (the update computes both from them), their dof masks over the 6 unknowns.
+  static void check_blocks(BinaryReader& in, const Blocks& b) {
+    if (!all_finite(b.xy) || !all_finite(b.centroid) || !all_finite(b.sxx) || !all_finite(b.syy) ||
+        !all_finite(b.sxy) || !all_finite(b.prescribed_rate) || !all_finite(b.stress) || !all_finite(b.velocity) ||
+        !all_finite(b.rotation) || !all_finite(b.initial_centroid) || !all_finite(b.contact_force) ||
+        !all_finite(b.last_displacement))
+      in.fail("a block's geometry, stress, velocity or force is not finite");
+    for (int i = 0; i < b.count(); ++i) {
+      const std::string where = "block " + std::to_string(i) + ": ";
+      if (b.free_dofs[i] >> 6 || b.prescribed[i] >> 6) in.fail(where + "a dof mask beyond the 6 unknowns");
+      const double a = polygon_moments(b.vertices(i)).area;
+      if (!(a > 0)) in.fail(where + "its vertices enclose no positive area (inverted)");
+      if (!(std::abs(b.area[i] - a) <= 1e-9 * a)) in.fail(where + "its stored area is not its vertices' area");
+    }
+  }
 };
 
-void save_checkpoint(const World& world, std::ostream& out) {
-  BinaryWriter w(out);
-  CheckpointAccess::save(world, w);
-}
+void save_checkpoint(const World& world, std::ostream& out) { CheckpointAccess::save(world, out); }
+
+World load_checkpoint(BinaryReader& in) { return CheckpointAccess::load(in); }
 
 World load_checkpoint(std::istream& in) {
-  BinaryReader r(in);
-  return CheckpointAccess::load(r);
+  const std::streampos start = in.tellg();
+  const std::string all{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  BinaryReader r(all);
+  World w = CheckpointAccess::load(r);
+  if (start != std::streampos(-1)) {
+    in.clear();
+    in.seekg(start + static_cast<std::streamoff>(r.position()));
+  }
+  return w;
 }
 
 }  // namespace dda

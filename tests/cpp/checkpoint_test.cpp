@@ -1,9 +1,14 @@
 // Checkpoint and restart: a resumed run is bit-identical to an uninterrupted one.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <fstream>
+#include <new>
+#include <random>
 #include <sstream>
 
 #include "dda/biaxial.h"
@@ -13,6 +18,19 @@
 #include "dda/verification_scenes.h"
 
 using namespace dda;
+
+// The largest single allocation through operator new since the last reset (bytes): a corrupted
+// size must be refused against the file's length before anything is allocated for it.
+static std::atomic<std::size_t> largest_allocation{0};
+void* operator new(std::size_t n) {
+  std::size_t seen = largest_allocation.load(std::memory_order_relaxed);
+  while (n > seen && !largest_allocation.compare_exchange_weak(seen, n)) {
+  }
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 TEST(Checkpoint, WorldResumesBitIdentically) {
   World straight(scenes::granular_box(6, 6));
@@ -204,6 +222,16 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheBottomPlatesSigma1) {
   EXPECT_EQ(back.world().state_hash(), t.world().state_hash());
 }
 
+// A World checkpoint of format 5 as format 4 wrote it: the same fields without the payload's
+// length after the first line and the checksum at the end.
+std::string as_version_four(const std::string& v5) {
+  const std::string magic = "libdda-checkpoint 5\n";
+  EXPECT_EQ(v5.compare(0, magic.size(), magic), 0);
+  std::string bytes = magic.substr(0, magic.size() - 2) + "4\n";
+  bytes += v5.substr(magic.size() + 8, v5.size() - magic.size() - 16);
+  return bytes;
+}
+
 // The bytes of format 4 without what it added, each block's initial area and the set time
 // step: those of format 3 and before.
 void remove_version_four_sections(std::string& bytes, const World& w) {
@@ -235,9 +263,10 @@ TEST(Checkpoint, VersionThreeReadsWithTheScenesInitialAreas) {
   ASSERT_NE(w.blocks().area[1], w.blocks().initial_area[1]);
   std::stringstream blob;
   save_checkpoint(w, blob);
-  std::string bytes = blob.str();
+  std::string bytes = as_version_four(blob.str());
   const std::string v4 = "libdda-checkpoint 4\n";
   ASSERT_EQ(bytes.compare(0, v4.size(), v4), 0);
+  const std::string v4_bytes = bytes;
   bytes[v4.size() - 2] = '3';
   remove_version_four_sections(bytes, w);
   std::stringstream v3(bytes);
@@ -247,8 +276,9 @@ TEST(Checkpoint, VersionThreeReadsWithTheScenesInitialAreas) {
   back.step();
   w.step();
   EXPECT_EQ(back.state_hash(), w.state_hash());
-  // A version 4 blob carries them: a corrupted initial area is refused by name.
-  std::string bad = blob.str();
+  // A version 4 blob carries them: a corrupted initial area is refused by name (in version 5
+  // the checksum refuses it first).
+  std::string bad = v4_bytes;
   const std::vector<double>& s0 = w.blocks().initial_area;
   const size_t at = bad.find(std::string(reinterpret_cast<const char*>(s0.data()), 8 * s0.size()));
   ASSERT_NE(at, std::string::npos);
@@ -276,7 +306,7 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheLastFactor) {
   ASSERT_FALSE(m.factor_values.empty()) << "no factor to leave out: the test does not reach its case";
   std::stringstream blob;
   save_checkpoint(w, blob);
-  std::string bytes = blob.str();
+  std::string bytes = as_version_four(blob.str());
   const std::string v4 = "libdda-checkpoint 4\n";
   ASSERT_EQ(bytes.compare(0, v4.size(), v4), 0);
   bytes[v4.size() - 2] = '2';
@@ -290,4 +320,124 @@ TEST(Checkpoint, VersionTwoReadsWithoutTheLastFactor) {
   EXPECT_EQ(back.solver_state().predictions, 0);  // no factor yet
   back.step();
   EXPECT_GE(back.solver_state().predictions, 1);
+}
+
+namespace {
+// A short biaxial test (the paper's specimen) and its checkpoints.
+BiaxialConfig short_test() {
+  BiaxialConfig c;
+  c.strain_per_step = 5e-5;
+  c.protocol = {{ProtocolSegment::Kind::Load, 0.002}, {ProtocolSegment::Kind::Unload, 20e3},
+                {ProtocolSegment::Kind::Load, 0.003}};
+  return c;
+}
+
+// Loads `bytes` as a biaxial checkpoint: "ok" when it loads, "input" on InputError; any other
+// exception fails the test (a crash fails it by itself).
+std::string try_load(const std::string& bytes) {
+  std::istringstream in(bytes);
+  try {
+    BiaxialTest t = BiaxialTest::load_checkpoint(in);
+    return "ok";
+  } catch (const InputError&) {
+    return "input";
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an InputError: " << e.what();
+    return "other";
+  }
+}
+}  // namespace
+
+// One flipped byte anywhere in a checkpoint is refused with an InputError (the checksums see
+// every byte), never a crash or a huge allocation: 300 seeded random flips and every byte of
+// both sections' heads. Run under AddressSanitizer by tests/sanitize.sh.
+TEST(Checkpoint, FlippedBytesAreRefused) {
+  BiaxialConfig c = short_test();
+  BiaxialTest t(c);
+  t.consolidate();
+  struct Stop {};
+  try {
+    t.run_protocol([&](const BiaxialSample& s) {
+      if (s.segment == 1) throw Stop{};
+    });
+  } catch (const Stop&) {
+  }
+  std::ostringstream blob;
+  t.save_checkpoint(blob, "run 0123456789abcdef");
+  const std::string good = blob.str();
+  ASSERT_EQ(try_load(good), "ok");
+  std::ostringstream world_only;
+  save_checkpoint(t.world(), world_only);
+  const size_t biaxial_head = world_only.str().size();  // where the biaxial section starts
+  std::vector<size_t> at;
+  for (size_t k = 0; k < 96; ++k) at.push_back(k);                                  // the World's head and scene text
+  for (size_t k = biaxial_head; k < biaxial_head + 96 && k < good.size(); ++k) at.push_back(k);  // the biaxial head
+  for (size_t k = good.size() - 16; k < good.size(); ++k) at.push_back(k);           // the last checksum
+  std::mt19937_64 rng(20240925);
+  for (int k = 0; k < 300; ++k) at.push_back(rng() % good.size());
+  int refused = 0;
+  largest_allocation = 0;
+  for (size_t k : at) {
+    std::string bad = good;
+    bad[k] = static_cast<char>(bad[k] ^ static_cast<char>(1 + rng() % 255));
+    const std::string got = try_load(bad);
+    EXPECT_EQ(got, "input") << "a flip of byte " << k << " of " << good.size() << " was accepted";
+    refused += got == "input";
+  }
+  // Truncations and stray bytes after the end.
+  for (int k = 0; k < 100; ++k) EXPECT_EQ(try_load(good.substr(0, rng() % good.size())), "input");
+  EXPECT_EQ(try_load(good + "x"), "input");
+  std::printf("[measured] %d of %zu flipped checkpoints refused; largest allocation %zu bytes (file %zu bytes)\n", refused,
+              at.size(), largest_allocation.load(), good.size());
+  EXPECT_LT(largest_allocation.load(), 64 * good.size() + (64u << 20)) << "an allocation out of proportion to the file";
+}
+
+// Format 2 has no checksum: a flipped byte there is refused where a field check sees it and may
+// otherwise load, but it never crashes and never allocates beyond the file's size.
+TEST(Checkpoint, FlippedBytesOfAnOldFormatNeverCrash) {
+  std::ifstream in(DDA_TEST_DATA_DIR "/biaxial_checkpoint_v2.bin", std::ios::binary);
+  ASSERT_TRUE(in);
+  const std::string good{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  ASSERT_EQ(try_load(good), "ok");
+  std::mt19937_64 rng(7);
+  int refused = 0, loaded = 0;
+  largest_allocation = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::string bad = good;
+    const size_t at = k < 64 ? static_cast<size_t>(k) : rng() % good.size();
+    bad[at] = static_cast<char>(bad[at] ^ static_cast<char>(1 + rng() % 255));
+    const std::string got = try_load(bad);
+    refused += got == "input";
+    loaded += got == "ok";
+  }
+  std::printf("[measured] format 2: %d of 300 flips refused, %d loaded (no checksum to see them)\n", refused, loaded);
+  EXPECT_LT(largest_allocation.load(), 64 * good.size() + (64u << 20));
+}
+
+// Field checks on a well-formed frame: a corrupted index refused by name even when the checksum
+// is made to match (as a writer with a bug would).
+TEST(Checkpoint, OutOfRangeIndicesAreRefusedByName) {
+  World w(scenes::stack(3));
+  w.run(3);
+  ASSERT_FALSE(w.contacts().empty());
+  std::ostringstream blob;
+  save_checkpoint(w, blob);
+  const std::string v4 = as_version_four(blob.str());
+  // The first contact's ints follow the contact count; find them by their values.
+  const Contact& c0 = w.contacts()[0];
+  const std::int64_t ints[7] = {static_cast<int>(c0.kind), c0.a, c0.va, c0.b, c0.vb, static_cast<int>(c0.state), c0.slip_sign};
+  const size_t at = v4.find(std::string(reinterpret_cast<const char*>(ints), sizeof ints));
+  ASSERT_NE(at, std::string::npos);
+  for (int field : {1, 2, 3, 4}) {
+    std::string bad = v4;
+    const std::int64_t big = 1000000;
+    std::memcpy(bad.data() + at + 8 * field, &big, 8);
+    std::istringstream in(bad);
+    try {
+      load_checkpoint(in);
+      ADD_FAILURE() << "contact field " << field << " = 1e6 accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("contact 0"), std::string::npos) << e.what();
+    }
+  }
 }

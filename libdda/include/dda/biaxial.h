@@ -25,6 +25,8 @@
 
 namespace dda {
 
+class BinaryReader;  // checkpoint.h
+
 // One segment of the shear protocol.
 struct ProtocolSegment {
   enum class Kind { Load, Unload };
@@ -174,8 +176,12 @@ class BiaxialTest {
 
   // Checkpoint: the world, the history, the protocol position and the config fields the
   // test reads while running; `extra` is any caller text stored alongside (e.g. the example's
-  // own tracking). A test resumed from it continues bit-identically (same state hash).
+  // own tracking). A test resumed from it continues bit-identically (same state hash), from a
+  // checkpoint written by an observer at any step. Format (checkpoint.h): the World's framed
+  // section, then the biaxial one ("libdda-biaxial 5", its length, its fields, a checksum).
   void save_checkpoint(std::ostream& out, const std::string& extra = "") const;
+  // Reads the rest of `in` (a whole checkpoint); throws InputError naming the field when the
+  // data are truncated, corrupted (checksum) or out of range, before anything is trusted.
   static BiaxialTest load_checkpoint(std::istream& in, std::string* extra = nullptr);
   // Where the run is: -1 before the protocol, else the segment being run.
   int segment() const { return segment_; }
@@ -194,6 +200,7 @@ class BiaxialTest {
 
  private:
   BiaxialTest(const BiaxialConfig& config, World&& world);
+  static BiaxialTest load_sections(BinaryReader& in, std::string* extra);
   BiaxialSample advance(int segment);
   BiaxialConfig config_;
   int particles_ = 0;
