@@ -308,30 +308,38 @@ int BiaxialTest::consolidate(const Observer& observe) {
   world_.set_prescribed(top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
   const double ratio = config_.consolidation_velocity_ratio;
   if (ratio > 0) world_.set_analysis_mode(AnalysisMode::Dynamic, ratio);
-  int& calm = calm_;
-  for (int k = static_cast<int>(history_.size()); k < config_.consolidation_max_steps; ++k) {
+  // The end is decided from what a checkpoint holds (the calm-step count and the last sample),
+  // at the top of the loop: the count is brought up to date before the observer runs, so a
+  // checkpoint it writes at any step, the last ones included, resumes to the same end.
+  for (;;) {
+    const int k = static_cast<int>(history_.size());
+    if (k > 0) {
+      const bool dense_enough =
+          config_.consolidation_stop_porosity > 0 && history_.back().porosity <= config_.consolidation_stop_porosity;
+      if (calm_ >= config_.equilibrium_steps || dense_enough) {
+        consolidated_ = true;
+        packing_ = packing_state(*this);
+        packing_->neighbours.clear();
+        packing_->on_plate.clear();
+        // The protocol starts from rest, in its own mode.
+        const auto [mode, r] = protocol_mode(config_);
+        world_.set_analysis_mode(mode, r);
+        world_.zero_velocities();
+        h0_ = height();
+        w0_ = width();
+        return k;
+      }
+    }
+    if (k >= config_.consolidation_max_steps) break;
     set_servo_loads(target);
     const BiaxialSample s = advance(-1);
-    if (observe) observe(s);
     const bool stresses = std::abs(s.sigma1 / target - 1) < config_.consolidation_tolerance &&
                           std::abs(s.sigma3 / config_.sigma3 - 1) < config_.consolidation_tolerance;
     const bool still = last_ratio_ < config_.equilibrium_displacement;
-    calm = stresses && still ? calm + 1 : 0;
-    const bool dense_enough = config_.consolidation_stop_porosity > 0 && s.porosity <= config_.consolidation_stop_porosity;
-    if (calm >= config_.equilibrium_steps || dense_enough) {
-      consolidated_ = true;
-      packing_ = packing_state(*this);
-      packing_->neighbours.clear();
-      packing_->on_plate.clear();
-      // The protocol starts from rest, in its own mode.
-      const auto [mode, r] = protocol_mode(config_);
-      world_.set_analysis_mode(mode, r);
-      world_.zero_velocities();
-      h0_ = height();
-      w0_ = width();
-      return k + 1;
-    }
+    calm_ = stresses && still ? calm_ + 1 : 0;
+    if (observe) observe(s);
   }
+  if (history_.empty()) throw SolverError("consolidation: consolidation_max_steps is 0", world_.step_count());
   throw SolverError("consolidation did not reach equilibrium in " + std::to_string(config_.consolidation_max_steps) +
                         " steps (sigma1 " + std::to_string(history_.back().sigma1) + " Pa, sigma3 " +
                         std::to_string(history_.back().sigma3) + " Pa, target " + std::to_string(target) + " Pa)",
@@ -566,7 +574,9 @@ BiaxialTest BiaxialTest::load_sections(BinaryReader& whole, std::string* extra) 
   // Version 1 (before consolidation_velocity_ratio) reads with that ratio 0; versions 1 and 2
   // (before BiaxialSample::sigma1_bottom) read their history with sigma1_bottom NaN; version 5
   // frames the section with its length and a checksum (versions 1 to 4 have none, so a flipped
-  // byte there is caught only where a field check below sees it).
+  // byte there is caught only where a field check below sees it). Format 4 and before were
+  // written by an observer before consolidate() counted that step as calm, so one of them
+  // written within the consolidation's last equilibrium_steps steps ends it a step late.
   const std::size_t head_start = whole.position();
   const std::string version = whole.text();
   const int format = version.size() == 16 && version.rfind("libdda-biaxial ", 0) == 0 ? version[15] - '0' : 0;

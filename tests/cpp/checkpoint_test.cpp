@@ -441,3 +441,44 @@ TEST(Checkpoint, OutOfRangeIndicesAreRefusedByName) {
     }
   }
 }
+
+// A resume is bit-identical wherever the observer wrote the checkpoint: at each of the last 22
+// steps of consolidation (the calm-step count decides its end there), at the step that ends a
+// protocol segment, at the first step of the next one and inside the unloading.
+TEST(Checkpoint, BiaxialResumesBitIdenticallyFromEveryKindOfStep) {
+  const BiaxialConfig c = short_test();
+  BiaxialTest straight(c);
+  std::deque<std::pair<long, std::string>> consolidation;  // the last 22 steps' checkpoints
+  std::vector<std::pair<std::string, std::string>> shear;   // (where, checkpoint)
+  auto save = [&]() {
+    std::ostringstream blob;
+    straight.save_checkpoint(blob);
+    return blob.str();
+  };
+  straight.consolidate([&](const BiaxialSample& s) {
+    consolidation.emplace_back(s.step, save());
+    if (consolidation.size() > 22) consolidation.pop_front();
+  });
+  int unload_steps = 0;
+  bool first_reload = true;
+  straight.run_protocol([&](const BiaxialSample& s) {
+    if (s.segment == 0 && s.eps1 >= 0.002) shear.emplace_back("the last step of segment 0", save());
+    if (s.segment == 1 && ++unload_steps <= 3) shear.emplace_back("unload step " + std::to_string(unload_steps), save());
+    if (s.segment == 1 && s.q <= 20e3) shear.emplace_back("the last step of the unloading", save());
+    if (s.segment == 2 && first_reload) shear.emplace_back("the first step of the reloading", save()), first_reload = false;
+  });
+  ASSERT_EQ(consolidation.size(), 22u);
+  ASSERT_EQ(shear.size(), 6u);
+  const std::uint64_t expected = straight.world().state_hash();
+  auto resume = [&](const std::string& blob, const std::string& where) {
+    std::istringstream in(blob);
+    BiaxialTest t = BiaxialTest::load_checkpoint(in);
+    if (!t.consolidated()) t.consolidate();
+    t.run_protocol();
+    EXPECT_EQ(t.world().state_hash(), expected) << "resumed from " << where;
+    EXPECT_EQ(t.history().size(), straight.history().size()) << "resumed from " << where;
+    EXPECT_EQ(t.initial_height(), straight.initial_height()) << "resumed from " << where;
+  };
+  for (const auto& [step, blob] : consolidation) resume(blob, "consolidation step " + std::to_string(step));
+  for (const auto& [where, blob] : shear) resume(blob, where);
+}
