@@ -1,6 +1,10 @@
 #include "dda/run_output.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -9,15 +13,48 @@
 
 namespace dda {
 
+namespace {
+std::string errno_text(int e) { return std::strerror(e); }
+}  // namespace
+
+void write_all(int fd, const std::string& path, std::string_view text) {
+  while (!text.empty()) {
+    const ssize_t n = ::write(fd, text.data(), text.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError("cannot write " + path + ": " + errno_text(n < 0 ? errno : EIO));
+    text.remove_prefix(static_cast<size_t>(n));
+  }
+}
+
 void write_file_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError("cannot write " + tmp);
-    out << text;
-    if (!out) throw InputError("write failed: " + tmp);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError("cannot write " + path + " (creating " + tmp + "): " + errno_text(errno));
+  // Every step is checked: on a full disk the data only fail at write or at fsync, and the
+  // good file must stay until a complete replacement is on disk.
+  try {
+    write_all(fd, tmp, text);
+  } catch (const InputError& e) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw InputError(std::string(e.what()) + " (" + path + " is left as it was)");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw InputError("cannot rename " + tmp + " to " + path);
+  if (::fsync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw InputError("cannot write " + path + ": syncing " + tmp + ": " + errno_text(e));
+  }
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw InputError("cannot write " + path + ": closing " + tmp + ": " + errno_text(e));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw InputError("cannot write " + path + ": renaming " + tmp + " to it: " + errno_text(e));
+  }
 }
 
 std::string history_csv_header() {

@@ -11,14 +11,20 @@
 // Files are written to a temporary name and renamed, so a killed run never leaves half a file.
 #pragma once
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dda/biaxial.h"
 
 namespace dda {
 
-// Writes `text` to `path` atomically (temporary file + rename).
+// Writes `text` to `path` atomically: to path + ".tmp", fsync'ed, then renamed over `path`. Every
+// write, the fsync and the close are checked; on any failure the temporary is removed, `path`
+// is left as it was, and an InputError names the file and the system's reason (errno text).
 void write_file_atomic(const std::string& path, const std::string& text);
+// Writes all of `text` to the open file descriptor `fd` (retrying short writes); throws
+// InputError naming `path` and the errno text when a write fails.
+void write_all(int fd, const std::string& path, std::string_view text);
 
 // The CSV header and one row of history.csv.
 std::string history_csv_header();
