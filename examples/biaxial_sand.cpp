@@ -22,6 +22,7 @@
 #include "dda/ensemble_summary.h"
 #include "dda/errors.h"
 #include "dda/linear_solve.h"
+#include "dda/run_folder.h"
 #include "dda/run_output.h"
 
 namespace po = boost::program_options;
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
   BiaxialConfig c;
   std::string out = "runs/biaxial_sand", protocol_file;
   int frame_every = 250, checkpoint_every = 0;
-  bool resume = false;
+  bool resume = false, overwrite = false;
   bool fill_2mm = false, rigid = false, quiet = false, circles_layout = false;
   RandomSpecimenSpec random;
   random.count = 0;
@@ -191,8 +192,11 @@ int main(int argc, char** argv) {
        "made rigid from there on (their stress kept, no longer updated)")
       ("protocol", po::value(&protocol_file), "protocol JSON file: {\"segments\": [{\"load_to_strain\": 0.006}, {\"unload_to_deviator\": 20000}, ...]}")
       ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames)")
-      ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write OUT/checkpoint.bin (and history.csv) every N steps; 0: never")
-      ("resume", po::bool_switch(&resume), "continue the run in OUT from OUT/checkpoint.bin (the other options are taken from it)")
+      ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write OUT/checkpoint.bin every N steps; 0: never (history.csv is written row by row anyway)")
+      ("resume", po::bool_switch(&resume), "continue the run in OUT from OUT/checkpoint.bin (the other options are taken from it; "
+       "refused when the checkpoint is another folder's run)")
+      ("overwrite", po::bool_switch(&overwrite), "a fresh run into a folder holding a previous run's files (summary.json, "
+       "history.csv, frames/, checkpoint*.bin, run_id; an ensemble's members/) removes them first; without it the run is refused")
       ("quiet,q", po::bool_switch(&quiet), "no progress line")
       ("perturbation", po::value(&perturbation_size)->default_value(0),
        "move every grain by up to this much (m, in [0, 1e-3]; uniform in x and y) and turn it by up to this / (d / 2) "
@@ -234,6 +238,10 @@ int main(int argc, char** argv) {
       return 2;
     }
     try {
+      // The ensemble's folder is one run's too: locked, and a previous ensemble's files refused or removed.
+      RunFolderLock lock(out);
+      for (const std::string& n : prepare_fresh_run_folder(out, overwrite))
+        std::fprintf(stderr, "biaxial_sand: --overwrite: removed %s/%s\n", out.c_str(), n.c_str());
       return run_ensemble(argc, argv, out, ensemble, jobs, c.perturbation.seed);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "biaxial_sand: %s\n", e.what());
@@ -242,7 +250,11 @@ int main(int argc, char** argv) {
   }
   try {
     namespace fs = std::filesystem;
-    fs::create_directories(fs::path(out) / "frames");
+    RunFolderLock lock(out);  // held until the process ends: a second run into OUT is refused
+    if (!resume)
+      for (const std::string& n : prepare_fresh_run_folder(out, overwrite))
+        std::fprintf(stderr, "biaxial_sand: --overwrite: removed %s/%s\n", out.c_str(), n.c_str());
+    std::string run_id;
     const std::string checkpoint_path = (fs::path(out) / "checkpoint.bin").string();
     std::unique_ptr<BiaxialTest> owned;
     // What the example tracks besides the test (kept in the checkpoint's extra text).
@@ -254,7 +266,23 @@ int main(int argc, char** argv) {
       std::string extra;
       owned = std::make_unique<BiaxialTest>(BiaxialTest::load_checkpoint(in, &extra));
       std::istringstream ex(extra);
-      ex >> peak_q >> elastic_at_peak >> elastic_at_start >> consolidation_steps;
+      ex >> peak_q >> elastic_at_peak >> elastic_at_start >> consolidation_steps >> run_id;
+      // The checkpoint must be this folder's run: one copied from another folder would mix two
+      // runs' histories and frames.
+      const std::string folder_id = read_run_id(out);
+      if (run_id.empty() && folder_id.empty()) {
+        // A folder of a run from before run ids: neither side names a run, so nothing to compare.
+        std::fprintf(stderr, "biaxial_sand: note: %s and its checkpoint carry no run id (written before run ids); "
+                             "resuming it as this folder's run\n", out.c_str());
+        run_id = new_run_id();
+        write_run_id(out, run_id);
+      } else if (run_id.empty() || folder_id != run_id)
+        throw InputError("--resume: " + checkpoint_path + " is " +
+                         (run_id.empty() ? std::string("a checkpoint without a run id (not written by this program's run into a folder)")
+                                         : "run " + run_id + "'s checkpoint") +
+                         ", but " + out + "/run_id " + (folder_id.empty() ? std::string("is missing") : "names run " + folder_id) +
+                         ": it is not this folder's run; resume it in its own folder, start a fresh run here, or (to branch "
+                         "a run from it on purpose) copy its folder's run_id file along with it");
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
       if (!vm["time-step-hold"].defaulted()) owned->set_time_step_hold(c.settings.time_step_hold_iterations);
       if (!vm["prediction-iterations"].defaulted()) owned->set_prediction_iterations(c.settings.prediction_iterations);
@@ -263,7 +291,7 @@ int main(int argc, char** argv) {
       if (rigid) owned->set_particle_model(BlockModel::Rigid);
       if (checkpoint_every == 0)
         std::fprintf(stderr, "biaxial_sand: note: no --checkpoint-every given, so this resumed run writes no checkpoint "
-                             "and no history.csv until it ends (the option is not kept in the checkpoint)\n");
+                             "until it ends (the option is not kept in the checkpoint)\n");
     } else {
       if (fill_2mm) c.layout = layout_filling(0.100, 0.193, 0.002, c.layout.order);
       c.layout.closed_lattice = !circles_layout;
@@ -309,14 +337,17 @@ int main(int argc, char** argv) {
         c.specimen = compacted.specimen;
       }
       owned = std::make_unique<BiaxialTest>(c);
+      run_id = new_run_id();
+      write_run_id(out, run_id);
     }
+    fs::create_directories(fs::path(out) / "frames");
     BiaxialTest& test = *owned;
     c = test.config();
     std::fprintf(stderr, "biaxial_sand: %d particles, writing %s\n", test.particles(), out.c_str());
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    std::string csv = history_csv_header();
-    for (const BiaxialSample& s : test.history()) csv += history_csv_row(s);
+    // Row by row, so a killed run keeps what it did; on --resume from the checkpoint's history.
+    HistoryWriter history((fs::path(out) / "history.csv").string(), test.history());
     double last_print = -1, shear_start = -1;  // (s of elapsed())
     double travel = 0, last_eps1 = 0;           // axial strain travelled by this process's shearing (-)
     const double final_strain = c.protocol.back().target;
@@ -353,15 +384,13 @@ int main(int argc, char** argv) {
       flush_peak_frames();
       std::ostringstream blob, extra;
       extra.precision(17);
-      extra << peak_q << " " << elastic_at_peak << " " << elastic_at_start << " " << consolidation_steps;
+      extra << peak_q << " " << elastic_at_peak << " " << elastic_at_start << " " << consolidation_steps << " " << run_id;
       test.save_checkpoint(blob, extra.str());
-      // history first: a folder killed between the two writes still resumes (the checkpoint
-      // is the authority and rewrites the history).
-      write_file_atomic((fs::path(out) / "history.csv").string(), csv);
+      // history.csv is already on disk up to this step; a resume rewrites it from the checkpoint.
       write_file_atomic(path, blob.str());
     };
     auto observe = [&](const BiaxialSample& s) {
-      csv += history_csv_row(s);
+      history.append(s);
       if (frame_every > 0 && s.step % frame_every == 0) write_frame(s);
       if (const int found = peaks.add(s); found & (PeakTracker::kFirstPeak | PeakTracker::kLargestPeak)) {
         const std::string text = frame_json(test, s);
@@ -415,7 +444,6 @@ int main(int argc, char** argv) {
     }
     write_frame(test.history().back());
     flush_peak_frames();
-    write_file_atomic((fs::path(out) / "history.csv").string(), csv);
     const double wall = elapsed();
     if (!quiet) std::fprintf(stderr, "\n");
 

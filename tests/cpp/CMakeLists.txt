@@ -27,3 +27,8 @@ if(TARGET biaxial_sand AND TARGET bench_scaling)
   add_test(NAME BenchFromCheckpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_from_checkpoint.sh
                                             $<TARGET_FILE:biaxial_sand> $<TARGET_FILE:bench_scaling>)
 endif()
+# A run folder belongs to one run: refused reruns, --overwrite, the lock, a killed run's
+# history, a foreign checkpoint, the ensemble's folder.
+if(TARGET biaxial_sand)
+  add_test(NAME RunFolderOwnership COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder.sh $<TARGET_FILE:biaxial_sand>)
+endif()

@@ -1,4 +1,5 @@
-// The run folder's files: writes that fail say so.
+// The run folder's files: writes that fail say so, the folder's lock, a previous run's files,
+// the streamed history.
 #include <gtest/gtest.h>
 
 #include <cerrno>
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include "dda/errors.h"
+#include "dda/run_folder.h"
 #include "dda/run_output.h"
 
 using namespace dda;
@@ -79,4 +81,67 @@ TEST(RunFolder, AFailedWriteToAMissingFolderNamesIt) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_dda_dir/summary.json"), std::string::npos) << e.what();
   }
+}
+
+TEST(RunFolder, ASecondLockOnTheFolderIsRefused) {
+  const fs::path dir = fresh_dir("dda_lock");
+  {
+    RunFolderLock first(dir.string());
+    try {
+      RunFolderLock second(dir.string());
+      ADD_FAILURE() << "two locks on one folder";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(dir.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("in use by another run"), std::string::npos) << e.what();
+    }
+  }
+  RunFolderLock again(dir.string());  // released with the first
+  fs::remove_all(dir);
+}
+
+TEST(RunFolder, APreviousRunsFilesAreRefusedOrRemoved) {
+  const fs::path dir = fresh_dir("dda_leftovers");
+  EXPECT_TRUE(prepare_fresh_run_folder(dir.string(), false).empty());
+  fs::create_directories(dir / "frames");  // empty: not a previous run's
+  EXPECT_TRUE(previous_run_files(dir.string()).empty());
+  for (const char* name : {"summary.json", "history.csv", "checkpoint.bin", "checkpoint_failed.bin", "run_id", "notes.txt"})
+    std::ofstream(dir / name) << "x";
+  std::ofstream(dir / "frames" / "frame_000000.json") << "{}";
+  const std::vector<std::string> expected = {"checkpoint.bin", "checkpoint_failed.bin", "frames/", "history.csv",
+                                             "run_id", "summary.json"};
+  EXPECT_EQ(previous_run_files(dir.string()), expected);
+  try {
+    prepare_fresh_run_folder(dir.string(), false);
+    ADD_FAILURE() << "a used folder was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("summary.json"), std::string::npos) << what;
+    EXPECT_NE(what.find("--overwrite"), std::string::npos) << what;
+  }
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_EQ(prepare_fresh_run_folder(dir.string(), true), expected);
+  EXPECT_TRUE(previous_run_files(dir.string()).empty());
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));  // not a run's file: kept
+  fs::remove_all(dir);
+}
+
+TEST(RunFolder, TheHistoryIsOnDiskRowByRow) {
+  const fs::path dir = fresh_dir("dda_history");
+  const std::string path = (dir / "history.csv").string();
+  BiaxialSample a, b;
+  a.step = 0;
+  b.step = 1;
+  {
+    HistoryWriter h(path, {a});
+    EXPECT_EQ(read(path), history_csv_header() + history_csv_row(a));
+    h.append(b);
+    EXPECT_EQ(read(path), history_csv_header() + history_csv_row(a) + history_csv_row(b));  // before any close
+  }
+  HistoryWriter again(path, {a});  // a resume rewrites it from the checkpoint's rows
+  EXPECT_EQ(read(path), history_csv_header() + history_csv_row(a));
+  EXPECT_EQ(new_run_id().size(), 16u);
+  EXPECT_NE(new_run_id(), new_run_id());
+  write_run_id(dir.string(), "00000000000000ab");
+  EXPECT_EQ(read_run_id(dir.string()), "00000000000000ab");
+  fs::remove_all(dir);
 }

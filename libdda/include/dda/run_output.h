@@ -8,7 +8,10 @@
 //                   "state": [M] (0 open, 1 sliding, 2 locked), "normal_force", "shear_force": [M] (N/m),
 //                   "point", "normal": [2M]}}
 //   summary.json           figures of the run beside the paper's (summary_json, below)
-// Files are written to a temporary name and renamed, so a killed run never leaves half a file.
+// Files are written to a temporary name and renamed, so a killed run never leaves half a file;
+// history.csv, which a killed run should keep, is appended row by row instead (HistoryWriter,
+// run_folder.h: its last row may be cut by a kill). The folder's lock, its previous run's files
+// and its run id: run_folder.h.
 #pragma once
 #include <string>
 #include <string_view>
