@@ -41,6 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "run folder, figures and report.md.")
     a = p.add_argument
     a("--out", "-o", default=DEFAULT_OUT, help=f"run folder to write (default {DEFAULT_OUT})")
+    a("--overwrite", action="store_true",
+      help="remove a previous run's files from the folder first (without it such a folder is refused)")
     a("--diameter", type=float, default=c.layout.diameter, help="particle circumscribed diameter d (m)")
     a("--order", type=int, default=c.layout.order, help="polygon order (vertices per particle)")
     a("--rows", type=int, default=c.layout.rows, help="rows of particles")
@@ -134,19 +136,26 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
 
 
 def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 250, quiet: bool = False,
-             stream: TextIO | None = None) -> dict[str, Any]:
-    """Runs the test and writes the run folder (history.csv, frames/, summary.json) as
-    examples/biaxial_sand does, plus the frame at the peak q. Returns the summary dict."""
+             stream: TextIO | None = None, overwrite: bool = False) -> dict[str, Any]:
+    """Runs the test and writes the run folder (history.csv row by row, frames/, summary.json) as
+    examples/biaxial_sand does, plus the frame at the peak q. Returns the summary dict.
+
+    The folder is locked while the test runs (ValueError if another run holds it); one holding a
+    previous run's files is refused (ValueError naming them) unless ``overwrite``, which removes
+    exactly those files first."""
     if frame_every < 0:
         raise ValueError(f"frame_every must be >= 0, got {frame_every}")
     err = stream if stream is not None else sys.stderr
     out = Path(out)
+    lock = _core.RunFolderLock(str(out))  # noqa: F841 (held until run_test returns)
+    for name in _core.prepare_fresh_run_folder(str(out), overwrite):
+        err.write(f"dda.biaxial: overwrite: removed {out / name}\n")
     (out / "frames").mkdir(parents=True, exist_ok=True)
     test = _core.BiaxialTest(config)
     lay = config.layout
     err.write(f"dda.biaxial: {test.particles} particles ({lay.order}-gons, d = {lay.diameter:g} m), writing {out}\n")
     t0 = time.perf_counter()
-    rows = [_core.history_csv_header()]
+    history = _core.HistoryWriter(str(out / "history.csv"))  # a killed run keeps its rows
     final_strain = config.protocol[-1].target
     state = {"last_print": -math.inf, "peak_q": -math.inf, "elastic_at_peak": 0.0}
     # the frames at the first and the largest peak (dda.PeakTracker), written at the end
@@ -156,7 +165,7 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
                                 text if text is not None else _core.frame_json(test, s))
 
     def observe(s: Any) -> None:
-        rows.append(_core.history_csv_row(s))
+        history.append(s)
         if frame_every > 0 and s.step % frame_every == 0:
             write_frame(s)
         if s.segment >= 0 and s.q > state["peak_q"]:
@@ -187,7 +196,6 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
     write_frame(end)
     for step, text in peak_frames.values():
         _core.write_file_atomic(str(out / "frames" / f"frame_{step:06d}.json"), text)
-    _core.write_file_atomic(str(out / "history.csv"), "".join(rows))
     wall = time.perf_counter() - t0
     if not quiet:
         err.write("\n")
@@ -519,7 +527,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             report, figures = report_run(args.from_run, vtk=args.vtk)
             print(f"written {report} and {len(figures)} figures")
             return 0
-        summary = run_test(config_from_args(args), args.out, args.frame_every, args.quiet)
+        summary = run_test(config_from_args(args), args.out, args.frame_every, args.quiet, overwrite=args.overwrite)
         print_table(summary)
         if not args.no_figures:
             report, figures = report_run(args.out, vtk=args.vtk)

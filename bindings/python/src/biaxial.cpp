@@ -12,6 +12,7 @@
 #include "bindings.h"
 #include "dda/biaxial.h"
 #include "dda/ensemble_summary.h"
+#include "dda/run_folder.h"
 #include "dda/run_output.h"
 #include "dda/specimen.h"
 
@@ -646,6 +647,23 @@ void init_biaxial(py::module_& m) {
   // Run folder ----------------------------------------------------------------------------
   m.def("write_file_atomic", &write_file_atomic, py::arg("path"), py::arg("text"),
         "Writes text to path through a temporary file and a rename (never half a file).");
+  m.def(
+      "prepare_fresh_run_folder",
+      [](const std::string& dir, bool overwrite) { return prepare_fresh_run_folder(dir, overwrite, "overwrite=True"); },
+      py::arg("dir"), py::arg("overwrite") = false,
+      "Readies dir (created if missing) for a fresh run: ValueError naming a previous run's files there\n"
+      "(summary.json, history.csv, frames/, checkpoint*.bin, run_id, an ensemble's members/) unless\n"
+      "overwrite, which removes exactly those; returns the names removed.");
+  py::class_<RunFolderLock>(m, "RunFolderLock",
+                            "An exclusive lock (flock) on DIR/.lock while the object lives: ValueError naming the\n"
+                            "folder when another run holds it.")
+      .def(py::init<const std::string&>(), py::arg("dir"));
+  py::class_<HistoryWriter>(m, "HistoryWriter",
+                            "history.csv written row by row: the header at once, then each append() straight to the\n"
+                            "file, so a killed run keeps the rows it finished.")
+      .def(py::init([](const std::string& path) { return std::make_unique<HistoryWriter>(path, std::vector<BiaxialSample>{}); }),
+           py::arg("path"))
+      .def("append", &HistoryWriter::append, py::arg("sample"), "Writes one row (BiaxialSample) to the file.");
   m.def("history_csv_header", &history_csv_header, "The header line of history.csv (with the newline).");
   m.def("history_csv_row", &history_csv_row, py::arg("sample"), "One row of history.csv (with the newline).");
   m.def(
