@@ -8,17 +8,26 @@
 //                   "state": [M] (0 open, 1 sliding, 2 locked), "normal_force", "shear_force": [M] (N/m),
 //                   "point", "normal": [2M]}}
 //   summary.json           figures of the run beside the paper's (summary_json, below)
-// Files are written to a temporary name and renamed, so a killed run never leaves half a file.
+// Files are written to a temporary name and renamed, so a killed run never leaves half a file;
+// history.csv, which a killed run should keep, is appended row by row instead (HistoryWriter,
+// run_folder.h: its last row may be cut by a kill). The folder's lock, its previous run's files
+// and its run id: run_folder.h.
 #pragma once
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dda/biaxial.h"
 
 namespace dda {
 
-// Writes `text` to `path` atomically (temporary file + rename).
+// Writes `text` to `path` atomically: to path + ".tmp", fsync'ed, then renamed over `path`. Every
+// write, the fsync and the close are checked; on any failure the temporary is removed, `path`
+// is left as it was, and an InputError names the file and the system's reason (errno text).
 void write_file_atomic(const std::string& path, const std::string& text);
+// Writes all of `text` to the open file descriptor `fd` (retrying short writes); throws
+// InputError naming `path` and the errno text when a write fails.
+void write_all(int fd, const std::string& path, std::string_view text);
 
 // The CSV header and one row of history.csv.
 std::string history_csv_header();
