@@ -12,11 +12,11 @@ bash scripts/setup.sh
 build=${DDA_BUILD_DIR:-build}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DDDA_BUILD_TESTS=OFF -DDDA_BUILD_EXAMPLES=ON
 cmake --build "$build" -j "$(nproc)"
-"$build/examples/biaxial_sand" --out runs/biaxial_sand "$@"
+# --overwrite: this script's folders are its own, so a rerun replaces the previous run's files.
+"$build/examples/biaxial_sand" --out runs/biaxial_sand --overwrite "$@"
 members=${ENSEMBLE:-$([ $# -eq 0 ] && echo 32 || echo 0)}
 if [ "$members" -gt 0 ]; then
   echo "run: the ensemble of $members perturbed runs (the comparison with the paper) into runs/biaxial_sand_ensemble"
-  rm -rf runs/biaxial_sand_ensemble
-  "$build/examples/biaxial_sand" --out runs/biaxial_sand_ensemble --ensemble "$members" --perturbation 1e-7 \
-    --frame-every 0 "$@"
+  "$build/examples/biaxial_sand" --out runs/biaxial_sand_ensemble --overwrite --ensemble "$members" \
+    --perturbation 1e-7 --frame-every 0 "$@"
 fi
