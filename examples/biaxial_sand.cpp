@@ -23,6 +23,7 @@
 #include "dda/errors.h"
 #include "dda/linear_solve.h"
 #include "dda/run_output.h"
+#include "dda/settings_table.h"
 
 namespace po = boost::program_options;
 using namespace dda;
@@ -149,10 +150,11 @@ int main(int argc, char** argv) {
        "the layout at spacing d and pitch d sin 60 (the circumscribed circles touch, the polygons do not; 34 of 146 "
        "contacts stay open after consolidation) instead of the default closed lattice (docs/specimen.md)")
       ("fill-paper-box-2mm", po::bool_switch(&fill_2mm), "the d = 2 mm reading: fill the paper's 0.100 x 0.193 m box (about 5,500 particles)")
-      ("random", po::value(&random.count)->default_value(0), "N > 0: a random polydisperse specimen of N particles instead of the paper's layout")
-      ("random-width", po::value(&random.width)->default_value(random.width), "random: width of the loose packing's box (m)")
-      ("d-min", po::value(&random.d_min)->default_value(random.d_min), "random: smallest circumscribed diameter (m)")
-      ("d-max", po::value(&random.d_max)->default_value(random.d_max), "random: largest circumscribed diameter (m)")
+      ("random", po::value(&random.count)->default_value(0), ("N > 0: a random polydisperse specimen of N particles instead of the paper's layout" +
+       help_suffix("random_specimen", "count")).c_str())
+      ("random-width", po::value(&random.width)->default_value(random.width), ("random: width of the loose packing's box" + help_suffix("random_specimen", "width")).c_str())
+      ("d-min", po::value(&random.d_min)->default_value(random.d_min), ("random: smallest circumscribed diameter" + help_suffix("random_specimen", "d_min")).c_str())
+      ("d-max", po::value(&random.d_max)->default_value(random.d_max), ("random: largest circumscribed diameter" + help_suffix("random_specimen", "d_max")).c_str())
       ("seed", po::value(&random.seed)->default_value(random.seed), "random: seed of the specimen")
       ("target-porosity", po::value(&target_porosity)->default_value(target_porosity), "random: box porosity at which frictionless compaction stops (0: none; it runs to equilibrium)")
       ("compaction-plateau-steps", po::value(&plateau_steps)->default_value(plateau_steps),
@@ -171,21 +173,25 @@ int main(int argc, char** argv) {
       ("loading-velocity-ratio", po::value(&c.loading_velocity_ratio)->default_value(c.loading_velocity_ratio),
        "0: the protocol in static mode (the paper), whose inertia term is a drag on every grain; in (0, 1]: "
        "in dynamic mode carrying this fraction of the velocity between steps. Given with --resume, it applies from there on")
-      ("penetration-target", po::value(&c.settings.penetration_target)->default_value(c.settings.penetration_target), "g3 of the adaptive penalty (times w0)")
-      ("penalty-factor", po::value(&c.settings.penalty_factor)->default_value(c.settings.penalty_factor), "initial penalty / E_max")
-      ("max-displacement-ratio", po::value(&c.settings.max_displacement_ratio)->default_value(c.settings.max_displacement_ratio), "g2")
+      ("penetration-target", po::value(&c.settings.penetration_target)->default_value(c.settings.penetration_target), ("g3 of the adaptive penalty" + help_suffix("settings", "penetration_target")).c_str())
+      ("penalty-factor", po::value(&c.settings.penalty_factor)->default_value(c.settings.penalty_factor), ("initial penalty / E_max" + help_suffix("settings", "penalty_factor")).c_str())
+      ("max-displacement-ratio", po::value(&c.settings.max_displacement_ratio)->default_value(c.settings.max_displacement_ratio), ("g2, target largest vertex move per step / w0" + help_suffix("settings", "max_displacement_ratio")).c_str())
       ("time-step", po::value(&c.settings.max_time_step)->default_value(c.settings.max_time_step),
-       "the first and largest time step (s; the smallest is a hundredth of it). The default is the paper's, for its 20 mm "
-       "grains; grains of 1.5-2.5 mm need 1e-4 (README). A random specimen's compaction runs at 10x")
+       (std::string("the first and largest time step (s; the smallest is a hundredth of it). The default is the paper's, for its 20 mm "
+       "grains; grains of 1.5-2.5 mm need 1e-4 (README). A random specimen's compaction runs at 10x" +
+       help_suffix("settings", "max_time_step"))).c_str())
       ("time-step-hold", po::value(&c.settings.time_step_hold_iterations)->default_value(c.settings.time_step_hold_iterations),
-       "Settings::time_step_hold_iterations: N > 0 holds dt (no growth) after a step that needed more than N "
-       "open-close iterations or was cut; 0: off ([N]'s x 1.3 growth). Given with --resume, it applies from there on")
+       (std::string("Settings::time_step_hold_iterations: N > 0 holds dt (no growth) after a step that needed more than N "
+       "open-close iterations or was cut; 0: off ([N]'s x 1.3 growth). Given with --resume, it applies from there on" +
+       help_suffix("settings", "time_step_hold_iterations"))).c_str())
       ("prediction-iterations", po::value(&c.settings.prediction_iterations)->default_value(c.settings.prediction_iterations),
-       "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before each step's "
-       "factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off. Given with --resume, it applies from there on")
+       (std::string("Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before each step's "
+       "factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off. Given with --resume, it applies from there on" +
+       help_suffix("settings", "prediction_iterations"))).c_str())
       ("solver-threads", po::value(&c.settings.solver_threads)->default_value(c.settings.solver_threads),
-       "Settings::solver_threads: threads of the supernodal factorisation (dense packings of thousands of grains; "
-       "1 to 64); the results do not depend on it. Given with --resume, it applies from there on")
+       (std::string("Settings::solver_threads: threads of the supernodal factorisation (dense packings of thousands of grains; "
+       "1 to 64); the results do not depend on it. Given with --resume, it applies from there on" +
+       help_suffix("settings", "solver_threads"))).c_str())
       ("rigid", po::bool_switch(&rigid),
        "rigid particles (3 unknowns) instead of deformable (6). Given with --resume, the checkpoint's particles are "
        "made rigid from there on (their stress kept, no longer updated)")
@@ -215,11 +221,19 @@ int main(int argc, char** argv) {
     std::cout << opt << "\n";
     return 0;
   }
-  if (!(c.settings.max_time_step > 0)) {
-    std::cerr << "biaxial_sand: --time-step must be positive (s), got " << c.settings.max_time_step << "\n";
+  c.settings.time_step = c.settings.max_time_step;
+  // Every engine setting and random-specimen input against the settings table, before any
+  // work: a bad value is a usage error (exit code 2) naming the option's setting and range.
+  try {
+    validate_settings(c.settings);
+    if (random.count > 0) {
+      random.order = c.layout.order;
+      validate_random_specimen(random);
+    }
+  } catch (const InputError& e) {
+    std::cerr << "biaxial_sand: " << e.what() << "\n";
     return 2;
   }
-  c.settings.time_step = c.settings.max_time_step;
   if (ensemble < 0 || jobs < 1) {
     std::cerr << "biaxial_sand: --ensemble must be >= 0 and --jobs >= 1\n";
     return 2;
@@ -456,6 +470,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\nbiaxial_sand: numerical failure at step %ld: %s\n  the last good state is in %s/checkpoint_failed.bin, the history up to it in %s/history.csv\n",
                  e.step(), e.what(), out.c_str(), out.c_str());
     return 3;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "biaxial_sand: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nbiaxial_sand: %s\n", e.what());
     return 1;

@@ -1,5 +1,7 @@
 #include "dda/specimen.h"
 
+#include "dda/settings_table.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -299,8 +301,7 @@ SpecimenLayout layout_filling(double width, double height, double diameter, int 
 }
 
 Specimen random_specimen(const RandomSpecimenSpec& r) {
-  if (r.count < 1) throw InputError("random specimen: count must be at least 1");
-  if (!(r.width > 0)) throw InputError("random specimen: width must be positive");
+  validate_random_specimen(r);
   if (!(r.d_min > 0 && r.d_max >= r.d_min)) throw InputError("random specimen: need 0 < d_min <= d_max");
   if (r.d_max >= r.width) throw InputError("random specimen: d_max must be smaller than the box width");
   if (!(r.loose_coverage > 0 && r.loose_coverage < 0.55))
@@ -318,7 +319,18 @@ Specimen random_specimen(const RandomSpecimenSpec& r) {
   for (double x : d) circles += kPi * x * x / 4;
   const double height = circles / (r.loose_coverage * r.width);
   // Uniform grid of placed circles (cell = d_max) for the overlap tests.
-  const int nx = std::max(1, static_cast<int>(r.width / r.d_max)), ny = std::max(1, static_cast<int>(height / r.d_max));
+  if (!(height > r.d_max)) {
+    std::ostringstream m;
+    m << "random specimen: the loose box would be " << height << " m high, not above d_max = " << r.d_max
+      << " m: " << r.count << " particles do not fill a box " << r.width << " m wide (narrow it or add particles)";
+    throw InputError(m.str());
+  }
+  // Cells of d_max, or larger when that would make more cells than about 4 per particle (a
+  // wide box of few grains): a cell of at least d_max finds every overlap either way, and
+  // the grid's size stays bounded by the count, computed in double before any cast.
+  const double cell = std::max(r.d_max, std::sqrt(r.width * height / (4.0 * r.count)));
+  const int nx = static_cast<int>(std::clamp(r.width / cell, 1.0, 4.0 * r.count + 1));
+  const int ny = static_cast<int>(std::clamp(height / cell, 1.0, 4.0 * r.count + 1));
   const double cx = r.width / nx, cy = height / ny;
   std::vector<std::vector<int>> grid(static_cast<size_t>(nx) * ny);
   std::vector<Vec2> centre;

@@ -17,6 +17,7 @@
 #include "dda/geometry.h"
 #include "dda/linear_solve.h"
 #include "dda/open_close.h"
+#include "dda/settings_table.h"
 #include "dda/time_step.h"
 #include "dda/update.h"
 
@@ -48,37 +49,6 @@ void check_positive(double v, const std::string& name) {
     m << name << " must be positive and finite, got " << v;
     refuse(m.str());
   }
-}
-
-void validate_settings(const Settings& s) {
-  check_positive(s.time_step, "settings.time_step");
-  check_positive(s.max_time_step, "settings.max_time_step");
-  check_positive(s.max_displacement_ratio, "settings.max_displacement_ratio");
-  check_positive(s.penalty_factor, "settings.penalty_factor");
-  check_positive(s.penetration_target, "settings.penetration_target");
-  check_positive(s.shear_stiffness_ratio, "settings.shear_stiffness_ratio");
-  check_positive(s.fixed_point_penalty_factor, "settings.fixed_point_penalty_factor");
-  check_positive(s.step_cut_factor, "settings.step_cut_factor");
-  if (s.step_cut_factor >= 1) refuse("settings.step_cut_factor must be below 1");
-  if (!(s.velocity_ratio >= 0 && s.velocity_ratio <= 1))
-    refuse("settings.velocity_ratio must be in [0, 1] (the fraction of velocity carried; 1 = undamped)");
-  if (s.search_distance < 0 || !std::isfinite(s.search_distance))
-    refuse("settings.search_distance must be >= 0 (0 = Shi's default 2.5 g2 w0)");
-  if (s.penetration_limit < 0 || !std::isfinite(s.penetration_limit))
-    refuse("settings.penetration_limit must be >= 0 (0 = default d9)");
-  if (!(s.angle_tolerance_deg >= 0 && s.angle_tolerance_deg < 45))
-    refuse("settings.angle_tolerance_deg must be in [0, 45)");
-  if (!(s.open_to_close_tolerance >= 0) || !(s.close_to_open_tolerance >= 0))
-    refuse("settings open/close tolerances must be >= 0");
-  if (s.open_close_limit < 1) refuse("settings.open_close_limit must be at least 1");
-  if (s.open_close_wave_limit < 0) refuse("settings.open_close_wave_limit must be >= 0 (0 = automatic)");
-  if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
-    refuse("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
-  if (s.max_step_cuts < 0) refuse("settings.max_step_cuts must be >= 0");
-  if (s.time_step_hold_iterations < 0) refuse("settings.time_step_hold_iterations must be >= 0 (0 = off)");
-  if (s.prediction_iterations < 0) refuse("settings.prediction_iterations must be >= 0 (0 = off)");
-  if (const std::string why = solver_threads_problem(s.solver_threads); !why.empty()) refuse(why);
-  if (!s.gravity.allFinite()) refuse("settings.gravity must be finite");
 }
 
 }  // namespace
@@ -114,14 +84,22 @@ World::World(const Scene& scene) : scene_(scene) {
     }
     e_max_ = std::max(e_max_, mat.youngs_modulus);
   }
-  // Joint table over groups.
-  int max_group = 0;
+  // Joint table over the groups the blocks use, compacted to slots 0..k-1 so that its size
+  // follows the scene (a group id of 2^31 - 1 costs nothing); rules between groups no block has
+  // are checked and otherwise ignored. Dense k x k up to kDenseJointSlots slots, sparse beyond.
+  std::vector<int> ids;
   for (size_t i = 0; i < sc.blocks.size(); ++i) {
     if (sc.blocks[i].joint_group < 0) refuse("block " + std::to_string(i) + " has a negative joint_group");
-    max_group = std::max(max_group, sc.blocks[i].joint_group);
+    ids.push_back(sc.blocks[i].joint_group);
   }
-  for (const JointRule& r : sc.joints) max_group = std::max({max_group, r.group_a, r.group_b});
-  groups_ = max_group + 1;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  groups_ = static_cast<int>(ids.size());
+  auto slot_of = [&](int group) {
+    const auto it = std::lower_bound(ids.begin(), ids.end(), group);
+    return it != ids.end() && *it == group ? static_cast<int>(it - ids.begin()) : -1;
+  };
+  for (const BlockSpec& spec : sc.blocks) group_slot_.push_back(slot_of(spec.joint_group));
   auto check_joint = [&](const JointProperties& j, const std::string& name) {
     if (!(j.friction_deg >= 0 && j.friction_deg < 90)) {
       std::ostringstream msg;
@@ -134,16 +112,26 @@ World::World(const Scene& scene) : scene_(scene) {
   };
   check_joint(sc.default_joint, "default_joint");
   joint_props_.push_back(sc.default_joint);
-  joint_table_.assign(static_cast<size_t>(groups_) * groups_, 0);
+  const bool dense = groups_ <= kDenseJointSlots;
+  if (dense) joint_table_.assign(static_cast<size_t>(groups_) * groups_, 0);
   for (size_t r = 0; r < sc.joints.size(); ++r) {
     const JointRule& rule = sc.joints[r];
     if (rule.group_a < 0 || rule.group_b < 0) refuse("joint rule " + std::to_string(r) + " has a negative group");
     check_joint(rule.joint, "joint rule " + std::to_string(r));
+    const int sa = slot_of(rule.group_a), sb = slot_of(rule.group_b);
+    if (sa < 0 || sb < 0) continue;
     joint_props_.push_back(rule.joint);
     const int idx = static_cast<int>(joint_props_.size()) - 1;
-    joint_table_[static_cast<size_t>(rule.group_a) * groups_ + rule.group_b] = idx;
-    joint_table_[static_cast<size_t>(rule.group_b) * groups_ + rule.group_a] = idx;
+    if (dense) {
+      joint_table_[static_cast<size_t>(sa) * groups_ + sb] = idx;
+      joint_table_[static_cast<size_t>(sb) * groups_ + sa] = idx;
+    } else {
+      sparse_joints_.emplace_back(joint_key(std::min(sa, sb), std::max(sa, sb)), idx);
+    }
   }
+  // A later rule for the same pair wins, as in the dense table.
+  std::stable_sort(sparse_joints_.begin(), sparse_joints_.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
   // Blocks.
   Blocks& b = blocks_;
   const int n = static_cast<int>(sc.blocks.size());
@@ -231,6 +219,8 @@ World& World::operator=(World&& o) noexcept {
   anchor_points_ = std::move(o.anchor_points_);
   anchor_targets_ = std::move(o.anchor_targets_);
   joint_table_ = std::move(o.joint_table_);
+  group_slot_ = std::move(o.group_slot_);
+  sparse_joints_ = std::move(o.sparse_joints_);
   joint_props_ = std::move(o.joint_props_);
   groups_ = o.groups_;
   cut_log_ = std::move(o.cut_log_);
@@ -250,8 +240,15 @@ World& World::operator=(World&& o) noexcept {
 }
 
 const JointProperties& World::joint(int a, int b) const {
-  const int ga = blocks_.joint_group[a], gb = blocks_.joint_group[b];
-  return joint_props_[joint_table_[static_cast<size_t>(ga) * groups_ + gb]];
+  const int sa = group_slot_[a], sb = group_slot_[b];
+  if (!sparse_joints_.empty() || joint_table_.empty()) {
+    const std::uint64_t key = joint_key(std::min(sa, sb), std::max(sa, sb));
+    auto it = std::upper_bound(sparse_joints_.begin(), sparse_joints_.end(), key,
+                               [](std::uint64_t k, const auto& e) { return k < e.first; });
+    if (it == sparse_joints_.begin() || std::prev(it)->first != key) return joint_props_[0];
+    return joint_props_[std::prev(it)->second];
+  }
+  return joint_props_[joint_table_[static_cast<size_t>(sa) * groups_ + sb]];
 }
 
 void World::set_point_load(int load, Vec2 force) {
@@ -296,7 +293,7 @@ void World::set_block_model(int block, BlockModel model) {
 }
 
 void World::set_time_step(double dt) {
-  check_positive(dt, "time step");
+  check_setting("settings", "time_step", dt);
   dt_ = set_dt_ = std::min(dt, scene_.settings.max_time_step);
 }
 

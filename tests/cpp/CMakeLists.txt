@@ -22,6 +22,10 @@ endforeach()
 if(TARGET biaxial_sand)
   add_test(NAME KillAndResume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:biaxial_sand>)
 endif()
+# Out-of-range settings refused with exit code 2 (they crashed or ran with meaningless values).
+if(TARGET biaxial_sand)
+  add_test(NAME BiaxialSandBadSettings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_settings.sh $<TARGET_FILE:biaxial_sand>)
+endif()
 # bench_scaling --from-checkpoint on a short run's checkpoint.
 if(TARGET biaxial_sand AND TARGET bench_scaling)
   add_test(NAME BenchFromCheckpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_from_checkpoint.sh

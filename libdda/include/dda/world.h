@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "dda/scene.h"
@@ -196,7 +197,16 @@ class World {
   Blocks blocks_;
   std::vector<Contact> contacts_;
   std::vector<Vec2> load_points_, anchor_points_, anchor_targets_;
-  std::vector<int> joint_table_;  // group x group -> index into joint_props_
+  // Joint lookup: block -> slot of its group (the distinct groups of the blocks, sorted); slot
+  // x slot -> index into joint_props_ (0: the default joint), dense while there are at most
+  // kDenseJointSlots slots, else the sorted (slot pair, index) list sparse_joints_.
+  static constexpr int kDenseJointSlots = 1024;
+  static std::uint64_t joint_key(int slot_lo, int slot_hi) {
+    return static_cast<std::uint64_t>(slot_lo) << 32 | static_cast<std::uint32_t>(slot_hi);
+  }
+  std::vector<int> group_slot_;
+  std::vector<int> joint_table_;
+  std::vector<std::pair<std::uint64_t, int>> sparse_joints_;
   std::vector<JointProperties> joint_props_;
   int groups_ = 1;
   std::vector<StepReport> cut_log_;

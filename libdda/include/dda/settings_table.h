@@ -1,0 +1,60 @@
+// Every setting in one table: its name, unit, valid range, default and a one-line doc. The
+// scene reader, World's validation, the CLIs' --help and range checks and the Python bindings
+// (dda.SETTINGS) all read it, so a range is stated once and checked the same way everywhere.
+//
+// Two groups: "settings" (dda::Settings, the scene file's "settings" object; every field) and
+// "random_specimen" (dda::RandomSpecimenSpec, the random polydisperse specimen's inputs).
+#pragma once
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dda/scene.h"
+
+namespace dda {
+
+struct RandomSpecimenSpec;
+
+enum class SettingType { Real, Integer, Boolean, Choice, Vector2 };
+
+struct SettingInfo {
+  std::string group;  // "settings" or "random_specimen"
+  std::string name;   // the field's C++ name (the scene file's key)
+  std::string unit;   // SI unit, "-" for a ratio; "times w0" names Shi's dimensionless limits
+  SettingType type = SettingType::Real;
+  // Valid range of a Real or Integer (of each component of a Vector2): [min, max], an end open
+  // when min_open / max_open. Every range is finite, so inf and NaN are never valid.
+  double min = 0, max = 0;
+  bool min_open = false, max_open = false;
+  double default_value = 0;  // Real, Integer, Boolean (0 / 1); Vector2: see default_text
+  std::string default_text;  // the default as text (every type)
+  std::vector<std::string> choices;  // Choice: the valid names
+  std::string doc;                   // one line
+  // Where the value lives in dda::Settings (group "settings"; null for the other group).
+  double Settings::*real = nullptr;
+  int Settings::*integer = nullptr;
+  bool Settings::*boolean = nullptr;
+};
+
+// The table, in a fixed order (group "settings" first, in scene.h's order).
+const std::vector<SettingInfo>& settings_table();
+// The entry named `name` in `group`, or nullptr.
+const SettingInfo* find_setting(std::string_view group, std::string_view name);
+// The valid range as text, e.g. "(0, 0.01]"; for a Choice the names joined by " | ".
+std::string range_text(const SettingInfo& info);
+// True when `value` is inside the entry's range (a Boolean or Choice: always true).
+bool in_range(const SettingInfo& info, double value);
+// A --help suffix: "[unit; valid range]".
+std::string help_suffix(std::string_view group, std::string_view name);
+
+// Throws InputError "GROUP.NAME = VALUE (UNIT): must be finite and in RANGE (DOC)" when
+// `value` is out of the entry's range. `group` and `name` must be in the table.
+void check_setting(std::string_view group, std::string_view name, double value);
+// Checks every field of `settings` against the table (and the rules that tie fields to the
+// build: CHOLMOD available for linear_solver = cholmod). Throws InputError naming the field.
+void validate_settings(const Settings& settings);
+// Checks count, width, d_min, d_max, loose_coverage, order, attempts of a random specimen
+// against the table, and d_min <= d_max < width. Throws InputError naming the field.
+void validate_random_specimen(const RandomSpecimenSpec& spec);
+
+}  // namespace dda

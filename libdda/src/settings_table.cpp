@@ -1,0 +1,233 @@
+#include "dda/settings_table.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "dda/errors.h"
+#include "dda/linear_solve.h"
+#include "dda/specimen.h"
+
+namespace dda {
+
+namespace {
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+SettingInfo real(const char* name, const char* unit, double lo, double hi, bool lo_open, bool hi_open,
+                 double Settings::*member, const char* doc) {
+  SettingInfo i;
+  i.group = "settings";
+  i.name = name;
+  i.unit = unit;
+  i.type = SettingType::Real;
+  i.min = lo, i.max = hi, i.min_open = lo_open, i.max_open = hi_open;
+  i.real = member;
+  i.default_value = Settings{}.*member;
+  i.default_text = number_text(i.default_value);
+  i.doc = doc;
+  return i;
+}
+SettingInfo integer(const char* name, double lo, double hi, int Settings::*member, const char* doc) {
+  SettingInfo i;
+  i.group = "settings";
+  i.name = name;
+  i.unit = "-";
+  i.type = SettingType::Integer;
+  i.min = lo, i.max = hi;
+  i.integer = member;
+  i.default_value = Settings{}.*member;
+  i.default_text = number_text(i.default_value);
+  i.doc = doc;
+  return i;
+}
+SettingInfo boolean(const char* name, bool Settings::*member, const char* doc) {
+  SettingInfo i;
+  i.group = "settings";
+  i.name = name;
+  i.unit = "-";
+  i.type = SettingType::Boolean;
+  i.min = 0, i.max = 1;
+  i.boolean = member;
+  i.default_value = Settings{}.*member;
+  i.default_text = i.default_value ? "true" : "false";
+  i.doc = doc;
+  return i;
+}
+SettingInfo choice(const char* name, std::vector<std::string> choices, const char* default_text, const char* doc) {
+  SettingInfo i;
+  i.group = "settings";
+  i.name = name;
+  i.unit = "-";
+  i.type = SettingType::Choice;
+  i.choices = std::move(choices);
+  i.default_text = default_text;
+  i.doc = doc;
+  return i;
+}
+SettingInfo specimen(const char* name, const char* unit, SettingType type, double lo, double hi, bool lo_open,
+                     bool hi_open, double def, const char* doc) {
+  SettingInfo i;
+  i.group = "random_specimen";
+  i.name = name;
+  i.unit = unit;
+  i.type = type;
+  i.min = lo, i.max = hi, i.min_open = lo_open, i.max_open = hi_open;
+  i.default_value = def;
+  i.default_text = number_text(def);
+  i.doc = doc;
+  return i;
+}
+
+std::vector<SettingInfo> build_table() {
+  using S = Settings;
+  const bool O = true, C = false;  // open / closed range ends
+  const RandomSpecimenSpec r;
+  std::vector<SettingInfo> t = {
+      choice("mode", {"dynamic", "static", "pure_static"}, "static", "analysis mode"),
+      real("velocity_ratio", "-", 0, 1, C, C, &S::velocity_ratio,
+           "dynamic mode: fraction of the end-of-step velocity carried into the next step (1 = undamped)"),
+      choice("elastic", {"plane_stress", "plane_strain"}, "plane_strain", "elastic model"),
+      [] {
+        SettingInfo g;
+        g.group = "settings", g.name = "gravity", g.unit = "m/s^2", g.type = SettingType::Vector2;
+        g.min = -1e4, g.max = 1e4, g.default_text = "[0, 0]";
+        g.doc = "body acceleration, each component";
+        return g;
+      }(),
+      real("time_step", "s", 0, 1e3, O, C, &S::time_step, "initial dt; in static mode a pseudo-time"),
+      real("max_time_step", "s", 0, 1e3, O, C, &S::max_time_step, "g1: dt never exceeds this"),
+      real("max_displacement_ratio", "times w0", 0, 1, O, C, &S::max_displacement_ratio,
+           "g2: target largest vertex move per step"),
+      boolean("adapt_time_step", &S::adapt_time_step, "grow dt (x1.3 at most) / shrink it to hold g2"),
+      integer("time_step_hold_iterations", 0, 1e6, &S::time_step_hold_iterations,
+              "N > 0: dt does not grow after a step needing more than N open-close iterations (0: off)"),
+      integer("prediction_iterations", 0, 1000, &S::prediction_iterations,
+              "CG iterations of the contact-state prediction (CHOLMOD path; 0: off)"),
+      integer("solver_threads", 1, kMaxSolverThreads, &S::solver_threads, "threads of the supernodal factorisation"),
+      real("penalty_factor", "times E_max", 0, 1e9, O, C, &S::penalty_factor, "pn = factor * E_max at the first step"),
+      boolean("adaptive_penalty", &S::adaptive_penalty, "adapt pn after each step to hold penetration_target"),
+      real("penetration_target", "times w0", 0, 0.01, O, C, &S::penetration_target,
+           "g3: target largest penetration of the adaptive penalty"),
+      real("shear_stiffness_ratio", "-", 0, 10, O, C, &S::shear_stiffness_ratio, "ks = ratio * pn"),
+      real("fixed_point_penalty_factor", "times E_max", 0, 1e12, O, C, &S::fixed_point_penalty_factor,
+           "anchored-point spring = factor * E_max"),
+      real("search_distance", "m", 0, 1e6, C, C, &S::search_distance, "d0, contact search distance (0: 2.5 g2 w0)"),
+      real("angle_tolerance_deg", "deg", 0, 45, C, O, &S::angle_tolerance_deg, "h1: vertex-vertex cone tolerance"),
+      real("open_to_close_tolerance", "times w0", 0, 0.01, C, C, &S::open_to_close_tolerance,
+           "s0: an open contact closes when gap < -s0 w0"),
+      real("close_to_open_tolerance", "times w0", 0, 0.01, C, C, &S::close_to_open_tolerance,
+           "f0: a closed contact opens when gap > f0 w0"),
+      real("penetration_limit", "m", 0, 1e6, C, C, &S::penetration_limit,
+           "d9, largest penetration accepted at the end of a step (0: max(0.3 d0, 3 g3 w0))"),
+      real("min_penalty_factor", "times E_max", 0, 1e9, O, C, &S::min_penalty_factor,
+           "the adaptive rule keeps pn >= factor * E_max"),
+      real("max_penalty_growth", "-", 1, 1e6, C, C, &S::max_penalty_growth,
+           "largest growth factor of pn in one step (1: pn never grows)"),
+      integer("open_close_limit", 1, 1e4, &S::open_close_limit, "open-close iterations per attempt before a dt cut"),
+      integer("open_close_wave_limit", 0, 1e6, &S::open_close_wave_limit,
+              "most iterations while few contacts change (0: max(open_close_limit, ceil(sqrt(blocks))))"),
+      real("step_cut_factor", "-", 0, 1, O, O, &S::step_cut_factor, "dt multiplier on a cut"),
+      integer("max_step_cuts", 0, 100, &S::max_step_cuts, "attempts per step"),
+      real("min_time_step", "s", 0, 1e3, C, C, &S::min_time_step, "dt is never cut below this (0: max_time_step / 100)"),
+      boolean("fail_on_unconverged", &S::fail_on_unconverged, "a step unsettled at the smallest dt throws"),
+      boolean("exact_rotation", &S::exact_rotation, "post-correct the rigid rotation so blocks keep their area"),
+      choice("linear_solver", {"auto", "ldlt", "cholmod"}, "auto", "factorisation of K D = F"),
+      specimen("count", "-", SettingType::Integer, 1, 1e6, C, C, r.count, "number of particles"),
+      specimen("width", "m", SettingType::Real, 0, 1e3, O, C, r.width, "width of the loose packing's box"),
+      specimen("d_min", "m", SettingType::Real, 1e-6, 10, C, C, r.d_min, "smallest circumscribed diameter"),
+      specimen("d_max", "m", SettingType::Real, 1e-6, 10, C, C, r.d_max, "largest circumscribed diameter"),
+      specimen("loose_coverage", "-", SettingType::Real, 0, 0.55, O, O, r.loose_coverage,
+               "circle area / box area of the loose packing (RSA jams near 0.547)"),
+      specimen("order", "-", SettingType::Integer, 0, 1000, C, C, r.order,
+               "vertices per particle (0: random in [order_min, order_max])"),
+      specimen("order_min", "-", SettingType::Integer, 3, 1000, C, C, r.order_min, "fewest vertices (order 0)"),
+      specimen("order_max", "-", SettingType::Integer, 3, 1000, C, C, r.order_max, "most vertices (order 0)"),
+      specimen("attempts_per_particle", "-", SettingType::Integer, 1, 1e7, C, C, r.attempts_per_particle,
+               "placement attempts per particle"),
+  };
+  return t;
+}
+
+[[noreturn]] void out_of_range(const SettingInfo& i, const std::string& value) {
+  throw InputError(i.group + "." + i.name + " = " + value + " (" + i.unit + "): must be finite and in " +
+                   range_text(i) + (i.type == SettingType::Integer ? ", an integer" : "") + " (" + i.doc + ")");
+}
+
+}  // namespace
+
+const std::vector<SettingInfo>& settings_table() {
+  static const std::vector<SettingInfo> table = build_table();
+  return table;
+}
+
+const SettingInfo* find_setting(std::string_view group, std::string_view name) {
+  for (const SettingInfo& i : settings_table())
+    if (i.group == group && i.name == name) return &i;
+  return nullptr;
+}
+
+std::string range_text(const SettingInfo& i) {
+  if (i.type == SettingType::Boolean) return "true | false";
+  if (i.type == SettingType::Choice) {
+    std::string s;
+    for (const std::string& c : i.choices) s += (s.empty() ? "" : " | ") + c;
+    return s;
+  }
+  return (i.min_open ? "(" : "[") + number_text(i.min) + ", " + number_text(i.max) + (i.max_open ? ")" : "]");
+}
+
+bool in_range(const SettingInfo& i, double v) {
+  if (i.type == SettingType::Boolean || i.type == SettingType::Choice) return true;
+  if (!std::isfinite(v)) return false;
+  if (i.type == SettingType::Integer && v != std::floor(v)) return false;
+  if (i.min_open ? !(v > i.min) : !(v >= i.min)) return false;
+  if (i.max_open ? !(v < i.max) : !(v <= i.max)) return false;
+  return true;
+}
+
+std::string help_suffix(std::string_view group, std::string_view name) {
+  const SettingInfo* i = find_setting(group, name);
+  if (!i) return "";
+  return " [" + i->unit + "; valid " + range_text(*i) + "]";
+}
+
+void check_setting(std::string_view group, std::string_view name, double value) {
+  const SettingInfo* i = find_setting(group, name);
+  if (!i) throw std::logic_error("check_setting: no setting " + std::string(group) + "." + std::string(name));
+  if (!in_range(*i, value)) out_of_range(*i, number_text(value));
+}
+
+void validate_settings(const Settings& s) {
+  for (const SettingInfo& i : settings_table()) {
+    if (i.group != "settings") continue;
+    if (i.real && !in_range(i, s.*i.real)) out_of_range(i, number_text(s.*i.real));
+    if (i.integer && !in_range(i, s.*i.integer)) out_of_range(i, number_text(s.*i.integer));
+    if (i.type == SettingType::Vector2 && !(in_range(i, s.gravity.x()) && in_range(i, s.gravity.y())))
+      out_of_range(i, "[" + number_text(s.gravity.x()) + ", " + number_text(s.gravity.y()) + "]");
+  }
+  if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
+    throw InputError("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
+}
+
+void validate_random_specimen(const RandomSpecimenSpec& r) {
+  check_setting("random_specimen", "count", r.count);
+  check_setting("random_specimen", "width", r.width);
+  check_setting("random_specimen", "d_min", r.d_min);
+  check_setting("random_specimen", "d_max", r.d_max);
+  check_setting("random_specimen", "loose_coverage", r.loose_coverage);
+  check_setting("random_specimen", "order", r.order);
+  if (r.order == 0) {
+    check_setting("random_specimen", "order_min", r.order_min);
+    check_setting("random_specimen", "order_max", r.order_max);
+  } else if (r.order < 3) {
+    throw InputError("random_specimen.order = " + std::to_string(r.order) + ": a polygon needs at least 3 vertices");
+  }
+  check_setting("random_specimen", "attempts_per_particle", r.attempts_per_particle);
+}
+
+}  // namespace dda
