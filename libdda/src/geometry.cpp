@@ -2,7 +2,9 @@
 
 #include <boost/geometry.hpp>
 #include <cmath>
+#include <set>
 #include <sstream>
+#include <utility>
 
 namespace dda {
 
@@ -77,6 +79,94 @@ bool segments_intersect(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Ve
   if (o4 == 0 && on_segment(q0, q1, p1)) return true;
   return false;
 }
+
+int orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double v = cross(b - a, c - a);
+  return (v > 0) - (v < 0);
+}
+bool lex_less(const Vec2& p, const Vec2& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); }
+
+// A pair of non-adjacent edges of the closed polygon `v` that share a point (edge k runs from
+// vertex k to k + 1), as (i, j) with i < j, or (-1, -1) when there is none. Shamos-Hoey
+// sweep, O(n log n): edges enter and leave an ordered status at their lexicographically
+// first and last endpoints, and only neighbours in the status are tested, which finds a
+// crossing if there is one (the leftmost crossing's edges are neighbours just before it).
+// Adjacent edges meet only at their shared vertex once collinear neighbours are refused,
+// which validate_polygon does before calling this.
+std::pair<int, int> crossing_edges(const std::vector<Vec2>& v) {
+  const int n = static_cast<int>(v.size());
+  struct Edge {
+    Vec2 a, b;  // a before b lexicographically
+    int id;
+  };
+  std::vector<Edge> edges(n);
+  for (int k = 0; k < n; ++k) {
+    Vec2 p = v[k], q = v[(k + 1) % n];
+    if (lex_less(q, p)) std::swap(p, q);
+    edges[k] = {p, q, k};
+  }
+  // s below t, for two edges that are both in the status (they do not cross, or the sweep
+  // would have stopped): the one that entered later is placed by its first endpoint against
+  // the other's line, by its second endpoint when the first lies on that line.
+  auto below = [&](int s_id, int t_id) {
+    if (s_id == t_id) return false;
+    const Edge& s = edges[s_id];
+    const Edge& t = edges[t_id];
+    const bool t_later = !lex_less(t.a, s.a) && !(t.a == s.a && t_id < s_id);
+    const Edge& first = t_later ? s : t;
+    const Edge& later = t_later ? t : s;
+    int o = orientation(first.a, first.b, later.a);
+    if (o == 0) o = orientation(first.a, first.b, later.b);
+    if (o == 0) o = later.id > first.id ? 1 : -1;  // collinear overlap: any fixed order
+    // o > 0: `later` is above `first`.
+    return t_later ? o > 0 : o < 0;
+  };
+  auto adjacent = [n](int i, int j) {
+    const int d = std::abs(i - j);
+    return d == 1 || d == n - 1;
+  };
+  std::pair<int, int> found{-1, -1};
+  auto test = [&](int i, int j) {
+    if (found.first >= 0 || i == j || adjacent(i, j)) return;
+    if (segments_intersect(edges[i].a, edges[i].b, edges[j].a, edges[j].b)) found = {std::min(i, j), std::max(i, j)};
+  };
+  struct Event {
+    Vec2 p;
+    bool leaves;
+    int id;
+  };
+  std::vector<Event> events;
+  events.reserve(2 * n);
+  for (const Edge& e : edges) {
+    events.push_back({e.a, false, e.id});
+    events.push_back({e.b, true, e.id});
+  }
+  // By point; at one point edges enter before others leave, so that edges meeting there are
+  // in the status together and get tested.
+  std::sort(events.begin(), events.end(), [](const Event& x, const Event& y) {
+    if (x.p != y.p) return lex_less(x.p, y.p);
+    if (x.leaves != y.leaves) return !x.leaves;
+    return x.id < y.id;
+  });
+  std::set<int, decltype(below)> status(below);
+  std::vector<std::set<int, decltype(below)>::iterator> where(n, status.end());
+  for (const Event& e : events) {
+    if (!e.leaves) {
+      const auto it = status.insert(e.id).first;
+      where[e.id] = it;
+      if (it != status.begin()) test(*std::prev(it), e.id);
+      if (std::next(it) != status.end()) test(*std::next(it), e.id);
+    } else {
+      const auto it = where[e.id];
+      if (it == status.end()) continue;
+      if (it != status.begin() && std::next(it) != status.end()) test(*std::prev(it), *std::next(it));
+      status.erase(it);
+      where[e.id] = status.end();
+    }
+    if (found.first >= 0) return found;
+  }
+  return found;
+}
 }  // namespace
 
 std::string validate_polygon(const std::vector<Vec2>& v, double min_edge) {
@@ -113,15 +203,9 @@ std::string validate_polygon(const std::vector<Vec2>& v, double min_edge) {
       return msg.str();
     }
   }
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-      if (segments_intersect(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n])) {
-        msg << "is self-intersecting: edge " << i << "-" << (i + 1) % n << " crosses edge " << j
-            << "-" << (j + 1) % n;
-        return msg.str();
-      }
-    }
+  if (const auto [i, j] = crossing_edges(v); i >= 0) {
+    msg << "is self-intersecting: edge " << i << "-" << (i + 1) % n << " crosses edge " << j << "-" << (j + 1) % n;
+    return msg.str();
   }
   const double a = signed_area(v);
   if (a <= 0) {

@@ -1,11 +1,14 @@
 #include "dda/scene_io.h"
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "dda/errors.h"
+#include "dda/settings_table.h"
 
 namespace dda {
 
@@ -34,12 +37,74 @@ json joint_json(const JointProperties& j) {
           {"contact_enabled", j.contact_enabled}};
 }
 
+// Nesting deeper than this is refused before parsing: a scene file nests 5 deep
+// (scene.blocks[k].vertices[v][0]), and an unbounded depth costs stack in every recursive
+// walk over the value (copy, dump, destruction).
+constexpr int kMaxJsonDepth = 32;
+// A bad value is quoted by at most this many characters.
+constexpr size_t kExcerptChars = 80;
+
+// The first characters of a value's JSON text, at most kExcerptChars, "..." when cut. Walks
+// only as far as the excerpt needs, so a huge value costs no more than a small one.
+void excerpt_into(const json& v, std::string& out, int depth) {
+  if (out.size() > kExcerptChars) return;
+  if (v.is_array() || v.is_object()) {
+    if (depth > 4) {
+      out += v.is_array() ? "[...]" : "{...}";
+      return;
+    }
+    out += v.is_array() ? "[" : "{";
+    bool first = true;
+    for (auto it = v.begin(); it != v.end() && out.size() <= kExcerptChars; ++it) {
+      if (!first) out += ", ";
+      first = false;
+      if (v.is_object()) out += json(it.key()).dump() + ": ";
+      excerpt_into(it.value(), out, depth + 1);
+    }
+    out += v.is_array() ? "]" : "}";
+  } else if (v.is_string()) {
+    const std::string& str = v.get_ref<const std::string&>();
+    out += json(str.substr(0, kExcerptChars + 1)).dump();
+  } else {
+    out += v.dump();
+  }
+}
+std::string excerpt(const json& v) {
+  std::string out;
+  excerpt_into(v, out, 0);
+  if (out.size() > kExcerptChars) out = out.substr(0, kExcerptChars - 3) + "...";
+  return out;
+}
+std::string excerpt(const std::string& text) {
+  return text.size() > kExcerptChars ? text.substr(0, kExcerptChars - 3) + "..." : text;
+}
+
+// Refuses text whose arrays and objects nest deeper than kMaxJsonDepth (brackets inside
+// strings do not count). Linear in the text, no recursion.
+void check_nesting(const std::string& text) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (in_string) {
+      if (c == '\\') ++k;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError("scene file: arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) +
+                         " levels at byte " + std::to_string(k) + " (a scene file nests 5 deep)");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 // Reader with the path of the current field, for messages.
 struct Reader {
   [[noreturn]] static void fail(const std::string& path, const json& v, const std::string& expected) {
-    std::string shown = v.dump();
-    if (shown.size() > 60) shown = shown.substr(0, 57) + "...";
-    throw InputError("scene file: " + path + " = " + shown + ": expected " + expected);
+    throw InputError("scene file: " + excerpt(path) + " = " + excerpt(v) + ": expected " + expected);
   }
   static void only(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) {
     if (!obj.is_object()) fail(path, obj, "an object");
@@ -55,9 +120,19 @@ struct Reader {
     if (!v.is_number()) fail(path, v, "a number");
     return v.get<double>();
   }
-  static int integer(const json& v, const std::string& path) {
-    if (!v.is_number_integer()) fail(path, v, "an integer");
-    return v.get<int>();
+  // An integer in [lo, hi], checked before it is narrowed (so 2^32 is refused, not read as 0).
+  static int integer(const json& v, const std::string& path, long long lo = 0,
+                     long long hi = std::numeric_limits<int>::max()) {
+    const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+    if (!v.is_number_integer()) fail(path, v, range);
+    if (v.is_number_unsigned()) {
+      const auto u = v.get<std::uint64_t>();
+      if (u > static_cast<std::uint64_t>(hi)) fail(path, v, range);
+      return static_cast<int>(u);
+    }
+    const auto x = v.get<std::int64_t>();
+    if (x < lo || x > hi) fail(path, v, range);
+    return static_cast<int>(x);
   }
   static bool boolean(const json& v, const std::string& path) {
     if (!v.is_boolean()) fail(path, v, "true or false");
@@ -79,29 +154,6 @@ void read_joint(const json& j, const std::string& path, JointProperties& out) {
   if (j.contains("tensile_strength")) out.tensile_strength = Reader::number(j["tensile_strength"], path + ".tensile_strength");
   if (j.contains("contact_enabled")) out.contact_enabled = Reader::boolean(j["contact_enabled"], path + ".contact_enabled");
 }
-
-// Settings fields: name, pointer-to-member for doubles / ints / bools.
-struct DoubleField { const char* name; double Settings::*member; };
-struct IntField { const char* name; int Settings::*member; };
-struct BoolField { const char* name; bool Settings::*member; };
-const DoubleField kDoubles[] = {
-    {"time_step", &Settings::time_step}, {"max_time_step", &Settings::max_time_step},
-    {"max_displacement_ratio", &Settings::max_displacement_ratio}, {"penalty_factor", &Settings::penalty_factor},
-    {"penetration_target", &Settings::penetration_target}, {"shear_stiffness_ratio", &Settings::shear_stiffness_ratio},
-    {"fixed_point_penalty_factor", &Settings::fixed_point_penalty_factor}, {"search_distance", &Settings::search_distance},
-    {"angle_tolerance_deg", &Settings::angle_tolerance_deg}, {"open_to_close_tolerance", &Settings::open_to_close_tolerance},
-    {"close_to_open_tolerance", &Settings::close_to_open_tolerance}, {"penetration_limit", &Settings::penetration_limit},
-    {"min_penalty_factor", &Settings::min_penalty_factor}, {"max_penalty_growth", &Settings::max_penalty_growth},
-    {"step_cut_factor", &Settings::step_cut_factor}, {"min_time_step", &Settings::min_time_step},
-    {"velocity_ratio", &Settings::velocity_ratio}};
-const IntField kInts[] = {{"open_close_limit", &Settings::open_close_limit},
-                          {"open_close_wave_limit", &Settings::open_close_wave_limit},
-                          {"max_step_cuts", &Settings::max_step_cuts},
-                          {"time_step_hold_iterations", &Settings::time_step_hold_iterations},
-                          {"prediction_iterations", &Settings::prediction_iterations},
-                          {"solver_threads", &Settings::solver_threads}};
-const BoolField kBools[] = {{"adapt_time_step", &Settings::adapt_time_step}, {"adaptive_penalty", &Settings::adaptive_penalty},
-                            {"fail_on_unconverged", &Settings::fail_on_unconverged}, {"exact_rotation", &Settings::exact_rotation}};
 
 }  // namespace
 
@@ -140,14 +192,17 @@ std::string scene_to_json(const Scene& s) {
   st["elastic"] = elastic_name(s.settings.elastic);
   st["gravity"] = vec(s.settings.gravity);
   st["linear_solver"] = to_string(s.settings.linear_solver);
-  for (const auto& f : kDoubles) st[f.name] = s.settings.*f.member;
-  for (const auto& f : kInts) st[f.name] = s.settings.*f.member;
-  for (const auto& f : kBools) st[f.name] = s.settings.*f.member;
+  for (const SettingInfo& f : settings_table()) {
+    if (f.real) st[f.name] = s.settings.*f.real;
+    if (f.integer) st[f.name] = s.settings.*f.integer;
+    if (f.boolean) st[f.name] = s.settings.*f.boolean;
+  }
   j["settings"] = st;
   return j.dump(1);
 }
 
 Scene scene_from_json(const std::string& text) {
+  check_nesting(text);
   json j;
   try {
     j = json::parse(text);
@@ -269,12 +324,20 @@ Scene scene_from_json(const std::string& text) {
       const std::string p = "settings." + it.key();
       const json& v = it.value();
       bool known = false;
-      for (const auto& f : kDoubles)
-        if (it.key() == f.name) { s.settings.*f.member = Reader::number(v, p); known = true; }
-      for (const auto& f : kInts)
-        if (it.key() == f.name) { s.settings.*f.member = Reader::integer(v, p); known = true; }
-      for (const auto& f : kBools)
-        if (it.key() == f.name) { s.settings.*f.member = Reader::boolean(v, p); known = true; }
+      if (const SettingInfo* f = find_setting("settings", it.key())) {
+        const std::string range = range_text(*f) + " (" + f->unit + ")";
+        if (f->real) {
+          s.settings.*f->real = Reader::number(v, p);
+          if (!in_range(*f, s.settings.*f->real)) Reader::fail(p, v, "a number in " + range + ": " + f->doc);
+          known = true;
+        } else if (f->integer) {
+          s.settings.*f->integer = Reader::integer(v, p, static_cast<long long>(f->min), static_cast<long long>(f->max));
+          known = true;
+        } else if (f->boolean) {
+          s.settings.*f->boolean = Reader::boolean(v, p);
+          known = true;
+        }
+      }
       if (it.key() == "mode") {
         known = true;
         if (v == "dynamic") s.settings.mode = AnalysisMode::Dynamic;
