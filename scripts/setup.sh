@@ -10,7 +10,7 @@ debian_packages=(
   libsundials-dev libgsl-dev libgtest-dev libsuitesparse-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for the checked builds
 )
-python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed)
+python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed hypothesis)
 
 missing=()
 for p in "${debian_packages[@]}"; do

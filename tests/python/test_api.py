@@ -110,24 +110,31 @@ def test_enum_values_follow_cpp():
     assert set(dda.ElasticModel.__members__) == {"PlaneStress", "PlaneStrain"}
 
 
-def test_scene_lists_edit_in_place_and_accept_lists():
+def test_scene_lists_hand_out_copies_and_accept_lists():
     scene = dda.Scene()
     assert len(scene.materials) == 1  # the C++ default: one Material()
     scene.add_block(box(0, 0, 1, 1))
-    scene.blocks[0].model = dda.BlockModel.Rigid
-    scene.blocks[0].prescribed_dofs = dda.dof_mask(dda.Dof.U0)
-    scene.blocks[0].prescribed_rate = [1.0, 0, 0, 0, 0, 0]
+    b = scene.blocks[0]
+    b.model = dda.BlockModel.Rigid
+    b.prescribed_dofs = dda.dof_mask(dda.Dof.U0)
+    b.prescribed_rate = [1.0, 0, 0, 0, 0, 0]
+    assert scene.blocks[0].model == dda.BlockModel.Deformable  # a copy: assign it back
+    scene.blocks[0] = b
     assert scene.blocks[0].model == dda.BlockModel.Rigid
     assert scene.blocks[0].prescribed_dofs == 1
     assert scene.blocks[0].prescribed_rate[0] == 1.0
     scene.materials = [dda.Material(youngs_modulus=2e9), dda.Material("soft", 1e6, 0.3, 1000)]
     assert [m.name for m in scene.materials] == ["default", "soft"]
     assert scene.add_material(dda.Material("third")) == 2
-    scene.materials[1].density = 1500
+    m = scene.materials[1]
+    m.density = 1500
+    scene.materials[1] = m
     assert scene.materials[1].density == 1500
     scene.joints = (dda.JointRule(0, 1, dda.JointProperties(friction_deg=2)),)
     assert scene.joints[0].joint.friction_deg == 2
-    scene.joints[0].joint.friction_deg = 5
+    rule = scene.joints[0]
+    rule.joint.friction_deg = 5
+    scene.joints[0] = rule
     assert scene.joints[0].joint.friction_deg == 5
     assert scene.add_joint_rule(dda.JointRule(1, 1)) == 1
     assert scene.add_point_load(dda.PointLoad(0, (0.5, 0.5), (0, -1))) == 0
@@ -137,7 +144,9 @@ def test_scene_lists_edit_in_place_and_accept_lists():
     scene.settings.max_time_step = 2e-3
     assert scene.settings.max_time_step == 2e-3
     clone = copy.deepcopy(scene)
-    clone.blocks[0].model = dda.BlockModel.Fixed
+    b = clone.blocks[0]
+    b.model = dda.BlockModel.Fixed
+    clone.blocks[0] = b
     clone.settings.max_time_step = 1.0
     assert scene.blocks[0].model == dda.BlockModel.Rigid and scene.settings.max_time_step == 2e-3
     world = dda.World(scene)
@@ -246,7 +255,9 @@ def test_controls_point_load_prescribed_time_step():
 def test_velocity_ratio_damps_dynamic_mode_and_set_analysis_mode():
     # A free block in dynamic mode keeps beta^n of its velocity after n steps (no force acts).
     scene = dda.scenes.spinning_square(0.0, 1e-3, True)
-    scene.blocks[0].initial_velocity = [0.5, 0, 0, 0, 0, 0]
+    b = scene.blocks[0]
+    b.initial_velocity = [0.5, 0, 0, 0, 0, 0]
+    scene.blocks[0] = b
     scene.settings.velocity_ratio = 0.8
     assert scene.settings.velocity_ratio == 0.8
     w = dda.World(scene)

@@ -22,7 +22,9 @@ def test_bad_polygon_names_the_block():
         dda.World(scene)
 
     scene = falling_square_scene()
-    scene.blocks[1].vertices = [[0, 0], [1, 0]]
+    b = scene.blocks[1]
+    b.vertices = [[0, 0], [1, 0]]
+    scene.blocks[1] = b
     with pytest.raises(ValueError, match=r"block 1 has 2 vertices"):
         dda.World(scene)
 
@@ -42,7 +44,9 @@ def test_vertex_array_shape_checked():
 
 def test_bad_poisson_ratio():
     scene = falling_square_scene()
-    scene.materials[0].poisson_ratio = 0.5
+    m = scene.materials[0]
+    m.poisson_ratio = 0.5
+    scene.materials[0] = m
     with pytest.raises(ValueError, match=r"material 0 \('default'\) poisson_ratio must be in \(-1, 0.5\), got 0.5"):
         dda.World(scene)
 

@@ -245,6 +245,9 @@ class Settings:
     def __deepcopy__(self, memo: dict[Any, Any]) -> Settings: ...
 
 class _List:
+    """A scene list. Indexing, iteration and pop return copies of the items (a reference into
+    the C++ vector would dangle once the list grows): change an item by assigning it back,
+    ``b = scene.blocks[0]; b.model = BlockModel.Rigid; scene.blocks[0] = b``."""
     def __len__(self) -> int: ...
     def __bool__(self) -> bool: ...
     def __delitem__(self, index: int | slice) -> None: ...
@@ -316,7 +319,7 @@ class AnchoredPointList(_List):
     def pop(self, i: int = ...) -> AnchoredPoint: ...
 
 class Scene:
-    # The lists accept a list or tuple on assignment and edit the scene in place.
+    # The lists accept a list or tuple on assignment; their items are copies (assign an edited item back).
     materials: MaterialList
     blocks: BlockSpecList
     default_joint: JointProperties

@@ -1,5 +1,5 @@
 // Shared by the translation units of the extension dda._core: includes, the opaque
-// scene lists (so that `scene.blocks[0].model = ...` edits the scene, not a copy) and the
+// scene lists (bound in scene.cpp as sequences that hand out copies of their items) and the
 // numpy helpers. The bindings own no physics: every call goes straight to dda::dda.
 #pragma once
 #include <pybind11/eigen.h>
@@ -16,7 +16,7 @@
 
 namespace py = pybind11;
 
-// Scene lists are bound as Python sequences with reference semantics (py::bind_vector).
+// Scene lists are bound as Python sequences (py::bind_vector, items returned as copies).
 PYBIND11_MAKE_OPAQUE(std::vector<dda::Material>)
 PYBIND11_MAKE_OPAQUE(std::vector<dda::BlockSpec>)
 PYBIND11_MAKE_OPAQUE(std::vector<dda::JointRule>)

@@ -17,6 +17,42 @@ void set_vec(Vec& target, const Vec& value, const char* name) {
   target = value;
 }
 
+// A scene list as a Python sequence whose items are copies: py::bind_vector hands out
+// references into the std::vector, which dangle once it grows (add_block, append) or shrinks,
+// so that a kept item crashed the interpreter or lost its edits. Change an item by assigning
+// it back: b = scene.blocks[0]; b.model = ...; scene.blocks[0] = b.
+template <class T>
+void bind_copying_list(py::module_& m, const char* name) {
+  using List = std::vector<T>;
+  auto cls = py::bind_vector<List>(m, name);
+  auto index = [](const List& v, py::ssize_t i) {
+    const auto n = static_cast<py::ssize_t>(v.size());
+    if (i < 0) i += n;
+    if (i < 0 || i >= n) throw py::index_error("index " + std::to_string(i) + " out of range (" + std::to_string(n) + " items)");
+    return static_cast<size_t>(i);
+  };
+  cls.def(
+      "__getitem__", [index](const List& v, py::ssize_t i) { return T(v[index(v, i)]); }, py::arg("index"),
+      py::prepend(), "A copy of item `index` (assign it back to change the list).");
+  cls.def(
+      "__iter__",
+      [](const List& v) {
+        py::list items;
+        for (const T& x : v) items.append(py::cast(T(x)));
+        return py::iter(items);
+      },
+      py::prepend(), "Iterates over copies of the items.");
+  cls.def(
+      "pop",
+      [index](List& v, py::ssize_t i) {
+        const size_t k = index(v, i);
+        T x = v[k];
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>(k));
+        return x;
+      },
+      py::arg("i") = -1, py::prepend(), "Removes and returns item i (default: the last).");
+}
+
 }  // namespace
 
 namespace dda_py {
@@ -263,11 +299,11 @@ void init_scene(py::module_& m) {
   add_copy<Settings>(settings);
 
   // Scene ---------------------------------------------------------------------------------
-  py::bind_vector<std::vector<Material>>(m, "MaterialList");
-  py::bind_vector<std::vector<BlockSpec>>(m, "BlockSpecList");
-  py::bind_vector<std::vector<JointRule>>(m, "JointRuleList");
-  py::bind_vector<std::vector<PointLoad>>(m, "PointLoadList");
-  py::bind_vector<std::vector<AnchoredPoint>>(m, "AnchoredPointList");
+  bind_copying_list<Material>(m, "MaterialList");
+  bind_copying_list<BlockSpec>(m, "BlockSpecList");
+  bind_copying_list<JointRule>(m, "JointRuleList");
+  bind_copying_list<PointLoad>(m, "PointLoadList");
+  bind_copying_list<AnchoredPoint>(m, "AnchoredPointList");
   py::implicitly_convertible<py::list, std::vector<Material>>();
   py::implicitly_convertible<py::list, std::vector<BlockSpec>>();
   py::implicitly_convertible<py::list, std::vector<JointRule>>();
@@ -281,7 +317,8 @@ void init_scene(py::module_& m) {
 
   py::class_<Scene> scene(m, "Scene",
                           "Everything a simulation starts from, as plain data; World(scene) validates and\n"
-                          "copies it. The lists edit the scene in place (scene.blocks[0].model = ...).");
+                          "copies it. The lists (blocks, materials, ...) hand out copies of their items: change an\n"
+                          "item by assigning it back (b = scene.blocks[0]; b.model = ...; scene.blocks[0] = b).");
   scene.def(py::init<>())
       .def_readwrite("materials", &Scene::materials, "MaterialList (default: one Material())")
       .def_readwrite("blocks", &Scene::blocks, "BlockSpecList")
