@@ -1,4 +1,5 @@
-// Replays the fuzz corpus and every input the fuzzer ever crashed on (tests/fuzz/regressions).
+// Replays the scene fuzz corpus (tests/fuzz/corpus/*.json) and every input the scene fuzzer
+// ever crashed on (tests/fuzz/regressions/*; the other targets have subfolders there).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -15,6 +16,7 @@ TEST(SceneFuzzRegressions, EveryStoredInputIsRefusedOrRuns) {
     const fs::path d = fs::path(DDA_SOURCE_DIR) / "tests" / "fuzz" / dir;
     if (!fs::is_directory(d)) continue;
     for (const auto& e : fs::directory_iterator(d)) {
+      if (!e.is_regular_file()) continue;  // the other targets' folders
       std::ifstream in(e.path(), std::ios::binary);
       std::stringstream ss;
       ss << in.rdbuf();

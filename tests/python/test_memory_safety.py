@@ -137,3 +137,16 @@ class SceneAndWorld(RuleBasedStateMachine):
 SceneAndWorld.TestCase.settings = settings(max_examples=40, stateful_step_count=25, deadline=None,
                                            suppress_health_check=[HealthCheck.too_slow])
 TestSceneAndWorld = SceneAndWorld.TestCase
+
+
+def test_settings_table_is_exposed_and_enforced():
+    names = {(s["group"], s["name"]) for s in dda.SETTINGS}
+    assert ("settings", "penetration_target") in names and ("random_specimen", "width") in names
+    row = next(s for s in dda.SETTINGS if s["name"] == "penetration_target")
+    assert row["unit"] == "times w0" and row["range"] == "(0, 0.01]"
+    scene = falling_square_scene()
+    scene.settings.penetration_target = 1e300
+    import pytest
+
+    with pytest.raises(ValueError, match=r"settings.penetration_target = 1e\+300"):
+        dda.World(scene)

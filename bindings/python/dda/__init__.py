@@ -101,6 +101,7 @@ from ._core import (
     validate_polygon,
     write_file_atomic,
     SCENE_FORMAT_VERSION,
+    SETTINGS,
     load_biaxial_checkpoint,
     load_checkpoint,
     load_scene,
@@ -128,6 +129,7 @@ __version__: str = _core.__version__
 
 __all__ = [
     "SCENE_FORMAT_VERSION",
+    "SETTINGS",
     "load_biaxial_checkpoint",
     "load_checkpoint",
     "load_scene",

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "bindings.h"
+#include "dda/settings_table.h"
 #include "dda/linear_solve.h"
 
 #ifndef DDA_VERSION_STRING
@@ -250,6 +251,26 @@ PYBIND11_MODULE(_core, m) {
   init_scenes(m);
   init_biaxial(m);
   init_io(m);
+  // The settings table (dda/settings_table.h): one dict per setting, the ranges World checks.
+  py::list table;
+  for (const dda::SettingInfo& i : dda::settings_table()) {
+    py::dict d;
+    d["group"] = i.group;
+    d["name"] = i.name;
+    d["unit"] = i.unit;
+    const char* types[] = {"real", "integer", "boolean", "choice", "vector2"};
+    d["type"] = types[static_cast<int>(i.type)];
+    d["min"] = i.min;
+    d["max"] = i.max;
+    d["min_open"] = i.min_open;
+    d["max_open"] = i.max_open;
+    d["range"] = dda::range_text(i);
+    d["default"] = i.default_text;
+    d["choices"] = i.choices;
+    d["doc"] = i.doc;
+    table.append(d);
+  }
+  m.attr("SETTINGS") = table;
 #ifdef DDA_HAVE_ANALYSIS
   init_analysis(m);
 #endif

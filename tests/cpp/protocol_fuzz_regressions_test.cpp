@@ -1,0 +1,28 @@
+// Replays the protocol fuzz target's corpus (tests/fuzz/corpus/protocol) and every input it ever
+// crashed on (tests/fuzz/regressions/protocol): each must be read or refused, never crash.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "../fuzz/protocol_fuzz_body.h"
+
+namespace fs = std::filesystem;
+
+TEST(ProtocolFuzzRegressions, EveryStoredInputIsReadOrRefused) {
+  int replayed = 0;
+  for (const char* dir : {"corpus", "regressions"}) {
+    const fs::path d = fs::path(DDA_SOURCE_DIR) / "tests" / "fuzz" / dir / "protocol";
+    if (!fs::is_directory(d)) continue;
+    for (const auto& e : fs::directory_iterator(d)) {
+      if (!e.is_regular_file()) continue;
+      std::ifstream in(e.path(), std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      EXPECT_NO_THROW(fuzz_protocol_input(ss.str())) << e.path();
+      ++replayed;
+    }
+  }
+  EXPECT_GE(replayed, 3);  // the seed corpus is there
+}

@@ -1,0 +1,11 @@
+// libFuzzer target over the checkpoint reader (see checkpoint_fuzz_body.h). Built by tests/fuzz/run.sh
+// with clang -fsanitize=fuzzer,address,undefined.
+#include <cstddef>
+#include <cstdint>
+
+#include "checkpoint_fuzz_body.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz_checkpoint_input(std::string(reinterpret_cast<const char*>(data), size));
+  return 0;
+}
