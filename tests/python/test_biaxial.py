@@ -420,7 +420,7 @@ def test_random_specimen_and_config_specimen():
     own = dda.Specimen([dda.regular_polygon(6, 0.01, (0.02, 0.02)), dda.regular_polygon(6, 0.01, (0.05, 0.02))],
                        0.07, 0.04)
     assert len(own) == 2 and own.width == 0.07
-    with pytest.raises(ValueError, match="count must be at least 1"):
+    with pytest.raises(ValueError, match=r"random_specimen.count = 0 \(-\): must be finite and in \[1, 1e\+06\]"):
         dda.random_specimen(dda.RandomSpecimenSpec(count=0))
     with pytest.raises(ValueError, match="width and height must be positive"):
         dda.Specimen([], 0.0, 1.0)

@@ -51,16 +51,23 @@ def test_bad_poisson_ratio():
         dda.World(scene)
 
 
+def edit_item(items, k: int, field: str, value) -> None:
+    """Scene list items are copies: edit one and assign it back."""
+    item = items[k]
+    setattr(item, field, value)
+    items[k] = item
+
+
 @pytest.mark.parametrize(
     "edit, message",
     [
-        (lambda s: setattr(s.materials[0], "youngs_modulus", -1.0), "youngs_modulus must be positive"),
+        (lambda s: edit_item(s.materials, 0, "youngs_modulus", -1.0), "youngs_modulus must be positive"),
         (lambda s: setattr(s.default_joint, "friction_deg", 95.0), "default_joint friction_deg must be in"),
-        (lambda s: setattr(s.settings, "time_step", 0.0), "settings.time_step must be positive"),
+        (lambda s: setattr(s.settings, "time_step", 0.0), r"settings.time_step = 0 \(s\): must be finite and in \(0, 1000\]"),
         (lambda s: setattr(s.settings, "step_cut_factor", 1.5), "settings.step_cut_factor"),
-        (lambda s: setattr(s.blocks[1], "material", 3), "block 1 refers to material 3"),
+        (lambda s: edit_item(s.blocks, 1, "material", 3), "block 1 refers to material 3"),
         (lambda s: s.point_loads.append(dda.PointLoad(7)), "point load 0 refers to block 7"),
-        (lambda s: setattr(s.blocks[0], "prescribed_dofs", 1), "block 0 prescribes unknowns outside its fixed model"),
+        (lambda s: edit_item(s.blocks, 0, "prescribed_dofs", 1), "block 0 prescribes unknowns outside its fixed model"),
     ],
     ids=["youngs", "friction", "time_step", "step_cut", "material-index", "load-block", "prescribed-fixed"],
 )
@@ -101,7 +108,7 @@ def test_bad_controls_are_value_errors():
     world = dda.World(dda.scenes.compressed_block(1e5))
     with pytest.raises(ValueError, match="force must be finite"):
         world.set_point_load(0, (np.nan, 0))
-    with pytest.raises(ValueError, match="time step must be positive"):
+    with pytest.raises(ValueError, match=r"settings.time_step = -?[0-9.e+]+ \(s\): must be finite"):
         world.set_time_step(-1.0)
     with pytest.raises(ValueError, match="penalty must be positive"):
         world.set_penalty(0.0)

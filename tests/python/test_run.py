@@ -335,7 +335,7 @@ def test_cpp_time_step_option(tmp_path):
     assert test.config.settings.max_time_step == 2e-4 and test.world.time_step <= 2e-4
     bad = subprocess.run([str(exe), "-o", str(tmp_path / "bad"), "--time-step", "0"], capture_output=True, text=True,
                          timeout=30)
-    assert bad.returncode == 2 and "--time-step must be positive (s), got 0" in bad.stderr
+    assert bad.returncode == 2 and "settings.time_step = 0 (s): must be finite and in (0, 1000]" in bad.stderr
 
 
 # Figures: content against the history ------------------------------------------------------------
