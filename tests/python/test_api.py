@@ -106,7 +106,7 @@ def test_enum_values_follow_cpp():
     assert {m.name for m in (dda.BlockModel.Deformable, dda.BlockModel.Rigid, dda.BlockModel.Fixed)} == {
         "Deformable", "Rigid", "Fixed"}
     assert dda.AnalysisMode.PureStatic != dda.AnalysisMode.Static
-    assert {c.name for c in dda.StepCut.__members__.values()} == {"OpenCloseLimit", "DisplacementRatio", "Penetration"}
+    assert {c.name for c in dda.StepCut.__members__.values()} == {"OpenCloseLimit", "DisplacementRatio", "Penetration", "Inversion"}
     assert set(dda.ElasticModel.__members__) == {"PlaneStress", "PlaneStrain"}
 
 
