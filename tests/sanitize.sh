@@ -8,6 +8,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${SANITIZE_BUILD_DIR:-$root/build-asan}
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDDA_SANITIZE=ON \
   -DDDA_BUILD_ANALYSIS=OFF -DDDA_BUILD_TESTS=ON -DDDA_BUILD_EXAMPLES=ON > /dev/null
-cmake --build "$build" -j "$(nproc)"
+# Only what the tests run: the GoogleTest binaries and the two examples the script tests call
+# (the other examples add build time and no test).
+tests=$(cd "$root/tests/cpp" && ls *_test.cpp | sed 's/\.cpp$//' | grep -v '^analysis_')
+# shellcheck disable=SC2086  # one target a word
+cmake --build "$build" -j "$(nproc)" --target biaxial_sand bench_scaling $tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -E "KillAndResume|DensePackingThousandGrains"
