@@ -112,9 +112,10 @@ int run_ensemble(int argc, char** argv, const std::string& out, int count, int j
     names.push_back(m.name);
     texts.push_back(text.str());
   }
-  write_file_atomic((fs::path(out) / "ensemble.json").string(), ensemble_json(names, texts, failed));
+  const std::string table = ensemble_json(names, texts, failed);
+  write_file_atomic((fs::path(out) / "ensemble.json").string(), table);
   write_file_atomic((fs::path(out) / "members.csv").string(), ensemble_members_csv(names, texts));
-  const nlohmann::json j = nlohmann::json::parse(ensemble_json(names, texts, failed));
+  const nlohmann::json j = nlohmann::json::parse(table);
   std::printf("ensemble of %zu members (%zu failed) in %.1f s\n", names.size(), failed.size(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   std::printf("%-48s %9s %10s %9s %21s %7s\n", "quantity", "paper", "mean", "std", "95 % of members", "inside");
@@ -468,8 +469,8 @@ int main(int argc, char** argv) {
     BiaxialSummary s = summarize(test.history(), run.sigma3, rigid ? NAN : elastic_at_peak - elastic_at_start);
     const std::string text = summary_json(test, s, RunRecord{consolidation_steps, wall});
     write_file_atomic((fs::path(out) / "summary.json").string(), text);
-    const nlohmann::json j = nlohmann::json::parse(text);
-    for (const auto& w : j["warnings"]) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.get<std::string>().c_str());
+    for (const std::string& w : test.warnings()) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
+    for (const std::string& w : s.warnings) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
     std::printf("%-48s %12s %12s\n", "quantity", "paper", "this model");
     for (const PaperRow& row : paper_comparison(s)) {
       // NaN: not defined for this run (the elastic strain of rigid grains)

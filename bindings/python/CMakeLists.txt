@@ -16,12 +16,13 @@ pybind11_add_module(_core MODULE NO_EXTRAS
   src/scene.cpp
   src/world.cpp
   src/biaxial.cpp
+  src/biaxial_summary.cpp
   src/io.cpp)
 target_link_libraries(_core PRIVATE dda::dda)
 # The analysis submodule dda._core.analysis, when the analysis library is built
 # (DDA_BUILD_ANALYSIS=ON: CGAL, GSL, nlohmann-json found by analysis/CMakeLists.txt).
 if(TARGET dda::analysis)
-  target_sources(_core PRIVATE src/analysis.cpp)
+  target_sources(_core PRIVATE src/analysis.cpp src/analysis_fields.cpp)
   target_link_libraries(_core PRIVATE dda::analysis)
   target_compile_definitions(_core PRIVATE DDA_HAVE_ANALYSIS=1)
 endif()

@@ -11,16 +11,14 @@
 #include "dda/geometry.h"
 #include "dda/linear_solve.h"
 #include "dda/scene_io.h"
+#include "fnv1a.h"
 
 namespace dda {
 
 std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
+  Fnv1a64 f{14695981039346656037ull};  // FNV's 64-bit offset basis
+  f.add(bytes.data(), bytes.size());
+  return f.h;
 }
 
 void BinaryWriter::u64(std::uint64_t v) { bytes(&v, sizeof v); }

@@ -603,28 +603,4 @@ StepReport World::run(int n) {
   return last;
 }
 
-std::uint64_t World::state_hash() const {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix_bytes = [&](const void* p, size_t len) {
-    const unsigned char* c = static_cast<const unsigned char*>(p);
-    for (size_t k = 0; k < len; ++k) h = (h ^ c[k]) * 1099511628211ull;
-  };
-  auto mix = [&](double v) { mix_bytes(&v, sizeof v); };
-  for (double v : blocks_.xy) mix(v);
-  for (const Vec3& v : blocks_.stress) mix_bytes(v.data(), sizeof(double) * 3);
-  for (const Vec6& v : blocks_.velocity) mix_bytes(v.data(), sizeof(double) * 6);
-  for (double v : blocks_.rotation) mix(v);
-  for (const Contact& c : contacts_) {
-    const int ints[6] = {static_cast<int>(c.kind), c.a, c.va, c.b, c.vb, static_cast<int>(c.state)};
-    mix_bytes(ints, sizeof ints);
-    mix(c.shear_elastic);
-    mix(c.normal_force);
-  }
-  mix(penalty_);
-  mix(dt_);
-  mix(set_dt_);
-  mix(time_);
-  return h;
-}
-
 }  // namespace dda

@@ -1,5 +1,5 @@
 // The body shared by the checkpoint fuzz target (checkpoint_fuzz.cpp) and its regression
-// replay (tests/cpp/checkpoint_fuzz_regressions_test.cpp): any bytes given to the World and
+// replay (tests/cpp/reader_fuzz_regressions_test.cpp): any bytes given to the World and
 // the BiaxialTest checkpoint readers must either restore a state that survives a step or be
 // refused with an InputError (or fail the step with a SolverError). Anything else is a bug.
 #pragma once

@@ -81,8 +81,10 @@ py::array view(const py::handle& owner, const T* data, std::vector<py::ssize_t> 
 void init_scene(py::module_& m);
 void init_world(py::module_& m);
 void init_biaxial(py::module_& m);
+void init_biaxial_summary(py::module_& m);  // called by init_biaxial
 void init_io(py::module_& m);  // scene files and checkpoints
 #ifdef DDA_HAVE_ANALYSIS
+void init_analysis_fields(py::module_& m);  // called by init_analysis
 void init_analysis(py::module_& m);  // the submodule dda._core.analysis
 #endif
 
