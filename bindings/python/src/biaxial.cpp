@@ -301,7 +301,7 @@ void init_biaxial(py::module_& m) {
                      "(kg/m^3); 0: the particles'. In static mode it only scales the plates' inertia\n"
                      "regulariser, which a moving side plate carries on top of its servo force: the default 26.5\n"
                      "(a hundredth of the grains') holds sigma3 within 0.5 % over the paper's protocol, the\n"
-                     "grains' density lets it swing by up to 27 %. Default 26.5")
+                     "grains' density lets it swing by up to 22 %. Default 26.5")
       .def_readwrite("perturbation", &BiaxialConfig::perturbation,
                      "SpecimenPerturbation applied to the specimen before the plates are placed (ensembles).\n"
                      "Default: none")

@@ -64,7 +64,7 @@ struct BiaxialConfig {
   // on top of its servo force while it moves (delta in a step costs 2 m delta / dt^2 more), so
   // the contact force, sigma3, falls short of the servo's by that much. The default, a hundredth
   // of the grains' density, holds sigma3 within 0.5 % of its target over the paper's whole
-  // protocol, collapses of the lattice included (plates of the grains' density: 27 %; test
+  // protocol, collapses of the lattice included (plates of the grains' density: 22 %; test
   // Sigma3HoldsOverTheFullDefaultProtocol, docs/biaxial_test.md). Light plates move farther in
   // a step before they touch the grains (compact_specimen keeps the grains' density for that).
   double plate_density = 26.5;
