@@ -239,7 +239,7 @@ BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, cons
 int main(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
   int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1, prediction_iterations = -1,
-      solver_threads = 0;
+      solver_threads = 0, friction_settle_limit = -1;
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0, loading_velocity_ratio = 0;
   std::string solver_name = "auto", cache_dir, checkpoint_path, history_path;
@@ -272,6 +272,9 @@ int main(int argc, char** argv) {
       ("prediction-iterations", po::value(&prediction_iterations)->default_value(prediction_iterations),
        "Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before a step's "
        "factorisation (CHOLMOD path; 0: off; -1: as the prepared state or checkpoint has it)")
+      ("friction-settle-limit", po::value(&friction_settle_limit)->default_value(friction_settle_limit),
+       "Settings::friction_settle_limit: re-solves settling the sliding friction once the states hold (0: the "
+       "friction lags one iterate; -1: as the prepared state or checkpoint has it)")
       ("solver-threads", po::value(&solver_threads)->default_value(solver_threads),
        "Settings::solver_threads: threads of the supernodal factorisation (0: as the prepared state or "
        "checkpoint has it, 1 unless set); the state hash does not depend on it")
@@ -327,6 +330,11 @@ int main(int argc, char** argv) {
               << prediction_iterations << "\n";
     return 2;
   }
+  if (friction_settle_limit < -1) {
+    std::cerr << "bench_scaling: --friction-settle-limit must be >= 0 (or -1: as the state has it), got "
+              << friction_settle_limit << "\n";
+    return 2;
+  }
   if (solver_threads < 0) {
     std::cerr << "bench_scaling: --solver-threads must be >= 1 (or 0: as the state has it), got " << solver_threads << "\n";
     return 2;
@@ -358,7 +366,7 @@ int main(int argc, char** argv) {
       std::cerr << "bench_scaling: --history: cannot write " << history_path << "\n";
       return 2;
     }
-    history << "particles,step,wall_s,cpu_s,open_close_iterations,total_iterations,attempts,converged,dt_s,q_Pa,sigma3_Pa,eps1,sigma1_bottom_Pa\n";
+    history << "particles,step,wall_s,cpu_s,open_close_iterations,total_iterations,attempts,converged,dt_s,q_Pa,sigma3_Pa,eps1,sigma1_bottom_Pa,friction_solves,friction_settled\n";
     history.precision(9);
   }
   std::vector<SizeResult> results;
@@ -377,6 +385,7 @@ int main(int argc, char** argv) {
     c.settings.linear_solver = solver;
     if (prediction_iterations >= 0) c.settings.prediction_iterations = prediction_iterations;  // the preparation's steps too
     if (solver_threads > 0) c.settings.solver_threads = solver_threads;
+    if (friction_settle_limit >= 0) c.settings.friction_settle_limit = friction_settle_limit;
     if (search_factor > 0) c.settings.search_distance = search_factor * c.layout.diameter;
     if (shi_search && checkpoint_path.empty()) c.settings.search_distance = shi_search_distance(biaxial_scene(c));
     StageSamples s;
@@ -405,6 +414,8 @@ int main(int argc, char** argv) {
     if (hold_iterations >= 0) test.set_time_step_hold(hold_iterations);
     if (prediction_iterations >= 0) test.set_prediction_iterations(prediction_iterations);  // a checkpoint's too
     if (solver_threads > 0) test.set_solver_threads(solver_threads);
+    if (friction_settle_limit >= 0)
+      test.set_friction_settling(friction_settle_limit, test.world().settings().friction_settle_tolerance);
     if (rigid && !checkpoint_path.empty()) test.set_particle_model(BlockModel::Rigid);  // the state's grains, made rigid
     if (loading_velocity_ratio > 0) {
       if (!test.consolidated()) {
@@ -442,7 +453,8 @@ int main(int argc, char** argv) {
           const BiaxialSample b = test.sample(r);
           history << res.particles << ',' << r.step << ',' << wall << ',' << cpu << ',' << r.open_close_iterations << ','
                   << r.total_iterations << ',' << r.attempts << ',' << r.converged << ',' << r.dt << ',' << b.q << ','
-                  << b.sigma3 << ',' << b.eps1 << ',' << b.sigma1_bottom << '\n';
+                  << b.sigma3 << ',' << b.eps1 << ',' << b.sigma1_bottom << ',' << r.friction_solves << ','
+                  << r.friction_settled << '\n';
         }
         res.unknowns = r.unknowns;
         res.pattern_reused += r.pattern_reused;

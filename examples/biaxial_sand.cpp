@@ -190,6 +190,13 @@ int main(int argc, char** argv) {
        (std::string("Settings::prediction_iterations: conjugate-gradient iterations of the state prediction before each step's "
        "factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off. Given with --resume, it applies from there on" +
        help_suffix("settings", "prediction_iterations"))).c_str())
+      ("friction-settle-limit", po::value(&c.settings.friction_settle_limit)->default_value(c.settings.friction_settle_limit),
+       (std::string("Settings::friction_settle_limit: once no contact changes state, up to this many re-solves (same factor) "
+       "with the last solve's friction, until it settles; 0: the friction lags one iterate. Given with --resume, it applies from there on" +
+       help_suffix("settings", "friction_settle_limit"))).c_str())
+      ("friction-settle-tolerance", po::value(&c.settings.friction_settle_tolerance)->default_value(c.settings.friction_settle_tolerance),
+       (std::string("Settings::friction_settle_tolerance: settled when no sliding contact's normal force changed by more "
+       "than this times the largest normal force" + help_suffix("settings", "friction_settle_tolerance"))).c_str())
       ("solver-threads", po::value(&c.settings.solver_threads)->default_value(c.settings.solver_threads),
        (std::string("Settings::solver_threads: threads of the supernodal factorisation (dense packings of thousands of grains; "
        "1 to 64); the results do not depend on it. Given with --resume, it applies from there on" +
@@ -301,6 +308,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
       if (!vm["time-step-hold"].defaulted()) owned->set_time_step_hold(c.settings.time_step_hold_iterations);
       if (!vm["prediction-iterations"].defaulted()) owned->set_prediction_iterations(c.settings.prediction_iterations);
+      if (!vm["friction-settle-limit"].defaulted() || !vm["friction-settle-tolerance"].defaulted())
+        owned->set_friction_settling(c.settings.friction_settle_limit, c.settings.friction_settle_tolerance);
       if (!vm["solver-threads"].defaulted()) owned->set_solver_threads(c.settings.solver_threads);
       if (!vm["loading-velocity-ratio"].defaulted()) owned->set_loading_velocity_ratio(c.loading_velocity_ratio);
       if (rigid) owned->set_particle_model(BlockModel::Rigid);
@@ -492,6 +501,9 @@ int main(int argc, char** argv) {
                 "covering %.6g s in %.1f s\n",
                 s.peak_q / 1e3, 100 * s.peak_eps1, s.residual_q / 1e3, s.steps, s.cut_steps, s.unconverged_steps,
                 test.world().time(), wall);
+    if (c.settings.friction_settle_limit > 0)
+      std::printf("friction settling: %ld re-solves, %ld steps not settled within %d\n", s.friction_solves,
+                  s.friction_unsettled_steps, c.settings.friction_settle_limit);
     for (size_t k = 0; k < s.loops.size(); ++k)
       std::printf("loop %zu: unload from eps1 %.3f %%, recovered %.4f %%, area %.1f Pa\n", k + 1,
                   100 * s.loops[k].unload_start_strain, 100 * s.loops[k].recovered_strain, s.loops[k].area);

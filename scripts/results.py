@@ -8,7 +8,8 @@ layouts from examples/layout_study, and the README's headline table.
     python3 scripts/results.py --check       # exit 1 when a page or the README's table is not
                                              # what the data gives (a hand edit, or stale data)
 
-scripts/results.sh runs the ensembles and calls the first form. Pages carry the commands, the
+scripts/results.sh runs the ensembles and calls the first form; the d = 2 mm ensemble
+(scripts/results_d2mm.py) only with D2MM=1, about 1.5 hours on 2 cores. Pages carry the commands, the
 commit and the machine that produced their data (docs/results/data/provenance.json).
 """
 from __future__ import annotations
@@ -18,6 +19,9 @@ import json
 import shutil
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import results_d2mm  # noqa: E402  (the d = 2 mm page, beside this script)
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "docs" / "results" / "data"
@@ -190,8 +194,19 @@ def with_readme_block(text: str) -> str:
     return text[:a] + readme_block() + text[b:]
 
 
+def d2mm_page() -> str:
+    name = results_d2mm.NAME
+    members = json.loads((DATA / f"{name}_members.json").read_text()) if (DATA / f"{name}_members.json").exists() else None
+    lines = header("The d = 2 mm reading: an ensemble of 5,495-grain specimens", provenance(), [name])
+    lines += ["The paper's box filled with grains a tenth the size (`--fill-paper-box-2mm`, the closed lattice,",
+              "`docs/d2mm.md`), each member perturbed by up to 1e-8 m, through the paper's protocol. The options",
+              "are in the command above; `docs/d2mm.md` says why each is needed at this size.", ""]
+    return "\n".join(lines + results_d2mm.page_lines(load(name), members, paper_rows))
+
+
 def outputs() -> dict[Path, str]:
-    out = {PAGES / "paper_comparison.md": comparison_page(), README: with_readme_block(README.read_text())}
+    out = {PAGES / "paper_comparison.md": comparison_page(), README: with_readme_block(README.read_text()),
+           PAGES / "d2mm.md": d2mm_page()}
     layouts = layouts_page()
     if layouts is not None:
         out[PAGES / "specimen_layouts.md"] = layouts
@@ -294,10 +309,13 @@ def take_runs(runs: Path) -> None:
     for name, _, _ in CAUSES:
         if (runs / name / "ensemble.json").exists():
             shutil.copyfile(runs / name / "ensemble.json", DATA / f"{name}.json")
+    results_d2mm.take(runs, DATA)
     if (runs / "layout_study.txt").exists():
         shutil.copyfile(runs / "layout_study.txt", DATA / "layout_study.txt")
     if (runs / "provenance.json").exists():
-        shutil.copyfile(runs / "provenance.json", DATA / "provenance.json")
+        # Entries of runs not made this time (the d = 2 mm ensemble without D2MM=1) are kept.
+        merged = {**provenance(), **json.loads((runs / "provenance.json").read_text())}
+        (DATA / "provenance.json").write_text(json.dumps(merged, indent=2) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:

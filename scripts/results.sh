@@ -5,6 +5,8 @@
 #   bash scripts/results.sh            # the full runs (about 25 minutes on 2 cores)
 #   bash scripts/results.sh --quick    # no runs: the pages from docs/results/data/, checked
 # MEMBERS=N sets the two main ensembles' size (default 32), CAUSE_MEMBERS the others' (default 8).
+# D2MM=1 also runs the d = 2 mm ensemble (D2MM_MEMBERS, default 4; about 1.5 hours more); without
+# it the d = 2 mm page keeps the data it has.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--quick" ]; then
@@ -38,6 +40,12 @@ for cause in "cause_plate_friction_0:--plate-friction 0" "cause_particle_frictio
   # shellcheck disable=SC2086  # the option and its value are two words
   record "$name" "$exe" --ensemble "$causes_members" --perturbation 1e-7 --frame-every 0 ${cause#*:} -o "$runs/$name"
 done
+if [ "${D2MM:-0}" = 1 ]; then
+  rm -rf "$runs/ensemble_d2mm"
+  record ensemble_d2mm "$exe" --fill-paper-box-2mm --rigid --time-step 1e-4 --consolidation-velocity-ratio 0.9 \
+    --loading-velocity-ratio 0.99 --time-step-hold 6 --perturbation 1e-8 --ensemble "${D2MM_MEMBERS:-4}" --jobs 2 \
+    --frame-every 0 -o "$runs/ensemble_d2mm"
+fi
 record layout_study bash -c "$build/examples/layout_study > $runs/layout_study.txt"
 sed -i '$ s/,$//' "$prov"
 echo "}" >> "$prov"

@@ -227,6 +227,8 @@ BiaxialSample BiaxialTest::sample(const StepReport& r) const {
   s.open_close_iterations = r.open_close_iterations;
   s.attempts = r.attempts;
   s.converged = r.converged;
+  s.friction_solves = r.friction_solves;
+  s.friction_settled = r.friction_settled;
   s.max_penetration = r.max_penetration;
   s.penalty = r.penalty;
   s.step_seconds = r.times.total();
@@ -288,6 +290,12 @@ void BiaxialTest::set_time_step_hold(int iterations) {
 void BiaxialTest::set_solver_threads(int threads) {
   world_.set_solver_threads(threads);  // validates
   config_.settings.solver_threads = threads;
+}
+
+void BiaxialTest::set_friction_settling(int limit, double tolerance) {
+  world_.set_friction_settling(limit, tolerance);  // validates
+  config_.settings.friction_settle_limit = limit;
+  config_.settings.friction_settle_tolerance = tolerance;
 }
 
 void BiaxialTest::set_prediction_iterations(int iterations) {

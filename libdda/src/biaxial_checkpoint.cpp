@@ -1,6 +1,6 @@
 // BiaxialTest's checkpoints: the World's section (checkpoint.h), then the biaxial section with
 // the config fields the test reads while running, its protocol position, history, warnings and
-// consolidated packing, framed by its length and a checksum (format 5; formats 1-4 still read).
+// consolidated packing, framed by its length and a checksum (format 6; formats 1-5 still read).
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -15,7 +15,7 @@ namespace dda {
 void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) const {
   dda::save_checkpoint(world_, out);
   std::ostringstream head, payload;
-  BinaryWriter(head).text("libdda-biaxial 5");
+  BinaryWriter(head).text("libdda-biaxial 6");
   BinaryWriter w(payload);
   const BiaxialConfig& c = config_;
   for (double v : {c.sigma3, c.consolidation_stress, c.consolidation_tolerance, c.equilibrium_displacement,
@@ -65,7 +65,13 @@ struct SampleV2 {
   bool converged;
   double max_penetration, penalty, step_seconds;
 };
-static_assert(sizeof(SampleV2) + sizeof(double) == sizeof(BiaxialSample), "BiaxialSample is SampleV2 + sigma1_bottom");
+// ... and as versions 3 to 5 stored it (with sigma1_bottom, without the friction settling's fields).
+struct SampleV5 : SampleV2 {
+  double sigma1_bottom;
+};
+static_assert(sizeof(SampleV2) + sizeof(double) == sizeof(SampleV5), "SampleV5 is SampleV2 + sigma1_bottom");
+static_assert(sizeof(SampleV5) + 2 * sizeof(int) == sizeof(BiaxialSample),
+              "BiaxialSample is SampleV5 + friction_solves + friction_settled (padded)");
 BiaxialSample from_v2(const SampleV2& o) {
   BiaxialSample s;
   s.step = o.step;
@@ -90,6 +96,11 @@ BiaxialSample from_v2(const SampleV2& o) {
   s.penalty = o.penalty;
   s.step_seconds = o.step_seconds;
   s.sigma1_bottom = std::numeric_limits<double>::quiet_NaN();  // not recorded then
+  return s;  // friction_solves 0, friction_settled true: those runs made no settling solves
+}
+BiaxialSample from_v5(const SampleV5& o) {
+  BiaxialSample s = from_v2(o);
+  s.sigma1_bottom = o.sigma1_bottom;
   return s;
 }
 }  // namespace
@@ -113,7 +124,8 @@ BiaxialTest BiaxialTest::load_checkpoint(std::istream& in, std::string* extra) {
 BiaxialTest BiaxialTest::load_sections(BinaryReader& whole, std::string* extra) {
   World world = dda::load_checkpoint(whole);
   // Version 1 (before consolidation_velocity_ratio) reads with that ratio 0; versions 1 and 2
-  // (before BiaxialSample::sigma1_bottom) read their history with sigma1_bottom NaN; version 5
+  // (before BiaxialSample::sigma1_bottom) read their history with sigma1_bottom NaN, versions 1 to 5
+  // with no friction-settling solves (settled, as those runs did not settle); version 5
   // frames the section with its length and a checksum (versions 1 to 4 have none, so a flipped
   // byte there is caught only where a field check below sees it). Format 4 and before were
   // written by an observer before consolidate() counted that step as calm, so one of them
@@ -121,7 +133,7 @@ BiaxialTest BiaxialTest::load_sections(BinaryReader& whole, std::string* extra) 
   const std::size_t head_start = whole.position();
   const std::string version = whole.text();
   const int format = version.size() == 16 && version.rfind("libdda-biaxial ", 0) == 0 ? version[15] - '0' : 0;
-  if (format < 1 || format > 5)
+  if (format < 1 || format > 6)
     whole.fail("no biaxial section of a known version (a plain World checkpoint?)");
   std::optional<BinaryReader> framed;
   if (format >= 5) framed = whole.framed(head_start, "the biaxial section");
@@ -234,8 +246,10 @@ BiaxialTest BiaxialTest::load_sections(BinaryReader& whole, std::string* extra) 
   t.segment_steps_ = segment_steps;
   t.calm_ = calm;
   t.packing_ = packing;
-  if (format >= 3) {
+  if (format >= 6) {
     t.history_ = r.pod_vector<BiaxialSample>("the history");
+  } else if (format >= 3) {
+    for (const SampleV5& old : r.pod_vector<SampleV5>("the history")) t.history_.push_back(from_v5(old));
   } else {
     for (const SampleV2& old : r.pod_vector<SampleV2>("the history")) t.history_.push_back(from_v2(old));
   }

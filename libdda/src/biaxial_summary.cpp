@@ -143,6 +143,8 @@ BiaxialSummary summarize(const std::vector<BiaxialSample>& h, double sigma3, dou
   for (const BiaxialSample& x : h) {
     if (x.segment >= 0) shear.push_back(&x);
     if (!x.converged) ++s.unconverged_steps;
+    if (!x.friction_settled) ++s.friction_unsettled_steps;
+    s.friction_solves += x.friction_solves;
     if (x.attempts > 1) ++s.cut_steps;
   }
   s.steps = static_cast<long>(h.size());

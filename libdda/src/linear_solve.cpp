@@ -1532,6 +1532,40 @@ bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys
 #endif
 }
 
+namespace {
+// x = K^-1 F with the factor in sys, and its relative residual ||K x - F|| / ||F||.
+Eigen::VectorXd solve_with_current_factor(const World& world, SolverState& sys, bool use_cholmod, double& residual) {
+#ifdef DDA_HAVE_CHOLMOD
+  Eigen::VectorXd x = use_cholmod ? solve_cholmod(world, sys) : Eigen::VectorXd(sys.ldlt.solve(sys.F));
+#else
+  (void)world;
+  (void)use_cholmod;
+  Eigen::VectorXd x = sys.ldlt.solve(sys.F);
+#endif
+  const Eigen::VectorXd r = sys.K.selfadjointView<Eigen::Lower>() * x - sys.F;
+  const double fn = sys.F.norm();
+  residual = fn > 0 ? r.norm() / fn : r.norm();
+  return x;
+}
+
+void finish_solve(const World& world, const SolverState& sys, const Eigen::VectorXd& x, StepContext& ctx) {
+  write_unknowns(sys, x, ctx);
+  if (!x.allFinite()) {
+    throw SolverError("non-finite displacement in the solve at step " + std::to_string(world.step_count()),
+                      world.step_count());
+  }
+}
+
+bool uses_cholmod(const SolverState& sys) {
+#ifdef DDA_HAVE_CHOLMOD
+  return sys.active == LinearSolverKind::CholmodSupernodal;
+#else
+  (void)sys;
+  return false;
+#endif
+}
+}  // namespace
+
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
   ctx.d = ctx.prescribed_d;
   if (sys.unknowns == 0) return 0;
@@ -1544,25 +1578,19 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
       sys.active = resolved_solver(sys, sys.unknowns);
       if (sys.active != LinearSolverKind::CholmodSupernodal) sys.cholmod.reset();
     }
-    const bool use_cholmod = sys.active == LinearSolverKind::CholmodSupernodal;
+    const bool use_cholmod = uses_cholmod(sys);
     if (use_cholmod)
       factor_cholmod(world, ctx, sys, allow_update);
     else
 #else
     (void)allow_update;
+    const bool use_cholmod = false;
 #endif
       factor_ldlt(world, sys);
     const double factor_s = seconds_since(t0);
     ctx.report.times.factorize += factor_s;
     t0 = Clock::now();
-#ifdef DDA_HAVE_CHOLMOD
-    x = use_cholmod ? solve_cholmod(world, sys) : Eigen::VectorXd(sys.ldlt.solve(sys.F));
-#else
-    x = sys.ldlt.solve(sys.F);
-#endif
-    const Eigen::VectorXd r = sys.K.selfadjointView<Eigen::Lower>() * x - sys.F;
-    const double fn = sys.F.norm();
-    residual = fn > 0 ? r.norm() / fn : r.norm();
+    x = solve_with_current_factor(world, sys, use_cholmod, residual);
     ctx.report.times.solve += seconds_since(t0);
 #ifdef DDA_HAVE_CHOLMOD
     if (use_cholmod) {
@@ -1583,11 +1611,20 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
 #endif
     break;
   }
-  write_unknowns(sys, x, ctx);
-  if (!x.allFinite()) {
-    throw SolverError("non-finite displacement in the solve at step " + std::to_string(world.step_count()),
-                      world.step_count());
-  }
+  finish_solve(world, sys, x, ctx);
+  return residual;
+}
+
+double linear_resolve(const World& world, StepContext& ctx, SolverState& sys) {
+  // K must be the factor's: an assembly that rewrote any of it (a state changed) needs linear_solve.
+  if (sys.rewrote_all || !sys.rewritten.empty() || !sys.analysed) return linear_solve(world, ctx, sys);
+  ctx.d = ctx.prescribed_d;
+  if (sys.unknowns == 0) return 0;
+  const auto t0 = Clock::now();
+  double residual = 0;
+  const Eigen::VectorXd x = solve_with_current_factor(world, sys, uses_cholmod(sys), residual);
+  ctx.report.times.solve += seconds_since(t0);
+  finish_solve(world, sys, x, ctx);
   return residual;
 }
 

@@ -1,5 +1,6 @@
 #include "dda/open_close.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dda {
@@ -15,6 +16,7 @@ int open_close(World& world, StepContext& ctx) {
   const double shear_tol = 1e-15 * world.w0();
   std::vector<Contact>& contacts = world.mutable_contacts();
   int changes = 0;
+  ctx.sliding_normal_change = ctx.largest_normal_force = 0;
   for (size_t c = 0; c < contacts.size(); ++c) {
     Contact& con = contacts[c];
     ContactKinematics& k = ctx.kin[c];
@@ -70,6 +72,10 @@ int open_close(World& world, StepContext& ctx) {
         lock_or_slide();
       }
     }
+    if (con.state != ContactState::Open) ctx.largest_normal_force = std::max(ctx.largest_normal_force, normal);
+    if (before == ContactState::Sliding && con.state == before && con.slip_sign == slip_before)
+      ctx.sliding_normal_change = std::max(ctx.sliding_normal_change, std::abs(normal - k.normal_force_prev));
+    k.normal_force_used = k.normal_force_prev;
     k.normal_force_prev = normal;
     if (con.state != before || con.slip_sign != slip_before) {
       // A contact that keeps flipping sits on the Coulomb limit (stick <-> slip) or at zero

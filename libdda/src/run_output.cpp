@@ -59,15 +59,15 @@ void write_file_atomic(const std::string& path, const std::string& text) {
 
 std::string history_csv_header() {
   return "step,segment,sigma1_Pa,sigma3_Pa,q_Pa,eps1,eps3,eps_v,width_m,height_m,porosity,contacts,open,"
-         "sliding,locked,open_close_iterations,attempts,converged,max_penetration_m,penalty,sigma1_bottom_Pa,step_seconds\n";
+         "sliding,locked,open_close_iterations,attempts,converged,max_penetration_m,penalty,sigma1_bottom_Pa,friction_solves,friction_settled,step_seconds\n";
 }
 
 std::string history_csv_row(const BiaxialSample& s) {
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%ld,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%d,%d,%d,%.6g,%.6g,%.9g,%.6g\n",
+  std::snprintf(buf, sizeof buf, "%ld,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%d,%d,%d,%.6g,%.6g,%.9g,%d,%d,%.6g\n",
                 s.step, s.segment, s.sigma1, s.sigma3, s.q, s.eps1, s.eps3, s.eps_v, s.width, s.height, s.porosity,
                 s.contacts, s.open, s.sliding, s.locked, s.open_close_iterations, s.attempts, s.converged ? 1 : 0,
-                s.max_penetration, s.penalty, s.sigma1_bottom, s.step_seconds);
+                s.max_penetration, s.penalty, s.sigma1_bottom, s.friction_solves, s.friction_settled ? 1 : 0, s.step_seconds);
   return buf;
 }
 

@@ -62,6 +62,8 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
                        {"time_step_hold_iterations", settings.time_step_hold_iterations},
                        {"prediction_iterations", settings.prediction_iterations},
                        {"solver_threads", settings.solver_threads},
+                       {"friction_settle_limit", settings.friction_settle_limit},
+                       {"friction_settle_tolerance", settings.friction_settle_tolerance},
                        {"blas", blas_description()},
                        {"perturbation", {{"position_m", run.perturbation.position},
                                          {"rotation_rad", run.perturbation.rotation},
@@ -78,6 +80,8 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
   j["state_hash"] = hash;
   j["steps_with_cuts"] = s.cut_steps;
   j["unconverged_steps"] = s.unconverged_steps;
+  j["friction_unsettled_steps"] = s.friction_unsettled_steps;
+  j["friction_solves"] = s.friction_solves;
   BiaxialSample consolidated;
   for (const BiaxialSample& x : test.history())
     if (x.segment < 0) consolidated = x;

@@ -1,5 +1,7 @@
 #include "dda/world.h"
 
+#include "open_close_loop.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -329,6 +331,14 @@ void World::set_prediction_iterations(int iterations) {
   set_validated(scene_.settings, &Settings::prediction_iterations, iterations);
 }
 
+void World::set_friction_settling(int limit, double tolerance) {
+  Settings s = scene_.settings;
+  s.friction_settle_limit = limit;
+  s.friction_settle_tolerance = tolerance;
+  validate_settings(s);
+  scene_.settings = s;
+}
+
 void World::set_solver_threads(int threads) { set_validated(scene_.settings, &Settings::solver_threads, threads); }
 
 void World::set_penalty(double pn) {
@@ -337,17 +347,6 @@ void World::set_penalty(double pn) {
 }
 
 namespace {
-// On the last attempt of a step the open-close loop may run to this many times
-// open_close_wave_limit (Settings, scene.h).
-constexpr int kFloorIterationFactor = 4;
-// A sliding contact's direction in the trace: "+" or "-" (empty when not sliding).
-const char* slip_mark(int slip_sign) { return slip_sign > 0 ? "+" : slip_sign < 0 ? "-" : ""; }
-
-// DDA_TRACE_OPEN_CLOSE=1 prints every open-close iteration's state changes to stderr.
-bool trace_open_close() {
-  static const bool on = std::getenv("DDA_TRACE_OPEN_CLOSE") != nullptr;
-  return on;
-}
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
@@ -398,86 +397,7 @@ StepReport World::step() {
     assemble_block(*this, ctx);
     load_block_terms(*this, ctx, *solver_);
     ctx.report.times.assemble_block += since(t0);
-    bool converged = false;
-    int it = 0;
-    std::vector<std::pair<ContactState, int>> previous;  // (state, slip sign) per contact, for the trace
-    if (trace_open_close())
-      for (const Contact& c : contacts_) previous.emplace_back(c.state, c.slip_sign);
-    // A few changes per iteration past the limit: a wave still running through the packing.
-    const int wave_changes = std::max<int>(8, static_cast<int>(contacts_.size()) / 500);
-    for (;;) {
-      t0 = Clock::now();
-      assemble_contact(*this, ctx, *solver_);
-      ctx.report.times.assemble_contact += since(t0);
-      if (it == 0 && predict_displacement(*this, ctx, *solver_)) {
-        // The predicted states replace the starting ones (linear_solve.h); the prediction is
-        // not an iteration: flips and the iteration count start afresh. A contact it would
-        // close outside the pattern stays open: the last step's factor is a poor guide where
-        // the packing is loose, and such closings would grow the pattern for nothing (measured
-        // on falling grains: a factorisation of 20x the flops). The exact solves close it if it
-        // closes.
-        t0 = Clock::now();
-        int predicted = open_close(*this, ctx);
-        for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
-          if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
-            contacts_[c].state = ContactState::Open;
-            contacts_[c].slip_sign = 0;
-            ctx.kin[c].normal_force_prev = 0;
-            --predicted;
-          }
-        ctx.report.predicted_changes += predicted;
-        ctx.flips.assign(contacts_.size(), 0);
-        ctx.report.times.open_close += since(t0);
-        if (trace_open_close()) {
-          std::fprintf(stderr, "step %ld attempt %d prediction: %d changes\n", step_, attempt, predicted);
-          for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = {contacts_[c].state, contacts_[c].slip_sign};
-        }
-        t0 = Clock::now();
-        assemble_contact(*this, ctx, *solver_);
-        ctx.report.times.assemble_contact += since(t0);
-      }
-      ctx.report.residual = linear_solve(*this, ctx, *solver_);
-      t0 = Clock::now();
-      const int changes = open_close(*this, ctx);
-      ctx.report.times.open_close += since(t0);
-      if (trace_open_close()) {
-        std::fprintf(stderr, "step %ld attempt %d iteration %d: %d changes (dt %g)\n", step_, attempt, it, changes, dt);
-        for (size_t c = 0; c < contacts_.size(); ++c)
-          if (std::make_pair(contacts_[c].state, contacts_[c].slip_sign) != previous[c])
-            std::fprintf(stderr, "  contact %zu (%s, block %d vertex %d / block %d #%d): %s%s -> %s%s, gap %.3e m, shear %.3e m\n", c,
-                         to_string(contacts_[c].kind), contacts_[c].a, contacts_[c].va, contacts_[c].b, contacts_[c].vb,
-                         to_string(previous[c].first), slip_mark(previous[c].second), to_string(contacts_[c].state),
-                         slip_mark(contacts_[c].slip_sign), ctx.kin[c].gap, ctx.kin[c].shear);
-        for (size_t c = 0; c < contacts_.size(); ++c) previous[c] = {contacts_[c].state, contacts_[c].slip_sign};
-      }
-      ++it;
-      if (changes == 0) {
-        converged = true;
-        break;
-      }
-      // On the last attempt the loop goes on to kFloorIterationFactor x the wave limit: there is
-      // no smaller step to cut to, and the alternative is an unconverged step (or a SolverError
-      // with fail_on_unconverged). It ends: a contact is held after its second flip.
-      if (at_floor ? it >= kFloorIterationFactor * open_close_wave_limit_
-                   : it >= s.open_close_limit && (changes > wave_changes || it >= open_close_wave_limit_))
-        break;
-      // A contact closed whose pair the pattern leaves out: the pattern grows to hold it.
-      bool grow = false;
-      for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
-        if (!ctx.in_pattern[c] && contacts_[c].state != ContactState::Open) {
-          ctx.in_pattern[c] = 1;
-          grow = true;
-        }
-      if (grow) {
-        ++ctx.report.pattern_growths;
-        t0 = Clock::now();
-        build_system_pattern(*this, ctx, *solver_);
-        load_block_terms(*this, ctx, *solver_);
-        ctx.report.times.assemble_block += since(t0);
-      }
-    }
-    ctx.report.open_close_iterations = it;
-    ctx.report.total_iterations += it;
+    const bool converged = open_close_loop(*this, ctx, *solver_, attempt, at_floor);
     if (!converged && !at_floor) {
       ctx.report.cuts.push_back(StepCut::OpenCloseLimit);
       dt = std::max(min_dt, dt * s.step_cut_factor);
@@ -487,7 +407,7 @@ StepReport World::step() {
       if (s.fail_on_unconverged) {
         restore_start_states(*this, ctx);
         throw SolverError("step " + std::to_string(step_) + ": open-close iteration did not settle in " +
-                              std::to_string(it) + " iterations at the smallest time step " +
+                              std::to_string(ctx.report.open_close_iterations) + " iterations at the smallest time step " +
                               std::to_string(dt) + " s",
                           step_);
       }

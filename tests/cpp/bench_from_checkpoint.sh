@@ -14,7 +14,7 @@ echo '{"segments": [{"load_to_strain": 0.002}]}' > "$work/protocol.json"
 out=$("$bench" --load --from-checkpoint "$work/run/checkpoint.bin" --steps 2 --time-step-hold 6 --history "$work/h.csv" 2> "$work/err")
 grep -q "state from $work/run/checkpoint.bin" "$work/err" || { echo "FAIL: no 'state from' line"; cat "$work/err"; exit 1; }
 grep -q "(d = 10 mm" "$work/err" || { echo "FAIL: the particle diameter is not the checkpoint's 10 mm"; cat "$work/err"; exit 1; }
-head -1 "$work/h.csv" | grep -q "^particles,step,wall_s,.*,q_Pa,sigma3_Pa,eps1,sigma1_bottom_Pa$" || { echo "FAIL: history header"; cat "$work/h.csv"; exit 1; }
+head -1 "$work/h.csv" | grep -q "^particles,step,wall_s,.*,q_Pa,sigma3_Pa,eps1,sigma1_bottom_Pa,friction_solves,friction_settled$" || { echo "FAIL: history header"; cat "$work/h.csv"; exit 1; }
 [ "$(awk -F, 'NR > 1 && $1 == 50 && $10 > 0' "$work/h.csv" | wc -l)" = 2 ] || { echo "FAIL: not 2 history rows of 50 particles with q > 0"; cat "$work/h.csv"; exit 1; }
 row=$(echo "$out" | awk '$1 == 50 && $5 == 2')
 [ -n "$row" ] || { echo "FAIL: no row of 50 particles and 2 steps in:"; echo "$out"; exit 1; }

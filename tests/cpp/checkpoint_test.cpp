@@ -482,3 +482,36 @@ TEST(Checkpoint, BiaxialResumesBitIdenticallyFromEveryKindOfStep) {
   for (const auto& [step, blob] : consolidation) resume(blob, "consolidation step " + std::to_string(step));
   for (const auto& [where, blob] : shear) resume(blob, where);
 }
+
+// `biaxial_sand --diameter 0.02 --protocol {load_to_strain 0.002} --strain-per-step 5e-5
+// --checkpoint-every 20`, written by the build before the friction settling (format 5), after 60
+// steps of that run (the last sample is step 59). Its
+// history reads with no settling solves and every step settled (those runs lagged the friction
+// by design), the other fields as the run's history.csv printed them; the test goes on from it
+// with the settling of its scene's settings, which format 5 did not hold: the default.
+TEST(Checkpoint, VersionFiveReadsWithoutTheFrictionSettling) {
+  std::ifstream in(DDA_TEST_DATA_DIR "/biaxial_checkpoint_v5.bin", std::ios::binary);
+  ASSERT_TRUE(in) << "missing fixture " << DDA_TEST_DATA_DIR "/biaxial_checkpoint_v5.bin";
+  BiaxialTest t = BiaxialTest::load_checkpoint(in);
+  ASSERT_FALSE(t.history().empty());
+  const BiaxialSample& last = t.history().back();
+  std::printf("[measured] format 5 fixture: %zu history rows, last step %ld, sigma1 %.3f Pa, q %.3f Pa\n",
+              t.history().size(), last.step, last.sigma1, last.q);
+  EXPECT_EQ(last.step, 59);  // the last checkpoint of the run (every 20 steps)
+  EXPECT_NEAR(last.sigma1, 714721.531, 1e-3);  // history.csv, row of step 59 (9 digits)
+  EXPECT_NEAR(last.sigma1_bottom, 687221.573, 1e-3);
+  EXPECT_EQ(last.contacts, 146);
+  EXPECT_EQ(last.locked, 114);
+  for (const BiaxialSample& s : t.history()) {
+    EXPECT_EQ(s.friction_solves, 0) << "step " << s.step;
+    EXPECT_TRUE(s.friction_settled) << "step " << s.step;
+  }
+  EXPECT_EQ(t.world().settings().friction_settle_limit, Settings{}.friction_settle_limit);
+  // Written again (format 6), the history comes back bit for bit.
+  std::stringstream again;
+  t.save_checkpoint(again);
+  const BiaxialTest back = BiaxialTest::load_checkpoint(again);
+  ASSERT_EQ(back.history().size(), t.history().size());
+  EXPECT_EQ(std::memcmp(back.history().data(), t.history().data(), t.history().size() * sizeof(BiaxialSample)), 0);
+  EXPECT_EQ(back.world().state_hash(), t.world().state_hash());
+}

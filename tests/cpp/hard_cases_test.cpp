@@ -334,7 +334,9 @@ TEST(HardCases, NearParallelEdgesAcrossAngleTolerance) {
     EXPECT_NEAR(r.total_force, weight, 1e-9 * weight) << "tilt " << tilt;
     EXPECT_GT(r.settle_step, 0) << "tilt " << tilt << ": not flat after 800 steps";
     EXPECT_EQ(r.stats.unconverged, 0) << "tilt " << tilt;
-    EXPECT_LE(r.stats.max_iterations, 4) << "tilt " << tilt;
+    // Four state iterations, and one more where a friction-settling solve (Settings::
+    // friction_settle_limit) moved a contact's state after the lagged friction had let it rest.
+    EXPECT_LE(r.stats.max_iterations, 5) << "tilt " << tilt;
     res.push_back(r);
   }
   // Smoothness across h1 = 3 deg (indices: 1 deg = 2, 2.9 = 3, 3.1 = 4, 5 = 5).

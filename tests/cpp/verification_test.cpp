@@ -258,3 +258,49 @@ TEST(Verification, InclineAtZeroGapWithShisOpenCloseTolerance) {
     EXPECT_LE(lift, 0);
   }
 }
+
+// 9. The friction of a sliding contact follows its normal force within the step. A rigid 1 m
+//    block slides on a level fixed plank (friction 20 deg, dynamic, fixed dt and penalty),
+//    pushed by a horizontal load H = m g at its centroid and pressed by a vertical one that
+//    grows each step, V_k = m g t_k (t_k the step's start time), to t = 1 s. The friction, mu
+//    (m g + V_k), changes every step; a constant force over a step moves a rigid block exactly
+//    in DDA's time integration, so the velocity after the steps is
+//    v = sum_k (H - mu (m g + V_k)) dt / m. With the friction lagged one iterate (Settings::
+//    friction_settle_limit 0) each step's friction is the previous step's: v is off by
+//    mu g dt (0.8 % at dt 1e-2). With the settling it is the step's own, to the tolerance.
+TEST(Verification, SlidingFrictionFollowsAGrowingNormalLoad) {
+  const double g = 9.81, mu = std::tan(deg_to_rad(20));
+  for (const int limit : {0, Settings{}.friction_settle_limit}) {
+    for (const double dt : {1e-2, 1e-3}) {
+      Scene scene = scenes::level_incline(0, 20, 0.0, 1.0, g);
+      scene.settings.time_step = scene.settings.max_time_step = dt;
+      scene.settings.adapt_time_step = false;
+      scene.settings.friction_settle_limit = limit;
+      const double m = scene.materials[0].density * 1.0;  // the 1 m square
+      PointLoad push;
+      push.block = 1;
+      push.point = Vec2(1.5, 0.5);  // the block's centroid
+      scene.point_loads.push_back(push);
+      World world(scene);
+      double exact_v = 0;
+      int steps = 0, solves = 0;
+      while (world.time() < 1.0 - 1e-9) {
+        const double v_load = m * g * world.time();
+        world.set_point_load(0, Vec2(m * g, -v_load));
+        exact_v += (m * g - mu * (m * g + v_load)) * dt / m;
+        solves += world.step().friction_solves;
+        ++steps;
+      }
+      const double v = world.blocks().velocity[1][0];
+      const double error = v / exact_v - 1;
+      std::printf("[measured] growing normal load, friction settle limit %d, dt %.0e s: v = %.8f m/s, exact %.8f, "
+                  "relative error %+.2e, %.2f settling solves a step\n",
+                  limit, dt, v, exact_v, error, static_cast<double>(solves) / steps);
+      if (limit == 0) {
+        EXPECT_NEAR(error, mu * g * dt / exact_v, 0.1 * mu * g * dt / exact_v) << "dt " << dt;  // the lag, as predicted
+      } else {
+        EXPECT_LT(std::abs(error), 1e-5) << "dt " << dt;
+      }
+    }
+  }
+}

@@ -107,7 +107,8 @@ def test_summary_json_has_biaxial_sands_keys(run):
     s = run.summary
     assert set(s) == {"particles", "run_settings", "steps", "simulated_time_s", "set_time_step_s",
                       "consolidation_steps", "wall_seconds", "state_hash",
-                      "steps_with_cuts", "unconverged_steps", "consolidated", "first_peak", "peak", "first_collapse",
+                      "steps_with_cuts", "unconverged_steps", "friction_unsettled_steps", "friction_solves",
+                      "consolidated", "first_peak", "peak", "first_collapse",
                       "residual", "largest_dilation", "dilatancy_onset_fraction_of_peak",
                       "elastic_axial_strain_to_peak", "sigma3_servo", "loops", "warnings", "vs_paper"}
     summ = run.summarize(200e3)
@@ -125,10 +126,14 @@ def test_summary_json_has_biaxial_sands_keys(run):
                                  "particle_friction_deg": 25, "plate_friction_deg": 2, "plate_density_kg_m3": 26.5,
                                  "consolidation_velocity_ratio": 0, "loading_velocity_ratio": 0,
                                  "time_step_hold_iterations": 0, "prediction_iterations": 6,
-                                 "solver_threads": 1, "blas": dda.blas_description(),
+                                 "solver_threads": 1, "friction_settle_limit": 20,
+                                 "friction_settle_tolerance": 1e-6, "blas": dda.blas_description(),
                                  "perturbation": {"position_m": 0, "rotation_rad": 0, "seed": 1},
                                  "layout": s["run_settings"]["layout"]}
     assert s["run_settings"]["layout"]["closed_lattice"] is True
+    h = run.history
+    assert s["friction_solves"] == int(h["friction_solves"].sum()) > 0  # the settling ran, and history.csv has it
+    assert s["friction_unsettled_steps"] == int((~h["friction_settled"]).sum())
 
 
 def test_report_has_the_table_and_figures(run_dir, run):

@@ -74,6 +74,12 @@ def build_parser() -> argparse.ArgumentParser:
     a("--prediction-iterations", type=int, default=c.settings.prediction_iterations,
       help="Settings.prediction_iterations: conjugate-gradient iterations of the state prediction before "
            "each step's factorisation (CHOLMOD path, 1,000 unknowns and up); 0: off")
+    a("--friction-settle-limit", type=int, default=c.settings.friction_settle_limit,
+      help="Settings.friction_settle_limit: once no contact changes state, up to this many re-solves "
+           "(same factor) with the last solve's friction, until it settles; 0: the friction lags one iterate")
+    a("--friction-settle-tolerance", type=float, default=c.settings.friction_settle_tolerance,
+      help="Settings.friction_settle_tolerance: settled when no sliding contact's normal force changed by "
+           "more than this times the largest normal force")
     a("--solver-threads", type=int, default=c.settings.solver_threads,
       help="Settings.solver_threads: threads of the supernodal factorisation (dense packings of "
            "thousands of grains; 1 to 64); the results do not depend on it")
@@ -127,6 +133,8 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.settings.time_step_hold_iterations = args.time_step_hold
     c.settings.prediction_iterations = args.prediction_iterations
     c.settings.solver_threads = args.solver_threads
+    c.settings.friction_settle_limit = args.friction_settle_limit
+    c.settings.friction_settle_tolerance = args.friction_settle_tolerance
     c.loading_velocity_ratio = args.loading_velocity_ratio
     if args.rigid:
         c.particle_model = _core.BlockModel.Rigid

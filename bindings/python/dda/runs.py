@@ -11,7 +11,9 @@ numpy arrays; ``Run.snapshot(i)`` the analysis ``Snapshot`` of it.
 History columns keep the file's names, units in the name: step, segment, sigma1_Pa,
 sigma3_Pa, q_Pa, eps1, eps3, eps_v, width_m, height_m, porosity, contacts, open, sliding,
 locked, open_close_iterations, attempts, converged, max_penetration_m, penalty,
-sigma1_bottom_Pa (the bottom plate's sigma1; absent from runs written before it), step_seconds.
+sigma1_bottom_Pa (the bottom plate's sigma1; absent from runs written before it), friction_solves
+and friction_settled (the friction settling, Settings.friction_settle_limit; absent from runs written
+before it), step_seconds.
 """
 from __future__ import annotations
 
@@ -49,9 +51,12 @@ CSV_TO_FIELD = {
     "penalty": "penalty",
     "step_seconds": "step_seconds",
     "sigma1_bottom_Pa": "sigma1_bottom",
+    "friction_solves": "friction_solves",
+    "friction_settled": "friction_settled",
 }
 FIELD_TO_CSV = {v: k for k, v in CSV_TO_FIELD.items()}
-_INT_COLUMNS = {"step", "segment", "contacts", "open", "sliding", "locked", "open_close_iterations", "attempts"}
+_INT_COLUMNS = {"step", "segment", "contacts", "open", "sliding", "locked", "open_close_iterations", "attempts",
+                "friction_solves"}
 _FRAME_NAME = re.compile(r"^frame_(\d+)\.json$")
 
 
@@ -90,11 +95,13 @@ def bottom_plate_q(history: Any) -> np.ndarray:
 def history_to_samples(history: Any) -> np.ndarray:
     """The history as a structured array of ``BiaxialSample.dtype`` (as ``BiaxialTest.history``),
     e.g. for ``dda.summarize`` on a saved run. Columns absent from the input are zero, but
-    sigma1_bottom, which is NaN (not recorded)."""
+    sigma1_bottom, which is NaN (not recorded), and friction_settled, which is True (no settling
+    was asked of those runs)."""
     cols = history_columns(history)
     n = len(next(iter(cols.values()))) if cols else 0
     out = np.zeros(n, dtype=_core.BiaxialSample.dtype)
     out["sigma1_bottom"] = np.nan
+    out["friction_settled"] = True
     for csv, field in CSV_TO_FIELD.items():
         if csv in cols:
             if len(cols[csv]) != n:
@@ -105,7 +112,7 @@ def history_to_samples(history: Any) -> np.ndarray:
 
 def read_history(path: str | Path) -> dict[str, np.ndarray]:
     """history.csv as a dict of numpy arrays by column name; integer columns as int64 and
-    ``converged`` as bool. FileNotFoundError / ValueError naming the file and row."""
+    ``converged`` and ``friction_settled`` as bool. FileNotFoundError / ValueError naming the file and row."""
     path = Path(path)
     with path.open() as f:
         header = f.readline().strip()
@@ -130,7 +137,7 @@ def read_history(path: str | Path) -> dict[str, np.ndarray]:
         col = data[:, k]
         if name in _INT_COLUMNS:
             out[name] = col.astype(np.int64)
-        elif name == "converged":
+        elif name in ("converged", "friction_settled"):
             out[name] = col != 0
         else:
             out[name] = col.copy()

@@ -84,7 +84,7 @@ void init_biaxial(py::module_& m) {
   // The history as a numpy structured array: one record per step, the fields of BiaxialSample.
   PYBIND11_NUMPY_DTYPE(BiaxialSample, step, segment, sigma1, sigma3, q, eps1, eps3, eps_v, width, height, porosity,
                        contacts, open, sliding, locked, open_close_iterations, attempts, converged, max_penetration,
-                       penalty, step_seconds, sigma1_bottom);
+                       penalty, step_seconds, sigma1_bottom, friction_solves, friction_settled);
 
   // Specimen ------------------------------------------------------------------------------
   py::class_<SpecimenLayout> layout(
@@ -386,6 +386,10 @@ void init_biaxial(py::module_& m) {
                      "bottom plate contact force / width (Pa): sigma1 at the base, short of sigma1 by the side "
                      "plates' friction and the grains' inertia term (static mode's drag); NaN from a checkpoint "
                      "that predates it")
+      .def_readwrite("friction_solves", &BiaxialSample::friction_solves,
+                     "re-solves of the friction settling over the step's attempts (Settings.friction_settle_limit)")
+      .def_readwrite("friction_settled", &BiaxialSample::friction_settled,
+                     "False: the sliding contacts' friction had not settled within Settings.friction_settle_limit")
       .def_property_readonly_static(
           "dtype", [](const py::object&) { return py::dtype::of<BiaxialSample>(); },
           "numpy structured dtype of one record of BiaxialTest.history (the fields above)")
@@ -452,6 +456,9 @@ void init_biaxial(py::module_& m) {
            "Sets Settings.time_step_hold_iterations (>= 0) in config.settings and in the world.")
       .def("set_prediction_iterations", &BiaxialTest::set_prediction_iterations, py::arg("iterations"),
            "Sets Settings.prediction_iterations (>= 0; 0: off) in config.settings and in the world.")
+      .def("set_friction_settling", &BiaxialTest::set_friction_settling, py::arg("limit"), py::arg("tolerance"),
+           "Sets Settings.friction_settle_limit and friction_settle_tolerance in config.settings and in\n"
+           "the world (World.set_friction_settling).")
       .def("set_solver_threads", &BiaxialTest::set_solver_threads, py::arg("threads"),
            "Sets Settings.solver_threads (1 to 64) in config.settings and in the world.")
       .def("set_particle_model", &BiaxialTest::set_particle_model, py::arg("model"),

@@ -119,6 +119,9 @@ void init_biaxial_summary(py::module_& m) {
       .def_readonly("loops", &BiaxialSummary::loops, "list of BiaxialLoop")
       .def_readonly("steps", &BiaxialSummary::steps, "steps in the history")
       .def_readonly("unconverged_steps", &BiaxialSummary::unconverged_steps, "steps whose open-close did not settle")
+      .def_readonly("friction_unsettled_steps", &BiaxialSummary::friction_unsettled_steps,
+                    "steps whose friction had not settled within Settings.friction_settle_limit")
+      .def_readonly("friction_solves", &BiaxialSummary::friction_solves, "re-solves of the friction settling, all steps")
       .def_readonly("cut_steps", &BiaxialSummary::cut_steps, "steps that needed a time-step cut")
       .def("__repr__", [](const BiaxialSummary& s) {
         std::ostringstream o;

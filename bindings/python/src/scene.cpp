@@ -271,6 +271,13 @@ void init_scene(py::module_& m) {
                      "max(8, contacts / 500) contacts, up to this many iterations; 0 (default) means "
                      "max(open_close_limit, ceil(sqrt(blocks))), World.open_close_wave_limit tells the value in use. "
                      "On a step's last attempt (dt at its floor) the loop runs on to 4 x this limit")
+      .def_readwrite("friction_settle_limit", &Settings::friction_settle_limit,
+                     "once no contact changes state, up to this many re-solves (on the same factor) with the "
+                     "last solve's sliding friction, until it settles; 0: the friction lags one iterate ([N]). "
+                     "Default 20")
+      .def_readwrite("friction_settle_tolerance", &Settings::friction_settle_tolerance,
+                     "settled when no sliding contact's normal force moved more than this times the largest "
+                     "normal force between two solves (-), in (0, 1]. Default 1e-6")
       .def_readwrite("step_cut_factor", &Settings::step_cut_factor, "dt multiplier on a cut (-), in (0, 1). Default 0.3")
       .def_readwrite("max_step_cuts", &Settings::max_step_cuts, "attempts per step. Default 12")
       .def_readwrite("time_step_hold_iterations", &Settings::time_step_hold_iterations,

@@ -100,6 +100,14 @@ void init_world(py::module_& m) {
                     "contact state changes picked by the state predictions, over all attempts (CHOLMOD path; "
                     "Settings.prediction_iterations)")
       .def_readonly("total_iterations", &StepReport::total_iterations, "over all attempts")
+      .def_readonly("friction_solves", &StepReport::friction_solves,
+                    "re-solves of the friction settling (Settings.friction_settle_limit), all attempts; each "
+                    "reuses the factor")
+      .def_readonly("friction_settled", &StepReport::friction_settled,
+                    "False: the accepted attempt's friction had not settled within friction_settle_limit")
+      .def_readonly("friction_change", &StepReport::friction_change,
+                    "the accepted attempt's last largest change of a sliding contact's normal force, over the "
+                    "largest normal force (-)")
       .def_readonly("contacts", &StepReport::contacts, "number of contacts")
       .def_readonly("open", &StepReport::open, "open contacts")
       .def_readonly("sliding", &StepReport::sliding, "sliding contacts")
@@ -226,6 +234,9 @@ void init_world(py::module_& m) {
            "Sets Settings.time_step_hold_iterations between steps (>= 0; 0: off), e.g. for a resumed run.")
       .def("set_prediction_iterations", &World::set_prediction_iterations, py::arg("iterations"),
            "Sets Settings.prediction_iterations between steps (>= 0; 0: off).")
+      .def("set_friction_settling", &World::set_friction_settling, py::arg("limit"), py::arg("tolerance"),
+           "Sets Settings.friction_settle_limit (>= 0; 0: the friction lags one iterate) and\n"
+           "friction_settle_tolerance (in (0, 1]) between steps; ValueError naming the one out of range.")
       .def("set_solver_threads", &World::set_solver_threads, py::arg("threads"),
            "Sets Settings.solver_threads between steps (1 to 64): threads of the supernodal factorisation.")
       .def("set_block_model", &World::set_block_model, py::arg("block"), py::arg("model"),

@@ -120,6 +120,10 @@ struct BiaxialSample {
   // a loading faster than the time step lets through reads as strength at the top plate
   // (docs/d2mm.md). NaN in a history read from a checkpoint that predates it.
   double sigma1_bottom = 0;
+  // The friction settling (Settings::friction_settle_limit): re-solves made over the step's
+  // attempts, and whether its friction settled within the limit (true when no settling is asked).
+  int friction_solves = 0;
+  bool friction_settled = true;
 };
 
 class BiaxialTest {
@@ -167,6 +171,9 @@ class BiaxialTest {
   void set_time_step_hold(int iterations);
   // Sets Settings::prediction_iterations (>= 0; 0: off) in config.settings and in the world.
   void set_prediction_iterations(int iterations);
+  // Sets Settings::friction_settle_limit and friction_settle_tolerance in config.settings and in
+  // the world (World::set_friction_settling).
+  void set_friction_settling(int limit, double tolerance);
   // Sets Settings::solver_threads (1 to kMaxSolverThreads) in config.settings and in the world.
   void set_solver_threads(int threads);
   // Sets config.particle_model (Deformable or Rigid) and switches every particle to it between

@@ -87,6 +87,9 @@ struct BiaxialSummary {
   double sigma3_largest_deviation = 0, sigma3_rms_deviation = 0;
   std::vector<BiaxialLoop> loops;
   long steps = 0, unconverged_steps = 0, cut_steps = 0;
+  // The friction settling (Settings::friction_settle_limit): steps whose friction had not
+  // settled within the limit, and the re-solves of all steps.
+  long friction_unsettled_steps = 0, friction_solves = 0;
   std::vector<std::string> warnings;  // what the figures above should be read with (one line each)
 };
 // The paper's 50 grains: 0.97-0.99 at the peak; the d = 2 mm specimen in static mode 0.07-0.33

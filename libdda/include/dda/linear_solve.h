@@ -217,6 +217,11 @@ void load_block_terms(const World& world, const StepContext& ctx, SolverState& s
 // unknown and reported as a SolverError naming them. Returns the relative residual
 // ||K D - F|| / ||F||. Times go to ctx.report.times (the analysis counts as factorize).
 double linear_solve(const World& world, StepContext& ctx, SolverState& sys);
+// Solves K D = F for ctx.d again with the factor of the last linear_solve, after an
+// assembly that changed only F (the friction settling of World::step, Settings::
+// friction_settle_limit): a pair of triangular solves, no factorisation. Falls back to
+// linear_solve when the assembly rewrote any entry of K. Returns the relative residual.
+double linear_resolve(const World& world, StepContext& ctx, SolverState& sys);
 
 // The state prediction (Settings::prediction_iterations, scene.h): on the CHOLMOD path, before
 // the first solve of an attempt, that many preconditioned conjugate-gradient iterations on

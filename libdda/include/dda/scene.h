@@ -150,6 +150,17 @@ struct Settings {
   // and it ends, since a contact is held after its second flip (open_close.cpp).
   int open_close_limit = 8;
   int open_close_wave_limit = 0;
+  // Friction settling ([N] leaves it out). A sliding contact's friction tan(phi) N comes from
+  // the normal force N of the previous solve, so the loop above can settle on states whose
+  // friction lags the last solve by one iterate. Once no contact changes state, the step is
+  // solved again with the friction of the last solve (only F changes: the factor serves, no new
+  // factorisation) until the largest change of a sliding contact's N between two solves is at
+  // most friction_settle_tolerance times the largest N of any closed contact, or
+  // friction_settle_limit such solves were made (0: no settling, the friction lags). A solve
+  // that changes a state goes back to the loop above. Not settled in the limit: the step is
+  // accepted and counted (StepReport::friction_settled = false).
+  double friction_settle_tolerance = 1e-6;
+  int friction_settle_limit = 20;
   double step_cut_factor = 0.3;  // dt multiplier on a cut
   int max_step_cuts = 12;        // attempts per step
   // dt is never cut below this (s); 0 means max_time_step / 100. An open-close loop that has

@@ -24,6 +24,7 @@ struct ContactKinematics {
   // Trial values from the last solve of the open-close iteration.
   double gap = 0, shear = 0;
   double normal_force_prev = 0;  // pn * penetration of the previous iterate (friction lags one)
+  double normal_force_used = 0;  // the normal_force_prev that the last solve's friction was made with
 };
 
 struct StepContext {
@@ -35,6 +36,10 @@ struct StepContext {
   std::vector<ContactState> start_state;   // contact states at the start of the step
   std::vector<int> start_slip;
   std::vector<int> flips;  // state changes of each contact in this attempt's open-close loop
+  // Written by open_close: the largest |N - N_prev| of a contact that slid in the last solve and
+  // still slides the same way, and the largest N of a closed contact (N/m).
+  double sliding_normal_change = 0;
+  double largest_normal_force = 0;
   // Contacts whose block pair the matrix pattern must hold (empty: every contact); see
   // build_system_pattern. Grows within a step when a contact outside the pattern closes.
   std::vector<char> in_pattern;

@@ -85,6 +85,13 @@ struct StepReport {
   int open_close_iterations = 0;  // in the accepted attempt
   int predicted_changes = 0;      // state changes picked by the predictions (CHOLMOD path; linear_solve.h), all attempts
   int total_iterations = 0;       // over all attempts
+  // Re-solves of the friction settling (Settings::friction_settle_limit), all attempts; each
+  // reuses the factor. friction_settled: the accepted attempt's friction settled (or no settling
+  // asked); friction_change: its last largest change of a sliding contact's normal force over
+  // the largest normal force (0 when nothing slides).
+  int friction_solves = 0;
+  bool friction_settled = true;
+  double friction_change = 0;
   int contacts = 0, open = 0, sliding = 0, locked = 0;
   double max_penetration = 0;        // largest penetration at the end of the step (m)
   double max_displacement_ratio = 0; // largest vertex displacement / w0
@@ -156,6 +163,9 @@ class World {
   void set_time_step_hold(int iterations);
   // Settings::prediction_iterations between steps (>= 0; 0: off), e.g. for a resumed run.
   void set_prediction_iterations(int iterations);
+  // Settings::friction_settle_limit (>= 0; 0: the friction lags one iterate) and
+  // friction_settle_tolerance (in (0, 1]) between steps; InputError naming the one out of range.
+  void set_friction_settling(int limit, double tolerance);
   // Settings::solver_threads between steps (1 to kMaxSolverThreads; threads of the supernodal
   // factorisation, which do not change its bits).
   void set_solver_threads(int threads);
