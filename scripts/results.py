@@ -312,10 +312,12 @@ def take_runs(runs: Path) -> None:
     results_d2mm.take(runs, DATA)
     if (runs / "layout_study.txt").exists():
         shutil.copyfile(runs / "layout_study.txt", DATA / "layout_study.txt")
-    if (runs / "provenance.json").exists():
-        # Entries of runs not made this time (the d = 2 mm ensemble without D2MM=1) are kept.
-        merged = {**provenance(), **json.loads((runs / "provenance.json").read_text())}
-        (DATA / "provenance.json").write_text(json.dumps(merged, indent=2) + "\n")
+    # provenance.json of the full runs, provenance_d2mm.json of `results.sh --d2mm`; entries of
+    # runs not made this time (the d = 2 mm ensemble without D2MM=1) are kept.
+    merged = provenance()
+    for path in sorted(runs.glob("provenance*.json")):
+        merged.update(json.loads(path.read_text()))
+    (DATA / "provenance.json").write_text(json.dumps(merged, indent=2) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:

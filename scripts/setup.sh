@@ -9,8 +9,10 @@ debian_packages=(
   libboost-dev libboost-program-options-dev
   libsundials-dev libgsl-dev libgtest-dev libsuitesparse-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for the checked builds
+  doxygen                       # the C++ API reference (scripts/docs.sh)
 )
-python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed hypothesis)
+python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed hypothesis
+                 sphinx myst-parser breathe sphinx-gallery)  # the last four: scripts/docs.sh
 
 missing=()
 for p in "${debian_packages[@]}"; do

@@ -74,11 +74,12 @@ def run_ensemble(
 ) -> dict[str, Any]:
     """Runs every spec as a Dask task and gathers one table.
 
-    specs: dicts of BiaxialConfig field values (e.g. {"strain_per_step": 5e-5}), optional
-        "random" (RandomSpecimenSpec fields, e.g. {"count": 60, "seed": 3}), "target_porosity",
-        "protocol" (a list of ("load", strain) / ("unload", q in Pa)) and "label".
-    address: a dask.distributed scheduler address; None starts a LocalCluster.
-    n_workers: worker processes of the LocalCluster (default: the machine's cores).
+    - specs: dicts of BiaxialConfig field values (e.g. ``{"strain_per_step": 5e-5}``), optional
+      "random" (RandomSpecimenSpec fields, e.g. ``{"count": 60, "seed": 3}``), "target_porosity",
+      "protocol" (a list of ("load", strain) / ("unload", q in Pa)) and "label".
+    - address: a dask.distributed scheduler address; None starts a LocalCluster.
+    - n_workers: worker processes of the LocalCluster (default: the machine's cores).
+
     Returns a dict: "table" (column name -> numpy array, one row per spec, in spec order) and
     "curves" (per spec: eps1, q, eps_v arrays of the shear part).
     """
@@ -169,7 +170,7 @@ def _segment_mean(members: Sequence[Mapping[str, np.ndarray]], segment: int, poi
 def plot_ensemble_folder(folder: str, out: str | None = None, title: str | None = None):
     """Every member's q and eps_v against eps1 in grey, the ensemble's mean path on top (segment
     by segment, so the loops are kept) with the loops' unloading marked, and the members' first
-    peaks as dots; from an ensemble folder of biaxial_sand --ensemble (members/*/history.csv)."""
+    peaks as dots; from an ensemble folder of biaxial_sand --ensemble (``members/*/history.csv``)."""
     import matplotlib
     from pathlib import Path
 

@@ -359,7 +359,7 @@ def compare_stress_strain(histories: Mapping[str, Any], *, out: str | Path | Non
 def porosity_map(snapshot: Any, *, options: Any = None, ax: Any = None, out: str | Path | None = None,
                  title: str | None = None, vmax: float | None = None) -> Figure:
     """The Voronoi (or power) cells of the particle centroids clipped to the box, coloured by
-    the local porosity n_i = 1 - A_i / |V_i|, the particles outlined on top. The title gives
+    the local porosity ``n_i = 1 - A_i / |V_i|``, the particles outlined on top. The title gives
     the global porosity of the box."""
     s = _snapshot(snapshot)
     vp = an.voronoi_porosity(s, options if options is not None else an.VoronoiOptions())

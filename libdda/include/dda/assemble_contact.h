@@ -3,7 +3,8 @@
 //       K += pn n n^T,  F -= pn gap0 n           ([S88] Eqs. 4.36-4.46), n = [n_a; n_b]
 //   locked, shear spring ks on the elastic shear:              energy ks/2 shear(D)^2
 //       K += ks t t^T,  F -= ks shear0 t         ([TCK] Eqs. 56-64)
-//   sliding, Coulomb friction as a known force opposing slip (lags one iteration):
+//   sliding, Coulomb friction as a known force opposing slip, at the normal force N_prev of
+//   the previous solve (the friction settling, friction_settle.h, makes it the step's own):
 //       F -= slip_sign (N_prev tan(phi) + c L_c) t
 #pragma once
 #include "dda/linear_solve.h"

@@ -1,21 +1,22 @@
-// Error types. Bad input is refused at the boundary with an InputError that names the
-// culprit (block, vertex, parameter); numerical failure during a run is a SolverError
-// that carries the step and the offending block or contact.
+/// @file
+/// Error types. Bad input is refused at the boundary with an InputError that names the
+/// culprit (block, vertex, parameter); numerical failure during a run is a SolverError
+/// that carries the step and the offending block or contact.
 #pragma once
 #include <stdexcept>
 #include <string>
 
 namespace dda {
 
-// Bad input: a scene, setting or argument that does not make sense.
-// Derives from std::invalid_argument so that bindings map it to ValueError.
+/// Bad input: a scene, setting or argument that does not make sense.
+/// Derives from std::invalid_argument so that bindings map it to ValueError.
 class InputError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
 
-// Numerical failure in a step: singular system, non-finite values, an open-close loop
-// that does not settle after every allowed time-step cut, penetration past the bound.
+/// Numerical failure in a step: singular system, non-finite values, an open-close loop
+/// that does not settle after every allowed time-step cut, penetration past the bound.
 class SolverError : public std::runtime_error {
  public:
   SolverError(const std::string& what, long step, int block = -1, int contact = -1)
