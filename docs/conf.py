@@ -93,11 +93,55 @@ def _settings_page() -> None:
             doc = r["doc"].replace("|", "\\|")
             lines.append(f"| `{r['name']}` | {r['unit']} | {r['range']} | {r['default']} | {doc} |")
         lines.append("")
-    out = DOCS / "user_guide" / "settings.md"
+    _write_if_changed(DOCS / "user_guide" / "settings.md", "\n".join(lines))
+
+
+def _write_if_changed(out: Path, text: str) -> None:
     out.parent.mkdir(exist_ok=True)
-    text = "\n".join(lines)
     if not out.exists() or out.read_text() != text:
         out.write_text(text)
 
 
+# The command lines whose --help makes the CLI page: the C++ programs of the build's examples/
+# and the package's python -m entry points, with what each is for.
+CLI_PROGRAMS = [
+    ("biaxial_sand", "the paper's biaxial test, its ensembles, random specimens, checkpoints"),
+    ("analyze_run", "the micro-mechanics of a run folder: rotations, packing, Voronoi porosity, local strain"),
+    ("layout_study", "the consolidated packing of candidate specimen layouts"),
+    ("bench_scaling", "benchmark: the step's cost and stage breakdown against the particle count"),
+    ("speed_vs_error", "benchmark: error against wall time over grids of the solver's knobs"),
+    ("incline_slide", "the sliding block against its analytic answer"),
+]
+PYTHON_PROGRAMS = [
+    ("dda.biaxial", "the biaxial test from Python; --from-run draws a run's figures and report"),
+    ("dda.shear_zone", "the shear-band report of a run folder"),
+]
+
+
+def _cli_page() -> None:
+    """docs/user_guide/cli.md from each program's own --help, so the page is what the programs
+    say. The C++ programs come from the build (DDA_BUILD_DIR, default build/), which scripts/docs.sh
+    requires."""
+    import sys
+
+    examples = ROOT / os.environ.get("DDA_BUILD_DIR", "build") / "examples"
+    lines = ["# Command lines", "",
+             "Generated from each program's `--help` when the documentation builds; do not edit by hand.",
+             "Every option is validated: a value outside its range is refused with exit code 2 and a",
+             "message naming the option (see [errors](errors.md)). The C++ programs are built into",
+             "`build/examples/`; the Python ones come with `pip install .`.", ""]
+    for name, what in CLI_PROGRAMS:
+        exe = examples / name
+        if not exe.exists():
+            raise RuntimeError(f"docs: {exe} is not built (cmake --build build, or bash scripts/test.sh)")
+        text = subprocess.run([str(exe), "--help"], check=True, capture_output=True, text=True, timeout=60).stdout
+        lines += [f"## `{name}`", "", what[0].upper() + what[1:] + ".", "", "```text", text.rstrip(), "```", ""]
+    for module, what in PYTHON_PROGRAMS:
+        text = subprocess.run([sys.executable, "-m", module, "--help"], check=True, capture_output=True, text=True,
+                              timeout=120, env=dict(os.environ, MPLBACKEND="Agg")).stdout
+        lines += [f"## `python -m {module}`", "", what[0].upper() + what[1:] + ".", "", "```text", text.rstrip(), "```", ""]
+    _write_if_changed(DOCS / "user_guide" / "cli.md", "\n".join(lines))
+
+
 _settings_page()
+_cli_page()

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the documentation site into build/docs/html with warnings as errors: the pages of docs/,
 # the tutorials (run as they build), the Python API from the installed package's docstrings and
-# the C++ API from the public headers (Doxygen, Breathe). Needs `python3 -m pip install .` first
-# (scripts/test.sh does it).
+# the C++ API from the public headers (Doxygen, Breathe), the command-line page from the built
+# programs' --help. Needs the build (DDA_BUILD_DIR, default build/) and `python3 -m pip install .`
+# first (scripts/test.sh does both).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${DDA_DOCS_BUILD:-build/docs}

@@ -12,6 +12,9 @@ if [ -d tests/python ] && ls tests/python/test_*.py >/dev/null 2>&1; then
   python3 -m pytest -q tests/python
   # The documentation site, warnings as errors; its tutorials run as it builds.
   bash scripts/docs.sh
+  # The generated results pages are what their committed data give (no runs: the full
+  # regeneration is bash scripts/results.sh).
+  bash scripts/results.sh --quick
 fi
 # Checked builds: the C++ tests under ASan + UBSan, and a bounded fuzz job over the scene
 # reader (DDA_QUICK=1 skips both, for a fast local loop; CI always runs them).

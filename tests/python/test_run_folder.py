@@ -74,3 +74,19 @@ def test_the_history_is_on_disk_while_the_test_runs(tmp_path):
     assert seen == list(range(1, 31))
     assert len((out / "history.csv").read_text().splitlines()) == 31  # header + the 30 rows done
     assert not (out / "summary.json").exists()
+
+
+def test_the_run_folder_page_documents_every_column_and_frame_field(tmp_path):
+    """docs/user_guide/run_folder.md names every history.csv column and every frame field that a
+    run writes, so the format page cannot fall behind the writer."""
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parents[2] / "docs" / "user_guide" / "run_folder.md").read_text()
+    out = tmp_path / "run"
+    script.run_test(short_config(), out, frame_every=10, quiet=True, stream=io.StringIO())
+    missing = [c for c in dda.history_csv_header().strip().split(",") if f"`{c}`" not in page]
+    frame = json.loads(sorted((out / "frames").glob("frame_*.json"))[0].read_text())
+    for key, value in frame.items():
+        names = [f"{key}.{k}" for k in value] if isinstance(value, dict) else [key]
+        missing += [n for n in names if f"`{n}`" not in page]
+    assert not missing, f"not in docs/user_guide/run_folder.md: {missing}"
