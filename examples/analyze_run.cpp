@@ -3,15 +3,20 @@
 // prints the macro angles, packing / fabric / coordination / Voronoi porosity / rotation after
 // consolidation, at the peak and at residual, the shear band over the post-peak window, and
 // the paper's force balance.
+#include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "dda/analysis/analysis.h"
+#include "dda/run_output.h"
 
 using namespace dda::analysis;
+namespace po = boost::program_options;
 
 namespace {
 double deg(double rad) { return rad * 180.0 / 3.14159265358979323846; }
@@ -51,12 +56,28 @@ nlohmann::json state_report(const char* label, const Frame& f, const Frame& refe
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::printf("usage: analyze_run RUN_DIR [--json OUT]\n  RUN_DIR: a folder written by biaxial_sand (history.csv, frames/)\n");
-    return argc < 2 ? 2 : 0;
+  std::string run, json_out;
+  po::options_description opt(
+      "usage: analyze_run RUN_DIR [--json OUT]\n"
+      "  the micro-mechanics of a run folder written by biaxial_sand (history.csv, frames/)");
+  opt.add_options()("help,h", "show this help")("run", po::value(&run), "the run folder (RUN_DIR, positional)")(
+      "json", po::value(&json_out), "write the figures as JSON to this file (default RUN_DIR/analysis.json)");
+  po::positional_options_description positional;
+  positional.add("run", 1);
+  try {
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(opt).positional(positional).run(), vm);
+    if (vm.count("help")) {
+      std::cout << opt << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    if (run.empty()) throw po::error("no RUN_DIR given");
+  } catch (const po::error& e) {
+    std::fprintf(stderr, "analyze_run: %s\n%s", e.what(), (std::ostringstream() << opt << "\n").str().c_str());
+    return 2;
   }
-  const std::string run = argv[1];
-  const std::string json_out = argc > 3 && std::string(argv[2]) == "--json" ? argv[3] : run + "/analysis.json";
+  if (json_out.empty()) json_out = run + "/analysis.json";
   try {
     const History h = read_history(run + "/history.csv");
     const auto& seg = h.column("segment");
@@ -125,7 +146,7 @@ int main(int argc, char** argv) {
     for (const ForceBalanceRow& r : paper_force_balance_table())
       std::printf("  %-48s alpha %4.1f deg phi %4.1f deg: %7.3f (paper %.3f; %s)\n", r.label, deg(r.alpha), deg(r.phi), r.value,
                   r.paper_value, r.closed_form);
-    std::ofstream(json_out) << out.dump(2) << "\n";
+    dda::write_file_atomic(json_out, out.dump(2) + "\n");  // a failed write is an error naming the file
     std::printf("\nwritten %s\n", json_out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "analyze_run: %s\n", e.what());

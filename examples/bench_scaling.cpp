@@ -171,12 +171,22 @@ double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) 
   return sxx > 0 ? sxy / sxx : NAN;
 }
 
+constexpr int kLargestSize = 1000000;  // particles; beyond it one size would not fit in memory
+
+// "50,500" -> {50, 500}; throws std::invalid_argument on anything else, a count below 1 or above
+// kLargestSize included.
 std::vector<int> parse_sizes(const std::string& s) {
   std::vector<int> out;
   std::stringstream ss(s);
   std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(std::stoi(item));
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    size_t used = 0;
+    const long n = std::stol(item, &used);
+    if (used != item.size() || n < 1 || n > kLargestSize) throw std::invalid_argument(item);
+    out.push_back(static_cast<int>(n));
+  }
+  if (out.empty()) throw std::invalid_argument(s);
   return out;
 }
 
@@ -236,7 +246,7 @@ BiaxialTest make_test(const BiaxialConfig& c, bool consolidate, int warmup, cons
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
   int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1, prediction_iterations = -1,
       solver_threads = 0, friction_settle_limit = -1;
@@ -312,7 +322,8 @@ int main(int argc, char** argv) {
   try {
     sizes = checkpoint_path.empty() ? parse_sizes(sizes_text) : std::vector<int>{0};
   } catch (const std::exception&) {
-    std::cerr << "bench_scaling: --sizes expects integers separated by commas, got '" << sizes_text << "'\n";
+    std::cerr << "bench_scaling: --sizes expects particle counts from 1 to " << kLargestSize
+              << " separated by commas, got '" << sizes_text << "'\n";
     return 2;
   }
   if (!checkpoint_path.empty()) warmup = 0;  // the checkpoint is the prepared state
@@ -570,4 +581,13 @@ int main(int argc, char** argv) {
     std::ofstream(json_path) << j.dump(2) << "\n";
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a setting the scene refuses, a failed write: said, not aborted
+    std::cerr << "bench_scaling: " << e.what() << "\n";
+    return 1;
+  }
 }

@@ -193,8 +193,8 @@ int main(int argc, char** argv) {
   bool quick = false;
   po::options_description opt("layout_study: consolidated packing of candidate layouts of the paper's specimen");
   opt.add_options()("help,h", "this help")("jitter", po::value(&jitter)->default_value(jitter),
-                                           "robustness: largest displacement of a grain's centre in x and y (m)")(
-      "seeds", po::value(&seeds)->default_value(seeds), "robustness: perturbed copies per layout")(
+                                           "robustness: largest displacement of a grain's centre in x and y (m, 0 to 1e-3)")(
+      "seeds", po::value(&seeds)->default_value(seeds), "robustness: perturbed copies per layout (0 to 1000)")(
       "quick", po::bool_switch(&quick), "two patterns and two spacings only (a smoke run)");
   po::variables_map vm;
   try {
@@ -208,8 +208,8 @@ int main(int argc, char** argv) {
     std::cout << opt << "\n";
     return 0;
   }
-  if (!(jitter >= 0) || seeds < 0) {
-    std::fprintf(stderr, "layout_study: --jitter must be >= 0 (m) and --seeds >= 0\n");
+  if (!(jitter >= 0 && jitter <= 1e-3) || seeds < 0 || seeds > 1000) {
+    std::fprintf(stderr, "layout_study: --jitter must be in [0, 1e-3] m (a twentieth of the grain) and --seeds in [0, 1000]\n");
     return 2;
   }
   std::printf("# d = 20 mm regular 11-gons in the paper's %.5f x %.5f m box, consolidated to 200 kPa (default BiaxialConfig)\n",

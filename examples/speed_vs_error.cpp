@@ -615,7 +615,7 @@ RunResult timed(int repeats, const std::function<RunResult()>& fn) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string out = "runs/speed_vs_error", scene_list = "incline,rocking,biaxial,biaxial_order";
   int repeats = 3, biaxial_repeats = 3;
   double biaxial_target = 0.005;
@@ -657,7 +657,28 @@ int main(int argc, char** argv) {
     return 2;
   }
   auto wanted = [&](const std::string& s) { return ("," + scene_list + ",").find("," + s + ",") != std::string::npos; };
-  std::filesystem::create_directories(out);
+  {
+    std::stringstream names(scene_list);
+    int known = 0;
+    for (std::string name; std::getline(names, name, ',');) {
+      if (name != "incline" && name != "rocking" && name != "biaxial" && name != "biaxial_order") {
+        std::fprintf(stderr, "speed_vs_error: --scenes: no scene '%s' (incline, rocking, biaxial, biaxial_order)\n",
+                     name.c_str());
+        return 2;
+      }
+      ++known;
+    }
+    if (known == 0) {
+      std::fprintf(stderr, "speed_vs_error: --scenes names no scene\n");
+      return 2;
+    }
+  }
+  std::error_code made;
+  std::filesystem::create_directories(out, made);
+  if (made) {
+    std::fprintf(stderr, "speed_vs_error: cannot create the output folder %s: %s\n", out.c_str(), made.message().c_str());
+    return 2;
+  }
   const auto t_start = Clock::now();
   std::string cpu = "unknown CPU";
   {
@@ -928,4 +949,13 @@ int main(int argc, char** argv) {
   }
   std::printf("\nspeed_vs_error: done in %.1f s\n", seconds_since(t_start));
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a failed write or a refused scene: said, not aborted
+    std::fprintf(stderr, "speed_vs_error: %s\n", e.what());
+    return 1;
+  }
 }

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Every example program answers --help with its options (exit 0), and incline_slide refuses an
-# argument outside its range with exit code 2 and a message naming it (it used to read "--help"
-# or "1e300" as an angle and run).
+# Every example program answers --help with its options (exit 0), and refuses a bad argument with
+# exit code 2 and a message naming it, before any work: incline_slide used to read "--help" or
+# "1e300" as an angle and run, bench_scaling and speed_vs_error aborted on an uncaught exception,
+# speed_vs_error ran no scene for an unknown name, layout_study took any jitter, analyze_run read
+# "--json" as the run folder.
 set -u
 dir=$1
 fail=0
@@ -16,21 +18,28 @@ for exe in "$dir"/*; do
     echo "ok: $name --help"
   fi
 done
-refuse() {  # word -- args...
-  local word=$1; shift 2
-  out=$(timeout 10 "$dir/incline_slide" "$@" 2>&1)
+refuse() {  # program word -- args...
+  local exe=$1 word=$2; shift 3
+  out=$(timeout 10 "$dir/$exe" "$@" 2>&1)
   rc=$?
   if [ $rc -ne 2 ] || ! grep -qF -- "$word" <<< "$out"; then
-    echo "FAIL: incline_slide $* exited $rc: $out"; fail=1
+    echo "FAIL: $exe $* exited $rc (want 2, with '$word'): $out"; fail=1
   else
-    echo "ok: incline_slide $* -> $out"
+    echo "ok: $exe $* -> $(head -1 <<< "$out")"
   fi
 }
-refuse "--slope" -- --slope 1e300
-refuse "--friction" -- --friction -5
-refuse "--duration" -- --duration nan
-refuse "--time-step" -- --time-step 0
-refuse "unrecognised option" -- --bogus
+refuse incline_slide "--slope" -- --slope 1e300
+refuse incline_slide "--friction" -- --friction -5
+refuse incline_slide "--duration" -- --duration nan
+refuse incline_slide "--time-step" -- --time-step 0
+refuse incline_slide "unrecognised option" -- --bogus
+refuse bench_scaling "--sizes" -- --sizes -5
+refuse bench_scaling "--sizes" -- --sizes 5x
+refuse speed_vs_error "no scene 'nope'" -- --scenes nope
+refuse speed_vs_error "cannot create the output folder" -- -o /proc/no/such --scenes incline
+refuse layout_study "--jitter" -- --jitter 1e300
+refuse analyze_run "--json" -- RUN --json
+refuse analyze_run "no RUN_DIR" --
 out=$(timeout 30 "$dir/incline_slide" --duration 0.2 --time-step 1e-3 2>&1) || { echo "FAIL: incline_slide run: $out"; fail=1; }
 grep -q "^   0.200" <<< "$out" || { echo "FAIL: incline_slide printed no row at t = 0.2 s: $out"; fail=1; }
 exit $fail
