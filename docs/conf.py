@@ -80,7 +80,9 @@ def _settings_page() -> None:
     for row in dda.SETTINGS:
         groups.setdefault(row["group"], []).append(row)
     titles = {"settings": "`settings` (Settings: the engine's numerical settings)",
-              "random_specimen": "`random_specimen` (RandomSpecimenSpec: the biaxial test's random specimens)"}
+              "random_specimen": "`random_specimen` (RandomSpecimenSpec: the biaxial test's random specimens)",
+              "layout": "`layout` (SpecimenLayout: the lattice specimen's sizes)",
+              "biaxial": "`biaxial` (BiaxialConfig: the biaxial test's loads, plates and limits)"}
     lines = ["# Scene-file settings", "",
              "Every field a scene file's settings may hold, with its unit, its valid range and its default,",
              "generated from the settings table (`dda/settings_table.h`, `dda.SETTINGS`) that the scene reader,",

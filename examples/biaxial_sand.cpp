@@ -144,10 +144,10 @@ int main(int argc, char** argv) {
   po::options_description opt("biaxial_sand: DDA biaxial test of a sand model (paper defaults)");
   opt.add_options()("help,h", "show this help")
       ("out,o", po::value(&out)->default_value(out), "run folder to write")
-      ("diameter", po::value(&c.layout.diameter)->default_value(c.layout.diameter), "particle circumscribed diameter d (m)")
-      ("order", po::value(&c.layout.order)->default_value(c.layout.order), "polygon order (vertices per particle)")
-      ("rows", po::value(&c.layout.rows)->default_value(c.layout.rows), "rows of particles")
-      ("long-row", po::value(&c.layout.long_row)->default_value(c.layout.long_row), "particles in the bottom row (next rows alternate with one fewer)")
+      ("diameter", po::value(&c.layout.diameter)->default_value(c.layout.diameter), ("particle circumscribed diameter d" + help_suffix("layout", "diameter")).c_str())
+      ("order", po::value(&c.layout.order)->default_value(c.layout.order), ("polygon order (vertices per particle)" + help_suffix("layout", "order")).c_str())
+      ("rows", po::value(&c.layout.rows)->default_value(c.layout.rows), ("rows of particles" + help_suffix("layout", "rows")).c_str())
+      ("long-row", po::value(&c.layout.long_row)->default_value(c.layout.long_row), ("particles in the bottom row (next rows alternate with one fewer)" + help_suffix("layout", "long_row")).c_str())
       ("circles-layout", po::bool_switch(&circles_layout),
        "the layout at spacing d and pitch d sin 60 (the circumscribed circles touch, the polygons do not; 34 of 146 "
        "contacts stay open after consolidation) instead of the default closed lattice (docs/specimen.md)")
@@ -163,15 +163,15 @@ int main(int argc, char** argv) {
        "random: the compaction also stops when the box porosity fell by less than 2e-4 over this many steps (0: no such stop)")
       ("youngs-modulus", po::value(&c.particle.youngs_modulus)->default_value(c.particle.youngs_modulus), "particle E (Pa)")
       ("poisson", po::value(&c.particle.poisson_ratio)->default_value(c.particle.poisson_ratio), "particle Poisson's ratio")
-      ("particle-friction", po::value(&c.particle_friction_deg)->default_value(c.particle_friction_deg), "inter-particle friction angle (deg)")
-      ("plate-friction", po::value(&c.plate_friction_deg)->default_value(c.plate_friction_deg), "particle-plate friction angle (deg)")
-      ("sigma3", po::value(&c.sigma3)->default_value(c.sigma3), "lateral stress (Pa)")
-      ("consolidation", po::value(&c.consolidation_stress)->default_value(c.consolidation_stress), "isotropic consolidation stress (Pa)")
+      ("particle-friction", po::value(&c.particle_friction_deg)->default_value(c.particle_friction_deg), ("inter-particle friction angle" + help_suffix("biaxial", "particle_friction_deg")).c_str())
+      ("plate-friction", po::value(&c.plate_friction_deg)->default_value(c.plate_friction_deg), ("particle-plate friction angle" + help_suffix("biaxial", "plate_friction_deg")).c_str())
+      ("sigma3", po::value(&c.sigma3)->default_value(c.sigma3), ("lateral stress" + help_suffix("biaxial", "sigma3")).c_str())
+      ("consolidation", po::value(&c.consolidation_stress)->default_value(c.consolidation_stress), ("isotropic consolidation stress" + help_suffix("biaxial", "consolidation_stress")).c_str())
       ("consolidation-velocity-ratio", po::value(&c.consolidation_velocity_ratio)->default_value(c.consolidation_velocity_ratio),
        "0: consolidate in static mode (the paper); in (0, 1]: a damped dynamic consolidation carrying this fraction of the velocity between steps")
       ("plate-density", po::value(&c.plate_density)->default_value(c.plate_density),
-       "plate density (kg/m^3; 0: the particles'); heavier plates let sigma3 drift in static mode")
-      ("strain-per-step", po::value(&c.strain_per_step)->default_value(c.strain_per_step), "axial strain increment per step")
+       ("plate density (0: the particles'); heavier plates let sigma3 drift in static mode" + help_suffix("biaxial", "plate_density")).c_str())
+      ("strain-per-step", po::value(&c.strain_per_step)->default_value(c.strain_per_step), ("axial strain increment per step" + help_suffix("biaxial", "strain_per_step")).c_str())
       ("loading-velocity-ratio", po::value(&c.loading_velocity_ratio)->default_value(c.loading_velocity_ratio),
        "0: the protocol in static mode (the paper), whose inertia term is a drag on every grain; in (0, 1]: "
        "in dynamic mode carrying this fraction of the velocity between steps. Given with --resume, it applies from there on")
@@ -205,8 +205,8 @@ int main(int argc, char** argv) {
        "rigid particles (3 unknowns) instead of deformable (6). Given with --resume, the checkpoint's particles are "
        "made rigid from there on (their stress kept, no longer updated)")
       ("protocol", po::value(&protocol_file), "protocol JSON file: {\"segments\": [{\"load_to_strain\": 0.006}, {\"unload_to_deviator\": 20000}, ...]}")
-      ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames)")
-      ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write OUT/checkpoint.bin every N steps; 0: never (history.csv is written row by row anyway)")
+      ("frame-every", po::value(&frame_every)->default_value(frame_every), "write a frame every N steps (0: only the key frames; N >= 0)")
+      ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write OUT/checkpoint.bin every N steps (N >= 0); 0: never (history.csv is written row by row anyway)")
       ("resume", po::bool_switch(&resume), "continue the run in OUT from OUT/checkpoint.bin (the other options are taken from it; "
        "refused when the checkpoint is another folder's run)")
       ("overwrite", po::bool_switch(&overwrite), "a fresh run into a folder holding a previous run's files (summary.json, "
@@ -238,10 +238,20 @@ int main(int argc, char** argv) {
   // work: a bad value is a usage error (exit code 2) naming the option's setting and range.
   try {
     validate_settings(c.settings);
+    validate_biaxial_config(c);
+    if (fill_2mm && (!vm["diameter"].defaulted() || !vm["rows"].defaulted() || !vm["long-row"].defaulted() ||
+                     random.count > 0))
+      throw InputError("--fill-paper-box-2mm sets the diameter (2 mm), the rows and their length: --diameter, --rows, "
+                       "--long-row and --random do not go with it");
+    if (fill_2mm) validate_layout_sizes(layout_filling(0.100, 0.193, 0.002, c.layout.order));
+    else if (random.count == 0) validate_layout_sizes(c.layout);
     if (random.count > 0) {
       random.order = c.layout.order;
       validate_random_specimen(random);
     }
+    if (frame_every < 0 || checkpoint_every < 0)
+      throw InputError("--frame-every and --checkpoint-every must be >= 0 (0: only the key frames / no checkpoints), got " +
+                       std::to_string(frame_every) + " and " + std::to_string(checkpoint_every));
   } catch (const InputError& e) {
     std::cerr << "biaxial_sand: " << e.what() << "\n";
     return 2;
@@ -478,8 +488,9 @@ int main(int argc, char** argv) {
     BiaxialSummary s = summarize(test.history(), run.sigma3, rigid ? NAN : elastic_at_peak - elastic_at_start);
     const std::string text = summary_json(test, s, RunRecord{consolidation_steps, wall});
     write_file_atomic((fs::path(out) / "summary.json").string(), text);
-    for (const std::string& w : test.warnings()) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
-    for (const std::string& w : s.warnings) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.c_str());
+    // Every warning the summary holds (the test's, the figures', the grains' strain).
+    for (const auto& w : nlohmann::json::parse(text)["warnings"])
+      std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.get<std::string>().c_str());
     std::printf("%-48s %12s %12s\n", "quantity", "paper", "this model");
     for (const PaperRow& row : paper_comparison(s)) {
       // NaN: not defined for this run (the elastic strain of rigid grains)

@@ -12,6 +12,7 @@
 #include "dda/checkpoint.h"
 #include "dda/errors.h"
 #include "dda/geometry.h"
+#include "dda/settings_table.h"
 
 namespace dda {
 
@@ -96,13 +97,7 @@ double circumscribed_diameter(const std::vector<Vec2>& vertices) {
 }  // namespace
 
 Scene biaxial_scene(const BiaxialConfig& c, int* particle_count) {
-  if (!(c.sigma3 > 0)) throw InputError("sigma3 must be positive, got " + std::to_string(c.sigma3));
-  if (!(c.consolidation_stress > 0)) throw InputError("consolidation_stress must be positive");
-  if (!(c.strain_per_step > 0 && c.strain_per_step < 0.01))
-    throw InputError("strain_per_step must be in (0, 0.01), got " + std::to_string(c.strain_per_step));
-  if (!(c.plate_thickness > 0)) throw InputError("plate_thickness must be positive");
-  if (!(c.plate_density >= 0 && std::isfinite(c.plate_density)))
-    throw InputError("plate_density must be >= 0 (0 = the particles' density), got " + std::to_string(c.plate_density));
+  validate_biaxial_config(c);
   check_velocity_ratio("consolidation_velocity_ratio", c.consolidation_velocity_ratio, "consolidate in settings.mode");
   check_velocity_ratio("loading_velocity_ratio", c.loading_velocity_ratio, kLoadingRatioZero);
   for (size_t k = 0; k < c.protocol.size(); ++k)
@@ -219,7 +214,11 @@ BiaxialSample BiaxialTest::sample(const StepReport& r) const {
     s.eps3 = (w0_ - s.width) / w0_;
     s.eps_v = 1 - s.height * s.width / (h0_ * w0_);
   }
-  s.porosity = 1 - particle_area_ / (s.width * s.height);
+  // The grains' current area: a deformable grain's area follows its strain (its mass does not),
+  // so the void between the plates is the box less what the grains cover now.
+  double grains = 0;
+  for (int i = 0; i < particles_; ++i) grains += world_.blocks().area[i];
+  s.porosity = 1 - grains / (s.width * s.height);
   s.contacts = r.contacts;
   s.open = r.open;
   s.sliding = r.sliding;

@@ -12,6 +12,9 @@ namespace {
 
 using nlohmann::json;
 
+// |S/S0 - 1| of a grain above which the summary warns that the strains are not small (-).
+constexpr double kLargeGrainAreaChange = 0.05;
+
 // NaN (not defined for this run, e.g. the elastic strain of rigid grains) as null.
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
@@ -134,6 +137,23 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
   j["loops"] = loops;
   std::vector<std::string> warnings = test.warnings();
   warnings.insert(warnings.end(), s.warnings.begin(), s.warnings.end());
+  // DDA's first-order displacement function models small strains: a grain whose area moved far
+  // from its initial one (S/S0, a soft grain under the confining stress) makes every figure
+  // above doubtful, and the run says so.
+  const Blocks& b = test.world().blocks();
+  double area_change = 0;
+  int changed = -1;
+  for (int i = 0; i < test.particles(); ++i)
+    if (const double c = std::abs(b.area[i] / b.initial_area[i] - 1); c > area_change) area_change = c, changed = i;
+  j["largest_grain_area_change"] = area_change;
+  if (area_change > kLargeGrainAreaChange) {
+    char w[320];
+    std::snprintf(w, sizeof w,
+                  "at the end grain %d's area is %.3g of its initial area (|S/S0 - 1| = %.3g > %.2g): beyond the small "
+                  "strains DDA's linear displacement function models; stiffer grains (a higher Young's modulus) or a "
+                  "lower stress", changed, b.area[changed] / b.initial_area[changed], area_change, kLargeGrainAreaChange);
+    warnings.push_back(w);
+  }
   j["warnings"] = warnings;
   json rows = json::array();
   for (const PaperRow& r : paper_comparison(s))

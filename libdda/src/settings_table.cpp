@@ -1,21 +1,30 @@
 #include "dda/settings_table.h"
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "dda/errors.h"
+#include "dda/biaxial.h"
 #include "dda/linear_solve.h"
 #include "dda/specimen.h"
+
+// GCC 12 at -O3 reports -Wrestrict inside std::string's own copy for "literal" + string here, a
+// known false positive of that release (GCC bug 105329); nothing in this file overlaps buffers.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 
 namespace dda {
 
 namespace {
 
+// The shortest text that reads back as `v` (1e+06, 0.1, 2147483647 in full).
 std::string number_text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 SettingInfo real(const char* name, const char* unit, double lo, double hi, bool lo_open, bool hi_open,
@@ -69,10 +78,11 @@ SettingInfo choice(const char* name, std::vector<std::string> choices, const cha
   i.doc = doc;
   return i;
 }
-SettingInfo specimen(const char* name, const char* unit, SettingType type, double lo, double hi, bool lo_open,
-                     bool hi_open, double def, const char* doc) {
+// An entry of a group other than "settings" (the value lives in another struct, read by its caller).
+SettingInfo field(const char* group, const char* name, const char* unit, SettingType type, double lo, double hi,
+                  bool lo_open, bool hi_open, double def, const char* doc) {
   SettingInfo i;
-  i.group = "random_specimen";
+  i.group = group;
   i.name = name;
   i.unit = unit;
   i.type = type;
@@ -87,6 +97,8 @@ std::vector<SettingInfo> build_table() {
   using S = Settings;
   const bool O = true, C = false;  // open / closed range ends
   const RandomSpecimenSpec r;
+  const SpecimenLayout l;
+  const BiaxialConfig b;
   std::vector<SettingInfo> t = {
       choice("mode", {"dynamic", "static", "pure_static"}, "static", "analysis mode"),
       real("velocity_ratio", "-", 0, 1, C, C, &S::velocity_ratio,
@@ -99,8 +111,8 @@ std::vector<SettingInfo> build_table() {
         g.doc = "body acceleration, each component";
         return g;
       }(),
-      real("time_step", "s", 0, 1e3, O, C, &S::time_step, "initial dt; in static mode a pseudo-time"),
-      real("max_time_step", "s", 0, 1e3, O, C, &S::max_time_step, "g1: dt never exceeds this"),
+      real("time_step", "s", 1e-9, 1e3, C, C, &S::time_step, "initial dt; in static mode a pseudo-time"),
+      real("max_time_step", "s", 1e-9, 1e3, C, C, &S::max_time_step, "g1: dt never exceeds this"),
       real("max_displacement_ratio", "times w0", 0, 1, O, C, &S::max_displacement_ratio,
            "g2: target largest vertex move per step"),
       boolean("adapt_time_step", &S::adapt_time_step, "grow dt (x1.3 at most) / shrink it to hold g2"),
@@ -141,18 +153,39 @@ std::vector<SettingInfo> build_table() {
       boolean("fail_on_unconverged", &S::fail_on_unconverged, "a step unsettled at the smallest dt throws"),
       boolean("exact_rotation", &S::exact_rotation, "post-correct the rigid rotation so blocks keep their area"),
       choice("linear_solver", {"auto", "ldlt", "cholmod"}, "auto", "factorisation of K D = F"),
-      specimen("count", "-", SettingType::Integer, 1, 1e6, C, C, r.count, "number of particles"),
-      specimen("width", "m", SettingType::Real, 0, 1e3, O, C, r.width, "width of the loose packing's box"),
-      specimen("d_min", "m", SettingType::Real, 1e-6, 10, C, C, r.d_min, "smallest circumscribed diameter"),
-      specimen("d_max", "m", SettingType::Real, 1e-6, 10, C, C, r.d_max, "largest circumscribed diameter"),
-      specimen("loose_coverage", "-", SettingType::Real, 0, 0.55, O, O, r.loose_coverage,
+      field("random_specimen", "count", "-", SettingType::Integer, 1, 1e6, C, C, r.count, "number of particles"),
+      field("random_specimen", "width", "m", SettingType::Real, 0, 1e3, O, C, r.width, "width of the loose packing's box"),
+      field("random_specimen", "d_min", "m", SettingType::Real, 1e-6, 10, C, C, r.d_min, "smallest circumscribed diameter"),
+      field("random_specimen", "d_max", "m", SettingType::Real, 1e-6, 10, C, C, r.d_max, "largest circumscribed diameter"),
+      field("random_specimen", "loose_coverage", "-", SettingType::Real, 0, 0.55, O, O, r.loose_coverage,
                "circle area / box area of the loose packing (RSA jams near 0.547)"),
-      specimen("order", "-", SettingType::Integer, 0, 1000, C, C, r.order,
+      field("random_specimen", "order", "-", SettingType::Integer, 0, 1000, C, C, r.order,
                "vertices per particle (0: random in [order_min, order_max])"),
-      specimen("order_min", "-", SettingType::Integer, 3, 1000, C, C, r.order_min, "fewest vertices (order 0)"),
-      specimen("order_max", "-", SettingType::Integer, 3, 1000, C, C, r.order_max, "most vertices (order 0)"),
-      specimen("attempts_per_particle", "-", SettingType::Integer, 1, 1e7, C, C, r.attempts_per_particle,
+      field("random_specimen", "order_min", "-", SettingType::Integer, 3, 1000, C, C, r.order_min, "fewest vertices (order 0)"),
+      field("random_specimen", "order_max", "-", SettingType::Integer, 3, 1000, C, C, r.order_max, "most vertices (order 0)"),
+      field("random_specimen", "attempts_per_particle", "-", SettingType::Integer, 1, 1e7, C, C, r.attempts_per_particle,
                "placement attempts per particle"),
+      field("layout", "diameter", "m", SettingType::Real, 1e-5, 10, C, C, l.diameter, "circumscribed diameter d of a grain"),
+      field("layout", "order", "-", SettingType::Integer, 3, 1000, C, C, l.order, "polygon order n (vertices per grain)"),
+      field("layout", "rows", "-", SettingType::Integer, 1, 1e5, C, C, l.rows, "rows of grains"),
+      field("layout", "long_row", "-", SettingType::Integer, 2, 1e5, C, C, l.long_row,
+            "grains in the bottom row and every even row"),
+      field("layout", "particles", "-", SettingType::Integer, 1, 1e6, C, C, l.rows * l.long_row,
+            "grains in all (rows x long_row at most)"),
+      field("biaxial", "sigma3", "Pa", SettingType::Real, 0, 1e9, O, C, b.sigma3, "lateral stress held by the side plates"),
+      field("biaxial", "consolidation_stress", "Pa", SettingType::Real, 0, 1e9, O, C, b.consolidation_stress,
+            "sigma1 = sigma3 at the end of consolidation"),
+      field("biaxial", "strain_per_step", "-", SettingType::Real, 0, 0.01, O, O, b.strain_per_step,
+            "axial strain increment per step of the top plate"),
+      field("biaxial", "plate_thickness", "m", SettingType::Real, 0, 10, O, C, b.plate_thickness, "the plates' thickness"),
+      field("biaxial", "plate_density", "kg/m^3", SettingType::Real, 0, 1e5, C, C, b.plate_density,
+            "the plates' density (0: the grains')"),
+      field("biaxial", "particle_friction_deg", "deg", SettingType::Real, 0, 89, C, C, b.particle_friction_deg,
+            "friction angle of the grain-grain contacts"),
+      field("biaxial", "plate_friction_deg", "deg", SettingType::Real, 0, 89, C, C, b.plate_friction_deg,
+            "friction angle of the grain-plate contacts"),
+      field("biaxial", "consolidation_max_steps", "-", SettingType::Integer, 0, 1e8, C, C, b.consolidation_max_steps,
+            "consolidation refuses to go on past this many steps"),
   };
   return t;
 }
@@ -232,6 +265,25 @@ void validate_random_specimen(const RandomSpecimenSpec& r) {
     throw InputError("random_specimen.order = " + std::to_string(r.order) + ": a polygon needs at least 3 vertices");
   }
   check_setting("random_specimen", "attempts_per_particle", r.attempts_per_particle);
+}
+
+void validate_layout_sizes(const SpecimenLayout& l) {
+  check_setting("layout", "diameter", l.diameter);
+  check_setting("layout", "order", l.order);
+  check_setting("layout", "rows", l.rows);
+  check_setting("layout", "long_row", l.long_row);
+  check_setting("layout", "particles", static_cast<double>(l.rows) * l.long_row);  // before any grain is made
+}
+
+void validate_biaxial_config(const BiaxialConfig& c) {
+  check_setting("biaxial", "sigma3", c.sigma3);
+  check_setting("biaxial", "consolidation_stress", c.consolidation_stress);
+  check_setting("biaxial", "strain_per_step", c.strain_per_step);
+  check_setting("biaxial", "plate_thickness", c.plate_thickness);
+  check_setting("biaxial", "plate_density", c.plate_density);
+  check_setting("biaxial", "particle_friction_deg", c.particle_friction_deg);
+  check_setting("biaxial", "plate_friction_deg", c.plate_friction_deg);
+  check_setting("biaxial", "consolidation_max_steps", c.consolidation_max_steps);
 }
 
 }  // namespace dda

@@ -93,10 +93,7 @@ double uniform_lattice_spacing(const std::vector<Vec2>& a, const std::vector<Vec
 }
 void check_layout(const SpecimenLayout& l) {
   auto num = [](double x) { return std::to_string(x); };
-  if (!(l.diameter > 0 && std::isfinite(l.diameter))) throw InputError("specimen diameter must be positive (m), got " + num(l.diameter));
-  if (l.order < 3) throw InputError("specimen polygon order must be at least 3, got " + std::to_string(l.order));
-  if (l.rows < 1) throw InputError("specimen needs at least one row");
-  if (l.long_row < 2) throw InputError("specimen long_row must be at least 2");
+  validate_layout_sizes(l);
   if (!(l.closure_clearance >= 0 && l.closure_clearance <= 0.01))
     throw InputError("specimen closure_clearance must be in [0, 0.01] (fraction of d), got " + num(l.closure_clearance));
   const double d = l.diameter;
@@ -292,11 +289,19 @@ SpecimenOverlap deepest_overlap(const Specimen& s) {
 }
 
 SpecimenLayout layout_filling(double width, double height, double diameter, int order) {
+  check_setting("layout", "diameter", diameter);
+  if (!(width >= diameter && height >= diameter && width <= 1e3 && height <= 1e3))
+    throw InputError("layout_filling: the box (" + std::to_string(width) + " x " + std::to_string(height) +
+                     " m) must hold one grain of " + std::to_string(diameter) + " m and be at most 1000 m a side");
+  // Counted in double and checked against the table before the conversion to int can overflow.
+  const double long_row = std::floor(width / diameter + 1e-9);
+  const double rows = 1 + std::floor((height - diameter) / (diameter * std::sqrt(3.0) / 2) + 1e-9);
+  check_setting("layout", "particles", long_row * rows);
   SpecimenLayout l;
   l.diameter = diameter;
   l.order = order;
-  l.long_row = static_cast<int>(std::floor(width / diameter + 1e-9));
-  l.rows = 1 + static_cast<int>(std::floor((height - diameter) / (diameter * std::sqrt(3.0) / 2) + 1e-9));
+  l.long_row = static_cast<int>(long_row);
+  l.rows = static_cast<int>(rows);
   return l;
 }
 

@@ -29,5 +29,19 @@ check settings.penalty_factor -- --penalty-factor 0
 check settings.time_step -- --time-step inf
 check settings.max_displacement_ratio -- --max-displacement-ratio 1e300
 check settings.solver_threads -- --solver-threads 0
+# The lattice's sizes and the test's loads (they hung for minutes allocating gigabytes, or failed
+# later with an unrelated message).
+check layout.order "[3, 1000]" -- --order 100000000
+check layout.order "2147483647" -- --order 2147483647
+check layout.rows -- --rows 100000000
+check layout.long_row -- --long-row 100000000
+check layout.particles -- --rows 2000 --long-row 2000
+check layout.diameter -- --diameter 1e300
+check biaxial.sigma3 -- --sigma3 1e300
+check biaxial.strain_per_step -- --strain-per-step 1e300
+check settings.time_step -- --time-step 1e-300
+check "--frame-every" -- --frame-every -1
+check "--checkpoint-every" -- --checkpoint-every -5
+check "--fill-paper-box-2mm sets the diameter" -- --fill-paper-box-2mm --diameter 1e-5
 "$exe" --help | grep -qF "valid (0, 0.01]" || { echo "FAIL: --help does not print the ranges"; fail=1; }
 exit $fail

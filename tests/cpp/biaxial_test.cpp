@@ -614,11 +614,12 @@ TEST(RandomSpecimen, CompactionToEquilibriumEndsWhenThePorosityStopsFalling) {
 // The first consolidation step of a freshly compacted random specimen sets friction and the
 // 200 kPa servo on at once, and a wave of state changes runs through it. At the smallest time
 // step the open-close loop goes on while it is still settling instead of stopping at
-// open_close_limit (World::step): before that, 2 of these 8 specimens failed that step with a
-// SolverError (seeds 1 and 3; open-close not settled in 8 iterations at dt = 1e-5 s).
+// open_close_limit (World::step); stopped there, such a step fails with a SolverError
+// (open-close not settled in 8 iterations at dt = 1e-5 s). Of these 16 specimens, seed 14's
+// first step needs the longer loop.
 TEST(RandomSpecimen, FirstConsolidationStepSettlesAtTheSmallestTimeStep) {
   int extended = 0;
-  for (unsigned seed = 1; seed <= 8; ++seed) {
+  for (unsigned seed = 1; seed <= 16; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     RandomSpecimenSpec r;
     r.count = 40;

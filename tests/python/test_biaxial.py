@@ -75,10 +75,15 @@ def test_layout_filling_refuses_bad_boxes(args, match):
 
 
 def test_paper_specimen_bad_layout_is_a_value_error():
-    with pytest.raises(ValueError, match="diameter must be positive"):
+    with pytest.raises(ValueError, match=r"layout.diameter = -1 \(m\): must be finite and in \[1e-05, 10\]"):
         dda.paper_specimen(dda.SpecimenLayout(diameter=-1))
-    with pytest.raises(ValueError, match="long_row must be at least 2"):
+    with pytest.raises(ValueError, match=r"layout.long_row = 1 \(-\): must be finite and in \[2, 1e\+05\]"):
         dda.paper_specimen(dda.SpecimenLayout(long_row=1))
+    # Sizes that would allocate gigabytes before any check: refused by the table's bounds.
+    with pytest.raises(ValueError, match=r"layout.order = 1e\+08 "):
+        dda.paper_specimen(dda.SpecimenLayout(order=10**8))
+    with pytest.raises(ValueError, match=r"layout.particles = 4e\+06 "):
+        dda.paper_specimen(dda.SpecimenLayout(rows=2000, long_row=2000))
     with pytest.raises(TypeError, match="unexpected keyword argument 'size'"):
         dda.SpecimenLayout(size=3)
 
@@ -172,10 +177,12 @@ def test_config_nested_fields_edit_in_place_and_copy():
 
 
 @pytest.mark.parametrize("field, value, match", [
-    ("sigma3", -1.0, "sigma3 must be positive"),
-    ("consolidation_stress", 0.0, "consolidation_stress must be positive"),
-    ("strain_per_step", 0.5, r"strain_per_step must be in \(0, 0.01\)"),
-    ("plate_thickness", 0.0, "plate_thickness must be positive"),
+    ("sigma3", -1.0, r"biaxial.sigma3 = -1 \(Pa\): must be finite and in \(0, 1e\+09\]"),
+    ("sigma3", 1e300, r"biaxial.sigma3 = 1e\+300 \(Pa\)"),
+    ("consolidation_stress", 0.0, r"biaxial.consolidation_stress = 0 \(Pa\)"),
+    ("strain_per_step", 0.5, r"biaxial.strain_per_step = 0.5 \(-\): must be finite and in \(0, 0.01\)"),
+    ("plate_thickness", 0.0, r"biaxial.plate_thickness = 0 \(m\)"),
+    ("particle_friction_deg", 95.0, r"biaxial.particle_friction_deg = 95 \(deg\)"),
 ])
 def test_bad_config_is_a_value_error(field, value, match):
     with pytest.raises(ValueError, match=match):
@@ -473,3 +480,27 @@ def test_compaction_says_what_stopped_it():
     c.settings = s
     with pytest.raises(dda.SolverError, match=r"compaction failed after \d+ of at most 300 steps \(box porosity"):
         dda.compact_specimen(dda.random_specimen(small), c, 0.2)
+
+
+def test_soft_grains_keep_a_positive_porosity_and_the_run_warns(tmp_path):
+    """Grains of E = 3e5 Pa under 200 kPa shrink to a quarter of their area without turning inside
+    out. The porosity counts their current area (it went down to -1.26 when it counted the initial
+    one), so history and summary agree, and the summary warns that the strains are not small."""
+    import io
+    import json
+
+    import dda.biaxial as script
+
+    c = dda.BiaxialConfig(strain_per_step=5e-5, protocol=[SHORT[0]])
+    c.particle.youngs_modulus = 3e5
+    summary = script.run_test(c, tmp_path / "run", frame_every=0, quiet=True, stream=io.StringIO())
+    history = dda.load_run(tmp_path / "run").history
+    assert history["porosity"].min() > 0
+    assert summary["consolidated"]["porosity"] == pytest.approx(summary["consolidated"]["packing"]["box_porosity"],
+                                                                 rel=1e-12)
+    assert summary["largest_grain_area_change"] > 0.5
+    assert any("beyond the small strains" in w for w in summary["warnings"])
+    stiff = script.run_test(dda.BiaxialConfig(strain_per_step=5e-5, protocol=[SHORT[0]]), tmp_path / "stiff", frame_every=0, quiet=True, stream=io.StringIO())
+    assert stiff["largest_grain_area_change"] < 0.01
+    assert not any("small strains" in w for w in stiff["warnings"])
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["warnings"] == summary["warnings"]

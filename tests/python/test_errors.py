@@ -63,7 +63,7 @@ def edit_item(items, k: int, field: str, value) -> None:
     [
         (lambda s: edit_item(s.materials, 0, "youngs_modulus", -1.0), "youngs_modulus must be positive"),
         (lambda s: setattr(s.default_joint, "friction_deg", 95.0), "default_joint friction_deg must be in"),
-        (lambda s: setattr(s.settings, "time_step", 0.0), r"settings.time_step = 0 \(s\): must be finite and in \(0, 1000\]"),
+        (lambda s: setattr(s.settings, "time_step", 0.0), r"settings.time_step = 0 \(s\): must be finite and in \[1e-09, 1000\]"),
         (lambda s: setattr(s.settings, "step_cut_factor", 1.5), "settings.step_cut_factor"),
         (lambda s: edit_item(s.blocks, 1, "material", 3), "block 1 refers to material 3"),
         (lambda s: s.point_loads.append(dda.PointLoad(7)), "point load 0 refers to block 7"),

@@ -110,7 +110,8 @@ def test_summary_json_has_biaxial_sands_keys(run):
                       "steps_with_cuts", "unconverged_steps", "friction_unsettled_steps", "friction_solves",
                       "consolidated", "first_peak", "peak", "first_collapse",
                       "residual", "largest_dilation", "dilatancy_onset_fraction_of_peak",
-                      "elastic_axial_strain_to_peak", "sigma3_servo", "loops", "warnings", "vs_paper"}
+                      "elastic_axial_strain_to_peak", "sigma3_servo", "largest_grain_area_change", "loops",
+                      "warnings", "vs_paper"}
     summ = run.summarize(200e3)
     rows = dda.paper_comparison(summ)
     assert [r["quantity"] for r in s["vs_paper"]] == [q for q, _, _ in rows]
@@ -209,7 +210,7 @@ def test_script_error_exit_codes(tmp_path, capsys):
     assert script.main(["--out", str(tmp_path / "r"), "--protocol", str(tmp_path / "none.json"), "-q"]) == 1
     assert "cannot open" in capsys.readouterr().err
     assert script.main(["--out", str(tmp_path / "r"), "--sigma3", "-5", "-q"]) == 1
-    assert "sigma3 must be positive" in capsys.readouterr().err
+    assert "biaxial.sigma3 = -5 (Pa)" in capsys.readouterr().err
     assert script.main(["--from-run", str(tmp_path / "missing")]) == 1
     with pytest.raises(ValueError, match="frame_every must be >= 0"):
         script.run_test(dda.BiaxialConfig(), tmp_path / "r", frame_every=-1)
@@ -341,7 +342,7 @@ def test_cpp_time_step_option(tmp_path):
     assert test.config.settings.max_time_step == 2e-4 and test.world.time_step <= 2e-4
     bad = subprocess.run([str(exe), "-o", str(tmp_path / "bad"), "--time-step", "0"], capture_output=True, text=True,
                          timeout=30)
-    assert bad.returncode == 2 and "settings.time_step = 0 (s): must be finite and in (0, 1000]" in bad.stderr
+    assert bad.returncode == 2 and "settings.time_step = 0 (s): must be finite and in [1e-09, 1000]" in bad.stderr
 
 
 # Figures: content against the history ------------------------------------------------------------

@@ -213,6 +213,8 @@ class BiaxialTest {
   BiaxialConfig config_;
   int particles_ = 0;
   World world_;
+  // particle_area_: the grains' initial area (m^2), kept in the checkpoint's format; the porosity
+  // uses their current area.
   double h0_ = 0, w0_ = 0, particle_area_ = 0, last_ratio_ = 0;
   bool consolidated_ = false;
   std::vector<BiaxialSample> history_;

@@ -2,8 +2,10 @@
 // scene reader, World's validation, the CLIs' --help and range checks and the Python bindings
 // (dda.SETTINGS) all read it, so a range is stated once and checked the same way everywhere.
 //
-// Two groups: "settings" (dda::Settings, the scene file's "settings" object; every field) and
-// "random_specimen" (dda::RandomSpecimenSpec, the random polydisperse specimen's inputs).
+// Four groups: "settings" (dda::Settings, the scene file's "settings" object; every field),
+// "random_specimen" (dda::RandomSpecimenSpec, the random polydisperse specimen's inputs),
+// "layout" (dda::SpecimenLayout's sizes: the lattice specimen) and "biaxial" (dda::BiaxialConfig's
+// loads, plates and limits).
 #pragma once
 #include <string>
 #include <string_view>
@@ -14,11 +16,13 @@
 namespace dda {
 
 struct RandomSpecimenSpec;
+struct SpecimenLayout;
+struct BiaxialConfig;
 
 enum class SettingType { Real, Integer, Boolean, Choice, Vector2 };
 
 struct SettingInfo {
-  std::string group;  // "settings" or "random_specimen"
+  std::string group;  // "settings", "random_specimen", "layout" or "biaxial"
   std::string name;   // the field's C++ name (the scene file's key)
   std::string unit;   // SI unit, "-" for a ratio; "times w0" names Shi's dimensionless limits
   SettingType type = SettingType::Real;
@@ -56,5 +60,11 @@ void validate_settings(const Settings& settings);
 // Checks count, width, d_min, d_max, loose_coverage, order, attempts of a random specimen
 // against the table, and d_min <= d_max < width. Throws InputError naming the field.
 void validate_random_specimen(const RandomSpecimenSpec& spec);
+// Checks a lattice specimen's diameter, order, rows, long_row and their product against the
+// table (group "layout"). Throws InputError naming the field.
+void validate_layout_sizes(const SpecimenLayout& layout);
+// Checks the biaxial test's loads, plates, frictions and step limit against the table (group
+// "biaxial"). Throws InputError naming the field.
+void validate_biaxial_config(const BiaxialConfig& config);
 
 }  // namespace dda
