@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The results pages, generated: the paper's comparison from the ensembles, the specimen
-layouts from examples/layout_study, and the README's headline table.
+layouts from examples/layout_study, the verification tests' measured figures
+(scripts/results_verification.py), and the README's headline table.
 
     python3 scripts/results.py --runs RUNS   # take RUNS/ensemble_*/ and RUNS/layout_study.txt
                                              # into docs/results/data/, draw the figures, write the pages
@@ -22,6 +23,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import results_d2mm  # noqa: E402  (the d = 2 mm page, beside this script)
+import results_verification  # noqa: E402  (the verification page)
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "docs" / "results" / "data"
@@ -204,9 +206,16 @@ def d2mm_page() -> str:
     return "\n".join(lines + results_d2mm.page_lines(load(name), members, paper_rows))
 
 
+def verification_page() -> str:
+    path = DATA / f"{results_verification.NAME}.txt"
+    lines = header("Verification: what the analytic and hard-case tests measure", provenance(),
+                   [results_verification.NAME])
+    return "\n".join(lines + results_verification.page_lines(path.read_text() if path.exists() else None))
+
+
 def outputs() -> dict[Path, str]:
     out = {PAGES / "paper_comparison.md": comparison_page(), README: with_readme_block(README.read_text()),
-           PAGES / "d2mm.md": d2mm_page()}
+           PAGES / "d2mm.md": d2mm_page(), PAGES / "verification.md": verification_page()}
     layouts = layouts_page()
     if layouts is not None:
         out[PAGES / "specimen_layouts.md"] = layouts
@@ -310,6 +319,8 @@ def take_runs(runs: Path) -> None:
         if (runs / name / "ensemble.json").exists():
             shutil.copyfile(runs / name / "ensemble.json", DATA / f"{name}.json")
     results_d2mm.take(runs, DATA)
+    if (runs / f"{results_verification.NAME}.txt").exists():
+        shutil.copyfile(runs / f"{results_verification.NAME}.txt", DATA / f"{results_verification.NAME}.txt")
     if (runs / "layout_study.txt").exists():
         shutil.copyfile(runs / "layout_study.txt", DATA / "layout_study.txt")
     # provenance.json of the full runs, provenance_d2mm.json of `results.sh --d2mm`; entries of

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Regenerates every results page and figure: runs the paper's ensembles of both layouts and the
-# layout study into RUNS (default runs/results), then scripts/results.py writes docs/results/,
-# docs/figures/ensemble_*.png and the README's table from them.
+# Regenerates every results page and figure: runs the paper's ensembles of both layouts, the
+# layout study and the verification tests (the build's tests/cpp) into RUNS (default
+# runs/results), then scripts/results.py writes docs/results/, docs/figures/ensemble_*.png and
+# the README's table from them.
 #   bash scripts/results.sh            # the full runs (about 25 minutes on 2 cores)
 #   bash scripts/results.sh --quick    # no runs: the pages from docs/results/data/, checked
 # MEMBERS=N sets the two main ensembles' size (default 32), CAUSE_MEMBERS the others' (default 8).
@@ -61,5 +62,6 @@ for cause in "cause_plate_friction_0:--plate-friction 0" "cause_particle_frictio
 done
 [ "${D2MM:-0}" = 1 ] && d2mm
 record layout_study bash -c "$build/examples/layout_study > $runs/layout_study.txt"
+record verification python3 scripts/results_verification.py --build "$build" --out "$runs/verification.txt"
 finish
 python3 scripts/results.py --runs "$runs"
