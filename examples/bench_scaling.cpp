@@ -52,6 +52,7 @@
 #include "dda/biaxial.h"
 #include "dda/errors.h"
 #include "dda/linear_solve.h"
+#include "dda/run_output.h"
 #include "dda/scene_io.h"
 
 namespace po = boost::program_options;
@@ -578,7 +579,7 @@ int run(int argc, char** argv) {
                             {"pattern_growths", r.pattern_growths},
                             {"peak_rss_mb", r.mem_mb}, {"state_hash", r.hash}, {"unconverged_steps", r.unconverged}, {"note", r.note}});
     }
-    std::ofstream(json_path) << j.dump(2) << "\n";
+    write_file_atomic(json_path, j.dump(2) + "\n");  // a failed write is an error naming the file
   }
   return 0;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The results pages, generated: the paper's comparison from the ensembles, the specimen
 layouts from examples/layout_study, the verification tests' measured figures
-(scripts/results_verification.py), and the README's headline table.
+(scripts/results_verification.py), the step's cost against N (scripts/results_performance.py,
+from examples/bench_scaling), and the README's headline table.
 
     python3 scripts/results.py --runs RUNS   # take RUNS/ensemble_*/ and RUNS/layout_study.txt
                                              # into docs/results/data/, draw the figures, write the pages
@@ -23,6 +24,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import results_d2mm  # noqa: E402  (the d = 2 mm page, beside this script)
+import results_performance  # noqa: E402  (the performance page)
 import results_verification  # noqa: E402  (the verification page)
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -213,9 +215,16 @@ def verification_page() -> str:
     return "\n".join(lines + results_verification.page_lines(path.read_text() if path.exists() else None))
 
 
+def performance_page() -> str:
+    lines = header("Performance: the step's cost against the particle count", provenance(),
+                   [results_performance.NAME, "ensemble_closed"])
+    return "\n".join(lines + results_performance.page_lines(*results_performance.load(DATA)))
+
+
 def outputs() -> dict[Path, str]:
     out = {PAGES / "paper_comparison.md": comparison_page(), README: with_readme_block(README.read_text()),
-           PAGES / "d2mm.md": d2mm_page(), PAGES / "verification.md": verification_page()}
+           PAGES / "d2mm.md": d2mm_page(), PAGES / "verification.md": verification_page(),
+           PAGES / "performance.md": performance_page()}
     layouts = layouts_page()
     if layouts is not None:
         out[PAGES / "specimen_layouts.md"] = layouts
@@ -319,6 +328,8 @@ def take_runs(runs: Path) -> None:
         if (runs / name / "ensemble.json").exists():
             shutil.copyfile(runs / name / "ensemble.json", DATA / f"{name}.json")
     results_d2mm.take(runs, DATA)
+    if (runs / f"{results_performance.NAME}.json").exists():
+        shutil.copyfile(runs / f"{results_performance.NAME}.json", DATA / f"{results_performance.NAME}.json")
     if (runs / f"{results_verification.NAME}.txt").exists():
         shutil.copyfile(runs / f"{results_verification.NAME}.txt", DATA / f"{results_verification.NAME}.txt")
     if (runs / "layout_study.txt").exists():

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates every results page and figure: runs the paper's ensembles of both layouts, the
-# layout study and the verification tests (the build's tests/cpp) into RUNS (default
+# layout study, the verification tests (the build's tests/cpp) and bench_scaling into RUNS (default
 # runs/results), then scripts/results.py writes docs/results/, docs/figures/ensemble_*.png and
 # the README's table from them.
 #   bash scripts/results.sh            # the full runs (about 25 minutes on 2 cores)
@@ -63,5 +63,7 @@ done
 [ "${D2MM:-0}" = 1 ] && d2mm
 record layout_study bash -c "$build/examples/layout_study > $runs/layout_study.txt"
 record verification python3 scripts/results_verification.py --build "$build" --out "$runs/verification.txt"
+# The benchmark last, alone on the machine as far as this script goes.
+record bench_scaling "$build/examples/bench_scaling" --json "$runs/bench_scaling.json"
 finish
 python3 scripts/results.py --runs "$runs"

@@ -1,0 +1,58 @@
+#!/usr/bin/env python3
+"""The performance page of scripts/results.py: the step's cost against the particle count, stage
+by stage, from examples/bench_scaling's JSON (scripts/results.sh runs it into
+RUNS/bench_scaling.json), and the paper's run's wall time from the default ensemble's members.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+NAME = "bench_scaling"
+# Stages of a step as bench_scaling reports them: (its key, the label on the page).
+STAGES = [("factorize", "factorise"), ("solve", "solve"), ("assemble_contact", "contact assembly"),
+          ("assemble_block", "block assembly"), ("contact_detect", "detection"), ("broad_phase", "broad phase"),
+          ("update", "update"), ("open_close", "open-close")]
+
+
+def _ms(x: float) -> str:
+    return f"{1e3 * x:.3g}"
+
+
+def page_lines(bench: dict | None, closed: dict | None) -> list[str]:
+    """The page's body from bench_scaling's JSON and the default ensemble's summary (None: no data)."""
+    lines: list[str] = []
+    if bench is None:
+        lines += [f"No benchmark data (`docs/results/data/{NAME}.json` is missing: `bash scripts/results.sh` makes it).",
+                  ""]
+    else:
+        lines += [f"`bench_scaling`: {bench['phase']} steps of the biaxial scene, solver {bench['solver']}, "
+                  f"BLAS {bench['blas']}, contact search {bench['search']}. Median wall time of a step and of each "
+                  "stage in it (ms); the machine is in the header, and its speed drifts by up to 30 % from minute "
+                  "to minute, so compare figures of one run only.", "",
+                  "| grains | unknowns | closed contacts | step (ms) | " + " | ".join(label for _, label in STAGES)
+                  + " | open-close iterations | peak RSS (MB) |",
+                  "|---" * (6 + len(STAGES)) + "|"]
+        for s in bench["sizes"]:
+            cells = [f"{s['particles']:,}", f"{s['unknowns']:,}", f"{s['closed']:,}", _ms(s["step_seconds"])]
+            cells += [_ms(s[key]) for key, _ in STAGES]
+            cells += [f"{s['open_close_iterations']:.3g}", f"{s['peak_rss_mb']:.0f}"]
+            lines.append("| " + " | ".join(cells) + " |")
+        lines += ["", f"Step cost grows as N^{bench['growth_exponent']:.2f} (log-log least squares over the sizes from "
+                      "500 grains up).", ""]
+    if closed is not None:
+        w = closed.get("statistics", {}).get("wall_seconds")
+        if w is not None:
+            n = len(closed["members"])
+            lines += ["## The paper's run", "",
+                      f"The full default protocol of `biaxial_sand` (50 grains), over the {n} members of the default "
+                      f"ensemble ([the comparison](paper_comparison.md)), run two at a time: wall time "
+                      f"{w['mean']:.1f} +- {w['std']:.1f} s a member (from {w['min']:.1f} to {w['max']:.1f} s).", ""]
+    return lines
+
+
+def load(data: Path) -> tuple[dict | None, dict | None]:
+    bench = data / f"{NAME}.json"
+    closed = data / "ensemble_closed.json"
+    return (json.loads(bench.read_text()) if bench.exists() else None,
+            json.loads(closed.read_text()) if closed.exists() else None)
