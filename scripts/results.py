@@ -2,7 +2,8 @@
 """The results pages, generated: the paper's comparison from the ensembles, the specimen
 layouts from examples/layout_study, the verification tests' measured figures
 (scripts/results_verification.py), the step's cost against N (scripts/results_performance.py,
-from examples/bench_scaling), and the README's headline table.
+from examples/bench_scaling), the speed-against-error fronts (scripts/results_speed.py, from
+examples/speed_vs_error), and the README's headline table.
 
     python3 scripts/results.py --runs RUNS   # take RUNS/ensemble_*/ and RUNS/layout_study.txt
                                              # into docs/results/data/, draw the figures, write the pages
@@ -25,6 +26,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import results_d2mm  # noqa: E402  (the d = 2 mm page, beside this script)
 import results_performance  # noqa: E402  (the performance page)
+import results_speed  # noqa: E402  (the speed-against-error page)
 import results_verification  # noqa: E402  (the verification page)
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -221,10 +223,15 @@ def performance_page() -> str:
     return "\n".join(lines + results_performance.page_lines(*results_performance.load(DATA)))
 
 
+def speed_page() -> str:
+    lines = header("Speed against error: Pareto fronts", provenance(), [results_speed.NAME])
+    return "\n".join(lines + results_speed.page_lines(DATA))
+
+
 def outputs() -> dict[Path, str]:
     out = {PAGES / "paper_comparison.md": comparison_page(), README: with_readme_block(README.read_text()),
            PAGES / "d2mm.md": d2mm_page(), PAGES / "verification.md": verification_page(),
-           PAGES / "performance.md": performance_page()}
+           PAGES / "performance.md": performance_page(), PAGES / "speed_vs_error.md": speed_page()}
     layouts = layouts_page()
     if layouts is not None:
         out[PAGES / "specimen_layouts.md"] = layouts
@@ -328,14 +335,15 @@ def take_runs(runs: Path) -> None:
         if (runs / name / "ensemble.json").exists():
             shutil.copyfile(runs / name / "ensemble.json", DATA / f"{name}.json")
     results_d2mm.take(runs, DATA)
+    results_speed.take(runs, DATA, FIGURES)
     if (runs / f"{results_performance.NAME}.json").exists():
         shutil.copyfile(runs / f"{results_performance.NAME}.json", DATA / f"{results_performance.NAME}.json")
     if (runs / f"{results_verification.NAME}.txt").exists():
         shutil.copyfile(runs / f"{results_verification.NAME}.txt", DATA / f"{results_verification.NAME}.txt")
     if (runs / "layout_study.txt").exists():
         shutil.copyfile(runs / "layout_study.txt", DATA / "layout_study.txt")
-    # provenance.json of the full runs, provenance_d2mm.json of `results.sh --d2mm`; entries of
-    # runs not made this time (the d = 2 mm ensemble without D2MM=1) are kept.
+    # provenance.json of the full runs, provenance_STEP.json of `results.sh --only STEP`; entries
+    # of runs not made this time (the d = 2 mm ensemble without D2MM=1) are kept.
     merged = provenance()
     for path in sorted(runs.glob("provenance*.json")):
         merged.update(json.loads(path.read_text()))

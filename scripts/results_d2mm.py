@@ -1,6 +1,6 @@
 """The d = 2 mm reading of scripts/results.py: the ensemble of 5,495-grain specimens
-(scripts/results.sh with D2MM=1 runs it), its members one by one with their wall times, and the
-shear band each shows between its largest peak and its last frame against the paper's 52 deg.
+(`scripts/results.sh --only d2mm`, or a full run with D2MM=1), its members one by one with their
+wall times, and the shear band each shows between its largest peak and its last frame against the paper's 52 deg.
 """
 from __future__ import annotations
 
@@ -56,7 +56,7 @@ def page_lines(ens: dict | None, members: list[dict[str, Any]] | None,
                paper_rows: Callable[[dict], list[str]]) -> list[str]:
     """The page's body: the ensemble against the paper, then each member with its band."""
     if ens is None:
-        return [f"No data (`docs/results/data/{NAME}.json` is missing: `D2MM=1 bash scripts/results.sh` runs it).", ""]
+        return [f"No data (`docs/results/data/{NAME}.json` is missing: `bash scripts/results.sh --only d2mm` runs it).", ""]
     n, failed = len(ens["members"]), len(ens["failed"])
     lines = [f"{n} members" + (f", {failed} failed" if failed else "") + ".", ""] + paper_rows(ens) + [""]
     if not members:

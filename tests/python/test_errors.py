@@ -167,3 +167,14 @@ def test_solver_error_class():
     assert (e.step, e.block, e.contact) == (-1, -1, -1)  # defaults when raised from Python
     with pytest.raises(RuntimeError):
         raise e
+
+
+def test_a_refusal_quoting_bytes_that_are_not_utf8_keeps_its_message(tmp_path):
+    """The scene reader quotes what it refuses; bytes that are not UTF-8 in that quote used to turn
+    the ValueError into a UnicodeDecodeError that hid the message."""
+    path = tmp_path / "bad.json"
+    path.write_bytes(b'{"format": "libdda-scene", "version": 1, "blocks": [], "x\xf4y": 1}')
+    with pytest.raises(ValueError) as refused:
+        dda.load_scene(str(path))
+    assert not isinstance(refused.value, UnicodeDecodeError)
+    assert "scene file: not valid JSON" in str(refused.value) and "\\xf4" in str(refused.value)

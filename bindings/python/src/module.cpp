@@ -78,11 +78,19 @@ void init_errors(py::module_& m) {
   });
   m.attr("SolverError") = stored.get_stored();
 
-  // dda::InputError derives from std::invalid_argument -> ValueError and std::out_of_range
-  // -> IndexError by pybind11's own translator; only SolverError needs one.
+  // dda::InputError (a std::invalid_argument) -> ValueError, std::out_of_range -> IndexError, as
+  // pybind11's own translator maps them, but with the message decoded leniently: a refused file's
+  // excerpt may hold bytes that are not UTF-8, which pybind11's strict decode turns into a
+  // UnicodeDecodeError that hides the message.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      PyObject* text = PyUnicode_DecodeUTF8(what.data(), static_cast<Py_ssize_t>(what.size()), "backslashreplace");
+      if (!text) return;  // the decode's own error is set
+      PyErr_SetObject(PyExc_ValueError, text);
+      Py_DECREF(text);
     } catch (const dda::SolverError& e) {
       py::object type = solver_error_storage.get_stored();
       py::object inst = type(py::str(e.what()));
