@@ -126,12 +126,21 @@ def _cli_page() -> None:
     requires."""
     import sys
 
-    examples = ROOT / os.environ.get("DDA_BUILD_DIR", "build") / "examples"
+    build = ROOT / os.environ.get("DDA_BUILD_DIR", "build")
+    examples = build / "examples"
     lines = ["# Command lines", "",
              "Generated from each program's `--help` when the documentation builds; do not edit by hand.",
              "Every option is validated: a value outside its range is refused with exit code 2 and a",
              "message naming the option (see [errors](errors.md)). The C++ programs are built into",
              "`build/examples/`; the Python ones come with `pip install .`.", ""]
+    dda = build / "cli" / "dda"
+    if not dda.exists():
+        raise RuntimeError(f"docs: {dda} is not built (cmake --build build, or bash scripts/test.sh)")
+    lines += ["## `dda`", "", "Any scene file from the command line: `dda run` into a run folder "
+              "([its formats](run_folder.md)), `dda scene` to write one of the library's scenes.", ""]
+    for sub in (["--help"], ["run", "--help"], ["scene", "--help"]):
+        text = subprocess.run([str(dda), *sub], check=True, capture_output=True, text=True, timeout=60).stdout
+        lines += [f"`dda {' '.join(sub)}`:", "", "```text", text.rstrip(), "```", ""]
     for name, what in CLI_PROGRAMS:
         exe = examples / name
         if not exe.exists():

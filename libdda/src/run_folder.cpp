@@ -49,6 +49,7 @@ std::vector<std::string> previous_run_files(const std::string& dir) {
     const std::string name = e.path().filename().string();
     const bool dir_entry = e.is_directory(ec);
     const bool listed = name == "summary.json" || name == "history.csv" || name == "run_id" || name == "ensemble.json" ||
+                        name == "scene.json" ||
                         name == "members.csv" ||
                         (name.rfind("checkpoint", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".bin") ||
                         (name.size() > 4 && name.substr(name.size() - 4) == ".tmp");

@@ -35,6 +35,12 @@ endif()
 if(TARGET incline_slide)
   add_test(NAME ExamplesHelp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_help.sh $<TARGET_FILE_DIR:incline_slide>)
 endif()
+# The dda command line: scenes written and run, resume, refusals, failure, a killed run; the run
+# folder page documents every column and frame field it writes.
+if(TARGET dda_cli)
+  add_test(NAME CommandLineRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run.sh $<TARGET_FILE:dda_cli>
+                                       ${PROJECT_SOURCE_DIR}/docs/user_guide/run_folder.md)
+endif()
 # A run folder belongs to one run: refused reruns, --overwrite, the lock, a killed run's
 # history, a foreign checkpoint, the ensemble's folder.
 if(TARGET biaxial_sand)

@@ -20,6 +20,7 @@ for exe in "$dir"/*; do
 done
 refuse() {  # program word -- args...
   local exe=$1 word=$2; shift 3
+  [ -x "$dir/$exe" ] || { echo "skip: $exe is not in this build"; return; }
   out=$(timeout 10 "$dir/$exe" "$@" 2>&1)
   rc=$?
   if [ $rc -ne 2 ] || ! grep -qF -- "$word" <<< "$out"; then
@@ -40,6 +41,7 @@ refuse speed_vs_error "cannot create the output folder" -- -o /proc/no/such --sc
 refuse layout_study "--jitter" -- --jitter 1e300
 refuse analyze_run "--json" -- RUN --json
 refuse analyze_run "no RUN_DIR" --
+[ -x "$dir/incline_slide" ] || exit $fail
 out=$(timeout 30 "$dir/incline_slide" --duration 0.2 --time-step 1e-3 2>&1) || { echo "FAIL: incline_slide run: $out"; fail=1; }
 grep -q "^   0.200" <<< "$out" || { echo "FAIL: incline_slide printed no row at t = 0.2 s: $out"; fail=1; }
 exit $fail

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# The dda command line: every library scene written and run into a run folder; the incline's
+# slide against its analytic answer; a resume bit-identical to the uninterrupted run; a killed
+# run keeps its history; bad arguments, bad scenes, a used or locked folder and a foreign
+# checkpoint refused with exit code 2; a numerical failure exits 3 with the last good state.
+set -u
+dda=$(realpath "$1")
+page=${2:+$(realpath "$2")}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+fail=0
+ok() { echo "ok: $*"; }
+bad() { echo "FAIL: $*"; fail=1; }
+expect() {  # rc words... -- command...
+  local want=$1; shift
+  local words=()
+  while [ "$1" != "--" ]; do words+=("$1"); shift; done
+  shift
+  "$@" > out.txt 2>&1
+  local rc=$?
+  if [ $rc -ne "$want" ]; then bad "$* exited $rc (want $want): $(head -3 out.txt)"; return; fi
+  for w in "${words[@]}"; do grep -qF -- "$w" out.txt || { bad "$*: '$w' not in: $(head -3 out.txt)"; return; }; done
+  ok "$* -> $rc $(head -1 out.txt)"
+}
+
+expect 2 "usage: dda" -- "$dda"
+expect 2 "no subcommand 'bogus'" -- "$dda" bogus
+expect 0 "--steps" "--time" "--resume" -- "$dda" run --help
+expect 0 "incline" "granular_box" -- "$dda" scene --help
+expect 2 "no scene 'nope'" -- "$dda" scene nope --out x.json
+
+for name in incline stack compressed_block diamonds granular_box biaxial; do
+  expect 0 "wrote" -- "$dda" scene "$name" --out "$name.json"
+  expect 0 "20 steps" -- "$dda" run "$name.json" --out "run_$name" --steps 20 -q
+  rows=$(($(wc -l < "run_$name/history.csv") - 1))
+  [ "$rows" -eq 20 ] || bad "$name: history.csv has $rows rows, want 20"
+  [ -f "run_$name/summary.json" ] && [ -f "run_$name/frames/frame_000000.json" ] && [ -f "run_$name/frames/frame_000020.json" ] \
+    || bad "$name: summary.json or a frame missing"
+done
+
+# The incline's block slides g (sin a - cos a tan phi) t^2 / 2 = 0.906407 m in 1 s.
+expect 0 "1000 steps" -- "$dda" run incline.json --out slide --steps 1000 --checkpoint-every 400 -q
+python3 - slide <<'PY' || fail=1
+import json, math, sys
+first = json.load(open(f"{sys.argv[1]}/frames/frame_000000.json"))
+last = json.load(open(f"{sys.argv[1]}/frames/frame_001000.json"))
+c0, c1 = first["blocks"]["centroid"][2:4], last["blocks"]["centroid"][2:4]
+d = math.hypot(c1[0] - c0[0], c1[1] - c0[1])
+err = d / 0.906407 - 1
+print(f"incline: slid {d:.6f} m in {last['time_s']:.4f} s, relative error {err:+.2e}")
+assert abs(err) < 1e-4, err
+assert len(last["blocks"]["velocity"]) == 4 and len(last["blocks"]["stress"]) == 6 and last["contacts"]["state"]
+PY
+
+# A resume from a checkpoint mid-run ends at the uninterrupted run's state, row for row.
+expect 0 "600 steps" -- "$dda" run incline.json --out resumed --steps 600 --checkpoint-every 300 -q
+expect 0 "1000 steps" -- "$dda" run --out resumed --steps 1000 --resume -q
+h1=$(python3 -c "import json; print(json.load(open('slide/summary.json'))['state_hash'])")
+h2=$(python3 -c "import json; print(json.load(open('resumed/summary.json'))['state_hash'])")
+[ -n "$h1" ] && [ "$h1" = "$h2" ] && ok "resume: hash $h2 as uninterrupted" || bad "resume: hash $h2, uninterrupted $h1"
+cmp -s <(cut -d, -f1-17 slide/history.csv) <(cut -d, -f1-17 resumed/history.csv) || bad "resume: history differs"
+
+# docs/user_guide/run_folder.md names every history column and frame field a run writes.
+if [ -n "$page" ]; then
+  python3 - slide "$page" <<'PY' || fail=1
+import json, sys
+page = open(sys.argv[2]).read()
+header = open(f"{sys.argv[1]}/history.csv").readline().strip().split(",")
+names = [c for c in header if not c.startswith("block")] + ["blockK_fx_N_per_m", "blockK_fy_N_per_m"]
+frame = json.load(open(f"{sys.argv[1]}/frames/frame_000000.json"))
+for key, value in frame.items():
+    names += [f"{key}.{k}" for k in value] if isinstance(value, dict) else [key]
+summary = json.load(open(f"{sys.argv[1]}/summary.json"))
+names += [f"summary.{k}" for k in summary]
+missing = [n for n in names if f"`{n}`" not in page]
+print("run folder page: missing " + ", ".join(missing) if missing else "run folder page: every column and field named")
+assert not missing
+PY
+fi
+
+# Refusals.
+expect 2 "--out RUN is required" -- "$dda" run incline.json --steps 5
+expect 2 "exactly one of --steps" -- "$dda" run incline.json --out r --steps 5 --time 1
+expect 2 "exactly one of --steps" -- "$dda" run incline.json --out r
+expect 2 "cannot open scene file" -- "$dda" run missing.json --out r --steps 5
+expect 2 "holds a previous run's files" -- "$dda" run incline.json --out slide --steps 5 -q
+expect 0 "removed" -- "$dda" run incline.json --out slide --steps 5 -q --overwrite
+python3 - <<'PY'
+import json
+s = json.load(open("stack.json"))
+s["blocks"][2]["vertices"] = s["blocks"][1]["vertices"]  # two blocks in one place
+json.dump(s, open("overlap.json", "w"))
+PY
+expect 2 "overlap at the start" -- "$dda" run overlap.json --out r2 --steps 5 -q
+cp resumed/checkpoint.bin run_stack/checkpoint.bin
+expect 2 "not the checkpoint of the scene" -- "$dda" run --out run_stack --steps 30 --resume -q
+
+# A numerical failure: a free block in pure static mode has nothing to hold it.
+python3 - <<'PY'
+import json
+s = json.load(open("incline.json"))
+s["blocks"] = s["blocks"][1:]  # the block without its plank
+s["settings"]["mode"] = "pure_static"
+json.dump(s, open("free.json", "w"))
+PY
+expect 3 "numerical failure" "singular system" -- "$dda" run free.json --out r3 --steps 5 -q
+[ -f r3/checkpoint_failed.bin ] && [ ! -f r3/summary.json ] || bad "failure: no checkpoint_failed.bin, or a summary"
+
+# A killed run keeps the rows it finished.
+"$dda" run granular_box.json --out killed --steps 100000 -q > /dev/null 2>&1 &
+pid=$!
+sleep 1.5
+kill -9 $pid 2> /dev/null
+wait $pid 2> /dev/null
+rows=$(($(wc -l < killed/history.csv) - 1))
+[ "$rows" -gt 0 ] && ok "killed run kept $rows rows" || bad "killed run kept no rows"
+exit $fail
