@@ -117,6 +117,7 @@ CLI_PROGRAMS = [
 PYTHON_PROGRAMS = [
     ("dda.biaxial", "the biaxial test from Python; --from-run draws a run's figures and report"),
     ("dda.shear_zone", "the shear-band report of a run folder"),
+    ("dda.scene_vtk", "ParaView files (.vtu, .pvd) of a run folder written by dda run"),
 ]
 
 

@@ -1,0 +1,86 @@
+"""A run of any scene by the dda command line: the same state hash as the bindings' World
+stepping the same scene file, and its frames exported for ParaView (dda.scene_vtk) read back by
+meshio with every array the format promises."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dda
+from dda import scene_vtk
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _cli() -> Path:
+    exe = Path(os.environ.get("DDA_CPP_BUILD_DIR", REPO / "build")) / "cli" / "dda"
+    if not exe.is_file():
+        pytest.skip("cli/dda not built (cmake --build build)")
+    return exe
+
+
+@pytest.fixture(scope="module")
+def granular_run(tmp_path_factory):
+    """100 grains falling into a box, 40 steps, a frame every 20."""
+    work = tmp_path_factory.mktemp("scene_run")
+    exe = _cli()
+    subprocess.run([exe, "scene", "granular_box", "--out", work / "box.json"], check=True, capture_output=True)
+    subprocess.run([exe, "run", work / "box.json", "--out", work / "run", "--steps", "40", "--frame-every", "20", "-q"],
+                   check=True, capture_output=True)
+    return work
+
+
+def test_the_command_line_and_the_bindings_give_the_same_state(granular_run):
+    world = dda.World(dda.load_scene(str(granular_run / "box.json")))
+    dda.run(world, 40)
+    summary = json.loads((granular_run / "run" / "summary.json").read_text())
+    assert f"{world.state_hash():016x}" == summary["state_hash"]
+    assert summary["steps"] == 40 and summary["blocks"] == world.block_count
+
+
+def test_the_frames_export_to_vtu_with_every_array(granular_run):
+    run = granular_run / "run"
+    written = scene_vtk.export_scene_run(run)
+    meshio = pytest.importorskip("meshio")
+    assert [p.name for p in written["pvd"]] == ["blocks.pvd", "fixed.pvd", "contacts.pvd"]
+    assert len(written["blocks"]) == 3  # steps 0, 20, 40
+    frame = json.loads((run / "frames" / "frame_000040.json").read_text())
+    model = np.asarray(frame["blocks"]["model"])
+    blocks = meshio.read(written["blocks"][-1])
+    moving = int(np.sum(model != scene_vtk.FIXED_MODEL))
+    assert sum(len(c.data) for c in blocks.cells) == moving
+    stress = np.concatenate(blocks.cell_data["stress"])
+    assert stress.shape == (moving, 9)
+    stress = stress.reshape(-1, 3, 3)
+    assert stress.shape == (moving, 3, 3) and np.allclose(stress, stress.transpose(0, 2, 1))
+    ids = np.concatenate(blocks.cell_data["block"])
+    s = np.asarray(frame["blocks"]["stress"]).reshape(-1, 3)
+    assert np.array_equal(stress[:, 0, 0], s[ids, 0]) and np.array_equal(stress[:, 0, 1], s[ids, 2])
+    v = np.concatenate(blocks.cell_data["velocity"])
+    assert v.shape == (moving, 3) and np.array_equal(v[:, :2], np.asarray(frame["blocks"]["velocity"]).reshape(-1, 2)[ids])
+    assert np.abs(v[:, :2]).max() > 0  # the grains are falling
+    fixed = meshio.read(written["fixed"][-1])
+    assert sum(len(c.data) for c in fixed.cells) == len(model) - moving
+    contacts = meshio.read(written["contacts"][-1])
+    n = len(frame["contacts"]["a"])
+    force = contacts.cell_data["force"][0]
+    assert force.shape == (n, 3) and n > 0
+    normal = np.asarray(frame["contacts"]["normal"]).reshape(-1, 2)
+    fn = np.asarray(frame["contacts"]["normal_force"])
+    assert np.allclose(np.einsum("ij,ij->i", force[:, :2], normal), fn)  # the normal part is the normal force
+    pvd = (run / "vtk" / "blocks.pvd").read_text()
+    assert pvd.count("<DataSet") == 3 and 'file="blocks_000040.vtu"' in pvd
+
+
+def test_a_biaxial_run_folder_is_refused_by_name(tmp_path):
+    (tmp_path / "frames").mkdir()
+    (tmp_path / "frames" / "frame_000000.json").write_text(json.dumps({"step": 0, "particles": {}}))
+    (tmp_path / "scene.json").write_text(json.dumps({"blocks": []}))
+    with pytest.raises(ValueError, match="not a frame of dda run"):
+        scene_vtk.export_scene_run(tmp_path)
+    assert scene_vtk.main([str(tmp_path / "missing")]) == 2
