@@ -27,6 +27,10 @@ TEST(Determinism, SameSceneSameHash) {
   std::printf("[measured] granular_box 100 particles: hash %016llx, %.3f ms per step\n",
               static_cast<unsigned long long>(a), 1e3 * per_step);
   EXPECT_EQ(a, b);
+  // Pinned across builds and machines (x86-64, -ffp-contract=off, the Eigen path of a small
+  // scene): a change of the physics or of the arithmetic's order changes it, and the commit that
+  // changes it says why.
+  EXPECT_EQ(a, 0x8ede7c5912ab9c67ULL);
 }
 
 TEST(Determinism, ParticlesActuallyMoveAndTouch) {
