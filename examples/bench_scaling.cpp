@@ -253,6 +253,7 @@ int run(int argc, char** argv) {
       solver_threads = 0, friction_settle_limit = -1;
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0, loading_velocity_ratio = 0;
+  double time_step = 0;
   std::string solver_name = "auto", cache_dir, checkpoint_path, history_path;
   bool consolidate = false;
   po::options_description opt(
@@ -265,6 +266,10 @@ int run(int argc, char** argv) {
       ("warmup", po::value(&warmup)->default_value(warmup), "untimed consolidation steps before the timed ones (after --consolidate)")
       ("load", po::bool_switch(&load), "time displacement-controlled loading steps instead of consolidation steps")
       ("strain-per-step", po::value(&strain_per_step)->default_value(strain_per_step), "axial strain per loading step (--load)")
+      ("time-step", po::value(&time_step)->default_value(time_step),
+       "the first and largest time step (s, 0 or 1e-9 to 1000; 0: the paper's 1e-3 s for its 20 mm grains scaled by d / 20 mm, "
+       "so 1e-4 s at d = 2 mm as docs/d2mm.md finds they need; the unscaled step turns 1 mm grains inside out at their first "
+       "step)")
       ("search-factor", po::value(&search_factor)->default_value(search_factor),
        "contact search distance d0 = this x particle diameter (0: the biaxial scene's default, "
        "min(0.5 d, 2.5 g2 w0))")
@@ -328,6 +333,10 @@ int run(int argc, char** argv) {
     return 2;
   }
   if (!checkpoint_path.empty()) warmup = 0;  // the checkpoint is the prepared state
+  if (!(time_step == 0 || (time_step >= 1e-9 && time_step <= 1e3))) {
+    std::cerr << "bench_scaling: --time-step must be 0 or in [1e-9, 1000] s, got " << time_step << "\n";
+    return 2;
+  }
   if (!(loading_velocity_ratio >= 0 && loading_velocity_ratio <= 1) || (loading_velocity_ratio > 0 && !load)) {
     std::cerr << "bench_scaling: --loading-velocity-ratio must be in [0, 1] and goes with --load, got "
               << loading_velocity_ratio << (load ? "" : " without --load") << "\n";
@@ -388,6 +397,10 @@ int run(int argc, char** argv) {
     BiaxialConfig c;  // the prepared size's (a checkpoint brings its own)
     if (checkpoint_path.empty()) c.layout = layout_for(target);
     c.strain_per_step = strain_per_step;
+    if (checkpoint_path.empty()) {
+      const double dt = time_step > 0 ? time_step : c.settings.max_time_step * c.layout.diameter / SpecimenLayout{}.diameter;
+      c.settings.time_step = c.settings.max_time_step = dt;
+    }
     if (rigid) c.particle_model = BlockModel::Rigid;
     c.consolidation_velocity_ratio = velocity_ratio;
     if (open_close_limit > 0) c.settings.open_close_limit = open_close_limit;

@@ -346,7 +346,10 @@ def take_runs(runs: Path) -> None:
     # of runs not made this time (the d = 2 mm ensemble without D2MM=1) are kept.
     merged = provenance()
     for path in sorted(runs.glob("provenance*.json")):
-        merged.update(json.loads(path.read_text()))
+        try:
+            merged.update(json.loads(path.read_text()))
+        except json.JSONDecodeError:  # a step still running has written only its opening brace
+            print(f"results: {path} is not complete (a step still running?); its entries are left out")
     (DATA / "provenance.json").write_text(json.dumps(merged, indent=2) + "\n")
 
 
