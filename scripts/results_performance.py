@@ -34,7 +34,10 @@ def page_lines(bench: dict | None, closed: dict | None) -> list[str]:
                   + " | open-close iterations | peak RSS (MB) |",
                   "|---" * (6 + len(STAGES)) + "|"]
         for s in bench["sizes"]:
-            cells = [f"{s['particles']:,}", f"{s['unknowns']:,}", f"{s['closed']:,}", _ms(s["step_seconds"])]
+            if not s["steps"]:  # a size that could not be prepared: its reason instead of figures
+                lines.append(f"| {s['particles']:,} | | | {s['note']} |" + " |" * (len(STAGES) + 2))
+                continue
+            cells = [f"{s['particles']:,}", f"{s['unknowns']:,}", f"{int(s['closed']):,}", _ms(s["step_seconds"])]
             cells += [_ms(s[key]) for key, _ in STAGES]
             cells += [f"{s['open_close_iterations']:.3g}", f"{s['peak_rss_mb']:.0f}"]
             lines.append("| " + " | ".join(cells) + " |")
