@@ -37,7 +37,8 @@ std::string history_header(const std::vector<int>& reactions) {
 
 std::string history_row(const World& world, const StepReport& r, const std::vector<int>& reactions) {
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%ld,%.17g,%.17g,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.9g,%.9g,%.9g", r.step, r.time, r.dt,
+  // step: the steps completed, so that a row and frame_NNNNNN of the same number are one state.
+  std::snprintf(buf, sizeof buf, "%ld,%.17g,%.17g,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.9g,%.9g,%.9g", r.step + 1, r.time, r.dt,
                 r.attempts, r.open_close_iterations, r.converged ? 1 : 0, r.friction_solves, r.friction_settled ? 1 : 0,
                 r.contacts, r.open, r.sliding, r.locked, r.max_penetration, r.penalty, kinetic_energy(world));
   std::string row = buf;

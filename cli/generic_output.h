@@ -16,7 +16,8 @@ std::vector<int> reaction_blocks(const World& world);
 // with m = rho S0 and I = rho (Sxx + Syy) (J per m of thickness). Strain rates are left out.
 double kinetic_energy(const World& world);
 
-// history.csv's header line (with its newline): step, time_s, dt_s, attempts,
+// history.csv's header line (with its newline): step (the steps completed: the row of the
+// state frame_NNNNNN shows has step NNNNNN), time_s, dt_s, attempts,
 // open_close_iterations, converged, friction_solves, friction_settled, contacts, open, sliding,
 // locked, max_penetration_m, penalty_N_per_m, kinetic_energy_J_per_m, then blockK_fx_N_per_m and
 // blockK_fy_N_per_m for each block of `reactions`.

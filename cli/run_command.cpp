@@ -50,8 +50,8 @@ void write_checkpoint(const World& world, const std::string& path) {
   write_file_atomic(path, blob.str());
 }
 
-// The rows of an earlier history.csv up to (not including) step `upto`, with the counts the
-// summary needs; the header must be `header`.
+// The rows of an earlier history.csv up to step `upto` (the checkpoint's steps completed), with
+// the counts the summary needs; the header must be `header`.
 std::string kept_history(const std::string& path, const std::string& header, long upto, RunTally& tally) {
   std::ifstream in(path);
   std::string line, kept = header;
@@ -63,7 +63,7 @@ std::string kept_history(const std::string& path, const std::string& header, lon
     std::vector<std::string> c;
     while (std::getline(cells, cell, ',')) c.push_back(cell);
     if (c.size() < 8) continue;  // a row cut by a kill
-    if (std::stol(c[0]) >= upto) break;
+    if (std::stol(c[0]) > upto) break;
     kept += line + "\n";
     ++tally.steps;
     tally.steps_with_cuts += std::stoi(c[3]) > 1;
@@ -107,7 +107,7 @@ int run_scene(const RunOptions& o) {
   const std::string checkpoint = (fs::path(o.out) / "checkpoint.bin").string();
   const std::string history = (fs::path(o.out) / "history.csv").string();
   RunTally tally;
-  tally.scene_file = o.scene_file;
+  tally.scene_file = o.resume ? (fs::path(o.out) / "scene.json").string() : o.scene_file;
   tally.stop = o.steps > 0 ? "steps " + std::to_string(o.steps) : "time " + std::to_string(o.time) + " s";
   std::optional<World> world;
   std::string start;
@@ -121,13 +121,17 @@ int run_scene(const RunOptions& o) {
       throw InputError("--resume: " + checkpoint + " is not the checkpoint of the scene in " + o.out +
                        "/scene.json (another run's?)");
     start = kept_history(history, history_header(reaction_blocks(*world)), world->step_count(), tally);
+    // The run goes on: a summary of its earlier end would read as this run's until it ends.
+    std::error_code gone;
+    if (fs::remove(fs::path(o.out) / "summary.json", gone))
+      std::fprintf(stderr, "dda run: removed %s/summary.json of the run's earlier end\n", o.out.c_str());
     if (!o.quiet) std::fprintf(stderr, "dda run: resuming %s at step %ld\n", o.out.c_str(), world->step_count());
   } else {
     const Scene scene = load_scene(o.scene_file);
     world.emplace(scene);  // validates: an InputError names the block or the setting
     for (const std::string& n : prepare_fresh_run_folder(o.out, o.overwrite))
       std::fprintf(stderr, "dda run: --overwrite: removed %s/%s\n", o.out.c_str(), n.c_str());
-    save_scene(scene, (fs::path(o.out) / "scene.json").string());
+    write_file_atomic((fs::path(o.out) / "scene.json").string(), scene_to_json(scene));
     start = history_header(reaction_blocks(*world));
   }
   fs::create_directories(fs::path(o.out) / "frames");

@@ -43,7 +43,8 @@ int scene_command(const std::vector<std::string>& args) {
   std::string name, out;
   std::string names;
   for (const auto& [n, s] : scenes()) names += "\n  " + n + ": " + s.what;
-  po::options_description opt("dda scene NAME --out FILE: writes a library scene as a scene file. Scenes:" + names + "\n");
+  po::options_description opt("dda scene NAME --out FILE: writes a library scene as a scene file. Scenes:" + names +
+                              "\nOptions");
   opt.add_options()("help,h", "show this help")("name", po::value(&name), "the scene (positional)")(
       "out,o", po::value(&out), "scene file to write (required)");
   po::positional_options_description positional;

@@ -131,9 +131,10 @@ def _cli_page() -> None:
     examples = build / "examples"
     lines = ["# Command lines", "",
              "Generated from each program's `--help` when the documentation builds; do not edit by hand.",
-             "Every option is validated: a value outside its range is refused with exit code 2 and a",
-             "message naming the option (see [errors](errors.md)). The C++ programs are built into",
-             "`build/examples/`; the Python ones come with `pip install .`.", ""]
+             "A value outside its range is refused before any work, with a message naming the option or",
+             "the setting it sets, and exit code 2 (`python -m dda.biaxial`: 1; see [errors](errors.md)).",
+             "`dda` is built into `build/cli/`, the other C++ programs into `build/examples/`; the Python",
+             "ones come with `pip install .`.", ""]
     dda = build / "cli" / "dda"
     if not dda.exists():
         raise RuntimeError(f"docs: {dda} is not built (cmake --build build, or bash scripts/test.sh)")

@@ -167,6 +167,8 @@ int main(int argc, char** argv) {
       ("plate-friction", po::value(&c.plate_friction_deg)->default_value(c.plate_friction_deg), ("particle-plate friction angle" + help_suffix("biaxial", "plate_friction_deg")).c_str())
       ("sigma3", po::value(&c.sigma3)->default_value(c.sigma3), ("lateral stress" + help_suffix("biaxial", "sigma3")).c_str())
       ("consolidation", po::value(&c.consolidation_stress)->default_value(c.consolidation_stress), ("isotropic consolidation stress" + help_suffix("biaxial", "consolidation_stress")).c_str())
+      ("consolidation-max-steps", po::value(&c.consolidation_max_steps)->default_value(c.consolidation_max_steps),
+       ("consolidation gives up (exit 3) past this many steps" + help_suffix("biaxial", "consolidation_max_steps")).c_str())
       ("consolidation-velocity-ratio", po::value(&c.consolidation_velocity_ratio)->default_value(c.consolidation_velocity_ratio),
        "0: consolidate in static mode (the paper); in (0, 1]: a damped dynamic consolidation carrying this fraction of the velocity between steps")
       ("plate-density", po::value(&c.plate_density)->default_value(c.plate_density),
@@ -316,6 +318,10 @@ int main(int argc, char** argv) {
                          ": it is not this folder's run; resume it in its own folder, start a fresh run here, or (to branch "
                          "a run from it on purpose) copy its folder's run_id file along with it");
       std::fprintf(stderr, "biaxial_sand: resuming %s at step %ld\n", out.c_str(), owned->world().step_count());
+      // The run goes on: a summary of an earlier end would read as this run's until it ends.
+      std::error_code gone;
+      if (fs::remove(fs::path(out) / "summary.json", gone))
+        std::fprintf(stderr, "biaxial_sand: removed %s/summary.json of the run's earlier end\n", out.c_str());
       if (!vm["time-step-hold"].defaulted()) owned->set_time_step_hold(c.settings.time_step_hold_iterations);
       if (!vm["prediction-iterations"].defaulted()) owned->set_prediction_iterations(c.settings.prediction_iterations);
       if (!vm["friction-settle-limit"].defaulted() || !vm["friction-settle-tolerance"].defaulted())

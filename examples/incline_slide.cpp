@@ -26,7 +26,7 @@ void require_in(const char* name, double v, double lo, double hi, const char* un
 int main(int argc, char** argv) {
   double slope = 30.0, friction = 20.0, duration = 1.0, time_step = 1e-3;
   po::options_description opt(
-      "incline_slide: a 1 m block sliding down a fixed plank in dynamic mode, against the analytic slide\n"
+      "incline_slide: a 0.5 m block sliding down a fixed plank in dynamic mode, against the analytic slide\n"
       "  incline_slide [--slope DEG] [--friction DEG] [--duration S] [--time-step S]");
   opt.add_options()("help,h", "show this help")
       ("slope", po::value(&slope)->default_value(slope), "the plank's inclination a (deg, 0 to 80)")

@@ -397,7 +397,13 @@ StepReport World::step() {
     assemble_block(*this, ctx);
     load_block_terms(*this, ctx, *solver_);
     ctx.report.times.assemble_block += since(t0);
-    const bool converged = open_close_loop(*this, ctx, *solver_, attempt, at_floor);
+    bool converged = false;
+    try {
+      converged = open_close_loop(*this, ctx, *solver_, attempt, at_floor);
+    } catch (const SolverError&) {  // a singular or non-finite solve: the contacts back at their start states
+      restore_start_states(*this, ctx);
+      throw;
+    }
     if (!converged && !at_floor) {
       ctx.report.cuts.push_back(StepCut::OpenCloseLimit);
       dt = std::max(min_dt, dt * s.step_cut_factor);

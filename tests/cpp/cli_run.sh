@@ -51,6 +51,9 @@ err = d / 0.906407 - 1
 print(f"incline: slid {d:.6f} m in {last['time_s']:.4f} s, relative error {err:+.2e}")
 assert abs(err) < 1e-4, err
 assert len(last["blocks"]["velocity"]) == 4 and len(last["blocks"]["stress"]) == 6 and last["contacts"]["state"]
+import csv
+rows = {int(r["step"]): r for r in csv.DictReader(open(f"{sys.argv[1]}/history.csv"))}
+assert min(rows) == 1 and float(rows[1000]["time_s"]) == last["time_s"], "a row and the frame of its number differ"
 PY
 
 # A resume from a checkpoint mid-run ends at the uninterrupted run's state, row for row.
@@ -60,6 +63,13 @@ h1=$(python3 -c "import json; print(json.load(open('slide/summary.json'))['state
 h2=$(python3 -c "import json; print(json.load(open('resumed/summary.json'))['state_hash'])")
 [ -n "$h1" ] && [ "$h1" = "$h2" ] && ok "resume: hash $h2 as uninterrupted" || bad "resume: hash $h2, uninterrupted $h1"
 cmp -s <(cut -d, -f1-17 slide/history.csv) <(cut -d, -f1-17 resumed/history.csv) || bad "resume: history differs"
+# A resumed run that does not finish leaves no summary of the earlier end behind.
+"$dda" run --out resumed --steps 100000000 --resume -q > /dev/null 2>&1 &
+pid=$!
+sleep 1
+kill -9 $pid 2> /dev/null
+wait $pid 2> /dev/null
+[ ! -f resumed/summary.json ] && ok "a killed resume left no stale summary" || bad "a killed resume left the earlier summary.json"
 
 # docs/user_guide/run_folder.md names every history column and frame field a run writes.
 if [ -n "$page" ]; then
