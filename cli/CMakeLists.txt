@@ -1,7 +1,16 @@
-# The installed `dda` executable (target dda_cli, file name dda): run, scene.
+# The `dda` command line: the subcommands as a library (dda_commands, also linked into the Python
+# extension for `python -m dda`) and the executable (target dda_cli, file name dda).
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(dda_cli main.cpp run_command.cpp scene_command.cpp generic_output.cpp)
+add_library(dda_commands STATIC dispatch.cpp run_command.cpp scene_command.cpp generic_output.cpp)
+target_include_directories(dda_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dda_commands PUBLIC dda::dda PRIVATE Boost::program_options nlohmann_json::nlohmann_json)
+add_executable(dda_cli main.cpp)
 set_target_properties(dda_cli PROPERTIES OUTPUT_NAME dda)
-target_link_libraries(dda_cli PRIVATE dda::dda Boost::program_options nlohmann_json::nlohmann_json)
-install(TARGETS dda_cli RUNTIME DESTINATION bin)
+target_link_libraries(dda_cli PRIVATE dda_commands)
+# pip install . (scikit-build-core) puts dda on the PATH beside python; cmake --install into bin/.
+if(DEFINED SKBUILD_SCRIPTS_DIR)
+  install(TARGETS dda_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
+else()
+  install(TARGETS dda_cli RUNTIME DESTINATION bin)
+endif()

@@ -9,5 +9,8 @@ namespace dda::cli {
 
 int run_command(const std::vector<std::string>& args);    // dda run
 int scene_command(const std::vector<std::string>& args);  // dda scene
+// `prog` (the name usage and errors give: "dda", "python -m dda") and its arguments: the first
+// names the subcommand.
+int dispatch(const std::string& prog, const std::vector<std::string>& args);
 
 }  // namespace dda::cli

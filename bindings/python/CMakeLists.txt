@@ -26,6 +26,12 @@ if(TARGET dda::analysis)
   target_link_libraries(_core PRIVATE dda::analysis)
   target_compile_definitions(_core PRIVATE DDA_HAVE_ANALYSIS=1)
 endif()
+# The command line's subcommands, for python -m dda (cli/, when built: DDA_BUILD_CLI=ON).
+if(TARGET dda_commands)
+  target_sources(_core PRIVATE src/cli.cpp)
+  target_link_libraries(_core PRIVATE dda_commands)
+  target_compile_definitions(_core PRIVATE DDA_HAVE_CLI=1)
+endif()
 target_compile_definitions(_core PRIVATE DDA_VERSION_STRING="${PROJECT_VERSION}")
 
 install(TARGETS _core LIBRARY DESTINATION dda)

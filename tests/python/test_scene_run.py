@@ -84,3 +84,24 @@ def test_a_biaxial_run_folder_is_refused_by_name(tmp_path):
     with pytest.raises(ValueError, match="not a frame of dda run"):
         scene_vtk.export_scene_run(tmp_path)
     assert scene_vtk.main([str(tmp_path / "missing")]) == 2
+
+
+def test_python_m_dda_runs_the_same_command_line_bit_for_bit(granular_run, tmp_path):
+    """python -m dda run is the dda executable's code: the same scene gives the same summary hash
+    and the same history, and the same refusals."""
+    import sys
+
+    env = dict(os.environ)
+    r = subprocess.run([sys.executable, "-m", "dda", "run", str(granular_run / "box.json"), "--out", str(tmp_path / "py"),
+                        "--steps", "40", "--frame-every", "20", "-q"], capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, r.stderr
+    ours = json.loads((tmp_path / "py" / "summary.json").read_text())
+    theirs = json.loads((granular_run / "run" / "summary.json").read_text())
+    assert ours["state_hash"] == theirs["state_hash"]
+    cut = lambda path: [line.split(",")[:15] for line in path.read_text().splitlines()]  # noqa: E731
+    assert cut(tmp_path / "py" / "history.csv") == cut(granular_run / "run" / "history.csv")
+    usage = subprocess.run([sys.executable, "-m", "dda", "--help"], capture_output=True, text=True, timeout=60)
+    assert usage.returncode == 0 and "usage: python -m dda SUBCOMMAND" in usage.stdout and "scene" in usage.stdout
+    bad = subprocess.run([sys.executable, "-m", "dda", "run", "missing.json", "--out", str(tmp_path / "x"), "--steps", "5"],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "cannot open scene file missing.json" in bad.stderr

@@ -86,6 +86,7 @@ void init_io(py::module_& m);  // scene files and checkpoints
 #ifdef DDA_HAVE_ANALYSIS
 void init_analysis_fields(py::module_& m);  // called by init_analysis
 void init_analysis(py::module_& m);  // the submodule dda._core.analysis
+void init_cli(py::module_& m);  // the dda command line's subcommands (python -m dda)
 #endif
 
 }  // namespace dda_py

@@ -282,4 +282,7 @@ PYBIND11_MODULE(_core, m) {
 #ifdef DDA_HAVE_ANALYSIS
   init_analysis(m);
 #endif
+#ifdef DDA_HAVE_CLI
+  init_cli(m);
+#endif
 }

@@ -1,0 +1,24 @@
+// dda._core.cli_main: the dda command line's subcommands (cli/), for `python -m dda`.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "commands.h"
+
+namespace dda_py {
+
+void init_cli(py::module_& m) {
+  m.def(
+      "cli_main",
+      [](const std::vector<std::string>& args) {
+        py::gil_scoped_release free;  // a long run does not hold up other Python threads
+        return dda::cli::dispatch("python -m dda", args);
+      },
+      py::arg("args"),
+      "Runs the dda command line with `args` (the subcommand and its options, as after `dda`) and\n"
+      "returns its exit code: 0 done, 2 a bad argument or input, 3 a numerical failure, 1 anything else.\n"
+      "The same code as the `dda` executable, so `python -m dda run ...` and `dda run ...` give the same\n"
+      "run folder bit for bit.");
+}
+
+}  // namespace dda_py
