@@ -105,6 +105,7 @@ from ._core import (
     write_file_atomic,
     SCENE_FORMAT_VERSION,
     SETTINGS,
+    cli_main,
     load_biaxial_checkpoint,
     load_checkpoint,
     load_scene,
@@ -133,6 +134,7 @@ __version__: str = _core.__version__
 __all__ = [
     "SCENE_FORMAT_VERSION",
     "SETTINGS",
+    "cli_main",
     "load_biaxial_checkpoint",
     "load_checkpoint",
     "load_scene",
