@@ -115,6 +115,7 @@ CLI_PROGRAMS = [
     ("incline_slide", "the sliding block against its analytic answer"),
 ]
 PYTHON_PROGRAMS = [
+    ("dda", "the dda command line from Python: the same subcommands and code as the dda executable"),
     ("dda.biaxial", "the biaxial test from Python; --from-run draws a run's figures and report"),
     ("dda.shear_zone", "the shear-band report of a run folder"),
     ("dda.scene_vtk", "ParaView files (.vtu, .pvd) of a run folder written by dda run"),
