@@ -495,8 +495,8 @@ int main(int argc, char** argv) {
     const std::string text = summary_json(test, s, RunRecord{consolidation_steps, wall});
     write_file_atomic((fs::path(out) / "summary.json").string(), text);
     // Every warning the summary holds (the test's, the figures', the grains' strain).
-    for (const auto& w : nlohmann::json::parse(text)["warnings"])
-      std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.get<std::string>().c_str());
+    const nlohmann::json written = nlohmann::json::parse(text);  // kept: a range-for over a temporary's member dangles
+    for (const auto& w : written["warnings"]) std::fprintf(stderr, "biaxial_sand: warning: %s\n", w.get<std::string>().c_str());
     std::printf("%-48s %12s %12s\n", "quantity", "paper", "this model");
     for (const PaperRow& row : paper_comparison(s)) {
       // NaN: not defined for this run (the elastic strain of rigid grains)
