@@ -21,6 +21,7 @@
 #include "dda/run_output.h"
 #include "dda/scene_io.h"
 #include "generic_output.h"
+#include "options.h"
 
 namespace dda::cli {
 
@@ -203,12 +204,7 @@ int run_command(const std::vector<std::string>& args) {
   positional.add("scene", 1);
   try {
     po::variables_map vm;
-    po::store(po::command_line_parser(args).options(opt).positional(positional).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opt << "\n";
-      return 0;
-    }
-    po::notify(vm);
+    if (!parse_options(args, opt, positional, vm)) return 0;  // --help
     if (o.out.empty()) throw InputError("--out RUN is required");
     if (!o.resume && o.scene_file.empty()) throw InputError("no SCENE.json given");
     if ((o.steps > 0) == (o.time > 0) || o.steps < 0 || !(o.time >= 0) || !std::isfinite(o.time) || o.steps > 1000000000L)

@@ -10,6 +10,7 @@
 #include "dda/errors.h"
 #include "dda/scene_io.h"
 #include "dda/verification_scenes.h"
+#include "options.h"
 
 namespace dda::cli {
 
@@ -51,12 +52,7 @@ int scene_command(const std::vector<std::string>& args) {
   positional.add("name", 1);
   try {
     po::variables_map vm;
-    po::store(po::command_line_parser(args).options(opt).positional(positional).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opt << "\n";
-      return 0;
-    }
-    po::notify(vm);
+    if (!parse_options(args, opt, positional, vm)) return 0;  // --help
     const auto it = scenes().find(name);
     if (it == scenes().end()) throw InputError("no scene '" + name + "'; the scenes:" + names);
     if (out.empty()) throw InputError("--out FILE is required");
