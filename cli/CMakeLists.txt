@@ -1,10 +1,14 @@
 # The `dda` command line: the subcommands as a library (dda_commands, also linked into the Python
-# extension for `python -m dda`) and the executable (target dda_cli, file name dda).
+# extension for `python -m dda`, and into examples/biaxial_sand) and the executable (target
+# dda_cli, file name dda; DDA_BUILD_CLI=ON).
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(dda_commands STATIC dispatch.cpp run_command.cpp scene_command.cpp generic_output.cpp)
+add_library(dda_commands STATIC dispatch.cpp run_command.cpp scene_command.cpp biaxial_command.cpp generic_output.cpp)
 target_include_directories(dda_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dda_commands PUBLIC dda::dda PRIVATE Boost::program_options nlohmann_json::nlohmann_json)
+if(NOT DDA_BUILD_CLI)
+  return()
+endif()
 add_executable(dda_cli main.cpp)
 set_target_properties(dda_cli PROPERTIES OUTPUT_NAME dda)
 target_link_libraries(dda_cli PRIVATE dda_commands)

@@ -7,10 +7,23 @@
 
 namespace dda::cli {
 
-int run_command(const std::vector<std::string>& args);    // dda run
-int scene_command(const std::vector<std::string>& args);  // dda scene
-// `prog` (the name usage and errors give: "dda", "python -m dda") and its arguments: the first
-// names the subcommand.
-int dispatch(const std::string& prog, const std::vector<std::string>& args);
+// The program a subcommand runs in: the name its messages and usage give ("dda biaxial",
+// "python -m dda biaxial", "biaxial_sand") and the words that start it again with other
+// options (an ensemble's members: {"/usr/bin/python3", "-m", "dda", "biaxial"}).
+struct Program {
+  std::string name;
+  std::vector<std::string> relaunch;
+};
+
+int run_command(const std::vector<std::string>& args, const Program& program);      // dda run
+int scene_command(const std::vector<std::string>& args, const Program& program);    // dda scene
+int biaxial_command(const std::vector<std::string>& args, const Program& program);  // dda biaxial
+// `program` (name "dda" or "python -m dda"; relaunch the words that start it) and its
+// arguments: the first names the subcommand.
+int dispatch(const Program& program, const std::vector<std::string>& args);
+
+// The absolute path of the running executable (/proc/self/exe), for relaunching it; `fallback`
+// (argv[0]) where that cannot be read.
+std::string this_executable(const std::string& fallback);
 
 }  // namespace dda::cli

@@ -5,4 +5,7 @@
 
 #include "commands.h"
 
-int main(int argc, char** argv) { return dda::cli::dispatch("dda", std::vector<std::string>(argv + 1, argv + argc)); }
+int main(int argc, char** argv) {
+  const dda::cli::Program program{"dda", {dda::cli::this_executable(argv[0])}};
+  return dda::cli::dispatch(program, std::vector<std::string>(argv + 1, argv + argc));
+}

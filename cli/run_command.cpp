@@ -185,7 +185,7 @@ int run_scene(const RunOptions& o) {
 
 }  // namespace
 
-int run_command(const std::vector<std::string>& args) {
+int run_command(const std::vector<std::string>& args, const Program&) {
   RunOptions o;
   po::options_description opt(
       "dda run SCENE.json --out RUN (--steps N | --time T) [options]: runs a scene file into a run folder");

@@ -40,7 +40,7 @@ const std::map<std::string, Named>& scenes() {
 }
 }  // namespace
 
-int scene_command(const std::vector<std::string>& args) {
+int scene_command(const std::vector<std::string>& args, const Program&) {
   std::string name, out;
   std::string names;
   for (const auto& [n, s] : scenes()) names += "\n  " + n + ": " + s.what;

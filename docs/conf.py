@@ -107,7 +107,6 @@ def _write_if_changed(out: Path, text: str) -> None:
 # The command lines whose --help makes the CLI page: the C++ programs of the build's examples/
 # and the package's python -m entry points, with what each is for.
 CLI_PROGRAMS = [
-    ("biaxial_sand", "the paper's biaxial test, its ensembles, random specimens, checkpoints"),
     ("analyze_run", "the micro-mechanics of a run folder: rotations, packing, Voronoi porosity, local strain"),
     ("layout_study", "the consolidated packing of candidate specimen layouts"),
     ("bench_scaling", "benchmark: the step's cost and stage breakdown against the particle count"),
@@ -140,8 +139,11 @@ def _cli_page() -> None:
     if not dda.exists():
         raise RuntimeError(f"docs: {dda} is not built (cmake --build build, or bash scripts/test.sh)")
     lines += ["## `dda`", "", "Any scene file from the command line: `dda run` into a run folder "
-              "([its formats](run_folder.md)), `dda scene` to write one of the library's scenes.", ""]
-    for sub in (["--help"], ["run", "--help"], ["scene", "--help"]):
+              "([its formats](run_folder.md)), `dda scene` to write one of the library's scenes; `dda biaxial` "
+              "is the paper's biaxial test, with its ensembles, random specimens and checkpoints "
+              "(`build/examples/biaxial_sand` is the same program under its own name). `python -m dda` "
+              "gives the same subcommands with the same options.", ""]
+    for sub in (["--help"], ["run", "--help"], ["scene", "--help"], ["biaxial", "--help"]):
         text = subprocess.run([str(dda), *sub], check=True, capture_output=True, text=True, timeout=60).stdout
         lines += [f"`dda {' '.join(sub)}`:", "", "```text", text.rstrip(), "```", ""]
     for name, what in CLI_PROGRAMS:

@@ -2,7 +2,8 @@
 # The dda command line: every library scene written and run into a run folder; the incline's
 # slide against its analytic answer; a resume bit-identical to the uninterrupted run; a killed
 # run keeps its history; bad arguments, bad scenes, a used or locked folder and a foreign
-# checkpoint refused with exit code 2; a numerical failure exits 3 with the last good state.
+# checkpoint refused with exit code 2; a numerical failure exits 3 with the last good state;
+# `dda biaxial` and its ensemble.
 set -u
 dda=$(realpath "$1")
 page=${2:+$(realpath "$2")}
@@ -88,6 +89,22 @@ print("run folder page: missing " + ", ".join(missing) if missing else "run fold
 assert not missing
 PY
 fi
+
+# dda biaxial is biaxial_sand: a short test, and an ensemble whose members are `dda biaxial` again
+# (member_000 is the single run of the same perturbation seed).
+cat > short.json <<'JSON'
+{"segments": [{"load_to_strain": 0.002}]}
+JSON
+small=(--rows 3 --long-row 4 --protocol short.json --strain-per-step 2e-4 --frame-every 0 --perturbation 1e-7 -q)
+expect 0 "--ensemble" "--random" "--target-porosity" "--resume" -- "$dda" biaxial --help
+expect 0 "peak q" -- "$dda" biaxial --out biax "${small[@]}"
+expect 0 "ensemble of 2 members (0 failed)" -- "$dda" biaxial --out biax_ensemble --ensemble 2 --jobs 2 "${small[@]}"
+h1=$(python3 -c "import json; print(json.load(open('biax/summary.json'))['state_hash'])")
+h2=$(python3 -c "import json; print(json.load(open('biax_ensemble/members/member_000/summary.json'))['state_hash'])")
+h3=$(python3 -c "import json; print(json.load(open('biax_ensemble/members/member_001/summary.json'))['state_hash'])")
+[ -n "$h1" ] && [ "$h1" = "$h2" ] && [ "$h2" != "$h3" ] && ok "dda biaxial ensemble: member_000 $h2 as the single run, member_001 $h3" \
+  || bad "dda biaxial ensemble: single $h1, member_000 $h2, member_001 $h3"
+expect 2 "dda biaxial: layout.rows" -- "$dda" biaxial --out r --rows 0
 
 # Refusals.
 expect 2 "--out RUN is required" -- "$dda" run incline.json --steps 5

@@ -105,3 +105,29 @@ def test_python_m_dda_runs_the_same_command_line_bit_for_bit(granular_run, tmp_p
     bad = subprocess.run([sys.executable, "-m", "dda", "run", "missing.json", "--out", str(tmp_path / "x"), "--steps", "5"],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "cannot open scene file missing.json" in bad.stderr
+
+
+def test_python_m_dda_biaxial_is_dda_biaxial_and_its_members_relaunch_python(tmp_path):
+    """python -m dda biaxial is the dda executable's biaxial test: the same options give the same
+    state hash, and an ensemble's members (started as python -m dda biaxial again) give the single
+    runs' hashes of their seeds."""
+    import sys
+
+    (tmp_path / "short.json").write_text('{"segments": [{"load_to_strain": 0.002}]}')
+    small = ["--rows", "3", "--long-row", "4", "--protocol", str(tmp_path / "short.json"), "--strain-per-step", "2e-4",
+             "--frame-every", "0", "--perturbation", "1e-7", "-q"]
+    hash_of = lambda run: json.loads((run / "summary.json").read_text())["state_hash"]  # noqa: E731
+    subprocess.run([_cli(), "biaxial", "--out", tmp_path / "exe", "--perturbation-seed", "2", *small], check=True,
+                   capture_output=True, timeout=300)
+    r = subprocess.run([sys.executable, "-m", "dda", "biaxial", "--out", str(tmp_path / "py"), "--perturbation-seed", "2",
+                        *small], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert hash_of(tmp_path / "py") == hash_of(tmp_path / "exe")
+    r = subprocess.run([sys.executable, "-m", "dda", "biaxial", "--out", str(tmp_path / "ens"), "--ensemble", "2",
+                        "--jobs", "2", "--perturbation-seed", "1", *small], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and "ensemble of 2 members (0 failed)" in r.stdout, r.stderr
+    assert hash_of(tmp_path / "ens" / "members" / "member_001") == hash_of(tmp_path / "exe")
+    help_text = subprocess.run([sys.executable, "-m", "dda", "biaxial", "--help"], capture_output=True, text=True,
+                               timeout=60).stdout
+    for option in ("--random", "--seed", "--target-porosity", "--checkpoint-every", "--resume", "--time-step"):
+        assert option in help_text, option

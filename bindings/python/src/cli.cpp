@@ -11,8 +11,11 @@ void init_cli(py::module_& m) {
   m.def(
       "cli_main",
       [](const std::vector<std::string>& args) {
+        // An ensemble's members start as `python -m dda biaxial ...` with this interpreter.
+        const auto python = py::module_::import("sys").attr("executable").cast<std::string>();
+        const dda::cli::Program program{"python -m dda", {python, "-m", "dda"}};
         py::gil_scoped_release free;  // a long run does not hold up other Python threads
-        return dda::cli::dispatch("python -m dda", args);
+        return dda::cli::dispatch(program, args);
       },
       py::arg("args"),
       "Runs the dda command line with `args` (the subcommand and its options, as after `dda`) and\n"
