@@ -18,6 +18,9 @@ struct Program {
 int run_command(const std::vector<std::string>& args, const Program& program);      // dda run
 int scene_command(const std::vector<std::string>& args, const Program& program);    // dda scene
 int biaxial_command(const std::vector<std::string>& args, const Program& program);  // dda biaxial
+#ifdef DDA_HAVE_ANALYSIS_COMMAND
+int analyze_command(const std::vector<std::string>& args, const Program& program);  // dda analyze
+#endif
 // `program` (name "dda" or "python -m dda"; relaunch the words that start it) and its
 // arguments: the first names the subcommand.
 int dispatch(const Program& program, const std::vector<std::string>& args);

@@ -17,6 +17,9 @@ const Subcommand kSubcommands[] = {
     {"run", "run a scene file into a run folder (run SCENE.json --out RUN --steps N)", run_command},
     {"scene", "write one of the library's scenes as a scene file (scene NAME --out FILE)", scene_command},
     {"biaxial", "the paper's biaxial test of a sand model, or an ensemble of it (biaxial --out RUN)", biaxial_command},
+#ifdef DDA_HAVE_ANALYSIS_COMMAND
+    {"analyze", "the micro-mechanics of a run folder, written into another (analyze RUN --out DIR)", analyze_command},
+#endif
 };
 
 void usage(const std::string& prog, std::FILE* to) {

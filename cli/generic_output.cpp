@@ -54,8 +54,9 @@ std::string frame_json(const World& world) {
   using nlohmann::json;
   const Blocks& b = world.blocks();
   std::vector<double> centroid, velocity, angular, stress, strain_rate;
-  std::vector<int> model;
+  std::vector<int> model, prescribed;
   for (int i = 0; i < b.count(); ++i) {
+    prescribed.push_back(b.prescribed[i]);
     centroid.insert(centroid.end(), {b.centroid[i].x(), b.centroid[i].y()});
     velocity.insert(velocity.end(), {b.velocity[i][0], b.velocity[i][1]});
     angular.push_back(b.velocity[i][2]);
@@ -79,7 +80,8 @@ std::string frame_json(const World& world) {
   j["time_s"] = world.time();
   j["blocks"] = {{"vertex_begin", b.vertex_begin}, {"xy", b.xy}, {"centroid", centroid}, {"velocity", velocity},
                  {"angular_velocity", angular}, {"rotation", b.rotation}, {"stress", stress},
-                 {"strain_rate", strain_rate}, {"model", model}, {"material", b.material}};
+                 {"strain_rate", strain_rate}, {"model", model}, {"prescribed", prescribed},
+                 {"material", b.material}};
   j["contacts"] = {{"a", ca}, {"b", cb}, {"state", state}, {"normal_force", fn}, {"shear_force", fs},
                    {"point", point}, {"normal", normal}};
   return j.dump();

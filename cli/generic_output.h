@@ -28,7 +28,7 @@ std::string history_row(const World& world, const StepReport& r, const std::vect
 // A frame: step, time_s; blocks (vertex_begin [N+1], xy [2V] m, centroid [2N] m, velocity
 // [2N] m/s, angular_velocity [N] rad/s, rotation [N] rad, stress [3N] Pa (sigma_x, sigma_y,
 // tau_xy, tension positive), strain_rate [3N] 1/s, model [N] (0 deformable, 1 rigid, 2 fixed),
-// material [N]); contacts (a, b, state (0 open, 1 sliding, 2 locked), normal_force, shear_force
+// prescribed [N] (bit k: unknown k prescribed; 0 free), material [N]); contacts (a, b, state (0 open, 1 sliding, 2 locked), normal_force, shear_force
 // N/m, point [2C] m, normal [2C] from b toward a).
 std::string frame_json(const World& world);
 

@@ -107,7 +107,6 @@ def _write_if_changed(out: Path, text: str) -> None:
 # The command lines whose --help makes the CLI page: the C++ programs of the build's examples/
 # and the package's python -m entry points, with what each is for.
 CLI_PROGRAMS = [
-    ("analyze_run", "the micro-mechanics of a run folder: rotations, packing, Voronoi porosity, local strain"),
     ("layout_study", "the consolidated packing of candidate specimen layouts"),
     ("bench_scaling", "benchmark: the step's cost and stage breakdown against the particle count"),
     ("speed_vs_error", "benchmark: error against wall time over grids of the solver's knobs"),
@@ -141,9 +140,10 @@ def _cli_page() -> None:
     lines += ["## `dda`", "", "Any scene file from the command line: `dda run` into a run folder "
               "([its formats](run_folder.md)), `dda scene` to write one of the library's scenes; `dda biaxial` "
               "is the paper's biaxial test, with its ensembles, random specimens and checkpoints "
-              "(`build/examples/biaxial_sand` is the same program under its own name). `python -m dda` "
+              "(`build/examples/biaxial_sand` is the same program under its own name); `dda analyze` the "
+              "micro-mechanics of any run folder (`build/examples/analyze_run`). `python -m dda` "
               "gives the same subcommands with the same options.", ""]
-    for sub in (["--help"], ["run", "--help"], ["scene", "--help"], ["biaxial", "--help"]):
+    for sub in (["--help"], ["run", "--help"], ["scene", "--help"], ["biaxial", "--help"], ["analyze", "--help"]):
         text = subprocess.run([str(dda), *sub], check=True, capture_output=True, text=True, timeout=60).stdout
         lines += [f"`dda {' '.join(sub)}`:", "", "```text", text.rstrip(), "```", ""]
     for name, what in CLI_PROGRAMS:

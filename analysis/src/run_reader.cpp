@@ -16,6 +16,95 @@ std::vector<T> field(const nlohmann::json& j, const char* name, const std::strin
     throw std::invalid_argument(where + ": missing array \"" + name + "\"");
   return j[name].get<std::vector<T>>();
 }
+
+// A contact of a frame's arrays: block (or particle) indices a and b, the rest as written.
+struct RawContacts {
+  std::vector<int> a, b, state;
+  std::vector<double> fn, fs, point, normal;
+};
+
+RawContacts read_contacts(const nlohmann::json& c, const std::string& wc) {
+  RawContacts r{field<int>(c, "a", wc), field<int>(c, "b", wc), field<int>(c, "state", wc),
+                field<double>(c, "normal_force", wc), field<double>(c, "shear_force", wc),
+                field<double>(c, "point", wc), field<double>(c, "normal", wc)};
+  const size_t m = r.a.size();
+  if (r.b.size() != m || r.state.size() != m || r.fn.size() != m || r.fs.size() != m || r.point.size() != 2 * m ||
+      r.normal.size() != 2 * m)
+    throw std::invalid_argument(wc + ": arrays of different lengths");
+  return r;
+}
+
+// Contact k with its two ends coded `a`, `b` (a a particle) and its normal times `sign`.
+Contact contact(const RawContacts& r, size_t k, int a, int b, double sign) {
+  Contact ct;
+  ct.a = a;
+  ct.b = b;
+  ct.px = r.point[2 * k];
+  ct.py = r.point[2 * k + 1];
+  ct.nx = sign * r.normal[2 * k];
+  ct.ny = sign * r.normal[2 * k + 1];
+  ct.normal_force = r.fn[k];
+  ct.shear_force = r.fs[k];
+  ct.state = r.state[k];
+  return ct;
+}
+
+// A frame of any scene (`dda run`): free blocks as particles, fixed and prescribed ones as walls.
+Frame read_scene_frame(const nlohmann::json& j, const std::string& path) {
+  Frame f;
+  f.biaxial = false;
+  for (const char* k : {"step", "time_s", "contacts"})
+    if (!j.contains(k)) throw std::invalid_argument(path + ": missing field \"" + std::string(k) + "\"");
+  f.step = j["step"].get<long>();
+  f.time = j["time_s"].get<double>();
+  const auto& p = j["blocks"];
+  const std::string wp = path + ": blocks";
+  const auto vb = field<int>(p, "vertex_begin", wp), model = field<int>(p, "model", wp);
+  const auto xy = field<double>(p, "xy", wp), centroid = field<double>(p, "centroid", wp);
+  const auto rotation = field<double>(p, "rotation", wp), stress = field<double>(p, "stress", wp);
+  const auto prescribed = p.contains("prescribed") ? field<int>(p, "prescribed", wp) : std::vector<int>(model.size(), 0);
+  const size_t n = model.size();
+  if (vb.size() != n + 1 || centroid.size() != 2 * n || rotation.size() != n || stress.size() != 3 * n ||
+      prescribed.size() != n || vb.front() != 0 || static_cast<size_t>(vb.back()) * 2 != xy.size())
+    throw std::invalid_argument(wp + ": arrays of lengths that do not fit " + std::to_string(n) + " blocks");
+  std::vector<int> code(n);  // particle index, or wall code -(k + 1)
+  Snapshot& s = f.snapshot;
+  s.vertex_begin = {0};
+  for (size_t i = 0; i < n; ++i) {
+    if (model[i] == 2 || prescribed[i] != 0) {
+      f.wall_block.push_back(static_cast<int>(i));
+      code[i] = -static_cast<int>(f.wall_block.size());
+      continue;
+    }
+    if (vb[i + 1] < vb[i]) throw std::invalid_argument(wp + ": vertex_begin decreases at block " + std::to_string(i));
+    code[i] = static_cast<int>(f.particle_block.size());
+    f.particle_block.push_back(static_cast<int>(i));
+    s.xy.insert(s.xy.end(), xy.begin() + 2 * vb[i], xy.begin() + 2 * vb[i + 1]);
+    s.vertex_begin.push_back(static_cast<int>(s.xy.size() / 2));
+    s.centroid.insert(s.centroid.end(), {centroid[2 * i], centroid[2 * i + 1]});
+    s.rotation.push_back(rotation[i]);
+    f.stress.insert(f.stress.end(), stress.begin() + 3 * i, stress.begin() + 3 * i + 3);
+  }
+  if (f.particle_block.empty()) throw std::invalid_argument(wp + ": no free block (every block is fixed or prescribed)");
+  s.wall_count = static_cast<int>(f.wall_block.size());
+  Box& box = s.box;
+  box = {s.xy[0], s.xy[0], s.xy[1], s.xy[1]};
+  for (size_t k = 0; k + 1 < s.xy.size(); k += 2) {
+    box.xmin = std::min(box.xmin, s.xy[k]), box.xmax = std::max(box.xmax, s.xy[k]);
+    box.ymin = std::min(box.ymin, s.xy[k + 1]), box.ymax = std::max(box.ymax, s.xy[k + 1]);
+  }
+  const RawContacts r = read_contacts(j["contacts"], path + ": contacts");
+  for (size_t k = 0; k < r.a.size(); ++k) {
+    if (r.a[k] < 0 || r.b[k] < 0 || static_cast<size_t>(r.a[k]) >= n || static_cast<size_t>(r.b[k]) >= n)
+      throw std::invalid_argument(path + ": contact " + std::to_string(k) + " names a block outside [0, " + std::to_string(n) + ")");
+    const int a = code[r.a[k]], b = code[r.b[k]];
+    if (a < 0 && b < 0) continue;  // between two walls: no particle's
+    // The particle first, with the normal from b to a.
+    s.contacts.push_back(a >= 0 ? contact(r, k, a, b, 1.0) : contact(r, k, b, a, -1.0));
+  }
+  validate(s);
+  return f;
+}
 }  // namespace
 
 Frame read_frame(const std::string& path) {
@@ -27,6 +116,7 @@ Frame read_frame(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(path + ": not valid JSON: " + e.what());
   }
+  if (j.is_object() && j.contains("blocks")) return read_scene_frame(j, path);
   Frame f;
   for (const char* k : {"step", "eps1", "q", "box", "particles", "contacts"})
     if (!j.contains(k)) throw std::invalid_argument(path + ": missing field \"" + std::string(k) + "\"");
@@ -46,27 +136,8 @@ Frame read_frame(const std::string& path) {
   s.centroid = field<double>(p, "centroid", wp);
   s.rotation = field<double>(p, "rotation", wp);
   f.stress = field<double>(p, "stress", wp);
-  const auto& c = j["contacts"];
-  const std::string wc = path + ": contacts";
-  const auto a = field<int>(c, "a", wc), b = field<int>(c, "b", wc), state = field<int>(c, "state", wc);
-  const auto fn = field<double>(c, "normal_force", wc), fs = field<double>(c, "shear_force", wc);
-  const auto point = field<double>(c, "point", wc), normal = field<double>(c, "normal", wc);
-  const size_t m = a.size();
-  if (b.size() != m || state.size() != m || fn.size() != m || fs.size() != m || point.size() != 2 * m || normal.size() != 2 * m)
-    throw std::invalid_argument(wc + ": arrays of different lengths");
-  for (size_t k = 0; k < m; ++k) {
-    Contact ct;
-    ct.a = a[k];
-    ct.b = b[k];
-    ct.px = point[2 * k];
-    ct.py = point[2 * k + 1];
-    ct.nx = normal[2 * k];
-    ct.ny = normal[2 * k + 1];
-    ct.normal_force = fn[k];
-    ct.shear_force = fs[k];
-    ct.state = state[k];
-    s.contacts.push_back(ct);
-  }
+  const RawContacts r = read_contacts(j["contacts"], path + ": contacts");
+  for (size_t k = 0; k < r.a.size(); ++k) s.contacts.push_back(contact(r, k, r.a[k], r.b[k], 1.0));
   validate(s);
   return f;
 }

@@ -58,6 +58,7 @@ void validate(const Snapshot& s) {
       fail("particle " + std::to_string(i) + " has signed area " + num(a) +
            " (m^2); vertices must be counter-clockwise and not degenerate");
   }
+  if (s.wall_count < 0) fail("wall_count " + std::to_string(s.wall_count) + " is negative");
   const Box& b = s.box;
   if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) || !std::isfinite(b.ymax))
     fail("box has a non-finite face");
@@ -69,8 +70,9 @@ void validate(const Snapshot& s) {
     const std::string tag = "contact " + std::to_string(k) + " (a=" + std::to_string(c.a) +
                             ", b=" + std::to_string(c.b) + ")";
     if (c.a < 0 || c.a >= np) fail(tag + ": particle a out of range [0, " + std::to_string(np) + ")");
-    if (c.b >= np || c.b < wall_right)
-      fail(tag + ": b must be a particle in [0, " + std::to_string(np) + ") or a wall id in [-4, -1]");
+    if (c.b >= np || c.b < -s.wall_count)
+      fail(tag + ": b must be a particle in [0, " + std::to_string(np) + ") or a wall id in [" +
+           std::to_string(-s.wall_count) + ", -1]");
     if (c.b == c.a) fail(tag + ": a particle cannot touch itself");
     if (!std::isfinite(c.px) || !std::isfinite(c.py)) fail(tag + ": contact point is not finite");
     if (!std::isfinite(c.nx) || !std::isfinite(c.ny)) fail(tag + ": normal is not finite");

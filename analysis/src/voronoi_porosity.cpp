@@ -1,5 +1,8 @@
 #include "dda/analysis/voronoi_porosity.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/convex_hull_2.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -49,19 +52,72 @@ double polygon_area(const std::vector<Pt>& poly) {
   return 0.5 * twice;
 }
 
+// The domain as points: the given convex polygon, checked, or the box's rectangle.
+std::vector<Pt> domain_polygon(const Snapshot& s, const std::vector<double>& flat) {
+  if (flat.empty()) {
+    const Box& b = s.box;
+    return {{b.xmin, b.ymin}, {b.xmax, b.ymin}, {b.xmax, b.ymax}, {b.xmin, b.ymax}};
+  }
+  if (flat.size() % 2 != 0 || flat.size() < 6)
+    throw std::invalid_argument("voronoi_porosity: domain needs x, y pairs of at least 3 vertices, got " +
+                                std::to_string(flat.size()) + " numbers");
+  std::vector<Pt> poly;
+  for (std::size_t k = 0; k < flat.size(); k += 2) {
+    if (!std::isfinite(flat[k]) || !std::isfinite(flat[k + 1]))
+      throw std::invalid_argument("voronoi_porosity: domain vertex " + std::to_string(k / 2) + " is not finite");
+    poly.push_back({flat[k], flat[k + 1]});
+  }
+  const std::size_t m = poly.size();
+  for (std::size_t k = 0; k < m; ++k) {
+    const Pt& p = poly[k];
+    const Pt& q = poly[(k + 1) % m];
+    const Pt& r = poly[(k + 2) % m];
+    // Clockwise beyond rounding: a hull's nearly collinear vertices may turn by 1e-16 either way.
+    const double turn = (q.x - p.x) * (r.y - q.y) - (q.y - p.y) * (r.x - q.x);
+    if (turn < -1e-12 * std::hypot(q.x - p.x, q.y - p.y) * std::hypot(r.x - q.x, r.y - q.y))
+      throw std::invalid_argument("voronoi_porosity: the domain turns clockwise at vertex " + std::to_string((k + 1) % m) +
+                                  ": it must be convex and counter-clockwise");
+  }
+  if (!(polygon_area(poly) > 0)) throw std::invalid_argument("voronoi_porosity: the domain has no area");
+  return poly;
+}
+
+// Whether p lies in the convex counter-clockwise polygon (its boundary included).
+bool inside(const std::vector<Pt>& poly, double x, double y) {
+  const std::size_t m = poly.size();
+  for (std::size_t k = 0; k < m; ++k) {
+    const Pt& p = poly[k];
+    const Pt& q = poly[(k + 1) % m];
+    if ((q.x - p.x) * (y - p.y) - (q.y - p.y) * (x - p.x) < 0) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+std::vector<double> convex_hull_domain(const Snapshot& s) {
+  validate(s);
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<K::Point_2> points, hull;
+  for (std::size_t k = 0; k + 1 < s.xy.size(); k += 2) points.emplace_back(s.xy[k], s.xy[k + 1]);
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));  // counter-clockwise
+  std::vector<double> out;
+  for (const K::Point_2& p : hull) out.insert(out.end(), {p.x(), p.y()});
+  return out;
+}
 
 VoronoiPorosity voronoi_porosity(const Snapshot& s, const VoronoiOptions& options) {
   validate(s);
   if (!(options.equal_size_tolerance >= 0))
     throw std::invalid_argument("voronoi_porosity: equal_size_tolerance must be >= 0");
   const std::size_t n = s.particle_count();
-  const Box& box = s.box;
+  const std::vector<Pt> domain = domain_polygon(s, options.domain);
+  const char* where = options.domain.empty() ? "the box" : "the domain";
   for (std::size_t i = 0; i < n; ++i) {
     const double x = s.centroid[2 * i], y = s.centroid[2 * i + 1];
-    if (x < box.xmin || x > box.xmax || y < box.ymin || y > box.ymax)
+    if (!inside(domain, x, y))
       throw std::invalid_argument("voronoi_porosity: centroid of particle " + std::to_string(i) + " (" +
-                                  std::to_string(x) + ", " + std::to_string(y) + ") lies outside the box");
+                                  std::to_string(x) + ", " + std::to_string(y) + ") lies outside " + where);
   }
 
   VoronoiPorosity out;
@@ -84,7 +140,7 @@ VoronoiPorosity voronoi_porosity(const Snapshot& s, const VoronoiOptions& option
   }
   const Adjacency adj = out.weighted ? power_neighbours(s.centroid, weight) : delaunay_neighbours(s.centroid);
 
-  out.box_area = box.area();
+  out.box_area = options.domain.empty() ? s.box.area() : polygon_area(domain);
   out.cell_begin.assign(n + 1, 0);
   out.cell_area.assign(n, 0.0);
   out.porosity.assign(n, std::numeric_limits<double>::quiet_NaN());
@@ -96,9 +152,8 @@ VoronoiPorosity voronoi_porosity(const Snapshot& s, const VoronoiOptions& option
     const double cx = s.centroid[2 * i], cy = s.centroid[2 * i + 1];
     poly.clear();
     if (!hidden[i]) {
-      // The box, counter-clockwise, relative to the site.
-      poly = {{box.xmin - cx, box.ymin - cy}, {box.xmax - cx, box.ymin - cy},
-              {box.xmax - cx, box.ymax - cy}, {box.xmin - cx, box.ymax - cy}};
+      // The domain, counter-clockwise, relative to the site.
+      for (const Pt& p : domain) poly.push_back({p.x - cx, p.y - cy});
       for (int j : adj.of(i)) {
         // With d = c_j - c_i and x measured from c_i:  2 d . x <= |d|^2 - w_j + w_i.
         const double dx = s.centroid[2 * j] - cx, dy = s.centroid[2 * j + 1] - cy;

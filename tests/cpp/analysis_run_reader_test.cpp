@@ -66,3 +66,52 @@ TEST(AnalysisRunReader, RefusesAMalformedFrame) {
   }
   fs::remove(p);
 }
+
+// A frame of any scene (`dda run`'s format): the free blocks become the particles, the fixed
+// and prescribed blocks the walls -1, -2, ...; a contact with a wall first is stored with the
+// particle first and its normal flipped; a contact between two walls is left out; the box is
+// the particles' bounding box.
+TEST(AnalysisRunReader, ASceneFrameReadsFreeBlocksAsParticlesAndTheRestAsWalls) {
+  // Block 0 fixed (the floor), 1 and 3 free unit squares, 2 prescribed (a pusher).
+  const char* text = R"({"step": 7, "time_s": 0.25,
+    "blocks": {"vertex_begin": [0, 4, 8, 12, 16],
+               "xy": [-5, -1, 5, -1, 5, 0, -5, 0,   0, 0, 1, 0, 1, 1, 0, 1,
+                      1, 0, 2, 0, 2, 1, 1, 1,   3, 0, 4, 0, 4, 1, 3, 1],
+               "centroid": [0, -0.5, 0.5, 0.5, 1.5, 0.5, 3.5, 0.5], "rotation": [0, 0.1, 0, -0.2],
+               "stress": [0, 0, 0, 1, 2, 3, 0, 0, 0, 4, 5, 6], "model": [2, 0, 1, 1], "prescribed": [0, 0, 1, 0]},
+    "contacts": {"a": [0, 1, 2, 3], "b": [1, 2, 0, 0], "state": [2, 1, 2, 0],
+                 "normal_force": [10, 20, 30, 0], "shear_force": [1, 2, 3, 0],
+                 "point": [0.5, 0, 1, 0.5, 1.5, 0, 3.5, 0], "normal": [0, -1, -1, 0, 0, 1, 0, 1]}})";
+  const fs::path path = fs::temp_directory_path() / "dda_scene_frame_test.json";
+  std::ofstream(path) << text;
+  const dda::analysis::Frame f = dda::analysis::read_frame(path.string());
+  fs::remove(path);
+  EXPECT_FALSE(f.biaxial);
+  EXPECT_EQ(f.step, 7);
+  EXPECT_EQ(f.time, 0.25);
+  EXPECT_EQ(f.particle_block, (std::vector<int>{1, 3}));
+  EXPECT_EQ(f.wall_block, (std::vector<int>{0, 2}));
+  const dda::analysis::Snapshot& s = f.snapshot;
+  EXPECT_EQ(s.particle_count(), 2u);
+  EXPECT_EQ(s.wall_count, 2);
+  EXPECT_EQ(s.rotation, (std::vector<double>{0.1, -0.2}));
+  EXPECT_EQ(f.stress, (std::vector<double>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(s.vertex_begin, (std::vector<int>{0, 4, 8}));
+  EXPECT_EQ(s.box.xmin, 0);
+  EXPECT_EQ(s.box.xmax, 4);
+  EXPECT_EQ(s.box.ymax, 1);
+  ASSERT_EQ(s.contacts.size(), 3u);  // the fixed-prescribed pair is left out
+  // floor (wall -1) first on particle 0: particle first, normal flipped to point from the floor up.
+  EXPECT_EQ(s.contacts[0].a, 0);
+  EXPECT_EQ(s.contacts[0].b, -1);
+  EXPECT_EQ(s.contacts[0].ny, 1.0);
+  EXPECT_EQ(s.contacts[0].normal_force, 10);
+  // particle 0 on the pusher (wall -2): as written.
+  EXPECT_EQ(s.contacts[1].a, 0);
+  EXPECT_EQ(s.contacts[1].b, -2);
+  EXPECT_EQ(s.contacts[1].nx, -1.0);
+  // particle 1 (block 3) on the floor.
+  EXPECT_EQ(s.contacts[2].a, 1);
+  EXPECT_EQ(s.contacts[2].b, -1);
+  EXPECT_EQ(s.contacts[2].state, 0);
+}

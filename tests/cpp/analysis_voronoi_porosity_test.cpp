@@ -246,3 +246,53 @@ TEST(AnalysisVoronoiPorosity, VoidRatioConversions) {
   EXPECT_NEAR(da::porosity_from_void_ratio(0.46), 0.46 / 1.46, 1e-15);
   EXPECT_NEAR(da::porosity_from_void_ratio(da::void_ratio_from_porosity(0.38)), 0.38, 1e-15);
 }
+
+// A domain other than the box: the box given as a polygon gives the box's cells; a triangle's
+// cells tile the triangle; the convex hull of a tiling of squares is the tiling's outline
+// (porosity 0); a domain that is not convex and counter-clockwise, or that leaves a centroid
+// out, is refused by name.
+TEST(AnalysisVoronoiPorosity, CellsTileAGivenConvexDomainOrTheConvexHull) {
+  const da::Snapshot lattice = square_lattice(3, 3, 1.0, 11, 0.45, pi / 2);
+  const da::VoronoiPorosity in_box = da::voronoi_porosity(lattice);
+  da::VoronoiOptions as_polygon;
+  as_polygon.domain = {0, 0, 3, 0, 3, 3, 0, 3};
+  const da::VoronoiPorosity same = da::voronoi_porosity(lattice, as_polygon);
+  EXPECT_EQ(same.box_area, 9.0);
+  EXPECT_EQ(same.global_porosity, in_box.global_porosity);
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(same.cell_area[i], in_box.cell_area[i]) << "particle " << i;
+
+  da::VoronoiOptions triangle;
+  triangle.domain = {-1, -1, 7, -1, -1, 7};  // contains every centroid (x + y <= 5 < 6)
+  const da::VoronoiPorosity t = da::voronoi_porosity(lattice, triangle);
+  EXPECT_DOUBLE_EQ(t.box_area, 32.0);
+  EXPECT_NEAR(t.cell_area_sum, 32.0, 1e-12);
+  EXPECT_NEAR(t.global_porosity, 1 - 9 * ngon_area(11, 0.45) / 32.0, 1e-15);
+
+  da::Snapshot tiles;  // 2 x 2 unit squares, edge to edge
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) da::append_regular_polygon(tiles, i + 0.5, j + 0.5, std::sqrt(0.5), 4, pi / 4);
+  tiles.box = {-5, 5, -5, 5};
+  da::VoronoiOptions hull;
+  hull.domain = da::convex_hull_domain(tiles);
+  ASSERT_GE(hull.domain.size(), 8u);  // the 4 corners, and any edge midpoint rounding moved out
+  const da::VoronoiPorosity h = da::voronoi_porosity(tiles, hull);
+  EXPECT_NEAR(h.box_area, 4.0, 1e-12);
+  EXPECT_NEAR(h.global_porosity, 0.0, 1e-12);
+  EXPECT_NEAR(da::voronoi_porosity(tiles).global_porosity, 0.96, 1e-12);  // the 10 x 10 box
+
+  auto refused = [&](const std::vector<double>& domain, const std::string& words) {
+    da::VoronoiOptions o;
+    o.domain = domain;
+    try {
+      da::voronoi_porosity(lattice, o);
+      ADD_FAILURE() << "accepted a domain that should be refused: " << words;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  refused({0, 0, 0, 3, 3, 3, 3, 0}, "turns clockwise at vertex");        // clockwise
+  refused({0, 0, 3, 0, 1.5, 1.5, 3, 3, 0, 3}, "turns clockwise at vertex 2");  // a notch
+  refused({0, 0, 3, 0, 3, 2, 0, 2}, "centroid of particle 6");          // the top row left out
+  refused({0, 0, 3, 0}, "at least 3 vertices");
+  refused({0, 0, 3, 0, NAN, 3}, "vertex 2 is not finite");
+}

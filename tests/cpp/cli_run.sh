@@ -3,7 +3,7 @@
 # slide against its analytic answer; a resume bit-identical to the uninterrupted run; a killed
 # run keeps its history; bad arguments, bad scenes, a used or locked folder and a foreign
 # checkpoint refused with exit code 2; a numerical failure exits 3 with the last good state;
-# `dda biaxial` and its ensemble.
+# `dda biaxial` and its ensemble; `dda analyze` of a scene's run and of a biaxial run.
 set -u
 dda=$(realpath "$1")
 page=${2:+$(realpath "$2")}
@@ -105,6 +105,25 @@ h3=$(python3 -c "import json; print(json.load(open('biax_ensemble/members/member
 [ -n "$h1" ] && [ "$h1" = "$h2" ] && [ "$h2" != "$h3" ] && ok "dda biaxial ensemble: member_000 $h2 as the single run, member_001 $h3" \
   || bad "dda biaxial ensemble: single $h1, member_000 $h2, member_001 $h3"
 expect 2 "dda biaxial: layout.rows" -- "$dda" biaxial --out r --rows 0
+
+# dda analyze: any run folder into another folder, never into the run folder.
+if "$dda" --help | grep -q "^  analyze"; then
+  expect 0 "local strain, step 0 to 20" "written ana_box/analysis.json" -- "$dda" analyze run_granular_box --out ana_box
+  python3 - <<'PY' || fail=1
+import csv, json
+rows = list(csv.DictReader(open("ana_box/frames.csv")))
+report = json.load(open("ana_box/analysis.json"))
+assert [int(r["step"]) for r in rows] == [0, 20], rows
+assert report["kind"] == "scene" and report["particles"] == 100 and report["walls"] == 3, report
+assert 0 < float(rows[0]["voronoi_porosity"]) < 1 and float(rows[0]["hull_area_m2"]) > 0
+print("dda analyze: scene run, porosity in the hull", rows[-1]["voronoi_porosity"], ", walls", report["wall_blocks"])
+PY
+  [ ! -e run_granular_box/analysis.json ] && [ ! -e run_granular_box/frames.csv ] || bad "dda analyze wrote into the run folder"
+  expect 0 "friction angle" "After consolidation" -- "$dda" analyze biax --out ana_biax
+  python3 -c "import json; assert json.load(open('ana_biax/analysis.json'))['kind'] == 'biaxial'" || bad "biaxial analysis.json"
+  expect 2 "--out DIR is required" -- "$dda" analyze run_granular_box
+  expect 2 "no frames/ folder" -- "$dda" analyze nowhere --out x
+fi
 
 # Refusals.
 expect 2 "--out RUN is required" -- "$dda" run incline.json --steps 5

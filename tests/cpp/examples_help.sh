@@ -39,8 +39,9 @@ refuse bench_scaling "--sizes" -- --sizes 5x
 refuse speed_vs_error "no scene 'nope'" -- --scenes nope
 refuse speed_vs_error "cannot create the output folder" -- -o /proc/no/such --scenes incline
 refuse layout_study "--jitter" -- --jitter 1e300
-refuse analyze_run "--json" -- RUN --json
-refuse analyze_run "no RUN_DIR" --
+refuse analyze_run "--out DIR is required" -- RUN
+refuse analyze_run "--out" -- RUN --out
+refuse analyze_run "no RUN given" --
 [ -x "$dir/incline_slide" ] || exit $fail
 out=$(timeout 30 "$dir/incline_slide" --duration 0.2 --time-step 1e-3 2>&1) || { echo "FAIL: incline_slide run: $out"; fail=1; }
 grep -q "^   0.200" <<< "$out" || { echo "FAIL: incline_slide printed no row at t = 0.2 s: $out"; fail=1; }

@@ -395,8 +395,13 @@ def test_snapshot_from_world_matches_the_frame_writer():
     assert an.closed(s).sum() > 0
     vp = an.voronoi_porosity(s)
     assert vp.global_porosity == pytest.approx(h[-1]["porosity"], abs=2e-3)
-    with pytest.raises(TypeError, match="expected a BiaxialTest"):
-        an.snapshot_from_world(test.world)
+    # The test's World read as any scene: its fixed and prescribed blocks are the walls.
+    walls = [i for i, m in enumerate(test.world.block_models)
+             if m == dda.BlockModel.Fixed or test.world.prescribed_masks[i] != 0]
+    plain = an.snapshot_from_world(test.world)
+    assert plain.wall_count == len(walls) >= 1 and plain.particle_count == test.world.block_count - len(walls)
+    with pytest.raises(TypeError, match="expected a BiaxialTest or a World"):
+        an.snapshot_from_world(test.history)
 
 
 # Stubs -----------------------------------------------------------------------------------------

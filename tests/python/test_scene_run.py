@@ -131,3 +131,42 @@ def test_python_m_dda_biaxial_is_dda_biaxial_and_its_members_relaunch_python(tmp
                                timeout=60).stdout
     for option in ("--random", "--seed", "--target-porosity", "--checkpoint-every", "--resume", "--time-step"):
         assert option in help_text, option
+
+
+def test_any_scene_is_analysed_live_and_from_its_run_folder_alike(granular_run, tmp_path):
+    """snapshot_from_world of a plain World and dda analyze of its run folder read the same
+    particles and walls: the Voronoi porosity over the particles' convex hull, the coordination
+    and the rotations agree with frames.csv at step 40."""
+    import csv
+
+    from dda import analysis as an
+
+    world = dda.World(dda.load_scene(str(granular_run / "box.json")))
+    dda.run(world, 40)
+    s = an.snapshot_from_world(world)
+    fixed = [i for i, m in enumerate(world.block_models) if m == dda.BlockModel.Fixed]
+    assert s.wall_count == len(fixed) == 3 and s.particle_count == world.block_count - 3
+    assert set(s.contacts["b"][s.contacts["b"] < 0]) <= {-1, -2, -3}
+    hull = an.convex_hull_domain(s)
+    vp = an.voronoi_porosity(s, an.VoronoiOptions(domain=hull))
+    assert vp.cell_area_sum == pytest.approx(vp.box_area, rel=1e-12)
+    r = subprocess.run([_cli(), "analyze", granular_run / "run", "--out", tmp_path / "ana"], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    row = {int(x["step"]): x for x in csv.DictReader(open(tmp_path / "ana" / "frames.csv"))}[40]
+    assert float(row["voronoi_porosity"]) == pytest.approx(vp.global_porosity, rel=1e-8)
+    assert float(row["hull_area_m2"]) == pytest.approx(vp.box_area, rel=1e-8)
+    assert float(row["coordination"]) == pytest.approx(an.coordination(s).z, rel=1e-8)
+    assert int(row["walls"]) == 3
+    # load_run reads the same snapshot from the run folder's last frame.
+    run = dda.load_run(granular_run / "run")
+    saved = run.frame(-1)
+    assert not saved.biaxial and saved.step == 40 and list(saved.wall_blocks) == fixed
+    f = run.snapshot(-1)
+    np.testing.assert_array_equal(f.xy, s.xy)
+    np.testing.assert_array_equal(f.vertex_begin, s.vertex_begin)
+    assert f.box == s.box and f.wall_count == s.wall_count
+    for k in s.contacts:
+        np.testing.assert_array_equal(f.contacts[k], s.contacts[k])
+    with pytest.raises(TypeError, match="expected a BiaxialTest or a World"):
+        an.snapshot_from_world("not a world")

@@ -26,7 +26,10 @@ class _Enum:
 class Snapshot:
     def __init__(self, xy: ArrayLike, vertex_begin: ArrayLike, centroid: ArrayLike | None = None,
                  rotation: ArrayLike | None = None, box: ArrayLike | None = None,
-                 contacts: Mapping[str, ArrayLike] | None = None, validate: bool = True) -> None: ...
+                 contacts: Mapping[str, ArrayLike] | None = None, validate: bool = True,
+                 wall_count: int = 4) -> None: ...
+    @property
+    def wall_count(self) -> int: ...  # walls -wall_count .. -1
     @property
     def xy(self) -> NDArray[np.float64]: ...  # (V, 2) m
     @property
@@ -237,6 +240,7 @@ class CellWeighting(_Enum):
 class VoronoiOptions:
     weighting: CellWeighting
     equal_size_tolerance: float
+    domain: NDArray[np.float64]  # (K, 2) m; empty: the box
     def __init__(self, **fields: Any) -> None: ...
 
 class VoronoiPorosity:
@@ -267,6 +271,7 @@ class VoronoiPorosity:
     def cell(self, particle: int) -> NDArray[np.float64]: ...
 
 def voronoi_porosity(snapshot: Snapshot, options: VoronoiOptions = ...) -> VoronoiPorosity: ...
+def convex_hull_domain(snapshot: Snapshot) -> NDArray[np.float64]: ...  # (K, 2) m
 def void_ratio_from_porosity(n: float) -> float: ...
 def porosity_from_void_ratio(e: float) -> float: ...
 

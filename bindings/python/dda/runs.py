@@ -161,11 +161,25 @@ class FrameData:
     (N,) cumulative (rad); stress (N, 3) sigma_x, sigma_y, tau_xy (Pa, tension +); contacts: dict
     of a, b (particle; plates -1 bottom, -2 top, -3 left, -4 right), state (0 open, 1 sliding,
     2 locked), normal_force, shear_force (N/m), point, normal (M, 2).
+
+    A frame of any other scene (``dda run``: "blocks" instead of "particles") reads as
+    ``dda analyze`` reads it: its free blocks are the particles, its fixed and prescribed
+    blocks the walls -1, -2, ... (``wall_blocks`` their block indices, ``particle_blocks`` the
+    particles'), the box the particles' bounding box; ``biaxial`` is False, ``time_s`` set, and
+    eps1, q, sigma1, sigma3 are NaN.
     """
 
     def __init__(self, data: Mapping[str, Any], path: str | Path = "<frame>") -> None:
         where = str(path)
         self.path = Path(path)
+        self.biaxial = "blocks" not in data
+        self.wall_count = 4
+        self.time_s = math.nan
+        self.particle_blocks = self.wall_blocks = np.zeros(0, dtype=np.int64)
+        self._snapshot: Any = None
+        if not self.biaxial:
+            self._read_scene_frame(data, where)
+            return
         for key in ("step", "eps1", "q", "box", "particles", "contacts"):
             if key not in data:
                 raise ValueError(f"{where}: missing field \"{key}\"")
@@ -201,7 +215,58 @@ class FrameData:
         m = len(self.contacts["a"])
         if any(len(v) != m for v in self.contacts.values()):
             raise ValueError(f"{wc}: arrays of different lengths")
-        self._snapshot: Any = None
+
+    def _read_scene_frame(self, data: Mapping[str, Any], where: str) -> None:
+        for key in ("step", "time_s", "blocks", "contacts"):
+            if key not in data:
+                raise ValueError(f"{where}: missing field \"{key}\"")
+        self.step, self.time_s = int(data["step"]), float(data["time_s"])
+        self.eps1 = self.q = self.sigma1 = self.sigma3 = math.nan
+        p, c = data["blocks"], data["contacts"]
+        if not isinstance(p, Mapping) or not isinstance(c, Mapping):
+            raise ValueError(f"{where}: \"blocks\" and \"contacts\" must be objects")
+        wp, wc = f"{where}: blocks", f"{where}: contacts"
+        vb = _array(p, "vertex_begin", wp, np.int64)
+        model = _array(p, "model", wp, np.int64)
+        n = len(model)
+        prescribed = _array(p, "prescribed", wp, np.int64) if "prescribed" in p else np.zeros(n, dtype=np.int64)
+        xy, centroid = _array(p, "xy", wp).reshape(-1, 2), _array(p, "centroid", wp).reshape(-1, 2)
+        rotation, stress = _array(p, "rotation", wp), _array(p, "stress", wp).reshape(-1, 3)
+        if (len(vb) != n + 1 or len(centroid) != n or len(rotation) != n or len(stress) != n or len(prescribed) != n
+                or vb[0] != 0 or vb[-1] != len(xy) or (np.diff(vb) < 0).any()):
+            raise ValueError(f"{wp}: arrays of lengths that do not fit {n} blocks")
+        wall = (model == 2) | (prescribed != 0)
+        if wall.all():
+            raise ValueError(f"{wp}: no free block (every block is fixed or prescribed)")
+        self.particle_blocks, self.wall_blocks = np.flatnonzero(~wall), np.flatnonzero(wall)
+        self.wall_count = len(self.wall_blocks)
+        free = self.particle_blocks
+        self.xy = np.concatenate([xy[vb[i]:vb[i + 1]] for i in free])
+        self.vertex_begin = np.concatenate([[0], np.cumsum(vb[free + 1] - vb[free])]).astype(np.int32)
+        self.centroid, self.rotation, self.stress = centroid[free], rotation[free], stress[free]
+        self.box = np.array([self.xy[:, 0].min(), self.xy[:, 0].max(), self.xy[:, 1].min(), self.xy[:, 1].max()])
+        code = np.empty(n, dtype=np.int64)
+        code[free] = np.arange(len(free))
+        code[self.wall_blocks] = -np.arange(1, self.wall_count + 1)
+        a, b = _array(c, "a", wc, np.int64), _array(c, "b", wc, np.int64)
+        if len(a) != len(b) or ((a < 0) | (a >= n) | (b < 0) | (b >= n)).any():
+            raise ValueError(f"{wc}: a and b must name blocks in [0, {n}), as many of each")
+        a, b = code[a], code[b]
+        keep = (a >= 0) | (b >= 0)  # a contact between two walls is no particle's
+        normal = _array(c, "normal", wc).reshape(-1, 2).copy()
+        if len(normal) != len(a):
+            raise ValueError(f"{wc}: arrays of different lengths")
+        swap = a < 0  # a wall first: the particle first, the normal flipped (from b to a)
+        a[swap], b[swap] = b[swap], a[swap].copy()
+        normal[swap] *= -1.0
+        self.contacts = {"a": a[keep].astype(np.int32), "b": b[keep].astype(np.int32)}
+        for key, dtype, shape in (("state", np.int32, (-1,)), ("normal_force", float, (-1,)),
+                                  ("shear_force", float, (-1,)), ("point", float, (-1, 2))):
+            v = _array(c, key, wc, dtype).reshape(shape)
+            if len(v) != len(keep):
+                raise ValueError(f"{wc}: arrays of different lengths")
+            self.contacts[key] = v[keep]
+        self.contacts["normal"] = normal[keep]
 
     @property
     def particle_count(self) -> int:
@@ -226,7 +291,7 @@ class FrameData:
             from .analysis import Snapshot
 
             self._snapshot = Snapshot(self.xy, self.vertex_begin, self.centroid, self.rotation, self.box,
-                                      self.contacts)
+                                      self.contacts, wall_count=self.wall_count)
         return self._snapshot
 
     def __repr__(self) -> str:

@@ -34,7 +34,11 @@ void init_analysis(py::module_& parent) {
   py::class_<an::Snapshot>(m, "Snapshot", kSnapshotDoc)
       .def(py::init(&make_snapshot), py::arg("xy"), py::arg("vertex_begin"), py::arg("centroid") = py::none(),
            py::arg("rotation") = py::none(), py::arg("box") = py::none(), py::arg("contacts") = py::none(),
-           py::arg("validate") = true)
+           py::arg("validate") = true, py::arg("wall_count") = 4)
+      .def_property_readonly(
+          "wall_count", [](const an::Snapshot& s) { return s.wall_count; },
+          "the walls a contact's b may name, -wall_count .. -1 (4: the biaxial plates; a scene's fixed and "
+          "prescribed blocks)")
       .def_property_readonly(
           "xy", [](const py::object& self) { return vec2(self, self_as<an::Snapshot>(self).xy); },
           "(V, 2) vertex coordinates (m), read-only view")
@@ -363,7 +367,12 @@ void init_analysis(py::module_& parent) {
       .def(py::init([](const py::kwargs& kw) { return from_kwargs(an::VoronoiOptions{}, kw, "VoronoiOptions"); }))
       .def_readwrite("weighting", &an::VoronoiOptions::weighting, "CellWeighting. Default automatic")
       .def_readwrite("equal_size_tolerance", &an::VoronoiOptions::equal_size_tolerance,
-                     "(r_max - r_min) / r_max below which sizes are equal. Default 1e-9");
+                     "(r_max - r_min) / r_max below which sizes are equal. Default 1e-9")
+      .def_property(
+          "domain", [](const an::VoronoiOptions& o) { return copy2(o.domain); },
+          [](an::VoronoiOptions& o, const py::object& v) { o.domain = flat_points(v, "domain"); },
+          "(K, 2) convex counter-clockwise polygon the cells tile (m); empty: the snapshot's box. "
+          "convex_hull_domain(snapshot) is the particles' convex hull");
   py::class_<an::VoronoiPorosity>(m, "VoronoiPorosity",
                                   "Voronoi / power cells clipped to the box and the porosities from them.")
       .def_readonly("weighted", &an::VoronoiPorosity::weighted, "power cells were used")
@@ -400,6 +409,10 @@ void init_analysis(py::module_& parent) {
             return view<double>(self, v.cell_xy.data() + 2 * b, {e - b, 2}, {2 * kD, kD});
           },
           py::arg("particle"), "(K_i, 2) read-only view of one cell's vertices (m)");
+  m.def(
+      "convex_hull_domain", [](const an::Snapshot& s) { return copy2(an::convex_hull_domain(s)); }, py::arg("snapshot"),
+      "(K, 2) the convex hull of every particle vertex, counter-clockwise (m): VoronoiOptions.domain for a scene "
+      "without a box");
   m.def("voronoi_porosity", &an::voronoi_porosity, py::arg("snapshot"), py::arg("options") = an::VoronoiOptions{},
         "Cells and porosities; ValueError if a centroid is outside the box or two coincide.");
   m.def("void_ratio_from_porosity", &an::void_ratio_from_porosity, py::arg("n"), "e = n / (1 - n)");

@@ -76,6 +76,12 @@ template <class T>
 py::array copy1(const std::vector<T>& v) {
   return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
 }
+// A flat x0, y0, x1, y1 vector as an (N, 2) array of its own.
+inline py::array copy2(const std::vector<double>& v) {
+  py::array_t<double> out({static_cast<py::ssize_t>(v.size() / 2), py::ssize_t{2}});
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
 
 
 template <class T>
@@ -196,8 +202,10 @@ inline std::vector<double> polygon_centroids(const an::Snapshot& s) {
 }
 
 inline an::Snapshot make_snapshot(const py::object& xy, const py::object& vertex_begin, const py::object& centroid,
-                           const py::object& rotation, const py::object& box, const py::object& contacts, bool check) {
+                           const py::object& rotation, const py::object& box, const py::object& contacts, bool check,
+                           int wall_count = 4) {
   an::Snapshot s;
+  s.wall_count = wall_count;
   s.xy = flat_points(xy, "xy");
   s.vertex_begin = vector_1d<int>(vertex_begin, "vertex_begin");
   if (s.vertex_begin.empty()) throw py::value_error("vertex_begin must have #particles+1 entries (at least [0])");

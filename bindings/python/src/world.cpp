@@ -339,6 +339,13 @@ void init_world(py::module_& m) {
             return l;
           },
           "list of BlockModel, one per block")
+      .def_property_readonly(
+          "prescribed_masks",
+          [](const World& w) {
+            const auto& m = w.blocks().prescribed;
+            return py::array_t<std::uint8_t>(static_cast<py::ssize_t>(m.size()), m.data());
+          },
+          "(N,) uint8 copy: bit k set where the block's unknown k (u0, v0, r0, ...) is prescribed; 0 free")
       // Contacts (copies) ------------------------------------------------------------------
       .def("contacts", &World::contacts, "The contacts of the last step, as a list of Contact (copies).")
       .def(

@@ -10,7 +10,8 @@
 
 namespace dda::analysis {
 
-// Wall identifiers used in Contact::b (the plates of the biaxial cell).
+// Wall identifiers used in Contact::b: the plates of the biaxial cell. In a snapshot of any
+// other scene the walls are its fixed and prescribed blocks, wall k (from 0) coded -(k + 1).
 inline constexpr int wall_bottom = -1;
 inline constexpr int wall_top = -2;
 inline constexpr int wall_left = -3;
@@ -19,7 +20,7 @@ inline constexpr int wall_right = -4;
 // One contact between particle a and particle b (b >= 0) or a wall (b = -1..-4).
 struct Contact {
   int a = 0;             // particle index, 0 <= a < particles
-  int b = 0;             // particle index (!= a) or wall id (wall_bottom .. wall_right)
+  int b = 0;             // particle index (!= a) or wall id in [-wall_count, -1]
   double px = 0, py = 0; // contact point (m)
   double nx = 0, ny = 1; // unit normal, pointing from b to a
   double normal_force = 0; // N per unit thickness, compression positive
@@ -47,8 +48,11 @@ struct Snapshot {
   std::vector<double> rotation;
   // Particle-particle and particle-wall contacts (open ones included, state 0).
   std::vector<Contact> contacts;
-  // Inner faces of the plates.
+  // Inner faces of the plates; in a snapshot of any other scene, the bounding box of the
+  // particles' vertices.
   Box box;
+  // The walls a contact's b may name, -wall_count .. -1 (the biaxial cell's four plates).
+  int wall_count = 4;
 
   std::size_t particle_count() const {
     return vertex_begin.empty() ? 0 : vertex_begin.size() - 1;
@@ -62,7 +66,7 @@ struct Snapshot {
 //  - centroid.size() = 2*particles, rotation.size() = particles;
 //  - every coordinate, centroid, rotation, contact value and box face finite;
 //  - every particle polygon counter-clockwise (shoelace signed area > 0);
-//  - contacts: 0 <= a < particles, b != a with b a particle or a wall id in [-4, -1],
+//  - contacts: 0 <= a < particles, b != a with b a particle or a wall id in [-wall_count, -1],
 //    |(nx, ny)| = 1 within 1e-6, state in {0, 1, 2};
 //  - box: xmin < xmax and ymin < ymax.
 void validate(const Snapshot& snapshot);
