@@ -115,7 +115,7 @@ from ._core import (
     scene_from_json,
     scene_to_json,
 )
-from . import scenes
+from . import _fields, scenes
 from ._run import dof_mask, run
 from .runs import FrameData, Run, bottom_plate_q, history_columns, history_to_samples, load_run, read_frame
 
@@ -130,6 +130,8 @@ def __getattr__(name: str):  # dda.plot / dda.vtk / dda.analysis without importi
     raise AttributeError(f"module 'dda' has no attribute {name!r}")
 
 __version__: str = _core.__version__
+
+_fields.install()  # value types print their fields and pickle (Dask ships them)
 
 __all__ = [
     "SCENE_FORMAT_VERSION",

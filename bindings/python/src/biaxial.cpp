@@ -280,9 +280,31 @@ void init_biaxial(py::module_& m) {
   // Config --------------------------------------------------------------------------------
   py::class_<BiaxialConfig> cfg(
       m, "BiaxialConfig",
-      "Everything the biaxial test needs; defaults are the paper's. BiaxialConfig(**fields).\n"
+      "Everything the biaxial test needs; defaults are the paper's. BiaxialConfig(**fields); the\n"
+      "layout's fields may be given by their names (BiaxialConfig(rows=5, diameter=0.01)).\n"
       "layout, particle and settings are edited in place (config.settings.penetration_target = ...).");
-  cfg.def(py::init([](const py::kwargs& kw) { return from_kwargs(BiaxialConfig{}, kw, "BiaxialConfig"); }))
+  cfg.def(py::init([](const py::kwargs& kw) {
+        // The layout's fields also by their own names, as the repr shows them: BiaxialConfig(rows=5).
+        py::object config = py::cast(BiaxialConfig{});
+        py::object layout = config.attr("layout");
+        py::kwargs rest;
+        bool by_name = false;
+        for (auto item : kw) {
+          const std::string key = py::str(item.first);
+          if (key.rfind("_", 0) != 0 && !py::hasattr(config, key.c_str()) && py::hasattr(layout, key.c_str())) {
+            layout.attr(key.c_str()) = item.second;
+            by_name = true;
+          } else {
+            rest[item.first] = item.second;
+          }
+        }
+        if (by_name && rest.contains("layout"))
+          throw py::type_error("BiaxialConfig(): give the layout's fields either as layout=SpecimenLayout(...) or by "
+                               "their names (rows=..., diameter=...), not both");
+        BiaxialConfig c = from_kwargs(BiaxialConfig{}, rest, "BiaxialConfig");
+        if (by_name) c.layout = layout.cast<SpecimenLayout>();
+        return c;
+      }))
       .def_readwrite("layout", &BiaxialConfig::layout,
                      "SpecimenLayout: the paper's d = 20 mm 11-gons, 11 rows of 5/4 (50 particles)")
       .def_readwrite("particle", &BiaxialConfig::particle,
