@@ -235,7 +235,7 @@ int biaxial_command(const std::vector<std::string>& argv, const Program& program
       ("resume", po::bool_switch(&resume), "continue the run in OUT from OUT/checkpoint.bin (the other options are taken from it; "
        "refused when the checkpoint is another folder's run)")
       ("overwrite", po::bool_switch(&overwrite), "a fresh run into a folder holding a previous run's files (summary.json, "
-       "history.csv, frames/, checkpoint*.bin, run_id; an ensemble's members/) removes them first; without it the run is refused")
+       "history.csv, frames/, vtk/, checkpoint*.bin, run_id; an ensemble's members/) removes them first; without it the run is refused")
       ("quiet,q", po::bool_switch(&quiet), "no progress line")
       ("perturbation", po::value(&perturbation_size)->default_value(0),
        "move every grain by up to this much (m, in [0, 1e-3]; uniform in x and y) and turn it by up to this / (d / 2) "

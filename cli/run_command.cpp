@@ -22,6 +22,7 @@
 #include "dda/scene_io.h"
 #include "generic_output.h"
 #include "options.h"
+#include "vtk_output.h"
 
 namespace dda::cli {
 
@@ -36,7 +37,7 @@ struct RunOptions {
   long steps = 0;
   double time = 0;
   long frame_every = 0, checkpoint_every = 0;
-  bool resume = false, overwrite = false, quiet = false;
+  bool resume = false, overwrite = false, quiet = false, vtk = false;
 };
 
 std::string frame_path(const std::string& out, long step) {
@@ -138,7 +139,14 @@ int run_scene(const RunOptions& o) {
   fs::create_directories(fs::path(o.out) / "frames");
   const std::vector<int> reactions = reaction_blocks(*world);
   HistoryStream rows(history, start);
-  if (!o.resume) write_file_atomic(frame_path(o.out, world->step_count()), frame_json(*world));
+  std::optional<VtkSeries> vtk;
+  if (o.vtk) vtk.emplace((fs::path(o.out) / "vtk").string(), o.resume ? world->step_count() : -1);
+  auto write_frame = [&] {
+    const std::string text = frame_json(*world);
+    write_file_atomic(frame_path(o.out, world->step_count()), text);
+    if (vtk) vtk->add(frame_vtu(text));
+  };
+  if (!o.resume) write_frame();
 
   auto done = [&] { return o.steps > 0 ? world->step_count() >= o.steps : world->time() >= o.time - 1e-12 * o.time; };
   auto last_print = Clock::now();
@@ -161,7 +169,7 @@ int run_scene(const RunOptions& o) {
     tally.unconverged_steps += !r.converged;
     tally.friction_unsettled_steps += !r.friction_settled;
     const long k = world->step_count();
-    if (o.frame_every > 0 && k % o.frame_every == 0) write_file_atomic(frame_path(o.out, k), frame_json(*world));
+    if (o.frame_every > 0 && k % o.frame_every == 0) write_frame();
     if (o.checkpoint_every > 0 && k % o.checkpoint_every == 0) write_checkpoint(*world, checkpoint);
     if (!o.quiet && (Clock::now() - last_print > std::chrono::seconds(1) || done())) {
       last_print = Clock::now();
@@ -174,7 +182,7 @@ int run_scene(const RunOptions& o) {
     }
   }
   if (!o.quiet) std::fprintf(stderr, "\n");
-  write_file_atomic(frame_path(o.out, world->step_count()), frame_json(*world));
+  write_frame();
   if (o.checkpoint_every > 0) write_checkpoint(*world, checkpoint);
   tally.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   write_file_atomic((fs::path(o.out) / "summary.json").string(), summary_json(*world, tally));
@@ -197,6 +205,9 @@ int run_command(const std::vector<std::string>& args, const Program&) {
        "write a frame every K steps (K >= 0; 0: the first and the last only)")
       ("checkpoint-every", po::value(&o.checkpoint_every)->default_value(0),
        "write RUN/checkpoint.bin every K steps and at the end (K >= 0; 0: never)")
+      ("vtk", po::bool_switch(&o.vtk), "also write each frame as ParaView files: RUN/vtk/blocks_NNNNNN.vtu (the free "
+       "blocks), fixed_NNNNNN.vtu (fixed and prescribed blocks), contacts_NNNNNN.vtu, and their .pvd series "
+       "(docs/user_guide/run_folder.md); with --resume, the series goes on")
       ("resume", po::bool_switch(&o.resume), "continue the run in RUN from RUN/checkpoint.bin (SCENE is not read)")
       ("overwrite", po::bool_switch(&o.overwrite), "a fresh run into a folder holding a previous run's files removes them first")
       ("quiet,q", po::bool_switch(&o.quiet), "no progress line");

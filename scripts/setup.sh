@@ -12,6 +12,7 @@ debian_packages=(
   doxygen                       # the C++ API reference (scripts/docs.sh)
 )
 python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed hypothesis
+                 vtk                                        # VTK's own reader checks the .vtu files
                  sphinx myst-parser breathe sphinx-gallery)  # the last four: scripts/docs.sh
 
 missing=()

@@ -53,7 +53,7 @@ std::vector<std::string> previous_run_files(const std::string& dir) {
                         name == "members.csv" ||
                         (name.rfind("checkpoint", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".bin") ||
                         (name.size() > 4 && name.substr(name.size() - 4) == ".tmp");
-    const bool listed_dir = (name == "frames" || name == "members") && dir_entry && !fs::is_empty(e.path(), ec);
+    const bool listed_dir = (name == "frames" || name == "members" || name == "vtk") && dir_entry && !fs::is_empty(e.path(), ec);
     if ((listed && !dir_entry) || listed_dir) found.push_back(dir_entry ? name + "/" : name);
   }
   std::sort(found.begin(), found.end());

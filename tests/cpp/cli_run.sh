@@ -57,6 +57,15 @@ rows = {int(r["step"]): r for r in csv.DictReader(open(f"{sys.argv[1]}/history.c
 assert min(rows) == 1 and float(rows[1000]["time_s"]) == last["time_s"], "a row and the frame of its number differ"
 PY
 
+# --vtk: ParaView files as the run goes; a resumed run's series goes on from its checkpoint.
+expect 0 "30 steps" -- "$dda" run incline.json --out vtk_run --steps 30 --frame-every 10 --checkpoint-every 20 --vtk -q
+expect 0 "40 steps" -- "$dda" run --out vtk_run --steps 40 --frame-every 10 --resume --vtk -q
+n=$(grep -c "<DataSet" vtk_run/vtk/blocks.pvd)
+[ "$n" -eq 5 ] && grep -q 'file="contacts_000040.vtu"' vtk_run/vtk/contacts.pvd && [ -f vtk_run/vtk/fixed_000030.vtu ] \
+  && ok "--vtk: a resumed series lists steps 0-40 ($n entries)" || bad "--vtk: blocks.pvd lists $n entries, want 5"
+expect 0 "removed vtk_run/vtk/" -- "$dda" run incline.json --out vtk_run --steps 5 -q --overwrite
+[ ! -e vtk_run/vtk ] && ok "--overwrite removed the earlier run's vtk/" || bad "--overwrite left the earlier run's vtk/"
+
 # A resume from a checkpoint mid-run ends at the uninterrupted run's state, row for row.
 expect 0 "600 steps" -- "$dda" run incline.json --out resumed --steps 600 --checkpoint-every 300 -q
 expect 0 "1000 steps" -- "$dda" run --out resumed --steps 1000 --resume -q

@@ -170,3 +170,42 @@ def test_any_scene_is_analysed_live_and_from_its_run_folder_alike(granular_run, 
         np.testing.assert_array_equal(f.contacts[k], s.contacts[k])
     with pytest.raises(TypeError, match="expected a BiaxialTest or a World"):
         an.snapshot_from_world("not a world")
+
+
+def test_dda_run_vtk_writes_the_export_and_vtk_reads_it(granular_run, tmp_path):
+    """dda run --vtk writes, as the run goes, the files python -m dda.scene_vtk exports from the
+    finished run (one code: the same bytes), and VTK's own XML reader reads every array."""
+    r = subprocess.run([_cli(), "run", granular_run / "box.json", "--out", tmp_path / "run", "--steps", "40",
+                        "--frame-every", "20", "--vtk", "-q"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    live = tmp_path / "run" / "vtk"
+    exported = scene_vtk.export_scene_run(tmp_path / "run", tmp_path / "exported")
+    names = sorted(p.name for p in live.iterdir())
+    assert names == sorted(p.name for p in (tmp_path / "exported").iterdir()) and len(names) == 12
+    for name in names:
+        assert (live / name).read_bytes() == (tmp_path / "exported" / name).read_bytes(), name
+    assert exported["pvd"][0].read_text().count("<DataSet") == 3
+    xml = pytest.importorskip("vtkmodules.vtkIOXML")
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    frame = json.loads((tmp_path / "run" / "frames" / "frame_000040.json").read_text())
+    model = np.asarray(frame["blocks"]["model"])
+    reader = xml.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(str(live / "blocks_000040.vtu"))
+    reader.Update()
+    grid = reader.GetOutput()
+    assert reader.GetErrorCode() == 0 and grid.GetNumberOfCells() == int(np.sum(model != scene_vtk.FIXED_MODEL))
+    cells = grid.GetCellData()
+    ids = vtk_to_numpy(cells.GetArray("block"))
+    stress = vtk_to_numpy(cells.GetArray("stress")).reshape(-1, 3, 3)
+    s = np.asarray(frame["blocks"]["stress"]).reshape(-1, 3)
+    assert np.array_equal(stress[:, 1, 1], s[ids, 1]) and np.array_equal(stress[:, 1, 0], s[ids, 2])
+    for name, comps in (("velocity", 3), ("angular_velocity", 1), ("rotation", 1), ("mean_stress", 1), ("model", 1),
+                        ("material", 1)):
+        assert cells.GetArray(name).GetNumberOfComponents() == comps, name
+    reader.SetFileName(str(live / "contacts_000040.vtu"))
+    reader.Update()
+    contacts = reader.GetOutput()
+    assert contacts.GetNumberOfCells() == len(frame["contacts"]["a"]) > 0
+    force = vtk_to_numpy(contacts.GetCellData().GetArray("force"))
+    assert force.shape == (len(frame["contacts"]["a"]), 3)

@@ -4,6 +4,7 @@
 
 #include "bindings.h"
 #include "commands.h"
+#include "vtk_output.h"
 
 namespace dda_py {
 
@@ -22,6 +23,17 @@ void init_cli(py::module_& m) {
       "returns its exit code: 0 done, 2 a bad argument or input, 3 a numerical failure, 1 anything else.\n"
       "The same code as the `dda` executable, so `python -m dda run ...` and `dda run ...` give the same\n"
       "run folder bit for bit.");
+  m.def(
+      "export_scene_vtk",
+      [](const std::string& run, const std::string& folder) {
+        py::gil_scoped_release free;
+        return dda::cli::export_scene_vtk(run, folder);
+      },
+      py::arg("run"), py::arg("folder") = "",
+      "Writes every frame of a `dda run` run folder as ParaView files into `folder` (default RUN/vtk):\n"
+      "blocks_NNNNNN.vtu, fixed_NNNNNN.vtu, contacts_NNNNNN.vtu and blocks.pvd, fixed.pvd, contacts.pvd,\n"
+      "the code `dda run --vtk` writes them with. Returns the steps written; ValueError when the folder has\n"
+      "no frame or a frame is not a `dda run` frame.");
 }
 
 }  // namespace dda_py

@@ -25,8 +25,8 @@ class RunFolderLock {
 };
 
 /// What a previous run left in `dir` (names relative to it, sorted): summary.json, history.csv,
-/// run_id, checkpoint*.bin, *.tmp, a non-empty frames/, and an ensemble's ensemble.json,
-/// members.csv and members/. Empty when `dir` does not exist.
+/// run_id, checkpoint*.bin, *.tmp, a non-empty frames/ or vtk/ (ParaView files), and an
+/// ensemble's ensemble.json, members.csv and members/. Empty when `dir` does not exist.
 std::vector<std::string> previous_run_files(const std::string& dir);
 
 /// Prepares `dir` (created if missing) for a fresh run: with `overwrite` false, throws InputError
