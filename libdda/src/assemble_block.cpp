@@ -44,10 +44,15 @@ void assemble_block(const World& world, StepContext& ctx) {
   const bool dynamic = s.mode == AnalysisMode::Dynamic;
   const bool gravity = s.gravity.squaredNorm() > 0;
 
+  // Schedules: a rate's step distance is its mean over the step, a load its value at the end.
+  const double t0 = world.time(), t1 = t0 + dt;
   for (int i = 0; i < n; ++i) {
     if (b.model[i] == BlockModel::Fixed) continue;
-    for (int k = 0; k < 6; ++k)
-      if (b.prescribed[i] >> k & 1) ctx.prescribed_d[i][k] = b.prescribed_rate[i][k] * dt;
+    if (b.prescribed[i] != 0) {
+      const double factor = scene.blocks[i].rate_schedule.mean(t0, t1);
+      for (int k = 0; k < 6; ++k)
+        if (b.prescribed[i] >> k & 1) ctx.prescribed_d[i][k] = b.prescribed_rate[i][k] * factor * dt;
+    }
     const Material& mat = scene.materials[b.material[i]];
     Mat6& K = ctx.block_k[i];
     Vec6& F = ctx.block_f[i];
@@ -78,7 +83,7 @@ void assemble_block(const World& world, StepContext& ctx) {
     const PointLoad& pl = scene.point_loads[l];
     if (b.model[pl.block] == BlockModel::Fixed) continue;
     const Vec2 x = world.point_load_position(static_cast<int>(l)) - b.centroid[pl.block];
-    ctx.block_f[pl.block] += displacement_matrix(x.x(), x.y()).transpose() * pl.force;
+    ctx.block_f[pl.block] += displacement_matrix(x.x(), x.y()).transpose() * (pl.force * pl.schedule.at(t1));
   }
   const double pf = s.fixed_point_penalty_factor * world.max_youngs_modulus();
   for (size_t a = 0; a < scene.anchored_points.size(); ++a) {
@@ -87,7 +92,7 @@ void assemble_block(const World& world, StepContext& ctx) {
     const Vec2 p = world.anchor_position(static_cast<int>(a));
     const Vec2 x = p - b.centroid[ap.block];
     const Mat26 T = displacement_matrix(x.x(), x.y());
-    const Vec2 target = world.anchor_target(static_cast<int>(a)) + ap.velocity * dt;
+    const Vec2 target = world.anchor_target(static_cast<int>(a)) + ap.velocity * (ap.schedule.mean(t0, t1) * dt);
     ctx.block_k[ap.block] += pf * T.transpose() * T;
     ctx.block_f[ap.block] += pf * T.transpose() * (target - p);
   }

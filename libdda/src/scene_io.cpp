@@ -147,6 +147,27 @@ struct Reader {
   }
 };
 
+// "schedule": [[t0, f0], [t1, f1], ...] (s, -), times increasing.
+TimeTable read_schedule(const json& v, const std::string& path) {
+  if (!v.is_array() || v.empty()) Reader::fail(path, v, "an array of [time (s), factor] pairs, at least one");
+  TimeTable t;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const std::string p = path + "[" + std::to_string(k) + "]";
+    const Eigen::Vector2d point = Reader::vector<2>(v[k], p);
+    if (!point.allFinite()) Reader::fail(p, v[k], "finite numbers");
+    if (k > 0 && !(point[0] > t.time.back())) Reader::fail(p, v[k], "a time after the previous point's (times increase)");
+    t.time.push_back(point[0]);
+    t.factor.push_back(point[1]);
+  }
+  return t;
+}
+
+json schedule_json(const TimeTable& t) {
+  json a = json::array();
+  for (size_t k = 0; k < t.time.size(); ++k) a.push_back({t.time[k], t.factor[k]});
+  return a;
+}
+
 void read_joint(const json& j, const std::string& path, JointProperties& out) {
   Reader::only(j, path, {"friction_deg", "cohesion", "tensile_strength", "contact_enabled"});
   if (j.contains("friction_deg")) out.friction_deg = Reader::number(j["friction_deg"], path + ".friction_deg");
@@ -180,13 +201,20 @@ std::string scene_to_json(const Scene& s) {
                            {"model", model_name(b.model)}, {"prescribed", prescribed},
                            {"prescribed_rate", vec(b.prescribed_rate)}, {"initial_velocity", vec(b.initial_velocity)},
                            {"initial_stress", vec(b.initial_stress)}});
+    if (!b.rate_schedule.empty()) j["blocks"].back()["rate_schedule"] = schedule_json(b.rate_schedule);
   }
   j["point_loads"] = json::array();
   for (const PointLoad& p : s.point_loads)
+  {
     j["point_loads"].push_back({{"block", p.block}, {"point", vec(p.point)}, {"force", vec(p.force)}});
+    if (!p.schedule.empty()) j["point_loads"].back()["schedule"] = schedule_json(p.schedule);
+  }
   j["anchored_points"] = json::array();
   for (const AnchoredPoint& a : s.anchored_points)
+  {
     j["anchored_points"].push_back({{"block", a.block}, {"point", vec(a.point)}, {"velocity", vec(a.velocity)}});
+    if (!a.schedule.empty()) j["anchored_points"].back()["schedule"] = schedule_json(a.schedule);
+  }
   json st;
   st["mode"] = mode_name(s.settings.mode);
   st["elastic"] = elastic_name(s.settings.elastic);
@@ -257,7 +285,7 @@ Scene scene_from_json(const std::string& text) {
   for (size_t k = 0; k < bs.size(); ++k) {
     const std::string p = "blocks[" + std::to_string(k) + "]";
     const json& b = bs[k];
-    Reader::only(b, p, {"vertices", "material", "joint_group", "model", "prescribed", "prescribed_rate", "initial_velocity",
+    Reader::only(b, p, {"vertices", "material", "joint_group", "model", "prescribed", "prescribed_rate", "rate_schedule", "initial_velocity",
                         "initial_stress"});
     BlockSpec spec;
     if (!b.contains("vertices") || !b["vertices"].is_array())
@@ -285,6 +313,7 @@ Scene scene_from_json(const std::string& text) {
       }
     }
     if (b.contains("prescribed_rate")) spec.prescribed_rate = Reader::vector<6>(b["prescribed_rate"], p + ".prescribed_rate");
+    if (b.contains("rate_schedule")) spec.rate_schedule = read_schedule(b["rate_schedule"], p + ".rate_schedule");
     if (b.contains("initial_velocity")) spec.initial_velocity = Reader::vector<6>(b["initial_velocity"], p + ".initial_velocity");
     if (b.contains("initial_stress")) spec.initial_stress = Reader::vector<3>(b["initial_stress"], p + ".initial_stress");
     s.blocks.push_back(spec);
@@ -294,12 +323,13 @@ Scene scene_from_json(const std::string& text) {
     if (!ls.is_array()) Reader::fail("point_loads", ls, "an array");
     for (size_t k = 0; k < ls.size(); ++k) {
       const std::string p = "point_loads[" + std::to_string(k) + "]";
-      Reader::only(ls[k], p, {"block", "point", "force"});
+      Reader::only(ls[k], p, {"block", "point", "force", "schedule"});
       PointLoad l;
       if (!ls[k].contains("block")) Reader::fail(p + ".block", json(nullptr), "a block index");
       l.block = Reader::integer(ls[k]["block"], p + ".block");
       if (ls[k].contains("point")) l.point = Reader::vector<2>(ls[k]["point"], p + ".point");
       if (ls[k].contains("force")) l.force = Reader::vector<2>(ls[k]["force"], p + ".force");
+      if (ls[k].contains("schedule")) l.schedule = read_schedule(ls[k]["schedule"], p + ".schedule");
       s.point_loads.push_back(l);
     }
   }
@@ -308,12 +338,13 @@ Scene scene_from_json(const std::string& text) {
     if (!as.is_array()) Reader::fail("anchored_points", as, "an array");
     for (size_t k = 0; k < as.size(); ++k) {
       const std::string p = "anchored_points[" + std::to_string(k) + "]";
-      Reader::only(as[k], p, {"block", "point", "velocity"});
+      Reader::only(as[k], p, {"block", "point", "velocity", "schedule"});
       AnchoredPoint a;
       if (!as[k].contains("block")) Reader::fail(p + ".block", json(nullptr), "a block index");
       a.block = Reader::integer(as[k]["block"], p + ".block");
       if (as[k].contains("point")) a.point = Reader::vector<2>(as[k]["point"], p + ".point");
       if (as[k].contains("velocity")) a.velocity = Reader::vector<2>(as[k]["velocity"], p + ".velocity");
+      if (as[k].contains("schedule")) a.schedule = read_schedule(as[k]["schedule"], p + ".schedule");
       s.anchored_points.push_back(a);
     }
   }

@@ -61,7 +61,8 @@ double update(World& world, StepContext& ctx) {
     const int i = scene.anchored_points[a].block;
     Vec2& p = world.mutable_anchor_points()[a];
     p = move_point(p, b.centroid[i], ctx.d[i], exact);
-    world.mutable_anchor_targets()[a] += scene.anchored_points[a].velocity * dt;
+    const AnchoredPoint& ap = scene.anchored_points[a];  // the target assemble_block aimed at
+    world.mutable_anchor_targets()[a] += ap.velocity * (ap.schedule.mean(world.time(), world.time() + dt) * dt);
   }
   for (int i = 0; i < b.count(); ++i) {
     const Vec6& d = ctx.d[i];

@@ -150,6 +150,8 @@ World::World(const Scene& scene) : scene_(scene) {
       refuse(name + " prescribes unknowns outside its " + to_string(spec.model) + " model");
     if (!spec.prescribed_rate.allFinite() || !spec.initial_velocity.allFinite() || !spec.initial_stress.allFinite())
       refuse(name + " has a non-finite prescribed rate, initial velocity or initial stress");
+    if (const std::string why = time_table_problem(spec.rate_schedule); !why.empty())
+      refuse(name + " rate_schedule " + why);
     for (const Vec2& v : spec.vertices) {
       b.xy.push_back(v.x());
       b.xy.push_back(v.y());
@@ -183,6 +185,8 @@ World::World(const Scene& scene) : scene_(scene) {
       refuse("point load " + std::to_string(l) + " refers to block " + std::to_string(pl.block) + ", which does not exist");
     if (!pl.point.allFinite() || !pl.force.allFinite())
       refuse("point load " + std::to_string(l) + " has a non-finite point or force");
+    if (const std::string why = time_table_problem(pl.schedule); !why.empty())
+      refuse("point load " + std::to_string(l) + " schedule " + why);
     load_points_.push_back(pl.point);
   }
   for (size_t a = 0; a < sc.anchored_points.size(); ++a) {
@@ -191,6 +195,8 @@ World::World(const Scene& scene) : scene_(scene) {
       refuse("anchored point " + std::to_string(a) + " refers to block " + std::to_string(ap.block) + ", which does not exist");
     if (!ap.point.allFinite() || !ap.velocity.allFinite())
       refuse("anchored point " + std::to_string(a) + " has a non-finite point or velocity");
+    if (const std::string why = time_table_problem(ap.schedule); !why.empty())
+      refuse("anchored point " + std::to_string(a) + " schedule " + why);
     anchor_points_.push_back(ap.point);
     anchor_targets_.push_back(ap.point);
   }

@@ -32,6 +32,24 @@ struct JointRule {
   JointProperties joint;
 };
 
+/// A factor that varies in time (a load ramp, a motion that starts and stops): linear between
+/// the points (time[k] s, factor[k]), times strictly increasing, held at the first factor before
+/// the first time and at the last after the last. Empty: 1 at all times. A ramp to full load over
+/// T then hold: {{0, T}, {0, 1}}. Scene files: "schedule": [[t0, f0], [t1, f1], ...].
+struct TimeTable {
+  std::vector<double> time;    ///< (s), strictly increasing
+  std::vector<double> factor;  ///< (-), one per time
+  /// The factor at time t (s).
+  double at(double t) const;
+  /// The factor averaged over [t0, t1] (s; exact for the linear pieces): what scales a rate
+  /// over a step, so the distance moved is the integral of the scheduled rate.
+  double mean(double t0, double t1) const;
+  bool empty() const { return time.empty(); }
+};
+/// What is wrong with a table ("" if nothing): sizes that differ, a non-finite entry, times
+/// that do not increase (naming the point).
+std::string time_table_problem(const TimeTable& table);
+
 struct BlockSpec {
   std::vector<Vec2> vertices;  ///< V by 2 vertex coordinates (m), counter-clockwise
   int material = 0;            ///< index into Scene::materials
@@ -42,6 +60,7 @@ struct BlockSpec {
   /// strains). Used for plates: a rigid plate free only in y has bits u0 and r0 set.
   std::uint8_t prescribed_dofs = 0;
   Vec6 prescribed_rate = Vec6::Zero();
+  TimeTable rate_schedule{};  ///< scales prescribed_rate in time (empty: constant)
   Vec6 initial_velocity = Vec6::Zero();  ///< D-rate (m/s, rad/s, 1/s); dynamic mode only
   Vec3 initial_stress = Vec3::Zero();    ///< sigma_x, sigma_y, tau_xy (Pa), tension positive
 };
@@ -51,6 +70,7 @@ struct PointLoad {
   int block = 0;
   Vec2 point = Vec2::Zero();  ///< (m), where the load acts at the start
   Vec2 force = Vec2::Zero();  ///< (N per metre of thickness)
+  TimeTable schedule{};       ///< scales force in time: force * schedule.at(end of the step)
 };
 
 /// A material point tied by a stiff spring to an anchor (Shi's fixed point). The anchor
@@ -60,6 +80,7 @@ struct AnchoredPoint {
   int block = 0;
   Vec2 point = Vec2::Zero();     ///< (m)
   Vec2 velocity = Vec2::Zero();  ///< (m/s)
+  TimeTable schedule{};          ///< scales velocity in time (empty: constant)
 };
 
 /// The factorisation of the global system K D = F (linear_solve.h). Auto: Eigen's LDL^T below
