@@ -199,12 +199,15 @@ int run_command(const std::vector<std::string>& args, const Program&) {
       "dda run SCENE.json --out RUN (--steps N | --time T) [options]: runs a scene file into a run folder");
   opt.add_options()("help,h", "show this help")("scene", po::value(&o.scene_file), "the scene file (positional)")
       ("out,o", po::value(&o.out), "run folder to write (required)")
-      ("steps", po::value(&o.steps), "stop after this many steps in all (N >= 1)")
-      ("time", po::value(&o.time), "stop once the simulated time reaches T (s, > 0; static mode's time is a pseudo-time)")
-      ("frame-every", po::value(&o.frame_every)->default_value(0),
-       "write a frame every K steps (K >= 0; 0: the first and the last only)")
-      ("checkpoint-every", po::value(&o.checkpoint_every)->default_value(0),
-       "write RUN/checkpoint.bin every K steps and at the end (K >= 0; 0: never)")
+      ("steps", po::value(&o.steps), "stop after this many steps in all (N >= 1); default: the scene file's run.steps")
+      ("time", po::value(&o.time), "stop once the simulated time reaches T (s, > 0; static mode's time is a pseudo-time); "
+       "default: the scene file's run.time")
+      ("frame-every", po::value(&o.frame_every),
+       "write a frame every K steps (K >= 0; 0: the first and the last only); default: the scene file's "
+       "run.frame_every, else 0")
+      ("checkpoint-every", po::value(&o.checkpoint_every),
+       "write RUN/checkpoint.bin every K steps and at the end (K >= 0; 0: never); default: the scene file's "
+       "run.checkpoint_every, else 0")
       ("vtk", po::bool_switch(&o.vtk), "also write each frame as ParaView files: RUN/vtk/blocks_NNNNNN.vtu (the free "
        "blocks), fixed_NNNNNN.vtu (fixed and prescribed blocks), contacts_NNNNNN.vtu, and their .pvd series "
        "(docs/user_guide/run_folder.md); with --resume, the series goes on")
@@ -218,8 +221,18 @@ int run_command(const std::vector<std::string>& args, const Program&) {
     if (!parse_options(args, opt, positional, vm)) return 0;  // --help
     if (o.out.empty()) throw InputError("--out RUN is required");
     if (!o.resume && o.scene_file.empty()) throw InputError("no SCENE.json given");
+    // What the command line leaves out, the scene file's "run" gives (a resume: the run's own scene).
+    const std::string scene_path = o.resume ? (fs::path(o.out) / "scene.json").string() : o.scene_file;
+    if (fs::exists(scene_path)) {
+      const RunRequest r = load_scene(scene_path).run;
+      if (!vm.count("steps") && !vm.count("time")) o.steps = r.steps, o.time = r.time;
+      if (!vm.count("frame-every")) o.frame_every = r.frame_every;
+      if (!vm.count("checkpoint-every")) o.checkpoint_every = r.checkpoint_every;
+      o.vtk = o.vtk || r.vtk;
+    }
     if ((o.steps > 0) == (o.time > 0) || o.steps < 0 || !(o.time >= 0) || !std::isfinite(o.time) || o.steps > 1000000000L)
-      throw InputError("give exactly one of --steps N (1 to 1e9) and --time T (s, finite, > 0)");
+      throw InputError("give exactly one of --steps N (1 to 1e9) and --time T (s, finite, > 0), or put one in the "
+                       "scene file's \"run\": {\"steps\": N} or {\"time\": T}");
     if (o.frame_every < 0 || o.checkpoint_every < 0)
       throw InputError("--frame-every and --checkpoint-every must be >= 0");
   } catch (const po::error& e) {

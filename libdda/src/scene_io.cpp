@@ -1,5 +1,6 @@
 #include "dda/scene_io.h"
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <limits>
@@ -226,6 +227,15 @@ std::string scene_to_json(const Scene& s) {
     if (f.boolean) st[f.name] = s.settings.*f.boolean;
   }
   j["settings"] = st;
+  if (!s.run.empty()) {
+    json r;
+    if (s.run.steps > 0) r["steps"] = s.run.steps;
+    if (s.run.time > 0) r["time"] = s.run.time;
+    r["frame_every"] = s.run.frame_every;
+    r["checkpoint_every"] = s.run.checkpoint_every;
+    r["vtk"] = s.run.vtk;
+    j["run"] = r;
+  }
   return j.dump(1);
 }
 
@@ -238,7 +248,7 @@ Scene scene_from_json(const std::string& text) {
     throw InputError(std::string("scene file: not valid JSON: ") + e.what());
   }
   Reader::only(j, "scene", {"format", "version", "materials", "default_joint", "joints", "blocks", "point_loads",
-                            "anchored_points", "settings"});
+                            "anchored_points", "settings", "run"});
   if (!j.contains("format") || j["format"] != "libdda-scene")
     Reader::fail("format", j.contains("format") ? j["format"] : json(nullptr), "\"libdda-scene\"");
   if (!j.contains("version")) Reader::fail("version", json(nullptr), "an integer");
@@ -347,6 +357,21 @@ Scene scene_from_json(const std::string& text) {
       if (as[k].contains("schedule")) a.schedule = read_schedule(as[k]["schedule"], p + ".schedule");
       s.anchored_points.push_back(a);
     }
+  }
+  if (j.contains("run")) {
+    const json& r = j["run"];
+    Reader::only(r, "run", {"steps", "time", "frame_every", "checkpoint_every", "vtk"});
+    if (r.contains("steps")) s.run.steps = Reader::integer(r["steps"], "run.steps", 1, 1000000000);
+    if (r.contains("time")) {
+      s.run.time = Reader::number(r["time"], "run.time");
+      if (!(s.run.time > 0) || !std::isfinite(s.run.time)) Reader::fail("run.time", r["time"], "a finite time > 0 (s)");
+    }
+    if (r.contains("steps") && r.contains("time")) Reader::fail("run", r, "one of steps and time, not both");
+    if (r.contains("frame_every"))
+      s.run.frame_every = Reader::integer(r["frame_every"], "run.frame_every", 0, 1000000000);
+    if (r.contains("checkpoint_every"))
+      s.run.checkpoint_every = Reader::integer(r["checkpoint_every"], "run.checkpoint_every", 0, 1000000000);
+    if (r.contains("vtk")) s.run.vtk = Reader::boolean(r["vtk"], "run.vtk");
   }
   if (j.contains("settings")) {
     const json& st = j["settings"];

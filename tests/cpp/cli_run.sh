@@ -66,6 +66,27 @@ n=$(grep -c "<DataSet" vtk_run/vtk/blocks.pvd)
 expect 0 "removed vtk_run/vtk/" -- "$dda" run incline.json --out vtk_run --steps 5 -q --overwrite
 [ ! -e vtk_run/vtk ] && ok "--overwrite removed the earlier run's vtk/" || bad "--overwrite left the earlier run's vtk/"
 
+# A scene file that holds its run: the stop and the outputs, so dda run needs no other argument;
+# the command line still overrides them; bad requests are refused by path.
+python3 - <<'PY'
+import json
+s = json.load(open("incline.json"))
+s["run"] = {"steps": 30, "frame_every": 10, "vtk": True}
+json.dump(s, open("whole_run.json", "w"))
+s["run"] = {"steps": 30, "time": 1.0}
+json.dump(s, open("both_stops.json", "w"))
+s["run"] = {"steps": 30, "frames": 3}
+json.dump(s, open("unknown_request.json", "w"))
+PY
+expect 0 "30 steps" -- "$dda" run whole_run.json --out whole -q
+ls whole/frames | tr '\n' ' ' | grep -q "frame_000000.json frame_000010.json frame_000020.json frame_000030.json" \
+  && [ -f whole/vtk/blocks_000030.vtu ] && [ "$(($(wc -l < whole/history.csv) - 1))" -eq 30 ] \
+  && ok "the scene file's run: 30 steps, frames every 10, VTK" || bad "the scene file's run was not followed: $(ls whole/frames)"
+expect 0 "12 steps" -- "$dda" run whole_run.json --out whole_cli --steps 12 --frame-every 0 -q
+[ "$(ls whole_cli/frames | wc -l)" -eq 2 ] || bad "--steps/--frame-every did not override the scene file's run"
+expect 2 "run = {" "one of steps and time, not both" -- "$dda" run both_stops.json --out r4 -q
+expect 2 "run.frames" "no such field" -- "$dda" run unknown_request.json --out r5 -q
+
 # A resume from a checkpoint mid-run ends at the uninterrupted run's state, row for row.
 expect 0 "600 steps" -- "$dda" run incline.json --out resumed --steps 600 --checkpoint-every 300 -q
 expect 0 "1000 steps" -- "$dda" run --out resumed --steps 1000 --resume -q
@@ -137,7 +158,7 @@ fi
 # Refusals.
 expect 2 "--out RUN is required" -- "$dda" run incline.json --steps 5
 expect 2 "exactly one of --steps" -- "$dda" run incline.json --out r --steps 5 --time 1
-expect 2 "exactly one of --steps" -- "$dda" run incline.json --out r
+expect 2 "exactly one of --steps" "scene file's \"run\"" -- "$dda" run incline.json --out r
 expect 2 "cannot open scene file" -- "$dda" run missing.json --out r --steps 5
 expect 2 "holds a previous run's files" -- "$dda" run incline.json --out slide --steps 5 -q
 expect 0 "removed" -- "$dda" run incline.json --out slide --steps 5 -q --overwrite

@@ -209,3 +209,33 @@ def test_dda_run_vtk_writes_the_export_and_vtk_reads_it(granular_run, tmp_path):
     assert contacts.GetNumberOfCells() == len(frame["contacts"]["a"]) > 0
     force = vtk_to_numpy(contacts.GetCellData().GetArray("force"))
     assert force.shape == (len(frame["contacts"]["a"]), 3)
+
+
+def test_a_scene_built_in_python_carries_its_schedule_and_run_to_dda_run(tmp_path):
+    """A Python scene with a ramped load (TimeTable) and a RunRequest, saved and run by
+    `dda run FILE --out RUN` with no other argument: the run follows the request and ends at
+    the state the bindings' World reaches; the ramp is in force (the block lags the constant load)."""
+    scene = dda.Scene()
+    b = dda.BlockSpec([(0, 0), (1, 0), (1, 1), (0, 1)], model=dda.BlockModel.Rigid)
+    scene.add_block(b)
+    scene.settings.mode = dda.AnalysisMode.Dynamic
+    scene.settings.time_step = scene.settings.max_time_step = 1e-2
+    scene.settings.adapt_time_step = False
+    scene.point_loads = [dda.PointLoad(0, (0.5, 0.5), (2650.0, 0.0), schedule=dda.TimeTable([0, 1], [0, 1]))]
+    scene.run = dda.RunRequest(steps=100, frame_every=50)
+    path = tmp_path / "ramp.json"
+    dda.save_scene(scene, str(path))
+    r = subprocess.run([_cli(), "run", path, "--out", tmp_path / "run", "-q"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in (tmp_path / "run" / "frames").iterdir()) == [
+        "frame_000000.json", "frame_000050.json", "frame_000100.json"]
+    world = dda.World(dda.load_scene(str(path)))
+    dda.run(world, 100)
+    assert f"{world.state_hash():016x}" == json.loads((tmp_path / "run" / "summary.json").read_text())["state_hash"]
+    x = world.centroids[0][0] - 0.5
+    assert x == pytest.approx(0.169175, rel=1e-9)  # Shi's scheme under F0 t / T at dt = T / 100 (time_table_test)
+    steady = dda.load_scene(str(path))
+    steady.point_loads = [dda.PointLoad(0, (0.5, 0.5), (2650.0, 0.0))]
+    w2 = dda.World(steady)
+    dda.run(w2, 100)
+    assert w2.centroids[0][0] - 0.5 > 2.5 * x  # a constant load pushes the block three times as far by t = 1 s

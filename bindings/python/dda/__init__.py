@@ -26,6 +26,8 @@ from __future__ import annotations
 from . import _core
 from ._core import (
     AnalysisMode,
+    RunRequest,
+    TimeTable,
     AnchoredPoint,
     AnchoredPointList,
     BiaxialConfig,
@@ -135,6 +137,8 @@ __version__: str = _core.__version__
 _fields.install()  # value types print their fields and pickle (Dask ships them)
 
 __all__ = [
+    "RunRequest",
+    "TimeTable",
     "SCENE_FORMAT_VERSION",
     "SETTINGS",
     "cli_main",

@@ -146,6 +146,7 @@ class BlockSpec:
     joint_group: int
     model: BlockModel
     prescribed_dofs: int  # 6-bit mask, bit k = Dof k
+    rate_schedule: TimeTable
     def __init__(
         self,
         vertices: ArrayLike,
@@ -157,6 +158,7 @@ class BlockSpec:
         prescribed_rate: ArrayLike = ...,
         initial_velocity: ArrayLike = ...,
         initial_stress: ArrayLike = ...,
+        rate_schedule: TimeTable = ...,
     ) -> None: ...
     @property
     def vertices(self) -> NDArray[np.float64]: ...  # (V, 2) m, read-only copy
@@ -179,7 +181,9 @@ class BlockSpec:
 
 class PointLoad:
     block: int
-    def __init__(self, block: int = 0, point: ArrayLike = ..., force: ArrayLike = ...) -> None: ...
+    schedule: TimeTable
+    def __init__(self, block: int = 0, point: ArrayLike = ..., force: ArrayLike = ...,
+                 schedule: TimeTable = ...) -> None: ...
     @property
     def point(self) -> NDArray[np.float64]: ...  # (2,) m
     @point.setter
@@ -193,7 +197,9 @@ class PointLoad:
 
 class AnchoredPoint:
     block: int
-    def __init__(self, block: int = 0, point: ArrayLike = ..., velocity: ArrayLike = ...) -> None: ...
+    schedule: TimeTable
+    def __init__(self, block: int = 0, point: ArrayLike = ..., velocity: ArrayLike = ...,
+                 schedule: TimeTable = ...) -> None: ...
     @property
     def point(self) -> NDArray[np.float64]: ...  # (2,) m
     @point.setter
@@ -320,6 +326,21 @@ class AnchoredPointList(_List):
     def insert(self, i: int, x: AnchoredPoint) -> None: ...
     def pop(self, i: int = ...) -> AnchoredPoint: ...
 
+class TimeTable:
+    time: list[float]  # s, increasing
+    factor: list[float]
+    def __init__(self, time: list[float] = ..., factor: list[float] = ...) -> None: ...
+    def at(self, t: float) -> float: ...
+    def mean(self, t0: float, t1: float) -> float: ...
+
+class RunRequest:
+    steps: int
+    time: float  # s
+    frame_every: int
+    checkpoint_every: int
+    vtk: bool
+    def __init__(self, **fields: Any) -> None: ...
+
 class Scene:
     # The lists accept a list or tuple on assignment; their items are copies (assign an edited item back).
     materials: MaterialList
@@ -329,6 +350,7 @@ class Scene:
     point_loads: PointLoadList
     anchored_points: AnchoredPointList
     settings: Settings
+    run: RunRequest
     def __init__(self) -> None: ...
     @overload
     def add_block(self, block: BlockSpec) -> int: ...

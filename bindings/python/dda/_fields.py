@@ -48,7 +48,7 @@ def install() -> None:
     """Adds __reduce__ to the value types, and a field-by-field __repr__ to those whose own repr
     shows only their address."""
     for cls in (_core.Settings, _core.BiaxialConfig, _core.SpecimenLayout, _core.SpecimenPerturbation,
-                _core.RandomSpecimenSpec, _core.Material):
+                _core.RandomSpecimenSpec, _core.Material, _core.RunRequest, _core.TimeTable):
         cls.__reduce__ = _reduce_by_fields
         if cls.__repr__ is object.__repr__ or "object at 0x" in repr(cls()):
             cls.__repr__ = _repr_by_fields

@@ -159,6 +159,8 @@ void init_scene(py::module_& m) {
           "prescribed_rate", [](const BlockSpec& b) { return vec_copy(b.prescribed_rate); },
           [](BlockSpec& b, const Vec6& v) { set_vec(b.prescribed_rate, v, "prescribed_rate"); },
           "(6,) rates of the prescribed unknowns (m/s for u0, v0; rad/s for r0; 1/s for strains)")
+      .def_readwrite("rate_schedule", &BlockSpec::rate_schedule,
+                     "TimeTable scaling prescribed_rate (its mean over each step: a motion covers the rate's integral)")
       .def_property(
           "initial_velocity", [](const BlockSpec& b) { return vec_copy(b.initial_velocity); },
           [](BlockSpec& b, const Vec6& v) { set_vec(b.initial_velocity, v, "initial_velocity"); },
@@ -176,10 +178,49 @@ void init_scene(py::module_& m) {
   add_copy<BlockSpec>(block);
 
   // PointLoad, AnchoredPoint --------------------------------------------------------------
+  py::class_<TimeTable> table(
+      m, "TimeTable",
+      "A factor of time that scales a load, an anchor's velocity or a block's prescribed rates: linear\n"
+      "between the points (time[k] s, factor[k]), times increasing, held at the first factor before the\n"
+      "first time and at the last after the last; empty: 1 throughout. TimeTable([0, 2], [0, 1]): a ramp\n"
+      "to full value over 2 s, then held. ValueError on sizes that differ or times that do not increase.");
+  table
+      .def(py::init([](const std::vector<double>& time, const std::vector<double>& factor) {
+             TimeTable t{time, factor};
+             if (const std::string why = time_table_problem(t); !why.empty()) throw py::value_error("TimeTable " + why);
+             return t;
+           }),
+           py::arg("time") = std::vector<double>{}, py::arg("factor") = std::vector<double>{})
+      .def_readwrite("time", &TimeTable::time, "list of times (s), increasing")
+      .def_readwrite("factor", &TimeTable::factor, "list of factors (-), one per time")
+      .def("at", &TimeTable::at, py::arg("t"), "the factor at time t (s)")
+      .def("mean", &TimeTable::mean, py::arg("t0"), py::arg("t1"), "the factor's mean over [t0, t1] (s)")
+      .def("__repr__", [](const TimeTable& t) {
+        std::ostringstream s;
+        s << "TimeTable(time=" << py::repr(py::cast(t.time)).cast<std::string>()
+          << ", factor=" << py::repr(py::cast(t.factor)).cast<std::string>() << ")";
+        return s.str();
+      });
+  add_copy<TimeTable>(table);
+  py::class_<RunRequest> request(
+      m, "RunRequest",
+      "How `dda run SCENE.json --out RUN` runs the scene when its command line does not say: steps (1 to\n"
+      "1e9) or time (s), frame_every, checkpoint_every (steps, >= 0; 0: none) and vtk. The engine ignores it.\n"
+      "RunRequest(**fields).");
+  request.def(py::init([](const py::kwargs& kw) { return from_kwargs(RunRequest{}, kw, "RunRequest"); }))
+      .def_readwrite("steps", &RunRequest::steps, "stop after this many steps (0: not given)")
+      .def_readwrite("time", &RunRequest::time, "or once the simulated time reaches this (s; 0: not given)")
+      .def_readwrite("frame_every", &RunRequest::frame_every, "a frame every K steps (0: the first and the last)")
+      .def_readwrite("checkpoint_every", &RunRequest::checkpoint_every, "a checkpoint every K steps (0: none)")
+      .def_readwrite("vtk", &RunRequest::vtk, "ParaView files of each frame as well");
+  add_copy<RunRequest>(request);
+
   py::class_<PointLoad> load(m, "PointLoad", "A force applied at a material point of a block, moving with it.");
-  load.def(py::init([](int b, const Vec2& p, const Vec2& f) { return PointLoad{b, p, f}; }),
-           py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("force") = Vec2(0, 0))
+  load.def(py::init([](int b, const Vec2& p, const Vec2& f, const TimeTable& t) { return PointLoad{b, p, f, t}; }),
+           py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("force") = Vec2(0, 0),
+           py::arg("schedule") = TimeTable{})
       .def_readwrite("block", &PointLoad::block, "block index")
+      .def_readwrite("schedule", &PointLoad::schedule, "TimeTable scaling the force (its value at each step's end)")
       .def_property(
           "point", [](const PointLoad& l) { return vec_copy(l.point); },
           [](PointLoad& l, const Vec2& v) { l.point = v; }, "(2,) where the load acts at the start (m)")
@@ -198,9 +239,11 @@ void init_scene(py::module_& m) {
       m, "AnchoredPoint",
       "A material point tied by a stiff spring (Settings.fixed_point_penalty_factor * E_max) to an\n"
       "anchor that starts at `point` and moves with `velocity`: zero gives Shi's fixed point.");
-  anchor.def(py::init([](int b, const Vec2& p, const Vec2& v) { return AnchoredPoint{b, p, v}; }),
-             py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("velocity") = Vec2(0, 0))
+  anchor.def(py::init([](int b, const Vec2& p, const Vec2& v, const TimeTable& t) { return AnchoredPoint{b, p, v, t}; }),
+             py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("velocity") = Vec2(0, 0),
+             py::arg("schedule") = TimeTable{})
       .def_readwrite("block", &AnchoredPoint::block, "block index")
+      .def_readwrite("schedule", &AnchoredPoint::schedule, "TimeTable scaling the velocity (its mean over each step)")
       .def_property(
           "point", [](const AnchoredPoint& a) { return vec_copy(a.point); },
           [](AnchoredPoint& a, const Vec2& v) { a.point = v; }, "(2,) material point and anchor start (m)")
@@ -334,6 +377,7 @@ void init_scene(py::module_& m) {
       .def_readwrite("point_loads", &Scene::point_loads, "PointLoadList")
       .def_readwrite("anchored_points", &Scene::anchored_points, "AnchoredPointList")
       .def_readwrite("settings", &Scene::settings, "Settings (edited in place)")
+      .def_readwrite("run", &Scene::run, "RunRequest: the stop condition and outputs of dda run (edited in place)")
       .def("add_block", [](Scene& s, const BlockSpec& b) { return s.add_block(b); }, py::arg("block"),
            "Adds a block and returns its index.")
       .def(

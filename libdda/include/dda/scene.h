@@ -198,6 +198,18 @@ struct Settings {
   LinearSolverKind linear_solver = LinearSolverKind::Auto;
 };
 
+/// How the scene is to be run when the command line does not say (`dda run SCENE.json --out RUN`
+/// needs no other argument): the stop condition and the output requests. The engine itself
+/// ignores them. Scene files: "run": {"steps" | "time", "frame_every", "checkpoint_every", "vtk"}.
+struct RunRequest {
+  long steps = 0;             ///< stop after this many steps (1 to 1e9; 0: not given)
+  double time = 0;            ///< or once the simulated time reaches this (s, > 0; 0: not given)
+  long frame_every = 0;       ///< a frame every K steps (K >= 0; 0: the first and the last only)
+  long checkpoint_every = 0;  ///< a checkpoint every K steps (K >= 0; 0: none)
+  bool vtk = false;           ///< ParaView files of each frame as well
+  bool empty() const { return steps == 0 && time == 0 && frame_every == 0 && checkpoint_every == 0 && !vtk; }
+};
+
 struct Scene {
   std::vector<Material> materials{Material{}};
   std::vector<BlockSpec> blocks;
@@ -206,6 +218,7 @@ struct Scene {
   std::vector<PointLoad> point_loads;
   std::vector<AnchoredPoint> anchored_points;
   Settings settings;
+  RunRequest run;  ///< the stop condition and outputs of `dda run` (not the engine's)
 
   /// Adds a block and returns its index.
   int add_block(BlockSpec b) {
