@@ -2,6 +2,8 @@
 
 - ``configuration``: particles coloured by rotation, the contact-force network (line width
   proportional to the normal force) and an optional shear-band overlay (Figures 2-3);
+- ``scene_configuration``: any scene (a World or a ``dda run`` frame): its fixed and prescribed
+  blocks in grey, the others coloured by a chosen field, the contact forces as line widths;
 - ``stress_strain``: deviator q and volume strain eps_v against axial strain eps1, two panels
   sharing eps1, compression positive as the paper, unloading-reloading loops marked (Figure 4);
 - ``porosity_map``: the Voronoi / power cells clipped to the box, coloured by local porosity;
@@ -162,6 +164,74 @@ def _force_segments(s: Any) -> tuple[np.ndarray, np.ndarray]:
     if not segs:
         return np.zeros((0, 2, 2)), np.zeros(0)
     return np.concatenate(segs) * MM, np.concatenate(forces)
+
+
+# --- any scene --------------------------------------------------------------------------------
+
+def _scene_parts(obj: Any) -> tuple[Any, list[np.ndarray]]:
+    """(Snapshot, wall outlines in m) of a World or of a ``dda run`` frame."""
+    from . import _core
+
+    if isinstance(obj, _core.World):
+        s = an.snapshot_from_world(obj)
+        models, masks = obj.block_models, obj.prescribed_masks
+        walls = [np.asarray(obj.block_vertices(i)) for i in range(len(models))
+                 if models[i] == _core.BlockModel.Fixed or masks[i] != 0]
+        return s, walls
+    if isinstance(obj, FrameData):
+        return obj.snapshot(), list(obj.wall_polygons)
+    raise TypeError(f"scene_configuration: expected a dda.World or a FrameData of dda run, got {type(obj).__name__}")
+
+
+def scene_configuration(scene: Any, *, field: Any = None, field_label: str | None = None, forces: bool = True,
+                        ax: Any = None, out: str | Path | None = None, title: str | None = None,
+                        max_linewidth: float = 3.0, limits: tuple[float, float] | None = None,
+                        cmap: str = "viridis") -> Figure:
+    """Any scene as it is: a ``dda.World`` or a frame of a ``dda run`` folder (``Run.frame(i)``).
+    Its fixed and prescribed blocks are drawn in grey, its other blocks coloured by ``field``
+    ((N,) values, one per free block, in block order; default: the rotation in degrees), the
+    contact forces as black lines whose width is proportional to the normal force (largest =
+    ``max_linewidth`` points). ``limits`` fixes the colour scale, so that figures meant to be
+    compared share it. Lengths in m."""
+    s, walls = _scene_parts(scene)
+    fig, ax = _new_axes(ax, (6.4, 4.8))
+    values = np.degrees(np.asarray(s.rotation)) if field is None else np.asarray(field, dtype=float)
+    if values.shape != (s.particle_count,):
+        raise ValueError(f"scene_configuration: field has shape {values.shape}, want ({s.particle_count},) "
+                         "(one value per free block)")
+    label = field_label or ("rotation (deg, CCW +)" if field is None else "field")
+    vb, xy = s.vertex_begin, s.xy
+    polys = PolyCollection([xy[vb[i]:vb[i + 1]] for i in range(s.particle_count)], array=values,
+                           cmap="coolwarm" if field is None else cmap, edgecolors="0.25", linewidths=0.3, zorder=1)
+    if limits is not None:
+        polys.set_clim(*limits)
+    elif field is None:  # rotations: symmetric about 0
+        lim = max(1.0, float(np.abs(values).max()) if len(values) else 1.0)
+        polys.set_clim(-lim, lim)
+    ax.add_collection(polys)
+    if walls:
+        ax.add_collection(PolyCollection(walls, facecolors="0.75", edgecolors="0.4", linewidths=0.5, zorder=0))
+    fig.colorbar(polys, ax=ax, shrink=0.7).set_label(label)
+    if forces:
+        segs, f = _force_segments(s)
+        if len(f):
+            fmax = float(f.max())
+            lw = max_linewidth * f / fmax if fmax > 0 else np.full(len(f), 0.5)
+            ax.add_collection(LineCollection(segs / MM, linewidths=np.maximum(lw, 0.15), colors="k", zorder=3))
+            ax.legend(handles=[Line2D([], [], color="k", linewidth=2.0,
+                                      label=f"normal force, width proportional (max {fmax:.3g} N/m)")],
+                      loc="upper right", fontsize=7, framealpha=0.85)
+    every = np.concatenate([xy] + walls) if walls else xy
+    lo, hi = every.min(axis=0), every.max(axis=0)
+    pad = 0.03 * float(max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    if title:
+        ax.set_title(title, fontsize=9)
+    return _finish(fig, out)
 
 
 # --- configuration snapshots (Figures 2-3) -----------------------------------------------------
@@ -486,6 +556,7 @@ __all__ = [
     "packing_histograms",
     "porosity_map",
     "rotation_field",
+    "scene_configuration",
     "shear_band_evolution",
     "stress_strain",
 ]

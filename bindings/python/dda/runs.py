@@ -176,6 +176,7 @@ class FrameData:
         self.wall_count = 4
         self.time_s = math.nan
         self.particle_blocks = self.wall_blocks = np.zeros(0, dtype=np.int64)
+        self.wall_polygons: list[np.ndarray] = []
         self._snapshot: Any = None
         if not self.biaxial:
             self._read_scene_frame(data, where)
@@ -239,6 +240,8 @@ class FrameData:
         if wall.all():
             raise ValueError(f"{wp}: no free block (every block is fixed or prescribed)")
         self.particle_blocks, self.wall_blocks = np.flatnonzero(~wall), np.flatnonzero(wall)
+        # The walls' outlines, for drawing: (V_k, 2) vertex arrays (m), in wall order.
+        self.wall_polygons = [xy[vb[i]:vb[i + 1]] for i in self.wall_blocks]
         self.wall_count = len(self.wall_blocks)
         free = self.particle_blocks
         self.xy = np.concatenate([xy[vb[i]:vb[i + 1]] for i in free])
