@@ -216,7 +216,55 @@ std::string validate_polygon(const std::vector<Vec2>& v, double min_edge) {
   return "";
 }
 
+namespace {
+// Whether the counter-clockwise polygon turns left (or goes straight) at every vertex.
+bool convex(const std::vector<Vec2>& v) {
+  const size_t n = v.size();
+  for (size_t k = 0; k < n; ++k) {
+    const Vec2 e = v[(k + 1) % n] - v[k], f = v[(k + 2) % n] - v[(k + 1) % n];
+    if (e.x() * f.y() - e.y() * f.x() < 0) return false;
+  }
+  return true;
+}
+
+// The part of `subject` inside the convex counter-clockwise `clip` (Sutherland-Hodgman, one
+// half-plane per edge of clip): its area and perimeter. A subject that only touches clip, its
+// vertices on clip's edges up to rounding, leaves a polygon of no area.
+PolygonOverlap clip_by_convex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip) {
+  std::vector<Vec2> poly = subject, next;
+  const size_t m = clip.size();
+  for (size_t k = 0; k < m && !poly.empty(); ++k) {
+    const Vec2 p = clip[k], e = clip[(k + 1) % m] - p;
+    auto side = [&](const Vec2& x) { return e.x() * (x.y() - p.y()) - e.y() * (x.x() - p.x()); };  // >= 0: inside
+    next.clear();
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Vec2& u = poly[i];
+      const Vec2& w = poly[(i + 1) % poly.size()];
+      const double su = side(u), sw = side(w);
+      if (su >= 0) next.push_back(u);
+      if ((su >= 0) != (sw >= 0)) next.push_back(u + (w - u) * (su / (su - sw)));
+    }
+    poly.swap(next);
+  }
+  PolygonOverlap out;
+  if (poly.size() < 3) return out;
+  // Two that touch leave a sliver of rounding (1e-18 m^2 for 20 mm grains): no area, else its
+  // perimeter, as small, would make a mean width of millimetres.
+  double extent = 0;
+  for (const Vec2& v : clip) extent = std::max(extent, (v - clip[0]).norm());
+  out.area = signed_area(poly);
+  if (!(out.area > 1e-12 * extent * extent)) return PolygonOverlap{};
+  for (size_t i = 0; i < poly.size(); ++i) out.perimeter += (poly[(i + 1) % poly.size()] - poly[i]).norm();
+  return out;
+}
+}  // namespace
+
 PolygonOverlap polygon_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  // A convex one clips the other directly: Boost.Geometry's overlay (1.74) returns the whole of
+  // a block whose vertices lie on the other's edge up to rounding (a block resting on a rotated
+  // plane: 1 m^2 for two that only touch), where clipping returns no area.
+  if (convex(b)) return clip_by_convex(a, b);
+  if (convex(a)) return clip_by_convex(b, a);
   namespace bg = boost::geometry;
   using Point = bg::model::d2::point_xy<double>;
   using Polygon = bg::model::polygon<Point, /*clockwise=*/false, /*closed=*/false>;

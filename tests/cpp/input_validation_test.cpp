@@ -85,6 +85,17 @@ TEST(InputValidation, OverlapsWithoutAVertexInsideAreRefused) {
   EXPECT_EQ(refusal(two({{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, rectangle(1, 1, 2, 3))), "");
   // Within the accepted penetration: a contact the penalty can carry.
   EXPECT_EQ(refusal(two(square, rectangle(0, 1 - 1e-12, 1, 2))), "");
+  // Blocks resting on a plane rotated by 35 deg, their vertices on its edge up to rounding:
+  // touching, not overlapping (Boost.Geometry's overlay read the whole block, 1 m^2, as common).
+  const double c = std::cos(35 * kPi / 180), sn = std::sin(35 * kPi / 180);
+  auto turn = [&](std::vector<Vec2> v) {
+    for (Vec2& x : v) x = Vec2(c * x.x() + sn * x.y(), -sn * x.x() + c * x.y());
+    return v;
+  };
+  for (double x0 : {0.0, 1.0, 2.0, 3.7})
+    EXPECT_EQ(refusal(two(turn(rectangle(-1, -1, 6, 0)), turn(rectangle(x0, 0, x0 + 1, 1)))), "") << "x0 " << x0;
+  expect_mentions(refusal(two(turn(rectangle(-1, -1, 6, 0)), turn(rectangle(1, -0.5, 2, 0.5)))),
+                  {"blocks 0 and 1 overlap", "area 0.5 m^2"});
   // Pairs that never interact (two fixed blocks) are not checked.
   Scene fixed = two(square, square);
   fixed.blocks[0].model = fixed.blocks[1].model = BlockModel::Fixed;

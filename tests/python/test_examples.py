@@ -16,7 +16,7 @@ import dda
 
 REPO = Path(__file__).resolve().parents[1].parent
 SCENES = REPO / "examples" / "scenes"
-EXAMPLES = {"incline": ["--steps", "300"], "arch": ["--steps", "150"]}
+EXAMPLES = {"incline": ["--steps", "300"], "arch": ["--steps", "150"], "slope": ["--steps", "300"]}
 
 
 def _module(name: str):
@@ -43,6 +43,9 @@ def test_the_example_runs_draws_and_passes_its_check(name, tmp_path):
     measured = json.loads(r.stdout.strip().splitlines()[-1])
     if name == "incline":
         assert abs(measured["relative_error"]) < 1e-4
+    if name == "slope":
+        assert measured["toe_55"]["predicted_m"] == 0 and max(measured["toe_55"]["displacement_m"]) < 1e-4
+        assert abs(measured["toe_40"]["relative_error"]) < 1e-3
     if name == "arch":
         assert measured["thick_late_settlement_m"] == pytest.approx(0, abs=1e-9)
         assert measured["thin_late_settlement_m"] > 1e-5

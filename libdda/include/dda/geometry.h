@@ -34,9 +34,10 @@ double signed_area(const std::vector<Vec2>& vertices);
 // names the offending vertex or edge (block index filled in by the caller).
 std::string validate_polygon(const std::vector<Vec2>& vertices, double min_edge = 0.0);
 
-// The intersection of two simple counter-clockwise polygons (Boost.Geometry's overlay, which
-// takes concave ones as they are): its area (m^2) and perimeter (m), both 0 when they are
-// disjoint or only touch.
+// The intersection of two simple counter-clockwise polygons: its area (m^2) and perimeter (m),
+// both 0 when they are disjoint or only touch. Clipped directly when either is convex (Boost's
+// overlay takes a block resting on a rotated edge for one inside the other); two concave ones go
+// through Boost.Geometry's overlay.
 struct PolygonOverlap {
   double area = 0, perimeter = 0;
 };
