@@ -98,7 +98,9 @@ def build_parser() -> argparse.ArgumentParser:
     a("--quiet", "-q", action="store_true", help="no progress line")
     a("--vtk", action="store_true", help="also export the frames to VTK (RUN/vtk, ParaView .pvd)")
     a("--no-figures", action="store_true", help="no figures and no report.md")
-    a("--from-run", metavar="RUN", help="do not run: make the figures and report.md of an existing run folder")
+    a("--from-run", metavar="RUN", help="do not run: make the figures and report.md of an existing run folder, "
+      "into --out DIR when given (the run folder is then left as it was), else into RUN; a figure that cannot "
+      "be made is named with its reason and the others are made")
     return p
 
 
@@ -385,7 +387,8 @@ def analyse_run(run: Run) -> dict[str, Any]:
     return out
 
 
-def make_figures(run: Run, micro: dict[str, Any], folder: str | Path | None = None) -> list[tuple[str, str]]:
+def make_figures(run: Run, micro: dict[str, Any], folder: str | Path | None = None,
+                 failures: list[tuple[str, str]] | None = None) -> list[tuple[str, str]]:
     """Writes the figures of a run into folder (default: the run folder); returns
     [(file name, caption)] in report order."""
     import matplotlib.pyplot as plt
@@ -400,53 +403,80 @@ def make_figures(run: Run, micro: dict[str, Any], folder: str | Path | None = No
     band = micro.get("band_result")
     figs: list[tuple[str, str]] = []
 
+    failed = failures if failures is not None else []
+
     def save(fig: Any, name: str, caption: str) -> None:
         fig.savefig(folder / name, dpi=plot.DPI)
         plt.close(fig)
         figs.append((name, caption))
 
+    def attempt(name: str, make: Any) -> None:
+        # Each figure on its own: one that cannot be made is named with its reason, the rest are made.
+        try:
+            make()
+        except Exception as e:  # noqa: BLE001 - any failure of one figure must not lose the others
+            plt.close("all")
+            failed.append((name, f"{type(e).__name__}: {e}"))
+
     def at(k: str) -> str:
         f = frames[k]
         return f"step {f.step}, eps1 = {100 * f.eps1:.2f} %, q = {int(round(f.q / 1e3))} kPa"
 
-    save(plot.stress_strain(run), "fig4_stress_strain.png",
-         "Figure 4 kind: deviator q and volume strain eps_v (compression positive) against axial strain; "
-         "unloading in orange, each loop's unloading start circled, the peak marked.")
+    attempt("fig4_stress_strain.png", lambda: save(
+        plot.stress_strain(run), "fig4_stress_strain.png",
+        "Figure 4 kind: deviator q and volume strain eps_v (compression positive) against axial strain; "
+        "unloading in orange, each loop's unloading start circled, the peak marked."))
     rot_lim = max(1.0, max(float(np.max(np.abs(np.degrees(an.rotation_increments(snaps["consolidated"], s)))))
                            for s in snaps.values()))
     labels = {"consolidated": "after consolidation", "peak": "at the peak (nearest frame)", "residual": "at residual (last frame)"}
     for k, name, fig_kind in (("consolidated", "fig2_configuration_consolidated.png", "Figure 2"),
                               ("peak", "fig2_configuration_peak.png", "Figure 2"),
                               ("residual", "fig3_configuration_residual.png", "Figure 3")):
-        save(plot.configuration(snaps[k], snaps["consolidated"], band=band if k == "residual" else None,
-                                rotation_limit_deg=rot_lim, title=f"{labels[k]}\n{at(k)}"),
-             name, f"{fig_kind} kind: configuration {labels[k]} ({at(k)}), particles coloured by rotation since "
-                   "consolidation, contact-force network (line width proportional to the normal force)"
-                   + ("; the shear band detected over the window of the band analysis in red." if k == "residual"
-                      else "."))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 6.6), layout="constrained")
-    vmax = max(float(np.nanmax(an.voronoi_porosity(s).porosity)) for s in snaps.values())
-    for ax, k in zip(axes, ("consolidated", "peak", "residual")):
-        plot.porosity_map(snaps[k], ax=ax, vmax=vmax,
-                          title=f"{labels[k]}\nn = {micro['states'][k]['voronoi_porosity']:.3f}")
-    save(fig, "fig_porosity_map.png", "Porosity maps: Voronoi cells of the centroids clipped to the plates, coloured "
-                                      "by local porosity, after consolidation, at the peak and at residual.")
-    save(plot.packing_histograms({labels[k]: snaps[k] for k in ("consolidated", "peak", "residual")}),
-         "fig6_packing.png", "Figure 6 kind: centre-line orientations of the touching pairs (rose diagrams) and "
-                             "the gaps between adjacent centre lines (60 deg triangular, 90 deg square).")
+        attempt(name, lambda k=k, name=name, fig_kind=fig_kind: save(
+            plot.configuration(snaps[k], snaps["consolidated"], band=band if k == "residual" else None,
+                               rotation_limit_deg=rot_lim, title=f"{labels[k]}\n{at(k)}"),
+            name, f"{fig_kind} kind: configuration {labels[k]} ({at(k)}), particles coloured by rotation since "
+                  "consolidation, contact-force network (line width proportional to the normal force)"
+                  + ("; the shear band detected over the window of the band analysis in red." if k == "residual"
+                     else ".")))
+
+    def porosity_maps() -> None:
+        fig, axes = plt.subplots(1, 3, figsize=(13, 6.6), layout="constrained")
+        vmax = max(float(np.nanmax(an.voronoi_porosity(s).porosity)) for s in snaps.values())
+        for ax, k in zip(axes, ("consolidated", "peak", "residual")):
+            plot.porosity_map(snaps[k], ax=ax, vmax=vmax,
+                              title=f"{labels[k]}\nn = {micro['states'][k]['voronoi_porosity']:.3f}")
+        save(fig, "fig_porosity_map.png", "Porosity maps: Voronoi cells of the centroids clipped to the plates, "
+                                          "coloured by local porosity (one scale), after consolidation, at the peak "
+                                          "and at residual.")
+    attempt("fig_porosity_map.png", porosity_maps)
+    attempt("fig6_packing.png", lambda: save(
+        plot.packing_histograms({labels[k]: snaps[k] for k in ("consolidated", "peak", "residual")}),
+        "fig6_packing.png", "Figure 6 kind: centre-line orientations of the touching pairs (rose diagrams, one "
+                            "radial scale) and the gaps between adjacent centre lines (60 deg triangular, 90 deg "
+                            "square)."))
     i, j = micro.get("window", (kf["peak"], kf["residual"]))
     if i != j:
         kind = "post-peak window" if i == kf["peak"] else "shear part (the peak is the last frame)"
         window = f"steps {run.frames[i]}-{run.frames[j]}"
         before, after = run.snapshot(i), run.snapshot(j)
-        save(plot.rotation_field(before, after, band=band, title=f"rotation over {window}"),
-             "fig_rotation_field.png", f"Particle rotation over the {kind} ({window}), with the shear band.")
-        fig, axes = plt.subplots(1, 2, figsize=(9.5, 7.2), layout="constrained")
-        plot.local_strain_field(before, after, "deviatoric", band=band, ax=axes[0], title=f"deviatoric strain, {window}")
-        plot.local_strain_field(before, after, "volumetric", band=band, ax=axes[1], title=f"volumetric strain, {window}")
-        save(fig, "fig_local_strain.png", f"Local strain over the {kind} ({window}): deviatoric (white ticks "
-                                          "along the most extensional direction) and volumetric (compression "
-                                          "positive), with the shear band.")
+        attempt("fig_rotation_field.png", lambda: save(
+            plot.rotation_field(before, after, band=band, title=f"rotation over {window}"),
+            "fig_rotation_field.png", f"Particle rotation over the {kind} ({window}), with the shear band."))
+
+        def local_strain() -> None:
+            fig, axes = plt.subplots(1, 2, figsize=(9.5, 7.2), layout="constrained")
+            plot.local_strain_field(before, after, "deviatoric", band=band, ax=axes[0],
+                                    title=f"deviatoric strain, {window}")
+            plot.local_strain_field(before, after, "volumetric", band=band, ax=axes[1],
+                                    title=f"volumetric strain, {window}")
+            save(fig, "fig_local_strain.png", f"Local strain over the {kind} ({window}): deviatoric (white ticks "
+                                              "along the most extensional direction) and volumetric (compression "
+                                              "positive), with the shear band.")
+        attempt("fig_local_strain.png", local_strain)
+    else:
+        failed.append(("fig_rotation_field.png, fig_local_strain.png",
+                       "the run has no strain window after its peak (its peak frame is its last)"))
     return figs
 
 
@@ -459,7 +489,7 @@ def _fmt(x: Any, digits: int = 4) -> str:
 
 
 def write_report(run: Run, micro: dict[str, Any], figures: Sequence[tuple[str, str]],
-                 path: str | Path | None = None) -> Path:
+                 path: str | Path | None = None, failures: Sequence[tuple[str, str]] = ()) -> Path:
     """report.md: run facts, the table against the paper, the loops, the micro-mechanics of
     the three states, the shear band and its theories, the force balance and the figures."""
     path = Path(path) if path is not None else run.path / "report.md"
@@ -510,35 +540,50 @@ def write_report(run: Run, micro: dict[str, Any], figures: Sequence[tuple[str, s
     L += ["", "## Figures", ""]
     for name, caption in figures:
         L += [f"![{name}]({name})", "", caption, ""]
+    if failures:
+        L += ["Figures not made:", ""] + [f"- {name}: {why}" for name, why in failures] + [""]
     path.write_text("\n".join(L))
     return path
 
 
-def report_run(run: Run | str | Path, vtk: bool = False) -> tuple[Path, list[tuple[str, str]]]:
-    """Figures and report.md of a saved run (optionally the VTK export); returns the report path
-    and the figures."""
+def report_run(run: Run | str | Path, vtk: bool = False, folder: str | Path | None = None,
+               failures: list[tuple[str, str]] | None = None) -> tuple[Path, list[tuple[str, str]]]:
+    """Figures and report.md of a saved run (optionally the VTK export) into `folder` (default: the
+    run folder; created); returns the report path and the figures. A figure that cannot be made
+    is left out, named with its reason in `failures` and in report.md; the others are made."""
     if not isinstance(run, Run):
         run = load_run(run)
+    out = Path(folder) if folder is not None else run.path
+    out.mkdir(parents=True, exist_ok=True)
+    failed = failures if failures is not None else []
     micro = analyse_run(run)
-    figures = make_figures(run, micro)
+    figures = make_figures(run, micro, out, failed)
     if vtk:
         from . import vtk as vtk_export
 
-        vtk_export.export_run(run)
-    return write_report(run, micro, figures), figures
+        vtk_export.export_run(run, out / "vtk")
+    return write_report(run, micro, figures, out / "report.md", failed), figures
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         if args.from_run:
-            report, figures = report_run(args.from_run, vtk=args.vtk)
+            failed: list[tuple[str, str]] = []
+            # --out given: the figures go there, not into the run folder.
+            folder = args.out if args.out != DEFAULT_OUT else None
+            report, figures = report_run(args.from_run, vtk=args.vtk, folder=folder, failures=failed)
+            for name, why in failed:
+                sys.stderr.write(f"dda.biaxial: {name} not made: {why}\n")
             print(f"written {report} and {len(figures)} figures")
             return 0
         summary = run_test(config_from_args(args), args.out, args.frame_every, args.quiet, overwrite=args.overwrite)
         print_table(summary)
         if not args.no_figures:
-            report, figures = report_run(args.out, vtk=args.vtk)
+            failed = []
+            report, figures = report_run(args.out, vtk=args.vtk, failures=failed)
+            for name, why in failed:
+                sys.stderr.write(f"dda.biaxial: {name} not made: {why}\n")
             print(f"written {report} and {len(figures)} figures")
         elif args.vtk:
             from . import vtk as vtk_export

@@ -459,12 +459,14 @@ def packing_histograms(states: Mapping[str, Any] | Iterable[tuple[str, Any]], *,
     bottom, the histogram of the gaps between adjacent centre lines around each particle
     (deg, 0-360; 60 triangular, 90 square, 120 / 180 where a neighbour is missing, more at a
     plate, where the plate's side has no particle neighbour), with the shares
-    of the particle classes."""
+    of the particle classes. The states share the roses' radial scale and the histograms' count
+    axis, so that they compare by eye."""
     items = list(states.items()) if isinstance(states, Mapping) else list(states)
     if not items:
         raise ValueError("packing_histograms: no states given")
     n = len(items)
     fig = plt.figure(figsize=(3.4 * n, 6.6), layout="constrained")
+    roses, gap_axes = [], []
     for col, (label, snap) in enumerate(items):
         s = _snapshot(snap)
         bv = an.branch_vectors(s)
@@ -481,6 +483,7 @@ def packing_histograms(states: Mapping[str, Any] | Iterable[tuple[str, Any]], *,
         ax.set_xlabel("centre-line orientation (deg from horizontal);\nradius: touching pairs per "
                       f"{180 / bins:.0f} deg", fontsize=7)
         ax.set_title(f"{label}: {len(bv)} pairs", fontsize=9)
+        roses.append((ax, float(np.max(hist.counts)) if len(hist.counts) else 0.0))
         pa = an.packing_angles(s)
         summ = an.summarize(pa)
         gaps = np.degrees(np.asarray(pa.gaps))
@@ -496,6 +499,14 @@ def packing_histograms(states: Mapping[str, Any] | Iterable[tuple[str, Any]], *,
         ax.legend(fontsize=6, loc="upper right")
         ax.set_title(f"triangular {100 * summ.fraction_triangular:.0f} %, square {100 * summ.fraction_square:.0f} %, "
                      f"other {100 * summ.fraction_other:.0f} %", fontsize=8)
+        gap_axes.append(ax)
+    # One scale for the states, so that they compare: the roses' radius, the histograms' counts.
+    rmax = max(1.0, max(r for _, r in roses))
+    for ax, _ in roses:
+        ax.set_rmax(1.05 * rmax)
+    top = max(ax.get_ylim()[1] for ax in gap_axes)
+    for ax in gap_axes:
+        ax.set_ylim(0, top)
     if title:
         fig.suptitle(title, fontsize=10)
     return _finish(fig, out)
