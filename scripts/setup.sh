@@ -11,7 +11,7 @@ debian_packages=(
   clang-14 libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for the checked builds
   doxygen                       # the C++ API reference (scripts/docs.sh)
 )
-python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed hypothesis
+python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed hypothesis tqdm
                  vtk                                        # VTK's own reader checks the .vtu files
                  sphinx myst-parser breathe sphinx-gallery)  # the last four: scripts/docs.sh
 

@@ -119,7 +119,7 @@ from ._core import (
     scene_to_json,
 )
 from . import _fields, scenes
-from ._run import dof_mask, run
+from ._run import dof_mask, run, world_run as _world_run
 from .runs import FrameData, Run, bottom_plate_q, history_columns, history_to_samples, load_run, read_frame
 
 _LAZY = ("analysis", "plot", "vtk")
@@ -135,6 +135,7 @@ def __getattr__(name: str):  # dda.plot / dda.vtk / dda.analysis without importi
 __version__: str = _core.__version__
 
 _fields.install()  # value types print their fields and pickle (Dask ships them)
+World.run = _world_run  # World.run(steps=... | until=..., observer=..., progress=...)
 
 __all__ = [
     "RunRequest",

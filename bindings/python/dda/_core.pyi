@@ -484,7 +484,9 @@ class World:
 
     def __init__(self, scene: Scene) -> None: ...
     def step(self) -> StepReport: ...
-    def run(self, steps: int) -> StepReport: ...
+    def run(self, steps: int | None = None, *, until: float | None = None,
+            observer: Callable[[World, StepReport], bool | None] | None = None,
+            progress: bool = False) -> StepReport | None: ...  # installed by the dda package
     @property
     def time(self) -> float: ...  # s
     @property

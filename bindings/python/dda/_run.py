@@ -91,3 +91,57 @@ def run(
             out.write("\n")
             out.flush()
     return report
+
+
+#: An observer of World.run: called as ``observer(world, report)`` after every step; returning
+#: ``False`` (exactly) stops the run after that step.
+Observer = Callback
+
+
+def world_run(
+    world: World,
+    steps: int | None = None,
+    *,
+    until: float | None = None,
+    observer: Observer | None = None,
+    progress: bool = False,
+) -> StepReport | None:
+    """``World.run``: steps the world until ``steps`` more steps are taken or its simulated time
+    reaches ``until`` (s; give exactly one), calling ``observer(world, report)`` after each step
+    (``False`` stops). Returns the last step's report (None if no step was taken).
+
+    progress: a tqdm bar (steps, or simulated seconds with ``until``) on stderr.
+    Ctrl-C stops the run between two steps: the world keeps the state of the last step that
+    finished, and the KeyboardInterrupt goes on to the caller. A SolverError leaves the world at
+    its last good state. In static mode the time is a pseudo-time (the steps' dt summed)."""
+    if (steps is None) == (until is None):
+        raise ValueError("World.run: give exactly one of steps (a count) and until (a simulated time, s)")
+    if steps is not None and steps < 0:
+        raise ValueError(f"World.run: steps must be >= 0, got {steps}")
+    if until is not None and not until == until:  # NaN
+        raise ValueError("World.run: until must be a number of seconds, got NaN")
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        if steps is not None:
+            bar = tqdm(total=steps, unit="step", desc="dda")
+        else:
+            bar = tqdm(total=max(0.0, until - world.time), unit="s", desc="dda", bar_format=(
+                "{l_bar}{bar}| {n:.4g}/{total:.4g} s simulated [{elapsed}<{remaining}]"))
+    report: StepReport | None = None
+    taken = 0
+    try:
+        while (taken < steps) if steps is not None else (world.time < until - 1e-12 * abs(until)):
+            before = world.time
+            report = world.step()
+            taken += 1
+            if bar is not None:
+                bar.update(1 if steps is not None else min(world.time, until) - min(before, until))
+                bar.set_postfix(contacts=report.contacts, dt=f"{report.dt:.3g}", refresh=False)
+            if observer is not None and observer(world, report) is False:
+                break
+    finally:
+        if bar is not None:
+            bar.close()
+    return report

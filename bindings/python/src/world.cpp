@@ -170,20 +170,7 @@ void init_world(py::module_& m) {
       .def("step", &World::step,
            "Advances one step; returns its StepReport. Raises SolverError when the step cannot be\n"
            "completed (the world is then left at the last good state).")
-      .def(
-          "run",
-          [](World& w, int n) {
-            if (n < 0) throw py::value_error("run: the number of steps must be >= 0, got " + std::to_string(n));
-            StepReport last;
-            for (int k = 0; k < n; ++k) {
-              last = w.step();
-              if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C between steps
-            }
-            return last;
-          },
-          py::arg("steps"),
-          "Runs `steps` steps; returns the report of the last one. Ctrl-C stops it between steps.\n"
-          "dda.run(world, steps, progress=True, callback=None) adds a progress line and a per-step callback.")
+      // World.run(steps | until=, observer=, progress=) is the dda package's (_run.py).
       .def_property_readonly("time", &World::time, "simulated time (s)")
       .def_property_readonly("time_step", &World::time_step, "dt for the next step (s)")
       .def_property_readonly("set_time_step_value", &World::set_time_step_value,
