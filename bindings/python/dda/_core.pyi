@@ -422,7 +422,9 @@ class StepReport:
     @property
     def friction_change(self) -> float: ...
     @property
-    def contacts(self) -> int: ...
+    def contacts(self) -> int: ...  # pairs, open ones included
+    @property
+    def closed(self) -> int: ...  # sliding + locked
     @property
     def open(self) -> int: ...
     @property

@@ -419,8 +419,12 @@ void init_scene(py::module_& m) {
           py::arg("anchor"), "Appends an anchored point and returns its index.")
       .def("__repr__", [](const Scene& s) {
         std::ostringstream o;
+        const AnalysisMode m = s.settings.mode;
         o << "Scene(<" << s.blocks.size() << " blocks, " << s.materials.size() << " materials, "
-          << s.point_loads.size() << " point loads, " << s.anchored_points.size() << " anchored points>)";
+          << s.point_loads.size() << " point loads, " << s.anchored_points.size() << " anchored points>, mode="
+          << (m == AnalysisMode::Dynamic ? "dynamic" : m == AnalysisMode::Static ? "static" : "pure_static")
+          << (m == AnalysisMode::Dynamic ? "" : " (time is a pseudo-time: no velocity carried between steps)")
+          << ", time_step=" << s.settings.time_step << " s)";
         return o.str();
       });
   add_copy<Scene>(scene);

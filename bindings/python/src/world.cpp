@@ -51,8 +51,9 @@ std::string report_repr(const dda::StepReport& r) {
   std::ostringstream s;
   s << "StepReport(step=" << r.step << ", time=" << r.time << ", dt=" << r.dt
     << ", attempts=" << r.attempts << ", converged=" << (r.converged ? "True" : "False")
-    << ", contacts=" << r.contacts << " (open " << r.open << ", sliding " << r.sliding << ", locked "
-    << r.locked << "), max_penetration=" << r.max_penetration << ", penalty=" << r.penalty << ")";
+    << ", pairs=" << r.contacts << " (closed " << r.sliding + r.locked << ": sliding " << r.sliding << ", locked "
+    << r.locked << "; open " << r.open << "), max_penetration=" << r.max_penetration << " m, penalty=" << r.penalty
+    << " N/m)";
   return s.str();
 }
 
@@ -108,8 +109,11 @@ void init_world(py::module_& m) {
       .def_readonly("friction_change", &StepReport::friction_change,
                     "the accepted attempt's last largest change of a sliding contact's normal force, over the "
                     "largest normal force (-)")
-      .def_readonly("contacts", &StepReport::contacts, "number of contacts")
-      .def_readonly("open", &StepReport::open, "open contacts")
+      .def_readonly("contacts", &StepReport::contacts,
+                    "number of contact pairs the search found, open ones included (closed = sliding + locked)")
+      .def_property_readonly(
+          "closed", [](const StepReport& r) { return r.sliding + r.locked; }, "contacts that carry force (sliding + locked)")
+      .def_readonly("open", &StepReport::open, "open pairs (within the search distance, carrying no force)")
       .def_readonly("sliding", &StepReport::sliding, "sliding contacts")
       .def_readonly("locked", &StepReport::locked, "locked contacts")
       .def_readonly("max_penetration", &StepReport::max_penetration,
