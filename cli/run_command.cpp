@@ -103,7 +103,9 @@ std::string duration_text(double s) {
   return buf;
 }
 
-int run_scene(const RunOptions& o) {
+// `scene`: the scene file as run_command read it (a resume: the folder's scene.json); none when
+// the file does not exist, which this then reports.
+int run_scene(const RunOptions& o, const std::optional<Scene>& read) {
   const auto t0 = Clock::now();
   RunFolderLock lock(o.out);  // held until the run ends: a second run into OUT is refused
   const std::string checkpoint = (fs::path(o.out) / "checkpoint.bin").string();
@@ -118,7 +120,7 @@ int run_scene(const RunOptions& o) {
     std::ifstream in(checkpoint, std::ios::binary);
     if (!in) throw InputError("--resume: " + checkpoint + " does not exist (was the run given --checkpoint-every?)");
     world.emplace(load_checkpoint(in));
-    const Scene own = load_scene((fs::path(o.out) / "scene.json").string());
+    const Scene own = read ? *read : load_scene((fs::path(o.out) / "scene.json").string());  // says it is missing
     if (scene_to_json(own) != scene_to_json(world->scene()))
       throw InputError("--resume: " + checkpoint + " is not the checkpoint of the scene in " + o.out +
                        "/scene.json (another run's?)");
@@ -129,7 +131,7 @@ int run_scene(const RunOptions& o) {
       std::fprintf(stderr, "dda run: removed %s/summary.json of the run's earlier end\n", o.out.c_str());
     if (!o.quiet) std::fprintf(stderr, "dda run: resuming %s at step %ld\n", o.out.c_str(), world->step_count());
   } else {
-    const Scene scene = load_scene(o.scene_file);
+    const Scene scene = read ? *read : load_scene(o.scene_file);  // the latter says it cannot open it
     world.emplace(scene);  // validates: an InputError names the block or the setting
     for (const std::string& n : prepare_fresh_run_folder(o.out, o.overwrite))
       std::fprintf(stderr, "dda run: --overwrite: removed %s/%s\n", o.out.c_str(), n.c_str());
@@ -216,6 +218,7 @@ int run_command(const std::vector<std::string>& args, const Program&) {
       ("quiet,q", po::bool_switch(&o.quiet), "no progress line");
   po::positional_options_description positional;
   positional.add("scene", 1);
+  std::optional<Scene> scene;  // read once, here
   try {
     po::variables_map vm;
     if (!parse_options(args, opt, positional, vm)) return 0;  // --help
@@ -224,7 +227,8 @@ int run_command(const std::vector<std::string>& args, const Program&) {
     // What the command line leaves out, the scene file's "run" gives (a resume: the run's own scene).
     const std::string scene_path = o.resume ? (fs::path(o.out) / "scene.json").string() : o.scene_file;
     if (fs::exists(scene_path)) {
-      const RunRequest r = load_scene(scene_path).run;
+      scene = load_scene(scene_path);
+      const RunRequest& r = scene->run;
       if (!vm.count("steps") && !vm.count("time")) o.steps = r.steps, o.time = r.time;
       if (!vm.count("frame-every")) o.frame_every = r.frame_every;
       if (!vm.count("checkpoint-every")) o.checkpoint_every = r.checkpoint_every;
@@ -243,7 +247,7 @@ int run_command(const std::vector<std::string>& args, const Program&) {
     return 2;
   }
   try {
-    return run_scene(o);
+    return run_scene(o, scene);
   } catch (const InputError& e) {
     std::cerr << "dda run: " << e.what() << "\n";
     return 2;

@@ -13,15 +13,14 @@ pulls, so the joints hold tension and even a 0.03 R arch stands (docs/open_work.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
 from pathlib import Path
 
 import dda
+from _example import scene_and_arguments
 
-HERE = Path(__file__).resolve().parent
 R, N = 1.0, 15      # centreline radius (m), voussoirs
 THICK, THIN = 0.15, 0.09  # t / R of the arch that stands and of the one that cannot
 KEYSTONE = N // 2 + 2     # its block index (after the two abutments)
@@ -67,17 +66,11 @@ def keystone_fall(scene: dda.Scene, steps: int) -> tuple[dda.World, float, float
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--steps", type=int, help="steps to run (default: the scene file's run.steps)")
-    p.add_argument("--out", default="runs/example_arch", help="folder for the figure")
-    p.add_argument("--write", action="store_true", help="rewrite arch.json from build_scene() and stop")
-    a = p.parse_args(argv)
-    if a.write:
-        dda.save_scene(build_scene(), str(HERE / "arch.json"))
-        print(f"wrote {HERE / 'arch.json'}")
+    parsed = scene_and_arguments("arch", __doc__, build_scene, argv)
+    if parsed is None:  # --write
         return 0
-    scene = dda.load_scene(str(HERE / "arch.json"))
-    steps = a.steps or scene.run.steps
+    scene, a = parsed
+    steps = a.steps
     thick, thick_total, thick_late = keystone_fall(scene, steps)
     thin, thin_total, thin_late = keystone_fall(build_scene(THIN), steps)
     import matplotlib.pyplot as plt

@@ -7,15 +7,14 @@ that answer (within 1e-4 relative at the scene's dt = 1e-3 s).
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
 from pathlib import Path
 
 import dda
+from _example import scene_and_arguments
 
-HERE = Path(__file__).resolve().parent
 SLOPE, FRICTION, G = 30.0, 20.0, 9.81  # deg, deg, m/s^2
 
 
@@ -27,18 +26,12 @@ def build_scene() -> dda.Scene:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--steps", type=int, help="steps to run (default: the scene file's run.steps)")
-    p.add_argument("--out", default="runs/example_incline", help="folder for the figure")
-    p.add_argument("--write", action="store_true", help="rewrite incline.json from build_scene() and stop")
-    a = p.parse_args(argv)
-    if a.write:
-        dda.save_scene(build_scene(), str(HERE / "incline.json"))
-        print(f"wrote {HERE / 'incline.json'}")
+    parsed = scene_and_arguments("incline", __doc__, build_scene, argv)
+    if parsed is None:  # --write
         return 0
-    scene = dda.load_scene(str(HERE / "incline.json"))
+    scene, a = parsed
     world = dda.World(scene)
-    dda.run(world, a.steps or scene.run.steps, progress=False)
+    dda.run(world, a.steps, progress=False)
     t = world.time
     slid = dda.scenes.incline_displacement(world, SLOPE)
     alpha, phi = math.radians(SLOPE), math.radians(FRICTION)

@@ -10,15 +10,14 @@ a = g (sin a - cos a (tan phi_toe + 2 tan phi) / 3), the upper blocks pushing th
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
 from pathlib import Path
 
 import dda
+from _example import scene_and_arguments
 
-HERE = Path(__file__).resolve().parent
 DIP, PHI, G = 35.0, 25.0, 9.81  # bedding dip (deg), upper joints' friction (deg), m/s^2
 HOLDING_TOE, SLIDING_TOE = 55.0, 40.0  # the toe's bedding friction (deg): the row holds / slides
 
@@ -69,17 +68,11 @@ def predicted_acceleration(toe: float) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--steps", type=int, help="steps to run (default: the scene file's run.steps)")
-    p.add_argument("--out", default="runs/example_slope", help="folder for the figure")
-    p.add_argument("--write", action="store_true", help="rewrite slope.json from build_scene() and stop")
-    a = p.parse_args(argv)
-    if a.write:
-        dda.save_scene(build_scene(), str(HERE / "slope.json"))
-        print(f"wrote {HERE / 'slope.json'}")
+    parsed = scene_and_arguments("slope", __doc__, build_scene, argv)
+    if parsed is None:  # --write
         return 0
-    scene = dda.load_scene(str(HERE / "slope.json"))
-    steps = a.steps or scene.run.steps
+    scene, a = parsed
+    steps = a.steps
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")

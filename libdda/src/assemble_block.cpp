@@ -92,7 +92,7 @@ void assemble_block(const World& world, StepContext& ctx) {
     const Vec2 p = world.anchor_position(static_cast<int>(a));
     const Vec2 x = p - b.centroid[ap.block];
     const Mat26 T = displacement_matrix(x.x(), x.y());
-    const Vec2 target = world.anchor_target(static_cast<int>(a)) + ap.velocity * (ap.schedule.mean(t0, t1) * dt);
+    const Vec2 target = world.anchor_target(static_cast<int>(a)) + ap.step_motion(t0, dt);
     ctx.block_k[ap.block] += pf * T.transpose() * T;
     ctx.block_f[ap.block] += pf * T.transpose() * (target - p);
   }

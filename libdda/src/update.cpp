@@ -61,8 +61,7 @@ double update(World& world, StepContext& ctx) {
     const int i = scene.anchored_points[a].block;
     Vec2& p = world.mutable_anchor_points()[a];
     p = move_point(p, b.centroid[i], ctx.d[i], exact);
-    const AnchoredPoint& ap = scene.anchored_points[a];  // the target assemble_block aimed at
-    world.mutable_anchor_targets()[a] += ap.velocity * (ap.schedule.mean(world.time(), world.time() + dt) * dt);
+    world.mutable_anchor_targets()[a] += scene.anchored_points[a].step_motion(world.time(), dt);  // as assembled
   }
   for (int i = 0; i < b.count(); ++i) {
     const Vec6& d = ctx.d[i];

@@ -20,6 +20,8 @@ EXAMPLES = {"incline": ["--steps", "300"], "arch": ["--steps", "150"], "slope": 
 
 
 def _module(name: str):
+    if str(SCENES) not in sys.path:
+        sys.path.insert(0, str(SCENES))  # the scripts' shared _example.py, as when they run as scripts
     spec = importlib.util.spec_from_file_location(f"example_{name}", SCENES / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

@@ -45,13 +45,13 @@ def _reduce_scene(self: Any) -> tuple[Any, ...]:
 
 
 def install() -> None:
-    """Adds __reduce__ to the value types, and a field-by-field __repr__ to those whose own repr
-    shows only their address."""
+    """Adds __reduce__ to the value types, and a field-by-field __repr__ to those the bindings
+    give none (Settings, RandomSpecimenSpec, RunRequest)."""
     for cls in (_core.Settings, _core.BiaxialConfig, _core.SpecimenLayout, _core.SpecimenPerturbation,
                 _core.RandomSpecimenSpec, _core.Material, _core.RunRequest, _core.TimeTable):
         cls.__reduce__ = _reduce_by_fields
-        if cls.__repr__ is object.__repr__ or "object at 0x" in repr(cls()):
-            cls.__repr__ = _repr_by_fields
+    for cls in (_core.Settings, _core.RandomSpecimenSpec, _core.RunRequest):
+        cls.__repr__ = _repr_by_fields
     _core.ProtocolSegment.__reduce__ = _reduce_segment
     _core.Specimen.__reduce__ = _reduce_specimen
     _core.Scene.__reduce__ = _reduce_scene

@@ -73,17 +73,20 @@ def run(
         width = max(width, len(line))
         printed_at = taken
 
+    def observe(w: World, r: StepReport) -> bool | None:
+        nonlocal report, taken, last_print
+        report, taken = r, taken + 1
+        if callback is not None and callback(w, r) is False:
+            return False
+        if progress:
+            now = _time.perf_counter()
+            if now - last_print >= interval:
+                show()
+                last_print = now
+        return None
+
     try:
-        while taken < steps:
-            report = world.step()
-            taken += 1
-            if callback is not None and callback(world, report) is False:
-                break
-            if progress:
-                now = _time.perf_counter()
-                if now - last_print >= interval:
-                    show()
-                    last_print = now
+        world_run(world, steps, observer=observe)
     finally:
         if progress and report is not None:
             if printed_at != taken:

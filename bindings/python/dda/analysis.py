@@ -112,37 +112,29 @@ def _plate_box(world: Any, test: Any) -> tuple[float, float, float, float]:
     return (float(left[:, 0].max()), float(right[:, 0].min()), float(bottom[:, 1].max()), float(top[:, 1].min()))
 
 
-def _scene_snapshot(w: Any) -> Snapshot:
-    """The Snapshot of any World: its free blocks as the particles, its fixed and prescribed
-    blocks as the walls -1, -2, ... in block order, the particles' bounding box as the box (as
-    ``dda analyze`` reads a ``dda run`` frame)."""
-    models = w.block_models
-    masks = w.prescribed_masks
-    n = len(models)
-    wall = np.array([models[i] == _core.BlockModel.Fixed or masks[i] != 0 for i in range(n)], dtype=bool)
+def _scene_split(w: Any) -> dict[str, Any]:
+    """A World's blocks split into particles and walls (dda.runs.split_scene), with the
+    particles' centroids and rotations: what its Snapshot and its drawing need."""
+    from .runs import split_scene
+
+    models, masks = w.block_models, w.prescribed_masks
+    wall = np.array([m == _core.BlockModel.Fixed or k != 0 for m, k in zip(models, masks)], dtype=bool)
     if wall.all():
         raise ValueError("snapshot_from_world: every block is fixed or prescribed; no particle to analyse")
-    code = np.empty(n, dtype=np.int64)
-    code[~wall] = np.arange(int((~wall).sum()))
-    code[wall] = -np.arange(1, int(wall.sum()) + 1)
-    vb_all = np.asarray(w.vertex_begin)
-    xy_all = np.asarray(w.vertices)
-    free = np.flatnonzero(~wall)
-    xy = np.concatenate([xy_all[vb_all[i]:vb_all[i + 1]] for i in free])
-    vb = np.concatenate([[0], np.cumsum(vb_all[free + 1] - vb_all[free])]).astype(np.int32)
-    c = w.contact_arrays()
-    a, b = code[c["a"].astype(np.int64)], code[c["b"].astype(np.int64)]
-    keep = (a >= 0) | (b >= 0)  # a contact between two walls is no particle's
-    normal = c["normal"].copy()
-    swap = a < 0  # a wall first: store the particle first and flip the normal
-    a[swap], b[swap] = b[swap], a[swap].copy()
-    normal[swap] *= -1.0
-    contacts = {"a": a[keep].astype(np.int32), "b": b[keep].astype(np.int32), "state": c["state"][keep].astype(np.int32),
-                "normal_force": c["normal_force"][keep], "shear_force": c["shear_force"][keep],
-                "point": c["point"][keep], "normal": normal[keep]}
+    split = split_scene(np.asarray(w.vertex_begin), np.asarray(w.vertices), wall, w.contact_arrays())
+    free = split["particle_blocks"]
+    split["centroid"], split["rotation"] = np.asarray(w.centroids)[free], np.asarray(w.rotations)[free]
+    return split
+
+
+def _scene_snapshot(split: dict[str, Any]) -> Snapshot:
+    """The Snapshot of a World split by _scene_split: its free blocks as the particles, its fixed
+    and prescribed blocks as the walls -1, -2, ... in block order, the particles' bounding box as
+    the box (as ``dda analyze`` reads a ``dda run`` frame)."""
+    xy = split["xy"]
     box = (float(xy[:, 0].min()), float(xy[:, 0].max()), float(xy[:, 1].min()), float(xy[:, 1].max()))
-    return Snapshot(xy, vb, np.asarray(w.centroids)[free], np.asarray(w.rotations)[free], box, contacts,
-                    wall_count=int(wall.sum()))
+    return Snapshot(xy, split["vertex_begin"], split["centroid"], split["rotation"], box, split["contacts"],
+                    wall_count=len(split["wall_blocks"]))
 
 
 def snapshot_from_world(test: Any) -> Snapshot:
@@ -158,7 +150,7 @@ def snapshot_from_world(test: Any) -> Snapshot:
     the particles' bounding box. Voronoi porosity over the particles' own outline:
     ``voronoi_porosity(s, VoronoiOptions(domain=convex_hull_domain(s)))``."""
     if isinstance(test, _core.World):
-        return _scene_snapshot(test)
+        return _scene_snapshot(_scene_split(test))
     if not isinstance(test, _core.BiaxialTest):
         raise TypeError(f"snapshot_from_world: expected a BiaxialTest or a World, got {type(test).__name__}")
     w = test.world

@@ -166,6 +166,20 @@ def _force_segments(s: Any) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(segs) * MM, np.concatenate(forces)
 
 
+def _draw_force_network(ax: Any, s: Any, max_linewidth: float, in_metres: bool) -> Any:
+    """The contact-force network of `s` on `ax` (lines in mm, or m), width proportional to the
+    normal force (the largest = max_linewidth points); its legend handle, None if no force."""
+    segs, f = _force_segments(s)
+    if not len(f):
+        return None
+    fmax = float(f.max())
+    lw = max_linewidth * f / fmax if fmax > 0 else np.full(len(f), 0.5)
+    ax.add_collection(LineCollection(segs / MM if in_metres else segs, linewidths=np.maximum(lw, 0.15), colors="k",
+                                     zorder=3))
+    largest = f"{fmax:.3g} N/m" if in_metres else f"{fmax / 1e3:.3g} kN/m"
+    return Line2D([], [], color="k", linewidth=2.0, label=f"normal force, width proportional (max {largest})")
+
+
 # --- any scene --------------------------------------------------------------------------------
 
 def _scene_parts(obj: Any) -> tuple[Any, list[np.ndarray]]:
@@ -173,11 +187,8 @@ def _scene_parts(obj: Any) -> tuple[Any, list[np.ndarray]]:
     from . import _core
 
     if isinstance(obj, _core.World):
-        s = an.snapshot_from_world(obj)
-        models, masks = obj.block_models, obj.prescribed_masks
-        walls = [np.asarray(obj.block_vertices(i)) for i in range(len(models))
-                 if models[i] == _core.BlockModel.Fixed or masks[i] != 0]
-        return s, walls
+        split = an._scene_split(obj)
+        return an._scene_snapshot(split), split["wall_polygons"]
     if isinstance(obj, FrameData):
         return obj.snapshot(), list(obj.wall_polygons)
     raise TypeError(f"scene_configuration: expected a dda.World or a FrameData of dda run, got {type(obj).__name__}")
@@ -212,15 +223,9 @@ def scene_configuration(scene: Any, *, field: Any = None, field_label: str | Non
     if walls:
         ax.add_collection(PolyCollection(walls, facecolors="0.75", edgecolors="0.4", linewidths=0.5, zorder=0))
     fig.colorbar(polys, ax=ax, shrink=0.7).set_label(label)
-    if forces:
-        segs, f = _force_segments(s)
-        if len(f):
-            fmax = float(f.max())
-            lw = max_linewidth * f / fmax if fmax > 0 else np.full(len(f), 0.5)
-            ax.add_collection(LineCollection(segs / MM, linewidths=np.maximum(lw, 0.15), colors="k", zorder=3))
-            ax.legend(handles=[Line2D([], [], color="k", linewidth=2.0,
-                                      label=f"normal force, width proportional (max {fmax:.3g} N/m)")],
-                      loc="upper right", fontsize=7, framealpha=0.85)
+    handle = _draw_force_network(ax, s, max_linewidth, in_metres=True) if forces else None
+    if handle is not None:
+        ax.legend(handles=[handle], loc="upper right", fontsize=7, framealpha=0.85)
     every = np.concatenate([xy] + walls) if walls else xy
     lo, hi = every.min(axis=0), every.max(axis=0)
     pad = 0.03 * float(max(hi - lo))
@@ -253,15 +258,9 @@ def configuration(snapshot: Any, reference: Any = None, *, forces: bool = True, 
     cb = fig.colorbar(polys, ax=ax, shrink=0.6)
     cb.set_label("rotation since reference (deg, CCW +)" if reference is not None else "rotation (deg, CCW +)")
     handles = []
-    if forces:
-        segs, f = _force_segments(s)
-        if len(f):
-            fmax = float(f.max())
-            lw = max_linewidth * f / fmax if fmax > 0 else np.full(len(f), 0.5)
-            net = LineCollection(segs, linewidths=np.maximum(lw, 0.15), colors="k", zorder=3)
-            ax.add_collection(net)
-            handles.append(Line2D([], [], color="k", linewidth=2.0,
-                                  label=f"normal force, width proportional (max {fmax / 1e3:.3g} kN/m)"))
+    handle = _draw_force_network(ax, s, max_linewidth, in_metres=False) if forces else None
+    if handle is not None:
+        handles.append(handle)
     _specimen_axes(ax, s, title)
     if band is not None:
         handles += [ln for ln in draw_shear_bands(ax, band, s.box, legend=False) if not ln.get_label().startswith("_")]

@@ -153,6 +153,39 @@ def _array(obj: Mapping[str, Any], key: str, where: str, dtype: Any = float) -> 
         raise ValueError(f"{where}: array \"{key}\" is not numeric") from None
 
 
+def split_scene(vertex_begin: np.ndarray, xy: np.ndarray, wall: np.ndarray,
+                contacts: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    """Any scene's blocks as an analysis reads them, from its block arrays (vertex_begin (N+1,),
+    xy (V, 2) m, wall (N,) bool: fixed or prescribed) and its contacts (a, b block indices;
+    state, normal_force, shear_force, point, normal): the free blocks become the particles, the
+    walls are coded -1, -2, ... in block order, a contact with a wall first is stored particle
+    first with its normal flipped (from b to a), and contacts between two walls are left out.
+    Returns particle_blocks, wall_blocks, wall_polygons (their outlines, m), the particles' xy and
+    vertex_begin (int32), and the coded contacts. ``dda run`` frames (FrameData) and live Worlds
+    (dda.analysis.snapshot_from_world) both go through it, as C++ read_frame does."""
+    vb = np.asarray(vertex_begin, dtype=np.int64)
+    free, walls = np.flatnonzero(~wall), np.flatnonzero(wall)
+    code = np.empty(len(wall), dtype=np.int64)
+    code[free] = np.arange(len(free))
+    code[walls] = -np.arange(1, len(walls) + 1)
+    a, b = code[np.asarray(contacts["a"], dtype=np.int64)], code[np.asarray(contacts["b"], dtype=np.int64)]
+    keep = (a >= 0) | (b >= 0)  # a contact between two walls is no particle's
+    normal = np.asarray(contacts["normal"], dtype=float).reshape(-1, 2).copy()
+    swap = a < 0  # a wall first: the particle first, the normal flipped (from b to a)
+    a[swap], b[swap] = b[swap], a[swap].copy()
+    normal[swap] *= -1.0
+    coded = {"a": a[keep].astype(np.int32), "b": b[keep].astype(np.int32),
+             "state": np.asarray(contacts["state"]).astype(np.int32)[keep],
+             "normal_force": np.asarray(contacts["normal_force"], dtype=float)[keep],
+             "shear_force": np.asarray(contacts["shear_force"], dtype=float)[keep],
+             "point": np.asarray(contacts["point"], dtype=float).reshape(-1, 2)[keep], "normal": normal[keep]}
+    return {"particle_blocks": free, "wall_blocks": walls,
+            "wall_polygons": [xy[vb[i]:vb[i + 1]] for i in walls],
+            "xy": np.concatenate([xy[vb[i]:vb[i + 1]] for i in free]),
+            "vertex_begin": np.concatenate([[0], np.cumsum(vb[free + 1] - vb[free])]).astype(np.int32),
+            "contacts": coded}
+
+
 class FrameData:
     """One frame of a run as numpy arrays (SI units; rotations in rad).
 
@@ -236,40 +269,25 @@ class FrameData:
         if (len(vb) != n + 1 or len(centroid) != n or len(rotation) != n or len(stress) != n or len(prescribed) != n
                 or vb[0] != 0 or vb[-1] != len(xy) or (np.diff(vb) < 0).any()):
             raise ValueError(f"{wp}: arrays of lengths that do not fit {n} blocks")
-        wall = (model == 2) | (prescribed != 0)
-        if wall.all():
-            raise ValueError(f"{wp}: no free block (every block is fixed or prescribed)")
-        self.particle_blocks, self.wall_blocks = np.flatnonzero(~wall), np.flatnonzero(wall)
-        # The walls' outlines, for drawing: (V_k, 2) vertex arrays (m), in wall order.
-        self.wall_polygons = [xy[vb[i]:vb[i + 1]] for i in self.wall_blocks]
-        self.wall_count = len(self.wall_blocks)
-        free = self.particle_blocks
-        self.xy = np.concatenate([xy[vb[i]:vb[i + 1]] for i in free])
-        self.vertex_begin = np.concatenate([[0], np.cumsum(vb[free + 1] - vb[free])]).astype(np.int32)
-        self.centroid, self.rotation, self.stress = centroid[free], rotation[free], stress[free]
-        self.box = np.array([self.xy[:, 0].min(), self.xy[:, 0].max(), self.xy[:, 1].min(), self.xy[:, 1].max()])
-        code = np.empty(n, dtype=np.int64)
-        code[free] = np.arange(len(free))
-        code[self.wall_blocks] = -np.arange(1, self.wall_count + 1)
         a, b = _array(c, "a", wc, np.int64), _array(c, "b", wc, np.int64)
         if len(a) != len(b) or ((a < 0) | (a >= n) | (b < 0) | (b >= n)).any():
             raise ValueError(f"{wc}: a and b must name blocks in [0, {n}), as many of each")
-        a, b = code[a], code[b]
-        keep = (a >= 0) | (b >= 0)  # a contact between two walls is no particle's
-        normal = _array(c, "normal", wc).reshape(-1, 2).copy()
-        if len(normal) != len(a):
-            raise ValueError(f"{wc}: arrays of different lengths")
-        swap = a < 0  # a wall first: the particle first, the normal flipped (from b to a)
-        a[swap], b[swap] = b[swap], a[swap].copy()
-        normal[swap] *= -1.0
-        self.contacts = {"a": a[keep].astype(np.int32), "b": b[keep].astype(np.int32)}
+        contacts = {"a": a, "b": b}
         for key, dtype, shape in (("state", np.int32, (-1,)), ("normal_force", float, (-1,)),
-                                  ("shear_force", float, (-1,)), ("point", float, (-1, 2))):
-            v = _array(c, key, wc, dtype).reshape(shape)
-            if len(v) != len(keep):
+                                  ("shear_force", float, (-1,)), ("point", float, (-1, 2)), ("normal", float, (-1, 2))):
+            contacts[key] = _array(c, key, wc, dtype).reshape(shape)
+            if len(contacts[key]) != len(a):
                 raise ValueError(f"{wc}: arrays of different lengths")
-            self.contacts[key] = v[keep]
-        self.contacts["normal"] = normal[keep]
+        wall = (model == 2) | (prescribed != 0)
+        if wall.all():
+            raise ValueError(f"{wp}: no free block (every block is fixed or prescribed)")
+        split = split_scene(vb, xy, wall, contacts)
+        self.particle_blocks, self.wall_blocks = split["particle_blocks"], split["wall_blocks"]
+        self.wall_polygons, self.wall_count = split["wall_polygons"], len(self.wall_blocks)
+        self.xy, self.vertex_begin, self.contacts = split["xy"], split["vertex_begin"], split["contacts"]
+        free = self.particle_blocks
+        self.centroid, self.rotation, self.stress = centroid[free], rotation[free], stress[free]
+        self.box = np.array([self.xy[:, 0].min(), self.xy[:, 0].max(), self.xy[:, 1].min(), self.xy[:, 1].max()])
 
     @property
     def particle_count(self) -> int:

@@ -143,7 +143,7 @@ def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 
 
     from . import analysis as an
     from . import plot
-    from .biaxial import peak_angles
+    from .biaxial_report import peak_angles
 
     if not isinstance(run, Run):
         run = load_run(run)

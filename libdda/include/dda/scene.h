@@ -81,6 +81,8 @@ struct AnchoredPoint {
   Vec2 point = Vec2::Zero();     ///< (m)
   Vec2 velocity = Vec2::Zero();  ///< (m/s)
   TimeTable schedule{};          ///< scales velocity in time (empty: constant)
+  /// How far the anchor moves over the step [t0, t0 + dt] (m): the scheduled velocity's mean times dt.
+  Vec2 step_motion(double t0, double dt) const { return velocity * (schedule.mean(t0, t0 + dt) * dt); }
 };
 
 /// The factorisation of the global system K D = F (linear_solve.h). Auto: Eigen's LDL^T below
