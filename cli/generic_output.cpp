@@ -26,12 +26,37 @@ double kinetic_energy(const World& world) {
   return e;
 }
 
+std::vector<double> contact_moments(const World& world, const std::vector<int>& blocks) {
+  const Blocks& b = world.blocks();
+  std::vector<double> by_block(b.count(), 0.0);
+  for (const Contact& c : world.contacts()) {
+    if (c.state == ContactState::Open) continue;
+    // The force on a, as the resultant contact_force sums it, and -f on b, both acting at a's
+    // contact vertex where it is at the end of the step (c.point is where the step began: on a
+    // block sliding 1.8 mm a step that shifts the lever by as much).
+    const Vec2 t(-c.normal.y(), c.normal.x());
+    const Vec2 f = c.normal_force * c.normal + c.shear_force * t;
+    const Vec2 p = b.vertex(c.a, c.va);
+    auto moment = [&](int i, const Vec2& force) {
+      const Vec2 r = p - b.centroid[i];
+      by_block[i] += r.x() * force.y() - r.y() * force.x();
+    };
+    moment(c.a, f);
+    moment(c.b, -f);
+  }
+  std::vector<double> out;
+  for (int k : blocks) out.push_back(by_block[k]);
+  return out;
+}
+
 std::string history_header(const std::vector<int>& reactions) {
   std::string h =
       "step,time_s,dt_s,attempts,open_close_iterations,converged,friction_solves,friction_settled,contacts,open,"
       "sliding,locked,max_penetration_m,penalty_N_per_m,kinetic_energy_J_per_m";
-  for (int k : reactions)
-    h += ",block" + std::to_string(k) + "_fx_N_per_m,block" + std::to_string(k) + "_fy_N_per_m";
+  for (int k : reactions) {
+    const std::string b = ",block" + std::to_string(k);
+    h += b + "_fx_N_per_m" + b + "_fy_N_per_m" + b + "_moment_N";
+  }
   return h + "\n";
 }
 
@@ -42,9 +67,10 @@ std::string history_row(const World& world, const StepReport& r, const std::vect
                 r.attempts, r.open_close_iterations, r.converged ? 1 : 0, r.friction_solves, r.friction_settled ? 1 : 0,
                 r.contacts, r.open, r.sliding, r.locked, r.max_penetration, r.penalty, kinetic_energy(world));
   std::string row = buf;
-  for (int k : reactions) {
-    const Vec2& f = world.blocks().contact_force[k];
-    std::snprintf(buf, sizeof buf, ",%.9g,%.9g", f.x(), f.y());
+  const std::vector<double> moments = contact_moments(world, reactions);
+  for (size_t k = 0; k < reactions.size(); ++k) {
+    const Vec2& f = world.blocks().contact_force[reactions[k]];
+    std::snprintf(buf, sizeof buf, ",%.9g,%.9g,%.9g", f.x(), f.y(), moments[k]);
     row += buf;
   }
   return row + "\n";

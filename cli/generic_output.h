@@ -16,11 +16,17 @@ std::vector<int> reaction_blocks(const World& world);
 // with m = rho S0 and I = rho (Sxx + Syy) (J per m of thickness). Strain rates are left out.
 double kinetic_energy(const World& world);
 
+// The resultant moment of the contact forces on each block of `blocks`, about the block's
+// centroid, counter-clockwise positive: sum over its closed contacts of (p - c) x f, with f the
+// contact's force on the block at block a's contact vertex p at the end of the step (N m per m
+// of thickness, that is N).
+std::vector<double> contact_moments(const World& world, const std::vector<int>& blocks);
+
 // history.csv's header line (with its newline): step (the steps completed: the row of the
 // state frame_NNNNNN shows has step NNNNNN), time_s, dt_s, attempts,
 // open_close_iterations, converged, friction_solves, friction_settled, contacts, open, sliding,
-// locked, max_penetration_m, penalty_N_per_m, kinetic_energy_J_per_m, then blockK_fx_N_per_m and
-// blockK_fy_N_per_m for each block of `reactions`.
+// locked, max_penetration_m, penalty_N_per_m, kinetic_energy_J_per_m, then blockK_fx_N_per_m,
+// blockK_fy_N_per_m and blockK_moment_N for each block of `reactions`.
 std::string history_header(const std::vector<int>& reactions);
 // One row of history.csv for the step `r` the world just took.
 std::string history_row(const World& world, const StepReport& r, const std::vector<int>& reactions);

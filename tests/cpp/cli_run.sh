@@ -55,6 +55,14 @@ assert len(last["blocks"]["velocity"]) == 4 and len(last["blocks"]["stress"]) ==
 import csv
 rows = {int(r["step"]): r for r in csv.DictReader(open(f"{sys.argv[1]}/history.csv"))}
 assert min(rows) == 1 and float(rows[1000]["time_s"]) == last["time_s"], "a row and the frame of its number differ"
+# The block slides without turning, so the plank's reaction acts on a line through the block's
+# centroid: its moment about the plank's centroid is (c_block - c_plank) x (fx, fy).
+fx, fy, m = (float(rows[1000][f"block0_{k}"]) for k in ("fx_N_per_m", "fy_N_per_m", "moment_N"))
+cp = last["blocks"]["centroid"][0:2]
+expected = (c1[0] - cp[0]) * fy - (c1[1] - cp[1]) * fx
+print(f"incline: plank's moment {m:.9g} N, through the block's centroid {expected:.9g} N ({m / expected - 1:+.1e})")
+assert abs(m - expected) < 1e-6 * math.hypot(c1[0] - cp[0], c1[1] - cp[1]) * math.hypot(fx, fy), (m, expected)
+assert abs(m) > 1e-2 * abs(expected) > 0
 PY
 
 # --vtk: ParaView files as the run goes; a resumed run's series goes on from its checkpoint.
@@ -108,7 +116,7 @@ if [ -n "$page" ]; then
 import json, sys
 page = open(sys.argv[2]).read()
 header = open(f"{sys.argv[1]}/history.csv").readline().strip().split(",")
-names = [c for c in header if not c.startswith("block")] + ["blockK_fx_N_per_m", "blockK_fy_N_per_m"]
+names = [c for c in header if not c.startswith("block")] + ["blockK_fx_N_per_m", "blockK_fy_N_per_m", "blockK_moment_N"]
 frame = json.load(open(f"{sys.argv[1]}/frames/frame_000000.json"))
 for key, value in frame.items():
     names += [f"{key}.{k}" for k in value] if isinstance(value, dict) else [key]
