@@ -22,7 +22,7 @@ print(f"consolidated: mean coordination {z.z:.3f}, box porosity {test.history[-1
 test.run_protocol()
 summary = dda.summarize(test.history, config.sigma3)
 first = summary.first_peak
-print(f"first peak: q {first.q / 1e3:.0f} kPa at eps1 {100 * first.eps1:.3f} %, phi {first.phi_deg:.1f} deg; "
+print(f"first peak: q {first.q_Pa / 1e3:.0f} kPa at eps1 {100 * first.eps1:.3f} %, phi {first.phi_deg:.1f} deg; "
       f"{summary.collapses} collapses; sigma3 within {100 * summary.sigma3_largest_deviation:.2f} %")
 
 # %%
@@ -30,7 +30,7 @@ print(f"first peak: q {first.q / 1e3:.0f} kPa at eps1 {100 * first.eps1:.3f} %, 
 # array, one record a step; consolidation steps have segment -1).
 h = test.history[test.history["segment"] >= 0]
 fig, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(5, 5))
-a.plot(100 * h["eps1"], h["q"] / 1e3)
+a.plot(100 * h["eps1"], h["q_Pa"] / 1e3)
 a.axvline(100 * first.eps1, color="0.5", ls=":")
 a.set_ylabel("q (kPa)")
 b.plot(100 * h["eps1"], 100 * h["eps_v"])

@@ -24,7 +24,7 @@ def main() -> None:
     print(f"first peak phi over {len(phi)} members: {np.mean(phi):.2f} +- {np.std(phi, ddof=1):.2f} deg")
     fig, ax = plt.subplots(figsize=(5, 3))
     for c in result["curves"]:
-        ax.plot(100 * c["eps1"], c["q"] / 1e3, color="0.5", lw=0.8)
+        ax.plot(100 * c["eps1"], c["q_Pa"] / 1e3, color="0.5", lw=0.8)
     ax.set_xlabel("eps1 (%)")
     ax.set_ylabel("q (kPa)")
     ax.set_title("every member's q")

@@ -6,6 +6,8 @@ from __future__ import annotations
 import gc
 import json
 import math
+import threading
+import time
 import weakref
 
 import numpy as np
@@ -210,17 +212,17 @@ def test_consolidation_and_protocol_with_observer(finished):
     assert test.consolidated and n == int(np.sum(h["segment"] < 0))
     assert len(seen) == len(h) and all(isinstance(s, dda.BiaxialSample) for s in seen)
     assert [s.step for s in seen] == list(h["step"])
-    assert [s.q for s in seen] == pytest.approx(list(h["q"]))
+    assert [s.q_Pa for s in seen] == pytest.approx(list(h["q_Pa"]))
     cons = h[h["segment"] < 0][-1]
-    assert cons["sigma1"] == pytest.approx(200e3, rel=0.01) and cons["sigma3"] == pytest.approx(200e3, rel=0.01)
+    assert cons["sigma1_Pa"] == pytest.approx(200e3, rel=0.01) and cons["sigma3_Pa"] == pytest.approx(200e3, rel=0.01)
     assert set(h["segment"]) == {-1, 0, 1, 2}
     shear = h[h["segment"] >= 0]
     assert shear["eps1"].max() >= 0.004 and shear["eps1"][-1] >= 0.004
-    assert h[h["segment"] == 1]["q"][-1] <= 20e3  # unloaded to 20 kPa
+    assert h[h["segment"] == 1]["q_Pa"][-1] <= 20e3  # unloaded to 20 kPa
     assert h[h["segment"] == 0]["eps1"][-1] >= 0.002
-    assert test.initial_height == pytest.approx(cons["height"]) and test.initial_width == pytest.approx(cons["width"])
-    assert test.width == pytest.approx(h[-1]["width"]) and test.height == pytest.approx(h[-1]["height"])
-    assert test.sigma1 == pytest.approx(h[-1]["sigma1"]) and test.sigma3 == pytest.approx(h[-1]["sigma3"])
+    assert test.initial_height == pytest.approx(cons["height_m"]) and test.initial_width == pytest.approx(cons["width_m"])
+    assert test.width == pytest.approx(h[-1]["width_m"]) and test.height == pytest.approx(h[-1]["height_m"])
+    assert test.sigma1 == pytest.approx(h[-1]["sigma1_Pa"]) and test.sigma3 == pytest.approx(h[-1]["sigma3_Pa"])
     assert test.warnings() == []
     assert (test.particles, test.bottom_plate, test.top_plate, test.left_plate, test.right_plate) == (50, 50, 51, 52, 53)
 
@@ -229,10 +231,10 @@ def test_history_is_a_structured_array_copy(finished):
     test, _, _ = finished
     h = test.history
     assert h.dtype == dda.BiaxialSample.dtype
-    assert h.dtype.names[:5] == ("step", "segment", "sigma1", "sigma3", "q")
+    assert h.dtype.names[:5] == ("step", "segment", "sigma1_Pa", "sigma3_Pa", "q_Pa")
     assert h.flags.owndata or h.base is not None
-    h["q"][:] = 0  # a copy: the test's history is untouched
-    assert test.history["q"].max() > 0
+    h["q_Pa"][:] = 0  # a copy: the test's history is untouched
+    assert test.history["q_Pa"].max() > 0
     assert len(test.history) == test.world.step_count
 
 
@@ -268,6 +270,63 @@ def test_observer_errors_propagate_and_stop():
     assert len(test.history) == 6  # the step that called it is recorded, nothing after
     with pytest.raises(TypeError, match="observer must be callable"):
         test.consolidate(42)
+
+
+def _python_ticks_while(run) -> int:
+    """How often this thread ran while `run` ran on another thread: a run that held the GIL
+    throughout would leave it none (the worker starts the run right after `started`)."""
+    started, done = threading.Event(), threading.Event()
+    errors = []
+
+    def work():
+        started.set()
+        try:
+            run()
+        except BaseException as e:  # noqa: B902 - handed to the test
+            errors.append(e)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    started.wait()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0)
+    worker.join()
+    assert not errors, errors
+    return ticks
+
+
+@pytest.mark.parametrize("call", ["consolidate", "run_protocol", "world_step"])
+def test_long_calls_release_the_gil(call):
+    test = dda.BiaxialTest(short_config())
+    if call != "consolidate":
+        test.consolidate()
+    runs = {"consolidate": lambda: test.consolidate(), "run_protocol": lambda: test.run_protocol(),
+            "world_step": lambda: [test.world.step() for _ in range(200)]}
+    # A call that holds the GIL leaves about 20 ticks (before and after it: sorted() of 3e6
+    # floats, 1.4 s); these runs, 0.07-1 s long, left 576 (consolidate), 1,731 and 12,155.
+    assert _python_ticks_while(runs[call]) > 100
+    seen = []
+    if call == "consolidate":  # an observer still runs, with the GIL, between the steps
+        again = dda.BiaxialTest(short_config())
+        assert _python_ticks_while(lambda: again.consolidate(lambda s: seen.append(s.step))) > 100
+        assert seen == list(range(len(again.history)))
+
+
+def test_progress_bars_of_consolidate_and_run_protocol(capsys):
+    test = dda.BiaxialTest(short_config())
+    seen = []
+    steps = test.consolidate(lambda s: seen.append(s.step), progress=True)
+    err = capsys.readouterr().err
+    assert f"consolidate: {steps}step" in err.replace(" ", "") or f"{steps}step" in err.replace(" ", ""), err
+    assert "sigma1_kPa" in err and len(seen) == steps
+    test.run_protocol(progress=True)
+    err = capsys.readouterr().err
+    assert "protocol" in err and "q_kPa" in err and "eps1_pct" in err
+    with pytest.raises(TypeError):
+        test.consolidate(None, True)  # progress is keyword-only
 
 
 def test_damped_dynamic_consolidation_then_static_protocol():
@@ -344,9 +403,9 @@ def test_summarize_from_array_and_samples(finished):
     assert isinstance(s, dda.BiaxialSummary)
     h = test.history
     shear = h[h["segment"] >= 0]
-    k = int(np.argmax(shear["q"]))
-    assert s.peak_q == pytest.approx(shear["q"][k]) and s.peak_eps1 == pytest.approx(shear["eps1"][k])
-    assert s.phi_peak_deg == pytest.approx(math.degrees(math.asin(shear["q"][k] / (shear["sigma1"][k] + shear["sigma3"][k]))))
+    k = int(np.argmax(shear["q_Pa"]))
+    assert s.peak_q == pytest.approx(shear["q_Pa"][k]) and s.peak_eps1 == pytest.approx(shear["eps1"][k])
+    assert s.phi_peak_deg == pytest.approx(math.degrees(math.asin(shear["q_Pa"][k] / (shear["sigma1_Pa"][k] + shear["sigma3_Pa"][k]))))
     assert s.steps == len(h) and s.elastic_axial_strain_to_peak == 1e-4
     assert len(s.loops) == 1
     loop = s.loops[0]
@@ -356,15 +415,15 @@ def test_summarize_from_array_and_samples(finished):
     assert again.peak_q == s.peak_q and again.largest_dilation == s.largest_dilation
     assert dda.mean_particle_axial_strain(test) > 0  # compressed grains
     # the bottom plate's share at the peak, and the warning when it is small (static mode's drag)
-    assert s.bottom_over_top_at_peak == pytest.approx(shear["sigma1_bottom"][k] / shear["sigma1"][k])
+    assert s.bottom_over_top_at_peak == pytest.approx(shear["sigma1_bottom_Pa"][k] / shear["sigma1_Pa"][k])
     assert s.bottom_over_top_at_peak > dda.BOTTOM_OVER_TOP_WARNING and s.warnings == []
     dragged = h.copy()
-    dragged["sigma1_bottom"] *= 0.3 / s.bottom_over_top_at_peak
+    dragged["sigma1_bottom_Pa"] *= 0.3 / s.bottom_over_top_at_peak
     d = dda.summarize(dragged, 200e3)
     assert d.bottom_over_top_at_peak == pytest.approx(0.3)
     assert len(d.warnings) == 1 and "bottom plate carries 0.3 of the top plate's load" in d.warnings[0]
     unrecorded = h.copy()
-    unrecorded["sigma1_bottom"] = np.nan  # a history from a checkpoint that predates the field
+    unrecorded["sigma1_bottom_Pa"] = np.nan  # a history from a checkpoint that predates the field
     u = dda.summarize(unrecorded, 200e3)
     assert math.isnan(u.bottom_over_top_at_peak) and u.warnings == []
 
@@ -383,9 +442,17 @@ def test_summarize_errors(finished):
         dda.summarize([1, 2], 200e3)  # history[0] is not a BiaxialSample
 
 
+def test_a_live_history_and_a_saved_one_share_their_names():
+    on_disk = dda.history_csv_header().strip().split(",")
+    assert sorted(dda.BiaxialSample.dtype.names) == sorted(on_disk)
+    sample = dda.BiaxialSample()
+    assert all(hasattr(sample, name) for name in on_disk)
+    assert dda.history_csv_row(dda.BiaxialSample(q_Pa=12.5, width_m=0.25)).split(",")[on_disk.index("q_Pa")] == "12.5"
+
+
 def test_sample_fields_and_kwargs():
-    s = dda.BiaxialSample(step=3, q=1.5, converged=False)
-    assert (s.step, s.q, s.converged, s.segment) == (3, 1.5, False, -1)
+    s = dda.BiaxialSample(step=3, q_Pa=1.5, converged=False)
+    assert (s.step, s.q_Pa, s.converged, s.segment) == (3, 1.5, False, -1)
     with pytest.raises(TypeError, match="unexpected keyword argument 'x'"):
         dda.BiaxialSample(x=1)
 

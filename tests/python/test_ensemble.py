@@ -28,7 +28,7 @@ def test_table_in_spec_order_and_equal_to_serial_runs(result):
         serial = _run_one(spec)
         assert table["state_hash"][k] == serial["state_hash"]
         assert table["peak_q"][k] == serial["peak_q"]
-        np.testing.assert_array_equal(result["curves"][k]["q"], serial["q"])
+        np.testing.assert_array_equal(result["curves"][k]["q_Pa"], serial["q_Pa"])
     assert table["peak_q"][0] > 0 and table["peak_q"][1] > 0
 
 

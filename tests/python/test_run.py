@@ -99,7 +99,7 @@ def test_saved_history_matches_a_live_run(run):
     t.run_protocol()
     h = t.history
     assert len(h) == len(run)
-    np.testing.assert_allclose(run.history["q_Pa"], h["q"], rtol=1e-8, atol=1e-3)  # csv keeps 9 digits
+    np.testing.assert_allclose(run.history["q_Pa"], h["q_Pa"], rtol=1e-8, atol=1e-3)  # csv keeps 9 digits
     np.testing.assert_allclose(run.history["eps_v"], h["eps_v"], rtol=1e-8, atol=1e-12)
 
 
@@ -117,7 +117,7 @@ def test_summary_json_has_biaxial_sands_keys(run):
     assert [r["quantity"] for r in s["vs_paper"]] == [q for q, _, _ in rows]
     assert [r["paper"] for r in s["vs_paper"]] == [46, 46, 0.466, 0.466, 0.19, 0.38, 0.5, 0.5, -0.02, -0.02, -0.12, 0.001]
     assert s["peak"]["q_Pa"] == pytest.approx(summ.peak_q, rel=1e-6)
-    assert s["first_peak"]["q_Pa"] == pytest.approx(summ.first_peak.q, rel=1e-6)
+    assert s["first_peak"]["q_Pa"] == pytest.approx(summ.first_peak.q_Pa, rel=1e-6)
     assert s["vs_paper"][1]["model"] == pytest.approx(summ.phi_peak_deg, rel=1e-6)
     assert s["consolidated"]["packing"]["lattice_bonds_closed"] == s["consolidated"]["packing"]["lattice_bonds"] == 119
     assert s["sigma3_servo"]["largest_deviation"] < 0.02
@@ -150,7 +150,7 @@ def test_report_has_the_table_and_figures(run_dir, run):
 def test_history_to_samples_roundtrip(run):
     a = dda.history_to_samples(run.history)
     assert a.dtype == dda.BiaxialSample.dtype
-    np.testing.assert_array_equal(a["q"], run.history["q_Pa"])
+    np.testing.assert_array_equal(a["q_Pa"], run.history["q_Pa"])
     cols = dda.history_columns(a)
     np.testing.assert_array_equal(cols["q_Pa"], run.history["q_Pa"])
     with pytest.raises(ValueError, match="missing column"):

@@ -119,7 +119,7 @@ from ._core import (
     scene_to_json,
 )
 from . import _fields, scenes
-from ._run import dof_mask, run, world_run as _world_run
+from ._run import consolidate as _consolidate, dof_mask, run, run_protocol as _run_protocol, world_run as _world_run
 from .runs import FrameData, Run, bottom_plate_q, history_columns, history_to_samples, load_run, read_frame
 
 _LAZY = ("analysis", "plot", "vtk")
@@ -136,6 +136,8 @@ __version__: str = _core.__version__
 
 _fields.install()  # value types print their fields and pickle (Dask ships them)
 World.run = _world_run  # World.run(steps=... | until=..., observer=..., progress=...)
+BiaxialTest.consolidate = _consolidate  # (observer=None, *, progress=False): a tqdm bar when asked
+BiaxialTest.run_protocol = _run_protocol
 
 __all__ = [
     "RunRequest",

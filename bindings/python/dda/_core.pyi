@@ -675,14 +675,14 @@ class BiaxialConfig:
 class BiaxialSample:
     step: int
     segment: int  # -1 during consolidation
-    sigma1: float  # Pa
-    sigma3: float  # Pa
-    q: float  # Pa
+    sigma1_Pa: float  # Pa
+    sigma3_Pa: float  # Pa
+    q_Pa: float  # Pa
     eps1: float
     eps3: float
     eps_v: float
-    width: float  # m
-    height: float  # m
+    width_m: float  # m
+    height_m: float  # m
     porosity: float
     contacts: int
     open: int
@@ -691,10 +691,10 @@ class BiaxialSample:
     open_close_iterations: int
     attempts: int
     converged: bool
-    max_penetration: float  # m
+    max_penetration_m: float  # m
     penalty: float
     step_seconds: float  # s
-    sigma1_bottom: float  # Pa, the bottom plate's; NaN from a checkpoint that predates it
+    sigma1_bottom_Pa: float  # Pa, the bottom plate's; NaN from a checkpoint that predates it
     friction_solves: int  # re-solves of the friction settling
     friction_settled: bool
     dtype: ClassVar[np.dtype[Any]]  # structured dtype of BiaxialTest.history
@@ -730,8 +730,8 @@ class BiaxialTest:
     def sigma1_bottom(self) -> float: ...  # Pa, the bottom plate's
     def set_servo_loads(self, sigma_top: float) -> None: ...  # Pa
     def sample(self, report: StepReport) -> BiaxialSample: ...
-    def consolidate(self, observer: Callable[[BiaxialSample], Any] | None = None) -> int: ...
-    def run_protocol(self, observer: Callable[[BiaxialSample], Any] | None = None) -> None: ...
+    def consolidate(self, observer: Callable[[BiaxialSample], Any] | None = None, *, progress: bool = False) -> int: ...
+    def run_protocol(self, observer: Callable[[BiaxialSample], Any] | None = None, *, progress: bool = False) -> None: ...
     def prescribe_shear_step(self, load: bool = True) -> None: ...
     def set_loading_velocity_ratio(self, ratio: float) -> None: ...
     def set_time_step_hold(self, iterations: int) -> None: ...
@@ -808,7 +808,7 @@ class BiaxialPeak:
     @property
     def step(self) -> int: ...
     @property
-    def q(self) -> float: ...  # Pa
+    def q_Pa(self) -> float: ...  # Pa
     @property
     def eps1(self) -> float: ...
     @property

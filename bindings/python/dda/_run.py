@@ -1,11 +1,12 @@
-"""Running a World: ``dda.run`` (progress line, per-step callback) and ``dda.dof_mask``."""
+"""Running a World: ``dda.run`` (progress line, per-step callback), ``World.run``, the progress
+bars of ``BiaxialTest.consolidate`` and ``BiaxialTest.run_protocol``, and ``dda.dof_mask``."""
 from __future__ import annotations
 
 import sys
 import time as _time
 from typing import Callable, Optional, TextIO
 
-from ._core import Dof, StepReport, World
+from ._core import BiaxialSample, BiaxialTest, Dof, StepReport, World
 
 #: A per-step callback: called as ``callback(world, report)`` after every step; returning
 #: ``False`` (exactly) stops the run after that step.
@@ -148,3 +149,62 @@ def world_run(
         if bar is not None:
             bar.close()
     return report
+
+
+#: An observer of a biaxial test: called as ``observer(sample)`` with each step's BiaxialSample.
+SampleObserver = Callable[[BiaxialSample], None]
+
+_core_consolidate = BiaxialTest.consolidate
+_core_run_protocol = BiaxialTest.run_protocol
+
+
+def _with_bar(observer: SampleObserver | None, desc: str, postfix: Callable[[BiaxialSample], dict]):
+    """(the observer to hand to the core, the tqdm bar or None): the bar advances one step per
+    sample and shows postfix(sample), then calls the user's observer."""
+    from tqdm import tqdm
+
+    bar = tqdm(unit="step", desc=desc)
+
+    def observe(sample: BiaxialSample) -> None:
+        bar.update(1)
+        bar.set_postfix(postfix(sample), refresh=False)
+        if observer is not None:
+            observer(sample)
+
+    return observe, bar
+
+
+def consolidate(test: BiaxialTest, observer: SampleObserver | None = None, *, progress: bool = False) -> int:
+    """``BiaxialTest.consolidate``: isotropic consolidation to config.consolidation_stress; returns
+    the number of steps. observer(sample) after every step with its BiaxialSample.
+
+    progress: a tqdm bar on stderr (steps; sigma1 and sigma3 in kPa, the box porosity).
+    The run releases the GIL between the observer's calls, so other Python threads go on. Ctrl-C,
+    or an exception raised in the observer, stops it between two steps with the test's state that
+    of the last step finished, and propagates. SolverError if equilibrium is not reached within
+    config.consolidation_max_steps."""
+    if not progress:
+        return _core_consolidate(test, observer)
+    observe, bar = _with_bar(observer, "consolidate", lambda s: {
+        "sigma1_kPa": f"{s.sigma1_Pa / 1e3:.1f}", "sigma3_kPa": f"{s.sigma3_Pa / 1e3:.1f}",
+        "porosity": f"{s.porosity:.4f}"})
+    try:
+        return _core_consolidate(test, observe)
+    finally:
+        bar.close()
+
+
+def run_protocol(test: BiaxialTest, observer: SampleObserver | None = None, *, progress: bool = False) -> None:
+    """``BiaxialTest.run_protocol``: runs config.protocol from the consolidated state (ValueError if
+    consolidate() was not called). observer(sample) after every step.
+
+    progress: a tqdm bar on stderr (steps; the segment, eps1 in %, q in kPa). GIL, Ctrl-C and
+    errors as in ``consolidate``; SolverError when a segment cannot reach its target."""
+    if not progress:
+        return _core_run_protocol(test, observer)
+    observe, bar = _with_bar(observer, "protocol", lambda s: {
+        "segment": s.segment, "eps1_pct": f"{100 * s.eps1:.3f}", "q_kPa": f"{s.q_Pa / 1e3:.1f}"})
+    try:
+        return _core_run_protocol(test, observe)
+    finally:
+        bar.close()

@@ -178,8 +178,8 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
         history.append(s)
         if frame_every > 0 and s.step % frame_every == 0:
             write_frame(s)
-        if s.segment >= 0 and s.q > state["peak_q"]:
-            state["peak_q"] = s.q
+        if s.segment >= 0 and s.q_Pa > state["peak_q"]:
+            state["peak_q"] = s.q_Pa
             state["elastic_at_peak"] = _core.mean_particle_axial_strain(test)
         found = peaks.add(s)
         for kind in (_core.PeakTracker.FIRST_PEAK, _core.PeakTracker.LARGEST_PEAK):
@@ -191,7 +191,7 @@ def run_test(config: _core.BiaxialConfig, out: str | Path, frame_every: int = 25
             done = max(1e-9, s.eps1)
             left = 0.0 if s.segment < 0 else elapsed * max(0.0, final_strain - done) / done
             err.write(f"\r  step {s.step:7d}  {'consolidating' if s.segment < 0 else 'shearing     '}  "
-                      f"eps1 {100 * s.eps1:6.3f} %  q {s.q / 1e3:9.1f} kPa  {elapsed:6.1f} s elapsed, "
+                      f"eps1 {100 * s.eps1:6.3f} %  q {s.q_Pa / 1e3:9.1f} kPa  {elapsed:6.1f} s elapsed, "
                       f"about {left:5.0f} s left   ")
             err.flush()
 

@@ -50,7 +50,7 @@ def _run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     return {
         "label": label,
         "summary_json": dda.summary_json(test, summary, consolidation_steps, time.perf_counter() - t0),
-        "first_peak_q": summary.first_peak.q,
+        "first_peak_q": summary.first_peak.q_Pa,
         "first_phi_deg": summary.first_peak.phi_deg,
         "particles": test.particles,
         "steps": int(len(h)),
@@ -61,7 +61,7 @@ def _run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
         "porosity_consolidated": summary.porosity_consolidated,
         "state_hash": f"{test.world.state_hash():016x}",
         "eps1": np.asarray(shear["eps1"]),
-        "q": np.asarray(shear["q"]),
+        "q_Pa": np.asarray(shear["q_Pa"]),
         "eps_v": np.asarray(shear["eps_v"]),
     }
 
@@ -81,7 +81,7 @@ def run_ensemble(
     - n_workers: worker processes of the LocalCluster (default: the machine's cores).
 
     Returns a dict: "table" (column name -> numpy array, one row per spec, in spec order) and
-    "curves" (per spec: eps1, q, eps_v arrays of the shear part).
+    "curves" (per spec: eps1, q_Pa, eps_v arrays of the shear part, the history names).
     """
     from dask.distributed import Client, LocalCluster, as_completed
 
@@ -115,9 +115,9 @@ def run_ensemble(
         client.close()
         if cluster is not None:
             cluster.close()
-    scalar = [k for k in results[0] if k not in ("eps1", "q", "eps_v", "summary_json")]
+    scalar = [k for k in results[0] if k not in ("eps1", "q_Pa", "eps_v", "summary_json")]
     table = {k: np.array([r[k] for r in results]) for k in scalar}
-    curves = [{"eps1": r["eps1"], "q": r["q"], "eps_v": r["eps_v"]} for r in results]
+    curves = [{"eps1": r["eps1"], "q_Pa": r["q_Pa"], "eps_v": r["eps_v"]} for r in results]
     import json
 
     names = [r["label"] if r["label"] is not None else f"spec {k}" for k, r in enumerate(results)]
@@ -161,7 +161,7 @@ def _segment_mean(members: Sequence[Mapping[str, np.ndarray]], segment: int, poi
             continue
         t = np.linspace(0.0, 1.0, np.count_nonzero(sel))
         u = np.linspace(0.0, 1.0, points)
-        paths.append([np.interp(u, t, h[k][sel]) for k in ("eps1", "q", "eps_v")])
+        paths.append([np.interp(u, t, h[k][sel]) for k in ("eps1", "q_Pa", "eps_v")])
     if not paths:
         return None
     return np.mean(np.array(paths), axis=0)
@@ -185,8 +185,7 @@ def plot_ensemble_folder(folder: str, out: str | None = None, title: str | None 
         run = dda.load_run(run_dir)
         cols = run.history
         sel = cols["segment"] >= 0
-        members.append({k: np.asarray(cols[c])[sel] for k, c in (("segment", "segment"), ("eps1", "eps1"),
-                                                                  ("q", "q_Pa"), ("eps_v", "eps_v"))})
+        members.append({c: np.asarray(cols[c])[sel] for c in ("segment", "eps1", "q_Pa", "eps_v")})
         fp = (run.summary or {}).get("first_peak", {})
         if fp.get("eps1") is not None:
             firsts.append((fp["eps1"], fp["q_Pa"], fp["eps_v"]))
@@ -194,7 +193,7 @@ def plot_ensemble_folder(folder: str, out: str | None = None, title: str | None 
         raise ValueError(f"plot_ensemble_folder: no member histories under {folder}/members")
     fig, (aq, av) = plt.subplots(2, 1, sharex=True, figsize=(7.5, 7.5))
     for h in members:
-        aq.plot(100 * h["eps1"], h["q"] / 1e3, color="0.7", lw=0.6)
+        aq.plot(100 * h["eps1"], h["q_Pa"] / 1e3, color="0.7", lw=0.6)
         av.plot(100 * h["eps1"], 100 * h["eps_v"], color="0.7", lw=0.6)
     segments = sorted({int(s) for h in members for s in np.unique(h["segment"])})
     for seg in segments:
@@ -244,9 +243,9 @@ def plot_spread(result: Mapping[str, Any], out: str | None = None, grid: Sequenc
     for c in curves:
         e = np.maximum.accumulate(c["eps1"])  # the envelope in strain: unloading folds onto it
         keep = np.r_[True, np.diff(e) > 0]
-        qs.append(np.interp(eps, e[keep], c["q"][keep]))
+        qs.append(np.interp(eps, e[keep], c["q_Pa"][keep]))
         vs.append(np.interp(eps, e[keep], c["eps_v"][keep]))
-        aq.plot(100 * c["eps1"], c["q"] / 1e3, color="0.75", lw=0.8)
+        aq.plot(100 * c["eps1"], c["q_Pa"] / 1e3, color="0.75", lw=0.8)
         av.plot(100 * c["eps1"], 100 * c["eps_v"], color="0.75", lw=0.8)
     qs, vs = np.array(qs), np.array(vs)
     for ax, data, scale in ((aq, qs / 1e3, 1.0), (av, 100 * vs, 1.0)):

@@ -8,7 +8,8 @@ written by ``examples/biaxial_sand`` and ``python -m dda.biaxial``) in pure Pyth
 Frames are read when first asked for (and kept). ``Run.frame(i)`` gives a ``FrameData`` with
 numpy arrays; ``Run.snapshot(i)`` the analysis ``Snapshot`` of it.
 
-History columns keep the file's names, units in the name: step, segment, sigma1_Pa,
+History columns keep the file's names, units in the name, and ``BiaxialTest.history`` and
+``BiaxialSample`` use the same names: step, segment, sigma1_Pa,
 sigma3_Pa, q_Pa, eps1, eps3, eps_v, width_m, height_m, porosity, contacts, open, sliding,
 locked, open_close_iterations, attempts, converged, max_penetration_m, penalty,
 sigma1_bottom_Pa (the bottom plate's sigma1; absent from runs written before it), friction_solves
@@ -27,43 +28,15 @@ import numpy as np
 
 from . import _core
 
-#: history.csv column -> BiaxialSample field (the names differ only by the unit suffix).
-CSV_TO_FIELD = {
-    "step": "step",
-    "segment": "segment",
-    "sigma1_Pa": "sigma1",
-    "sigma3_Pa": "sigma3",
-    "q_Pa": "q",
-    "eps1": "eps1",
-    "eps3": "eps3",
-    "eps_v": "eps_v",
-    "width_m": "width",
-    "height_m": "height",
-    "porosity": "porosity",
-    "contacts": "contacts",
-    "open": "open",
-    "sliding": "sliding",
-    "locked": "locked",
-    "open_close_iterations": "open_close_iterations",
-    "attempts": "attempts",
-    "converged": "converged",
-    "max_penetration_m": "max_penetration",
-    "penalty": "penalty",
-    "step_seconds": "step_seconds",
-    "sigma1_bottom_Pa": "sigma1_bottom",
-    "friction_solves": "friction_solves",
-    "friction_settled": "friction_settled",
-}
-FIELD_TO_CSV = {v: k for k, v in CSV_TO_FIELD.items()}
 _INT_COLUMNS = {"step", "segment", "contacts", "open", "sliding", "locked", "open_close_iterations", "attempts",
                 "friction_solves"}
 _FRAME_NAME = re.compile(r"^frame_(\d+)\.json$")
 
 
 def history_columns(history: Any) -> dict[str, np.ndarray]:
-    """The history as a dict of arrays with the history.csv names (q_Pa, eps1, ...), from a
-    ``Run``, a ``BiaxialTest``, ``BiaxialTest.history`` (structured array) or a dict with either
-    the csv names or the BiaxialSample field names."""
+    """The history as a dict of arrays by column name (q_Pa, eps1, ...: history.csv's names, which
+    are also ``BiaxialSample``'s and ``BiaxialTest.history``'s), from a ``Run``, a ``BiaxialTest``,
+    ``BiaxialTest.history`` (structured array) or a dict of columns."""
     if isinstance(history, Run):
         return history.history
     if isinstance(history, _core.BiaxialTest):
@@ -71,9 +44,9 @@ def history_columns(history: Any) -> dict[str, np.ndarray]:
     if isinstance(history, np.ndarray):
         if history.dtype.names is None:
             raise ValueError("history: expected a structured array (BiaxialTest.history)")
-        return {FIELD_TO_CSV.get(n, n): np.asarray(history[n]) for n in history.dtype.names}
+        return {n: np.asarray(history[n]) for n in history.dtype.names}
     if isinstance(history, Mapping):
-        out = {FIELD_TO_CSV.get(k, k): np.asarray(v) for k, v in history.items()}
+        out = {k: np.asarray(v) for k, v in history.items()}
         missing = [c for c in ("segment", "q_Pa", "eps1", "eps_v") if c not in out]
         if missing:
             raise ValueError(f"history: missing column(s) {', '.join(missing)}")
@@ -95,18 +68,18 @@ def bottom_plate_q(history: Any) -> np.ndarray:
 def history_to_samples(history: Any) -> np.ndarray:
     """The history as a structured array of ``BiaxialSample.dtype`` (as ``BiaxialTest.history``),
     e.g. for ``dda.summarize`` on a saved run. Columns absent from the input are zero, but
-    sigma1_bottom, which is NaN (not recorded), and friction_settled, which is True (no settling
+    sigma1_bottom_Pa, which is NaN (not recorded), and friction_settled, which is True (no settling
     was asked of those runs)."""
     cols = history_columns(history)
     n = len(next(iter(cols.values()))) if cols else 0
     out = np.zeros(n, dtype=_core.BiaxialSample.dtype)
-    out["sigma1_bottom"] = np.nan
+    out["sigma1_bottom_Pa"] = np.nan
     out["friction_settled"] = True
-    for csv, field in CSV_TO_FIELD.items():
-        if csv in cols:
-            if len(cols[csv]) != n:
-                raise ValueError(f"history: column {csv} has {len(cols[csv])} rows, expected {n}")
-            out[field] = cols[csv]
+    for name in out.dtype.names:
+        if name in cols:
+            if len(cols[name]) != n:
+                raise ValueError(f"history: column {name} has {len(cols[name])} rows, expected {n}")
+            out[name] = cols[name]
     return out
 
 

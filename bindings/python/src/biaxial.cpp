@@ -53,12 +53,17 @@ std::vector<ProtocolSegment> to_protocol(const py::handle& obj) {
   return out;
 }
 
-// A per-step observer that calls a Python callable (or nothing) and lets Ctrl-C through.
+// A per-step observer that calls a Python callable (or nothing) and lets Ctrl-C through. The run
+// it observes goes without the GIL (other Python threads go on), so the observer takes the GIL
+// for each call; it holds `fn` by address, so that the copies the run makes of it touch no
+// Python object without the GIL. `fn` outlives the run (the binding's argument).
 BiaxialTest::Observer make_observer(const py::object& fn) {
   if (!fn.is_none() && !PyCallable_Check(fn.ptr()))
     throw py::type_error("observer must be callable as observer(sample) or None");
-  return [fn](const BiaxialSample& s) {
-    if (!fn.is_none()) fn(s);
+  const py::object* callable = &fn;
+  return [callable](const BiaxialSample& s) {
+    py::gil_scoped_acquire gil;
+    if (!callable->is_none()) (*callable)(s);
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   };
 }
@@ -70,8 +75,8 @@ py::array history_array(const std::vector<BiaxialSample>& h) {
 // A history from a structured array of BiaxialSample.dtype or a sequence of BiaxialSample.
 std::string sample_repr(const BiaxialSample& s) {
   std::ostringstream o;
-  o << "BiaxialSample(step=" << s.step << ", segment=" << s.segment << ", sigma1=" << s.sigma1
-    << ", sigma3=" << s.sigma3 << ", q=" << s.q << ", eps1=" << s.eps1 << ", eps_v=" << s.eps_v
+  o << "BiaxialSample(step=" << s.step << ", segment=" << s.segment << ", sigma1_Pa=" << s.sigma1
+    << ", sigma3_Pa=" << s.sigma3 << ", q_Pa=" << s.q << ", eps1=" << s.eps1 << ", eps_v=" << s.eps_v
     << ", porosity=" << s.porosity << ", contacts=" << s.contacts << ")";
   return o.str();
 }
@@ -81,10 +86,16 @@ std::string sample_repr(const BiaxialSample& s) {
 namespace dda_py {
 
 void init_biaxial(py::module_& m) {
-  // The history as a numpy structured array: one record per step, the fields of BiaxialSample.
-  PYBIND11_NUMPY_DTYPE(BiaxialSample, step, segment, sigma1, sigma3, q, eps1, eps3, eps_v, width, height, porosity,
-                       contacts, open, sliding, locked, open_close_iterations, attempts, converged, max_penetration,
-                       penalty, step_seconds, sigma1_bottom, friction_solves, friction_settled);
+  // The history as a numpy structured array: one record per step, the fields of BiaxialSample
+  // under history.csv's names and in its order (units in the names), so that a live test's
+  // history and a saved run's read alike (tests/python/test_biaxial.py pins the two).
+  PYBIND11_NUMPY_DTYPE_EX(BiaxialSample, step, "step", segment, "segment", sigma1, "sigma1_Pa", sigma3, "sigma3_Pa",
+                          q, "q_Pa", eps1, "eps1", eps3, "eps3", eps_v, "eps_v", width, "width_m",
+                          height, "height_m", porosity, "porosity", contacts, "contacts", open, "open",
+                          sliding, "sliding", locked, "locked", open_close_iterations, "open_close_iterations",
+                          attempts, "attempts", converged, "converged", max_penetration, "max_penetration_m",
+                          penalty, "penalty", sigma1_bottom, "sigma1_bottom_Pa", friction_solves, "friction_solves",
+                          friction_settled, "friction_settled", step_seconds, "step_seconds");
 
   // Specimen ------------------------------------------------------------------------------
   py::class_<SpecimenLayout> layout(
@@ -385,14 +396,14 @@ void init_biaxial(py::module_& m) {
   sample.def(py::init([](const py::kwargs& kw) { return from_kwargs(BiaxialSample{}, kw, "BiaxialSample"); }))
       .def_readwrite("step", &BiaxialSample::step, "step index")
       .def_readwrite("segment", &BiaxialSample::segment, "protocol segment index; -1 during consolidation")
-      .def_readwrite("sigma1", &BiaxialSample::sigma1, "top plate contact force / width (Pa)")
-      .def_readwrite("sigma3", &BiaxialSample::sigma3, "mean side plate contact force / height (Pa)")
-      .def_readwrite("q", &BiaxialSample::q, "deviator sigma1 - sigma3 (Pa)")
+      .def_readwrite("sigma1_Pa", &BiaxialSample::sigma1, "top plate contact force / width (Pa)")
+      .def_readwrite("sigma3_Pa", &BiaxialSample::sigma3, "mean side plate contact force / height (Pa)")
+      .def_readwrite("q_Pa", &BiaxialSample::q, "deviator sigma1 - sigma3 (Pa)")
       .def_readwrite("eps1", &BiaxialSample::eps1, "axial strain (H0 - H) / H0 (-), compression positive")
       .def_readwrite("eps3", &BiaxialSample::eps3, "lateral strain (W0 - W) / W0 (-)")
       .def_readwrite("eps_v", &BiaxialSample::eps_v, "volume strain 1 - HW / (H0 W0) (-), dilation negative")
-      .def_readwrite("width", &BiaxialSample::width, "W between the side plates' inner faces (m)")
-      .def_readwrite("height", &BiaxialSample::height, "H between the bottom and top plates' inner faces (m)")
+      .def_readwrite("width_m", &BiaxialSample::width, "W between the side plates' inner faces (m)")
+      .def_readwrite("height_m", &BiaxialSample::height, "H between the bottom and top plates' inner faces (m)")
       .def_readwrite("porosity", &BiaxialSample::porosity, "1 - particle area / (W H) (-)")
       .def_readwrite("contacts", &BiaxialSample::contacts, "number of contacts")
       .def_readwrite("open", &BiaxialSample::open, "open contacts")
@@ -401,10 +412,10 @@ void init_biaxial(py::module_& m) {
       .def_readwrite("open_close_iterations", &BiaxialSample::open_close_iterations, "in the accepted attempt")
       .def_readwrite("attempts", &BiaxialSample::attempts, "1 + step cuts")
       .def_readwrite("converged", &BiaxialSample::converged, "False: open-close did not settle")
-      .def_readwrite("max_penetration", &BiaxialSample::max_penetration, "largest penetration (m)")
+      .def_readwrite("max_penetration_m", &BiaxialSample::max_penetration, "largest penetration (m)")
       .def_readwrite("penalty", &BiaxialSample::penalty, "pn of the step (N/m per m)")
       .def_readwrite("step_seconds", &BiaxialSample::step_seconds, "wall time of the step (s)")
-      .def_readwrite("sigma1_bottom", &BiaxialSample::sigma1_bottom,
+      .def_readwrite("sigma1_bottom_Pa", &BiaxialSample::sigma1_bottom,
                      "bottom plate contact force / width (Pa): sigma1 at the base, short of sigma1 by the side "
                      "plates' friction and the grains' inertia term (static mode's drag); NaN from a checkpoint "
                      "that predates it")
@@ -452,7 +463,11 @@ void init_biaxial(py::module_& m) {
            "The BiaxialSample of the current state, with the counters of a StepReport.")
       .def(
           "consolidate",
-          [](BiaxialTest& t, const py::object& observer) { return t.consolidate(make_observer(observer)); },
+          [](BiaxialTest& t, const py::object& observer) {
+            const BiaxialTest::Observer observe = make_observer(observer);
+            py::gil_scoped_release free;
+            return t.consolidate(observe);
+          },
           py::arg("observer") = py::none(),
           "Isotropic consolidation to config.consolidation_stress; returns the number of steps.\n"
           "observer(sample) is called after every step with its BiaxialSample (an exception raised\n"
@@ -460,7 +475,11 @@ void init_biaxial(py::module_& m) {
           "reached within config.consolidation_max_steps.")
       .def(
           "run_protocol",
-          [](BiaxialTest& t, const py::object& observer) { t.run_protocol(make_observer(observer)); },
+          [](BiaxialTest& t, const py::object& observer) {
+            const BiaxialTest::Observer observe = make_observer(observer);
+            py::gil_scoped_release free;
+            t.run_protocol(observe);
+          },
           py::arg("observer") = py::none(),
           "Runs config.protocol from the consolidated state (ValueError if consolidate() was not\n"
           "called). observer(sample) after every step, as in consolidate(). SolverError when a\n"
@@ -520,7 +539,9 @@ void init_biaxial(py::module_& m) {
       "compact_specimen",
       [](const Specimen& loose, const BiaxialConfig& config, double target_porosity, double friction_deg,
          const py::object& observer, int plateau_steps) {
-        return compact_specimen(loose, config, target_porosity, friction_deg, make_observer(observer), plateau_steps);
+        const BiaxialTest::Observer observe = make_observer(observer);
+        py::gil_scoped_release free;
+        return compact_specimen(loose, config, target_porosity, friction_deg, observe, plateau_steps);
       },
       py::arg("loose"), py::arg("config"), py::arg("target_porosity"), py::arg("compaction_friction_deg") = 0.0,
       py::arg("observer") = py::none(), py::arg("plateau_steps") = kCompactionPlateauSteps,

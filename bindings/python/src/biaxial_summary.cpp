@@ -45,7 +45,7 @@ void init_biaxial_summary(py::module_& m) {
   // Summary -------------------------------------------------------------------------------
   py::class_<BiaxialPeak>(m, "BiaxialPeak", "A peak of the deviator in the shear history (dda/biaxial_summary.h).")
       .def_readonly("step", &BiaxialPeak::step, "world step of the sample (-1: no shear history)")
-      .def_readonly("q", &BiaxialPeak::q, "deviator sigma1 - sigma3 (Pa)")
+      .def_readonly("q_Pa", &BiaxialPeak::q, "deviator sigma1 - sigma3 (Pa)")
       .def_readonly("eps1", &BiaxialPeak::eps1, "axial strain (-)")
       .def_readonly("eps_v", &BiaxialPeak::eps_v, "volume strain (-), compression positive")
       .def_readonly("phi_deg", &BiaxialPeak::phi_deg, "sin(phi) = q / (sigma1 + sigma3) (deg)")
@@ -55,7 +55,7 @@ void init_biaxial_summary(py::module_& m) {
       .def_readonly("dilatancy_onset_eps1", &BiaxialPeak::dilatancy_onset_eps1, "eps1 there (-)")
       .def("__repr__", [](const BiaxialPeak& p) {
         std::ostringstream o;
-        o << "BiaxialPeak(step=" << p.step << ", q=" << p.q << ", eps1=" << p.eps1 << ", phi_deg=" << p.phi_deg << ")";
+        o << "BiaxialPeak(step=" << p.step << ", q_Pa=" << p.q << ", eps1=" << p.eps1 << ", phi_deg=" << p.phi_deg << ")";
         return o.str();
       });
   py::class_<BiaxialLoop>(m, "BiaxialLoop", "An unloading-reloading loop of a finished run.")

@@ -171,9 +171,10 @@ void init_world(py::module_& m) {
       "(np.array(view)) to keep a snapshot.");
   world
       .def(py::init<const Scene&>(), py::arg("scene"))
-      .def("step", &World::step,
+      .def("step", &World::step, py::call_guard<py::gil_scoped_release>(),
            "Advances one step; returns its StepReport. Raises SolverError when the step cannot be\n"
-           "completed (the world is then left at the last good state).")
+           "completed (the world is then left at the last good state). The step runs without the\n"
+           "GIL: other Python threads go on, and must not touch this World until it returns.")
       // World.run(steps | until=, observer=, progress=) is the dda package's (_run.py).
       .def_property_readonly("time", &World::time, "simulated time (s)")
       .def_property_readonly("time_step", &World::time_step, "dt for the next step (s)")
