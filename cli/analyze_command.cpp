@@ -43,22 +43,21 @@ nlohmann::json state_report(const char* label, const Frame& f, const Frame& refe
   const FabricTensor fab = fabric_tensor(branches);
   const Coordination z = coordination(s);
   const VoronoiPorosity vp = voronoi_porosity(s);
-  const auto rot = rotation_increments(reference.snapshot, s);
-  const RotationStatistics rs = rotation_statistics(rot);
+  const RotationStatistics rs = rotation_statistics(rotation_increments_rad(reference.snapshot, s));
   std::printf("\n%s (step %ld, eps1 = %.3f %%, q = %.1f kPa)\n", label, f.step, 100 * f.eps1, f.q / 1e3);
   std::printf("  packing: %.0f %% triangular, %.0f %% square, %.0f %% other (of %zu classified); mean gap between centre lines %.1f deg, mean angle to the loading axis %.1f deg\n",
               100 * pack.fraction_triangular, 100 * pack.fraction_square, 100 * pack.fraction_other,
-              pack.triangular + pack.square + pack.other, deg(pack.mean_median_gap), deg(pack.mean_axis_half_angle));
+              pack.triangular + pack.square + pack.other, deg(pack.mean_median_gap_rad), deg(pack.mean_axis_half_angle_rad));
   std::printf("  fabric: anisotropy %.3f, major direction %.1f deg; coordination z %.2f (%.2f without %zu rattlers)\n",
-              fab.anisotropy, deg(fab.major_direction), z.z, z.z_no_rattlers, z.rattlers);
+              fab.anisotropy, deg(fab.major_direction_rad), z.z, z.z_no_rattlers, z.rattlers);
   std::printf("  Voronoi porosity %.4f (void ratio %.4f); rotation since consolidation: mean |theta| %.2f deg, max %.2f deg\n",
-              vp.global_porosity, vp.global_void_ratio, deg(rs.mean_abs), deg(std::max(std::abs(rs.min), std::abs(rs.max))));
+              vp.global_porosity, vp.global_void_ratio, deg(rs.mean_abs_rad), deg(std::max(std::abs(rs.min_rad), std::abs(rs.max_rad))));
   return {{"step", f.step}, {"eps1", f.eps1}, {"q_Pa", f.q},
           {"fraction_triangular", pack.fraction_triangular}, {"fraction_square", pack.fraction_square},
-          {"mean_gap_deg", deg(pack.mean_median_gap)}, {"mean_axis_angle_deg", deg(pack.mean_axis_half_angle)},
+          {"mean_gap_deg", deg(pack.mean_median_gap_rad)}, {"mean_axis_angle_deg", deg(pack.mean_axis_half_angle_rad)},
           {"fabric_anisotropy", fab.anisotropy}, {"coordination", z.z}, {"coordination_no_rattlers", z.z_no_rattlers},
           {"voronoi_porosity", vp.global_porosity}, {"void_ratio", vp.global_void_ratio},
-          {"mean_abs_rotation_deg", deg(rs.mean_abs)}};
+          {"mean_abs_rotation_deg", deg(rs.mean_abs_rad)}};
 }
 
 // The report of any scene's run: every frame's packing figures against the first frame.
@@ -80,19 +79,19 @@ nlohmann::json scene_report(const std::vector<Frame>& frames, const std::filesys
     VoronoiOptions hull;
     hull.domain = convex_hull_domain(s);
     const VoronoiPorosity vp = voronoi_porosity(s, hull);
-    const RotationStatistics rs = rotation_statistics(rotation_increments(first.snapshot, s));
+    const RotationStatistics rs = rotation_statistics(rotation_increments_rad(first.snapshot, s));
     size_t closed = 0;
     for (const analysis::Contact& c : s.contacts) closed += c.state != 0 && c.normal_force > 0;
     char line[512];
     std::snprintf(line, sizeof line, "%ld,%.17g,%zu,%d,%zu,%.9g,%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", f.step, f.time,
                   s.particle_count(), s.wall_count, closed, z.z, z.z_no_rattlers, z.rattlers, fab.anisotropy,
-                  deg(fab.major_direction), vp.global_porosity, vp.box_area, deg(rs.mean_abs),
-                  deg(std::max(std::abs(rs.min), std::abs(rs.max))));
+                  deg(fab.major_direction_rad), vp.global_porosity, vp.box_area, deg(rs.mean_abs_rad),
+                  deg(std::max(std::abs(rs.min_rad), std::abs(rs.max_rad))));
     csv += line;
     std::printf("%8ld %12.6g %9zu %8.3f %9.3f %10.4f %9.3f deg\n", f.step, f.time, s.particle_count(), z.z, fab.anisotropy,
-                vp.global_porosity, deg(rs.mean_abs));
+                vp.global_porosity, deg(rs.mean_abs_rad));
     rows.push_back({{"step", f.step}, {"time_s", f.time}, {"coordination", z.z}, {"fabric_anisotropy", fab.anisotropy},
-                    {"voronoi_porosity", vp.global_porosity}, {"mean_abs_rotation_deg", deg(rs.mean_abs)}});
+                    {"voronoi_porosity", vp.global_porosity}, {"mean_abs_rotation_deg", deg(rs.mean_abs_rad)}});
   }
   dda::write_file_atomic((dir / "frames.csv").string(), csv);
   nlohmann::json out;
@@ -131,7 +130,7 @@ nlohmann::json biaxial_report(const std::string& run, const std::vector<Frame>& 
   if (first == h.rows()) throw std::invalid_argument(run + ": the history has no shear part");
   size_t peak = first;
   for (size_t k = first; k < h.rows(); ++k) if (q[k] > q[peak]) peak = k;
-  const double phi = friction_angle(s1[peak], s3[peak]);
+  const double phi_rad = friction_angle_rad(s1[peak], s3[peak]);
   // Dilatancy: eps_v-eps1 slope over the 1 % of axial strain after the peak (same segment).
   std::vector<double> fe1, fev;
   for (size_t k = peak; k < h.rows() && seg[k] == seg[peak] && e1[k] <= e1[peak] + 0.01; ++k) {
@@ -141,10 +140,10 @@ nlohmann::json biaxial_report(const std::string& run, const std::vector<Frame>& 
   const DilatancyFit dil = fev.size() >= 3 ? dilatancy_fit(fe1, fev) : DilatancyFit{};
   std::printf("run %s: %zu steps, shear from step %.0f\n", run.c_str(), h.rows(), step[first]);
   std::printf("peak q %.1f kPa at eps1 %.3f %%: friction angle %.2f deg; dilatancy angle after the peak %.2f deg (slope d eps_v/d eps1 = %.3f over %zu samples)\n",
-              q[peak] / 1e3, 100 * e1[peak], deg(phi), deg(dil.angle), dil.slope, dil.samples);
+              q[peak] / 1e3, 100 * e1[peak], deg(phi_rad), deg(dil.angle_rad), dil.slope, dil.samples);
   const RoweCheck rowe = rowe_check(s1[peak], s3[peak], dil.slope, 25 * 3.14159265358979323846 / 180);
   std::printf("Rowe: R = %.3f, D = %.3f, K = %.3f, phi_f = %.2f deg (inter-particle 25 deg: %s)\n", rowe.stress_ratio,
-              rowe.dilatancy_ratio, rowe.k_ratio, deg(rowe.phi_f), rowe.above_phi_mu ? "at or above" : "below");
+              rowe.dilatancy_ratio, rowe.k_ratio, deg(rowe.phi_f_rad), rowe.above_phi_mu ? "at or above" : "below");
 
   if (frames.size() < 2) throw std::invalid_argument(run + ": needs at least two frames");
   const size_t fc = nearest_frame(frames, static_cast<long>(step[first]) - 1);
@@ -152,37 +151,37 @@ nlohmann::json biaxial_report(const std::string& run, const std::vector<Frame>& 
   const size_t fr = frames.size() - 1;
   nlohmann::json out;
   out["kind"] = "biaxial";
-  out["peak"] = {{"q_Pa", q[peak]}, {"eps1", e1[peak]}, {"phi_deg", deg(phi)}, {"psi_deg", deg(dil.angle)}};
+  out["peak"] = {{"q_Pa", q[peak]}, {"eps1", e1[peak]}, {"phi_deg", deg(phi_rad)}, {"psi_deg", deg(dil.angle_rad)}};
   out["consolidated"] = state_report("After consolidation", frames[fc], frames[fc]);
   out["at_peak"] = state_report("At the peak (nearest frame)", frames[fp], frames[fc]);
   out["residual"] = state_report("At residual (last frame)", frames[fr], frames[fc]);
 
   // Shear band over the post-peak window: from the peak frame to the last frame.
   const LocalStrain ls = local_strain(frames[fp].snapshot, frames[fr].snapshot);
-  const auto drot = rotation_increments(frames[fp].snapshot, frames[fr].snapshot);
-  const auto field = band_indicator(ls, drot, 0.0);
+  const auto drot_rad = rotation_increments_rad(frames[fp].snapshot, frames[fr].snapshot);
+  const auto field = band_indicator(ls, drot_rad, 0.0);
   const ShearBandResult band = detect_shear_bands(frames[fr].snapshot.centroid, field);
-  const BandTheory th = band_theory_angles(phi, dil.angle);
+  const BandTheory th = band_theory_angles(phi_rad, dil.angle_rad);
   if (!band.bands.empty()) {
     const ShearBand& b = band.bands[0];
     std::printf("\nshear band (steps %ld-%ld): %.1f deg from +x, inclination to the horizontal %.1f deg (std error %.1f deg), thickness %.1f mm, elongation %.2f\n",
-                frames[fp].step, frames[fr].step, deg(b.angle), deg(inclination_to_minor_axis(b.angle)),
-                deg(b.angle_std_error), 1e3 * b.thickness, b.elongation);
+                frames[fp].step, frames[fr].step, deg(b.angle_rad), deg(inclination_to_minor_axis_rad(b.angle_rad)),
+                deg(b.angle_std_error_rad), 1e3 * b.thickness, b.elongation);
     std::printf("  significance: R2 %.3f against a shuffled field's 99 %% quantile %.3f, p %.3f: %s\n", band.statistic,
                 band.null_q99, band.p_value, band.significant ? "a band" : band.reason.c_str());
-    out["shear_band"] = {{"angle_deg", deg(b.angle)}, {"inclination_deg", deg(inclination_to_minor_axis(b.angle))},
-                         {"std_error_deg", deg(b.angle_std_error)}, {"thickness_m", b.thickness}, {"elongation", b.elongation},
+    out["shear_band"] = {{"angle_deg", deg(b.angle_rad)}, {"inclination_deg", deg(inclination_to_minor_axis_rad(b.angle_rad))},
+                         {"std_error_deg", deg(b.angle_std_error_rad)}, {"thickness_m", b.thickness}, {"elongation", b.elongation},
                          {"significant", band.significant}, {"p_value", band.p_value}, {"reason", band.reason}};
   } else {
     std::printf("\nshear band: none detected over steps %ld-%ld\n", frames[fp].step, frames[fr].step);
   }
   std::printf("  theory: 45 + phi/2 = %.1f deg, 45 + psi/2 = %.1f deg, Arthur 45 + (phi + psi)/4 = %.1f deg; paper: 52 deg\n",
-              deg(th.mohr_coulomb), deg(th.roscoe), deg(th.arthur));
-  out["band_theory_deg"] = {{"mohr_coulomb", deg(th.mohr_coulomb)}, {"roscoe", deg(th.roscoe)}, {"arthur", deg(th.arthur)}};
+              deg(th.mohr_coulomb_rad), deg(th.roscoe_rad), deg(th.arthur_rad));
+  out["band_theory_deg"] = {{"mohr_coulomb", deg(th.mohr_coulomb_rad)}, {"roscoe", deg(th.roscoe_rad)}, {"arthur", deg(th.arthur_rad)}};
 
   std::printf("\nthe paper's force balance (particle 3 of its Figure 6):\n");
   for (const ForceBalanceRow& r : paper_force_balance_table())
-    std::printf("  %-48s alpha %4.1f deg phi %4.1f deg: %7.3f (paper %.3f; %s)\n", r.label, deg(r.alpha), deg(r.phi), r.value,
+    std::printf("  %-48s alpha %4.1f deg phi %4.1f deg: %7.3f (paper %.3f; %s)\n", r.label, deg(r.alpha_rad), deg(r.phi_rad), r.value,
                 r.paper_value, r.closed_form);
   return out;
 }

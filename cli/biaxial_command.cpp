@@ -356,7 +356,7 @@ int biaxial_command(const std::vector<std::string>& argv, const Program& program
       if (rigid) c.particle_model = BlockModel::Rigid;
       if (!protocol_file.empty()) c.protocol = load_protocol(protocol_file);
       c.perturbation.position = perturbation_size;
-      c.perturbation.rotation = perturbation_size / (c.layout.diameter / 2);
+      c.perturbation.rotation_rad = perturbation_size / (c.layout.diameter / 2);
       if (random.count > 0) {
         random.order = c.layout.order;
         const Specimen loose = random_specimen(random);

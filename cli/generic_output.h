@@ -25,14 +25,14 @@ std::vector<double> contact_moments(const World& world, const std::vector<int>& 
 // history.csv's header line (with its newline): step (the steps completed: the row of the
 // state frame_NNNNNN shows has step NNNNNN), time_s, dt_s, attempts,
 // open_close_iterations, converged, friction_solves, friction_settled, contacts, open, sliding,
-// locked, max_penetration_m, penalty_N_per_m, kinetic_energy_J_per_m, then blockK_fx_N_per_m,
+// locked, max_penetration_m, penalty_N_per_m2, kinetic_energy_J_per_m, then blockK_fx_N_per_m,
 // blockK_fy_N_per_m and blockK_moment_N for each block of `reactions`.
 std::string history_header(const std::vector<int>& reactions);
 // One row of history.csv for the step `r` the world just took.
 std::string history_row(const World& world, const StepReport& r, const std::vector<int>& reactions);
 
 // A frame: step, time_s; blocks (vertex_begin [N+1], xy [2V] m, centroid [2N] m, velocity
-// [2N] m/s, angular_velocity [N] rad/s, rotation [N] rad, stress [3N] Pa (sigma_x, sigma_y,
+// [2N] m/s, angular_velocity_rad_s [N], rotation_rad [N], stress [3N] Pa (sigma_x, sigma_y,
 // tau_xy, tension positive), strain_rate [3N] 1/s, model [N] (0 deformable, 1 rigid, 2 fixed),
 // prescribed [N] (bit k: unknown k prescribed; 0 free), material [N]); contacts (a, b, state (0 open, 1 sliding, 2 locked), normal_force, shear_force
 // N/m, point [2C] m, normal [2C] from b toward a).

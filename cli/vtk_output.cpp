@@ -27,6 +27,13 @@ std::vector<T> array(const json& j, const char* name, const std::string& where) 
   return j[name].get<std::vector<T>>();
 }
 
+// An array under its name, or under the name frames written before the angles carried their
+// unit gave it (rotation, angular_velocity), so that older run folders still convert.
+template <class T>
+std::vector<T> array_or_legacy(const json& j, const char* name, const char* legacy, const std::string& where) {
+  return j.contains(name) || !j.contains(legacy) ? array<T>(j, name, where) : array<T>(j, legacy, where);
+}
+
 // One <DataArray> in ascii, numbers written to round trip.
 template <class T>
 void data_array(std::ostringstream& out, const char* type, const char* name, int components, const std::vector<T>& v) {
@@ -68,7 +75,8 @@ std::string vtu_text(Grid& g) {
 std::string blocks_vtu(const json& b, const std::vector<int>& which, const std::string& where) {
   const auto vb = array<long long>(b, "vertex_begin", where);
   const auto xy = array<double>(b, "xy", where), velocity = array<double>(b, "velocity", where);
-  const auto angular = array<double>(b, "angular_velocity", where), rotation = array<double>(b, "rotation", where);
+  const auto angular = array_or_legacy<double>(b, "angular_velocity_rad_s", "angular_velocity", where);
+  const auto rotation = array_or_legacy<double>(b, "rotation_rad", "rotation", where);
   const auto stress = array<double>(b, "stress", where);
   const auto model = array<int>(b, "model", where), material = array<int>(b, "material", where);
   const size_t n = model.size();
@@ -96,8 +104,8 @@ std::string blocks_vtu(const json& b, const std::vector<int>& which, const std::
     mat.push_back(material[i]);
   }
   data_array(g.cell_data, "Float64", "velocity", 3, v3);
-  data_array(g.cell_data, "Float64", "angular_velocity", 1, w);
-  data_array(g.cell_data, "Float64", "rotation", 1, r);
+  data_array(g.cell_data, "Float64", "angular_velocity_rad_s", 1, w);
+  data_array(g.cell_data, "Float64", "rotation_rad", 1, r);
   data_array(g.cell_data, "Float64", "stress", 9, tensor);
   data_array(g.cell_data, "Float64", "mean_stress", 1, mean);
   data_array(g.cell_data, "Int32", "block", 1, id);

@@ -2,7 +2,7 @@
 // .pvd time series of each. Written by `dda run --vtk` as the run goes and by
 // `python -m dda.scene_vtk RUN` from a finished run's frames (the same code).
 //  - blocks_NNNNNN.vtu: the free blocks, one polygon cell each, with cell data velocity
-//    (3-vector, m/s, z = 0), angular_velocity (rad/s), rotation (rad, cumulative, CCW +),
+//    (3-vector, m/s, z = 0), angular_velocity_rad_s, rotation_rad (cumulative, CCW +),
 //    stress (3 x 3 tensor as nine components row by row, Pa, tension +; zz, xz, yz are 0),
 //    mean_stress (Pa, compression +: -(sigma_x + sigma_y) / 2), block (index in the scene),
 //    model (0 deformable, 1 rigid) and material;

@@ -50,9 +50,9 @@ def main(argv: list[str] | None = None) -> int:
         report = world.step()
         b = force_balance(test, report)
         share = f"{-b['bottom'][1] / b['top'][1]:.3f}" if b["top"][1] != 0 else "-, no top load"
-        print(f"step {report.step} (dt {b['dt']:.3e} s): top {b['top'][1]:.1f}, bottom {b['bottom'][1]:.1f}, "
+        print(f"step {report.step} (dt {b['dt_s']:.3e} s): top {b['top'][1]:.1f}, bottom {b['bottom'][1]:.1f}, "
               f"sides {b['left'][1] + b['right'][1]:.1f} (bottom / top {share}); plates {b['plates'][1]:.1f} = inertia {b['inertia'][1]:.1f} "
-              f"+ residual {b['residual'][1]:.1f}; mean grain move {b['mean_grain_move'][1]:.3e} m; "
+              f"+ residual {b['residual'][1]:.1f}; mean grain move {b['mean_grain_move_m'][1]:.3e} m; "
               f"sigma1 {test.sigma1 / 1e3:.1f} kPa, sigma3 {test.sigma3 / 1e3:.1f} kPa")
     return 0
 

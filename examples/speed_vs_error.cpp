@@ -333,12 +333,12 @@ RunResult run_rocking(const Knobs& k, const RockingReference& ref) {
   apply_common(scene.settings, k);
   scene.blocks[1].model = k.model;
   World world(scene);
-  double sum2 = 0, last_theta = scenes::rocking_angle(world), last_t = 0, last_rate = 0, impact = NAN;
+  double sum2 = 0, last_theta = scenes::rocking_angle_rad(world), last_t = 0, last_rate = 0, impact = NAN;
   long samples = 0;
   const long limit = static_cast<long>(2 * ref.impact / k.dt) + 100;
   while (r.steps < limit) {
     accumulate(r, world.step());
-    const double t = world.time(), theta = scenes::rocking_angle(world);
+    const double t = world.time(), theta = scenes::rocking_angle_rad(world);
     if (t <= ref.impact) {
       const double e = theta - ref.theta(t);
       sum2 += e * e;

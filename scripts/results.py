@@ -274,7 +274,7 @@ def mechanism_of(folder: Path) -> dict:
             pack = an.summarize(an.packing_angles(snap))
             z = an.coordination(snap)
             for key, v in (("fraction_triangular", pack.fraction_triangular), ("fraction_square", pack.fraction_square),
-                           ("mean_axis_angle_deg", float(np.degrees(pack.mean_axis_half_angle))), ("coordination", z.z)):
+                           ("mean_axis_angle_deg", float(np.degrees(pack.mean_axis_half_angle_rad))), ("coordination", z.z)):
                 values[state].setdefault(key, []).append(v)
         for key, phi in (("first_peak", s["first_peak"]["phi_deg"]), ("largest_peak", s["peak"]["phi_deg"]),
                          ("residual", s["residual"]["phi_deg"])):

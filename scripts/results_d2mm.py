@@ -63,8 +63,8 @@ def bands_of(folder: Path) -> list[dict[str, Any]]:
             row.update(window_steps=[w["step_before"], w["step_after"]], significant=w["significant"],
                        p_value=w["p_value"], statistic=w["statistic"], reason=w["reason"])
             for b in (res.bands if res is not None else []):
-                row["bands"].append({"inclination_deg": math.degrees(an.inclination_to_minor_axis(b.angle)),
-                                     "std_error_deg": math.degrees(b.angle_std_error), "thickness_m": b.thickness,
+                row["bands"].append({"inclination_deg": math.degrees(an.inclination_to_minor_axis_rad(b.angle_rad)),
+                                     "std_error_deg": math.degrees(b.angle_std_error_rad), "thickness_m": b.thickness,
                                      "explained_variance": b.explained_variance})
         out.append(row)
     return out

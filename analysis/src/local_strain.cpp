@@ -30,8 +30,8 @@ LocalStrain local_strain(std::span<const double> before, std::span<const double>
   out.eps_xy.assign(n, nan);
   out.volumetric.assign(n, nan);
   out.deviatoric.assign(n, nan);
-  out.spin.assign(n, nan);
-  out.principal_direction.assign(n, nan);
+  out.spin_rad.assign(n, nan);
+  out.principal_direction_rad.assign(n, nan);
   out.neighbour_count.assign(n, 0);
   out.valid.assign(n, 0);
   const double dmax2 = options.max_neighbour_distance * options.max_neighbour_distance;
@@ -76,11 +76,11 @@ LocalStrain local_strain(std::span<const double> before, std::span<const double>
     out.eps_xy[i] = exy;
     out.volumetric[i] = -(exx + eyy);
     out.deviatoric[i] = 2.0 * std::hypot(0.5 * (exx - eyy), exy);
-    out.spin[i] = 0.5 * (lyx - lxy);
+    out.spin_rad[i] = 0.5 * (lyx - lxy);
     double t = 0.5 * std::atan2(2.0 * exy, exx - eyy);
     if (t < 0) t += std::numbers::pi;
     if (t >= std::numbers::pi) t -= std::numbers::pi;
-    out.principal_direction[i] = t;
+    out.principal_direction_rad[i] = t;
     out.valid[i] = 1;
   }
   return out;

@@ -58,7 +58,7 @@ std::vector<BranchVector> branch_vectors(const Snapshot& s) {
       v.x = s.centroid[2 * b] - s.centroid[2 * a];
       v.y = s.centroid[2 * b + 1] - s.centroid[2 * a + 1];
       v.length = std::hypot(v.x, v.y);
-      v.orientation = fold_orientation(v.x, v.y);
+      v.orientation_rad = fold_orientation(v.x, v.y);
     }
     v.normal_force += c.normal_force;
     ++v.contacts;
@@ -76,19 +76,19 @@ OrientationHistogram orientation_histogram(std::span<const BranchVector> branche
   if (!h) throw std::runtime_error("orientation_histogram: gsl_histogram_alloc failed");
   gsl_histogram_set_ranges_uniform(h.get(), 0.0, pi);
   for (const BranchVector& v : branches) {
-    double t = v.orientation;
+    double t = v.orientation_rad;
     if (!(t >= 0 && t < pi)) t = fold_orientation(v.x, v.y);  // tolerate hand-made vectors
     // Out-of-range values return GSL_EDOM without calling the error handler; t is in range.
     gsl_histogram_accumulate(h.get(), t, weight_by_force ? v.normal_force : 1.0);
   }
   OrientationHistogram out;
-  out.edges.resize(static_cast<std::size_t>(bins) + 1);
+  out.edges_rad.resize(static_cast<std::size_t>(bins) + 1);
   out.counts.resize(static_cast<std::size_t>(bins));
   for (int i = 0; i < bins; ++i) {
     double lo = 0, hi = 0;
     gsl_histogram_get_range(h.get(), static_cast<size_t>(i), &lo, &hi);
-    out.edges[i] = lo;
-    out.edges[i + 1] = hi;
+    out.edges_rad[i] = lo;
+    out.edges_rad[i + 1] = hi;
     out.counts[i] = gsl_histogram_get(h.get(), static_cast<size_t>(i));
   }
   out.total = gsl_histogram_sum(h.get());
@@ -121,7 +121,7 @@ FabricTensor fabric_tensor(std::span<const BranchVector> branches) {
   double t = 0.5 * std::atan2(2.0 * f.xy, f.xx - f.yy);
   if (t < 0) t += pi;
   if (t >= pi) t -= pi;
-  f.major_direction = t;
+  f.major_direction_rad = t;
   f.anisotropy = 2.0 * (f.major - f.minor) / (f.major + f.minor);
   return f;
 }
@@ -187,9 +187,9 @@ Coordination coordination(const Snapshot& s, const CoordinationOptions& options)
 
 PackingAngles packing_angles(const Snapshot& s, const PackingAngleOptions& options) {
   const double deg = pi / 180.0;
-  if (!(options.tolerance > 0 && options.tolerance < 15.0 * deg))
-    throw std::invalid_argument("packing_angles: tolerance must lie in (0, 15 deg), got " +
-                                std::to_string(options.tolerance / deg) + " deg");
+  if (!(options.tolerance_rad > 0 && options.tolerance_rad < 15.0 * deg))
+    throw std::invalid_argument("packing_angles: tolerance_rad must lie in (0, 15 deg), got " +
+                                std::to_string(options.tolerance_rad / deg) + " deg");
   if (options.min_contacts < 2)
     throw std::invalid_argument("packing_angles: min_contacts must be >= 2, got " + std::to_string(options.min_contacts));
   const std::vector<BranchVector> branches = branch_vectors(s);  // validates
@@ -210,8 +210,8 @@ PackingAngles packing_angles(const Snapshot& s, const PackingAngleOptions& optio
     }
   PackingAngles out;
   out.gap_begin.assign(n + 1, 0);
-  out.median_gap.assign(n, std::numeric_limits<double>::quiet_NaN());
-  out.axis_half_angle.assign(n, std::numeric_limits<double>::quiet_NaN());
+  out.median_gap_rad.assign(n, std::numeric_limits<double>::quiet_NaN());
+  out.axis_half_angle_rad.assign(n, std::numeric_limits<double>::quiet_NaN());
   out.classes.assign(n, PackingClass::unclassified);
   const double up = 0.5 * pi;
   for (std::size_t i = 0; i < n; ++i) {
@@ -220,27 +220,27 @@ PackingAngles packing_angles(const Snapshot& s, const PackingAngleOptions& optio
     const std::size_t k = d.size();
     std::vector<double> g(k);
     for (std::size_t j = 0; j < k; ++j) g[j] = (j + 1 < k ? d[j + 1] : d[0] + two_pi) - d[j];
-    out.gaps.insert(out.gaps.end(), g.begin(), g.end());
-    out.directions.insert(out.directions.end(), d.begin(), d.end());
-    out.gap_begin[i + 1] = static_cast<int>(out.gaps.size());
+    out.gaps_rad.insert(out.gaps_rad.end(), g.begin(), g.end());
+    out.directions_rad.insert(out.directions_rad.end(), d.begin(), d.end());
+    out.gap_begin[i + 1] = static_cast<int>(out.gaps_rad.size());
     if (k < 2) continue;
     std::vector<double> sorted = g;
     std::sort(sorted.begin(), sorted.end());
-    out.median_gap[i] = (k % 2 == 1) ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]);
+    out.median_gap_rad[i] = (k % 2 == 1) ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]);
     // The gap [d_j, d_j + g_j) that contains the +y direction (wrapping round 2 pi).
     for (std::size_t j = 0; j < k; ++j) {
       double offset = up - d[j];
       if (offset < 0) offset += two_pi;
       if (offset < g[j]) {
-        out.axis_half_angle[i] = 0.5 * g[j];
+        out.axis_half_angle_rad[i] = 0.5 * g[j];
         break;
       }
     }
     if (static_cast<int>(k) < options.min_contacts) continue;
     int n60 = 0, n90 = 0;
     for (double gap : g) {
-      if (std::abs(gap - pi / 3.0) <= options.tolerance) ++n60;
-      if (std::abs(gap - pi / 2.0) <= options.tolerance) ++n90;
+      if (std::abs(gap - pi / 3.0) <= options.tolerance_rad) ++n60;
+      if (std::abs(gap - pi / 2.0) <= options.tolerance_rad) ++n90;
     }
     const int need = std::max(2, static_cast<int>(k) - 1);
     if (n60 >= need)
@@ -264,9 +264,9 @@ PackingSummary summarize(const PackingAngles& a) {
       case PackingClass::square: ++s.square; break;
       case PackingClass::other: ++s.other; break;
     }
-    sum_gap += a.median_gap[i];
-    if (std::isfinite(a.axis_half_angle[i])) {
-      sum_axis += a.axis_half_angle[i];
+    sum_gap += a.median_gap_rad[i];
+    if (std::isfinite(a.axis_half_angle_rad[i])) {
+      sum_axis += a.axis_half_angle_rad[i];
       ++n_axis;
     }
   }
@@ -276,11 +276,11 @@ PackingSummary summarize(const PackingAngles& a) {
     s.fraction_triangular = static_cast<double>(s.triangular) / classified;
     s.fraction_square = static_cast<double>(s.square) / classified;
     s.fraction_other = static_cast<double>(s.other) / classified;
-    s.mean_median_gap = sum_gap / classified;
+    s.mean_median_gap_rad = sum_gap / classified;
   } else {
-    s.mean_median_gap = nan;
+    s.mean_median_gap_rad = nan;
   }
-  s.mean_axis_half_angle = n_axis > 0 ? sum_axis / n_axis : nan;
+  s.mean_axis_half_angle_rad = n_axis > 0 ? sum_axis / n_axis : nan;
   return s;
 }
 

@@ -22,14 +22,14 @@ std::vector<double> sorted_finite(std::span<const double> values, const char* wh
 
 }  // namespace
 
-std::vector<double> rotation_increments(const Snapshot& before, const Snapshot& after) {
+std::vector<double> rotation_increments_rad(const Snapshot& before, const Snapshot& after) {
   validate(before);
   validate(after);
   if (before.particle_count() != after.particle_count())
-    throw std::invalid_argument("rotation_increments: before has " + std::to_string(before.particle_count()) +
+    throw std::invalid_argument("rotation_increments_rad: before has " + std::to_string(before.particle_count()) +
                                 " particles, after has " + std::to_string(after.particle_count()));
   std::vector<double> d(before.particle_count());
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = after.rotation[i] - before.rotation[i];
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = after.rotation_rad[i] - before.rotation_rad[i];
   return d;
 }
 
@@ -40,13 +40,13 @@ double percentile(std::span<const double> values, double fraction) {
   return gsl_stats_quantile_from_sorted_data(v.data(), 1, v.size(), fraction);
 }
 
-RotationStatistics rotation_statistics(std::span<const double> rotations) {
-  const std::vector<double> v = sorted_finite(rotations, "rotation_statistics");
+RotationStatistics rotation_statistics(std::span<const double> rotations_rad) {
+  const std::vector<double> v = sorted_finite(rotations_rad, "rotation_statistics");
   RotationStatistics s;
   const std::size_t n = v.size();
   s.count = n;
-  s.mean = gsl_stats_mean(v.data(), 1, n);
-  s.std_dev = n > 1 ? gsl_stats_sd_m(v.data(), 1, n, s.mean) : 0.0;
+  s.mean_rad = gsl_stats_mean(v.data(), 1, n);
+  s.std_dev_rad = n > 1 ? gsl_stats_sd_m(v.data(), 1, n, s.mean_rad) : 0.0;
   double abs_sum = 0, sq_sum = 0;
   std::size_t ccw = 0;
   for (double x : v) {
@@ -54,15 +54,15 @@ RotationStatistics rotation_statistics(std::span<const double> rotations) {
     sq_sum += x * x;
     if (x > 0) ++ccw;
   }
-  s.mean_abs = abs_sum / n;
-  s.rms = std::sqrt(sq_sum / n);
-  s.min = v.front();
-  s.max = v.back();
-  s.p05 = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.05);
-  s.p25 = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.25);
-  s.median = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.50);
-  s.p75 = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.75);
-  s.p95 = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.95);
+  s.mean_abs_rad = abs_sum / n;
+  s.rms_rad = std::sqrt(sq_sum / n);
+  s.min_rad = v.front();
+  s.max_rad = v.back();
+  s.p05_rad = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.05);
+  s.p25_rad = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.25);
+  s.median_rad = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.50);
+  s.p75_rad = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.75);
+  s.p95_rad = gsl_stats_quantile_from_sorted_data(v.data(), 1, n, 0.95);
   s.fraction_ccw = static_cast<double>(ccw) / n;
   return s;
 }

@@ -17,6 +17,12 @@ std::vector<T> field(const nlohmann::json& j, const char* name, const std::strin
   return j[name].get<std::vector<T>>();
 }
 
+// The key of the cumulative rotations (rad): rotation_rad, or the legacy rotation that older
+// run folders hold, so that they still load.
+const char* rotation_key(const nlohmann::json& j) {
+  return !j.contains("rotation_rad") && j.contains("rotation") ? "rotation" : "rotation_rad";
+}
+
 // A contact of a frame's arrays: block (or particle) indices a and b, the rest as written.
 struct RawContacts {
   std::vector<int> a, b, state;
@@ -61,10 +67,10 @@ Frame read_scene_frame(const nlohmann::json& j, const std::string& path) {
   const std::string wp = path + ": blocks";
   const auto vb = field<int>(p, "vertex_begin", wp), model = field<int>(p, "model", wp);
   const auto xy = field<double>(p, "xy", wp), centroid = field<double>(p, "centroid", wp);
-  const auto rotation = field<double>(p, "rotation", wp), stress = field<double>(p, "stress", wp);
+  const auto rotation_rad = field<double>(p, rotation_key(p), wp), stress = field<double>(p, "stress", wp);
   const auto prescribed = p.contains("prescribed") ? field<int>(p, "prescribed", wp) : std::vector<int>(model.size(), 0);
   const size_t n = model.size();
-  if (vb.size() != n + 1 || centroid.size() != 2 * n || rotation.size() != n || stress.size() != 3 * n ||
+  if (vb.size() != n + 1 || centroid.size() != 2 * n || rotation_rad.size() != n || stress.size() != 3 * n ||
       prescribed.size() != n || vb.front() != 0 || static_cast<size_t>(vb.back()) * 2 != xy.size())
     throw std::invalid_argument(wp + ": arrays of lengths that do not fit " + std::to_string(n) + " blocks");
   std::vector<int> code(n);  // particle index, or wall code -(k + 1)
@@ -82,7 +88,7 @@ Frame read_scene_frame(const nlohmann::json& j, const std::string& path) {
     s.xy.insert(s.xy.end(), xy.begin() + 2 * vb[i], xy.begin() + 2 * vb[i + 1]);
     s.vertex_begin.push_back(static_cast<int>(s.xy.size() / 2));
     s.centroid.insert(s.centroid.end(), {centroid[2 * i], centroid[2 * i + 1]});
-    s.rotation.push_back(rotation[i]);
+    s.rotation_rad.push_back(rotation_rad[i]);
     f.stress.insert(f.stress.end(), stress.begin() + 3 * i, stress.begin() + 3 * i + 3);
   }
   if (f.particle_block.empty()) throw std::invalid_argument(wp + ": no free block (every block is fixed or prescribed)");
@@ -134,7 +140,7 @@ Frame read_frame(const std::string& path) {
   s.vertex_begin = field<int>(p, "vertex_begin", wp);
   s.xy = field<double>(p, "xy", wp);
   s.centroid = field<double>(p, "centroid", wp);
-  s.rotation = field<double>(p, "rotation", wp);
+  s.rotation_rad = field<double>(p, rotation_key(p), wp);
   f.stress = field<double>(p, "stress", wp);
   const RawContacts r = read_contacts(j["contacts"], path + ": contacts");
   for (size_t k = 0; k < r.a.size(); ++k) s.contacts.push_back(contact(r, k, r.a[k], r.b[k], 1.0));

@@ -188,7 +188,7 @@ std::vector<int> members_of(const std::vector<Point>& pts, const Strip& s) {
 
 struct Fit {
   Line line;
-  double angle_std_error = nan;
+  double angle_std_error_rad = nan;
   int slices = 0;
 };
 
@@ -254,7 +254,7 @@ Fit fit_line(const std::vector<Point>& pts, const std::vector<int>& idx, const S
     fit.line.cx = base.cx + c0 * nx;
     fit.line.cy = base.cy + c0 * ny;
     const double dof = static_cast<double>(xs.size()) - 2.0;
-    fit.angle_std_error = std::sqrt(cov11 * chisq / dof) / (1.0 + c1 * c1);
+    fit.angle_std_error_rad = std::sqrt(cov11 * chisq / dof) / (1.0 + c1 * c1);
     fit.slices = static_cast<int>(xs.size());
     return fit;
   }
@@ -263,7 +263,7 @@ Fit fit_line(const std::vector<Point>& pts, const std::vector<int>& idx, const S
   fit.line.cx = m.mx;
   fit.line.cy = m.my;
   const double n_eff = m.w2 > 0 ? m.w * m.w / m.w2 : 0;
-  if (n_eff > 1 && m.l1 > m.l2) fit.angle_std_error = std::sqrt(m.l1 * m.l2 / ((n_eff - 1) * (m.l1 - m.l2) * (m.l1 - m.l2)));
+  if (n_eff > 1 && m.l1 > m.l2) fit.angle_std_error_rad = std::sqrt(m.l1 * m.l2 / ((n_eff - 1) * (m.l1 - m.l2) * (m.l1 - m.l2)));
   fit.slices = 0;
   return fit;
 }
@@ -307,8 +307,8 @@ BandState refine(const std::vector<Point>& pts, Line start, double W, const Rect
 ShearBand describe(const std::vector<Point>& pts, const BandState& b, double mean_unselected, double selected_weight) {
   ShearBand band;
   const Line& line = b.strip.line;
-  band.angle = fold(line.theta);
-  band.angle_std_error = b.fit.angle_std_error;
+  band.angle_rad = fold(line.theta);
+  band.angle_std_error_rad = b.fit.angle_std_error_rad;
   band.slices_used = b.fit.slices;
   double sw = 0, srr = 0, smin = std::numeric_limits<double>::infinity(), smax = -smin, sf = 0, ss = 0;
   for (int i : b.idx) {
@@ -342,22 +342,23 @@ ShearBand describe(const std::vector<Point>& pts, const BandState& b, double mea
 
 }  // namespace
 
-std::vector<double> band_indicator(const LocalStrain& strain, std::span<const double> rotation_increments,
-                                   double rotation_weight) {
+std::vector<double> band_indicator(const LocalStrain& strain, std::span<const double> rotation_increments_rad,
+                                   double rotation_weight_per_rad) {
   const std::size_t n = strain.deviatoric.size();
-  if (!rotation_increments.empty() && rotation_increments.size() != n)
-    throw std::invalid_argument("band_indicator: " + std::to_string(rotation_increments.size()) +
+  if (!rotation_increments_rad.empty() && rotation_increments_rad.size() != n)
+    throw std::invalid_argument("band_indicator: " + std::to_string(rotation_increments_rad.size()) +
                                 " rotation increments for " + std::to_string(n) + " particles");
-  if (!(rotation_weight >= 0)) throw std::invalid_argument("band_indicator: rotation_weight must be >= 0");
+  if (!(rotation_weight_per_rad >= 0))
+    throw std::invalid_argument("band_indicator: rotation_weight_per_rad must be >= 0");
   std::vector<double> f(strain.deviatoric);
-  if (rotation_increments.empty() || rotation_weight == 0) return f;
-  std::vector<double> sorted(rotation_increments.begin(), rotation_increments.end());
+  if (rotation_increments_rad.empty() || rotation_weight_per_rad == 0) return f;
+  std::vector<double> sorted(rotation_increments_rad.begin(), rotation_increments_rad.end());
   for (double r : sorted)
     if (!std::isfinite(r)) throw std::invalid_argument("band_indicator: a rotation increment is not finite");
   std::sort(sorted.begin(), sorted.end());
   const std::size_t m = sorted.size();
   const double median = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
-  for (std::size_t i = 0; i < n; ++i) f[i] += rotation_weight * std::abs(rotation_increments[i] - median);
+  for (std::size_t i = 0; i < n; ++i) f[i] += rotation_weight_per_rad * std::abs(rotation_increments_rad[i] - median);
   return f;
 }
 
@@ -368,11 +369,11 @@ ShearBandResult detect_shear_bands(std::span<const double> xy, std::span<const d
                                 std::to_string(field.size()) + " field values");
   if (options.bands != 1 && options.bands != 2)
     throw std::invalid_argument("detect_shear_bands: bands must be 1 or 2, got " + std::to_string(options.bands));
-  if (!(options.angle_step > 0 && options.angle_step <= pi / 18))
-    throw std::invalid_argument("detect_shear_bands: angle_step must lie in (0, 10 deg]");
+  if (!(options.angle_step_rad > 0 && options.angle_step_rad <= pi / 18))
+    throw std::invalid_argument("detect_shear_bands: angle_step_rad must lie in (0, 10 deg]");
   if (!(options.window_width >= 0)) throw std::invalid_argument("detect_shear_bands: window_width must be >= 0");
-  if (!(options.min_separation > 0 && options.min_separation < pi / 2))
-    throw std::invalid_argument("detect_shear_bands: min_separation must lie in (0, pi/2)");
+  if (!(options.min_separation_rad > 0 && options.min_separation_rad < pi / 2))
+    throw std::invalid_argument("detect_shear_bands: min_separation_rad must lie in (0, pi/2)");
   if (options.threshold_rule != ThresholdRule::otsu &&
       !(options.threshold_parameter >= 0 && options.threshold_parameter <= 1))
     throw std::invalid_argument("detect_shear_bands: threshold_parameter must lie in [0, 1]");
@@ -465,7 +466,7 @@ ShearBandResult detect_candidates(std::span<const double> xy, std::span<const do
   const double mean_unselected = unselected > 0 ? unselected_sum / unselected : 0.0;
   if (pts.size() < 3 || !(selected_weight > 0)) return out;
 
-  const std::optional<Line> first = hough(pts, W, options.angle_step, std::nullopt, options.min_separation);
+  const std::optional<Line> first = hough(pts, W, options.angle_step_rad, std::nullopt, options.min_separation_rad);
   if (!first) return out;
   BandState b1 = refine(pts, *first, W, domain, std::nullopt, W);
   if (options.bands == 1) {
@@ -481,7 +482,7 @@ ShearBandResult detect_candidates(std::span<const double> xy, std::span<const do
       if (!in1[i]) rest.push_back(pts[i]);
   }
   const std::optional<Line> second =
-      rest.size() >= 3 ? hough(rest, W, options.angle_step, b1.strip.line.theta, options.min_separation) : std::nullopt;
+      rest.size() >= 3 ? hough(rest, W, options.angle_step_rad, b1.strip.line.theta, options.min_separation_rad) : std::nullopt;
   if (!second) {
     out.bands.push_back(describe(pts, b1, mean_unselected, selected_weight));
     return out;
@@ -501,18 +502,18 @@ ShearBandResult detect_candidates(std::span<const double> xy, std::span<const do
 
 }  // namespace detail
 
-BandTheory band_theory_angles(double phi, double psi) {
-  if (!std::isfinite(phi) || !std::isfinite(psi))
-    throw std::invalid_argument("band_theory_angles: phi and psi must be finite");
+BandTheory band_theory_angles(double phi_rad, double psi_rad) {
+  if (!std::isfinite(phi_rad) || !std::isfinite(psi_rad))
+    throw std::invalid_argument("band_theory_angles: phi_rad and psi_rad must be finite");
   BandTheory t;
-  t.mohr_coulomb = 0.25 * pi + 0.5 * phi;
-  t.roscoe = 0.25 * pi + 0.5 * psi;
-  t.arthur = 0.25 * pi + 0.25 * (phi + psi);
+  t.mohr_coulomb_rad = 0.25 * pi + 0.5 * phi_rad;
+  t.roscoe_rad = 0.25 * pi + 0.5 * psi_rad;
+  t.arthur_rad = 0.25 * pi + 0.25 * (phi_rad + psi_rad);
   return t;
 }
 
-double inclination_to_minor_axis(double theta) {
-  const double t = fold(theta);
+double inclination_to_minor_axis_rad(double theta_rad) {
+  const double t = fold(theta_rad);
   return std::min(t, pi - t);
 }
 

@@ -25,7 +25,7 @@ const double nan = std::numeric_limits<double>::quiet_NaN();
 // and thickness), all particles counted, not only the selected ones: what is tested is the
 // band as reported.
 double explained_variance(std::span<const double> xy, std::span<const double> field, const ShearBand& b) {
-  const double tx = std::cos(b.angle), ty = std::sin(b.angle), half = 0.5 * b.thickness;
+  const double tx = std::cos(b.angle_rad), ty = std::sin(b.angle_rad), half = 0.5 * b.thickness;
   double sum_in = 0, sum_out = 0, sum = 0, sum2 = 0;
   std::size_t n_in = 0, n_out = 0;
   for (std::size_t i = 0; i < field.size(); ++i) {

@@ -42,8 +42,8 @@ void validate(const Snapshot& s) {
   if (s.centroid.size() != 2 * n)
     fail("centroid has size " + std::to_string(s.centroid.size()) + ", expected 2*particles = " +
          std::to_string(2 * n));
-  if (s.rotation.size() != n)
-    fail("rotation has size " + std::to_string(s.rotation.size()) + ", expected particles = " +
+  if (s.rotation_rad.size() != n)
+    fail("rotation_rad has size " + std::to_string(s.rotation_rad.size()) + ", expected particles = " +
          std::to_string(n));
   for (std::size_t v = 0; v < s.xy.size(); ++v)
     if (!std::isfinite(s.xy[v]))
@@ -51,8 +51,8 @@ void validate(const Snapshot& s) {
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(s.centroid[2 * i]) || !std::isfinite(s.centroid[2 * i + 1]))
       fail("centroid of particle " + std::to_string(i) + " is not finite");
-    if (!std::isfinite(s.rotation[i]))
-      fail("rotation of particle " + std::to_string(i) + " is not finite: " + num(s.rotation[i]));
+    if (!std::isfinite(s.rotation_rad[i]))
+      fail("rotation_rad of particle " + std::to_string(i) + " is not finite: " + num(s.rotation_rad[i]));
     const double a = particle_area(s, i);
     if (!(a > 0))
       fail("particle " + std::to_string(i) + " has signed area " + num(a) +
@@ -112,19 +112,19 @@ std::vector<double> area_equivalent_radii(const Snapshot& s) {
 }
 
 void append_regular_polygon(Snapshot& s, double cx, double cy, double radius, int sides,
-                            double first_vertex_angle) {
+                            double first_vertex_angle_rad) {
   if (sides < 3) throw std::invalid_argument("append_regular_polygon: sides " + std::to_string(sides) + " < 3");
   if (!(radius > 0)) throw std::invalid_argument("append_regular_polygon: radius must be positive");
   if (s.vertex_begin.empty()) s.vertex_begin.push_back(0);
   for (int k = 0; k < sides; ++k) {
-    const double t = first_vertex_angle + 2.0 * std::numbers::pi * k / sides;
+    const double t = first_vertex_angle_rad + 2.0 * std::numbers::pi * k / sides;
     s.xy.push_back(cx + radius * std::cos(t));
     s.xy.push_back(cy + radius * std::sin(t));
   }
   s.vertex_begin.push_back(s.vertex_begin.back() + sides);
   s.centroid.push_back(cx);
   s.centroid.push_back(cy);
-  s.rotation.push_back(0.0);
+  s.rotation_rad.push_back(0.0);
 }
 
 }  // namespace dda::analysis

@@ -30,10 +30,10 @@ print(f"{len(run.history['step'])} steps, {len(run.frames)} frames; first peak p
 # The snapshots at the first peak and at the end.
 before = run.snapshot(run.nearest_frame(run.summary["first_peak"]["step"]))
 after = run.snapshot(len(run.frames) - 1)
-turn = an.rotation_increments(before, after)
-stats = an.rotation_statistics(turn)
-print(f"rotation since the first peak: mean {np.degrees(stats.mean):+.2f} deg, "
-      f"std {np.degrees(stats.std_dev):.2f} deg")
+turn_rad = an.rotation_increments_rad(before, after)
+stats = an.rotation_statistics(turn_rad)
+print(f"rotation since the first peak: mean {np.degrees(stats.mean_rad):+.2f} deg, "
+      f"std {np.degrees(stats.std_dev_rad):.2f} deg")
 for name, snap in (("first peak", before), ("end", after)):
     packing = an.summarize(an.packing_angles(snap))
     print(f"at the {name}: grains triangular {packing.fraction_triangular:.2f}, square {packing.fraction_square:.2f}, "
@@ -44,11 +44,11 @@ print(f"Voronoi porosity: {cells.global_porosity:.3f} over the cells, median {np
 # %%
 # The local strain from the first peak to the end, and the band detector's verdict.
 strain = an.local_strain(before, after)
-field = an.band_indicator(strain, turn)
+field = an.band_indicator(strain, turn_rad)
 result = an.detect_shear_bands(after.centroid, field)
 band = result.bands[0] if result.bands else None
 if band is not None:
-    print(f"strongest strip: {np.degrees(an.inclination_to_minor_axis(band.angle)):.1f} deg to the horizontal, "
+    print(f"strongest strip: {np.degrees(an.inclination_to_minor_axis_rad(band.angle_rad)):.1f} deg to the horizontal, "
           f"{1e3 * band.thickness:.0f} mm thick; p = {result.p_value:.3f}, "
           f"{'a band' if result.significant else result.reason}")
 fig = dda.plot.configuration(after, before, band=result if result.significant else None)

@@ -27,7 +27,7 @@ void BiaxialTest::save_checkpoint(std::ostream& out, const std::string& extra) c
   w.u64(static_cast<std::uint64_t>(c.settings.mode));
   w.f64(c.loading_velocity_ratio);
   w.f64(c.perturbation.position);  // version 4: the specimen's perturbation, for the run's summary
-  w.f64(c.perturbation.rotation);
+  w.f64(c.perturbation.rotation_rad);
   w.u64(c.perturbation.seed);
   w.u64(packing_ ? 1 : 0);  // version 4: the consolidated packing's figures
   if (packing_) {
@@ -173,7 +173,7 @@ BiaxialTest BiaxialTest::load_sections(BinaryReader& whole, std::string* extra) 
     check(c.loading_velocity_ratio >= 0 && c.loading_velocity_ratio <= 1, "loading velocity ratio out of [0, 1]");
     if (format >= 4) {
       c.perturbation.position = r.f64();
-      c.perturbation.rotation = r.f64();
+      c.perturbation.rotation_rad = r.f64();
       c.perturbation.seed = r.u64();
       try {
         validate_perturbation(c.perturbation);

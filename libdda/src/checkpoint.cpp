@@ -139,7 +139,7 @@ struct CheckpointAccess {
     o.pod_vector(b.prescribed_rate);
     o.pod_vector(b.stress);
     o.pod_vector(b.velocity);
-    o.pod_vector(b.rotation);
+    o.pod_vector(b.rotation_rad);
     o.pod_vector(b.initial_centroid);
     o.pod_vector(b.contact_force);
     o.pod_vector(b.last_displacement);
@@ -212,7 +212,7 @@ struct CheckpointAccess {
     same(in.pod_vector<Vec6>("prescribed_rate"), b.prescribed_rate, "prescribed_rate");
     same(in.pod_vector<Vec3>("stress"), b.stress, "stress");
     same(in.pod_vector<Vec6>("velocity"), b.velocity, "velocity");
-    same(in.pod_vector<double>("rotation"), b.rotation, "rotation");
+    same(in.pod_vector<double>("rotation"), b.rotation_rad, "rotation");
     same(in.pod_vector<Vec2>("initial_centroid"), b.initial_centroid, "initial_centroid");
     same(in.pod_vector<Vec2>("contact_force"), b.contact_force, "contact_force");
     same(in.pod_vector<Vec6>("last_displacement"), b.last_displacement, "last_displacement");
@@ -316,7 +316,7 @@ struct CheckpointAccess {
   static void check_blocks(BinaryReader& in, const Blocks& b) {
     if (!all_finite(b.xy) || !all_finite(b.centroid) || !all_finite(b.sxx) || !all_finite(b.syy) ||
         !all_finite(b.sxy) || !all_finite(b.prescribed_rate) || !all_finite(b.stress) || !all_finite(b.velocity) ||
-        !all_finite(b.rotation) || !all_finite(b.initial_centroid) || !all_finite(b.contact_force) ||
+        !all_finite(b.rotation_rad) || !all_finite(b.initial_centroid) || !all_finite(b.contact_force) ||
         !all_finite(b.last_displacement))
       in.fail("a block's geometry, stress, velocity or force is not finite");
     for (int i = 0; i < b.count(); ++i) {

@@ -59,8 +59,8 @@ bool intersect(const Arc& a, const Arc& b, Arc& out) {
 }  // namespace
 
 void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
-                          double angle_tolerance, std::vector<DetectedContact>& out) {
-  const double sin_tol = std::sin(angle_tolerance);
+                          double angle_tolerance_rad, std::vector<DetectedContact>& out) {
+  const double sin_tol = std::sin(angle_tolerance_rad);
   auto V = [&](int blk, int k) {
     const int n = blocks.vertex_count(blk);
     return blocks.vertex(blk, ((k % n) + n) % n);
@@ -103,8 +103,8 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
       c.length = 0.5 * std::min({(P - Pp).norm(), (Pn - P).norm(), (Q - Qp).norm(), (Qn - Q).norm()});
       bool have = false;
       if (cone_q.width >= 0 && cone_p.width >= 0) {
-        Arc wq{cone_q.start - angle_tolerance / 2, cone_q.width + angle_tolerance};
-        Arc wp{cone_p.start + kPi - angle_tolerance / 2, cone_p.width + angle_tolerance};
+        Arc wq{cone_q.start - angle_tolerance_rad / 2, cone_q.width + angle_tolerance_rad};
+        Arc wp{cone_p.start + kPi - angle_tolerance_rad / 2, cone_p.width + angle_tolerance_rad};
         Arc common{0, 0};
         if (intersect(wq, wp, common)) {
           const double a = common.start + common.width / 2;

@@ -293,8 +293,8 @@ std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
   return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
 }
 
-std::vector<Vec2> rotated(std::vector<Vec2> v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+std::vector<Vec2> rotated(std::vector<Vec2> v, double angle_rad) {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
   for (Vec2& p : v) p = Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y());
   return v;
 }

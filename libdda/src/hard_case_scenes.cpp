@@ -199,13 +199,13 @@ Scene drop_on_stack(int count, double drop_height, double size, double offset) {
   return s;
 }
 
-Scene rocking_block(double b, double h, double tilt, double dt) {
+Scene rocking_block(double b, double h, double tilt_rad, double dt) {
   Scene s;
   s.materials[0] = Material{"block", 1e9, 0.25, 2000};
   BlockSpec floor{rectangle(-4 * b, -0.2 * h, 2 * b, 0)};
   floor.model = BlockModel::Fixed;
   s.add_block(floor);
-  BlockSpec block{rotated(rectangle(-2 * b, 0, 0, 2 * h), -tilt)};
+  BlockSpec block{rotated(rectangle(-2 * b, 0, 0, 2 * h), -tilt_rad)};
   block.model = BlockModel::Rigid;
   s.add_block(block);
   s.default_joint.friction_deg = 80;
@@ -216,7 +216,7 @@ Scene rocking_block(double b, double h, double tilt, double dt) {
   return s;
 }
 
-double rocking_angle(const World& world) {
+double rocking_angle_rad(const World& world) {
   const Vec2 v0 = world.blocks().vertex(1, 0), v1 = world.blocks().vertex(1, 1);
   return std::atan2(v0.y() - v1.y(), v1.x() - v0.x());
 }

@@ -97,10 +97,10 @@ std::string frame_json(const BiaxialTest& t, const BiaxialSample& s) {
   for (int i = 0; i < n; ++i) {
     centroid.push_back(b.centroid[i].x());
     centroid.push_back(b.centroid[i].y());
-    rotation.push_back(b.rotation[i]);
+    rotation.push_back(b.rotation_rad[i]);
     for (int k = 0; k < 3; ++k) stress.push_back(b.stress[i][k]);
   }
-  j["particles"] = {{"vertex_begin", vb}, {"xy", xy}, {"centroid", centroid}, {"rotation", rotation}, {"stress", stress}};
+  j["particles"] = {{"vertex_begin", vb}, {"xy", xy}, {"centroid", centroid}, {"rotation_rad", rotation}, {"stress", stress}};
   std::vector<int> ca, cb, state;
   std::vector<double> fn, fs, point, normal;
   auto plate_code = [&](int block) {

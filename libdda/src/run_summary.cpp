@@ -69,7 +69,7 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
                        {"friction_settle_tolerance", settings.friction_settle_tolerance},
                        {"blas", blas_description()},
                        {"perturbation", {{"position_m", run.perturbation.position},
-                                         {"rotation_rad", run.perturbation.rotation},
+                                         {"rotation_rad", run.perturbation.rotation_rad},
                                          {"seed", run.perturbation.seed}}}};
   j["steps"] = s.steps;
   // The time the steps covered and the dt set (s): with adapt_time_step off, steps cut when the

@@ -119,18 +119,18 @@ void check_layout(const SpecimenLayout& l) {
 }
 }  // namespace
 
-double touching_distance(int n, double r, double angle_a, double angle_b, double direction) {
+double touching_distance(int n, double r, double angle_a_rad, double angle_b_rad, double direction_rad) {
   if (n < 3) throw InputError("touching_distance: order must be at least 3, got " + std::to_string(n));
   if (!(r > 0)) throw InputError("touching_distance: circumradius must be positive (m), got " + std::to_string(r));
-  return touch(centred(n, r, angle_a), centred(n, r, angle_b), Vec2(std::cos(direction), std::sin(direction)));
+  return touch(centred(n, r, angle_a_rad), centred(n, r, angle_b_rad), Vec2(std::cos(direction_rad), std::sin(direction_rad)));
 }
 
-std::pair<double, double> faced_orientation(int n, double first_vertex_angle) {
+std::pair<double, double> faced_orientation(int n, double first_vertex_angle_rad) {
   if (n < 3) throw InputError("faced_orientation: order must be at least 3, got " + std::to_string(n));
   constexpr int kSteps = 64;  // even, so the grid holds the half turn pi/n
   const double step = 2 * kPi / n / kSteps;
   std::vector<std::vector<Vec2>> turned(kSteps);
-  for (int i = 0; i < kSteps; ++i) turned[i] = centred(n, 0.5, first_vertex_angle + i * step);
+  for (int i = 0; i < kSteps; ++i) turned[i] = centred(n, 0.5, first_vertex_angle_rad + i * step);
   std::pair<double, double> best{0, 0};
   double best_t = INFINITY;
   for (int i = 0; i < kSteps; ++i)

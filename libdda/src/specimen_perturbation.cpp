@@ -12,8 +12,8 @@ namespace dda {
 void validate_perturbation(const SpecimenPerturbation& p) {
   if (!(std::isfinite(p.position) && p.position >= 0 && p.position <= 1e-3))
     throw InputError("perturbation position must be in [0, 1e-3] m, got " + std::to_string(p.position));
-  if (!(std::isfinite(p.rotation) && p.rotation >= 0 && p.rotation <= 0.1))
-    throw InputError("perturbation rotation must be in [0, 0.1] rad, got " + std::to_string(p.rotation));
+  if (!(std::isfinite(p.rotation_rad) && p.rotation_rad >= 0 && p.rotation_rad <= 0.1))
+    throw InputError("perturbation rotation_rad must be in [0, 0.1] rad, got " + std::to_string(p.rotation_rad));
 }
 
 Specimen perturb_specimen(const Specimen& specimen, const SpecimenPerturbation& p) {
@@ -23,7 +23,7 @@ Specimen perturb_specimen(const Specimen& specimen, const SpecimenPerturbation& 
   SplitMix64 rng{p.seed};
   for (std::vector<Vec2>& grain : out.particles) {
     const Vec2 shift(p.position * rng.symmetric(), p.position * rng.symmetric());
-    const double turn = p.rotation * rng.symmetric();
+    const double turn = p.rotation_rad * rng.symmetric();
     const Vec2 c = polygon_moments(grain).centroid;
     const double cs = std::cos(turn), sn = std::sin(turn);
     for (Vec2& v : grain) {

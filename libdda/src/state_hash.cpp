@@ -14,7 +14,7 @@ std::uint64_t World::state_hash() const {
   for (double v : blocks_.xy) mix(v);
   for (const Vec3& v : blocks_.stress) mix_bytes(v.data(), sizeof(double) * 3);
   for (const Vec6& v : blocks_.velocity) mix_bytes(v.data(), sizeof(double) * 6);
-  for (double v : blocks_.rotation) mix(v);
+  for (double v : blocks_.rotation_rad) mix(v);
   for (const Contact& c : contacts_) {
     const int ints[6] = {static_cast<int>(c.kind), c.a, c.va, c.b, c.vb, static_cast<int>(c.state)};
     mix_bytes(ints, sizeof ints);

@@ -79,7 +79,7 @@ double update(World& world, StepContext& ctx) {
     b.sxx[i] = m.sxx;
     b.syy[i] = m.syy;
     b.sxy[i] = m.sxy;
-    b.rotation[i] += d[kR0];
+    b.rotation_rad[i] += d[kR0];
     if (b.model[i] == BlockModel::Deformable) {
       const Material& mat = scene.materials[b.material[i]];
       Vec3 sig = b.stress[i] + elastic_matrix(mat.youngs_modulus, mat.poisson_ratio, s.elastic) *

@@ -175,7 +175,7 @@ World::World(const Scene& scene) : scene_(scene) {
     Vec6 v0 = Vec6::Zero();
     for (int k = 0; k < 6; ++k) if (model_mask >> k & 1) v0[k] = spec.initial_velocity[k];
     b.velocity.push_back(sc.settings.mode == AnalysisMode::Dynamic ? v0 : Vec6::Zero());
-    b.rotation.push_back(0);
+    b.rotation_rad.push_back(0);
     b.contact_force.push_back(Vec2::Zero());
     b.last_displacement.push_back(Vec6::Zero());
   }

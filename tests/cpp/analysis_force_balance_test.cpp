@@ -75,13 +75,13 @@ TEST(AnalysisForceBalance, PaperNumbersNeedPhi15NotPhi25) {
   const auto rows = da::paper_force_balance_table();
   ASSERT_EQ(rows.size(), 8u);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(rows[i].phi, 15 * deg, 1e-15);
+    EXPECT_NEAR(rows[i].phi_rad, 15 * deg, 1e-15);
     // Within one unit of the paper's last (third) decimal: cot 20 deg = 2.74748 against the
     // paper's 2.748 (tan phi rounded to 0.268 gives 2.74788; the other three agree to 4 digits).
     EXPECT_NEAR(rows[i].value, rows[i].paper_value, 1e-3) << rows[i].label;
   }
   for (int i = 4; i < 8; ++i) {
-    EXPECT_NEAR(rows[i].phi, 25 * deg, 1e-15);
+    EXPECT_NEAR(rows[i].phi_rad, 25 * deg, 1e-15);
     EXPECT_GT(std::abs(rows[i].value - rows[i].paper_value), 0.4) << rows[i].label;
   }
   EXPECT_NEAR(rows[4].value, 1 / std::tan(5 * deg), 1e-12);     // 11.430
@@ -97,7 +97,7 @@ TEST(AnalysisForceBalance, PaperNumbersNeedPhi15NotPhi25) {
 
 TEST(AnalysisForceBalance, PackingAngleForALoadRatio) {
   const double phi = 15 * deg;
-  EXPECT_NEAR(da::loading_packing_angle(2 + std::sqrt(3.0), phi), 30 * deg, 1e-14);
-  EXPECT_NEAR(da::loading_packing_angle(std::sqrt(3.0), 25 * deg), 55 * deg, 1e-14);
-  EXPECT_THROW(da::loading_packing_angle(0, phi), std::invalid_argument);
+  EXPECT_NEAR(da::loading_packing_angle_rad(2 + std::sqrt(3.0), phi), 30 * deg, 1e-14);
+  EXPECT_NEAR(da::loading_packing_angle_rad(std::sqrt(3.0), 25 * deg), 55 * deg, 1e-14);
+  EXPECT_THROW(da::loading_packing_angle_rad(0, phi), std::invalid_argument);
 }

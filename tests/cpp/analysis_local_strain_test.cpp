@@ -62,8 +62,8 @@ TEST(AnalysisLocalStrain, AffineFieldIsRecoveredAtEveryParticle) {
     EXPECT_NEAR(s.gradient[4 * i + 3], lyy, 1e-13) << i;
     EXPECT_NEAR(s.volumetric[i], -(lxx + lyy), 1e-13) << i;
     EXPECT_NEAR(s.deviatoric[i], ed, 1e-13) << i;
-    EXPECT_NEAR(s.spin[i], 0.5 * (lyx - lxy), 1e-13) << i;
-    EXPECT_NEAR(s.principal_direction[i], theta1, 1e-9) << i;
+    EXPECT_NEAR(s.spin_rad[i], 0.5 * (lyx - lxy), 1e-13) << i;
+    EXPECT_NEAR(s.principal_direction_rad[i], theta1, 1e-9) << i;
   }
 }
 
@@ -83,8 +83,8 @@ TEST(AnalysisLocalStrain, SimpleShearAndRigidRotation) {
   for (std::size_t i = 0; i < s.valid.size(); ++i) {
     EXPECT_NEAR(s.deviatoric[i], g, 1e-14);
     EXPECT_NEAR(s.volumetric[i], 0, 1e-14);
-    EXPECT_NEAR(s.spin[i], -g / 2, 1e-14);
-    EXPECT_NEAR(s.principal_direction[i], std::numbers::pi / 4, 1e-12);
+    EXPECT_NEAR(s.spin_rad[i], -g / 2, 1e-14);
+    EXPECT_NEAR(s.principal_direction_rad[i], std::numbers::pi / 4, 1e-12);
   }
   // Exact rigid rotation by a: L = R - I, so eps = (cos a - 1) I (no deviator) and spin = sin a.
   const double a = 0.05;
@@ -92,7 +92,7 @@ TEST(AnalysisLocalStrain, SimpleShearAndRigidRotation) {
                                                             std::cos(a) - 1));
   for (std::size_t i = 0; i < r.valid.size(); ++i) {
     EXPECT_NEAR(r.deviatoric[i], 0, 1e-14);
-    EXPECT_NEAR(r.spin[i], std::sin(a), 1e-14);
+    EXPECT_NEAR(r.spin_rad[i], std::sin(a), 1e-14);
     EXPECT_NEAR(r.volumetric[i], -2 * (std::cos(a) - 1), 1e-14);
   }
 }

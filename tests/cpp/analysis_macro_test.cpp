@@ -16,15 +16,15 @@ constexpr double deg = std::numbers::pi / 180.0;
 
 TEST(AnalysisMacro, FrictionAngleFromMohrCircle) {
   // sigma1 = 3 sigma3: sin phi = 2/4, phi = 30 deg.
-  EXPECT_NEAR(da::friction_angle(600e3, 200e3), 30 * deg, 1e-15);
-  EXPECT_NEAR(da::friction_angle_from_deviator(400e3, 200e3), 30 * deg, 1e-15);
-  EXPECT_DOUBLE_EQ(da::friction_angle(200e3, 200e3), 0.0);
+  EXPECT_NEAR(da::friction_angle_rad(600e3, 200e3), 30 * deg, 1e-15);
+  EXPECT_NEAR(da::friction_angle_from_deviator_rad(400e3, 200e3), 30 * deg, 1e-15);
+  EXPECT_DOUBLE_EQ(da::friction_angle_rad(200e3, 200e3), 0.0);
   // The paper's 46 deg at sigma3 = 200 kPa needs q = 2 sigma3 sin(phi)/(1 - sin(phi)).
   const double s = std::sin(46 * deg);
-  EXPECT_NEAR(da::friction_angle_from_deviator(2 * 200e3 * s / (1 - s), 200e3), 46 * deg, 1e-14);
-  EXPECT_THROW(da::friction_angle(-1, -1), std::invalid_argument);
-  EXPECT_THROW(da::friction_angle(1, -0.5), std::invalid_argument);
-  EXPECT_THROW(da::friction_angle(std::nan(""), 1), std::invalid_argument);
+  EXPECT_NEAR(da::friction_angle_from_deviator_rad(2 * 200e3 * s / (1 - s), 200e3), 46 * deg, 1e-14);
+  EXPECT_THROW(da::friction_angle_rad(-1, -1), std::invalid_argument);
+  EXPECT_THROW(da::friction_angle_rad(1, -0.5), std::invalid_argument);
+  EXPECT_THROW(da::friction_angle_rad(std::nan(""), 1), std::invalid_argument);
 }
 
 TEST(AnalysisMacro, PeakFrictionAngle) {
@@ -32,22 +32,22 @@ TEST(AnalysisMacro, PeakFrictionAngle) {
   const std::vector<double> s3(q.size(), 200e3);
   const da::PeakFriction p = da::peak_friction_angle(q, s3);
   EXPECT_EQ(p.index, 2u);
-  EXPECT_NEAR(p.angle, std::asin(0.6), 1e-15);  // sigma1 = 800 kPa: sin phi = 600 / 1000
+  EXPECT_NEAR(p.angle_rad, std::asin(0.6), 1e-15);  // sigma1 = 800 kPa: sin phi = 600 / 1000
   EXPECT_THROW(da::peak_friction_angle(q, std::vector<double>{1.0}), std::invalid_argument);
 }
 
 TEST(AnalysisMacro, DilatancyAngleInPlaneStrain) {
   // sin psi = -k / (2 - k), k = d eps_v / d eps1, compression positive.
-  EXPECT_DOUBLE_EQ(da::dilatancy_angle_from_slope(0.0), 0.0);
-  EXPECT_NEAR(da::dilatancy_angle_from_slope(-1.0), std::asin(1.0 / 3.0), 1e-15);
-  EXPECT_NEAR(da::dilatancy_angle_from_slope(0.5), -std::asin(1.0 / 3.0), 1e-15);  // contraction: psi < 0
+  EXPECT_DOUBLE_EQ(da::dilatancy_angle_from_slope_rad(0.0), 0.0);
+  EXPECT_NEAR(da::dilatancy_angle_from_slope_rad(-1.0), std::asin(1.0 / 3.0), 1e-15);
+  EXPECT_NEAR(da::dilatancy_angle_from_slope_rad(0.5), -std::asin(1.0 / 3.0), 1e-15);  // contraction: psi < 0
   // Isochoric-free limit: eps3 = 0 (k = 1) is not a shearing increment.
-  EXPECT_THROW(da::dilatancy_angle_from_slope(1.0), std::invalid_argument);
+  EXPECT_THROW(da::dilatancy_angle_from_slope_rad(1.0), std::invalid_argument);
   // Check of the derivation: eps3 = -eps1 (pure shear at constant volume) and
   // eps3 = -2 eps1 (k = -1): sin psi = -(de1 + de3) / (de1 - de3).
   const double de1 = 1e-3, de3 = -2e-3;
   const double k = (de1 + de3) / de1;
-  EXPECT_NEAR(std::sin(da::dilatancy_angle_from_slope(k)), -(de1 + de3) / (de1 - de3), 1e-15);
+  EXPECT_NEAR(std::sin(da::dilatancy_angle_from_slope_rad(k)), -(de1 + de3) / (de1 - de3), 1e-15);
 }
 
 TEST(AnalysisMacro, DilatancyFitRecoversALinearBranch) {
@@ -60,7 +60,7 @@ TEST(AnalysisMacro, DilatancyFitRecoversALinearBranch) {
   EXPECT_NEAR(f.slope, -0.5, 1e-12);
   EXPECT_NEAR(f.intercept, 0.007, 1e-14);
   EXPECT_NEAR(f.slope_std_error, 0.0, 1e-10);
-  EXPECT_NEAR(f.angle, std::asin(0.5 / 2.5), 1e-12);
+  EXPECT_NEAR(f.angle_rad, std::asin(0.5 / 2.5), 1e-12);
   EXPECT_EQ(f.samples, 20u);
   EXPECT_THROW(da::dilatancy_fit(std::vector<double>{1, 1, 1}, std::vector<double>{0, 1, 2}), std::invalid_argument);
   EXPECT_THROW(da::dilatancy_fit(std::vector<double>{1, 2}, std::vector<double>{0, 1}), std::invalid_argument);
@@ -74,9 +74,9 @@ TEST(AnalysisMacro, RoweStressDilatancyIsConsistentWithBoltonsForm) {
   const double k = -2 * std::sin(psi) / (1 - std::sin(psi));  // inverse of sin psi = -k/(2-k)
   const double sigma3 = 200e3;
   const da::RoweCheck r = da::rowe_check(R * sigma3, sigma3, k, 25 * deg);
-  EXPECT_NEAR(r.psi, psi, 1e-14);
-  EXPECT_NEAR(r.phi_f, phi_cv, 1e-14);
-  EXPECT_NEAR(r.phi_mobilised, std::asin(sphi), 1e-14);
+  EXPECT_NEAR(r.psi_rad, psi, 1e-14);
+  EXPECT_NEAR(r.phi_f_rad, phi_cv, 1e-14);
+  EXPECT_NEAR(r.phi_mobilised_rad, std::asin(sphi), 1e-14);
   EXPECT_NEAR(r.dilatancy_ratio, (1 + std::sin(psi)) / (1 - std::sin(psi)), 1e-14);
   EXPECT_TRUE(r.above_phi_mu);
   EXPECT_FALSE(da::rowe_check(R * sigma3, sigma3, k, 31 * deg).above_phi_mu);

@@ -80,7 +80,7 @@ da::BranchVector branch_at(double angle_deg) {
   v.x = std::cos(angle_deg * deg);
   v.y = std::sin(angle_deg * deg);
   v.length = 1;
-  v.orientation = std::fmod(angle_deg * deg + pi, pi);
+  v.orientation_rad = std::fmod(angle_deg * deg + pi, pi);
   return v;
 }
 
@@ -102,10 +102,10 @@ TEST(AnalysisPacking, BranchVectorsMergeContactsAndSkipOpenOnes) {
   EXPECT_EQ(b[0].contacts, 2);
   EXPECT_DOUBLE_EQ(b[0].normal_force, 3.5);
   EXPECT_DOUBLE_EQ(b[0].x, 1.0);
-  EXPECT_DOUBLE_EQ(b[0].orientation, 0.0);
+  EXPECT_DOUBLE_EQ(b[0].orientation_rad, 0.0);
   EXPECT_EQ(b[1].a, 0);
   EXPECT_EQ(b[1].b, 2);
-  EXPECT_NEAR(b[1].orientation, 60 * deg, 1e-12);
+  EXPECT_NEAR(b[1].orientation_rad, 60 * deg, 1e-12);
 }
 
 TEST(AnalysisPacking, HistogramOfTriangularLatticeHasThreePeaks) {
@@ -116,8 +116,8 @@ TEST(AnalysisPacking, HistogramOfTriangularLatticeHasThreePeaks) {
   ASSERT_EQ(b.size(), 85u);
   const da::OrientationHistogram h = da::orientation_histogram(b, 7);  // bin width 25.7 deg
   ASSERT_EQ(h.counts.size(), 7u);
-  EXPECT_DOUBLE_EQ(h.edges.front(), 0.0);
-  EXPECT_DOUBLE_EQ(h.edges.back(), pi);
+  EXPECT_DOUBLE_EQ(h.edges_rad.front(), 0.0);
+  EXPECT_DOUBLE_EQ(h.edges_rad.back(), pi);
   EXPECT_DOUBLE_EQ(h.total, 85.0);
   EXPECT_DOUBLE_EQ(h.counts[0], 30.0);                  // 0 deg
   EXPECT_DOUBLE_EQ(h.counts[2] + h.counts[4], 55.0);    // 60 deg in [51.4, 77.1), 120 deg in [102.9, 128.6)
@@ -145,14 +145,14 @@ TEST(AnalysisPacking, FabricTensorClosedForms) {
     EXPECT_NEAR(f.major, 2.0 / 3.0, 1e-15);
     EXPECT_NEAR(f.minor, 1.0 / 3.0, 1e-15);
     EXPECT_NEAR(f.anisotropy, 2.0 / 3.0, 1e-15);
-    EXPECT_NEAR(f.major_direction, 0.0, 1e-15);
+    EXPECT_NEAR(f.major_direction_rad, 0.0, 1e-15);
   }
   // All parallel at 30 deg: a = 2, major direction 30 deg; direction sign irrelevant.
   {
     const std::vector<da::BranchVector> b = {branch_at(30), branch_at(210)};
     const da::FabricTensor f = da::fabric_tensor(b);
     EXPECT_NEAR(f.anisotropy, 2.0, 1e-14);
-    EXPECT_NEAR(f.major_direction, 30 * deg, 1e-14);
+    EXPECT_NEAR(f.major_direction_rad, 30 * deg, 1e-14);
     EXPECT_EQ(f.count, 2u);
   }
   EXPECT_EQ(da::fabric_tensor(std::vector<da::BranchVector>{}).count, 0u);
@@ -209,11 +209,11 @@ TEST(AnalysisPacking, TriangularLatticeIsTriangularAtAnyOrientation) {
     EXPECT_EQ(sum.unclassified, 2u) << turn;
     EXPECT_EQ(sum.triangular, 47u) << turn;
     EXPECT_EQ(sum.square + sum.other, 0u) << turn;
-    EXPECT_NEAR(sum.mean_median_gap, 60 * deg, 1e-12) << turn;
+    EXPECT_NEAR(sum.mean_median_gap_rad, 60 * deg, 1e-12) << turn;
     EXPECT_DOUBLE_EQ(sum.fraction_triangular, 1.0);
     if (turn == 0.0) {
       // Interior particle (row 3, column 3): upper neighbours at 60 and 120 deg, alpha = 30 deg.
-      EXPECT_NEAR(a.axis_half_angle[3 * 7 + 3], 30 * deg, 1e-12);
+      EXPECT_NEAR(a.axis_half_angle_rad[3 * 7 + 3], 30 * deg, 1e-12);
       EXPECT_EQ(a.gap_begin[3 * 7 + 4] - a.gap_begin[3 * 7 + 3], 6);
     }
   }
@@ -225,9 +225,9 @@ TEST(AnalysisPacking, DiamondLatticeIsSquareWithAlpha45) {
   const da::PackingSummary sum = da::summarize(a);
   EXPECT_EQ(sum.triangular + sum.other, 0u);
   EXPECT_EQ(sum.square, 36u - 4u);  // the 4 corners have 2 contacts
-  EXPECT_NEAR(sum.mean_median_gap, 90 * deg, 1e-12);
+  EXPECT_NEAR(sum.mean_median_gap_rad, 90 * deg, 1e-12);
   // Interior: neighbours at 45, 135, 225, 315 deg; the gap containing +y is 90: alpha = 45.
-  EXPECT_NEAR(a.axis_half_angle[2 * 6 + 2], 45 * deg, 1e-12);
+  EXPECT_NEAR(a.axis_half_angle_rad[2 * 6 + 2], 45 * deg, 1e-12);
 }
 
 TEST(AnalysisPacking, ToleranceDecidesTheClass) {
@@ -236,14 +236,14 @@ TEST(AnalysisPacking, ToleranceDecidesTheClass) {
   std::vector<std::pair<double, double>> c = {{0, 0}};
   for (double t : {0.0, 60.0, 120.0, 180.0, 247.0, 300.0}) c.emplace_back(std::cos(t * deg), std::sin(t * deg));
   const da::Snapshot s = lattice(c, 1.0);
-  auto cls = [&](double tol_deg) { return da::packing_angles(s, {.tolerance = tol_deg * deg}).classes[0]; };
+  auto cls = [&](double tol_deg) { return da::packing_angles(s, {.tolerance_rad = tol_deg * deg}).classes[0]; };
   EXPECT_EQ(cls(7.5), da::PackingClass::triangular);  // |67-60| = 7 <= 7.5, |53-60| = 7
   EXPECT_EQ(cls(6.9), da::PackingClass::other);       // two gaps out: more than the one allowed
   const da::PackingAngles a = da::packing_angles(s);
   EXPECT_EQ(a.gap_begin[1] - a.gap_begin[0], 6);
-  EXPECT_NEAR(a.median_gap[0], 60 * deg, 1e-12);
-  EXPECT_THROW(da::packing_angles(s, {.tolerance = 15 * deg}), std::invalid_argument);
-  EXPECT_THROW(da::packing_angles(s, {.tolerance = 5 * deg, .min_contacts = 1}), std::invalid_argument);
+  EXPECT_NEAR(a.median_gap_rad[0], 60 * deg, 1e-12);
+  EXPECT_THROW(da::packing_angles(s, {.tolerance_rad = 15 * deg}), std::invalid_argument);
+  EXPECT_THROW(da::packing_angles(s, {.tolerance_rad = 5 * deg, .min_contacts = 1}), std::invalid_argument);
 }
 
 TEST(AnalysisPacking, WallDirectionsAreOptional) {
@@ -260,6 +260,6 @@ TEST(AnalysisPacking, WallDirectionsAreOptional) {
   const da::PackingAngles a = da::packing_angles(s, {.include_walls = true});
   EXPECT_EQ(a.classes[0], da::PackingClass::other);
   ASSERT_EQ(a.gap_begin[1] - a.gap_begin[0], 3);
-  EXPECT_NEAR(a.gaps[0], 60 * deg, 1e-12);
-  EXPECT_NEAR(a.gaps[1], 150 * deg, 1e-12);
+  EXPECT_NEAR(a.gaps_rad[0], 60 * deg, 1e-12);
+  EXPECT_NEAR(a.gaps_rad[1], 150 * deg, 1e-12);
 }

@@ -77,7 +77,7 @@ TEST(AnalysisRunReader, ASceneFrameReadsFreeBlocksAsParticlesAndTheRestAsWalls) 
     "blocks": {"vertex_begin": [0, 4, 8, 12, 16],
                "xy": [-5, -1, 5, -1, 5, 0, -5, 0,   0, 0, 1, 0, 1, 1, 0, 1,
                       1, 0, 2, 0, 2, 1, 1, 1,   3, 0, 4, 0, 4, 1, 3, 1],
-               "centroid": [0, -0.5, 0.5, 0.5, 1.5, 0.5, 3.5, 0.5], "rotation": [0, 0.1, 0, -0.2],
+               "centroid": [0, -0.5, 0.5, 0.5, 1.5, 0.5, 3.5, 0.5], "rotation_rad": [0, 0.1, 0, -0.2],
                "stress": [0, 0, 0, 1, 2, 3, 0, 0, 0, 4, 5, 6], "model": [2, 0, 1, 1], "prescribed": [0, 0, 1, 0]},
     "contacts": {"a": [0, 1, 2, 3], "b": [1, 2, 0, 0], "state": [2, 1, 2, 0],
                  "normal_force": [10, 20, 30, 0], "shear_force": [1, 2, 3, 0],
@@ -94,7 +94,7 @@ TEST(AnalysisRunReader, ASceneFrameReadsFreeBlocksAsParticlesAndTheRestAsWalls) 
   const dda::analysis::Snapshot& s = f.snapshot;
   EXPECT_EQ(s.particle_count(), 2u);
   EXPECT_EQ(s.wall_count, 2);
-  EXPECT_EQ(s.rotation, (std::vector<double>{0.1, -0.2}));
+  EXPECT_EQ(s.rotation_rad, (std::vector<double>{0.1, -0.2}));
   EXPECT_EQ(f.stress, (std::vector<double>{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(s.vertex_begin, (std::vector<int>{0, 4, 8}));
   EXPECT_EQ(s.box.xmin, 0);
@@ -114,4 +114,21 @@ TEST(AnalysisRunReader, ASceneFrameReadsFreeBlocksAsParticlesAndTheRestAsWalls) 
   EXPECT_EQ(s.contacts[2].a, 1);
   EXPECT_EQ(s.contacts[2].b, -1);
   EXPECT_EQ(s.contacts[2].state, 0);
+}
+
+// Run folders whose frames name the rotations `rotation` (no unit in the key) still load, in
+// either format.
+TEST(AnalysisRunReader, ReadsTheLegacyRotationKey) {
+  const fs::path path = fs::temp_directory_path() / "dda_legacy_rotation_frame.json";
+  const char* contacts = R"("contacts": {"a": [], "b": [], "state": [], "normal_force": [], "shear_force": [],
+                                         "point": [], "normal": []})";
+  std::ofstream(path) << R"({"step": 3, "eps1": 0, "q": 0, "box": [-1, 2, -1, 2],
+    "particles": {"vertex_begin": [0, 4], "xy": [0, 0, 1, 0, 1, 1, 0, 1], "centroid": [0.5, 0.5],
+                  "rotation": [0.25], "stress": [0, 0, 0]}, )" << contacts << "}";
+  EXPECT_EQ(dda::analysis::read_frame(path.string()).snapshot.rotation_rad, (std::vector<double>{0.25}));
+  std::ofstream(path) << R"({"step": 3, "time_s": 0.5,
+    "blocks": {"vertex_begin": [0, 4], "xy": [0, 0, 1, 0, 1, 1, 0, 1], "centroid": [0.5, 0.5],
+               "rotation": [-0.5], "stress": [0, 0, 0], "model": [0]}, )" << contacts << "}";
+  EXPECT_EQ(dda::analysis::read_frame(path.string()).snapshot.rotation_rad, (std::vector<double>{-0.5}));
+  fs::remove(path);
 }

@@ -100,16 +100,16 @@ TEST(AnalysisShearBand, SingleBandRecoveredWithinOneDegreeAtAllAngles) {
     const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s), {.permutations = 0});
     ASSERT_EQ(r.bands.size(), 1u) << theta / deg;
     const da::ShearBand& b = r.bands[0];
-    EXPECT_LT(angle_error(b.angle, theta), 1.0 * deg) << "band at " << theta / deg << " deg found at " << b.angle / deg;
-    EXPECT_GE(b.angle, 0.0);
-    EXPECT_LT(b.angle, pi);
+    EXPECT_LT(angle_error(b.angle_rad, theta), 1.0 * deg) << "band at " << theta / deg << " deg found at " << b.angle_rad / deg;
+    EXPECT_GE(b.angle_rad, 0.0);
+    EXPECT_LT(b.angle_rad, pi);
     // Thickness: the strain field resolves the band edges to about one grain spacing.
     EXPECT_NEAR(b.thickness, T, 2 * f.spacing) << theta / deg;
     // The centre line passes through (0.5, 0.5).
-    EXPECT_NEAR(-(0.5 - b.cx) * std::sin(b.angle) + (0.5 - b.cy) * std::cos(b.angle), 0.0, f.spacing) << theta / deg;
+    EXPECT_NEAR(-(0.5 - b.cx) * std::sin(b.angle_rad) + (0.5 - b.cy) * std::cos(b.angle_rad), 0.0, f.spacing) << theta / deg;
     EXPECT_GT(b.elongation, 0.95);
     EXPECT_GT(b.slices_used, 3);
-    EXPECT_LT(b.angle_std_error, 0.5 * deg);
+    EXPECT_LT(b.angle_std_error_rad, 0.5 * deg);
   }
 }
 
@@ -118,10 +118,10 @@ TEST(AnalysisShearBand, RotationIndicatorAndAHotSpotDoNotMoveTheBand) {
   Field f = banded_field({theta}, 0.1, 0.5, 7);
   const da::LocalStrain s = da::local_strain(f.before, f.after);
   // Grain rotations follow the continuum spin (-gamma/2 inside a simple-shear band).
-  std::vector<double> rotation(s.spin);
-  for (double& w : rotation)
+  std::vector<double> rotation_rad(s.spin_rad);
+  for (double& w : rotation_rad)
     if (std::isnan(w)) w = 0;
-  std::vector<double> field = da::band_indicator(s, rotation, 2.0);
+  std::vector<double> field = da::band_indicator(s, rotation_rad, 2.0);
   // A hot spot of 6 strongly strained grains in a corner, away from the band.
   int hot = 0;
   for (std::size_t i = 0; i < field.size() && hot < 6; ++i)
@@ -132,8 +132,8 @@ TEST(AnalysisShearBand, RotationIndicatorAndAHotSpotDoNotMoveTheBand) {
   ASSERT_EQ(hot, 6);
   const da::ShearBandResult r = da::detect_shear_bands(f.before, field);
   ASSERT_EQ(r.bands.size(), 1u);
-  EXPECT_LT(angle_error(r.bands[0].angle, theta), 1.0 * deg) << r.bands[0].angle / deg;
-  EXPECT_NEAR(da::inclination_to_minor_axis(r.bands[0].angle), 52 * deg, 1.0 * deg);
+  EXPECT_LT(angle_error(r.bands[0].angle_rad, theta), 1.0 * deg) << r.bands[0].angle_rad / deg;
+  EXPECT_NEAR(da::inclination_to_minor_axis_rad(r.bands[0].angle_rad), 52 * deg, 1.0 * deg);
   EXPECT_LT(r.bands[0].weight_share, 1.0);  // the hot spot is selected but not a member
 }
 
@@ -147,7 +147,7 @@ TEST(AnalysisShearBand, TwoConjugateBandsRecoveredWithinOneDegree) {
     const da::ShearBandResult r = da::detect_shear_bands(f.before, da::band_indicator(s), {.bands = 2, .permutations = 99});
     ASSERT_EQ(r.bands.size(), 2u) << theta_deg;
     EXPECT_TRUE(r.bands[0].significant && r.bands[1].significant) << theta_deg << ": " << r.reason;
-    const double a0 = r.bands[0].angle, a1 = r.bands[1].angle;
+    const double a0 = r.bands[0].angle_rad, a1 = r.bands[1].angle_rad;
     const double e_direct = std::max(angle_error(a0, theta), angle_error(a1, pi - theta));
     const double e_swapped = std::max(angle_error(a1, theta), angle_error(a0, pi - theta));
     EXPECT_LT(std::min(e_direct, e_swapped), 1.0 * deg)
@@ -185,21 +185,21 @@ TEST(AnalysisShearBand, ThresholdRules) {
       f.before, field, {.threshold_rule = da::ThresholdRule::fraction_of_max, .threshold_parameter = 0.5});
   EXPECT_NEAR(m.threshold, 0.5 * *std::max_element(field.begin(), field.end()), 1e-15);
   ASSERT_EQ(m.bands.size(), 1u);
-  EXPECT_LT(angle_error(m.bands[0].angle, 30 * deg), 1.0 * deg);
+  EXPECT_LT(angle_error(m.bands[0].angle_rad, 30 * deg), 1.0 * deg);
   EXPECT_THROW(da::detect_shear_bands(f.before, field, {.bands = 3}), std::invalid_argument);
   EXPECT_THROW(da::detect_shear_bands(f.before, std::vector<double>(3, 0.0)), std::invalid_argument);
 }
 
 TEST(AnalysisShearBand, ClassicalBandAngles) {
   const da::BandTheory t = da::band_theory_angles(30 * deg, 10 * deg);
-  EXPECT_NEAR(t.mohr_coulomb, 60 * deg, 1e-15);
-  EXPECT_NEAR(t.roscoe, 50 * deg, 1e-15);
-  EXPECT_NEAR(t.arthur, 55 * deg, 1e-15);
+  EXPECT_NEAR(t.mohr_coulomb_rad, 60 * deg, 1e-15);
+  EXPECT_NEAR(t.roscoe_rad, 50 * deg, 1e-15);
+  EXPECT_NEAR(t.arthur_rad, 55 * deg, 1e-15);
   // The paper: phi = 46 deg at peak gives 45 + phi/2 = 68 deg, against the 52 deg band.
-  EXPECT_NEAR(da::band_theory_angles(46 * deg, 0).mohr_coulomb, 68 * deg, 1e-15);
-  EXPECT_NEAR(da::inclination_to_minor_axis(128 * deg), 52 * deg, 1e-14);
-  EXPECT_NEAR(da::inclination_to_minor_axis(52 * deg), 52 * deg, 1e-15);
-  EXPECT_NEAR(da::inclination_to_minor_axis(-52 * deg), 52 * deg, 1e-14);
+  EXPECT_NEAR(da::band_theory_angles(46 * deg, 0).mohr_coulomb_rad, 68 * deg, 1e-15);
+  EXPECT_NEAR(da::inclination_to_minor_axis_rad(128 * deg), 52 * deg, 1e-14);
+  EXPECT_NEAR(da::inclination_to_minor_axis_rad(52 * deg), 52 * deg, 1e-15);
+  EXPECT_NEAR(da::inclination_to_minor_axis_rad(-52 * deg), 52 * deg, 1e-14);
 }
 
 // A homogeneous field has no band: the detector still fits its strongest strip (the
@@ -253,7 +253,7 @@ TEST(AnalysisShearBand, NoisySyntheticBandsAreSignificantAtTheirAngleAndWidth) {
       EXPECT_GT(r.statistic, 2 * r.null_q99) << theta_deg;
       EXPECT_LE(r.null_median, r.null_q95);
       EXPECT_LE(r.null_q95, r.null_q99);
-      EXPECT_LT(angle_error(b.angle, theta), 2.0 * deg) << theta_deg << " found at " << b.angle / deg;
+      EXPECT_LT(angle_error(b.angle_rad, theta), 2.0 * deg) << theta_deg << " found at " << b.angle_rad / deg;
       EXPECT_NEAR(b.thickness, T, 2 * f.spacing) << theta_deg;
       EXPECT_NEAR(r.specimen_size, 1.0, 2 * f.spacing);
     }

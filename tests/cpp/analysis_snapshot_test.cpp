@@ -74,8 +74,8 @@ TEST(AnalysisSnapshot, RejectsInconsistentSizes) {
   s.centroid.pop_back();
   expect_invalid(s, "centroid has size 3");
   s = two_squares();
-  s.rotation.push_back(0.0);
-  expect_invalid(s, "rotation has size 3");
+  s.rotation_rad.push_back(0.0);
+  expect_invalid(s, "rotation_rad has size 3");
   s = two_squares();
   s.vertex_begin.back() = 7;
   expect_invalid(s, "vertex_begin.back() is 7");  // 7 - 4 = 3 vertices is legal; the xy count is not
@@ -96,8 +96,8 @@ TEST(AnalysisSnapshot, RejectsNonFiniteValues) {
   s.xy[5] = std::numeric_limits<double>::quiet_NaN();
   expect_invalid(s, "xy[5]");
   s = two_squares();
-  s.rotation[1] = std::numeric_limits<double>::infinity();
-  expect_invalid(s, "rotation of particle 1");
+  s.rotation_rad[1] = std::numeric_limits<double>::infinity();
+  expect_invalid(s, "rotation_rad of particle 1");
   s = two_squares();
   s.centroid[0] = std::numeric_limits<double>::quiet_NaN();
   expect_invalid(s, "centroid of particle 0");

@@ -184,7 +184,7 @@ TEST(HardCases, FreeRotationManyTurnsKeepsAreaAndSpin) {
     ASSERT_TRUE(world_finite(world));
     const double area_drift = world.blocks().area[0] / a0 - 1;
     const double spin_drift = world.blocks().velocity[0][kR0] / omega - 1;
-    const double angle_error = world.blocks().rotation[0] - omega * world.time();
+    const double angle_error = world.blocks().rotation_rad[0] - omega * world.time();
     double edge_drift = 0;
     for (int k = 0; k < world.blocks().vertex_count(0); ++k)
       edge_drift = std::max(edge_drift, std::abs((world.blocks().vertex(0, (k + 1) % world.blocks().vertex_count(0)) -
@@ -313,10 +313,10 @@ TEST(HardCases, NearParallelEdgesAcrossAngleTolerance) {
     r.settle_step = -1;
     for (int k = 0; k < 800; ++k) {
       r.stats.add(world.step());
-      if (r.settle_step < 0 && std::abs(world.blocks().rotation[1] + deg_to_rad(tilt)) < 1e-9) r.settle_step = k + 1;
+      if (r.settle_step < 0 && std::abs(world.blocks().rotation_rad[1] + deg_to_rad(tilt)) < 1e-9) r.settle_step = k + 1;
     }
     ASSERT_TRUE(world_finite(world));
-    r.residual_tilt = world.blocks().rotation[1] + deg_to_rad(tilt);
+    r.residual_tilt = world.blocks().rotation_rad[1] + deg_to_rad(tilt);
     r.total_force = world.blocks().contact_force[1].y();
     r.force_left = r.force_right = 0;
     for (const Contact& c : world.contacts()) {
@@ -429,7 +429,7 @@ TEST(HardCases, VertexToVertexFreeRotationUnstableAtPredictedRate) {
       break;
     }
     ASSERT_TRUE(world_finite(world)) << "step " << k;
-    theta.push_back(world.blocks().rotation[1]);
+    theta.push_back(world.blocks().rotation_rad[1]);
     worst_overlap = std::max(worst_overlap, overlap(world, 0, 1));
     if (k < 30) symmetric_drift = std::max(symmetric_drift, std::abs(world.blocks().centroid[1].x()));
     if (topple_step < 0 && std::abs(theta.back()) > 0.1) topple_step = k;

@@ -47,7 +47,7 @@ TEST(SpecimenPerturbation, OutOfRangeIsRefusedByName) {
                                         SpecimenPerturbation{0, INFINITY, 1}}) {
     try {
       perturb_specimen(s, p);
-      FAIL() << "accepted position " << p.position << ", rotation " << p.rotation;
+      FAIL() << "accepted position " << p.position << ", rotation " << p.rotation_rad;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("perturbation"), std::string::npos) << e.what();
     }

@@ -73,7 +73,7 @@ TEST(Verification, SpinningBlockKeepsArea) {
   std::printf("[measured] spinning: exact area change %.2e, linear %.4e (predicted (1+r^2)^n - 1 = %.4e)\n",
               drift, growth, predicted);
   EXPECT_LT(std::abs(drift), 1e-9);
-  EXPECT_NEAR(exact.blocks().rotation[0], 10 * 2 * kPi, 1e-9);
+  EXPECT_NEAR(exact.blocks().rotation_rad[0], 10 * 2 * kPi, 1e-9);
   EXPECT_NEAR(exact.blocks().velocity[0][kR0], omega, 1e-12);
   EXPECT_NEAR(growth, predicted, 1e-6 * predicted);
 }
@@ -95,13 +95,13 @@ TEST(Verification, DampedFreeFlightDecaysGeometrically) {
   const Vec6& v = w.blocks().velocity[0];
   const Vec2 moved = w.blocks().centroid[0] - c0;
   std::printf("[measured] damped flight: u %.15f (expected %.15f), rotation %.15f (expected %.15f)\n", moved.x(),
-              0.3 * travel, w.blocks().rotation[0], omega * travel);
+              0.3 * travel, w.blocks().rotation_rad[0], omega * travel);
   EXPECT_NEAR(v[kU0], 0.3 * decay, 1e-14);
   EXPECT_NEAR(v[kV0], -0.2 * decay, 1e-14);
   EXPECT_NEAR(v[kR0], omega * decay, 1e-13);
   EXPECT_NEAR(moved.x(), 0.3 * travel, 1e-14);
   EXPECT_NEAR(moved.y(), -0.2 * travel, 1e-14);
-  EXPECT_NEAR(w.blocks().rotation[0], omega * travel, 1e-13);
+  EXPECT_NEAR(w.blocks().rotation_rad[0], omega * travel, 1e-13);
   // Leaving dynamic mode zeroes the velocities; a ratio outside [0, 1] is refused by name.
   w.set_analysis_mode(AnalysisMode::Static);
   EXPECT_EQ(w.blocks().velocity[0], Vec6::Zero());
@@ -164,7 +164,7 @@ TEST(Verification, DiamondsCornerToCorner) {
   EXPECT_LT(worst, world.penetration_limit());
   EXPECT_EQ(flips, 0);
   EXPECT_LT(std::abs(drift.x()), 1e-9);
-  EXPECT_LT(std::abs(world.blocks().rotation[1]), 1e-9);
+  EXPECT_LT(std::abs(world.blocks().rotation_rad[1]), 1e-9);
 }
 
 // 7. Five deformable blocks stacked on a fixed base under gravity: after the column settles,

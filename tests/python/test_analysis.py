@@ -72,9 +72,9 @@ def test_snapshot_from_arrays_and_views():
     s = an.Snapshot(xy, [0, 4, 8], box=(-1, 4, -1, 2))
     assert s.particle_count == len(s) == 2 and s.contact_count == 0
     np.testing.assert_allclose(s.centroid, [[0.5, 0.5], [2.5, 0.5]])  # area centroids when not given
-    np.testing.assert_array_equal(s.rotation, [0, 0])
+    np.testing.assert_array_equal(s.rotation_rad, [0, 0])
     assert s.box == (-1, 4, -1, 2)
-    for arr in (s.xy, s.vertex_begin, s.centroid, s.rotation, s.contacts["a"], s.particle_vertices(1)):
+    for arr in (s.xy, s.vertex_begin, s.centroid, s.rotation_rad, s.contacts["a"], s.particle_vertices(1)):
         assert not arr.flags.owndata and not arr.flags.writeable and arr.base is s
     np.testing.assert_array_equal(s.particle_vertices(1), sq + [2, 0])
     assert an.Snapshot(xy, [0, 4, 8]).box == (0, 3, 0, 1)  # default: the vertices' bounding box
@@ -99,7 +99,7 @@ def test_snapshot_from_arrays_and_views():
     (dict(contacts={"a": [0], "b": [-1], "state": [1.5]}), ValueError, r"contacts\['state'\]\[0\] must be 0, 1 or 2"),
     (dict(contacts={"a": [3], "b": [-1]}), ValueError, "contact 0"),
     (dict(xy=np.array([[0, 0], [0, 1], [1, 1], [1, 0]], float)), ValueError, "counter-clockwise|clockwise"),
-    (dict(rotation=[0, 0]), ValueError, "rotation"),
+    (dict(rotation_rad=[0, 0]), ValueError, "rotation_rad"),
 ])
 def test_snapshot_errors(kwargs, exc, match):
     base = dict(xy=np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float), vertex_begin=[0, 4])
@@ -155,7 +155,7 @@ def test_packing_of_a_square_lattice():
     vectors at 0 and 90 deg; fabric isotropic (a = 0)."""
     s = square_lattice(3, 3, 1.0, 0.5, 8)
     bv = an.branch_vectors(s)
-    assert len(bv) == 12 and set(np.degrees(bv.orientation).round(9)) == {0.0, 90.0}
+    assert len(bv) == 12 and set(np.degrees(bv.orientation_rad).round(9)) == {0.0, 90.0}
     np.testing.assert_allclose(bv.length, 1.0)
     assert np.all(bv.a < bv.b) and bv.vector.shape == (12, 2)
     fab = an.fabric_tensor(bv)
@@ -164,34 +164,34 @@ def test_packing_of_a_square_lattice():
     pa = an.packing_angles(s)
     centre = 4
     assert pa.classes[centre] == int(an.PackingClass.square)
-    np.testing.assert_allclose(np.degrees(pa.gaps_of(centre)), [90, 90, 90, 90])
-    assert math.degrees(pa.axis_half_angle[centre]) == pytest.approx(45)
+    np.testing.assert_allclose(np.degrees(pa.gaps_of_rad(centre)), [90, 90, 90, 90])
+    assert math.degrees(pa.axis_half_angle_rad[centre]) == pytest.approx(45)
     summ = an.summarize(pa)
     assert summ.square >= 1 and summ.triangular == 0
     hist = an.orientation_histogram(bv, 4)
     np.testing.assert_allclose(hist.counts, [6, 0, 6, 0]) and hist.total == 12
-    np.testing.assert_allclose(np.degrees(hist.edges), [0, 45, 90, 135, 180])
+    np.testing.assert_allclose(np.degrees(hist.edges_rad), [0, 45, 90, 135, 180])
     z = an.coordination(s)
     assert z.particle_pairs == 12 and z.z == pytest.approx(24 / 9)
     assert z.rattlers == 0 and not z.rattler.any() and list(z.partners) == [2, 3, 2, 3, 4, 3, 2, 3, 2]
     with pytest.raises(ValueError):
         an.orientation_histogram(bv, 0)
     with pytest.raises(ValueError):
-        an.packing_angles(s, an.PackingAngleOptions(tolerance=1.0))
+        an.packing_angles(s, an.PackingAngleOptions(tolerance_rad=1.0))
 
 
 def test_packing_of_a_triangular_lattice():
     s = triangular_lattice(5, 5, 1.0)
     pa = an.packing_angles(s)
-    interior = [k for k in range(25) if len(pa.gaps_of(k)) == 6]
+    interior = [k for k in range(25) if len(pa.gaps_of_rad(k)) == 6]
     assert interior
     for k in interior:
         assert pa.classes[k] == int(an.PackingClass.triangular)
-        np.testing.assert_allclose(np.degrees(pa.gaps_of(k)), 60.0)
-        assert math.degrees(pa.median_gap[k]) == pytest.approx(60)
-        assert math.degrees(pa.axis_half_angle[k]) == pytest.approx(30)  # the paper's alpha
+        np.testing.assert_allclose(np.degrees(pa.gaps_of_rad(k)), 60.0)
+        assert math.degrees(pa.median_gap_rad[k]) == pytest.approx(60)
+        assert math.degrees(pa.axis_half_angle_rad[k]) == pytest.approx(30)  # the paper's alpha
     bv = an.branch_vectors(s)
-    assert set(np.degrees(bv.orientation).round(6)) == {0.0, 60.0, 120.0}
+    assert set(np.degrees(bv.orientation_rad).round(6)) == {0.0, 60.0, 120.0}
 
 
 # Neighbours, rotation, statistics -------------------------------------------------------------
@@ -213,17 +213,17 @@ def test_rotation_increments_and_statistics():
     pts = np.array([[0, 0], [1, 0], [2, 0]], float)
     b = an.regular_polygon_snapshot(pts, 0.4, 5)
     a = an.Snapshot(b.xy, b.vertex_begin, b.centroid, [0.1, -0.2, 7.0], b.box)
-    np.testing.assert_allclose(an.rotation_increments(b, a), [0.1, -0.2, 7.0])  # unwrapped: 7 rad kept
+    np.testing.assert_allclose(an.rotation_increments_rad(b, a), [0.1, -0.2, 7.0])  # unwrapped: 7 rad kept
     st = an.rotation_statistics([0.1, -0.2, 7.0])
-    assert st.count == 3 and st.mean == pytest.approx(6.9 / 3) and st.max == 7.0 and st.min == -0.2
-    assert st.mean_abs == pytest.approx(7.3 / 3) and st.fraction_ccw == pytest.approx(2 / 3)
+    assert st.count == 3 and st.mean_rad == pytest.approx(6.9 / 3) and st.max_rad == 7.0 and st.min_rad == -0.2
+    assert st.mean_abs_rad == pytest.approx(7.3 / 3) and st.fraction_ccw == pytest.approx(2 / 3)
     assert an.percentile([0, 1, 2, 3], 0.5) == pytest.approx(1.5)
     with pytest.raises(ValueError):
         an.rotation_statistics([])
     with pytest.raises(ValueError):
         an.percentile([1.0], 2.0)
     with pytest.raises(ValueError):
-        an.rotation_increments(b, an.regular_polygon_snapshot(pts[:2], 0.4, 5))
+        an.rotation_increments_rad(b, an.regular_polygon_snapshot(pts[:2], 0.4, 5))
 
 
 # Local strain and shear band ------------------------------------------------------------------
@@ -240,7 +240,7 @@ def test_local_strain_is_exact_for_an_affine_field():
     np.testing.assert_allclose(ls.eps_xx, eps[0, 0]) and np.testing.assert_allclose(ls.eps_xy, eps[0, 1])
     np.testing.assert_allclose(ls.volumetric, -(eps[0, 0] + eps[1, 1]))  # compression positive
     np.testing.assert_allclose(ls.deviatoric, 2 * math.hypot((eps[0, 0] - eps[1, 1]) / 2, eps[0, 1]))
-    np.testing.assert_allclose(ls.spin, (L[1, 0] - L[0, 1]) / 2)
+    np.testing.assert_allclose(ls.spin_rad, (L[1, 0] - L[0, 1]) / 2)
     # From snapshots: the centroids are the positions.
     s0 = an.regular_polygon_snapshot(x, 0.001, 6, box=(-1, 2, -1, 2))
     s1 = an.regular_polygon_snapshot(y, 0.001, 6, box=(-1, 2, -1, 2))
@@ -267,15 +267,17 @@ def test_shear_band_of_a_simple_shear_band():
     res = an.detect_shear_bands(x, field)
     assert len(res.bands) == 1 and res.selected.dtype == bool
     b = res.bands[0]
-    assert math.degrees(an.inclination_to_minor_axis(b.angle)) == pytest.approx(30, abs=1.0)
+    assert math.degrees(an.inclination_to_minor_axis_rad(b.angle_rad)) == pytest.approx(30, abs=1.0)
     assert b.thickness == pytest.approx(h, rel=0.5) and len(b.members) > 0
     th = an.band_theory_angles(math.radians(40), math.radians(10))
-    assert (math.degrees(th.mohr_coulomb), math.degrees(th.roscoe), math.degrees(th.arthur)) == pytest.approx((65, 50, 57.5))
-    assert an.inclination_to_minor_axis(math.radians(150)) == pytest.approx(math.radians(30))
+    assert (math.degrees(th.mohr_coulomb_rad), math.degrees(th.roscoe_rad), math.degrees(th.arthur_rad)) == pytest.approx((65, 50, 57.5))
+    assert an.inclination_to_minor_axis_rad(math.radians(150)) == pytest.approx(math.radians(30))
     with pytest.raises(ValueError):
         an.detect_shear_bands(x, field, an.ShearBandOptions(bands=3))
     with pytest.raises(ValueError):
         an.detect_shear_bands(x, field[:-1])
+    spun = an.band_indicator(ls, rotation_increments_rad=np.full(len(x), 0.01), rotation_weight_per_rad=2.0)
+    np.testing.assert_array_equal(spun, field)  # a uniform spin is its own median
     with pytest.raises(ValueError):
         an.band_indicator(ls, np.zeros(3), 1.0)
 
@@ -321,7 +323,7 @@ def test_noisy_band_is_significant_at_its_angle_and_width(theta_deg):
     assert res.significant and b.significant and res.reason == ""
     assert res.p_value == pytest.approx(1 / 200) and b.p_value == res.p_value
     assert res.statistic == b.explained_variance > 2 * res.null_q99
-    assert math.degrees(an.inclination_to_minor_axis(b.angle)) == pytest.approx(theta_deg, abs=2.0)
+    assert math.degrees(an.inclination_to_minor_axis_rad(b.angle_rad)) == pytest.approx(theta_deg, abs=2.0)
     assert b.thickness == pytest.approx(h, abs=2 / 30)
     # Seeded: the same call gives the same null; permutations=0 tests nothing.
     again = an.detect_shear_bands(x, an.band_indicator(an.local_strain(x, y)))
@@ -337,23 +339,23 @@ def test_noisy_band_is_significant_at_its_angle_and_width(theta_deg):
 # Macro and force balance ----------------------------------------------------------------------
 
 def test_macro_angles():
-    assert math.degrees(an.friction_angle(3.0, 1.0)) == pytest.approx(30)  # sin phi = 2/4
-    assert an.friction_angle_from_deviator(2.0, 1.0) == pytest.approx(an.friction_angle(3.0, 1.0))
+    assert math.degrees(an.friction_angle_rad(3.0, 1.0)) == pytest.approx(30)  # sin phi = 2/4
+    assert an.friction_angle_from_deviator_rad(2.0, 1.0) == pytest.approx(an.friction_angle_rad(3.0, 1.0))
     pk = an.peak_friction_angle([1.0, 2.0, 1.5], [1.0, 1.0, 1.0])
-    assert pk.index == 1 and pk.angle == pytest.approx(math.radians(30))
-    assert an.dilatancy_angle_from_slope(0.0) == 0.0
-    assert math.sin(an.dilatancy_angle_from_slope(-1.0)) == pytest.approx(1 / 3)
+    assert pk.index == 1 and pk.angle_rad == pytest.approx(math.radians(30))
+    assert an.dilatancy_angle_from_slope_rad(0.0) == 0.0
+    assert math.sin(an.dilatancy_angle_from_slope_rad(-1.0)) == pytest.approx(1 / 3)
     e1 = np.linspace(0, 0.01, 11)
     fit = an.dilatancy_fit(e1, -0.5 * e1 + 0.001)
     assert fit.slope == pytest.approx(-0.5) and fit.intercept == pytest.approx(0.001) and fit.samples == 11
-    assert math.sin(fit.angle) == pytest.approx(0.5 / 2.5)
+    assert math.sin(fit.angle_rad) == pytest.approx(0.5 / 2.5)
     rc = an.rowe_check(3.0, 1.0, 0.0, math.radians(25))
     assert rc.stress_ratio == 3.0 and rc.dilatancy_ratio == 1.0 and rc.above_phi_mu
     assert an.rowe_stress_ratio(math.radians(30), 0.0) == pytest.approx(3.0)
     with pytest.raises(ValueError):
-        an.friction_angle(1.0, -1.0)
+        an.friction_angle_rad(1.0, -1.0)
     with pytest.raises(ValueError):
-        an.dilatancy_angle_from_slope(1.0)
+        an.dilatancy_angle_from_slope_rad(1.0)
     with pytest.raises(ValueError):
         an.dilatancy_fit([0, 1], [0, 1])
 
@@ -366,10 +368,11 @@ def test_force_balance_closed_forms():
     assert an.critical_load_ratio(math.radians(20), math.radians(25), L) == math.inf  # self-locked
     a, p = math.radians(30), math.radians(15)
     assert an.contact_force(1.0, a, p, L) == pytest.approx(1 / (2 * math.cos(a) * (1 + math.tan(a) * math.tan(p))))
-    assert an.loading_packing_angle(2 + math.sqrt(3), p) == pytest.approx(a)
+    assert an.loading_packing_angle_rad(2 + math.sqrt(3), p) == pytest.approx(a)
     rows = an.paper_force_balance_table()
     assert len(rows) == 8 and rows[0].paper_value == 3.732 and rows[0].value == pytest.approx(3.732, abs=1e-3)
     assert isinstance(rows[0].label, str) and "cot" in rows[0].closed_form
+    assert (math.degrees(rows[0].alpha_rad), math.degrees(rows[0].phi_rad)) == pytest.approx((30, 15))
     with pytest.raises(ValueError):
         an.critical_load_ratio(0.0, p, L)
 

@@ -27,9 +27,9 @@ def test_table_in_spec_order_and_equal_to_serial_runs(result):
     for k, spec in enumerate(SPECS):
         serial = _run_one(spec)
         assert table["state_hash"][k] == serial["state_hash"]
-        assert table["peak_q"][k] == serial["peak_q"]
+        assert table["peak_q_Pa"][k] == serial["peak_q_Pa"]
         np.testing.assert_array_equal(result["curves"][k]["q_Pa"], serial["q_Pa"])
-    assert table["peak_q"][0] > 0 and table["peak_q"][1] > 0
+    assert table["peak_q_Pa"][0] > 0 and table["peak_q_Pa"][1] > 0
 
 
 def test_spread_plot(result, tmp_path):

@@ -70,8 +70,8 @@ def test_dda_run_of_the_scene_file_writes_frames_paraview_reads(name, tmp_path):
     free = int(np.sum(model != 2))
     blocks = meshio.read(run / "vtk" / "blocks_000020.vtu")
     assert sum(len(c.data) for c in blocks.cells) == free
-    for key, width in (("velocity", 3), ("stress", 9), ("rotation", None), ("mean_stress", None), ("block", None),
-                       ("model", None), ("material", None), ("angular_velocity", None)):
+    for key, width in (("velocity", 3), ("stress", 9), ("rotation_rad", None), ("mean_stress", None), ("block", None),
+                       ("model", None), ("material", None), ("angular_velocity_rad_s", None)):
         v = np.concatenate(blocks.cell_data[key])
         assert v.shape == ((free, width) if width else (free,)), key
     fixed = meshio.read(run / "vtk" / "fixed_000020.vtu")

@@ -80,7 +80,7 @@ def test_loading_faster_than_the_inertia_term_lets_through(tmp_path):
         assert abs(b["residual"][1]) < 1e-2 * abs(b["top"][1])
         assert t.sigma1_bottom == b["bottom"][1] / t.width  # BiaxialSample.sigma1_bottom_Pa's source
         assert t.sample(report).sigma1_bottom_Pa == t.sigma1_bottom
-        return -b["bottom"][1] / b["top"][1], b["inertia"][1] / b["top"][1], b["dt"]
+        return -b["bottom"][1] / b["top"][1], b["inertia"][1] / b["top"][1], b["dt_s"]
 
     run_share, run_inertia, run_dt = bottom_share()
     small_share, small_inertia, small_dt = bottom_share(run_dt / 100)

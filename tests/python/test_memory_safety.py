@@ -104,7 +104,7 @@ class SceneAndWorld(RuleBasedStateMachine):
             self.world = None  # e.g. overlapping blocks: refused, not a crash
 
     @precondition(lambda self: self.world is not None)
-    @rule(name=st.sampled_from(["vertices", "centroids", "stresses", "velocities", "areas", "rotations"]))
+    @rule(name=st.sampled_from(["vertices", "centroids", "stresses", "velocities", "areas", "rotations_rad"]))
     def take_view(self, name: str) -> None:
         self.views.append((getattr(self.world, name), name))
 

@@ -62,6 +62,16 @@ def test_run_folder_written(run_dir):
     assert not any(n.endswith(".tmp") for n in frames)
 
 
+def test_frames_written_before_the_angles_carried_their_unit_still_read(run_dir, tmp_path):
+    path = sorted((run_dir / "frames").glob("frame_*.json"))[-1]
+    data = json.loads(path.read_text())
+    data["particles"]["rotation"] = data["particles"].pop("rotation_rad")
+    legacy = tmp_path / path.name
+    legacy.write_text(json.dumps(data))
+    np.testing.assert_array_equal(dda.read_frame(legacy).rotation_rad, dda.read_frame(path).rotation_rad)
+    assert np.abs(dda.read_frame(path).rotation_rad).max() > 0
+
+
 def test_load_run_reads_history_summary_frames(run):
     h = run.history
     assert list(h)[:6] == ["step", "segment", "sigma1_Pa", "sigma3_Pa", "q_Pa", "eps1"]
@@ -442,8 +452,8 @@ def test_configuration_figure_content(run, tmp_path):
     assert ax.get_xlabel() == "x (mm)" and ax.get_ylabel() == "y (mm)"
     polys = [c for c in ax.collections if isinstance(c, PolyCollection)]
     assert len(polys[0].get_paths()) == 50
-    rot = np.degrees(an.rotation_increments(s0, s1))
-    np.testing.assert_allclose(polys[0].get_array(), rot)
+    rot_deg = np.degrees(an.rotation_increments_rad(s0, s1))
+    np.testing.assert_allclose(polys[0].get_array(), rot_deg)
     net = [c for c in ax.collections if isinstance(c, LineCollection)][0]
     bv = an.branch_vectors(s1)
     wall = an.closed(s1) & (s1.contacts["b"] < 0)
@@ -488,7 +498,7 @@ def test_packing_histograms_content(run):
     bv = an.branch_vectors(states["after consolidation"])
     assert sum(p.get_height() for p in rose.patches) == pytest.approx(2 * len(bv))  # each line both ways
     pa = an.packing_angles(states["after consolidation"])
-    assert sum(p.get_height() for p in gaps.patches) == len(pa.gaps)
+    assert sum(p.get_height() for p in gaps.patches) == len(pa.gaps_rad)
     assert gaps.get_xlabel() == "gap between adjacent centre lines (deg)" and gaps.get_ylabel() == "gaps (count)"
     assert "centre-line orientation (deg from horizontal)" in rose.get_xlabel()
     assert f"{len(bv)} pairs" in rose.get_title()
@@ -527,7 +537,7 @@ def test_vtk_export_reads_back(run_dir, run):
         m = meshio.read(vtk / f"particles_{f.step:06d}.vtu")
         assert sum(len(b.data) for b in m.cells) == 50 and all(b.type == "polygon" for b in m.cells)
         assert m.cells[0].data.shape[1] == 11
-        np.testing.assert_allclose(m.cell_data["rotation"][0], f.rotation)
+        np.testing.assert_allclose(m.cell_data["rotation_rad"][0], f.rotation_rad)
         np.testing.assert_allclose(m.cell_data["stress"][0], f.stress)
         por = np.asarray(an.voronoi_porosity(f.snapshot()).porosity)
         np.testing.assert_allclose(m.cell_data["porosity"][0], por)

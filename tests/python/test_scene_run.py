@@ -200,7 +200,7 @@ def test_dda_run_vtk_writes_the_export_and_vtk_reads_it(granular_run, tmp_path):
     stress = vtk_to_numpy(cells.GetArray("stress")).reshape(-1, 3, 3)
     s = np.asarray(frame["blocks"]["stress"]).reshape(-1, 3)
     assert np.array_equal(stress[:, 1, 1], s[ids, 1]) and np.array_equal(stress[:, 1, 0], s[ids, 2])
-    for name, comps in (("velocity", 3), ("angular_velocity", 1), ("rotation", 1), ("mean_stress", 1), ("model", 1),
+    for name, comps in (("velocity", 3), ("angular_velocity_rad_s", 1), ("rotation_rad", 1), ("mean_stress", 1), ("model", 1),
                         ("material", 1)):
         assert cells.GetArray(name).GetNumberOfComponents() == comps, name
     reader.SetFileName(str(live / "contacts_000040.vtu"))

@@ -21,7 +21,7 @@ VIEWS = {
     "stresses": (np.float64, lambda n, v: (n, 3)),
     "velocities": (np.float64, lambda n, v: (n, 6)),
     "displacements": (np.float64, lambda n, v: (n, 6)),
-    "rotations": (np.float64, lambda n, v: (n,)),
+    "rotations_rad": (np.float64, lambda n, v: (n,)),
     "areas": (np.float64, lambda n, v: (n,)),
     "contact_forces": (np.float64, lambda n, v: (n, 2)),
 }
@@ -72,7 +72,7 @@ def test_views_follow_the_state_without_refetching():
 
 def test_rotation_and_stress_views_follow_the_state():
     spin = dda.World(dda.scenes.spinning_square(2 * math.pi, 1e-3, True))
-    rot = spin.rotations
+    rot = spin.rotations_rad
     spin.run(250)  # a quarter turn
     assert rot[0] == pytest.approx(math.pi / 2, rel=1e-3)
     assert spin.areas[0] == pytest.approx(1.0, rel=1e-9)  # exact rotation keeps the area

@@ -98,7 +98,7 @@ def polygon_moments(vertices: ArrayLike) -> PolygonMoments: ...
 def signed_area(vertices: ArrayLike) -> float: ...
 def validate_polygon(vertices: ArrayLike, min_edge: float = 0.0) -> str: ...
 def regular_polygon(
-    n: int, circumradius: float, center: ArrayLike = ..., first_vertex_angle: float = ...
+    n: int, circumradius: float, center: ArrayLike = ..., first_vertex_angle_rad: float = ...
 ) -> NDArray[np.float64]: ...
 
 # Scene -------------------------------------------------------------------------------------
@@ -436,7 +436,7 @@ class StepReport:
     @property
     def max_displacement_ratio(self) -> float: ...
     @property
-    def penalty(self) -> float: ...  # N/m
+    def penalty(self) -> float: ...  # pn, N/m per m of thickness (N/m^2)
     @property
     def residual(self) -> float: ...
     @property
@@ -496,7 +496,7 @@ class World:
     @property
     def set_time_step_value(self) -> float: ...  # s: the dt set; a cut dt grows back to it
     @property
-    def penalty(self) -> float: ...  # N/m
+    def penalty(self) -> float: ...  # pn, N/m per m of thickness (N/m^2)
     @property
     def w0(self) -> float: ...  # m
     @property
@@ -551,7 +551,7 @@ class World:
     @property
     def displacements(self) -> NDArray[np.float64]: ...  # (N, 6)
     @property
-    def rotations(self) -> NDArray[np.float64]: ...  # (N,) rad
+    def rotations_rad(self) -> NDArray[np.float64]: ...  # (N,) rad
     @property
     def areas(self) -> NDArray[np.float64]: ...  # (N,) m^2
     @property
@@ -840,7 +840,7 @@ class PeakTracker:
 
 class SpecimenPerturbation:
     position: float  # m
-    rotation: float  # rad
+    rotation_rad: float
     seed: int
     def __init__(self, **fields: Any) -> None: ...
 

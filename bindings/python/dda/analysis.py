@@ -4,7 +4,8 @@ build a ``Snapshot`` from a live biaxial test or a saved frame.
 
 Every function reads a ``Snapshot`` (or plain arrays) and returns numpy arrays or small
 result objects whose array attributes are read-only views of the result's own memory.
-Angles in radians, SI units (m, N per metre of thickness, Pa).
+Angles in radians, their names (and those of the functions that return one) ending in ``_rad``;
+SI units (m, N per metre of thickness, Pa).
 
     >>> import dda
     >>> run = dda.load_run("runs/biaxial_sand")
@@ -12,7 +13,7 @@ Angles in radians, SI units (m, N per metre of thickness, Pa).
     >>> dda.analysis.voronoi_porosity(s1).global_porosity
     >>> strain = dda.analysis.local_strain(s0, s1)
     >>> band = dda.analysis.detect_shear_bands(s1.centroid, strain.deviatoric).bands[0]
-    >>> math.degrees(dda.analysis.inclination_to_minor_axis(band.angle))
+    >>> math.degrees(dda.analysis.inclination_to_minor_axis_rad(band.angle_rad))
 
 Built only when the extension was built with DDA_BUILD_ANALYSIS=ON (pyproject.toml does).
 """
@@ -67,14 +68,14 @@ coordination = _an.coordination
 critical_load_ratio = _an.critical_load_ratio
 delaunay_neighbours = _an.delaunay_neighbours
 detect_shear_bands = _an.detect_shear_bands
-dilatancy_angle_from_slope = _an.dilatancy_angle_from_slope
+dilatancy_angle_from_slope_rad = _an.dilatancy_angle_from_slope_rad
 dilatancy_fit = _an.dilatancy_fit
 fabric_tensor = _an.fabric_tensor
-friction_angle = _an.friction_angle
-friction_angle_from_deviator = _an.friction_angle_from_deviator
-inclination_to_minor_axis = _an.inclination_to_minor_axis
+friction_angle_from_deviator_rad = _an.friction_angle_from_deviator_rad
+friction_angle_rad = _an.friction_angle_rad
+inclination_to_minor_axis_rad = _an.inclination_to_minor_axis_rad
 list_frames = _an.list_frames
-loading_packing_angle = _an.loading_packing_angle
+loading_packing_angle_rad = _an.loading_packing_angle_rad
 local_strain = _an.local_strain
 orientation_histogram = _an.orientation_histogram
 packing_angles = _an.packing_angles
@@ -88,7 +89,7 @@ power_neighbours = _an.power_neighbours
 read_frame = _an.read_frame
 read_history = _an.read_history
 regular_polygon_snapshot = _an.regular_polygon_snapshot
-rotation_increments = _an.rotation_increments
+rotation_increments_rad = _an.rotation_increments_rad
 rotation_statistics = _an.rotation_statistics
 rowe_check = _an.rowe_check
 rowe_stress_ratio = _an.rowe_stress_ratio
@@ -123,7 +124,7 @@ def _scene_split(w: Any) -> dict[str, Any]:
         raise ValueError("snapshot_from_world: every block is fixed or prescribed; no particle to analyse")
     split = split_scene(np.asarray(w.vertex_begin), np.asarray(w.vertices), wall, w.contact_arrays())
     free = split["particle_blocks"]
-    split["centroid"], split["rotation"] = np.asarray(w.centroids)[free], np.asarray(w.rotations)[free]
+    split["centroid"], split["rotation_rad"] = np.asarray(w.centroids)[free], np.asarray(w.rotations_rad)[free]
     return split
 
 
@@ -133,7 +134,7 @@ def _scene_snapshot(split: dict[str, Any]) -> Snapshot:
     the box (as ``dda analyze`` reads a ``dda run`` frame)."""
     xy = split["xy"]
     box = (float(xy[:, 0].min()), float(xy[:, 0].max()), float(xy[:, 1].min()), float(xy[:, 1].max()))
-    return Snapshot(xy, split["vertex_begin"], split["centroid"], split["rotation"], box, split["contacts"],
+    return Snapshot(xy, split["vertex_begin"], split["centroid"], split["rotation_rad"], box, split["contacts"],
                     wall_count=len(split["wall_blocks"]))
 
 
@@ -176,7 +177,7 @@ def snapshot_from_world(test: Any) -> Snapshot:
         "point": c["point"],
         "normal": normal,
     }
-    return Snapshot(xy, vb, np.array(w.centroids[:n]), np.array(w.rotations[:n]), _plate_box(w, test), contacts)
+    return Snapshot(xy, vb, np.array(w.centroids[:n]), np.array(w.rotations_rad[:n]), _plate_box(w, test), contacts)
 
 
 def snapshot_from_frame(frame: Any) -> Snapshot:

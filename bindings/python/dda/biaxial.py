@@ -106,8 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def perturbation(size: float, seed: int, diameter: float) -> _core.SpecimenPerturbation:
     """The perturbation of `biaxial_sand --perturbation SIZE --perturbation-seed SEED`: every grain
-    moved by up to size (m) in x and y and turned by up to size / (diameter / 2) (rad)."""
-    return _core.SpecimenPerturbation(position=size, rotation=size / (diameter / 2), seed=seed)
+    moved by up to size (m) in x and y and turned by up to size / (diameter / 2) (rad), the
+    grains' circumscribed diameter (m)."""
+    return _core.SpecimenPerturbation(position=size, rotation_rad=size / (diameter / 2), seed=seed)
 
 
 def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
@@ -262,7 +263,8 @@ def force_balance(test: _core.BiaxialTest, report: _core.StepReport) -> dict[str
     pure static mode. ``residual`` = ``plates`` - ``inertia`` is left by contact
     forces that lag the solve (friction from the previous iteration's normal force). A
     consolidated specimen has ``inertia`` near zero; one that is still compacting carries part
-    of the top plate's load in it instead of passing it to the bottom plate."""
+    of the top plate's load in it instead of passing it to the bottom plate. Also ``dt_s``, the
+    step's time step (s), and ``mean_grain_move_m``, the grains' mean displacement in it (m)."""
     world = test.world
     mode = world.settings.mode
     grains = slice(0, test.particles)
@@ -288,8 +290,8 @@ def force_balance(test: _core.BiaxialTest, report: _core.StepReport) -> dict[str
     out["plates"] = (float(total[0]), float(total[1]))
     out["inertia"] = (float(inertia[0]), float(inertia[1]))
     out["residual"] = (float(total[0] - inertia[0]), float(total[1] - inertia[1]))
-    out["dt"] = dt
-    out["mean_grain_move"] = (float(d[:, 0].mean()), float(d[:, 1].mean()))
+    out["dt_s"] = dt
+    out["mean_grain_move_m"] = (float(d[:, 0].mean()), float(d[:, 1].mean()))
     return out
 
 

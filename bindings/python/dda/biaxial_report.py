@@ -25,15 +25,16 @@ def micro_state(snap: Any, reference: Any) -> dict[str, float]:
     fab = an.fabric_tensor(an.branch_vectors(snap))
     z = an.coordination(snap)
     vp = an.voronoi_porosity(snap)
-    rs = an.rotation_statistics(an.rotation_increments(reference, snap))
+    rs = an.rotation_statistics(an.rotation_increments_rad(reference, snap))
     return {
         "fraction_triangular": pack.fraction_triangular, "fraction_square": pack.fraction_square,
         "fraction_other": pack.fraction_other,
-        "mean_gap_deg": _deg(pack.mean_median_gap), "mean_axis_angle_deg": _deg(pack.mean_axis_half_angle),
-        "fabric_anisotropy": fab.anisotropy, "fabric_major_deg": _deg(fab.major_direction),
+        "mean_gap_deg": _deg(pack.mean_median_gap_rad), "mean_axis_angle_deg": _deg(pack.mean_axis_half_angle_rad),
+        "fabric_anisotropy": fab.anisotropy, "fabric_major_deg": _deg(fab.major_direction_rad),
         "coordination": z.z, "coordination_no_rattlers": z.z_no_rattlers, "rattlers": z.rattlers,
         "voronoi_porosity": vp.global_porosity, "void_ratio": vp.global_void_ratio,
-        "mean_abs_rotation_deg": _deg(rs.mean_abs), "max_abs_rotation_deg": _deg(max(abs(rs.min), abs(rs.max))),
+        "mean_abs_rotation_deg": _deg(rs.mean_abs_rad),
+        "max_abs_rotation_deg": _deg(max(abs(rs.min_rad), abs(rs.max_rad))),
     }
 
 
@@ -46,14 +47,14 @@ def peak_angles(run: Run) -> dict[str, Any]:
     h = run.history
     peak = run.peak_row()
     seg, e1, ev = h["segment"], h["eps1"], h["eps_v"]
-    phi = an.friction_angle(float(h["sigma1_Pa"][peak]), float(h["sigma3_Pa"][peak]))
+    phi_rad = an.friction_angle_rad(float(h["sigma1_Pa"][peak]), float(h["sigma3_Pa"][peak]))
     sel = []  # the 1 % of axial strain after the peak, same segment
     for k in range(peak, len(e1)):
         if seg[k] != seg[peak] or e1[k] > e1[peak] + 0.01:
             break
         sel.append(k)
     dil = an.dilatancy_fit(e1[sel], ev[sel]) if len(sel) >= 3 else None
-    return {"peak_row": peak, "phi_deg": _deg(phi), "psi_deg": _deg(dil.angle) if dil is not None else 0.0,
+    return {"peak_row": peak, "phi_deg": _deg(phi_rad), "psi_deg": _deg(dil.angle_rad) if dil is not None else 0.0,
             "dilatancy_slope": dil.slope if dil is not None else float("nan")}
 
 
@@ -61,13 +62,16 @@ def analyse_run(run: Run) -> dict[str, Any]:
     """What examples/analyze_run computes: friction and dilatancy angles at the peak, the
     states after consolidation / at peak / at residual, the shear band over the post-peak
     window (peak frame to last frame, indicator = local deviatoric strain; the whole shear
-    part when the peak is the last frame) and its theories."""
+    part when the peak is the last frame), its theories, and the paper's force balance as
+    ``force_balance``: one dict per row of ``paper_force_balance_table()`` with label (str),
+    alpha_deg and phi_deg (the packing and friction angles, deg), value (the critical load
+    ratio, -), paper_value (the paper's number, -) and closed_form (str)."""
     from . import analysis as an
 
     first = run.shear_start()
     out: dict[str, Any] = {"first_shear_row": first}
     out.update(peak_angles(run))
-    phi, psi = math.radians(out["phi_deg"]), math.radians(out["psi_deg"])
+    phi_rad, psi_rad = math.radians(out["phi_deg"]), math.radians(out["psi_deg"])
     if len(run.frames) < 2:
         raise ValueError(f"{run.path}: needs at least two frames")
     kf = run.key_frames()
@@ -76,9 +80,10 @@ def analyse_run(run: Run) -> dict[str, Any]:
     out["states"] = {k: micro_state(run.snapshot(i), ref) for k, i in kf.items()}
     for k, i in kf.items():
         out["states"][k].update(step=run.frames[i], eps1=run.frame(i).eps1, q_Pa=run.frame(i).q)
-    th = an.band_theory_angles(phi, psi)
-    out["band_theory_deg"] = {"Mohr-Coulomb 45 + phi/2": _deg(th.mohr_coulomb), "Roscoe 45 + psi/2": _deg(th.roscoe),
-                              "Arthur 45 + (phi + psi)/4": _deg(th.arthur)}
+    th = an.band_theory_angles(phi_rad, psi_rad)
+    out["band_theory_deg"] = {"Mohr-Coulomb 45 + phi/2": _deg(th.mohr_coulomb_rad),
+                              "Roscoe 45 + psi/2": _deg(th.roscoe_rad),
+                              "Arthur 45 + (phi + psi)/4": _deg(th.arthur_rad)}
     out["band"] = None
     fp, fr = kf["peak"], kf["residual"]
     if fp == fr:  # the peak is the last frame: the window is the whole shear part
@@ -87,17 +92,18 @@ def analyse_run(run: Run) -> dict[str, Any]:
     if fp != fr:
         before, after = run.snapshot(fp), run.snapshot(fr)
         ls = an.local_strain(before, after)
-        field = an.band_indicator(ls, an.rotation_increments(before, after), 0.0)
+        field = an.band_indicator(ls, an.rotation_increments_rad(before, after), 0.0)
         result = an.detect_shear_bands(after.centroid, field)
         out["band_result"] = result
         if result.bands:
             b = result.bands[0]
-            out["band"] = {"steps": (run.frames[fp], run.frames[fr]), "angle_deg": _deg(b.angle),
-                           "inclination_deg": _deg(an.inclination_to_minor_axis(b.angle)),
-                           "std_error_deg": _deg(b.angle_std_error), "thickness_m": b.thickness,
+            out["band"] = {"steps": (run.frames[fp], run.frames[fr]), "angle_deg": _deg(b.angle_rad),
+                           "inclination_deg": _deg(an.inclination_to_minor_axis_rad(b.angle_rad)),
+                           "std_error_deg": _deg(b.angle_std_error_rad), "thickness_m": b.thickness,
                            "elongation": b.elongation, "significant": result.significant,
                            "p_value": result.p_value, "reason": result.reason}
-    out["force_balance"] = [(r.label, _deg(r.alpha), _deg(r.phi), r.value, r.paper_value, r.closed_form)
+    out["force_balance"] = [{"label": r.label, "alpha_deg": _deg(r.alpha_rad), "phi_deg": _deg(r.phi_rad),
+                             "value": r.value, "paper_value": r.paper_value, "closed_form": r.closed_form}
                             for r in an.paper_force_balance_table()]
     return out
 
@@ -141,7 +147,7 @@ def make_figures(run: Run, micro: dict[str, Any], folder: str | Path | None = No
         plot.stress_strain(run), "fig4_stress_strain.png",
         "Figure 4 kind: deviator q and volume strain eps_v (compression positive) against axial strain; "
         "unloading in orange, each loop's unloading start circled, the peak marked."))
-    rot_lim = max(1.0, max(float(np.max(np.abs(np.degrees(an.rotation_increments(snaps["consolidated"], s)))))
+    rot_lim = max(1.0, max(float(np.max(np.abs(np.degrees(an.rotation_increments_rad(snaps["consolidated"], s)))))
                            for s in snaps.values()))
     labels = {"consolidated": "after consolidation", "peak": "at the peak (nearest frame)", "residual": "at residual (last frame)"}
     for k, name, fig_kind in (("consolidated", "fig2_configuration_consolidated.png", "Figure 2"),
@@ -251,7 +257,8 @@ def write_report(run: Run, micro: dict[str, Any], figures: Sequence[tuple[str, s
     L += ["", "Band theories: " + ", ".join(f"{k} = {v:.1f} deg" for k, v in micro["band_theory_deg"].items()) + ".", "",
           "The paper's single-particle force balance:", "",
           "| case | alpha (deg) | phi (deg) | value | paper | closed form |", "|---|---|---|---|---|---|"]
-    L += [f"| {lab} | {a:.1f} | {p:.1f} | {v:.3f} | {pv:.3f} | {cf} |" for lab, a, p, v, pv, cf in micro["force_balance"]]
+    L += [f"| {r['label']} | {r['alpha_deg']:.1f} | {r['phi_deg']:.1f} | {r['value']:.3f} | {r['paper_value']:.3f} | "
+          f"{r['closed_form']} |" for r in micro["force_balance"]]
     L += ["", "## Figures", ""]
     for name, caption in figures:
         L += [f"![{name}]({name})", "", caption, ""]

@@ -50,13 +50,13 @@ def _run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     return {
         "label": label,
         "summary_json": dda.summary_json(test, summary, consolidation_steps, time.perf_counter() - t0),
-        "first_peak_q": summary.first_peak.q_Pa,
+        "first_peak_q_Pa": summary.first_peak.q_Pa,
         "first_phi_deg": summary.first_peak.phi_deg,
         "particles": test.particles,
         "steps": int(len(h)),
-        "peak_q": summary.peak_q,
+        "peak_q_Pa": summary.peak_q,
         "phi_peak_deg": summary.phi_peak_deg,
-        "residual_q": summary.residual_q,
+        "residual_q_Pa": summary.residual_q,
         "largest_dilation": summary.largest_dilation,
         "porosity_consolidated": summary.porosity_consolidated,
         "state_hash": f"{test.world.state_hash():016x}",
@@ -129,11 +129,11 @@ def perturbed_specs(count: int, size: float, first_seed: int = 1, diameter: floa
                     **fields: Any) -> list[dict[str, Any]]:
     """The specs of an ensemble of one scene: `count` members, member k with the perturbation of
     `biaxial_sand --perturbation SIZE --perturbation-seed first_seed + k` (every grain moved by up
-    to size m in x and y, turned by up to size / (diameter / 2) rad). fields: BiaxialConfig fields
+    to size m in x and y, turned by up to size / (diameter / 2) rad; diameter: the grains', m). fields: BiaxialConfig fields
     (and the other spec keys of run_ensemble) shared by every member."""
     if count < 1 or not size > 0:
         raise ValueError(f"perturbed_specs: need count >= 1 and size > 0 (m), got {count}, {size}")
-    return [dict(fields, perturbation={"position": size, "rotation": size / (diameter / 2), "seed": first_seed + k},
+    return [dict(fields, perturbation={"position": size, "rotation_rad": size / (diameter / 2), "seed": first_seed + k},
                  label=f"member_{k:03d}") for k in range(count)]
 
 

@@ -131,9 +131,9 @@ def draw_shear_bands(ax: Any, bands: Any, box: Sequence[float], color: str = "cr
     horizontal (deg) and the thickness (mm)."""
     lines = []
     for k, b in enumerate(_band_list(bands)):
-        dx, dy = math.cos(b.angle), math.sin(b.angle)
+        dx, dy = math.cos(b.angle_rad), math.sin(b.angle_rad)
         nx, ny = -dy, dx
-        incl = math.degrees(an.inclination_to_minor_axis(b.angle))
+        incl = math.degrees(an.inclination_to_minor_axis_rad(b.angle_rad))
         for off, style in ((0.0, "-"), (0.5, "--"), (-0.5, "--")):
             seg = _clip_line(b.cx + off * b.thickness * nx, b.cy + off * b.thickness * ny, dx, dy, box)
             if seg is None:
@@ -206,7 +206,7 @@ def scene_configuration(scene: Any, *, field: Any = None, field_label: str | Non
     compared share it. Lengths in m."""
     s, walls = _scene_parts(scene)
     fig, ax = _new_axes(ax, (6.4, 4.8))
-    values = np.degrees(np.asarray(s.rotation)) if field is None else np.asarray(field, dtype=float)
+    values = np.degrees(np.asarray(s.rotation_rad)) if field is None else np.asarray(field, dtype=float)
     if values.shape != (s.particle_count,):
         raise ValueError(f"scene_configuration: field has shape {values.shape}, want ({s.particle_count},) "
                          "(one value per free block)")
@@ -250,9 +250,9 @@ def configuration(snapshot: Any, reference: Any = None, *, forces: bool = True, 
     shear band(s) of ``band`` (a ShearBandResult, ShearBand or list) as red lines."""
     s = _snapshot(snapshot)
     fig, ax = _new_axes(ax, (5.2, 7.6))
-    rot = np.degrees(an.rotation_increments(_snapshot(reference), s) if reference is not None else s.rotation)
-    lim = rotation_limit_deg if rotation_limit_deg is not None else max(1.0, float(np.max(np.abs(rot))) if len(rot) else 1.0)
-    polys = PolyCollection(_polygons_mm(s), array=rot, cmap="coolwarm", edgecolors="0.25", linewidths=0.3)
+    rot_deg = np.degrees(an.rotation_increments_rad(_snapshot(reference), s) if reference is not None else s.rotation_rad)
+    lim = rotation_limit_deg if rotation_limit_deg is not None else max(1.0, float(np.max(np.abs(rot_deg))) if len(rot_deg) else 1.0)
+    polys = PolyCollection(_polygons_mm(s), array=rot_deg, cmap="coolwarm", edgecolors="0.25", linewidths=0.3)
     polys.set_clim(-lim, lim)
     ax.add_collection(polys)
     cb = fig.colorbar(polys, ax=ax, shrink=0.6)
@@ -309,10 +309,10 @@ def local_strain_field(before: Any, after: Any, field: str = "deviatoric", *, ba
     cb.set_label("deviatoric strain eps_1 - eps_2 (%)" if field == "deviatoric"
                  else "volumetric strain (%), compression +")
     if field == "deviatoric" and valid.any():
-        th = np.asarray(ls.principal_direction)[valid]
+        th_rad = np.asarray(ls.principal_direction_rad)[valid]
         c = a.centroid[valid] * MM
         scale = 0.35 * _typical_size_mm(a)
-        d = np.stack([np.cos(th), np.sin(th)], axis=1) * scale
+        d = np.stack([np.cos(th_rad), np.sin(th_rad)], axis=1) * scale
         ax.add_collection(LineCollection(np.stack([c - d, c + d], axis=1), colors="w", linewidths=0.8, zorder=4))
     _specimen_axes(ax, a, title)
     if band is not None:
@@ -470,11 +470,11 @@ def packing_histograms(states: Mapping[str, Any] | Iterable[tuple[str, Any]], *,
         s = _snapshot(snap)
         bv = an.branch_vectors(s)
         hist = an.orientation_histogram(bv, bins)
-        edges = np.asarray(hist.edges)
-        width = np.diff(edges)
+        edges_rad = np.asarray(hist.edges_rad)
+        width_rad = np.diff(edges_rad)
         ax = fig.add_subplot(2, n, col + 1, projection="polar")
         for shift in (0.0, math.pi):
-            ax.bar(edges[:-1] + shift, hist.counts, width=width, align="edge", color="tab:blue", edgecolor="k",
+            ax.bar(edges_rad[:-1] + shift, hist.counts, width=width_rad, align="edge", color="tab:blue", edgecolor="k",
                    linewidth=0.4)
         ax.set_xticks(np.radians([0, 45, 60, 90, 120, 135, 180, 225, 240, 270, 300, 315]))
         ax.tick_params(axis="x", labelsize=6)
@@ -485,9 +485,9 @@ def packing_histograms(states: Mapping[str, Any] | Iterable[tuple[str, Any]], *,
         roses.append((ax, float(np.max(hist.counts)) if len(hist.counts) else 0.0))
         pa = an.packing_angles(s)
         summ = an.summarize(pa)
-        gaps = np.degrees(np.asarray(pa.gaps))
+        gaps_deg = np.degrees(np.asarray(pa.gaps_rad))
         ax = fig.add_subplot(2, n, n + col + 1)
-        ax.hist(gaps, bins=np.arange(-2.5, 365.0, 5.0), color="tab:green", edgecolor="k", linewidth=0.4)
+        ax.hist(gaps_deg, bins=np.arange(-2.5, 365.0, 5.0), color="tab:green", edgecolor="k", linewidth=0.4)
         ax.axvline(60, color="0.3", linestyle=":", linewidth=0.8, label="60 deg triangular")
         ax.axvline(90, color="0.3", linestyle="--", linewidth=0.8, label="90 deg square")
         ax.set_xlim(0, 360)

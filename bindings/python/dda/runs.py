@@ -159,12 +159,18 @@ def split_scene(vertex_begin: np.ndarray, xy: np.ndarray, wall: np.ndarray,
             "contacts": coded}
 
 
+def _rotation_key(blocks: Mapping[str, Any]) -> str:
+    """The rotations' key: rotation_rad, or rotation in frames written before the angles carried
+    their unit in the name."""
+    return "rotation" if "rotation_rad" not in blocks and "rotation" in blocks else "rotation_rad"
+
+
 class FrameData:
     """One frame of a run as numpy arrays (SI units; rotations in rad).
 
     step, eps1, q (Pa), sigma1, sigma3 (Pa); box (4,) = xmin, xmax, ymin, ymax of the plates'
-    inner faces (m); vertex_begin (N+1,) int32; xy (V, 2) (m); centroid (N, 2) (m); rotation
-    (N,) cumulative (rad); stress (N, 3) sigma_x, sigma_y, tau_xy (Pa, tension +); contacts: dict
+    inner faces (m), width and height their distances (m); vertex_begin (N+1,) int32; xy (V, 2)
+    (m); centroid (N, 2) (m); rotation_rad (N,) cumulative (rad); stress (N, 3) sigma_x, sigma_y, tau_xy (Pa, tension +); contacts: dict
     of a, b (particle; plates -1 bottom, -2 top, -3 left, -4 right), state (0 open, 1 sliding,
     2 locked), normal_force, shear_force (N/m), point, normal (M, 2).
 
@@ -205,10 +211,10 @@ class FrameData:
         self.vertex_begin = _array(p, "vertex_begin", wp, np.int32)
         self.xy = _array(p, "xy", wp).reshape(-1, 2)
         self.centroid = _array(p, "centroid", wp).reshape(-1, 2)
-        self.rotation = _array(p, "rotation", wp)
+        self.rotation_rad = _array(p, _rotation_key(p), wp)
         self.stress = _array(p, "stress", wp).reshape(-1, 3)
         n = len(self.vertex_begin) - 1
-        if n < 0 or len(self.centroid) != n or len(self.rotation) != n or len(self.stress) != n:
+        if n < 0 or len(self.centroid) != n or len(self.rotation_rad) != n or len(self.stress) != n:
             raise ValueError(f"{wp}: arrays of different lengths ({n} particles by vertex_begin)")
         self.contacts = {
             "a": _array(c, "a", wc, np.int32),
@@ -238,7 +244,7 @@ class FrameData:
         n = len(model)
         prescribed = _array(p, "prescribed", wp, np.int64) if "prescribed" in p else np.zeros(n, dtype=np.int64)
         xy, centroid = _array(p, "xy", wp).reshape(-1, 2), _array(p, "centroid", wp).reshape(-1, 2)
-        rotation, stress = _array(p, "rotation", wp), _array(p, "stress", wp).reshape(-1, 3)
+        rotation, stress = _array(p, _rotation_key(p), wp), _array(p, "stress", wp).reshape(-1, 3)
         if (len(vb) != n + 1 or len(centroid) != n or len(rotation) != n or len(stress) != n or len(prescribed) != n
                 or vb[0] != 0 or vb[-1] != len(xy) or (np.diff(vb) < 0).any()):
             raise ValueError(f"{wp}: arrays of lengths that do not fit {n} blocks")
@@ -259,7 +265,7 @@ class FrameData:
         self.wall_polygons, self.wall_count = split["wall_polygons"], len(self.wall_blocks)
         self.xy, self.vertex_begin, self.contacts = split["xy"], split["vertex_begin"], split["contacts"]
         free = self.particle_blocks
-        self.centroid, self.rotation, self.stress = centroid[free], rotation[free], stress[free]
+        self.centroid, self.rotation_rad, self.stress = centroid[free], rotation[free], stress[free]
         self.box = np.array([self.xy[:, 0].min(), self.xy[:, 0].max(), self.xy[:, 1].min(), self.xy[:, 1].max()])
 
     @property
@@ -268,10 +274,12 @@ class FrameData:
 
     @property
     def width(self) -> float:
+        """box[1] - box[0] (m)."""
         return float(self.box[1] - self.box[0])
 
     @property
     def height(self) -> float:
+        """box[3] - box[2] (m)."""
         return float(self.box[3] - self.box[2])
 
     def polygons(self) -> list[np.ndarray]:
@@ -284,7 +292,7 @@ class FrameData:
         if self._snapshot is None:
             from .analysis import Snapshot
 
-            self._snapshot = Snapshot(self.xy, self.vertex_begin, self.centroid, self.rotation, self.box,
+            self._snapshot = Snapshot(self.xy, self.vertex_begin, self.centroid, self.rotation_rad, self.box,
                                       self.contacts, wall_count=self.wall_count)
         return self._snapshot
 

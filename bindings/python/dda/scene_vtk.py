@@ -4,8 +4,8 @@
 Each frame ``frames/frame_NNNNNN.json`` becomes three XML unstructured-grid files (``.vtu``):
 
 - ``blocks_NNNNNN.vtu``: the deformable and rigid blocks without a prescribed motion, one polygon
-  cell each, with cell data ``velocity`` (3-vector, m/s, z = 0), ``angular_velocity`` (rad/s),
-  ``rotation`` (rad, cumulative, CCW +), ``stress`` (a 3 x 3 tensor as VTK's nine components,
+  cell each, with cell data ``velocity`` (3-vector, m/s, z = 0), ``angular_velocity_rad_s``,
+  ``rotation_rad`` (cumulative, CCW +), ``stress`` (a 3 x 3 tensor as VTK's nine components,
   row by row, Pa, tension +; zz, xz and yz are 0), ``mean_stress`` (Pa, compression +),
   ``block`` (index in the scene), ``model`` (0 deformable, 1 rigid) and ``material``;
 - ``fixed_NNNNNN.vtu``: the fixed blocks and those with a prescribed motion, the same fields;

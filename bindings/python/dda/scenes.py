@@ -6,7 +6,7 @@ incline(slope_deg, friction_deg, mode=Dynamic, g=9.81, size=0.5, length=4.0, sta
     d(t) = g (sin a - cos a tan phi) t^2 / 2 when phi < a, else 0.
 incline_displacement(world, slope_deg)
     down-slope displacement (m) of the incline block.
-spinning_square(omega, dt, exact_rotation), compressed_block(force, ...), stack(count, ...),
+spinning_square(omega_rad_s, dt, exact_rotation), compressed_block(force, ...), stack(count, ...),
 diamonds(force, size=1.0), granular_box(rows=10, columns=10)
 """
 from __future__ import annotations

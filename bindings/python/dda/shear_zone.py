@@ -8,14 +8,14 @@
 Each window is a pair of frames of the shear part, K frames apart (consecutive windows do not
 overlap). Over a window the local strain of every particle (best-fit displacement gradient
 over its Delaunay neighbours) and its rotation give the indicator f = eps_d + W |d theta -
-median|; the band is detected as examples/analyze_run does (Otsu threshold, Hough strip,
-slice line fit) on the window's final positions. For each window: the band's inclination to
-the horizontal, its thickness, the angle's standard error, elongation and contrast, and
-whether it is a band at all (docs/shear_band.md): the share R^2 of the field's variance it
-explains against the same field shuffled among the particles N times (permutation p-value,
-null quantiles), significant at p <= A and a thickness at most F of the specimen's smaller
-side; otherwise the reason. Only the significant windows enter the inclination statistics
-and the "clearest band" figures.
+median| (W per rad, d theta in rad); the band is detected as examples/analyze_run does (Otsu
+threshold, Hough strip, slice line fit) on the window's final positions. For each window: the
+band's inclination to the horizontal, its thickness, the angle's standard error, elongation
+and contrast, and whether it is a band at all (docs/shear_band.md): the share R^2 of the
+field's variance it explains against the same field shuffled among the particles N times
+(permutation p-value, null quantiles), significant at p <= A and a thickness at most F of the
+specimen's smaller side; otherwise the reason. Only the significant windows enter the
+inclination statistics and the "clearest band" figures.
 
 Writes into DIR (default RUN/shear_zone): ``bands.csv``, ``shear_band_evolution.png`` (angle
 and thickness against axial strain, with 45 + phi/2, 45 + psi/2, Arthur's and the paper's
@@ -50,14 +50,15 @@ def windows(run: Run, window: int = 1) -> list[tuple[int, int]]:
     return pairs
 
 
-def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight: float = 0.0,
+def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight_per_rad: float = 0.0,
                       threshold: str = "otsu", threshold_parameter: float = 0.5, permutations: int = 199,
                       alpha: float = 0.01, max_thickness_fraction: float = 0.5) -> list[dict[str, Any]]:
     """One row per window: steps, eps1 at both ends and in the middle, q at the end, loading or
     unloading, the strongest candidate band (NaN when none is found) and its test: significant
     (bool), p_value, statistic (R^2), null_median / null_q95 / null_q99, reason ('' when
     significant). `permutations` shuffles per window (seeded, so the rows are reproducible),
-    `alpha` the significance level, `max_thickness_fraction` of the specimen's smaller side."""
+    `alpha` the significance level, `max_thickness_fraction` of the specimen's smaller side. The
+    indicator is eps_d + rotation_weight_per_rad |d theta - median(d theta)| (d theta in rad)."""
     from . import analysis as an
 
     if threshold not in RULES:
@@ -70,7 +71,7 @@ def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight
         fb, fa = run.frame(i), run.frame(j)
         before, after = fb.snapshot(), fa.snapshot()
         ls = an.local_strain(before, after)
-        field = an.band_indicator(ls, an.rotation_increments(before, after), rotation_weight)
+        field = an.band_indicator(ls, an.rotation_increments_rad(before, after), rotation_weight_per_rad)
         row: dict[str, Any] = {"before": i, "after": j, "step_before": fb.step, "step_after": fa.step,
                                "eps1_before": fb.eps1, "eps1_after": fa.eps1, "eps1_mid": 0.5 * (fb.eps1 + fa.eps1),
                                "q_after_Pa": fa.q, "direction": "loading" if fa.eps1 >= fb.eps1 else "unloading",
@@ -86,9 +87,9 @@ def band_over_windows(run: Run, window: int = 1, bands: int = 1, rotation_weight
                    reason=res.reason if res is not None else "no localisation: no valid local strain")
         if res is not None and res.bands:
             b = res.bands[0]
-            row.update(angle_deg=math.degrees(b.angle),
-                       inclination_deg=math.degrees(an.inclination_to_minor_axis(b.angle)),
-                       std_error_deg=math.degrees(b.angle_std_error), thickness_m=b.thickness,
+            row.update(angle_deg=math.degrees(b.angle_rad),
+                       inclination_deg=math.degrees(an.inclination_to_minor_axis_rad(b.angle_rad)),
+                       std_error_deg=math.degrees(b.angle_std_error_rad), thickness_m=b.thickness,
                        elongation=b.elongation, contrast=b.contrast, members=len(b.members), bands_found=len(res.bands),
                        result=res)
         else:
@@ -134,7 +135,7 @@ def strongest(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
 
 
 def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 1, bands: int = 1,
-            rotation_weight: float = 0.0, threshold: str = "otsu", threshold_parameter: float = 0.5,
+            rotation_weight_per_rad: float = 0.0, threshold: str = "otsu", threshold_parameter: float = 0.5,
             permutations: int = 199, alpha: float = 0.01, max_thickness_fraction: float = 0.5) -> dict[str, Any]:
     """Runs the window analysis (arguments as band_over_windows) and writes bands.csv, the
     figures and report.md; returns {"rows", "report", "figures", "theory_deg", "phi_deg",
@@ -149,12 +150,12 @@ def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 
         run = load_run(run)
     out = Path(out) if out is not None else run.path / "shear_zone"
     out.mkdir(parents=True, exist_ok=True)
-    rows = band_over_windows(run, window, bands, rotation_weight, threshold, threshold_parameter, permutations, alpha,
-                             max_thickness_fraction)
+    rows = band_over_windows(run, window, bands, rotation_weight_per_rad, threshold, threshold_parameter, permutations,
+                             alpha, max_thickness_fraction)
     angles = peak_angles(run)
     th = an.band_theory_angles(math.radians(angles["phi_deg"]), math.radians(angles["psi_deg"]))
-    theory = {"45 + phi/2": math.degrees(th.mohr_coulomb), "45 + psi/2": math.degrees(th.roscoe),
-              "Arthur": math.degrees(th.arthur)}
+    theory = {"45 + phi/2": math.degrees(th.mohr_coulomb_rad), "45 + psi/2": math.degrees(th.roscoe_rad),
+              "Arthur": math.degrees(th.arthur_rad)}
     write_csv(rows, out / "bands.csv")
     figures = []
     fig = plot.shear_band_evolution([r["eps1_mid"] for r in rows], [r["inclination_deg"] for r in rows],
@@ -179,7 +180,7 @@ def analyse(run: Run | str | Path, out: str | Path | None = None, window: int = 
                      "contact forces and the band."),
                     ("window_strongest_strain.png", f"Local deviatoric strain over {w}, with the band.")]
     L = [f"# Shear zone of {run.path.name}", "",
-         f"{len(rows)} windows of {window} frame(s); indicator eps_d + {rotation_weight:g} |d theta|, threshold "
+         f"{len(rows)} windows of {window} frame(s); indicator eps_d + {rotation_weight_per_rad:g} |d theta|, threshold "
          f"{threshold}; peak friction angle {angles['phi_deg']:.2f} deg, dilatancy angle after the peak "
          f"{angles['psi_deg']:.2f} deg.", "",
          f"Significance (docs/shear_band.md): R^2 of the band against {permutations} shuffles of the field among the "
@@ -219,7 +220,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--window", type=int, default=1, help="frames per window (default 1: consecutive frames)")
     p.add_argument("--bands", type=int, default=1, choices=(1, 2), help="1 band, or 2 for a conjugate pair")
     p.add_argument("--rotation-weight", type=float, default=0.0,
-                   help="weight of |rotation increment| (rad) in the indicator (default 0: strain only)")
+                   help="weight (per rad) of |rotation increment| (rad) in the indicator (default 0: strain only)")
     p.add_argument("--threshold", default="otsu", choices=sorted(RULES), help="threshold rule")
     p.add_argument("--threshold-parameter", type=float, default=0.5, help="for fraction / quantile")
     p.add_argument("--permutations", type=int, default=199,

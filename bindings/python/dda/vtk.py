@@ -2,7 +2,7 @@
 
 Each frame becomes two XML unstructured-grid files (``.vtu``):
 
-- ``particles_NNNNNN.vtu``: one polygon cell per particle, with cell data ``rotation`` (rad,
+- ``particles_NNNNNN.vtu``: one polygon cell per particle, with cell data ``rotation_rad`` (rad,
   cumulative, CCW +), ``rotation_deg``, ``stress`` (3 components sigma_x, sigma_y, tau_xy, Pa,
   tension +), ``mean_stress`` (Pa, compression +), ``porosity`` (local porosity of the
   particle's clipped Voronoi / power cell, -; NaN where the analysis cannot make the cells)
@@ -51,7 +51,7 @@ def _porosity(frame: FrameData) -> np.ndarray:
 
 def particles_mesh(frame: FrameData, porosity: bool = True) -> Any:
     """meshio.Mesh of the particles of a frame: polygon cells (grouped by vertex count) with
-    rotation, rotation_deg, stress, mean_stress, porosity and particle as cell data."""
+    rotation_rad, rotation_deg, stress, mean_stress, porosity and particle as cell data."""
     meshio = _meshio()
     vb = frame.vertex_begin
     counts = np.diff(vb)
@@ -59,8 +59,8 @@ def particles_mesh(frame: FrameData, porosity: bool = True) -> Any:
     por = _porosity(frame) if porosity else np.full(n, np.nan)
     stress = frame.stress
     data = {
-        "rotation": frame.rotation,
-        "rotation_deg": np.degrees(frame.rotation),
+        "rotation_rad": frame.rotation_rad,
+        "rotation_deg": np.degrees(frame.rotation_rad),
         "stress": stress,
         "mean_stress": -0.5 * (stress[:, 0] + stress[:, 1]),
         "porosity": por,

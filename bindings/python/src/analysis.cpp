@@ -1,6 +1,7 @@
 // dda._core.analysis: the micro-mechanics analysis library (dda/analysis/*.h, namespace
 // dda::analysis). Every function reads a Snapshot, built from numpy arrays (or read from a
-// saved frame), and returns numpy arrays or small result objects. Angles in radians, SI units.
+// saved frame), and returns numpy arrays or small result objects. Angles in radians, named *_rad
+// (as are the functions that return one), SI units.
 //
 // Snapshots and results are immutable from Python: their array attributes are read-only
 // views of the object's own memory (numpy `base` is the object), never reallocated.
@@ -24,7 +25,8 @@ void init_analysis(py::module_& parent) {
       "analysis",
       "Micro-mechanics analysis of DDA snapshots (dda::analysis): rotation, packing and fabric,\n"
       "Voronoi / power-cell porosity, local strain, shear bands, macro angles, the paper's force\n"
-      "balance, and the run folder reader. Angles in radians, SI units.");
+      "balance, and the run folder reader. Angles in radians, their names (and those of the functions\n"
+      "that return one) ending in _rad; SI units.");
   m.attr("wall_bottom") = an::wall_bottom;
   m.attr("wall_top") = an::wall_top;
   m.attr("wall_left") = an::wall_left;
@@ -33,7 +35,7 @@ void init_analysis(py::module_& parent) {
   // Snapshot ------------------------------------------------------------------------------
   py::class_<an::Snapshot>(m, "Snapshot", kSnapshotDoc)
       .def(py::init(&make_snapshot), py::arg("xy"), py::arg("vertex_begin"), py::arg("centroid") = py::none(),
-           py::arg("rotation") = py::none(), py::arg("box") = py::none(), py::arg("contacts") = py::none(),
+           py::arg("rotation_rad") = py::none(), py::arg("box") = py::none(), py::arg("contacts") = py::none(),
            py::arg("validate") = true, py::arg("wall_count") = 4)
       .def_property_readonly(
           "wall_count", [](const an::Snapshot& s) { return s.wall_count; },
@@ -49,7 +51,7 @@ void init_analysis(py::module_& parent) {
           "centroid", [](const py::object& self) { return vec2(self, self_as<an::Snapshot>(self).centroid); },
           "(N, 2) centroids (m)")
       .def_property_readonly(
-          "rotation", [](const py::object& self) { return vec1(self, self_as<an::Snapshot>(self).rotation); },
+          "rotation_rad", [](const py::object& self) { return vec1(self, self_as<an::Snapshot>(self).rotation_rad); },
           "(N,) cumulative rotation (rad), counter-clockwise positive")
       .def_property_readonly(
           "box",
@@ -98,7 +100,7 @@ void init_analysis(py::module_& parent) {
       py::arg("snapshot"), "(N,) r_i = sqrt(A_i / pi) (m)");
   m.def(
       "regular_polygon_snapshot",
-      [](const py::object& centres, const py::object& radius, const py::object& sides, double first_vertex_angle,
+      [](const py::object& centres, const py::object& radius, const py::object& sides, double first_vertex_angle_rad,
          const py::object& box, const py::object& contacts) {
         const auto c = flat_points(centres, "centres");
         const size_t n = c.size() / 2;
@@ -116,50 +118,50 @@ void init_analysis(py::module_& parent) {
         for (size_t i = 0; i < n; ++i) {
           if (!(r[i] > 0)) throw py::value_error("radius[" + std::to_string(i) + "] must be positive");
           if (k[i] < 3 || k[i] != std::floor(k[i])) throw py::value_error("sides[" + std::to_string(i) + "] must be an integer >= 3");
-          an::append_regular_polygon(s, c[2 * i], c[2 * i + 1], r[i], static_cast<int>(k[i]), first_vertex_angle);
+          an::append_regular_polygon(s, c[2 * i], c[2 * i + 1], r[i], static_cast<int>(k[i]), first_vertex_angle_rad);
         }
         s.box = to_box(box, s.xy);
         s.contacts = to_contacts(contacts);
         an::validate(s);
         return s;
       },
-      py::arg("centres"), py::arg("radius"), py::arg("sides"), py::arg("first_vertex_angle") = std::numbers::pi / 2,
+      py::arg("centres"), py::arg("radius"), py::arg("sides"), py::arg("first_vertex_angle_rad") = std::numbers::pi / 2,
       py::arg("box") = py::none(), py::arg("contacts") = py::none(),
       "A Snapshot of regular polygons: centres (N, 2) (m), circumradius (m) and sides, each a scalar\n"
-      "or (N,); the first vertex at first_vertex_angle (rad; pi/2 straight up). box and contacts as\n"
+      "or (N,); the first vertex at first_vertex_angle_rad (rad; pi/2 straight up). box and contacts as\n"
       "in Snapshot. Rotations are zero.");
 
   // Rotation ------------------------------------------------------------------------------
   m.def(
-      "rotation_increments",
-      [](const an::Snapshot& a, const an::Snapshot& b) { return copy1(an::rotation_increments(a, b)); },
+      "rotation_increments_rad",
+      [](const an::Snapshot& a, const an::Snapshot& b) { return copy1(an::rotation_increments_rad(a, b)); },
       py::arg("before"), py::arg("after"),
       "(N,) rotation increments after - before (rad, CCW +), unwrapped. ValueError if the particle\n"
       "counts differ or a snapshot is invalid.");
   py::class_<an::RotationStatistics>(m, "RotationStatistics", "Statistics of a rotation field (rad).")
       .def_readonly("count", &an::RotationStatistics::count)
-      .def_readonly("mean", &an::RotationStatistics::mean, "(rad)")
-      .def_readonly("std_dev", &an::RotationStatistics::std_dev, "sample standard deviation (rad)")
-      .def_readonly("mean_abs", &an::RotationStatistics::mean_abs, "(rad)")
-      .def_readonly("rms", &an::RotationStatistics::rms, "(rad)")
-      .def_readonly("min", &an::RotationStatistics::min, "(rad)")
-      .def_readonly("max", &an::RotationStatistics::max, "(rad)")
-      .def_readonly("p05", &an::RotationStatistics::p05, "(rad)")
-      .def_readonly("p25", &an::RotationStatistics::p25, "(rad)")
-      .def_readonly("median", &an::RotationStatistics::median, "(rad)")
-      .def_readonly("p75", &an::RotationStatistics::p75, "(rad)")
-      .def_readonly("p95", &an::RotationStatistics::p95, "(rad)")
+      .def_readonly("mean_rad", &an::RotationStatistics::mean_rad, "(rad)")
+      .def_readonly("std_dev_rad", &an::RotationStatistics::std_dev_rad, "sample standard deviation (rad)")
+      .def_readonly("mean_abs_rad", &an::RotationStatistics::mean_abs_rad, "(rad)")
+      .def_readonly("rms_rad", &an::RotationStatistics::rms_rad, "(rad)")
+      .def_readonly("min_rad", &an::RotationStatistics::min_rad, "(rad)")
+      .def_readonly("max_rad", &an::RotationStatistics::max_rad, "(rad)")
+      .def_readonly("p05_rad", &an::RotationStatistics::p05_rad, "(rad)")
+      .def_readonly("p25_rad", &an::RotationStatistics::p25_rad, "(rad)")
+      .def_readonly("median_rad", &an::RotationStatistics::median_rad, "(rad)")
+      .def_readonly("p75_rad", &an::RotationStatistics::p75_rad, "(rad)")
+      .def_readonly("p95_rad", &an::RotationStatistics::p95_rad, "(rad)")
       .def_readonly("fraction_ccw", &an::RotationStatistics::fraction_ccw, "share of values > 0")
       .def("__repr__", [](const an::RotationStatistics& r) {
         std::ostringstream o;
-        o << "RotationStatistics(count=" << r.count << ", mean=" << r.mean << ", std_dev=" << r.std_dev
-          << ", mean_abs=" << r.mean_abs << ", min=" << r.min << ", max=" << r.max << ")";
+        o << "RotationStatistics(count=" << r.count << ", mean_rad=" << r.mean_rad << ", std_dev_rad=" << r.std_dev_rad
+          << ", mean_abs_rad=" << r.mean_abs_rad << ", min_rad=" << r.min_rad << ", max_rad=" << r.max_rad << ")";
         return o.str();
       });
   m.def(
       "rotation_statistics",
-      [](const py::object& v) { return an::rotation_statistics(vector_1d<double>(v, "rotations")); },
-      py::arg("rotations"), "RotationStatistics of (N,) rotations (rad); ValueError if empty or not finite.");
+      [](const py::object& v) { return an::rotation_statistics(vector_1d<double>(v, "rotations_rad")); },
+      py::arg("rotations_rad"), "RotationStatistics of (N,) rotations (rad); ValueError if empty or not finite.");
   m.def(
       "percentile", [](const py::object& v, double f) { return an::percentile(vector_1d<double>(v, "values"), f); },
       py::arg("values"), py::arg("fraction"),
@@ -201,7 +203,7 @@ void init_analysis(py::module_& parent) {
   // Packing -------------------------------------------------------------------------------
   py::class_<BranchVectors>(m, "BranchVectors",
                             "Touching particle pairs (all closed contacts merged), sorted by (a, b). Fields are\n"
-                            "read-only (M,) views: a, b, vector (M, 2), length, orientation, normal_force, contacts.")
+                            "read-only (M,) views: a, b, vector (M, 2), length, orientation_rad, normal_force, contacts.")
       .def_property_readonly(
           "a", [](const py::object& s) { auto& v = self_as<BranchVectors>(s).items; return field_view<int>(s, v, v.empty() ? nullptr : &v[0].a); },
           "(M,) first particle (a < b)")
@@ -215,7 +217,7 @@ void init_analysis(py::module_& parent) {
           "length", [](const py::object& s) { auto& v = self_as<BranchVectors>(s).items; return field_view<double>(s, v, v.empty() ? nullptr : &v[0].length); },
           "(M,) branch length (m)")
       .def_property_readonly(
-          "orientation", [](const py::object& s) { auto& v = self_as<BranchVectors>(s).items; return field_view<double>(s, v, v.empty() ? nullptr : &v[0].orientation); },
+          "orientation_rad", [](const py::object& s) { auto& v = self_as<BranchVectors>(s).items; return field_view<double>(s, v, v.empty() ? nullptr : &v[0].orientation_rad); },
           "(M,) centre-line direction in [0, pi) from +x (rad)")
       .def_property_readonly(
           "normal_force", [](const py::object& s) { auto& v = self_as<BranchVectors>(s).items; return field_view<double>(s, v, v.empty() ? nullptr : &v[0].normal_force); },
@@ -231,7 +233,7 @@ void init_analysis(py::module_& parent) {
 
   py::class_<an::OrientationHistogram>(m, "OrientationHistogram", "Histogram of centre-line orientations over [0, pi).")
       .def_property_readonly(
-          "edges", [](const py::object& s) { return vec1(s, self_as<an::OrientationHistogram>(s).edges); },
+          "edges_rad", [](const py::object& s) { return vec1(s, self_as<an::OrientationHistogram>(s).edges_rad); },
           "(bins+1,) bin edges (rad)")
       .def_property_readonly(
           "counts", [](const py::object& s) { return vec1(s, self_as<an::OrientationHistogram>(s).counts); },
@@ -251,7 +253,7 @@ void init_analysis(py::module_& parent) {
       .def_readonly("yy", &an::FabricTensor::yy)
       .def_readonly("major", &an::FabricTensor::major, "F1")
       .def_readonly("minor", &an::FabricTensor::minor, "F2")
-      .def_readonly("major_direction", &an::FabricTensor::major_direction, "direction of F1 in [0, pi) (rad)")
+      .def_readonly("major_direction_rad", &an::FabricTensor::major_direction_rad, "direction of F1 in [0, pi) (rad)")
       .def_readonly("anisotropy", &an::FabricTensor::anisotropy, "a (-)")
       .def_readonly("count", &an::FabricTensor::count, "Nc")
       .def_property_readonly(
@@ -299,8 +301,9 @@ void init_analysis(py::module_& parent) {
       .value("other", an::PackingClass::other);
   py::class_<an::PackingAngleOptions>(m, "PackingAngleOptions", "PackingAngleOptions(**fields)")
       .def(py::init([](const py::kwargs& kw) { return from_kwargs(an::PackingAngleOptions{}, kw, "PackingAngleOptions"); }))
-      .def_readwrite("tolerance", &an::PackingAngleOptions::tolerance,
-                     "a gap is 60 / 90 deg within this (rad), in (0, 15 deg). Default 7.5 deg")
+      .def_readwrite("tolerance_rad", &an::PackingAngleOptions::tolerance_rad,
+                     "a gap is 60 / 90 deg within this (rad), in (0, 15 deg) = (0, 0.2618 rad). "
+                     "Default 7.5 deg = 0.1309 rad")
       .def_readwrite("min_contacts", &an::PackingAngleOptions::min_contacts, "fewer directions: unclassified. Default 3")
       .def_readwrite("include_walls", &an::PackingAngleOptions::include_walls,
                      "add the direction to a touching wall. Default False");
@@ -309,18 +312,18 @@ void init_analysis(py::module_& parent) {
                                 "Per-particle gaps between consecutive centre-line directions (CSR) and the class.")
       .def_property_readonly(
           "gap_begin", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).gap_begin); },
-          "(N+1,) offsets into gaps and directions")
+          "(N+1,) offsets into gaps_rad and directions_rad")
       .def_property_readonly(
-          "gaps", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).gaps); },
+          "gaps_rad", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).gaps_rad); },
           "gaps (rad): 60 deg triangular, 90 deg square")
       .def_property_readonly(
-          "directions", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).directions); },
+          "directions_rad", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).directions_rad); },
           "sorted directions in [0, 2 pi) (rad)")
       .def_property_readonly(
-          "median_gap", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).median_gap); },
+          "median_gap_rad", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).median_gap_rad); },
           "(N,) median gap per particle (rad); NaN with < 2 directions")
       .def_property_readonly(
-          "axis_half_angle", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).axis_half_angle); },
+          "axis_half_angle_rad", [](const py::object& s) { return vec1(s, self_as<an::PackingAngles>(s).axis_half_angle_rad); },
           "(N,) alpha = (gap containing +y) / 2 (rad): 30 deg triangular, 45 deg square-diamond")
       .def_property_readonly(
           "classes",
@@ -330,11 +333,11 @@ void init_analysis(py::module_& parent) {
           },
           "(N,) int32 PackingClass values (0 unclassified, 1 triangular, 2 square, 3 other)")
       .def(
-          "gaps_of",
+          "gaps_of_rad",
           [](const an::PackingAngles& a, int i) {
             if (i < 0 || static_cast<size_t>(i) + 1 >= a.gap_begin.size())
               throw py::index_error("particle " + std::to_string(i) + " does not exist");
-            return py::array_t<double>(a.gap_begin[i + 1] - a.gap_begin[i], a.gaps.data() + a.gap_begin[i]);
+            return py::array_t<double>(a.gap_begin[i + 1] - a.gap_begin[i], a.gaps_rad.data() + a.gap_begin[i]);
           },
           py::arg("particle"), "the gaps of one particle (rad, a copy)");
   m.def("packing_angles", &an::packing_angles, py::arg("snapshot"), py::arg("options") = an::PackingAngleOptions{},
@@ -347,8 +350,8 @@ void init_analysis(py::module_& parent) {
       .def_readonly("fraction_triangular", &an::PackingSummary::fraction_triangular, "of the classified")
       .def_readonly("fraction_square", &an::PackingSummary::fraction_square)
       .def_readonly("fraction_other", &an::PackingSummary::fraction_other)
-      .def_readonly("mean_median_gap", &an::PackingSummary::mean_median_gap, "(rad)")
-      .def_readonly("mean_axis_half_angle", &an::PackingSummary::mean_axis_half_angle, "(rad)")
+      .def_readonly("mean_median_gap_rad", &an::PackingSummary::mean_median_gap_rad, "(rad)")
+      .def_readonly("mean_axis_half_angle_rad", &an::PackingSummary::mean_axis_half_angle_rad, "(rad)")
       .def("__repr__", [](const an::PackingSummary& p) {
         std::ostringstream o;
         o << "PackingSummary(triangular=" << p.triangular << ", square=" << p.square << ", other=" << p.other

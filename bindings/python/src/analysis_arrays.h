@@ -202,7 +202,7 @@ inline std::vector<double> polygon_centroids(const an::Snapshot& s) {
 }
 
 inline an::Snapshot make_snapshot(const py::object& xy, const py::object& vertex_begin, const py::object& centroid,
-                           const py::object& rotation, const py::object& box, const py::object& contacts, bool check,
+                           const py::object& rotation_rad, const py::object& box, const py::object& contacts, bool check,
                            int wall_count = 4) {
   an::Snapshot s;
   s.wall_count = wall_count;
@@ -221,7 +221,7 @@ inline an::Snapshot make_snapshot(const py::object& xy, const py::object& vertex
   } else {
     s.centroid = flat_points(centroid, "centroid");
   }
-  s.rotation = rotation.is_none() ? std::vector<double>(n, 0.0) : vector_1d<double>(rotation, "rotation");
+  s.rotation_rad = rotation_rad.is_none() ? std::vector<double>(n, 0.0) : vector_1d<double>(rotation_rad, "rotation_rad");
   s.box = to_box(box, s.xy);
   s.contacts = to_contacts(contacts);
   if (check) an::validate(s);
@@ -248,11 +248,11 @@ struct BranchVectors {
 
 inline constexpr const char* kSnapshotDoc =
     "A plain snapshot of a granular state: the one input of every analysis function.\n\n"
-    "Snapshot(xy, vertex_begin, centroid=None, rotation=None, box=None, contacts=None, validate=True)\n"
+    "Snapshot(xy, vertex_begin, centroid=None, rotation_rad=None, box=None, contacts=None, validate=True)\n"
     "  xy: (V, 2) vertex coordinates (m), counter-clockwise per particle\n"
     "  vertex_begin: (N+1,) offsets: particle i owns rows vertex_begin[i]:vertex_begin[i+1] of xy\n"
     "  centroid: (N, 2) centroids (m); None: the polygons' area centroids\n"
-    "  rotation: (N,) cumulative rotation (rad, CCW +); None: zeros\n"
+    "  rotation_rad: (N,) cumulative rotation (rad, CCW +); None: zeros\n"
     "  box: (xmin, xmax, ymin, ymax), the plates' inner faces (m); None: the vertices' bounding box\n"
     "  contacts: dict of (M,) / (M, 2) arrays a, b (particle index; walls -1 bottom, -2 top, -3 left,\n"
     "    -4 right), point (m), normal (unit, from b to a; default (0, 1)), normal_force (N/m,\n"

@@ -35,10 +35,11 @@ void init_analysis_fields(py::module_& m) {
           "deviatoric", [](const py::object& s) { return vec1(s, self_as<an::LocalStrain>(s).deviatoric); },
           "(N,) eps_d = eps_1 - eps_2 >= 0")
       .def_property_readonly(
-          "spin", [](const py::object& s) { return vec1(s, self_as<an::LocalStrain>(s).spin); }, "(N,) omega (rad, CCW +)")
+          "spin_rad", [](const py::object& s) { return vec1(s, self_as<an::LocalStrain>(s).spin_rad); },
+          "(N,) omega (rad, CCW +)")
       .def_property_readonly(
-          "principal_direction",
-          [](const py::object& s) { return vec1(s, self_as<an::LocalStrain>(s).principal_direction); },
+          "principal_direction_rad",
+          [](const py::object& s) { return vec1(s, self_as<an::LocalStrain>(s).principal_direction_rad); },
           "(N,) direction of the most extensional principal strain in [0, pi) (rad)")
       .def_property_readonly(
           "neighbour_count", [](const py::object& s) { return vec1(s, self_as<an::LocalStrain>(s).neighbour_count); },
@@ -63,11 +64,13 @@ void init_analysis_fields(py::module_& m) {
   m.def(
       "band_indicator",
       [](const an::LocalStrain& s, const py::object& rot, double w) {
-        const std::vector<double> r = rot.is_none() ? std::vector<double>{} : vector_1d<double>(rot, "rotation_increments");
+        const std::vector<double> r =
+            rot.is_none() ? std::vector<double>{} : vector_1d<double>(rot, "rotation_increments_rad");
         return copy1(an::band_indicator(s, r, w));
       },
-      py::arg("strain"), py::arg("rotation_increments") = py::none(), py::arg("rotation_weight") = 0.0,
-      "(N,) f_i = eps_d_i + rotation_weight |d theta_i - median(d theta)| (NaN where invalid).");
+      py::arg("strain"), py::arg("rotation_increments_rad") = py::none(), py::arg("rotation_weight_per_rad") = 0.0,
+      "(N,) f_i = eps_d_i + w |d theta_i - median(d theta)| (NaN where invalid): d theta the (N,)\n"
+      "rotation_increments_rad (rad; None: strain only), w = rotation_weight_per_rad (per rad).");
   py::enum_<an::ThresholdRule>(m, "ThresholdRule")
       .value("otsu", an::ThresholdRule::otsu, "Otsu's two-class split (parameter ignored)")
       .value("fraction_of_max", an::ThresholdRule::fraction_of_max, "f > parameter * max f")
@@ -77,11 +80,12 @@ void init_analysis_fields(py::module_& m) {
       .def_readwrite("bands", &an::ShearBandOptions::bands, "1, or 2 for a conjugate pair")
       .def_readwrite("threshold_rule", &an::ShearBandOptions::threshold_rule, "ThresholdRule. Default otsu")
       .def_readwrite("threshold_parameter", &an::ShearBandOptions::threshold_parameter, "Default 0.5")
-      .def_readwrite("angle_step", &an::ShearBandOptions::angle_step, "Hough angle step (rad). Default 0.5 deg")
+      .def_readwrite("angle_step_rad", &an::ShearBandOptions::angle_step_rad,
+                     "Hough angle step (rad), in (0, 10 deg]. Default 0.5 deg = 0.008727 rad")
       .def_readwrite("window_width", &an::ShearBandOptions::window_width,
                      "strip and slice width W (m); 0 = 3 x median nearest-neighbour distance")
-      .def_readwrite("min_separation", &an::ShearBandOptions::min_separation,
-                     "smallest angle between conjugate bands (rad). Default 20 deg")
+      .def_readwrite("min_separation_rad", &an::ShearBandOptions::min_separation_rad,
+                     "smallest angle between conjugate bands (rad), in (0, pi/2). Default 20 deg = 0.3491 rad")
       .def_readwrite("permutations", &an::ShearBandOptions::permutations,
                      "shuffles of the field in the significance test; 0 skips it. Default 199")
       .def_readwrite("significance_level", &an::ShearBandOptions::significance_level,
@@ -91,12 +95,12 @@ void init_analysis_fields(py::module_& m) {
                      "largest thickness / smaller side of the particles' bounding box still called a band. "
                      "Default 0.5");
   py::class_<an::ShearBand>(m, "ShearBand", "One detected band; angles from +x in [0, pi) (rad).")
-      .def_readonly("angle", &an::ShearBand::angle, "centre-line direction (rad)")
+      .def_readonly("angle_rad", &an::ShearBand::angle_rad, "centre-line direction (rad)")
       .def_readonly("cx", &an::ShearBand::cx, "a point of the centre line (m)")
       .def_readonly("cy", &an::ShearBand::cy, "(m)")
       .def_readonly("thickness", &an::ShearBand::thickness, "sqrt(12) * weighted std of the offsets (m)")
       .def_readonly("length", &an::ShearBand::length, "extent along the band (m)")
-      .def_readonly("angle_std_error", &an::ShearBand::angle_std_error, "(rad); NaN if not estimated")
+      .def_readonly("angle_std_error_rad", &an::ShearBand::angle_std_error_rad, "(rad); NaN if not estimated")
       .def_readonly("elongation", &an::ShearBand::elongation, "1 - l2/l1 in [0, 1]")
       .def_readonly("contrast", &an::ShearBand::contrast, "mean f of members / of non-selected")
       .def_readonly("weight_share", &an::ShearBand::weight_share, "members' share of the selected weight")
@@ -111,7 +115,7 @@ void init_analysis_fields(py::module_& m) {
           "particle indices (int32)")
       .def("__repr__", [](const an::ShearBand& b) {
         std::ostringstream o;
-        o << "ShearBand(angle=" << b.angle << ", cx=" << b.cx << ", cy=" << b.cy << ", thickness=" << b.thickness
+        o << "ShearBand(angle_rad=" << b.angle_rad << ", cx=" << b.cx << ", cy=" << b.cy << ", thickness=" << b.thickness
           << ", members=" << b.members.size() << ", p_value=" << b.p_value
           << ", significant=" << (b.significant ? "True" : "False") << ")";
         return o.str();
@@ -146,21 +150,22 @@ void init_analysis_fields(py::module_& m) {
       "the field shuffled among the particles (docs/shear_band.md); ValueError for mismatched sizes\n"
       "or options out of range.");
   py::class_<an::BandTheory>(m, "BandTheory", "Classical band inclinations to the minor principal direction (rad).")
-      .def_readonly("mohr_coulomb", &an::BandTheory::mohr_coulomb, "45 + phi/2")
-      .def_readonly("roscoe", &an::BandTheory::roscoe, "45 + psi/2")
-      .def_readonly("arthur", &an::BandTheory::arthur, "45 + (phi + psi)/4");
-  m.def("band_theory_angles", &an::band_theory_angles, py::arg("phi"), py::arg("psi"),
-        "BandTheory from the friction and dilatancy angles (rad).");
-  m.def("inclination_to_minor_axis", &an::inclination_to_minor_axis, py::arg("theta"),
-        "min(theta, pi - theta) (rad): a band's acute inclination to the horizontal.");
+      .def_readonly("mohr_coulomb_rad", &an::BandTheory::mohr_coulomb_rad, "pi/4 + phi/2 (rad; 45 deg + phi/2)")
+      .def_readonly("roscoe_rad", &an::BandTheory::roscoe_rad, "pi/4 + psi/2 (rad; 45 deg + psi/2)")
+      .def_readonly("arthur_rad", &an::BandTheory::arthur_rad, "pi/4 + (phi + psi)/4 (rad; 45 deg + (phi + psi)/4)");
+  m.def("band_theory_angles", &an::band_theory_angles, py::arg("phi_rad"), py::arg("psi_rad"),
+        "BandTheory from the friction and dilatancy angles phi_rad, psi_rad (rad).");
+  m.def("inclination_to_minor_axis_rad", &an::inclination_to_minor_axis_rad, py::arg("theta_rad"),
+        "min(theta, pi - theta) (rad) of a band angle theta_rad (rad): its acute inclination to the horizontal.");
 
   // Macro ---------------------------------------------------------------------------------
-  m.def("friction_angle", &an::friction_angle, py::arg("sigma1"), py::arg("sigma3"),
-        "sin phi = (sigma1 - sigma3) / (sigma1 + sigma3) (rad); stresses in Pa, compression +.");
-  m.def("friction_angle_from_deviator", &an::friction_angle_from_deviator, py::arg("q"), py::arg("sigma3"),
-        "sin phi = q / (q + 2 sigma3) (rad).");
+  m.def("friction_angle_rad", &an::friction_angle_rad, py::arg("sigma1"), py::arg("sigma3"),
+        "Mobilised friction angle phi (rad): sin phi = (sigma1 - sigma3) / (sigma1 + sigma3); stresses in Pa,\n"
+        "compression +.");
+  m.def("friction_angle_from_deviator_rad", &an::friction_angle_from_deviator_rad, py::arg("q"), py::arg("sigma3"),
+        "Mobilised friction angle phi (rad): sin phi = q / (q + 2 sigma3); q, sigma3 in Pa.");
   py::class_<an::PeakFriction>(m, "PeakFriction")
-      .def_readonly("angle", &an::PeakFriction::angle, "(rad)")
+      .def_readonly("angle_rad", &an::PeakFriction::angle_rad, "(rad)")
       .def_readonly("index", &an::PeakFriction::index, "sample of the peak");
   m.def(
       "peak_friction_angle",
@@ -168,13 +173,14 @@ void init_analysis_fields(py::module_& m) {
         return an::peak_friction_angle(vector_1d<double>(q, "q"), vector_1d<double>(s3, "sigma3"));
       },
       py::arg("q"), py::arg("sigma3"), "Largest mobilised friction angle over (K,) q and sigma3 (Pa).");
-  m.def("dilatancy_angle_from_slope", &an::dilatancy_angle_from_slope, py::arg("slope"),
-        "sin psi = -k / (2 - k), k = d eps_v / d eps1 (plane strain); ValueError if k >= 1.");
+  m.def("dilatancy_angle_from_slope_rad", &an::dilatancy_angle_from_slope_rad, py::arg("slope"),
+        "Dilatancy angle psi (rad): sin psi = -k / (2 - k), k = d eps_v / d eps1 (plane strain); ValueError if\n"
+        "k >= 1.");
   py::class_<an::DilatancyFit>(m, "DilatancyFit", "Least-squares slope of eps_v against eps1 and psi.")
       .def_readonly("slope", &an::DilatancyFit::slope, "k = d eps_v / d eps1")
       .def_readonly("intercept", &an::DilatancyFit::intercept)
       .def_readonly("slope_std_error", &an::DilatancyFit::slope_std_error)
-      .def_readonly("angle", &an::DilatancyFit::angle, "psi (rad)")
+      .def_readonly("angle_rad", &an::DilatancyFit::angle_rad, "psi (rad)")
       .def_readonly("samples", &an::DilatancyFit::samples);
   m.def(
       "dilatancy_fit",
@@ -186,32 +192,34 @@ void init_analysis_fields(py::module_& m) {
       .def_readonly("stress_ratio", &an::RoweCheck::stress_ratio, "R = sigma1 / sigma3")
       .def_readonly("dilatancy_ratio", &an::RoweCheck::dilatancy_ratio, "D = 1 - k")
       .def_readonly("k_ratio", &an::RoweCheck::k_ratio, "K = R / D")
-      .def_readonly("phi_mobilised", &an::RoweCheck::phi_mobilised, "(rad)")
-      .def_readonly("psi", &an::RoweCheck::psi, "(rad)")
-      .def_readonly("phi_f", &an::RoweCheck::phi_f, "Rowe's friction angle (rad)")
+      .def_readonly("phi_mobilised_rad", &an::RoweCheck::phi_mobilised_rad, "(rad)")
+      .def_readonly("psi_rad", &an::RoweCheck::psi_rad, "(rad)")
+      .def_readonly("phi_f_rad", &an::RoweCheck::phi_f_rad, "Rowe's friction angle (rad)")
       .def_readonly("above_phi_mu", &an::RoweCheck::above_phi_mu, "phi_f >= phi_mu");
-  m.def("rowe_check", &an::rowe_check, py::arg("sigma1"), py::arg("sigma3"), py::arg("slope"), py::arg("phi_mu"),
-        "RoweCheck (stresses in Pa, phi_mu in rad).");
-  m.def("rowe_stress_ratio", &an::rowe_stress_ratio, py::arg("phi_f"), py::arg("slope"),
-        "R = tan^2(pi/4 + phi_f/2) (1 - k).");
+  m.def("rowe_check", &an::rowe_check, py::arg("sigma1"), py::arg("sigma3"), py::arg("slope"), py::arg("phi_mu_rad"),
+        "RoweCheck (stresses in Pa, phi_mu_rad in rad).");
+  m.def("rowe_stress_ratio", &an::rowe_stress_ratio, py::arg("phi_f_rad"), py::arg("slope"),
+        "R = tan^2(pi/4 + phi_f/2) (1 - k), phi_f_rad in rad.");
 
   // Force balance -------------------------------------------------------------------------
   py::enum_<an::ForceBalanceMode>(m, "ForceBalanceMode")
       .value("loading", an::ForceBalanceMode::loading)
       .value("unloading", an::ForceBalanceMode::unloading);
-  m.def("contact_force", &an::contact_force, py::arg("p1"), py::arg("alpha"), py::arg("phi"), py::arg("mode"),
-        "Contact force between particles 1 and 3 at the onset of slip (N/m); angles in rad.");
-  m.def("critical_load_ratio", &an::critical_load_ratio, py::arg("alpha"), py::arg("phi"), py::arg("mode"),
-        "loading: P1/P3 = cot(alpha - phi); unloading: P3/P1 = tan(alpha + phi) (+inf when locked).");
-  m.def("loading_packing_angle", &an::loading_packing_angle, py::arg("p1_over_p3"), py::arg("phi"),
-        "alpha = phi + atan(P3/P1) (rad).");
+  m.def("contact_force", &an::contact_force, py::arg("p1"), py::arg("alpha_rad"), py::arg("phi_rad"), py::arg("mode"),
+        "Contact force between particles 1 and 3 at the onset of slip (N/m) under the load p1 (N/m) on\n"
+        "particle 1; alpha_rad, phi_rad in rad.");
+  m.def("critical_load_ratio", &an::critical_load_ratio, py::arg("alpha_rad"), py::arg("phi_rad"), py::arg("mode"),
+        "loading: P1/P3 = cot(alpha - phi); unloading: P3/P1 = tan(alpha + phi) (-, +inf when locked);\n"
+        "alpha_rad, phi_rad in rad.");
+  m.def("loading_packing_angle_rad", &an::loading_packing_angle_rad, py::arg("p1_over_p3"), py::arg("phi_rad"),
+        "alpha = phi + atan(P3/P1) (rad), phi_rad in rad.");
   py::class_<an::ForceBalanceRow>(m, "ForceBalanceRow", "One row of the comparison with the paper.")
       .def_property_readonly("label", [](const an::ForceBalanceRow& r) { return std::string(r.label); })
       .def_readonly("mode", &an::ForceBalanceRow::mode)
-      .def_readonly("alpha", &an::ForceBalanceRow::alpha, "(rad)")
-      .def_readonly("phi", &an::ForceBalanceRow::phi, "(rad)")
-      .def_readonly("paper_value", &an::ForceBalanceRow::paper_value)
-      .def_readonly("value", &an::ForceBalanceRow::value)
+      .def_readonly("alpha_rad", &an::ForceBalanceRow::alpha_rad, "(rad)")
+      .def_readonly("phi_rad", &an::ForceBalanceRow::phi_rad, "(rad)")
+      .def_readonly("paper_value", &an::ForceBalanceRow::paper_value, "the paper's number (-)")
+      .def_readonly("value", &an::ForceBalanceRow::value, "critical_load_ratio(alpha_rad, phi_rad, mode) (-)")
       .def_property_readonly("closed_form", [](const an::ForceBalanceRow& r) { return std::string(r.closed_form); });
   m.def("paper_force_balance_table", &an::paper_force_balance_table,
         "The paper's four numbers with phi = 15 deg, then the same states with phi = 25 deg.");

@@ -135,15 +135,15 @@ void init_biaxial(py::module_& m) {
   py::class_<SpecimenPerturbation> pert(
       m, "SpecimenPerturbation",
       "Seeded small moves of every grain, for ensembles (dda/specimen_perturbation.h): each grain\n"
-      "moved by position * U(-1, 1) in x and in y (m) and turned by rotation * U(-1, 1) (rad)\n"
+      "moved by position * U(-1, 1) in x and in y (m) and turned by rotation_rad * U(-1, 1) (rad)\n"
       "about its centroid. SpecimenPerturbation(**fields).");
   pert.def(py::init([](const py::kwargs& kw) { return from_kwargs(SpecimenPerturbation{}, kw, "SpecimenPerturbation"); }))
       .def_readwrite("position", &SpecimenPerturbation::position, "(m), in [0, 1e-3]. Default 0")
-      .def_readwrite("rotation", &SpecimenPerturbation::rotation, "(rad), in [0, 0.1]. Default 0")
+      .def_readwrite("rotation_rad", &SpecimenPerturbation::rotation_rad, "(rad), in [0, 0.1]. Default 0")
       .def_readwrite("seed", &SpecimenPerturbation::seed, "seed of the SplitMix64 stream. Default 0")
       .def("__repr__", [](const SpecimenPerturbation& p) {
         std::ostringstream o;
-        o << "SpecimenPerturbation(position=" << p.position << ", rotation=" << p.rotation << ", seed=" << p.seed << ")";
+        o << "SpecimenPerturbation(position=" << p.position << ", rotation_rad=" << p.rotation_rad << ", seed=" << p.seed << ")";
         return o.str();
       });
   add_copy<SpecimenPerturbation>(pert);

@@ -204,9 +204,9 @@ void init_geometry(py::module_& m) {
         return from_vertices(dda::regular_polygon(n, circumradius, center, first_vertex_angle));
       },
       py::arg("n"), py::arg("circumradius"), py::arg("center") = dda::Vec2(0, 0),
-      py::arg("first_vertex_angle") = dda::kPi / 2,
+      py::arg("first_vertex_angle_rad") = dda::kPi / 2,
       "Regular n-gon as an (n, 2) array, counter-clockwise, centred at `center` (m), "
-      "circumscribed radius (m); the first vertex at `first_vertex_angle` (rad) from the x axis "
+      "circumscribed radius (m); the first vertex at `first_vertex_angle_rad` (rad) from the x axis "
       "(pi/2: straight up).");
 }
 
@@ -224,9 +224,9 @@ void init_scenes(py::module_& m) {
   s.def("incline_displacement", &dda::scenes::incline_displacement, py::arg("world"),
         py::arg("slope_deg"),
         "Displacement (m) of the incline block along the slope, down-slope positive.");
-  s.def("spinning_square", &dda::scenes::spinning_square, py::arg("omega"), py::arg("dt"),
+  s.def("spinning_square", &dda::scenes::spinning_square, py::arg("omega_rad_s"), py::arg("dt"),
         py::arg("exact_rotation"),
-        "A free 1 m square spinning at `omega` (rad/s), dynamic, no gravity; time step `dt` (s).");
+        "A free 1 m square spinning at `omega_rad_s` (rad/s), dynamic, no gravity; time step `dt` (s).");
   s.def("compressed_block", &dda::scenes::compressed_block, py::arg("force"),
         py::arg("youngs_modulus") = 1e8, py::arg("poisson_ratio") = 0.25, py::arg("size") = 1.0,
         "A deformable square (side `size`, m) between a fixed bottom plate and a rigid top plate\n"
@@ -237,7 +237,7 @@ void init_scenes(py::module_& m) {
         "`count` rigid squares (side `size`, m; density kg/m^3) on a fixed base under gravity g\n"
         "(m/s^2), static mode. Block 0: base, 1..count from the bottom up.");
   s.def("diamonds", &dda::scenes::diamonds, py::arg("force"), py::arg("size") = 1.0,
-        "Two squares rotated 45 deg corner on corner; the top one rigid, pushed down by `force` "
+        "Two squares (side `size`, m) rotated 45 deg corner on corner; the top one rigid, pushed down by `force` "
         "(N/m). Blocks: 0 bottom (fixed), 1 top.");
   s.def("granular_box", &dda::scenes::granular_box, py::arg("rows") = 10, py::arg("columns") = 10,
         "rows x columns jittered 11-gons (deterministic) falling into a fixed box, dynamic mode:\n"

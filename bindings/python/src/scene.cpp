@@ -281,7 +281,7 @@ void init_scene(py::module_& m) {
       .def_readwrite("adapt_time_step", &Settings::adapt_time_step,
                      "grow dt (x1.3 at most) / shrink it to hold g2. Default True")
       .def_readwrite("penalty_factor", &Settings::penalty_factor,
-                     "pn = penalty_factor * E_max (N/m) at the first step (paper eq. 5). Default 100")
+                     "pn = penalty_factor * E_max (N/m per m of thickness) at the first step (paper eq. 5). Default 100")
       .def_readwrite("adaptive_penalty", &Settings::adaptive_penalty,
                      "after each step pn <- max(pm / penetration_target, 1/3) pn, pm = largest "
                      "penetration / w0 (paper eq. 6). Default True")

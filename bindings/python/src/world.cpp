@@ -313,8 +313,8 @@ void init_world(py::module_& m) {
           },
           "(N, 6) float64 view: D of the last accepted step (m, rad, -)")
       .def_property_readonly(
-          "rotations",
-          [](const py::object& self) { return scalar_view(self, self.cast<const World&>().blocks().rotation); },
+          "rotations_rad",
+          [](const py::object& self) { return scalar_view(self, self.cast<const World&>().blocks().rotation_rad); },
           "(N,) float64 view: cumulative rigid rotation (rad), unwrapped, counter-clockwise positive")
       .def_property_readonly(
           "areas", [](const py::object& self) { return scalar_view(self, self.cast<const World&>().blocks().area); },

@@ -113,7 +113,7 @@ struct BiaxialSample {
   int open_close_iterations = 0, attempts = 1;
   bool converged = true;
   double max_penetration = 0;            ///< (m)
-  double penalty = 0;
+  double penalty = 0;                    ///< pn of the step (N/m per m of thickness)
   double step_seconds = 0;               ///< wall time of the step (s)
   /// The bottom plate's contact force / width (Pa): sigma1 at the specimen's base. It falls
   /// short of sigma1 (the top plate's) by what the side plates' friction and the grains'
@@ -203,8 +203,8 @@ class BiaxialTest {
   /// all and interior grains, lattice bonds closed, box and lattice porosity; its per-grain lists
   /// left empty), kept in checkpoints for the run's summary; empty before consolidation ends.
   const std::optional<PackingState>& consolidated_packing() const { return packing_; }
-  double initial_height() const { return h0_; }
-  double initial_width() const { return w0_; }
+  double initial_height() const { return h0_; }  // H0 between the plates after consolidation (m)
+  double initial_width() const { return w0_; }   // W0 (m)
 
  private:
   BiaxialTest(const BiaxialConfig& config, World&& world);

@@ -31,9 +31,10 @@ struct DetectedContact {
   double length = 0;      // L_c (m)
 };
 
-// All contacts between blocks i and j (i < j) in the current geometry.
+// All contacts between blocks i and j (i < j) in the current geometry: d0 the search distance
+// and d9 the penetration limit (m), angle_tolerance_rad the edge-to-edge angle tolerance.
 void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
-                          double angle_tolerance, std::vector<DetectedContact>& out);
+                          double angle_tolerance_rad, std::vector<DetectedContact>& out);
 
 // Detects contacts for ctx.pairs, replaces world.contacts() keeping the memory of contacts
 // found again (same key, or same vertex against the same block), and fills ctx.kin. A new

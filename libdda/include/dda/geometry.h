@@ -50,8 +50,8 @@ std::vector<Vec2> regular_polygon(int n, double circumradius, Vec2 center,
 
 // Axis-aligned rectangle [x0, x1] x [y0, y1] (m), counter-clockwise from (x0, y0).
 std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1);
-// The vertices rotated by `angle` (rad, counter-clockwise) about the origin.
-std::vector<Vec2> rotated(std::vector<Vec2> vertices, double angle);
+// The vertices rotated by `angle_rad` (counter-clockwise) about the origin.
+std::vector<Vec2> rotated(std::vector<Vec2> vertices, double angle_rad);
 
 // Shi's displacement matrix at offset (X, Y) = (x - x0, y - y0) from the block centroid:
 //   [u, v]^T = T D,  T = [[1, 0, -Y, X, 0, Y/2], [0, 1, X, 0, Y, X/2]]

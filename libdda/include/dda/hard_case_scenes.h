@@ -89,14 +89,14 @@ Scene drop_on_stack(int count, double drop_height, double size = 0.5, double off
 Scene pushed_row(int count, double push = 1e-4, double gap = 0);
 
 // Housner's rocking block: a rigid rectangle of half-width `b` and half-height `h` (m) on a
-// fixed floor, tilted by `tilt` (rad, 0 < tilt < atan(b / h)) about its bottom-right corner,
+// fixed floor, tilted by `tilt_rad` (0 < tilt_rad < atan(b / h)) about its bottom-right corner,
 // which rests on the floor at the origin; released at rest. Dynamic mode, gravity 9.81,
 // friction 80 deg (no sliding), fixed penalty (so that the adaptive rule does not perturb the
 // reference). Blocks: 0 floor, 1 block. Time step `dt` (s).
-Scene rocking_block(double b, double h, double tilt, double dt = 1e-3);
+Scene rocking_block(double b, double h, double tilt_rad, double dt = 1e-3);
 
 // Tilt of the rocking block (rad): the angle of its bottom edge above the floor, positive while
 // it leans on the bottom-right corner (the rocking angle theta of Housner's equation).
-double rocking_angle(const World& world);
+double rocking_angle_rad(const World& world);
 
 }  // namespace dda::scenes

@@ -3,7 +3,7 @@
 //   frames/frame_NNNNNN.json  periodic snapshots:
 //     {"step", "eps1", "q" (Pa), "box": [xmin, xmax, ymin, ymax] (plates' inner faces, m),
 //      "particles": {"vertex_begin": [N+1], "xy": [2V] (m), "centroid": [2N] (m),
-//                    "rotation": [N] (rad, cumulative), "stress": [3N] (Pa, sx, sy, txy, tension +)},
+//                    "rotation_rad": [N] (rad, cumulative), "stress": [3N] (Pa, sx, sy, txy, tension +)},
 //      "contacts": {"a", "b": [M] (particle index; plates -1 bottom, -2 top, -3 left, -4 right),
 //                   "state": [M] (0 open, 1 sliding, 2 locked), "normal_force", "shear_force": [M] (N/m),
 //                   "point", "normal": [2M]}}

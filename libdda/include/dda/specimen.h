@@ -109,14 +109,15 @@ struct LatticeTouching {
 LatticeTouching lattice_touching(const SpecimenLayout& layout);
 
 // Centre distance (m) at which two regular n-gons of circumradius R (m), first vertices at
-// angle_a and angle_b (rad), B moved from A's centre along `direction` (rad), first touch: the
+// angle_a_rad and angle_b_rad, B moved from A's centre along `direction_rad`, first touch: the
 // smallest t with the polygons' interiors disjoint, min over separating axes (the edge normals
 // of both) of (h_A(m) + h_B(-m)) / (m . u). Between 2 R cos(pi/n) (two edges face) and 2 R.
-double touching_distance(int order, double circumradius, double angle_a, double angle_b, double direction);
+double touching_distance(int order, double circumradius, double angle_a_rad, double angle_b_rad,
+                         double direction_rad);
 
-// The turns (a, b) (rad, in [0, 2 pi / order), counter-clockwise from first_vertex_angle, rad) of
+// The turns (a, b) (rad, in [0, 2 pi / order), counter-clockwise from first_vertex_angle_rad) of
 // the even and odd rows that OrientationPattern::Faced uses for polygons of this order.
-std::pair<double, double> faced_orientation(int order, double first_vertex_angle);
+std::pair<double, double> faced_orientation(int order, double first_vertex_angle_rad);
 
 // The most overlapping pair of convex particles of a specimen: depth is the smallest
 // separating-axis overlap (m; 0 when no two particles overlap), a and b their indices (-1: none).

@@ -10,15 +10,15 @@ namespace dda {
 
 struct SpecimenPerturbation {
   // Each grain is moved rigidly by (position * a, position * b) (m) and turned about its
-  // centroid by rotation * c (rad), with a, b, c uniform in [-1, 1) from a SplitMix64 stream
+  // centroid by rotation_rad * c (rad), with a, b, c uniform in [-1, 1) from a SplitMix64 stream
   // seeded by `seed`, drawn grain by grain in the specimen's order. Both zero: no perturbation.
   double position = 0;   // (m), in [0, 1e-3]
-  double rotation = 0;   // (rad), in [0, 0.1]
+  double rotation_rad = 0;  // (rad), in [0, 0.1]
   std::uint64_t seed = 0;
-  bool active() const { return position > 0 || rotation > 0; }
+  bool active() const { return position > 0 || rotation_rad > 0; }
 };
 
-// Throws InputError naming the field when position or rotation is negative, not finite or
+// Throws InputError naming the field when position or rotation_rad is negative, not finite or
 // above its range (the ranges keep a perturbation small against any grain of a DDA specimen).
 void validate_perturbation(const SpecimenPerturbation& perturbation);
 

@@ -26,14 +26,14 @@ struct Blocks {
   std::vector<BlockModel> model;
   std::vector<std::uint8_t> free_dofs;   ///< bit k: unknown k is solved for
   std::vector<std::uint8_t> prescribed;  ///< bit k: unknown k moves by prescribed_rate[k] dt
-  std::vector<Vec6> prescribed_rate;
+  std::vector<Vec6> prescribed_rate;     ///< D-rate of the prescribed unknowns (m/s, rad/s, 1/s)
   std::vector<int> material, joint_group;
   std::vector<Vec3> stress;        ///< sigma_x, sigma_y, tau_xy (Pa), tension positive
   std::vector<Vec6> velocity;      ///< D-rate (m/s, rad/s, 1/s); zero in static mode
-  std::vector<double> rotation;    ///< cumulative rigid rotation (rad), unwrapped, CCW positive
+  std::vector<double> rotation_rad;  ///< cumulative rigid rotation (rad), unwrapped, CCW positive
   std::vector<Vec2> initial_centroid;  ///< (m)
   std::vector<Vec2> contact_force; ///< resultant contact force on the block, last step (N/m)
-  std::vector<Vec6> last_displacement; ///< D of the last accepted step
+  std::vector<Vec6> last_displacement; ///< D of the last accepted step (m, rad, -)
 
   int count() const { return static_cast<int>(centroid.size()); }
   int vertex_count(int i) const { return vertex_begin[i + 1] - vertex_begin[i]; }
@@ -137,29 +137,29 @@ class World {
   const std::vector<StepReport>& step_cuts_log() const { return cut_log_; }
 
   long step_count() const { return step_; }
-  double time() const { return time_; }
+  double time() const { return time_; }      // simulated time (s); a pseudo-time in static mode
   double time_step() const { return dt_; }    // dt for the next step (s)
   /// The dt the run is set to (s): Settings::time_step capped by max_time_step, or the last
   /// set_time_step(). With adapt_time_step off every step takes it, except after a step cut,
   /// from which dt grows back to it (time_step.h); time() is the time the steps covered.
   double set_time_step_value() const { return set_dt_; }
-  double penalty() const { return penalty_; } // pn for the next step
+  double penalty() const { return penalty_; } // pn for the next step (N/m per m of thickness)
   double w0() const { return w0_; }           // half the largest model extent (m)
-  double search_distance() const { return d0_; }
-  double penetration_limit() const { return d9_; }
+  double search_distance() const { return d0_; }    // d0, contact search distance (m)
+  double penetration_limit() const { return d9_; }  // d9, largest penetration accepted (m)
   /// Most open-close iterations per attempt while few contacts change (Settings::
   /// open_close_wave_limit, or its automatic value).
   int open_close_wave_limit() const { return open_close_wave_limit_; }
   /// The linear solver's state: the configured and active factorisation, analysis and
   /// factorisation counts, nnz(L) of the last analysis (linear_solve.h).
   const SolverState& solver_state() const { return *solver_; }
-  double max_youngs_modulus() const { return e_max_; }
+  double max_youngs_modulus() const { return e_max_; }  // E_max over the materials (Pa)
 
   /// Controls between steps (plates, servos, protocols).
   void set_point_load(int load, Vec2 force);                ///< N/m
-  void set_prescribed(int block, std::uint8_t mask, const Vec6& rate);
-  void set_time_step(double dt);
-  void set_penalty(double pn);
+  void set_prescribed(int block, std::uint8_t mask, const Vec6& rate);  ///< rate: m/s, rad/s, 1/s
+  void set_time_step(double dt);  ///< s
+  void set_penalty(double pn);    ///< N/m per m of thickness
   /// Settings::time_step_hold_iterations between steps (>= 0; 0: off), e.g. for a resumed run.
   void set_time_step_hold(int iterations);
   /// Settings::prediction_iterations between steps (>= 0; 0: off), e.g. for a resumed run.

@@ -2,7 +2,7 @@
 // particle 3 move outward under the vertical load P1 (loading), and when does the
 // lateral load P3 push it back inward (unloading)?
 //
-// Free body (angles in radians in the API; degrees only in this comment)
+// Free body (angles in radians in the API, named *_rad; degrees only in this comment)
 // ---------------------------------------------------------------------
 // Particle 1 sits on particle 3 (and on its mirror image, particle 2, on the other side)
 // and carries the vertical load P1. Particle 3 sits on particle 4. The centre lines 1-3
@@ -55,30 +55,31 @@ namespace dda::analysis {
 
 enum class ForceBalanceMode { loading, unloading };
 
-// Contact force between particles 1 and 3 at the onset of slip (N per unit thickness):
+// Contact force between particles 1 and 3 at the onset of slip (N per unit thickness) under
+// the vertical load p1 on particle 1 (N per unit thickness):
 // loading P' = P1 / (2 cos a (1 + tan a tan phi)), unloading P'' = P1 / (2 cos a (1 - tan a tan phi)).
-// alpha, phi in radians. Throws std::invalid_argument for alpha outside (0, pi/2),
+// alpha_rad, phi_rad in radians. Throws std::invalid_argument for alpha outside (0, pi/2),
 // phi outside [0, pi/2), or (unloading) alpha + phi >= pi/2.
-double contact_force(double p1, double alpha, double phi, ForceBalanceMode mode);
+double contact_force(double p1, double alpha_rad, double phi_rad, ForceBalanceMode mode);
 
-// Critical load ratio (dimensionless):
+// Critical load ratio (dimensionless), alpha_rad and phi_rad in radians:
 //   loading:   P1/P3 = cot(alpha - phi)   (particle 3 moves outward above it; +inf if alpha <= phi)
 //   unloading: P3/P1 = tan(alpha + phi)   (particle 3 moves inward above it; +inf if alpha + phi >= pi/2)
 // Throws std::invalid_argument for alpha outside (0, pi/2) or phi outside [0, pi/2).
-double critical_load_ratio(double alpha, double phi, ForceBalanceMode mode);
+double critical_load_ratio(double alpha_rad, double phi_rad, ForceBalanceMode mode);
 
-// The packing angle alpha (rad) at which loading starts for a given P1/P3 > 0:
-// alpha = phi + atan(P3/P1) (inverse of (L)).
-double loading_packing_angle(double p1_over_p3, double phi);
+// The packing angle alpha (rad) at which loading starts for a given P1/P3 > 0 and friction
+// angle phi_rad (rad): alpha = phi + atan(P3/P1) (inverse of (L)).
+double loading_packing_angle_rad(double p1_over_p3, double phi_rad);
 
 // One row of the comparison with the paper.
 struct ForceBalanceRow {
   const char* label;        // what the paper says
   ForceBalanceMode mode;
-  double alpha;             // rad
-  double phi;               // rad
-  double paper_value;       // the paper's number
-  double value;             // critical_load_ratio(alpha, phi, mode)
+  double alpha_rad;         // rad
+  double phi_rad;           // rad
+  double paper_value;       // the paper's number (-)
+  double value;             // critical_load_ratio(alpha_rad, phi_rad, mode) (-)
   const char* closed_form;  // the exact value, e.g. "cot 15 deg = 2 + sqrt(3)"
 };
 

@@ -40,8 +40,8 @@ struct LocalStrain {
   std::vector<double> eps_xx, eps_yy, eps_xy;  // #particles tensor strain components (extension positive)
   std::vector<double> volumetric;              // #particles eps_v, compression positive
   std::vector<double> deviatoric;              // #particles eps_d = eps_1 - eps_2 >= 0
-  std::vector<double> spin;                    // #particles omega (rad, CCW positive)
-  std::vector<double> principal_direction;     // #particles theta_1 in [0, pi) (rad)
+  std::vector<double> spin_rad;                // #particles omega (rad, CCW positive)
+  std::vector<double> principal_direction_rad; // #particles theta_1 in [0, pi) (rad)
   std::vector<int> neighbour_count;            // #particles neighbours used
   std::vector<char> valid;                     // #particles 1 if L was determined
 };

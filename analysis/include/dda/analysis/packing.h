@@ -2,7 +2,7 @@
 // tensor, coordination numbers (with and without rattlers) and the packing angle with a
 // per-particle triangular / square classification.
 //
-// Angles are radians (SI) in and out; orientations of undirected centre lines lie in
+// Angles are radians (SI) in and out, named *_rad; orientations of undirected centre lines lie in
 // [0, pi), measured counter-clockwise from the +x axis (horizontal); the loading axis of
 // the biaxial test is y (vertical).
 //
@@ -28,7 +28,7 @@
 // force balance (force_balance.h) uses alpha, the angle between the centre line 1-3 and
 // the loading axis; for a particle whose two upper neighbours are symmetric about the
 // axis, alpha = (gap that contains the +y direction) / 2, reported per particle as
-// `axis_half_angle` (30 deg triangular, 45 deg square-diamond).
+// `axis_half_angle_rad` (30 deg triangular, 45 deg square-diamond).
 #pragma once
 
 #include <cstddef>
@@ -46,7 +46,7 @@ struct BranchVector {
   int a = 0, b = 0;        // particle indices, a < b
   double x = 0, y = 0;     // centroid(b) - centroid(a) (m)
   double length = 0;       // |(x, y)| (m)
-  double orientation = 0;  // direction of the centre line in [0, pi) (rad) from +x
+  double orientation_rad = 0;  // direction of the centre line in [0, pi) (rad) from +x
   double normal_force = 0; // sum of the pair's closed-contact normal forces (N per unit thickness)
   int contacts = 0;        // number of closed contacts merged
 };
@@ -58,9 +58,9 @@ std::vector<BranchVector> branch_vectors(const Snapshot& snapshot);
 
 // Histogram of centre-line orientations over [0, pi) with `bins` equal bins (gsl_histogram).
 struct OrientationHistogram {
-  std::vector<double> edges;   // bins+1 bin edges (rad), edges[0] = 0, edges[bins] = pi
-  std::vector<double> counts;  // bins weights (count, or summed normal force)
-  double total = 0;            // sum of counts
+  std::vector<double> edges_rad;  // bins+1 bin edges (rad), edges_rad[0] = 0, edges_rad[bins] = pi
+  std::vector<double> counts;     // bins weights (count, or summed normal force)
+  double total = 0;               // sum of counts
 };
 // weight_by_force = false counts pairs; true sums normal_force per bin.
 // Throws std::invalid_argument if bins < 1.
@@ -76,7 +76,7 @@ OrientationHistogram orientation_histogram(std::span<const BranchVector> branche
 struct FabricTensor {
   double xx = 0, xy = 0, yy = 0;
   double major = 0, minor = 0;    // eigenvalues F1 >= F2
-  double major_direction = 0;     // direction of the F1 eigenvector in [0, pi) (rad)
+  double major_direction_rad = 0; // direction of the F1 eigenvector in [0, pi) (rad)
   double anisotropy = 0;          // a = 2 (F1 - F2) / (F1 + F2)
   std::size_t count = 0;          // Nc
 };
@@ -109,9 +109,10 @@ Coordination coordination(const Snapshot& snapshot, const CoordinationOptions& o
 enum class PackingClass { unclassified = 0, triangular = 1, square = 2, other = 3 };
 
 struct PackingAngleOptions {
-  // A gap g is "60" if |g - 60 deg| <= tolerance and "90" if |g - 90 deg| <= tolerance.
-  // Must lie in (0, 15 deg) so that the two classes cannot overlap.
-  double tolerance = 7.5 * std::numbers::pi / 180.0;
+  // A gap g is "60" if |g - 60 deg| <= tolerance_rad and "90" if |g - 90 deg| <= tolerance_rad
+  // (rad), default 7.5 deg = 0.1309 rad. Must lie in (0, 15 deg) = (0, 0.2618 rad) so that the
+  // two classes cannot overlap.
+  double tolerance_rad = 7.5 * std::numbers::pi / 180.0;
   // Particles with fewer branch directions are `unclassified` (rattlers, boundary grains).
   int min_contacts = 3;
   // Add the direction to a touching wall (-n of the wall contact) to a particle's
@@ -126,13 +127,13 @@ struct PackingAngleOptions {
 // One gap may thus be open (a missing neighbour: 120 deg in a triangular lattice,
 // 180 deg in a square one).
 struct PackingAngles {
-  std::vector<int> gap_begin{0};      // #particles+1 CSR offsets into gaps
-  std::vector<double> gaps;           // gaps (rad) in direction order starting from the
-                                      // smallest direction angle in [0, 2 pi)
-  std::vector<double> directions;     // the sorted directions (rad, [0, 2 pi)), same CSR layout
-  std::vector<double> median_gap;     // #particles median of the particle's gaps (rad); NaN if k < 2
-  std::vector<double> axis_half_angle;// #particles alpha = (gap containing +y) / 2 (rad); NaN if k < 2
-  std::vector<PackingClass> classes;  // #particles
+  std::vector<int> gap_begin{0};          // #particles+1 CSR offsets into gaps_rad
+  std::vector<double> gaps_rad;           // gaps (rad) in direction order starting from the
+                                          // smallest direction angle in [0, 2 pi)
+  std::vector<double> directions_rad;     // the sorted directions (rad, [0, 2 pi)), same CSR layout
+  std::vector<double> median_gap_rad;     // #particles median of the particle's gaps (rad); NaN if k < 2
+  std::vector<double> axis_half_angle_rad;// #particles alpha = (gap containing +y) / 2 (rad); NaN if k < 2
+  std::vector<PackingClass> classes;      // #particles
 };
 // Throws std::invalid_argument for an invalid snapshot or options out of range.
 PackingAngles packing_angles(const Snapshot& snapshot, const PackingAngleOptions& options = {});
@@ -141,10 +142,10 @@ struct PackingSummary {
   std::size_t triangular = 0, square = 0, other = 0, unclassified = 0;
   // Shares among the classified particles (triangular + square + other); 0 if none.
   double fraction_triangular = 0, fraction_square = 0, fraction_other = 0;
-  // Means over the classified particles (rad): of median_gap (60 deg triangular, 90 deg
-  // square) and of axis_half_angle (30 deg triangular, 45 deg square-diamond). NaN if none.
-  double mean_median_gap = 0;
-  double mean_axis_half_angle = 0;
+  // Means over the classified particles (rad): of median_gap_rad (60 deg triangular, 90 deg
+  // square) and of axis_half_angle_rad (30 deg triangular, 45 deg square-diamond). NaN if none.
+  double mean_median_gap_rad = 0;
+  double mean_axis_half_angle_rad = 0;
 };
 PackingSummary summarize(const PackingAngles& angles);
 

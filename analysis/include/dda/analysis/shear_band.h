@@ -2,7 +2,7 @@
 // localises, the orientation and thickness of the zone, a confidence measure, one band
 // or two conjugate bands, and the classical predictions of the band angle.
 //
-// Angles are radians; a band's angle is the direction of its centre line measured
+// Angles are radians, named *_rad; a band's angle is the direction of its centre line measured
 // counter-clockwise from the horizontal (+x, the minor principal stress direction of the
 // biaxial test), folded to [0, pi). Mirror bands have angles theta and pi - theta.
 //
@@ -12,7 +12,7 @@
 //  2. Threshold: Otsu's split of the values (maximises the between-class variance
 //     w0 w1 (mu0 - mu1)^2; parameter free), or a fraction of the maximum, or a quantile.
 //     Particles above it are "selected"; their weight is f_i.
-//  3. Initial line: a Hough scan over angles (step `angle_step`): for each angle, the
+//  3. Initial line: a Hough scan over angles (step `angle_step_rad`): for each angle, the
 //     largest selected weight inside a strip of width `window_width`; the best strip.
 //  4. Members: selected particles within h of the line, h = max(W, 2.5 sigma_perp)
 //     iterated (a uniform band of thickness t has sigma_perp = t / sqrt(12)).
@@ -30,7 +30,7 @@
 //     f of members / mean f of non-selected particles) and the members' share of the
 //     selected weight.
 // Two-band mode finds a second line with the strongest Hough strip among the selected
-// particles that are not members of the first and at least `min_separation` away in angle,
+// particles that are not members of the first and at least `min_separation_rad` away in angle,
 // then refits both alternately. Two bands need to be roughly 45 deg or more apart: closer
 // pairs overlap over most of the specimen and come out as one wide band (measured on a
 // square of ~1900 grains: pairs at 22.5/157.5 .. 67.5/112.5 deg recovered within 0.6 deg,
@@ -47,7 +47,7 @@
 //     specimen is diffuse deformation, not localisation.
 // Resolution: the angle error is set by how many grain spacings the band spans; on ~1900
 // grains (band 4 spacings thick) it is below 0.35 deg, on the paper's 50 grains several
-// degrees (the reported angle_std_error says so).
+// degrees (the reported angle_std_error_rad says so).
 #pragma once
 
 #include <cstddef>
@@ -62,13 +62,14 @@
 
 namespace dda::analysis {
 
-// Indicator f_i = eps_d_i + rotation_weight * |d theta_i - median(d theta)| (NaN where the
-// strain is invalid). rotation_increments may be empty (strain only) or have #particles
-// entries (rad). For a simple-shear band of amount gamma, eps_d = gamma and the grains
-// spin by about gamma/2 relative to the rest, so rotation_weight = 2 weighs both alike.
+// Indicator f_i = eps_d_i + w |d theta_i - median(d theta)| (NaN where the strain is
+// invalid), w = rotation_weight_per_rad (per rad: d theta in rad, f dimensionless).
+// rotation_increments_rad may be empty (strain only) or have #particles entries (rad). For a
+// simple-shear band of amount gamma, eps_d = gamma and the grains spin by about gamma/2 rad
+// relative to the rest, so w = 2 per rad weighs both alike.
 // Throws std::invalid_argument for a size mismatch or a negative weight.
-std::vector<double> band_indicator(const LocalStrain& strain, std::span<const double> rotation_increments = {},
-                                   double rotation_weight = 0.0);
+std::vector<double> band_indicator(const LocalStrain& strain, std::span<const double> rotation_increments_rad = {},
+                                   double rotation_weight_per_rad = 0.0);
 
 enum class ThresholdRule {
   otsu,             // Otsu's two-class split (parameter ignored)
@@ -80,12 +81,14 @@ struct ShearBandOptions {
   int bands = 1;  // 1, or 2 for a conjugate pair
   ThresholdRule threshold_rule = ThresholdRule::otsu;
   double threshold_parameter = 0.5;
-  // Hough angle step (rad); the final angle is refined by the fit, not limited by it.
-  double angle_step = 0.5 * std::numbers::pi / 180.0;
+  // Hough angle step (rad), default 0.5 deg = 0.008727 rad, at most 10 deg = 0.1745 rad; the
+  // final angle is refined by the fit, not limited by it.
+  double angle_step_rad = 0.5 * std::numbers::pi / 180.0;
   // Strip and slice width W (m); 0 = 3 x the median nearest-neighbour distance.
   double window_width = 0;
-  // Smallest angle between two conjugate bands (rad).
-  double min_separation = 20.0 * std::numbers::pi / 180.0;
+  // Smallest angle between two conjugate bands (rad), default 20 deg = 0.3491 rad, in
+  // (0, pi/2).
+  double min_separation_rad = 20.0 * std::numbers::pi / 180.0;
   // Permutation test (step 7). N shuffles of the field; 0 skips the test (then no band is
   // significant). 199 resolves p down to 0.005, enough to decide at the 1 % level.
   int permutations = 199;
@@ -101,11 +104,11 @@ struct ShearBandOptions {
 };
 
 struct ShearBand {
-  double angle = 0;             // centre-line direction in [0, pi) from +x (rad)
+  double angle_rad = 0;         // centre-line direction in [0, pi) from +x (rad)
   double cx = 0, cy = 0;        // a point of the centre line (m): the members' projected centroid
   double thickness = 0;         // sqrt(12) * weighted std of the members' offsets (m)
   double length = 0;            // extent of the members along the band (m)
-  double angle_std_error = 0;   // standard error of angle (rad); NaN if it could not be estimated
+  double angle_std_error_rad = 0;  // standard error of angle_rad (rad); NaN if it could not be estimated
   double elongation = 0;        // 1 - l2/l1 of the members' weighted covariance, in [0, 1]
   double contrast = 0;          // mean f of members / mean f of non-selected (inf if that is 0)
   double weight_share = 0;      // members' weight / total selected weight
@@ -147,18 +150,19 @@ ShearBandResult detect_shear_bands(std::span<const double> xy, std::span<const d
                                    const ShearBandOptions& options = {});
 
 // Classical band inclinations to the minor principal stress direction (rad), from the
-// friction angle phi and the dilatancy angle psi (rad):
-//   Mohr-Coulomb 45 + phi/2, Roscoe 45 + psi/2, Arthur et al. 45 + (phi + psi)/4.
+// friction angle phi_rad and the dilatancy angle psi_rad (rad); in degrees these are
+// Mohr-Coulomb 45 + phi/2, Roscoe 45 + psi/2 and Arthur et al. 45 + (phi + psi)/4.
 struct BandTheory {
-  double mohr_coulomb = 0;
-  double roscoe = 0;
-  double arthur = 0;
+  double mohr_coulomb_rad = 0;  // pi/4 + phi_rad/2
+  double roscoe_rad = 0;        // pi/4 + psi_rad/2
+  double arthur_rad = 0;        // pi/4 + (phi_rad + psi_rad)/4
 };
-BandTheory band_theory_angles(double phi, double psi);
+BandTheory band_theory_angles(double phi_rad, double psi_rad);
 
-// Acute inclination of a band of angle theta (rad) to the horizontal minor principal
-// direction, min(theta, pi - theta) in [0, pi/2]: the value to compare with BandTheory
-// when sigma1 is vertical (theta and its mirror pi - theta give the same inclination).
-double inclination_to_minor_axis(double theta);
+// Acute inclination (rad) of a band of angle theta_rad (rad) to the horizontal minor
+// principal direction, min(theta, pi - theta) in [0, pi/2]: the value to compare with
+// BandTheory when sigma1 is vertical (theta and its mirror pi - theta give the same
+// inclination).
+double inclination_to_minor_axis_rad(double theta_rad);
 
 }  // namespace dda::analysis

@@ -1,8 +1,8 @@
 // Plain snapshot of a granular DDA state: the one input of every analysis function.
 //
 // The snapshot is engine independent: it can be filled from a live world, from a saved
-// run or by hand (tests build synthetic ones). Units are SI (m, N per unit thickness),
-// angles in radians. Nothing here depends on CGAL or GSL.
+// run or by hand (tests build synthetic ones). Units are SI (m, N per unit thickness);
+// angles are radians and their names end in _rad. Nothing here depends on CGAL or GSL.
 #pragma once
 
 #include <cstddef>
@@ -45,7 +45,7 @@ struct Snapshot {
   // #particles*2 centroids x0,y0,x1,y1,... (m).
   std::vector<double> centroid;
   // #particles cumulative rigid rotation (rad), unwrapped, counter-clockwise positive.
-  std::vector<double> rotation;
+  std::vector<double> rotation_rad;
   // Particle-particle and particle-wall contacts (open ones included, state 0).
   std::vector<Contact> contacts;
   // Inner faces of the plates; in a snapshot of any other scene, the bounding box of the
@@ -63,7 +63,7 @@ struct Snapshot {
 // array, particle or contact and what is wrong:
 //  - vertex_begin non-empty, starts at 0, non-decreasing, >= 3 vertices per particle,
 //    last entry = xy.size()/2 (and xy.size() even);
-//  - centroid.size() = 2*particles, rotation.size() = particles;
+//  - centroid.size() = 2*particles, rotation_rad.size() = particles;
 //  - every coordinate, centroid, rotation, contact value and box face finite;
 //  - every particle polygon counter-clockwise (shoelace signed area > 0);
 //  - contacts: 0 <= a < particles, b != a with b a particle or a wall id in [-wall_count, -1],
@@ -88,9 +88,9 @@ inline bool is_closed(const Contact& c) { return c.state != 0 && c.normal_force 
 
 // Regular n-gon helper used by tests, examples and bindings: appends the vertices of a
 // regular polygon with `sides` vertices, circumradius `radius` (m), centred at (cx, cy),
-// first vertex at angle `first_vertex_angle` (rad, pi/2 = straight up, as the paper's
-// 11-gons), counter-clockwise, to `snapshot` (xy, vertex_begin, centroid, rotation = 0).
+// first vertex at angle `first_vertex_angle_rad` (rad, pi/2 = straight up, as the paper's
+// 11-gons), counter-clockwise, to `snapshot` (xy, vertex_begin, centroid, rotation_rad = 0).
 void append_regular_polygon(Snapshot& snapshot, double cx, double cy, double radius, int sides,
-                            double first_vertex_angle);
+                            double first_vertex_angle_rad);
 
 }  // namespace dda::analysis
