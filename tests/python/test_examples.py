@@ -16,7 +16,8 @@ import dda
 
 REPO = Path(__file__).resolve().parents[1].parent
 SCENES = REPO / "examples" / "scenes"
-EXAMPLES = {"incline": ["--steps", "300"], "arch": ["--steps", "150"], "slope": ["--steps", "300"]}
+EXAMPLES = {"incline": ["--steps", "300"], "arch": ["--steps", "150"], "slope": ["--steps", "300"],
+            "silo": ["--steps", "2500"]}
 
 
 def _module(name: str):
@@ -51,6 +52,9 @@ def test_the_example_runs_draws_and_passes_its_check(name, tmp_path):
     if name == "arch":
         assert measured["thick_late_settlement_m"] == pytest.approx(0, abs=1e-9)
         assert measured["thin_late_settlement_m"] > 1e-5
+    if name == "silo":
+        assert measured["samples"] > 0
+        assert abs(measured["floor_share"] - measured["janssen_floor_share"]) < 0.05
     print(name, measured)
 
 
@@ -67,7 +71,7 @@ def test_dda_run_of_the_scene_file_writes_frames_paraview_reads(name, tmp_path):
     assert (run / "history.csv").is_file() and (run / "summary.json").is_file()
     frame = json.loads((run / "frames" / "frame_000020.json").read_text())
     model = np.asarray(frame["blocks"]["model"])
-    free = int(np.sum(model != 2))
+    free = int(np.sum((model != 2) & (np.asarray(frame["blocks"]["prescribed"]) == 0)))  # as the VTK files split them
     blocks = meshio.read(run / "vtk" / "blocks_000020.vtu")
     assert sum(len(c.data) for c in blocks.cells) == free
     for key, width in (("velocity", 3), ("stress", 9), ("rotation_rad", None), ("mean_stress", None), ("block", None),
