@@ -6,6 +6,8 @@ from __future__ import annotations
 import gc
 import json
 import math
+import os
+import signal
 import threading
 import time
 import weakref
@@ -327,6 +329,21 @@ def test_progress_bars_of_consolidate_and_run_protocol(capsys):
     assert "protocol" in err and "q_kPa" in err and "eps1_pct" in err
     with pytest.raises(TypeError):
         test.consolidate(None, True)  # progress is keyword-only
+
+
+def test_ctrl_c_stops_consolidation_between_steps_with_the_state_intact():
+    full = dda.BiaxialTest(short_config()).consolidate()
+    test = dda.BiaxialTest(short_config())
+
+    def send_ctrl_c_once(sample):
+        if sample.step == 2:  # from another thread, as a terminal's Ctrl-C comes while C++ runs
+            threading.Timer(0.0, os.kill, (os.getpid(), signal.SIGINT)).start()
+
+    with pytest.raises(KeyboardInterrupt):
+        test.consolidate(send_ctrl_c_once)
+    steps = len(test.history)
+    assert 3 <= steps < full and test.world.step_count == steps
+    assert test.history["step"][-1] == steps - 1 and not test.consolidated
 
 
 def test_damped_dynamic_consolidation_then_static_protocol():
