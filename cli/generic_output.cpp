@@ -52,7 +52,7 @@ std::vector<double> contact_moments(const World& world, const std::vector<int>& 
 std::string history_header(const std::vector<int>& reactions) {
   std::string h =
       "step,time_s,dt_s,attempts,open_close_iterations,converged,friction_solves,friction_settled,contacts,open,"
-      "sliding,locked,max_penetration_m,penalty_N_per_m2,kinetic_energy_J_per_m";
+      "sliding,locked,max_penetration_m,penalty,kinetic_energy_J_per_m";
   for (int k : reactions) {
     const std::string b = ",block" + std::to_string(k);
     h += b + "_fx_N_per_m" + b + "_fy_N_per_m" + b + "_moment_N";

@@ -25,7 +25,7 @@ std::vector<double> contact_moments(const World& world, const std::vector<int>& 
 // history.csv's header line (with its newline): step (the steps completed: the row of the
 // state frame_NNNNNN shows has step NNNNNN), time_s, dt_s, attempts,
 // open_close_iterations, converged, friction_solves, friction_settled, contacts, open, sliding,
-// locked, max_penetration_m, penalty_N_per_m2, kinetic_energy_J_per_m, then blockK_fx_N_per_m,
+// locked, max_penetration_m, penalty, kinetic_energy_J_per_m, then blockK_fx_N_per_m,
 // blockK_fy_N_per_m and blockK_moment_N for each block of `reactions`.
 std::string history_header(const std::vector<int>& reactions);
 // One row of history.csv for the step `r` the world just took.

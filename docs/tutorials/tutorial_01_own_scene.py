@@ -31,7 +31,7 @@ scene.settings.time_step = scene.settings.max_time_step = 1e-3  # s
 world = dda.World(scene)  # ValueError naming the block or setting that is wrong
 report = dda.run(world, 400)  # 400 steps; dt is cut where a step would move a vertex too far
 print(f"{world.time:.3f} s simulated, {report.contacts} contacts "
-      f"({report.sliding} sliding, {report.locked} locked), largest penetration {report.max_penetration:.2e} m")
+      f"({report.sliding} sliding, {report.locked} locked), largest penetration {report.max_penetration_m:.2e} m")
 
 # %%
 # The grains at rest, drawn from the world's vertex arrays (read-only views, no copy).

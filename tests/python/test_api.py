@@ -30,13 +30,13 @@ def test_scene_from_numpy_arrays_and_step():
     report = world.step()
     assert isinstance(report, dda.StepReport)
     assert report.step == 0
-    assert report.dt > 0 and report.time == pytest.approx(report.dt)
+    assert report.dt_s > 0 and report.time_s == pytest.approx(report.dt_s)
     assert report.converged
     assert report.attempts >= 1 and isinstance(report.cuts, list)
     assert report.unknowns == 6  # one deformable block; the fixed base is out of the matrix
     assert isinstance(report.times, dda.StageTimes)
     assert report.times.total() == pytest.approx(sum(report.times.as_dict().values()))
-    assert world.step_count == 1 and world.time == pytest.approx(report.time)
+    assert world.step_count == 1 and world.time == pytest.approx(report.time_s)
     last = world.run(9)
     assert last.step == 9 and world.step_count == 10
     # Free fall under gravity for 0.01 s (no contact yet): dy = -g t^2 / 2 (Newmark, exact to O(dt)).
@@ -247,7 +247,7 @@ def test_controls_point_load_prescribed_time_step():
     w.set_prescribed(0, dda.dof_mask(dda.Dof.U0), [1.0, 0, 0, 0, 0, 0])
     x0 = w.centroids[0, 0]
     r = w.step()
-    assert w.centroids[0, 0] - x0 == pytest.approx(r.dt, rel=1e-12)
+    assert w.centroids[0, 0] - x0 == pytest.approx(r.dt_s, rel=1e-12)
     assert isinstance(w.step_cuts_log(), list)
     assert w.block_models == [dda.BlockModel.Rigid]
 
@@ -372,7 +372,7 @@ def test_time_step_hold_setting():
             r = test.world.step()
             if r.open_close_iterations > 2 or r.attempts > 1:
                 hard += 1
-                grown += test.world.time_step > r.dt
+                grown += test.world.time_step > r.dt_s
         return hard, grown
 
     hard_off, grown_off = hard_steps_followed_by_growth(0)

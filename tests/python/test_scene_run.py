@@ -43,6 +43,18 @@ def test_the_command_line_and_the_bindings_give_the_same_state(granular_run):
     assert summary["steps"] == 40 and summary["blocks"] == world.block_count
 
 
+def test_the_history_names_a_step_as_its_step_report_does(granular_run):
+    world = dda.World(dda.load_scene(str(granular_run / "box.json")))
+    reports = []
+    dda.run(world, 40, progress=False, callback=lambda w, r: reports.append(r))
+    history = dda.load_run(granular_run / "run").history
+    per_step = [c for c in history if not c.startswith("block") and c != "kinetic_energy_J_per_m"]
+    assert per_step and all(hasattr(reports[-1], c) for c in per_step), per_step
+    for c in ("time_s", "dt_s", "contacts", "max_penetration_m", "penalty"):
+        np.testing.assert_allclose(history[c], [getattr(r, c) for r in reports], rtol=1e-8)
+    np.testing.assert_array_equal(history["step"], [r.step + 1 for r in reports])  # steps completed
+
+
 def test_the_frames_export_to_vtu_with_every_array(granular_run):
     run = granular_run / "run"
     written = scene_vtk.export_scene_run(run)

@@ -400,9 +400,9 @@ class StepReport:
     @property
     def step(self) -> int: ...
     @property
-    def time(self) -> float: ...  # s
+    def time_s(self) -> float: ...  # s
     @property
-    def dt(self) -> float: ...  # s
+    def dt_s(self) -> float: ...  # s
     @property
     def attempts(self) -> int: ...
     @property
@@ -432,7 +432,7 @@ class StepReport:
     @property
     def locked(self) -> int: ...
     @property
-    def max_penetration(self) -> float: ...  # m
+    def max_penetration_m(self) -> float: ...  # m
     @property
     def max_displacement_ratio(self) -> float: ...
     @property

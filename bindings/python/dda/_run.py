@@ -29,7 +29,7 @@ def _progress_line(world: World, done: int, steps: int, report: StepReport, elap
     pct = 100.0 * done / steps if steps else 100.0
     rate = done / elapsed if elapsed > 0 else 0.0
     return (
-        f"dda: step {done}/{steps} [{pct:5.1f}%]  t = {world.time:.6g} s  dt = {report.dt:.3g} s  "
+        f"dda: step {done}/{steps} [{pct:5.1f}%]  t = {world.time:.6g} s  dt = {report.dt_s:.3g} s  "
         f"contacts {report.contacts} (sliding {report.sliding}, locked {report.locked})  "
         f"{rate:.1f} steps/s"
     )
@@ -142,7 +142,7 @@ def world_run(
             taken += 1
             if bar is not None:
                 bar.update(1 if steps is not None else min(world.time, until) - min(before, until))
-                bar.set_postfix(contacts=report.contacts, dt=f"{report.dt:.3g}", refresh=False)
+                bar.set_postfix(contacts=report.contacts, dt=f"{report.dt_s:.3g}", refresh=False)
             if observer is not None and observer(world, report) is False:
                 break
     finally:

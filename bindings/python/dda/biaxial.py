@@ -274,7 +274,7 @@ def force_balance(test: _core.BiaxialTest, report: _core.StepReport) -> dict[str
     total = sum(on_grains.values())
     mass = test.config.particle.density * np.asarray(world.areas)[grains]
     d = np.asarray(world.displacements)[grains, :2]
-    dt = report.dt
+    dt = report.dt_s
     if mode == _core.AnalysisMode.Static:
         inertia = (2 / dt**2 * mass[:, None] * d).sum(axis=0)
     elif mode == _core.AnalysisMode.Dynamic:

@@ -49,11 +49,11 @@ void check_block(const World& w, int i) {
 
 std::string report_repr(const dda::StepReport& r) {
   std::ostringstream s;
-  s << "StepReport(step=" << r.step << ", time=" << r.time << ", dt=" << r.dt
+  s << "StepReport(step=" << r.step << ", time_s=" << r.time << ", dt_s=" << r.dt
     << ", attempts=" << r.attempts << ", converged=" << (r.converged ? "True" : "False")
     << ", pairs=" << r.contacts << " (closed " << r.sliding + r.locked << ": sliding " << r.sliding << ", locked "
-    << r.locked << "; open " << r.open << "), max_penetration=" << r.max_penetration << " m, penalty=" << r.penalty
-    << " N/m)";
+    << r.locked << "; open " << r.open << "), max_penetration_m=" << r.max_penetration << ", penalty=" << r.penalty
+    << " N/m per m)";
   return s.str();
 }
 
@@ -90,8 +90,8 @@ void init_world(py::module_& m) {
 
   py::class_<StepReport>(m, "StepReport", "What one step did (returned by World.step).")
       .def_readonly("step", &StepReport::step, "index of this step (0-based)")
-      .def_readonly("time", &StepReport::time, "time at the end of the step (s)")
-      .def_readonly("dt", &StepReport::dt, "accepted time step (s)")
+      .def_readonly("time_s", &StepReport::time, "time at the end of the step (s)")
+      .def_readonly("dt_s", &StepReport::dt, "accepted time step (s)")
       .def_readonly("attempts", &StepReport::attempts, "1 + number of redos")
       .def_readonly("cuts", &StepReport::cuts, "list of StepCut: reason of each redo, in order")
       .def_readonly("converged", &StepReport::converged,
@@ -116,7 +116,7 @@ void init_world(py::module_& m) {
       .def_readonly("open", &StepReport::open, "open pairs (within the search distance, carrying no force)")
       .def_readonly("sliding", &StepReport::sliding, "sliding contacts")
       .def_readonly("locked", &StepReport::locked, "locked contacts")
-      .def_readonly("max_penetration", &StepReport::max_penetration,
+      .def_readonly("max_penetration_m", &StepReport::max_penetration,
                     "largest penetration at the end of the step (m)")
       .def_readonly("max_displacement_ratio", &StepReport::max_displacement_ratio,
                     "largest vertex displacement / w0 (-)")
