@@ -80,6 +80,8 @@ def _settings_page() -> None:
     for row in dda.SETTINGS:
         groups.setdefault(row["group"], []).append(row)
     titles = {"settings": "`settings` (Settings: the engine's numerical settings)",
+              "diagnostics": "`settings.diagnostics` (SolverDiagnostics: switches for diagnosing and measuring the "
+                             "solver; written only when one differs from its default)",
               "random_specimen": "`random_specimen` (RandomSpecimenSpec: the biaxial test's random specimens)",
               "layout": "`layout` (SpecimenLayout: the lattice specimen's sizes)",
               "biaxial": "`biaxial` (BiaxialConfig: the biaxial test's loads, plates and limits)"}

@@ -30,15 +30,6 @@ double seconds_since(Clock::time_point t0) {
 }
 long long pair_key(int i, int j) { return static_cast<long long>(i) << 32 | static_cast<unsigned>(j); }
 
-const char* env(const char* name) {
-  const char* v = std::getenv(name);
-  return v && *v ? v : nullptr;
-}
-// DDA_TRACE_SOLVER=1 prints every symbolic analysis (size, fill, flops, time) to stderr.
-bool trace_solver() {
-  static const bool on = env("DDA_TRACE_SOLVER") != nullptr;
-  return on;
-}
 }  // namespace
 
 bool cholmod_available() {
@@ -111,21 +102,6 @@ LinearSolverKind available_solver(LinearSolverKind requested) {
   return requested;
 }
 
-FillOrdering fill_ordering() {
-  static const FillOrdering ordering = [] {
-    FillOrdering o = FillOrdering::BlockMetis;
-    if (const char* v = env("DDA_ORDERING")) {
-      if (std::strcmp(v, "metis") == 0) o = FillOrdering::BlockMetis;
-      else if (std::strcmp(v, "amd") == 0) o = FillOrdering::BlockAmd;
-      else if (std::strcmp(v, "nesdis") == 0) o = FillOrdering::BlockNesdis;
-      else if (std::strcmp(v, "scalar") == 0) o = FillOrdering::Scalar;
-      else std::fprintf(stderr, "libdda: DDA_ORDERING=%s is not metis, amd, nesdis or scalar; using %s\n", v, to_string(o));
-    }
-    return o;
-  }();
-  return ordering;
-}
-
 const char* to_string(LinearSolverKind k) {
   switch (k) {
     case LinearSolverKind::Auto: return "auto";
@@ -154,12 +130,16 @@ const char* to_string(FillOrdering o) {
   return "?";
 }
 
+bool parse_fill_ordering(const std::string& name, FillOrdering& out) {
+  for (FillOrdering o : {FillOrdering::BlockMetis, FillOrdering::BlockAmd, FillOrdering::BlockNesdis, FillOrdering::Scalar})
+    if (name == to_string(o)) {
+      out = o;
+      return true;
+    }
+  return false;
+}
+
 #ifdef DDA_HAVE_CHOLMOD
-// DDA_FRESH_FACTOR_MEMORY=1 (read at each use) allocates every supernodal factor's value array
-// afresh and has CHOLMOD copy and convert it for the updates (cholmod_copy_factor,
-// cholmod_change_factor), as before the engine kept them (CholmodFactor): a diagnosis knob, the
-// same bits.
-bool fresh_factor_memory() { return env("DDA_FRESH_FACTOR_MEMORY") != nullptr; }
 
 // A symbolic analysis (analyse_pattern) and the factor it made, in the workspace that made it.
 struct FreeFactor {  // frees a factor in the workspace that made it
@@ -225,6 +205,11 @@ struct CholmodFactor {
   // the main thread assembles, predicts and solves in `common`; set up the same way.
   cholmod_common ahead_common;
   std::future<PatternAnalysis> ahead;  // that analysis, while it is pending (valid())
+  // SolverDiagnostics::fresh_factor_memory of the SolverState that owns it (set at each solve):
+  // every supernodal factor's value array allocated afresh and CHOLMOD's copy and conversion
+  // for the updates (cholmod_copy_factor, cholmod_change_factor) instead of the kept arrays;
+  // the same bits.
+  bool fresh_memory = false;
   explicit CholmodFactor(double supernodal_switch) {
     configure(common, supernodal_switch);
     configure(ahead_common, supernodal_switch);
@@ -298,7 +283,7 @@ struct CholmodFactor {
   // would allocate it): the spare one if large enough, else a new one with room. False when out
   // of memory (common.status says so).
   bool give_values(long& kept) {
-    if (fresh_factor_memory() || spare_capacity < L->xsize) {
+    if (fresh_memory || spare_capacity < L->xsize) {
       free_spare_values();
       const size_t capacity = with_room(L->xsize);
       L->x = cholmod_malloc(capacity, sizeof(double), &common);
@@ -326,10 +311,10 @@ struct CholmodFactor {
   // Makes Lu the simplicial LDL^T copy of L that the updates work on. Of a numeric supernodal
   // L: copy_to_simplicial_ldl's, made ahead or now, in the spare copy's arrays if they fit,
   // else in new ones with room. Of a simplicial L (LDL^T already), or with
-  // DDA_FRESH_FACTOR_MEMORY: CHOLMOD's copy and conversion. False when that fails (out of
+  // fresh_memory: CHOLMOD's copy and conversion. False when that fails (out of
   // memory; Lu stays null).
   bool make_copy(long& kept) {
-    if (!L->is_super || fresh_factor_memory()) {
+    if (!L->is_super || fresh_memory) {
       Lu = cholmod_copy_factor(L, &common);
       if (Lu && cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, Lu, &common)) return true;
       if (Lu) cholmod_free_factor(&Lu, &common);
@@ -365,7 +350,7 @@ struct CholmodFactor {
   // (drop_copy_ahead). The same copy, so the same bits. About 0.005 s a step off the main
   // thread at 5,500 grains.
   void start_copy_ahead(long& kept) {
-    if (!L || !L->is_super || !L->x || Lu || copy_ahead.valid() || fresh_factor_memory()) return;
+    if (!L || !L->is_super || !L->x || Lu || copy_ahead.valid() || fresh_memory) return;
     pending_copy = spare_fitting_copy();
     if (!pending_copy) return;
     ++kept;
@@ -392,9 +377,9 @@ struct CholmodFactor {
 struct CholmodFactor {};
 #endif
 
-SolverState::SolverState(LinearSolverKind k) : kind(available_solver(k)) {
+SolverState::SolverState(LinearSolverKind k, const SolverDiagnostics& d) : kind(available_solver(k)), diagnostics(d) {
   active = kind == LinearSolverKind::Auto ? LinearSolverKind::EigenLdlt : kind;
-  if (const char* v = env("DDA_SUPERNODAL_SWITCH")) supernodal_switch = std::atof(v);
+  if (d.supernodal_switch > 0) supernodal_switch = d.supernodal_switch;
 }
 SolverState::~SolverState() = default;
 
@@ -693,7 +678,7 @@ void factor_ldlt(const World& world, SolverState& sys) {
     // matrixL() is only valid once a factorisation exists (Eigen asserts so in debug builds;
     // found by the fuzz build, which keeps assertions on).
     sys.factor_nonzeros = static_cast<double>(sys.ldlt.matrixL().nestedExpression().nonZeros());
-    if (trace_solver())
+    if (sys.diagnostics.trace_solver)
       std::fprintf(stderr, "libdda solver: step %ld analysis (ldlt, AMD): n %d, nnz(K) %ld, nnz(L) %.0f, %.4f s\n",
                    world.step_count(), sys.unknowns, static_cast<long>(sys.K.nonZeros()), sys.factor_nonzeros,
                    sys.analyse_seconds);
@@ -827,13 +812,6 @@ std::vector<double> factor_pivots(const cholmod_factor* L, int count) {
 // it grows when the spring's pair came in after the analysis). The change so predicted is
 // checked entry by entry against the actual change of K; a mismatch (K assembled some other
 // way), a large change, a failed downdate or a small pivot means a full factorisation instead.
-bool update_enabled() {
-  static const bool on = [] {
-    const char* v = env("DDA_UPDATE");
-    return !(v && std::strcmp(v, "0") == 0);
-  }();
-  return on;
-}
 // When an update pays (try_update). For springs of block pairs that were in K at the analysis,
 // the work of cholmod_updown is, per spring, the entries of L on the tree paths from its rows
 // to the root (Davis and Hager 1999): summed over the springs (`path_work`) it is set against the
@@ -847,8 +825,8 @@ bool update_enabled() {
 // loose 20,034-grain state, where most are new: 228 springs 0.17 s against a 0.04 s
 // factorisation); a dense state has one or two among hundreds, which cost as counted. Beyond
 // kNewPairSprings of them the rank alone decides, as before: at most max(64, n / 80) springs
-// (which also go as an update whatever their path work). DDA_UPDATE_MAX_RANK=r replaces both
-// rules by a fixed rank limit (for measurements).
+// (which also go as an update whatever their path work). SolverDiagnostics::update_max_rank
+// replaces both rules by a fixed rank limit (for measurements).
 // A supernodal factor of a pattern that still covers K is refactorised by factorize_supernodal
 // (supernodal_factor.h), about 6 times faster per flop than cholmod_factorize here: an update
 // of any rank pays when kUpdateFlopsPerPathWork x its path work is below that factorisation's
@@ -860,13 +838,6 @@ bool update_enabled() {
 constexpr double kUpdateWorkShare = 0.4;
 constexpr double kUpdateFlopsPerPathWork = 9;
 constexpr int kNewPairSprings = 8;
-int fixed_update_rank() {
-  static const int fixed = [] {
-    const char* v = env("DDA_UPDATE_MAX_RANK");
-    return v ? std::atoi(v) : -1;
-  }();
-  return fixed;
-}
 
 struct Spring {
   int a, b;
@@ -999,12 +970,10 @@ bool updated_pivots_positive(CholmodFactor& f, const std::vector<int>& rows, con
   return ok;
 }
 
-bool own_supernodal_numeric() { return !std::getenv("DDA_CHOLMOD_NUMERIC"); }
-
 // A refactorisation of the current pattern by factorize_supernodal: L supernodal, analysed for
 // K's current pattern (not grown since) and already factorised so (its plan made).
-bool own_refactorisation(const CholmodFactor& f) {
-  return own_supernodal_numeric() && f.L && f.L->is_super && f.L->x && f.symbolic_covers_k && f.plan.nsuper > 0;
+bool own_refactorisation(const SolverState& sys, const CholmodFactor& f) {
+  return sys.diagnostics.own_supernodal_factorization && f.L && f.L->is_super && f.L->x && f.symbolic_covers_k && f.plan.nsuper > 0;
 }
 
 bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
@@ -1034,9 +1003,9 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     for (int k = 0; k < n; ++k) f.inverse_perm[perm[k]] = k;
   }
   const int rank = static_cast<int>(springs.size());
-  const int fixed_rank = fixed_update_rank();
+  const int fixed_rank = sys.diagnostics.update_max_rank > 0 ? sys.diagnostics.update_max_rank : -1;
   bool pays = rank <= (fixed_rank >= 0 ? fixed_rank : std::max(64, n / 80));
-  const bool own = fixed_rank < 0 && own_refactorisation(f);
+  const bool own = fixed_rank < 0 && own_refactorisation(sys, f);
   if (fixed_rank < 0 && (own || !pays)) {
     // A spring's path work: the longer of its two blocks' paths (the two meet on the way up).
     if (f.block_path_work.empty()) f.block_path_work = block_path_work_of(f.L, sys, f.inverse_perm);
@@ -1158,7 +1127,7 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
 }
 
 // The symbolic analysis of K's current pattern, in workspace `c`: a fill-reducing ordering
-// (fill_ordering()), then CHOLMOD's analysis, which also picks simplicial or supernodal
+// (SolverDiagnostics::fill_ordering), then CHOLMOD's analysis, which also picks simplicial or supernodal
 // (kSupernodalSwitch), and for a supernodal factor the plan of factorize_supernodal. It reads
 // only K's pattern, the blocks' unknowns and the pair slots, so it may run on another thread
 // beside a solve in another workspace. The factor it makes
@@ -1168,7 +1137,7 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
   cholmod_sparse A = view(K);
   const auto t0 = Clock::now();
   PatternAnalysis a;
-  a.ordering = fill_ordering();
+  a.ordering = sys.diagnostics.fill_ordering;
   cholmod_factor* L = nullptr;
   if (a.ordering == FillOrdering::Scalar) {
     c.nmethods = 0;  // CHOLMOD's default: AMD, and METIS when AMD fills badly
@@ -1186,7 +1155,7 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
   if (!L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
   a.lnz = c.lnz;
   a.flops = c.fl;
-  if (L->is_super && own_supernodal_numeric()) a.plan = plan_supernodal(L, K.outerIndexPtr(), K.innerIndexPtr());
+  if (L->is_super && sys.diagnostics.own_supernodal_factorization) a.plan = plan_supernodal(L, K.outerIndexPtr(), K.innerIndexPtr());
   a.seconds = seconds_since(t0);
   return a;
 }
@@ -1220,7 +1189,7 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
   sys.supernodal = f.L->is_super;
   sys.supernodes = f.L->is_super ? static_cast<long>(f.L->nsuper) : 0;
   sys.analyse_seconds = a.seconds;
-  if (trace_solver())
+  if (sys.diagnostics.trace_solver)
     std::fprintf(stderr, "libdda solver: step %ld analysis (%s): n %d, nnz(K) %ld, nnz(L) %.0f, flops %.3g, %zu supernodes, %.4f s (ordering %.4f s)%s\n",
                  world.step_count(), to_string(a.ordering), sys.unknowns, static_cast<long>(sys.K.nonZeros()), a.lnz,
                  a.flops, static_cast<size_t>(f.L->nsuper), a.seconds, a.ordering_seconds,
@@ -1252,11 +1221,10 @@ void drop_analysis_ahead(SolverState& sys) {
 // at the attempt's first factorisation (analyse_cholmod). A pattern that only grew keeps its
 // factor for updates, but its next full factorisation needs the grown pattern's analysis: that
 // one starts too. The same pattern gives the same analysis, so the bits are the same. Only on
-// the CHOLMOD path, once it has a factor workspace. DDA_ANALYSIS_AHEAD=0 (read at each
+// the CHOLMOD path, once it has a factor workspace. SolverDiagnostics::analysis_ahead = false (read at each
 // pattern) analyses at the factorisation: a diagnosis knob.
 void start_analysis_ahead(const World& world, SolverState& sys) {
-  const char* knob = env("DDA_ANALYSIS_AHEAD");
-  if (knob && std::strcmp(knob, "0") == 0) return;
+  if (!sys.diagnostics.analysis_ahead) return;
   const bool grown = sys.analysed && !sys.grown_positions.empty();
   if ((sys.analysed && !grown) || !sys.cholmod || sys.unknowns == 0 || sys.cholmod->ahead.valid() ||
       resolved_solver(sys, sys.unknowns) != LinearSolverKind::CholmodSupernodal)
@@ -1268,7 +1236,7 @@ void start_analysis_ahead(const World& world, SolverState& sys) {
 // The numeric factorisation of K into f.L (analysed for K's pattern): a supernodal factor by
 // factorize_supernodal on `threads` threads, a simplicial one by CHOLMOD. When K is not
 // positive definite the supernodal factor is made again by cholmod_factorize, whose status and
-// L->minor the caller diagnoses. DDA_CHOLMOD_NUMERIC=1 (read at each call) makes every factor
+// L->minor the caller diagnoses. SolverDiagnostics::own_supernodal_factorization = false makes every factor
 // with cholmod_factorize: a diagnosis knob (other bits, the same answer to round-off).
 void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
   cholmod_common& c = f.common;
@@ -1277,8 +1245,8 @@ void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
   use_blas_threads(1);  // the factor's bits would depend on the BLAS's thread count
   f.drop_copy_ahead();  // (it reads L->x, which this rewrites)
   if (L->is_super && !L->x && !f.give_values(sys.kept_value_arrays)) return;  // status says why
-  if (L->is_super && own_supernodal_numeric()) {
-    // (no plan: the analysis was made with DDA_CHOLMOD_NUMERIC set)
+  if (L->is_super && sys.diagnostics.own_supernodal_factorization) {
+    // (no plan: the analysis was made with own_supernodal_factorization off)
     if (f.plan.nsuper == 0) f.plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
     if (factorize_supernodal(f.plan, sys.K.valuePtr(), L, threads) < 0) {
       c.status = CHOLMOD_OK;
@@ -1291,6 +1259,7 @@ void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
 void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys, bool allow_update) {
   if (!sys.cholmod) sys.cholmod = std::make_unique<CholmodFactor>(sys.supernodal_switch);
   CholmodFactor& f = *sys.cholmod;
+  f.fresh_memory = sys.diagnostics.fresh_factor_memory;
   cholmod_common& c = f.common;
   if (!sys.grown_positions.empty()) {
     // K's pattern grew: the factor stays the factor of the recorded K, now placed in the new
@@ -1309,7 +1278,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.last_new_pairs = -1;
   f.last_conversion_seconds = -1;
   f.why_full = !allow_update ? "residual" : !sys.analysed || !f.valid ? "no factor" : "";
-  if (allow_update && sys.analysed && f.valid && update_enabled() && try_update(world, ctx, sys)) {
+  if (allow_update && sys.analysed && f.valid && sys.diagnostics.low_rank_updates && try_update(world, ctx, sys)) {
     f.used_update = true;
     return;
   }
@@ -1424,6 +1393,7 @@ void restore_solver_memory(const World& world, const SolverMemory& memory, Solve
   sys.active = LinearSolverKind::CholmodSupernodal;
   sys.cholmod = std::make_unique<CholmodFactor>(sys.supernodal_switch);
   CholmodFactor& f = *sys.cholmod;
+  f.fresh_memory = sys.diagnostics.fresh_factor_memory;
   if (!with_factor) {
     if (memory.analysis_covers) analyse_cholmod(world, sys, f);
     sys.analysed = true;  // (not covering: the first factorisation analyses, as it would have)
@@ -1595,7 +1565,7 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
 #ifdef DDA_HAVE_CHOLMOD
     if (use_cholmod) {
       CholmodFactor& f = *sys.cholmod;
-      if (trace_solver()) {
+      if (sys.diagnostics.trace_solver) {
         std::fprintf(stderr, "libdda solver: step %ld %s (%s) rank %d residual %.3e, %.4f s + solve %.4f s", world.step_count(),
                      f.used_update ? "update" : "factorize", f.why_full, f.last_rank, residual, factor_s, seconds_since(t0));
         if (f.last_path_work >= 0)  // counted past the rank limit (try_update)

@@ -20,11 +20,6 @@ constexpr int kFloorIterationFactor = 4;
 // A sliding contact's direction in the trace: "+" or "-" (empty when not sliding).
 const char* slip_mark(int slip_sign) { return slip_sign > 0 ? "+" : slip_sign < 0 ? "-" : ""; }
 
-// DDA_TRACE_OPEN_CLOSE=1 prints every open-close iteration's state changes to stderr.
-bool trace_open_close() {
-  static const bool on = std::getenv("DDA_TRACE_OPEN_CLOSE") != nullptr;
-  return on;
-}
 // The largest change of a sliding contact's normal force in the last solve, over the largest
 // normal force (Settings::friction_settle_tolerance); 0 when no contact is closed.
 double friction_change(const StepContext& ctx) {
@@ -43,7 +38,7 @@ int it = 0;
 int friction_solves = 0;  // this attempt's, within Settings::friction_settle_limit
 FrictionSettling settling;
 std::vector<std::pair<ContactState, int>> previous;  // (state, slip sign) per contact, for the trace
-if (trace_open_close())
+if (s.diagnostics.trace_open_close)
   for (const Contact& c : contacts) previous.emplace_back(c.state, c.slip_sign);
 // A few changes per iteration past the limit: a wave still running through the packing.
 const int wave_changes = std::max<int>(8, static_cast<int>(contacts.size()) / 500);
@@ -70,7 +65,7 @@ for (;;) {
     ctx.report.predicted_changes += predicted;
     ctx.flips.assign(contacts.size(), 0);
     ctx.report.times.open_close += since(t0);
-    if (trace_open_close()) {
+    if (s.diagnostics.trace_open_close) {
       std::fprintf(stderr, "step %ld attempt %d prediction: %d changes\n", world.step_count(), attempt, predicted);
       for (size_t c = 0; c < contacts.size(); ++c) previous[c] = {contacts[c].state, contacts[c].slip_sign};
     }
@@ -83,7 +78,7 @@ for (;;) {
   int changes = open_close(world, ctx);
   ctx.report.times.open_close += since(t0);
   auto trace = [&](const char* what) {
-    if (!trace_open_close()) return;
+    if (!s.diagnostics.trace_open_close) return;
     std::fprintf(stderr, "step %ld attempt %d %s %d: %d changes (dt %g, friction change %.3e)\n", world.step_count(), attempt,
                  what, it, changes, ctx.dt, friction_change(ctx));
     for (size_t c = 0; c < contacts.size(); ++c)

@@ -169,6 +169,49 @@ json schedule_json(const TimeTable& t) {
   return a;
 }
 
+// "settings": {"diagnostics": {...}}: every field of SolverDiagnostics, each optional.
+SolverDiagnostics read_diagnostics(const json& j, const std::string& path) {
+  Reader::only(j, path, {"trace_solver", "trace_open_close", "fill_ordering", "supernodal_switch", "low_rank_updates",
+                         "update_max_rank", "own_supernodal_factorization", "fresh_factor_memory", "analysis_ahead"});
+  SolverDiagnostics d;
+  auto flag = [&](const char* name, bool& out) {
+    if (j.contains(name)) out = Reader::boolean(j[name], path + "." + name);
+  };
+  flag("trace_solver", d.trace_solver);
+  flag("trace_open_close", d.trace_open_close);
+  flag("low_rank_updates", d.low_rank_updates);
+  flag("own_supernodal_factorization", d.own_supernodal_factorization);
+  flag("fresh_factor_memory", d.fresh_factor_memory);
+  flag("analysis_ahead", d.analysis_ahead);
+  if (j.contains("fill_ordering")) {
+    const json& v = j["fill_ordering"];
+    if (!v.is_string() || !parse_fill_ordering(v.get<std::string>(), d.fill_ordering))
+      Reader::fail(path + ".fill_ordering", v, "\"metis\", \"amd\", \"nesdis\" or \"scalar\"");
+  }
+  if (j.contains("supernodal_switch")) {
+    const SettingInfo& f = *find_setting("diagnostics", "supernodal_switch");
+    d.supernodal_switch = Reader::number(j["supernodal_switch"], path + ".supernodal_switch");
+    if (!in_range(f, d.supernodal_switch))
+      Reader::fail(path + ".supernodal_switch", j["supernodal_switch"], "a number in " + range_text(f) + ": " + f.doc);
+  }
+  if (j.contains("update_max_rank"))
+    d.update_max_rank = Reader::integer(j["update_max_rank"], path + ".update_max_rank", 0,
+                                        static_cast<long long>(find_setting("diagnostics", "update_max_rank")->max));
+  return d;
+}
+
+json diagnostics_json(const SolverDiagnostics& d) {
+  return {{"trace_solver", d.trace_solver},
+          {"trace_open_close", d.trace_open_close},
+          {"fill_ordering", to_string(d.fill_ordering)},
+          {"supernodal_switch", d.supernodal_switch},
+          {"low_rank_updates", d.low_rank_updates},
+          {"update_max_rank", d.update_max_rank},
+          {"own_supernodal_factorization", d.own_supernodal_factorization},
+          {"fresh_factor_memory", d.fresh_factor_memory},
+          {"analysis_ahead", d.analysis_ahead}};
+}
+
 void read_joint(const json& j, const std::string& path, JointProperties& out) {
   Reader::only(j, path, {"friction_deg", "cohesion", "tensile_strength", "contact_enabled"});
   if (j.contains("friction_deg")) out.friction_deg = Reader::number(j["friction_deg"], path + ".friction_deg");
@@ -226,6 +269,7 @@ std::string scene_to_json(const Scene& s) {
     if (f.integer) st[f.name] = s.settings.*f.integer;
     if (f.boolean) st[f.name] = s.settings.*f.boolean;
   }
+  if (!(s.settings.diagnostics == SolverDiagnostics{})) st["diagnostics"] = diagnostics_json(s.settings.diagnostics);
   j["settings"] = st;
   if (!s.run.empty()) {
     json r;
@@ -412,6 +456,9 @@ Scene scene_from_json(const std::string& text) {
       } else if (it.key() == "gravity") {
         known = true;
         s.settings.gravity = Reader::vector<2>(v, p);
+      } else if (it.key() == "diagnostics") {
+        known = true;
+        s.settings.diagnostics = read_diagnostics(v, p);
       }
       if (!known) Reader::fail(p, v, "no such setting");
     }

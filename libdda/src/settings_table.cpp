@@ -93,12 +93,21 @@ SettingInfo field(const char* group, const char* name, const char* unit, Setting
   return i;
 }
 
+// An entry of group "diagnostics" (Settings::diagnostics, SolverDiagnostics); booleans and the
+// ordering's choice take their default's text from `def` / `default_text`.
+SettingInfo diagnostic(const char* name, SettingType type, double hi, double def, const char* doc) {
+  SettingInfo i = field("diagnostics", name, "-", type, 0, hi, false, false, def, doc);
+  if (type == SettingType::Boolean) i.default_text = def != 0 ? "true" : "false";
+  return i;
+}
+
 std::vector<SettingInfo> build_table() {
   using S = Settings;
   const bool O = true, C = false;  // open / closed range ends
   const RandomSpecimenSpec r;
   const SpecimenLayout l;
   const BiaxialConfig b;
+  const SolverDiagnostics d;
   std::vector<SettingInfo> t = {
       choice("mode", {"dynamic", "static", "pure_static"}, "static", "analysis mode"),
       real("velocity_ratio", "-", 0, 1, C, C, &S::velocity_ratio,
@@ -153,6 +162,28 @@ std::vector<SettingInfo> build_table() {
       boolean("fail_on_unconverged", &S::fail_on_unconverged, "a step unsettled at the smallest dt throws"),
       boolean("exact_rotation", &S::exact_rotation, "post-correct the rigid rotation so blocks keep their area"),
       choice("linear_solver", {"auto", "ldlt", "cholmod"}, "auto", "factorisation of K D = F"),
+      diagnostic("trace_solver", SettingType::Boolean, 1, d.trace_solver,
+                 "print every analysis, factorisation, update and copy to stderr"),
+      diagnostic("trace_open_close", SettingType::Boolean, 1, d.trace_open_close,
+                 "print every open-close iteration's state changes to stderr"),
+      [] {
+        SettingInfo i = choice("fill_ordering", {"metis", "amd", "nesdis", "scalar"}, "metis",
+                               "CHOLMOD path's fill-reducing ordering (other orderings: other last bits)");
+        i.group = "diagnostics";
+        return i;
+      }(),
+      diagnostic("supernodal_switch", SettingType::Real, 1e6, d.supernodal_switch,
+                 "CHOLMOD path: supernodal from this flops / nnz(L) up (0: the built-in 40)"),
+      diagnostic("low_rank_updates", SettingType::Boolean, 1, d.low_rank_updates,
+                 "CHOLMOD path: contact changes as low-rank updates where they pay"),
+      diagnostic("update_max_rank", SettingType::Integer, 1e6, d.update_max_rank,
+                 "CHOLMOD path: > 0, a fixed largest update rank (springs) in place of the rule (0: the rule)"),
+      diagnostic("own_supernodal_factorization", SettingType::Boolean, 1, d.own_supernodal_factorization,
+                 "CHOLMOD path: the engine's supernodal factorisation (false: cholmod_factorize; other last bits)"),
+      diagnostic("fresh_factor_memory", SettingType::Boolean, 1, d.fresh_factor_memory,
+                 "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits)"),
+      diagnostic("analysis_ahead", SettingType::Boolean, 1, d.analysis_ahead,
+                 "CHOLMOD path: analyse a new pattern on a second thread (false: at the factorisation; the same bits)"),
       field("random_specimen", "count", "-", SettingType::Integer, 1, 1e6, C, C, r.count, "number of particles"),
       field("random_specimen", "width", "m", SettingType::Real, 0, 1e3, O, C, r.width, "width of the loose packing's box"),
       field("random_specimen", "d_min", "m", SettingType::Real, 1e-6, 10, C, C, r.d_min, "smallest circumscribed diameter"),
@@ -247,6 +278,8 @@ void validate_settings(const Settings& s) {
     if (i.type == SettingType::Vector2 && !(in_range(i, s.gravity.x()) && in_range(i, s.gravity.y())))
       out_of_range(i, "[" + number_text(s.gravity.x()) + ", " + number_text(s.gravity.y()) + "]");
   }
+  check_setting("diagnostics", "supernodal_switch", s.diagnostics.supernodal_switch);
+  check_setting("diagnostics", "update_max_rank", s.diagnostics.update_max_rank);
   if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
     throw InputError("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
 }

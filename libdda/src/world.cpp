@@ -212,7 +212,7 @@ World::World(const Scene& scene) : scene_(scene) {
       std::max(s.open_close_limit, s.open_close_wave_limit > 0
                                        ? s.open_close_wave_limit
                                        : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
-  solver_ = new SolverState(s.linear_solver);
+  solver_ = new SolverState(s.linear_solver, s.diagnostics);
 }
 
 World::~World() { delete solver_; }
@@ -297,7 +297,7 @@ void World::set_block_model(int block, BlockModel model) {
   // The unknowns' numbering changes: no factor, analysis or pattern of the old one is kept.
   delete solver_;
   solver_ = nullptr;
-  solver_ = new SolverState(scene_.settings.linear_solver);
+  solver_ = new SolverState(scene_.settings.linear_solver, scene_.settings.diagnostics);
 }
 
 void World::set_time_step(double dt) {

@@ -278,9 +278,7 @@ TEST_P(LowRankUpdates, MatchFreshFactorisations) {
   std::printf("[measured] %s factor: %ld factorisations, %ld low-rank updates over 6 solves; worst |d - d_fresh| / |d| = %.2e\n",
               updated.supernodal ? "supernodal" : "simplicial", updated.factorizations, updated.updates, worst);
   EXPECT_EQ(updated.supernodal, GetParam() == 0);
-  if (std::getenv("DDA_UPDATE") == nullptr) {
-    EXPECT_GE(updated.updates, 4);
-  }
+  EXPECT_GE(updated.updates, 4);
   EXPECT_EQ(updated.analyses, 1);
 }
 
@@ -290,10 +288,9 @@ TEST_P(LowRankUpdates, MatchFreshFactorisations) {
 // shrink (to the closed pairs: a new analysis) and grow again (to every candidate pair: the
 // factor kept, the new pairs' springs as updates), four times, each solved three times with
 // contact states changed between: the bits of the same sequence run with fresh memory and
-// CHOLMOD's copies (DDA_FRESH_FACTOR_MEMORY=1), at every solve.
+// CHOLMOD's copies (SolverDiagnostics::fresh_factor_memory), at every solve.
 TEST(LinearSolve, KeptFactorMemoryGivesTheBitsOfFreshMemory) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  if (std::getenv("DDA_UPDATE") || std::getenv("DDA_CHOLMOD_NUMERIC")) GTEST_SKIP() << "factor path replaced by the environment";
   StepContext ctx;
   BiaxialTest test = consolidating_specimen(ctx);
   World& world = test.world();
@@ -331,9 +328,8 @@ TEST(LinearSolve, KeptFactorMemoryGivesTheBitsOfFreshMemory) {
   };
   SolverState kept(LinearSolverKind::CholmodSupernodal), fresh(LinearSolverKind::CholmodSupernodal);
   const std::vector<Eigen::VectorXd> a = run(kept);
-  setenv("DDA_FRESH_FACTOR_MEMORY", "1", 1);
+  fresh.diagnostics.fresh_factor_memory = true;
   const std::vector<Eigen::VectorXd> b = run(fresh);
-  unsetenv("DDA_FRESH_FACTOR_MEMORY");
   int same = 0;
   ASSERT_EQ(a.size(), b.size());
   for (size_t k = 0; k < a.size(); ++k) same += a[k] == b[k];
@@ -359,7 +355,6 @@ TEST(LinearSolve, KeptFactorMemoryGivesTheBitsOfFreshMemory) {
 // springs with the pattern grown by a dozen new pairs' springs: a full factorisation.
 TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
-  if (std::getenv("DDA_UPDATE") || std::getenv("DDA_UPDATE_MAX_RANK")) GTEST_SKIP() << "update rule replaced by the environment";
   StepContext ctx;
   BiaxialConfig config;
   config.layout = layout_filling(0.100, 0.193, 0.008);  // 300-odd grains of 8 mm in the paper's box
@@ -518,9 +513,7 @@ TEST(LinearSolve, GrownPatternKeepsTheFactor) {
   ctx.report.attempts += 1;
   solve_and_compare("new attempt");
   EXPECT_EQ(sys.analyses, 2);
-  const char* ahead_knob = std::getenv("DDA_ANALYSIS_AHEAD");
-  // (the first pattern came before the factor workspace)
-  EXPECT_EQ(sys.analyses_ahead, ahead_knob && std::string(ahead_knob) == "0" ? 0 : 1);
+  EXPECT_EQ(sys.analyses_ahead, 1);  // (the first pattern came before the factor workspace)
   EXPECT_EQ(sys.factorizations, 2);
   std::printf("[measured] %d contacts closed outside the pattern; K grew from %ld to %ld entries\n", closed,
               static_cast<long>(entries_before), static_cast<long>(sys.K.nonZeros()));
@@ -615,7 +608,7 @@ TEST(LinearSolve, SettingsChooseTheSolver) {
   // The plane-strain block between plates (well posed: every contact closed and locked):
   // Auto resolves to LDL^T (below 1,000 unknowns); an explicit choice is kept whatever the
   // size, and both factorisations give the same vertices to round-off.
-  std::printf("[measured] CHOLMOD %s, ordering %s\n", cholmod_available() ? "linked" : "absent", to_string(fill_ordering()));
+  std::printf("[measured] CHOLMOD %s, ordering %s\n", cholmod_available() ? "linked" : "absent", to_string(SolverDiagnostics{}.fill_ordering));
   std::vector<std::pair<LinearSolverKind, LinearSolverKind>> cases{{LinearSolverKind::Auto, LinearSolverKind::EigenLdlt},
                                                                    {LinearSolverKind::EigenLdlt, LinearSolverKind::EigenLdlt}};
   if (cholmod_available()) cases.emplace_back(LinearSolverKind::CholmodSupernodal, LinearSolverKind::CholmodSupernodal);
@@ -787,7 +780,7 @@ TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
 // descendants' updates in a fixed order, so the bits are those of one thread whatever the
 // count and whichever thread finishes first (run repeatedly here to vary the schedule), and
 // whatever thread count the BLAS was left at (OPENBLAS_NUM_THREADS=2 would leave 2). The answer
-// is cholmod_factorize's to round-off (DDA_CHOLMOD_NUMERIC=1 makes the factor with it).
+// is cholmod_factorize's to round-off (own_supernodal_factorization = false makes the factor with it).
 TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
   std::printf("[measured] BLAS: %s\n", blas_description().c_str());
@@ -799,8 +792,9 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   World& world = test.world();
   ASSERT_EQ(world.settings().solver_threads, 1);  // the default
   size_t supernodes = 0;
-  auto solve = [&] {
+  auto solve = [&](bool own_factorization = true) {
     SolverState sys(LinearSolverKind::CholmodSupernodal);
+    sys.diagnostics.own_supernodal_factorization = own_factorization;
     sys.supernodal_switch = 0;  // supernodal at any size
     StepContext c = ctx;
     build_system_pattern(world, c, sys);
@@ -827,9 +821,7 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   world.set_solver_threads(3);
   EXPECT_EQ(solve(), one) << "on 3 threads";
   world.set_solver_threads(1);
-  setenv("DDA_CHOLMOD_NUMERIC", "1", 1);
-  const Eigen::VectorXd cholmod = solve();
-  unsetenv("DDA_CHOLMOD_NUMERIC");
+  const Eigen::VectorXd cholmod = solve(false);
   const double differ = (cholmod - one).cwiseAbs().maxCoeff() / one.cwiseAbs().maxCoeff();
   std::printf("[measured] %d unknowns, %zu supernodes: 2 and 3 threads give the bits of 1 (%d of 10 repeats); "
               "cholmod_factorize against factorize_supernodal: largest difference / largest |d| = %.2e\n",
@@ -862,7 +854,7 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
 // A new pattern's symbolic analysis runs on another thread from the moment the pattern is
 // built, beside the assembly and the state prediction (linear_solve.h). It reads only the
 // pattern, so the attempt's factorisation gives the bits of one that analyses there
-// (DDA_ANALYSIS_AHEAD=0). The paper's 50 grains, CHOLMOD forced, consolidated (jammed, so the
+// (SolverDiagnostics::analysis_ahead = false). The paper's 50 grains, CHOLMOD forced, consolidated (jammed, so the
 // prediction runs), at a loading step's contacts: a factor of every candidate pair's pattern,
 // then the closed pairs' pattern (new, so analysed), the prediction and the solve; twice, with
 // the analysis ahead and without. Then a pattern built and rebuilt before any factorisation:
@@ -885,9 +877,9 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
     load_block_terms(world, c, sys);
     assemble_contact(world, c, sys);
     linear_solve(world, c, sys);  // the last factor, of every candidate pair's pattern
-    if (!beside) setenv("DDA_ANALYSIS_AHEAD", "0", 1);
+    sys.diagnostics.analysis_ahead = beside;
     closed_pairs_system(world, c, sys);  // a new pattern, not a grown one: to analyse
-    unsetenv("DDA_ANALYSIS_AHEAD");
+    sys.diagnostics.analysis_ahead = true;
     EXPECT_FALSE(sys.analysed);
     assemble_contact(world, c, sys);
     EXPECT_TRUE(predict_displacement(world, c, sys));
@@ -905,7 +897,7 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
   long beside = -1, beside_off = -1;
   const Eigen::VectorXd with = solve(true, beside);
   const Eigen::VectorXd without = solve(false, beside_off);
-  std::printf("[measured] %d unknowns: analyses beside the prediction %ld (%ld with DDA_ANALYSIS_AHEAD=0); the "
+  std::printf("[measured] %d unknowns: analyses beside the prediction %ld (%ld with the analysis ahead off); the "
               "prediction and the solve bit for bit equal: %s\n",
               static_cast<int>(with.size() / 2), beside, beside_off, with == without ? "yes" : "no");
   EXPECT_EQ(beside, 1);
@@ -922,10 +914,10 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
     load_block_terms(world, c, sys);
     assemble_contact(world, c, sys);
     linear_solve(world, c, sys);  // (makes the factor workspace)
-    if (!ahead) setenv("DDA_ANALYSIS_AHEAD", "0", 1);
+    sys.diagnostics.analysis_ahead = ahead;
     closed_pairs_system(world, c, sys);  // not yet factorised, so the next is not a growth
     closed_pairs_system(world, c, sys);
-    unsetenv("DDA_ANALYSIS_AHEAD");
+    sys.diagnostics.analysis_ahead = true;
     assemble_contact(world, c, sys);
     EXPECT_LT(linear_solve(world, c, sys), 1e-12);
     EXPECT_EQ(sys.analyses, 2);
@@ -935,7 +927,7 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
   long taken = -1, taken_off = -1;
   const Eigen::VectorXd twice = rebuilt(true, taken), twice_off = rebuilt(false, taken_off);
   std::printf("[measured] pattern built twice before its factorisation: analyses taken from ahead %ld (%ld with "
-              "DDA_ANALYSIS_AHEAD=0); the solve bit for bit equal: %s\n",
+              "the analysis ahead off); the solve bit for bit equal: %s\n",
               taken, taken_off, twice == twice_off ? "yes" : "no");
   EXPECT_EQ(taken, 1);
   EXPECT_EQ(taken_off, 0);

@@ -10,6 +10,7 @@
 #include "dda/dda.h"
 #include "dda/scene_io.h"
 #include "dda/settings_table.h"
+#include "dda/linear_solve.h"
 #include "dda/specimen.h"
 
 using namespace dda;
@@ -120,4 +121,41 @@ TEST(SettingsTable, RandomSpecimenWidthIsBoundedAndTheGridNeverOverflows) {
   r.order = 5;
   const Specimen s = random_specimen(r);
   EXPECT_EQ(s.count(), 2000);
+}
+
+// The solver's diagnosis switches are settings (Settings::diagnostics), never the environment:
+// a scene file holds them only when one differs from its default, reads them back, refuses a
+// bad one by name, and the World hands them to its solver.
+TEST(SettingsTable, DiagnosticsAreSettingsOfTheSceneAndTheSolver) {
+  Scene s = two_blocks();
+  EXPECT_EQ(scene_to_json(s).find("diagnostics"), std::string::npos);  // defaults: not written
+  s.settings.diagnostics.fill_ordering = FillOrdering::BlockAmd;
+  s.settings.diagnostics.update_max_rank = 12;
+  s.settings.diagnostics.analysis_ahead = false;
+  s.settings.diagnostics.trace_solver = true;
+  const Scene back = scene_from_json(scene_to_json(s));
+  EXPECT_TRUE(back.settings.diagnostics == s.settings.diagnostics);
+  EXPECT_EQ(back.settings.diagnostics.fill_ordering, FillOrdering::BlockAmd);
+  s.settings.diagnostics.trace_solver = false;
+  World w(s);
+  EXPECT_TRUE(w.solver_state().diagnostics == s.settings.diagnostics);
+  EXPECT_EQ(w.solver_state().supernodal_switch, kSupernodalSwitch);
+  s.settings.diagnostics.supernodal_switch = 7;
+  EXPECT_EQ(World(s).solver_state().supernodal_switch, 7);
+
+  auto read_error = [](const std::string& diagnostics) {
+    try {
+      scene_from_json(R"({"format": "libdda-scene", "version": 1, "blocks": [], "settings": {"diagnostics": )" +
+                      diagnostics + "}}");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(read_error(R"({"fill_ordering": "colamd"})").find("settings.diagnostics.fill_ordering"), std::string::npos);
+  EXPECT_NE(read_error(R"({"update_max_rank": -1})").find("settings.diagnostics.update_max_rank"), std::string::npos);
+  EXPECT_NE(read_error(R"({"supernodal_switch": 1e300})").find("settings.diagnostics.supernodal_switch"), std::string::npos);
+  EXPECT_NE(read_error(R"({"trace": true})").find("no such field"), std::string::npos);
+  s.settings.diagnostics.supernodal_switch = -1;
+  EXPECT_NE(refusal(s).find("diagnostics.supernodal_switch"), std::string::npos) << refusal(s);
 }

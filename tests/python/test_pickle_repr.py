@@ -53,6 +53,7 @@ def test_settings_and_specs_print_their_fields():
     lambda: dda.SpecimenPerturbation(position=1e-7, seed=3),
     lambda: dda.RandomSpecimenSpec(count=40, seed=7),
     lambda: dda.Material(youngs_modulus=2e9),
+    lambda: dda.SolverDiagnostics(fill_ordering=dda.FillOrdering.BlockAmd, update_max_rank=5),
 ])
 def test_values_pickle_field_for_field(make):
     a = make()
@@ -83,3 +84,17 @@ def test_a_pickled_scene_steps_to_the_same_state():
     dda.run(w1, 20)
     dda.run(w2, 20)
     assert w1.state_hash() == w2.state_hash()
+
+
+def test_the_diagnosis_switches_travel_with_the_settings_and_print_only_when_set(capfd):
+    scene = dda.scenes.stack(3)
+    scene.settings.diagnostics.trace_open_close = True
+    assert pickle.loads(pickle.dumps(scene.settings)).diagnostics == scene.settings.diagnostics
+    back = dda.scene_from_json(dda.scene_to_json(scene))
+    assert back.settings.diagnostics.trace_open_close and not back.settings.diagnostics.trace_solver
+    dda.World(back).step()
+    assert "step 0 attempt" in capfd.readouterr().err
+    dda.World(dda.scenes.stack(3)).step()
+    assert capfd.readouterr().err == ""
+    with pytest.raises(TypeError, match="unexpected keyword argument 'trace'"):
+        dda.SolverDiagnostics(trace=True)

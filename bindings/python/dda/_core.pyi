@@ -54,6 +54,12 @@ class LinearSolverKind(_Enum):
     EigenLdlt: ClassVar[LinearSolverKind]
     CholmodSupernodal: ClassVar[LinearSolverKind]
 
+class FillOrdering(_Enum):
+    BlockMetis: ClassVar[FillOrdering]
+    BlockAmd: ClassVar[FillOrdering]
+    BlockNesdis: ClassVar[FillOrdering]
+    Scalar: ClassVar[FillOrdering]
+
 class ContactState(_Enum):
     Open: ClassVar[ContactState]
     Sliding: ClassVar[ContactState]
@@ -211,6 +217,21 @@ class AnchoredPoint:
     def __copy__(self) -> AnchoredPoint: ...
     def __deepcopy__(self, memo: dict[Any, Any]) -> AnchoredPoint: ...
 
+class SolverDiagnostics:
+    trace_solver: bool
+    trace_open_close: bool
+    fill_ordering: FillOrdering
+    supernodal_switch: float  # flops / nnz(L); 0: the built-in 40
+    low_rank_updates: bool
+    update_max_rank: int  # springs; 0: the rule
+    own_supernodal_factorization: bool
+    fresh_factor_memory: bool
+    analysis_ahead: bool
+    def __init__(self, **fields: Any) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __copy__(self) -> SolverDiagnostics: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> SolverDiagnostics: ...
+
 class Settings:
     mode: AnalysisMode
     velocity_ratio: float
@@ -244,6 +265,7 @@ class Settings:
     fail_on_unconverged: bool
     exact_rotation: bool
     linear_solver: LinearSolverKind
+    diagnostics: SolverDiagnostics
     def __init__(self, **fields: Any) -> None: ...
     @property
     def gravity(self) -> NDArray[np.float64]: ...  # (2,) m/s^2, read-only copy

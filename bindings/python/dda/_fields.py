@@ -46,11 +46,11 @@ def _reduce_scene(self: Any) -> tuple[Any, ...]:
 
 def install() -> None:
     """Adds __reduce__ to the value types, and a field-by-field __repr__ to those the bindings
-    give none (Settings, RandomSpecimenSpec, RunRequest)."""
-    for cls in (_core.Settings, _core.BiaxialConfig, _core.SpecimenLayout, _core.SpecimenPerturbation,
-                _core.RandomSpecimenSpec, _core.Material, _core.RunRequest, _core.TimeTable):
+    give none (Settings, SolverDiagnostics, RandomSpecimenSpec, RunRequest)."""
+    for cls in (_core.Settings, _core.SolverDiagnostics, _core.BiaxialConfig, _core.SpecimenLayout,
+                _core.SpecimenPerturbation, _core.RandomSpecimenSpec, _core.Material, _core.RunRequest, _core.TimeTable):
         cls.__reduce__ = _reduce_by_fields
-    for cls in (_core.Settings, _core.RandomSpecimenSpec, _core.RunRequest):
+    for cls in (_core.Settings, _core.SolverDiagnostics, _core.RandomSpecimenSpec, _core.RunRequest):
         cls.__repr__ = _repr_by_fields
     _core.ProtocolSegment.__reduce__ = _reduce_segment
     _core.Specimen.__reduce__ = _reduce_specimen

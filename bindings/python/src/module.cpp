@@ -124,6 +124,11 @@ void init_enums(py::module_& m) {
       .value("EigenLdlt", dda::LinearSolverKind::EigenLdlt, "Eigen's SimplicialLDLT with AMD ordering")
       .value("CholmodSupernodal", dda::LinearSolverKind::CholmodSupernodal,
              "CHOLMOD supernodal LL^T, METIS on the block graph, low-rank updates in the open-close loop");
+  py::enum_<dda::FillOrdering>(m, "FillOrdering", "CHOLMOD path's fill-reducing ordering (SolverDiagnostics.fill_ordering)")
+      .value("BlockMetis", dda::FillOrdering::BlockMetis, "METIS nested dissection on the block graph (the default)")
+      .value("BlockAmd", dda::FillOrdering::BlockAmd, "AMD on the block graph")
+      .value("BlockNesdis", dda::FillOrdering::BlockNesdis, "CHOLMOD's nested dissection on the block graph")
+      .value("Scalar", dda::FillOrdering::Scalar, "CHOLMOD's own choice on the scalar graph");
   py::enum_<dda::ContactState>(m, "ContactState")
       .value("Open", dda::ContactState::Open)
       .value("Sliding", dda::ContactState::Sliding)

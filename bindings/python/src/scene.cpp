@@ -259,6 +259,38 @@ void init_scene(py::module_& m) {
   add_copy<AnchoredPoint>(anchor);
 
   // Settings ------------------------------------------------------------------------------
+  py::class_<SolverDiagnostics> diagnostics(
+      m, "SolverDiagnostics",
+      "Switches for diagnosing and measuring the linear solver and the open-close iteration\n"
+      "(Settings.diagnostics): they change how an answer is reached, or what is printed, never the\n"
+      "model; the defaults are every run's. A World takes them when it is made.\n"
+      "SolverDiagnostics(**fields).");
+  diagnostics.def(py::init([](const py::kwargs& kw) { return from_kwargs(SolverDiagnostics{}, kw, "SolverDiagnostics"); }))
+      .def_readwrite("trace_solver", &SolverDiagnostics::trace_solver,
+                     "print every analysis, factorisation, update and copy to stderr. Default False")
+      .def_readwrite("trace_open_close", &SolverDiagnostics::trace_open_close,
+                     "print every open-close iteration's state changes to stderr. Default False")
+      .def_readwrite("fill_ordering", &SolverDiagnostics::fill_ordering,
+                     "FillOrdering of the CHOLMOD path. Default BlockMetis (another: other last bits)")
+      .def_readwrite("supernodal_switch", &SolverDiagnostics::supernodal_switch,
+                     "CHOLMOD path: supernodal factors from this flops / nnz(L) up, in [0, 1e6]. Default 0: the\n"
+                     "built-in 40")
+      .def_readwrite("low_rank_updates", &SolverDiagnostics::low_rank_updates,
+                     "CHOLMOD path: contact changes as low-rank updates where they pay. Default True")
+      .def_readwrite("update_max_rank", &SolverDiagnostics::update_max_rank,
+                     "CHOLMOD path: > 0, a fixed largest update rank (springs) in place of the rule, in\n"
+                     "[0, 1e6]. Default 0: the rule")
+      .def_readwrite("own_supernodal_factorization", &SolverDiagnostics::own_supernodal_factorization,
+                     "CHOLMOD path: the engine's supernodal factorisation; False: cholmod_factorize (other last\n"
+                     "bits). Default True")
+      .def_readwrite("fresh_factor_memory", &SolverDiagnostics::fresh_factor_memory,
+                     "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits). Default False")
+      .def_readwrite("analysis_ahead", &SolverDiagnostics::analysis_ahead,
+                     "CHOLMOD path: analyse a new pattern on a second thread; False: at the factorisation (the\n"
+                     "same bits). Default True")
+      .def("__eq__", [](const SolverDiagnostics& a, const SolverDiagnostics& b) { return a == b; }, py::is_operator());
+  add_copy<SolverDiagnostics>(diagnostics);
+
   py::class_<Settings> settings(m, "Settings",
                                 "Analysis settings. Settings(**fields) sets any of the fields below.");
   settings
@@ -345,7 +377,9 @@ void init_scene(py::module_& m) {
                      "post-correct the rigid rotation so that blocks keep their area. Default True")
       .def_readwrite("linear_solver", &Settings::linear_solver,
                      "factorisation of K D = F (LinearSolverKind). Default Auto: LDL^T below 1,000 unknowns, "
-                     "CHOLMOD from there up");
+                     "CHOLMOD from there up")
+      .def_readwrite("diagnostics", &Settings::diagnostics,
+                     "SolverDiagnostics: diagnosis and measurement switches (the defaults are every run's)");
   add_copy<Settings>(settings);
 
   // Scene ---------------------------------------------------------------------------------

@@ -22,12 +22,9 @@
 //  - ldlt: Eigen's SimplicialLDLT with AMD ordering over the unknowns, one numeric
 //    factorisation per open-close iteration (the engine's original solver).
 // Either way the symbolic analysis is reused while the sparsity pattern is unchanged.
-// Environment (read once per process; benchmarking and diagnosis only): DDA_ORDERING=metis|amd|
-// nesdis|scalar, DDA_UPDATE=0 (no low-rank updates), DDA_UPDATE_MAX_RANK=n, DDA_TRACE_SOLVER=1
-// (one line per analysis and per solve on stderr); DDA_ANALYSIS_AHEAD=0 (read at each new
-// pattern: the analysis at the factorisation, not on the second thread from the pattern on);
-// DDA_CHOLMOD_NUMERIC=1 and DDA_FRESH_FACTOR_MEMORY=1 (read at each use: CHOLMOD's numeric
-// factorisation, and CHOLMOD's copies into fresh arrays, as before the engine's own).
+// Benchmarking and diagnosis switches (the ordering, the updates and their rank, the traces,
+// the analysis ahead, CHOLMOD's numeric factorisation, fresh factor memory) are
+// Settings::diagnostics (SolverDiagnostics, scene.h), copied into the SolverState.
 #pragma once
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -49,22 +46,13 @@ namespace dda {
 constexpr int kAutoCholmodUnknowns = 1000;
 // Supernodal factors (LL^T, BLAS on dense blocks; supernodal_factor.h) from this ratio of
 // flops to nnz(L) up, else CHOLMOD's simplicial LDL^T (40 is CHOLMOD's own default; see
-// linear_solve.cpp). DDA_SUPERNODAL_SWITCH=r replaces it (read when a SolverState is made; a
-// measurement knob).
+// linear_solve.cpp). SolverDiagnostics::supernodal_switch replaces it (a measurement knob).
 constexpr double kSupernodalSwitch = 40;
-// Fill-reducing ordering of the CHOLMOD path: METIS nested dissection, AMD or CHOLMOD's
-// nested dissection (NESDIS) on the block graph, or CHOLMOD's own choice on the scalar graph.
-enum class FillOrdering { BlockMetis, BlockAmd, BlockNesdis, Scalar };
 
 // What a requested solver runs as in this build: EigenLdlt when the library was built without
 // CHOLMOD, and Auto -> EigenLdlt when it was built with DDA_DEFAULT_SOLVER_LDLT; else as asked.
 // (World refuses an explicit CholmodSupernodal without CHOLMOD before it gets here.)
 LinearSolverKind available_solver(LinearSolverKind requested);
-// DDA_ORDERING=metis|amd|nesdis|scalar (environment, read once per process) selects the
-// ordering of the CHOLMOD path (default metis: measured the fastest at 5,495 particles); an
-// unknown value is ignored with a warning on stderr. A benchmarking knob, not a physics one:
-// the ordering changes the factor's round-off, not the model.
-FillOrdering fill_ordering();
 bool cholmod_available();  // the library was built with CHOLMOD
 
 // The BLAS under the supernodal factorisation and CHOLMOD's solves. A threaded BLAS (OpenBLAS,
@@ -89,19 +77,19 @@ bool blas_thread_control();
 int blas_threads();
 std::string solver_threads_problem(int threads);
 void use_blas_threads(int threads);
-const char* to_string(FillOrdering o);
 
 struct CholmodFactor;  // CHOLMOD workspace and factor (linear_solve.cpp)
 
 struct SolverState {
   using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-  explicit SolverState(LinearSolverKind kind = LinearSolverKind::Auto);
+  explicit SolverState(LinearSolverKind kind = LinearSolverKind::Auto, const SolverDiagnostics& diagnostics = {});
   ~SolverState();
   SolverState(const SolverState&) = delete;
   SolverState& operator=(const SolverState&) = delete;
 
   LinearSolverKind kind = LinearSolverKind::EigenLdlt;    // as configured
   LinearSolverKind active = LinearSolverKind::EigenLdlt;  // resolved at each analysis
+  SolverDiagnostics diagnostics;                 // Settings::diagnostics of its World
   double supernodal_switch = kSupernodalSwitch;  // CHOLMOD path; read when its factor is made
   int unknowns = 0;
   std::vector<std::array<int, 6>> dof_index;  // per block: global index or -1 (prescribed)
@@ -239,7 +227,8 @@ double linear_resolve(const World& world, StepContext& ctx, SolverState& sys);
 // workspace, since build_system_pattern made the pattern (it needs only the pattern, which the
 // assembly and the prediction leave as they are); the prediction takes it at its end, and the
 // bits are those of an analysis at the factorisation (SolverState::analyses_ahead and
-// analyses_beside_prediction count them; DDA_ANALYSIS_AHEAD=0 analyses at the factorisation).
+// analyses_beside_prediction count them; diagnostics.analysis_ahead = false analyses at the
+// factorisation).
 constexpr double kPredictionMinCoordination = 3;
 bool predict_displacement(const World& world, StepContext& ctx, SolverState& sys);
 

@@ -93,6 +93,43 @@ const char* to_string(LinearSolverKind k);  // "auto", "ldlt", "cholmod" (the sc
 /// The kind named `name` (one of to_string's names) into `out`; false for any other name.
 bool parse_linear_solver(const std::string& name, LinearSolverKind& out);
 
+/// Fill-reducing ordering of the CHOLMOD path: METIS nested dissection, AMD or CHOLMOD's nested
+/// dissection (NESDIS) on the block graph, or CHOLMOD's own choice on the scalar graph.
+enum class FillOrdering { BlockMetis, BlockAmd, BlockNesdis, Scalar };
+const char* to_string(FillOrdering o);  // "metis", "amd", "nesdis", "scalar" (the scene-file names)
+/// The ordering named `name` (one of to_string's names) into `out`; false for any other name.
+bool parse_fill_ordering(const std::string& name, FillOrdering& out);
+
+/// Switches for diagnosing and measuring the linear solver and the open-close iteration. They
+/// change how an answer is reached, or what is printed, never the model: the defaults are what
+/// every run uses, and the ones marked "same bits" leave every number as it is. A World takes
+/// them when it is made. Scene files: "settings": {"diagnostics": {...}}, written only when one
+/// differs from its default.
+struct SolverDiagnostics {
+  bool trace_solver = false;      ///< print every analysis, factorisation, update and copy to stderr
+  bool trace_open_close = false;  ///< print every open-close iteration's state changes to stderr
+  /// CHOLMOD path: the fill-reducing ordering (metis measured the fastest at 5,495 particles;
+  /// another ordering changes the factor's round-off).
+  FillOrdering fill_ordering = FillOrdering::BlockMetis;
+  /// CHOLMOD path: a supernodal factor from this ratio of flops to nnz(L) up, else simplicial
+  /// (0: kSupernodalSwitch, linear_solve.h; CHOLMOD's own default is 40).
+  double supernodal_switch = 0;
+  bool low_rank_updates = true;  ///< CHOLMOD path: contact changes as low-rank updates where they pay
+  /// CHOLMOD path: > 0 replaces the update rule (path work against flops) by this fixed largest
+  /// rank, in springs (0: the rule).
+  int update_max_rank = 0;
+  /// CHOLMOD path: the engine's supernodal factorisation (false: cholmod_factorize for every
+  /// factor; other last bits, the same answer).
+  bool own_supernodal_factorization = true;
+  /// CHOLMOD path: allocate every factor's values afresh and let CHOLMOD copy and convert them
+  /// for the updates, instead of the engine's kept arrays (same bits).
+  bool fresh_factor_memory = false;
+  /// CHOLMOD path: analyse a new pattern on a second thread from the moment it is built (false:
+  /// at the factorisation; same bits).
+  bool analysis_ahead = true;
+  bool operator==(const SolverDiagnostics&) const = default;
+};
+
 struct Settings {
   AnalysisMode mode = AnalysisMode::Static;
   /// Dynamic mode: the fraction of a block's end-of-step velocity carried into the next step
@@ -198,6 +235,8 @@ struct Settings {
   /// Factorisation of K D = F; Auto picks by size (see LinearSolverKind). CholmodSupernodal in
   /// a library built without CHOLMOD is refused by World's constructor.
   LinearSolverKind linear_solver = LinearSolverKind::Auto;
+
+  SolverDiagnostics diagnostics;  ///< diagnosis and measurement switches (defaults: every run's)
 };
 
 /// How the scene is to be run when the command line does not say (`dda run SCENE.json --out RUN`

@@ -2,7 +2,8 @@
 // scene reader, World's validation, the CLIs' --help and range checks and the Python bindings
 // (dda.SETTINGS) all read it, so a range is stated once and checked the same way everywhere.
 //
-// Four groups: "settings" (dda::Settings, the scene file's "settings" object; every field),
+// Five groups: "settings" (dda::Settings, the scene file's "settings" object; every field),
+// "diagnostics" (dda::SolverDiagnostics, Settings::diagnostics: "settings": {"diagnostics": {}}),
 // "random_specimen" (dda::RandomSpecimenSpec, the random polydisperse specimen's inputs),
 // "layout" (dda::SpecimenLayout's sizes: the lattice specimen) and "biaxial" (dda::BiaxialConfig's
 // loads, plates and limits).
@@ -22,7 +23,7 @@ struct BiaxialConfig;
 enum class SettingType { Real, Integer, Boolean, Choice, Vector2 };
 
 struct SettingInfo {
-  std::string group;  // "settings", "random_specimen", "layout" or "biaxial"
+  std::string group;  // "settings", "diagnostics", "random_specimen", "layout" or "biaxial"
   std::string name;   // the field's C++ name (the scene file's key)
   std::string unit;   // SI unit, "-" for a ratio; "times w0" names Shi's dimensionless limits
   SettingType type = SettingType::Real;
