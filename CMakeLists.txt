@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.20)
 project(libdda VERSION 0.1.0 LANGUAGES CXX)
 
@@ -15,9 +16,10 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# Determinism: no fused multiply-add contraction, so the same scene gives the same bits
-# whatever the optimiser decides.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# Warnings for the project's own code. The flag the bits rest on (-ffp-contract=off) is on the
+# engine's target, which passes it to everything that links it (libdda/CMakeLists.txt).
+add_compile_options(-Wall -Wextra -Wpedantic)
 if(DDA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Micro-mechanics analysis of DDA snapshots: CGAL (Delaunay, power diagrams) and GSL
 # (statistics, histograms, fits) live here and only here. The library reads plain
 # snapshots (dda/analysis/snapshot.h) and never depends on the engine.
@@ -22,6 +23,8 @@ add_library(dda_analysis STATIC
   src/run_reader.cpp)
 add_library(dda::analysis ALIAS dda_analysis)
 target_compile_features(dda_analysis PUBLIC cxx_std_20)
+# The same rounding as the engine (it does not link the engine, which passes the flag on).
+target_compile_options(dda_analysis PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 target_include_directories(dda_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # CGAL stays private: public headers never include it (it compiles slowly).

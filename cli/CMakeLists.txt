@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The `dda` command line: the subcommands as a library (dda_commands, also linked into the Python
 # extension for `python -m dda`, and into examples/biaxial_sand) and the executable (target
 # dda_cli, file name dda; DDA_BUILD_CLI=ON).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `dda analyze RUN --out DIR` (and examples/analyze_run, the same code): the micro-mechanics of
 // a run folder, written into DIR (never into the run folder unless DIR is in it).
 //  - A biaxial run (`dda biaxial`): the macro angles; packing, fabric, coordination, Voronoi

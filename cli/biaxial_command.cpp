@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `dda biaxial` (and examples/biaxial_sand, the same code): the paper's plane-strain biaxial
 // test of a DDA sand model (defaults = the paper): consolidation to 200 kPa, then
 // loading-unloading-reloading into the residual state. Writes a run folder (see

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The subcommands of the `dda` executable. Each takes its arguments after the subcommand's
 // name and returns the process's exit code: 0 done, 2 a bad argument or input (nothing run),
 // 3 a numerical failure (the last good state saved).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The subcommand dispatch of `dda` and `python -m dda` (one table, so the two never drift).
 #include <cstdio>
 #include <exception>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "generic_output.h"
 
 #include <cstdio>

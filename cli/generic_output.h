@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The run folder of any scene (`dda run`): history.csv's generic columns, the frames and the
 // summary, from a World and its step reports. Formats: docs/user_guide/run_folder.md.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The `dda` executable: one command line for any scene. `dda SUBCOMMAND --help` gives each
 // subcommand's options with units and ranges.
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The option parsing every subcommand shares: the subcommand's options and its positional ones.
 #pragma once
 #include <boost/program_options.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `dda run SCENE.json --out RUN`: any scene file through the engine into a run folder
 // (docs/user_guide/run_folder.md): RUN/scene.json (the scene run), history.csv streamed row by
 // row, frames/, summary.json at the end, checkpoint.bin every K steps and --resume from it.

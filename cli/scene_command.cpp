@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `dda scene NAME --out FILE`: writes one of the library's scenes as a scene file, so that a
 // user starts from a file that runs (`dda run FILE`) and edits it.
 #include <boost/program_options.hpp>

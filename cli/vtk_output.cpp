@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "vtk_output.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ParaView files of any scene's run: each frame as three XML unstructured grids (.vtu) and a
 // .pvd time series of each. Written by `dda run --vtk` as the run goes and by
 // `python -m dda.scene_vtk RUN` from a finished run's frames (the same code).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Sphinx configuration of the libdda documentation (built by scripts/docs.sh, warnings as errors)."""
 from __future__ import annotations
 

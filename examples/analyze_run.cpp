@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The micro-mechanics of a run folder: the same program as `dda analyze`
 // (cli/analyze_command.cpp), under its own name. `analyze_run --help` lists its options.
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scaling benchmark (not a test): the biaxial scene at several particle counts, a few steps
 // each, timed per pipeline stage. Prints per size the median wall time per step, the median of
 // every stage of StepReport::times, open-close iterations per step, unknowns, contacts, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's plane-strain biaxial test of a DDA sand model (defaults = the paper): the same
 // program as `dda biaxial` (cli/biaxial_command.cpp), under the name the scripts and the
 // documentation's runs use. `biaxial_sand --help` lists its options.

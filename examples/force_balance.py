@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Force balance of a biaxial specimen under the consolidation servo or in loading
 (dda.biaxial.force_balance).
 

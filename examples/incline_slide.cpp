@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A block sliding down an incline in dynamic mode, printed beside the analytic answer
 // d(t) = g (sin a - cos a tan phi) t^2 / 2 (zero while tan phi >= tan a: the block holds).
 #include <boost/program_options.hpp>

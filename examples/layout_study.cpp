@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Which layout of the paper's 11-gons does isotropic consolidation bring to its most compact
 // state? Builds each candidate (centre spacing, row pitch, orientation pattern, row lengths) in
 // the paper's 0.100 x 0.193 m box, consolidates it to 200 kPa with the default BiaxialConfig

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Plot bench_scaling --history files against each other: q, dt and CPU time per step, by axial
 strain (loading) or by step.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Is the packing even? The grains of a biaxial frame and the box porosity in cells.
 
     python3 examples/plot_cell_porosity.py RUN/frames/frame_000000.json -o fig.png [--cell-diameters 8]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Compare biaxial run folders: q (top plate solid, bottom plate dashed) and eps_v against eps1
 on one figure, and per run the peak q by each plate, its friction angle and the mean q over the
 last 2 % of axial strain.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Plots the output of examples/speed_vs_error: error against wall time (log-log) per scene,
 one panel per error measure, runs coloured by knob family, the Pareto front (the runs that no
 other run beats in both wall time and error) drawn as a step line and ringed, and prints the

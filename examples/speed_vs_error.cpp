@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Speed against error (issue 6; ../shared/NUMERICS.md section 5): runs scenes over grids of
 // knobs and writes, per run, the knobs, the error against a reference, the wall time (median
 // of --repeats runs), steps, open-close iterations, step cuts and the time of every pipeline

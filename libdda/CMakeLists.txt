@@ -1,9 +1,48 @@
+# SPDX-License-Identifier: MIT
 # The engine: Eigen, Boost.Geometry (headers), and CHOLMOD (SuiteSparse) when found. No CGAL, no GSL, no Python here.
-file(GLOB DDA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(dda STATIC ${DDA_SOURCES})
+add_library(dda STATIC
+  src/assemble_block.cpp
+  src/assemble_contact.cpp
+  src/biaxial.cpp
+  src/biaxial_checkpoint.cpp
+  src/biaxial_summary.cpp
+  src/broad_phase.cpp
+  src/checkpoint.cpp
+  src/contact_detect.cpp
+  src/ensemble_summary.cpp
+  src/friction_settle.cpp
+  src/geometry.cpp
+  src/hard_case_scenes.cpp
+  src/initial_overlaps.cpp
+  src/linear_solve.cpp
+  src/open_close.cpp
+  src/open_close_loop.cpp
+  src/packing_state.cpp
+  src/run_folder.cpp
+  src/run_output.cpp
+  src/run_summary.cpp
+  src/scene_io.cpp
+  src/settings_table.cpp
+  src/specimen.cpp
+  src/specimen_perturbation.cpp
+  src/state_hash.cpp
+  src/supernodal_factor.cpp
+  src/time_step.cpp
+  src/time_table.cpp
+  src/types.cpp
+  src/update.cpp
+  src/verification_scenes.cpp
+  src/world.cpp)
 add_library(dda::dda ALIAS dda)
+set_target_properties(dda PROPERTIES EXPORT_NAME dda)
+target_compile_features(dda PUBLIC cxx_std_20)
 target_include_directories(dda PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Determinism: no fused multiply-add contraction, so the same scene gives the same bits whatever
+# the optimiser decides. PUBLIC: the engine's inline header code compiled into a user's program
+# (and the analysis, the CLI, the tests) must round the same way.
+target_compile_options(dda PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 find_package(nlohmann_json 3 REQUIRED)
 # Boost.Geometry (headers only, Debian libboost-dev): the polygon intersection of the scene's
 # overlap check (geometry.h: polygon_overlap).
@@ -15,22 +54,16 @@ target_link_libraries(dda PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_j
 # DDA_DEFAULT_SOLVER_LDLT=ON keeps CHOLMOD linked but makes Eigen's LDLT the default.
 option(DDA_WITH_CHOLMOD "Use CHOLMOD (SuiteSparse) for the linear solve when found" ON)
 option(DDA_DEFAULT_SOLVER_LDLT "Default to Eigen SimplicialLDLT even when CHOLMOD is linked" OFF)
+set(DDA_CHOLMOD_LINKED OFF)
 if(DDA_WITH_CHOLMOD)
-  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
-  find_library(CHOLMOD_LIBRARY cholmod)
-  find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig)
-  if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+  find_package(CHOLMOD)  # cmake/FindCHOLMOD.cmake: CHOLMOD::CHOLMOD, with its BLAS and LAPACK
+  if(CHOLMOD_FOUND)
     message(STATUS "libdda: CHOLMOD ${CHOLMOD_LIBRARY} (headers ${CHOLMOD_INCLUDE_DIR})")
-    target_include_directories(dda PRIVATE ${CHOLMOD_INCLUDE_DIR})
-    target_link_libraries(dda PUBLIC ${CHOLMOD_LIBRARY})
-    if(SUITESPARSECONFIG_LIBRARY)
-      target_link_libraries(dda PUBLIC ${SUITESPARSECONFIG_LIBRARY})
-    endif()
-    # The BLAS and LAPACK under CHOLMOD, which the engine's own supernodal factorisation calls
-    # too (src/supernodal_factor.cpp): libsuitesparse-dev depends on both.
-    find_package(LAPACK REQUIRED)
-    target_link_libraries(dda PUBLIC LAPACK::LAPACK)
+    # PUBLIC: a static engine's users link CHOLMOD and the BLAS that the supernodal
+    # factorisation (src/supernodal_factor.cpp) calls.
+    target_link_libraries(dda PUBLIC CHOLMOD::CHOLMOD)
     target_compile_definitions(dda PRIVATE DDA_HAVE_CHOLMOD)
+    set(DDA_CHOLMOD_LINKED ON)
   else()
     message(STATUS "libdda: CHOLMOD not found, linear solve uses Eigen SimplicialLDLT")
   endif()
@@ -38,3 +71,18 @@ endif()
 if(DDA_DEFAULT_SOLVER_LDLT)
   target_compile_definitions(dda PRIVATE DDA_DEFAULT_SOLVER_LDLT)
 endif()
+
+# cmake --install: the engine's library, its headers and a dda:: package, so that another
+# project finds it with find_package(dda) and links dda::dda (tests/consumer builds one).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS dda EXPORT ddaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/dda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+set(DDA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dda)
+install(EXPORT ddaTargets NAMESPACE dda:: DESTINATION ${DDA_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ddaConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ddaConfig.cmake INSTALL_DESTINATION ${DDA_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ddaConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ddaConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ddaConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/FindCHOLMOD.cmake DESTINATION ${DDA_CMAKE_DIR})

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds the documentation site into build/docs/html with warnings as errors: the pages of docs/,
 # the tutorials (run as they build), the Python API from the installed package's docstrings and
 # the C++ API from the public headers (Doxygen, Breathe), the command-line page from the built

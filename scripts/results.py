@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The results pages, generated: the paper's comparison from the ensembles, the specimen
 layouts from examples/layout_study, the verification tests' measured figures
 (scripts/results_verification.py), the step's cost against N (scripts/results_performance.py,

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Regenerates every results page and figure: runs the paper's ensembles of both layouts and their
 # cause ensembles, the layout study, the verification tests (the build's tests/cpp),
 # speed_vs_error and bench_scaling into RUNS (default runs/results), then scripts/results.py

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The d = 2 mm reading of scripts/results.py: the ensemble of 5,495-grain specimens
 (`scripts/results.sh --only d2mm`, or a full run with D2MM=1), its members one by one with their
 wall times, and the shear band each shows between its largest peak and its last frame against the paper's 52 deg.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The performance page of scripts/results.py: the step's cost against the particle count, stage
 by stage, from examples/bench_scaling's JSON (scripts/results.sh runs it into
 RUNS/bench_scaling.json), and the paper's run's wall time from the default ensemble's members.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The speed-against-error page of scripts/results.py: for each scene of examples/speed_vs_error
 (scripts/results.sh runs it into RUNS/speed_vs_error/), the Pareto front of error against wall
 time with each front run's settings, and the figure examples/plot_speed_vs_error.py draws.

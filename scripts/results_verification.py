@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The verification page of scripts/results.py: every figure the analytic and hard-case tests
 measure (their `[measured]` lines), test by test, with whether the test passed.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs what is missing, builds, and runs the paper's biaxial test (default scene): one run
 # into runs/biaxial_sand/ (history.csv, frames/, summary.json), then the comparison with the
 # paper, an ensemble of ENSEMBLE perturbed runs (default 32, about 7 minutes on 2 cores) into

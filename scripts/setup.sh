@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs what libdda needs and is missing; quick when everything is present.
 # Debian packages (run as root): compilers' libraries; PyPI: Python build and plot tools.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs what is missing, builds everything, and runs every test (C++ and Python).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer (engine and biaxial;
 # the CGAL analysis library is left out of this build for its compile time). Two long runs
 # are left to the plain build: the kill-and-resume script (timing-based, its code paths are

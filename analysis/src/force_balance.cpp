@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/analysis/force_balance.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/analysis/local_strain.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/analysis/macro.h"
 
 #include <gsl/gsl_fit.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The only translation unit that includes CGAL triangulations.
 #include "dda/analysis/neighbours.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/analysis/packing.h"
 
 #include <gsl/gsl_histogram.h>

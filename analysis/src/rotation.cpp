@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/analysis/rotation.h"
 
 #include <gsl/gsl_statistics_double.h>

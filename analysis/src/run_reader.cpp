@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/analysis/run_reader.h"
 
 #include <algorithm>

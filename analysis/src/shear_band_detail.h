@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Internal interface between the band detector (shear_band.cpp) and its significance test
 // (shear_band_significance.cpp): the test re-runs the detector on permuted fields, so it
 // needs the detection without the input checks and the Delaunay pass (done once).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Step 7 of dda/analysis/shear_band.h: is a fitted band more than the strongest strip of a
 // homogeneous field? The formulas and the thresholds' reasons are in docs/shear_band.md.
 #include <algorithm>

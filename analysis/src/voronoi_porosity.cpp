@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/analysis/voronoi_porosity.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

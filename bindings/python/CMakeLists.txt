@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pybind11 extension dda._core, installed into the pure-Python package `dda`
 # (bindings/python/dda). Built through scikit-build-core (pyproject.toml) with
 # DDA_BUILD_PYTHON=ON; owns no physics, only wraps dda::dda (and dda::analysis).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """
 Your own scene from Python
 ==========================

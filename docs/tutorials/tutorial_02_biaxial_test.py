@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """
 The paper's biaxial test
 ========================

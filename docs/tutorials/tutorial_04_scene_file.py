@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """
 A scene file from scratch
 =========================

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The command line every example scene shares: --steps, --out, and --write (rewrite the scene
 file from the script's build_scene())."""
 from __future__ import annotations

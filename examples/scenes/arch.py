@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A semicircular masonry arch under its own weight: 15 rigid voussoirs on two fixed abutments,
 friction 40 deg. At thickness t = 0.15 R it stands; at t = 0.09 R, below the least thickness at
 which a thrust line fits inside it (about 0.11 R: Heyman's 0.1075 R for a continuous semicircle),

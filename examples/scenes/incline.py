@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A block sliding down a 30 deg incline with friction 20 deg (dynamic mode): it slides
 s(t) = g (sin a - cos a tan phi) t^2 / 2, 0.9064 m in 1 s. The check compares the slide with
 that answer (within 1e-4 relative at the scene's dt = 1e-3 s).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Grains in a silo: Janssen's wall-stress saturation. A vertical slot of width D = 0.1 m between
 two fixed walls (friction phi_w = 25 deg, mu_w = tan phi_w) on a floor, filled with 300 random
 grains (regular 5- to 8-gons of 10-16 mm at random orientations, grain friction 30 deg) that fall

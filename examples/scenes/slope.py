@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A rock slope of jointed blocks: three 1 m blocks resting in a row on a bedding plane that
 dips 35 deg out of the slope, separated by smooth cross joints, the toe block's bedding joint
 rougher than the two above it (25 deg). Which blocks slide? By limit equilibrium the row moves as one when its driving weight

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/assemble_block.h"
 
 #include "dda/geometry.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // BiaxialTest's checkpoints: the World's section (checkpoint.h), then the biaxial section with
 // the config fields the test reads while running, its protocol position, history, warnings and
 // consolidated packing, framed by its length and a checksum (format 6; formats 1-5 still read).

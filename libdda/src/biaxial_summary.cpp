@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/biaxial_summary.h"
 
 #include <algorithm>

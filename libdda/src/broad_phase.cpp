@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/broad_phase.h"
 
 #include <algorithm>

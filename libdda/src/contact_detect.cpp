@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/contact_detect.h"
 
 #include <algorithm>

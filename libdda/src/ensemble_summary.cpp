@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/ensemble_summary.h"
 
 #include <algorithm>

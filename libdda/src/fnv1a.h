@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // FNV-1a over bytes (Fowler, Noll, Vo): the one byte-mixing step of the checkpoints' checksum
 // and the World's state hash.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "friction_settle.h"
 
 #include <algorithm>

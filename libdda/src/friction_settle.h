@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The friction settling of World::step (Settings::friction_settle_limit). Once no contact
 // changes state, the sliding contacts' friction f_c = s_c (tan(phi) N_c + c L_c) is the only
 // part of the step that still moves: the solve made with the normal forces x (the previous

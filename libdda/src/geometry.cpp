@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/geometry.h"
 
 #include <boost/geometry.hpp>

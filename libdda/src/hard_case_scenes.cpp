@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/hard_case_scenes.h"
 #include "dda/verification_scenes.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // World::refuse_initial_overlaps (world.h): part of the scene's validation, kept apart from the
 // stepping in world.cpp. Blocks that may interact (the broad phase's candidate pairs at zero
 // margin: O(N) pairs) must not start overlapping beyond what a contact can carry.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/linear_solve.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/open_close.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "open_close_loop.h"
 
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One attempt's open-close loop of World::step (Shi's df22 iteration, open_close.h): assemble
 // the contact terms, solve, move the contact states from the trial solution, until no contact
 // changes state; then the friction settling (friction_settle.h, Settings::

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/packing_state.h"
 
 #include <algorithm>

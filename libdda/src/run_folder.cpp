@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/run_folder.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/run_output.h"
 
 #include <cerrno>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // summary.json of a biaxial run: one writer for the C++ example and the Python package.
 #include <cmath>
 #include <cstdio>

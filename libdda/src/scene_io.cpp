@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/scene_io.h"
 
 #include <cmath>

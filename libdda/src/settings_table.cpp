@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/settings_table.h"
 
 #include <charconv>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/specimen.h"
 
 #include "dda/settings_table.h"

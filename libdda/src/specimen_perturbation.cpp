@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/specimen_perturbation.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // SplitMix64 (Steele, Lea & Flood 2014): a fixed, portable generator, so that a seed gives
 // the same specimen on every platform and standard library.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // World::state_hash: the determinism check's fingerprint of a World (vertices, stresses,
 // velocities, rotations, contacts, penalty, time step and time), bit for bit.
 #include "dda/world.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "supernodal_factor.h"
 
 #ifdef DDA_HAVE_CHOLMOD

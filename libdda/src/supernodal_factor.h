@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The numeric supernodal Cholesky factorisation K = L L^T over a CHOLMOD symbolic analysis
 // (internal to linear_solve.cpp; built with CHOLMOD only).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/time_step.h"
 
 #include <algorithm>

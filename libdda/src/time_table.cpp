@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scheduled loads and motions: a piecewise-linear factor of time (dda/scene.h, TimeTable).
 #include <cmath>
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/update.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/verification_scenes.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dda/world.h"
 
 #include "open_close_loop.h"

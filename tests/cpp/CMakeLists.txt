@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # One GoogleTest executable per file: <subsystem>_test.cpp. Files named analysis_*_test.cpp
 # also link the analysis library (CGAL, GSL); they are skipped when it is not built.
 find_package(GTest REQUIRED)
@@ -46,3 +47,7 @@ endif()
 if(TARGET biaxial_sand)
   add_test(NAME RunFolderOwnership COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder.sh $<TARGET_FILE:biaxial_sand>)
 endif()
+# The installed package: cmake --install of this build into a fresh prefix, then a user's
+# project (tests/consumer) found with find_package(dda), built and run.
+add_test(NAME InstalledPackageConsumer COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(InstalledPackageConsumer PROPERTIES TIMEOUT 600)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's single-particle force balance (dda/analysis/force_balance.h): closed forms,
 // an independent vector check of the free body, and the paper's four numbers.
 #include <gtest/gtest.h>

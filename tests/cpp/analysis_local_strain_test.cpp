@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Best-fit local displacement gradient over Delaunay neighbours (dda/analysis/local_strain.h).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Friction angle, dilatancy angle and Rowe's stress-dilatancy (dda/analysis/macro.h).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Branch vectors, orientation histogram, fabric tensor, coordination number and packing
 // angle (dda/analysis/packing.h), checked on lattices and hand-made networks.
 #include <gtest/gtest.h>

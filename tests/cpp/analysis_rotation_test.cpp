@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Rotation increments and statistics (dda/analysis/rotation.h).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A frame written by the engine's run output reads back into an analysis Snapshot intact.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shear band detection (dda/analysis/shear_band.h) on synthetic displacement fields with
 // known bands: one band at 0..180 deg (every 7.5 deg, so the mirror angles 180 - theta are
 // covered) and two conjugate bands, recovered within 1 deg through the whole chain

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Snapshot validation and basic geometry (dda/analysis/snapshot.h).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Voronoi / power-cell porosity (dda/analysis/voronoi_porosity.h) against closed forms:
 // periodic square and triangular lattices of regular n-gons, tilings (porosity 0), a
 // two-particle power diagram, and the box-area identity on a random polydisperse packing.

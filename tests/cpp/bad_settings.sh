@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # biaxial_sand refuses out-of-range settings with a message naming the setting and its valid
 # range, and exit code 2 (a usage error), before any work; these inputs used to crash it
 # (a float-to-int overflow in the random specimen's grid) or run with a meaningless value.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # bench_scaling --from-checkpoint times steps from a biaxial_sand run's checkpoint: the row is
 # the run's specimen (50 particles of d = 10 mm), --history writes a row per timed step, and a
 # missing file is an error that names it.

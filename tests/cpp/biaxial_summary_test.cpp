@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // summarize() and PeakTracker on hand-made histories whose figures are known: the first and
 // the largest peak, collapses, the dilatancy onset against each peak, the loops' elastic
 // test and the servo's deviation.

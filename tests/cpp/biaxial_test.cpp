@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The biaxial test: specimen geometry, consolidation, loading, an unload-reload loop.
 #include <gtest/gtest.h>
 

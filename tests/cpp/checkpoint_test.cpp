@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Checkpoint and restart: a resumed run is bit-identical to an uninterrupted one.
 #include <gtest/gtest.h>
 

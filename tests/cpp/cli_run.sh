@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The dda command line: every library scene written and run into a run folder; the incline's
 # slide against its analytic answer; a resume bit-identical to the uninterrupted run; a killed
 # run keeps its history; bad arguments, bad scenes, a used or locked folder and a foreign

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contact detection (stage 2) at scale: from kTwoThreadDetectionPairs candidate pairs up,
 // contact_detect tests half of the pairs, and builds half of the contacts' kinematics, on a
 // second thread. The contacts, and their order, must be those of testing every pair in order

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // 7. Determinism: a fixed 100-particle scene hashed after 200 steps gives the same hash.
 #include <gtest/gtest.h>
 

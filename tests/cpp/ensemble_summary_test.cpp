@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ensemble_statistics / ensemble_json / ensemble_members_csv on hand-made member summaries.
 #include <gtest/gtest.h>
 

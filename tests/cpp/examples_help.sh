@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Every example program answers --help with its options (exit 0), and refuses a bad argument with
 # exit code 2 and a message naming it, before any work: incline_slide used to read "--help" or
 # "1e300" as an angle and run, bench_scaling and speed_vs_error aborted on an uncaught exception,

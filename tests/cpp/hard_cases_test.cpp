@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stability on hard cases (issue 6; ../shared/NUMERICS.md section 4). Each case either
 // converges with its error inside a stated bound, or stops with a clear dda::SolverError /
 // dda::InputError: never NaN, never silent garbage, never an endless loop (every run is bounded

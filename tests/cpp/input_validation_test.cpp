@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Bad input is refused at the boundary with a message that names the culprit (issue 7).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # A biaxial run killed with SIGKILL at any moment leaves a folder that resumes, and the
 # resumed run ends bit-identical to an uninterrupted one (same state hash, same history
 # except the wall-time column). Usage: kill_resume.sh path/to/biaxial_sand

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The linear solve on its own (linear_solve.h): both factorisations (Eigen SimplicialLDLT and,
 // when built with it, CHOLMOD supernodal with the block ordering and the low-rank updates of the
 // open-close loop) on systems assembled through the engine's own pattern and coupling code.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 6 on its own (open_close.h): the state rules for one hand-made contact between a block and
 // a fixed base, driven by a chosen trial displacement of the block.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // packing_state: contact counts, coordination and porosities on a hand-made world whose answer
 // is counted by hand, and the lattice porosity of the paper's layout.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Replays the checkpoint and protocol fuzz targets' corpora (tests/fuzz/corpus/TARGET) and every
 // input they ever crashed on (tests/fuzz/regressions/TARGET): each must be read or refused, never
 // crash.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # A run folder belongs to one run (biaxial_sand): a rerun into a used folder is refused and
 # --overwrite clears exactly the previous run's files; a second run into a folder in use is
 # refused; a run killed without checkpoints keeps a history.csv with the rows it finished; a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The run folder's files: writes that fail say so, the folder's lock, a previous run's files,
 // the streamed history.
 #include <gtest/gtest.h>

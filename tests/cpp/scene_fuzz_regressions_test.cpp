@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Replays the scene fuzz corpus (tests/fuzz/corpus/*.json) and every input the scene fuzzer
 // ever crashed on (tests/fuzz/regressions/*; the other targets have subfolders there).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene reader survives any input (issue 25, "The scene reader"): nesting is bounded,
 // every integer is range-checked as read, sizes are bounded by what the file describes, a bad
 // value is quoted by a short excerpt only, and the polygon checks are O(n log n).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Every setting is bounded (issue 25): one table (dda/settings_table.h) gives each setting's
 // unit, range and default; the scene reader, World and the random specimen refuse a value
 // outside it with an InputError naming the setting.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Specimen layout options: the paper's default to the bit, the polygons' touching distances
 // against their closed forms, overlaps refused, every variant inside its box.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // perturb_specimen: seeded, bounded, rigid moves of each grain.
 #include <gtest/gtest.h>
 

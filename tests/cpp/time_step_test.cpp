@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Time-step control (stage 7): [N]'s growth rule and the hold by the open-close loop
 // (Settings::time_step_hold_iterations).
 #include <gtest/gtest.h>

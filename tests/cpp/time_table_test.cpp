@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scheduled loads and motions (TimeTable in dda/scene.h): the table's value and step mean, a
 // block pushed by a ramped point load against Shi's scheme's own recurrence and the analytic
 // F0 t^3 / (6 m T), a ramped prescribed motion moving exactly its integral, the scene file

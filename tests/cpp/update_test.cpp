@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The update stage (stage 6): each block's move over a step is Shi's first-order map, affine in
 // the block, and a step whose map would turn a block inside out is refused.
 #include <gtest/gtest.h>

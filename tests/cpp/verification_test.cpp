@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The engine's verification scenes, each asserted against an analytic answer (issue 2).
 #include <gtest/gtest.h>
 

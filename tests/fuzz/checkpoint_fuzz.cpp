@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target over the checkpoint reader (see checkpoint_fuzz_body.h). Built by tests/fuzz/run.sh
 // with clang -fsanitize=fuzzer,address,undefined.
 #include <cstddef>

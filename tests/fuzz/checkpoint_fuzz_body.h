@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The body shared by the checkpoint fuzz target (checkpoint_fuzz.cpp) and its regression
 // replay (tests/cpp/reader_fuzz_regressions_test.cpp): any bytes given to the World and
 // the BiaxialTest checkpoint readers must either restore a state that survives a step or be

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target over the protocol reader (see protocol_fuzz_body.h). Built by tests/fuzz/run.sh
 // with clang -fsanitize=fuzzer,address,undefined.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The body shared by the protocol fuzz target (protocol_fuzz.cpp) and its regression replay
 // (tests/cpp/reader_fuzz_regressions_test.cpp): any text must be read as a protocol or be
 // refused with an InputError. Anything else (a crash, a sanitizer report) is a bug.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Bounded fuzz job: libFuzzer (clang, with AddressSanitizer and UBSan) over the three readers
 # of untrusted input, each seeded with its corpus, FUZZ_SECONDS in all (default 60) split
 # between them (scene reader and World's validation 1/2, checkpoint reader 1/3, protocol

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The body shared by the libFuzzer target (scene_fuzz.cpp) and the regression replay test
 // (tests/cpp/scene_fuzz_regressions_test.cpp): any input must either build a World that
 // survives a few steps or be refused with an InputError (or fail a step with a SolverError).

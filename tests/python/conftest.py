@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Shared scenes for the Python tests of the `dda` package (installed by
 `python3 -m pip install . --no-build-isolation`)."""
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """dda.analysis: every analysis function against a closed form, Snapshots from numpy arrays
 (read-only views of their own memory), the helpers from a live test and a saved frame, the
 stubs, and the exception paths of the bindings."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The Python API follows the C++ one: scenes from numpy arrays, World.step / run, reports,
 contacts, controls, geometry helpers, verification scene factories, dda.run."""
 from __future__ import annotations
@@ -5,6 +6,8 @@ from __future__ import annotations
 import copy
 import io
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -327,7 +330,8 @@ def test_package_reexports_core():
     for name in public:
         assert getattr(dda, name) is getattr(dda._core, name) or name in ("scenes", "analysis")
     assert set(dda.scenes.__all__) == {n for n in dir(dda._core.scenes) if not n.startswith("_")}
-    assert dda.__version__ == "0.1.0"
+    cmake = (Path(__file__).resolve().parents[2] / "CMakeLists.txt").read_text()
+    assert dda.__version__ == re.search(r"project\(libdda VERSION ([0-9.]+)", cmake).group(1)  # written once
 
 
 def test_linear_solver_and_wave_limit_settings():

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The biaxial test from Python: specimen generators, protocol, BiaxialConfig, BiaxialTest with
 per-step observers, the structured history, the World without copies, summarize, the run
 folder writers, and every exception path the bindings add."""

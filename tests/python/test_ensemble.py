@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A small ensemble on a local Dask cluster: results gathered in spec order, each equal
 bit for bit to the same spec run serially, errors re-raised, the spread plot drawn."""
 from __future__ import annotations

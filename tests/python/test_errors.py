@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Every error path reaches Python as an exception that says what is wrong:
 bad input -> ValueError naming the block / parameter, out of range -> IndexError,
 numerical failure -> dda.SolverError (a RuntimeError) carrying step, block and contact."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The example scenes (examples/scenes/): each scene file is what its script builds, each script
 runs, draws and passes its physical check in a short version, and `dda run` of each scene file
 writes a run folder whose ParaView files hold the arrays docs/user_guide/run_folder.md names."""

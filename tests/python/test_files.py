@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Scene files and checkpoints from Python: the same format and the same bits as C++."""
 from __future__ import annotations
 

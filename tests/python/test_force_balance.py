@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """dda.biaxial.force_balance: the grains' momentum balance over a step closes, and tells a
 compacting specimen (top load carried by the inertia term) from a consolidated one."""
 import subprocess

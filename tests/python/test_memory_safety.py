@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The bindings never expose memory they do not own (issue 25, "Python"): no sequence of calls
 in the public API may crash the interpreter or give inconsistent results. Scene list items
 are copies (a reference into the C++ vector dangled once add_block grew it); World's numpy

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The value types print their fields, take them as keyword arguments (a BiaxialConfig also its
 layout's, as its repr shows them) and pickle, so Dask and multiprocessing can ship them: a
 pickled scene steps to the same state hash as the original."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """examples/plot_cell_porosity.py: the cell map it prints and draws from a frame is
 dda.cell_porosity of the frame's specimen (cells of N mean circumscribed diameters)."""
 import json

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The biaxial report never loses outputs: each figure is made on its own (one that fails is
 named in report.md and on stderr, the others are written), --from-run RUN --out DIR writes into
 DIR and leaves the run folder as it was, and the packing roses of the three states share one

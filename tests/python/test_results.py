@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The results pages are generated: docs/results/*.md and the README's table are what
 scripts/results.py makes from docs/results/data/, so a hand edit or stale data fails here."""
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """End to end: ``python -m dda.biaxial`` (in process) runs a short test (5e-5 strain per step;
 load to 0.2 %, unload to 20 kPa, reload to 0.4 %), writes the run folder, the figures and
 report.md; ``dda.load_run`` reads it back; the figures' content is checked against the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """dda.biaxial.run_test's run folder belongs to one run: a folder holding a previous run's files is
 refused unless overwrite=True (which removes exactly those), a folder locked by another run is
 refused, and history.csv is on disk row by row while the test runs. (The C++ example's rules:

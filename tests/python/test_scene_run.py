@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A run of any scene by the dda command line: the same state hash as the bindings' World
 stepping the same scene file, and its frames exported for ParaView (dda.scene_vtk) read back by
 meshio with every array the format promises."""

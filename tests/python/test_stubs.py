@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The package is typed: py.typed and _core.pyi ship with it, and the stubs name everything
 the extension exposes (and nothing it does not)."""
 from __future__ import annotations

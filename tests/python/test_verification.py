@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Verification against analytic answers, and determinism: the same scene gives the same
 state hash twice from Python, and the same hash as the C++ determinism test."""
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """State arrays are read-only numpy views of the World's memory: no copy, tied to the World's
 lifetime, always showing the current state."""
 from __future__ import annotations

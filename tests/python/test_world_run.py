@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """World.run for user scenes: a step count or a simulated time, an observer that may stop it, a
 tqdm progress bar, and Ctrl-C between two steps leaving the state of the last finished step."""
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """libdda: 2-D Discontinuous Deformation Analysis (Shi & Goodman) from Python.
 
 SI units throughout (m, s, kg, Pa, N per metre of thickness); angles in degrees where a

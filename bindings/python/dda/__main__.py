@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """``python -m dda SUBCOMMAND ...``: the dda command line (``run`` a scene file into a run
 folder, ``scene`` to write one of the library's scenes, ``biaxial`` for the paper's biaxial test
 and its ensembles), the same code as the ``dda`` executable, so the two give the same run

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Type stubs of the extension module dda._core (hand-written; tests/python/test_stubs.py
 checks that they name everything the module exposes)."""
 from __future__ import annotations

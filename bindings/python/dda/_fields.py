@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Field-by-field repr and pickling for the bound value types (settings, configs, specimens,
 scenes), so that they print what they hold and Dask or multiprocessing can ship them."""
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Running a World: ``dda.run`` (progress line, per-step callback), ``World.run``, the progress
 bars of ``BiaxialTest.consolidate`` and ``BiaxialTest.run_protocol``, and ``dda.dof_mask``."""
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Micro-mechanics analysis of DDA snapshots: the C++ library ``dda::analysis``
 (``analysis/include/dda/analysis/*.h``) through ``dda._core.analysis``, plus helpers that
 build a ``Snapshot`` from a live biaxial test or a saved frame.

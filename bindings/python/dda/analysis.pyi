@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Type stubs of dda.analysis (the extension's submodule dda._core.analysis re-exported, plus the
 pure-Python helpers). Hand-written; tests/python/test_analysis.py checks that they name everything
 the module exposes."""

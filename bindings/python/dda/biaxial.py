@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """``python -m dda.biaxial``: the paper's plane-strain biaxial test of a DDA sand model, run
 through the bindings with the defaults of ``examples/biaxial_sand`` (the same options, the
 same run folder), then the figures and ``report.md``.

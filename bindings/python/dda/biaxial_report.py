@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The report of a saved biaxial run, shared by ``python -m dda.biaxial`` and
 ``python -m dda.shear_zone``: the micro-mechanics of its three states (after consolidation, at
 the peak, at residual), the peak's friction and dilatancy angles, the shear band, the figures

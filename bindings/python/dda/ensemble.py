@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Ensembles of biaxial tests run in parallel through Dask.
 
 ``run_ensemble(specs)`` runs one biaxial test per spec (a dict of BiaxialConfig fields, plus

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Figures of a biaxial run (matplotlib), the kinds of the paper's Figures 2-4 and 6:
 
 - ``configuration``: particles coloured by rotation, the contact-force network (line width

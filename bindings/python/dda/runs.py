@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Saved runs: ``dda.load_run(path)`` reads a run folder (the format of ``dda/run_output.h``,
 written by ``examples/biaxial_sand`` and ``python -m dda.biaxial``) in pure Python:
 

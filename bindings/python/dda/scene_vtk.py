@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """ParaView files of a run of any scene (the run folder of ``dda run``): the code ``dda run
 --vtk`` writes them with (cli/vtk_output.h), for a run made without ``--vtk``.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Verification scenes with analytic answers: the same fixed inputs as the C++ tests,
 examples and benchmarks (``dda::scenes`` in ``dda/verification_scenes.h``).
 

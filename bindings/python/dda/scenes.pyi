@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 from ._core import AnalysisMode, Scene, World
 
 def incline(

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """``python -m dda.shear_zone RUN``: the shear band of a saved biaxial run over strain windows.
 
     python -m dda.shear_zone RUN [--window K] [--bands 1|2] [--rotation-weight W]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Export of saved frames to VTK for ParaView, through meshio (PyPI), plus ``.pvd`` time series.
 
 Each frame becomes two XML unstructured-grid files (``.vtu``):

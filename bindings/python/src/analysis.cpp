@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core.analysis: the micro-mechanics analysis library (dda/analysis/*.h, namespace
 // dda::analysis). Every function reads a Snapshot, built from numpy arrays (or read from a
 // saved frame), and returns numpy arrays or small result objects. Angles in radians, named *_rad

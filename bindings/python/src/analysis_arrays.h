@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The numpy side of dda._core.analysis, shared by its two binding files: arrays in (with the
 // offending argument and shape named), read-only views out whose numpy base is the owning
 // object, and the Snapshot built from numpy arrays.

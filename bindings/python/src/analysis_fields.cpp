@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core.analysis, second part: local strain, shear bands, macro angles, the paper's force
 // balance and the run folder reader (dda/analysis/*.h). Called by init_analysis.
 #include <numbers>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core: the biaxial test (dda/biaxial.h, dda/specimen.h) and the run folder writers
 // (dda/run_output.h). SpecimenLayout, Specimen, paper_specimen, layout_filling,
 // ProtocolSegment (+ default / parse / load), BiaxialConfig, BiaxialSample (also a numpy

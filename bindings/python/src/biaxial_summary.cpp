@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core: the figures of a finished biaxial run (dda/biaxial_summary.h: BiaxialPeak,
 // BiaxialLoop, BiaxialSummary, PeakTracker, summarize), the run folder (dda/run_output.h,
 // dda/run_folder.h) and ensembles (dda/ensemble_summary.h). Called by init_biaxial.

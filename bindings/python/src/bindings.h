@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shared by the translation units of the extension dda._core: includes, the opaque
 // scene lists (bound in scene.cpp as sequences that hand out copies of their items) and the
 // numpy helpers. The bindings own no physics: every call goes straight to dda::dda.

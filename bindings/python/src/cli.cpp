@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core.cli_main: the dda command line's subcommands (cli/), for `python -m dda`.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>

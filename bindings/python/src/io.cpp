@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core: scene files (dda/scene_io.h) and checkpoints (dda/checkpoint.h).
 #include <fstream>
 #include <sstream>

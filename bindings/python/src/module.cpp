@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core: module set-up, error translation, enums, polygon geometry and the
 // verification scenes (dda::scenes). Scene types: scene.cpp; the World: world.cpp; the biaxial
 // test and run folder writers: biaxial.cpp; the analysis submodule: analysis.cpp.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core scene types: Material, JointProperties, JointRule, BlockSpec, PointLoad,
 // AnchoredPoint, Settings, Scene. Plain data, as in dda/scene.h; SI units, angles in degrees
 // where named *_deg. Vectors (points, forces, rates) are read as array_likes and returned

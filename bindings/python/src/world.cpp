@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dda._core: World, StepReport, StageTimes, Contact. The block state is exposed as
 // read-only numpy views of the World's own arrays (no copy; numpy `base` is the World, so a
 // view keeps its World alive). The block arrays are sized once, when the World is built, and

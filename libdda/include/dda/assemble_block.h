@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 3: per-block submatrices K_ii and load vectors F_i over Shi's six unknowns.
 // Only what the scene needs is assembled: the elastic term for deformable blocks, inertia
 // unless in pure static mode, body force only with non-zero gravity, point loads and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 4: contact terms by state, added to the block terms of stage 3.
 //   closed (sliding or locked), normal spring pn on the gap:   energy pn/2 gap(D)^2
 //       K += pn n n^T,  F -= pn gap0 n           ([S88] Eqs. 4.36-4.46), n = [n_a; n_b]

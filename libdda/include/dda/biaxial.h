@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// The plane-strain biaxial test of the paper: a specimen between four rigid plates, isotropic
 /// consolidation, then a displacement-controlled loading-unloading-reloading protocol.

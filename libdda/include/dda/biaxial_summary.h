@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Figures of a finished biaxial run, computed from its macro history (the shear part,
 // segment >= 0). Each quantity is defined once, here and in docs/biaxial_summary.md.
 //

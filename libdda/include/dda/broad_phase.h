@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 1: candidate block pairs whose bounding boxes, grown by the search distance d0,
 // overlap. A uniform grid over the ordinary blocks (cell = largest such block + d0) makes it
 // O(N); the few blocks much larger than the rest (plates) are tested against every block.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// Checkpoint and restart: the complete state of a World (geometry, moments, stresses,
 /// velocities, contacts with their memory, load points and anchors, penalty, time step, step

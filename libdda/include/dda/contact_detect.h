@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 2: vertex-edge and vertex-vertex contacts of the candidate pairs, matched against the
 // previous step's contacts so that state and shear memory carry over, and their linearised
 // kinematics (gap and shear as linear functions of D) for this step.

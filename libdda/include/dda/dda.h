@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libdda umbrella header: 2D Discontinuous Deformation Analysis (Shi & Goodman).
 #pragma once
 #include "dda/errors.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The figures of an ensemble of runs: N copies of a scene, each with its own small seeded
 // perturbation (specimen_perturbation.h), summarised quantity by quantity. A bifurcating
 // specimen's single run is one branch; the comparison with the paper is the ensemble's.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// Error types. Bad input is refused at the boundary with an InputError that names the
 /// culprit (block, vertex, parameter); numerical failure during a run is a SolverError

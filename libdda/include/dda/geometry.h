@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Polygon geometry: moments by simplex (triangle-fan) integration, validation, regular
 // n-gons, and Shi's displacement matrix T.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scenes for the hard cases of the stability suite and the speed-against-error study
 // (../shared/NUMERICS.md sections 4 and 5; issue 6). Fixed inputs, like verification_scenes.h,
 // so that the tests, the examples and the benchmarks see the same numbers.

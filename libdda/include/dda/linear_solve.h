@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 5 (and the matrix that stages 3-4 fill): the global system K D = F over the free
 // unknowns only. Prescribed unknowns are eliminated (their known values move to the right-hand
 // side), so fixed blocks and the constrained directions of plates never enter the matrix.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 6: contact states from the trial solution (Shi's open-close iteration, [N] df22).
 // With w0 the half model extent, s0 and f0 the tolerances of Settings:
 //   open    -> closed  when gap < -s0 w0: locked if |shear| <= tan(phi) |gap|, else sliding,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The packing of a consolidated specimen, read from the contacts: how many are closed, how many
 // neighbours each grain has, and how much void the box holds against the lattice it was built as.
 // The paper calls its consolidated specimen "the most compact state with almost triangle

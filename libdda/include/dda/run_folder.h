@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// A run folder belongs to one run: the lock that keeps a second process out, the check for
 /// what a previous run left there, the run's id (kept in OUT/run_id and in its checkpoints, so

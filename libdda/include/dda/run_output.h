@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The run folder of a biaxial test, read back by the analysis and Python code:
 //   history.csv            one row per step (BiaxialSample; header names the columns and units)
 //   frames/frame_NNNNNN.json  periodic snapshots:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// The scene: everything a simulation starts from, as plain data. A World is built from a
 /// Scene (World::World validates it); the scene itself is never modified by a run.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// Scene files: one documented, versioned JSON format for everything a Scene holds (blocks,
 /// materials, joints, loads, anchors, solver settings), read and written by C++ and Python.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Every setting in one table: its name, unit, valid range, default and a one-line doc. The
 // scene reader, World's validation, the CLIs' --help and range checks and the Python bindings
 // (dda.SETTINGS) all read it, so a range is stated once and checked the same way everywhere.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Specimen generators for the biaxial test.
 #pragma once
 #include <cstdint>

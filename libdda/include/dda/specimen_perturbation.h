@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Small seeded perturbations of a specimen, for ensembles: a perfect lattice of identical
 // grains is a bifurcation problem, so one run is one branch; N runs of the same specimen, each
 // moved by its own tiny perturbation, sample the branches.

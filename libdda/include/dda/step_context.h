@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-step working data shared by the pipeline stages (one StepContext per step).
 #pragma once
 #include <utility>

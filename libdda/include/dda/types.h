@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// Basic types shared by the whole engine. SI units throughout; angles in radians inside
 /// the engine (degrees only at the user interface: scene fields named *_deg).

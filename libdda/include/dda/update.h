@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stage 8: the accepted step is applied to the world.
 //  - vertices: x <- x0 + (u0, v0) + R(r0) (I + E) X, X = x - x0, E the strain of D: the strain
 //    part first, then the exact rotation of the rigid part, so that a spinning block keeps its

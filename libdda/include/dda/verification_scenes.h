@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Verification scenes with analytic answers, shared by the tests, the examples and the
 // benchmarks (fixed inputs, so that every user of a scene sees the same numbers).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /// @file
 /// The World: the state of a running simulation, built from a Scene, advanced by step().
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Umbrella header of the micro-mechanics analysis library (namespace dda::analysis).
 // Every function reads a plain Snapshot (or plain arrays) and never the engine; CGAL and
 // GSL stay inside the library's sources.

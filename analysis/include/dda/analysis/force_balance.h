@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's single-particle force balance (sections 4.4 and 4.5, Figure 6): when does
 // particle 3 move outward under the vertical load P1 (loading), and when does the
 // lateral load P3 push it back inward (unloading)?

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Local (per-particle) strain from particle kinematics: the best-fit displacement
 // gradient over each particle's Delaunay neighbours for a strain window.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Macroscopic strength and dilatancy of the biaxial (plane-strain) test.
 //
 // Sign convention: compression positive for stresses and strains (as the paper):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Delaunay and regular (weighted Delaunay) neighbours of points, from CGAL.
 // CGAL stays in neighbours.cpp; this header is plain C++.
 #pragma once

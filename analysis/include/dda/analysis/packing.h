@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contact network and packing: branch vectors, their orientation histogram, the fabric
 // tensor, coordination numbers (with and without rattlers) and the packing angle with a
 // per-particle triangular / square classification.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-particle rotation: increments between two snapshots and their statistics.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Reading a saved run folder into Snapshots and a history, so that every analysis function
 // runs on a saved run as on a live world: a biaxial run's (format: libdda's dda/run_output.h)
 // or any scene's (`dda run`, docs/user_guide/run_folder.md).

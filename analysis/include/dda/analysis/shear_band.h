@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shear band detection: where the incremental deviatoric strain (and particle rotation)
 // localises, the orientation and thickness of the zone, a confidence measure, one band
 // or two conjugate bands, and the classical predictions of the band angle.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Plain snapshot of a granular DDA state: the one input of every analysis function.
 //
 // The snapshot is engine independent: it can be filled from a live world, from a saved

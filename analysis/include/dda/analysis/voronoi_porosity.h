@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Porosity and void ratio, global and per particle, from Voronoi / power cells of the
 // particle centroids clipped to the domain: the specimen box (the plates' inner faces) by
 // default, or any convex polygon given (the particles' convex hull for a scene without a box).
