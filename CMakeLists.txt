@@ -17,6 +17,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)  # before the targets: their install interfaces name these folders
 # Warnings for the project's own code. The flag the bits rest on (-ffp-contract=off) is on the
 # engine's target, which passes it to everything that links it (libdda/CMakeLists.txt).
 add_compile_options(-Wall -Wextra -Wpedantic)

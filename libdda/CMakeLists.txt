@@ -74,7 +74,6 @@ endif()
 
 # cmake --install: the engine's library, its headers and a dda:: package, so that another
 # project finds it with find_package(dda) and links dda::dda (tests/consumer builds one).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS dda EXPORT ddaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/dda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

@@ -87,7 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
     a("--penetration-target", type=float, default=c.settings.penetration_target,
       help="g3 of the adaptive penalty (times w0)")
     a("--penalty-factor", type=float, default=c.settings.penalty_factor, help="initial penalty / E_max")
-    a("--max-displacement-ratio", type=float, default=c.settings.max_displacement_ratio, help="g2")
+    a("--max-displacement-ratio", type=float, default=c.settings.max_displacement_ratio,
+      help="g2 (times w0): target largest vertex move per step")
     a("--rigid", action="store_true", help="rigid particles (3 unknowns) instead of deformable (6)")
     a("--protocol", help='protocol JSON file: {"segments": [{"load_to_strain": 0.006}, '
                          '{"unload_to_deviator": 20000}, ...]}')

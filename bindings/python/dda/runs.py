@@ -173,7 +173,8 @@ class FrameData:
     inner faces (m), width and height their distances (m); vertex_begin (N+1,) int32; xy (V, 2)
     (m); centroid (N, 2) (m); rotation_rad (N,) cumulative (rad); stress (N, 3) sigma_x, sigma_y, tau_xy (Pa, tension +); contacts: dict
     of a, b (particle; plates -1 bottom, -2 top, -3 left, -4 right), state (0 open, 1 sliding,
-    2 locked), normal_force, shear_force (N/m), point, normal (M, 2).
+    2 locked), normal_force, shear_force (N/m), point (M, 2) (m), normal (M, 2) (unit vectors).
+    wall_polygons: the walls' (fixed and prescribed blocks') vertex arrays (m), of a scene frame.
 
     A frame of any other scene (``dda run``: "blocks" instead of "particles") reads as
     ``dda analyze`` reads it: its free blocks are the particles, its fixed and prescribed

@@ -112,7 +112,8 @@ def write_frame(frame: FrameData, folder: str | Path, porosity: bool = True) -> 
 
 def write_pvd(path: str | Path, entries: Iterable[tuple[float, str | Path]]) -> Path:
     """A ParaView collection (.pvd) of (time, file) pairs; give the files relative to the
-    .pvd's folder (as ParaView resolves them)."""
+    .pvd's folder (as ParaView resolves them). The time is what ParaView's time axis shows: the
+    step number for the biaxial frames (``write_run``), or seconds."""
     path = Path(path)
     lines = ['<?xml version="1.0"?>',
              '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',

@@ -239,7 +239,8 @@ void init_analysis(py::module_& parent) {
       .def_property_readonly(
           "counts", [](const py::object& s) { return vec1(s, self_as<an::OrientationHistogram>(s).counts); },
           "(bins,) counts or summed normal force (N/m)")
-      .def_readonly("total", &an::OrientationHistogram::total, "sum of counts");
+      .def_readonly("total", &an::OrientationHistogram::total,
+                    "sum of counts: a number of contacts, or the summed normal force (N/m) when weighted");
   m.def(
       "orientation_histogram",
       [](const BranchVectors& b, int bins, bool by_force) { return an::orientation_histogram(b.items, bins, by_force); },
