@@ -35,8 +35,7 @@ std::vector<double> contact_moments(const World& world, const std::vector<int>& 
     // The force on a, as the resultant contact_force sums it, and -f on b, both acting at a's
     // contact vertex where it is at the end of the step (c.point is where the step began: on a
     // block sliding 1.8 mm a step that shifts the lever by as much).
-    const Vec2 t(-c.normal.y(), c.normal.x());
-    const Vec2 f = c.normal_force * c.normal + c.shear_force * t;
+    const Vec2 f = contact_force_on_a(c);
     const Vec2 p = b.vertex(c.a, c.va);
     auto moment = [&](int i, const Vec2& force) {
       const Vec2 r = p - b.centroid[i];

@@ -108,7 +108,7 @@ SpecimenLayout layout_for(int target) {
 }
 
 struct StageSamples {
-  std::vector<double> total, cpu, broad, detect, ablock, acontact, factorize, solve, open_close, update;
+  std::vector<double> total, cpu, broad, detect, pattern, ablock, acontact, factorize, solve, open_close, update;
   std::vector<double> iterations, total_iterations, attempts, contacts, closed;
   int unconverged = 0, cut = 0;  // steps accepted unconverged; steps that needed more than one attempt
   void add(const StepReport& r, double wall, double cpu_s) {
@@ -116,6 +116,7 @@ struct StageSamples {
     cpu.push_back(cpu_s);
     broad.push_back(r.times.broad_phase);
     detect.push_back(r.times.contact_detect);
+    pattern.push_back(r.times.pattern);
     ablock.push_back(r.times.assemble_block);
     acontact.push_back(r.times.assemble_contact);
     factorize.push_back(r.times.factorize);
@@ -137,7 +138,7 @@ struct SizeResult {
   double diameter = 0;
   int steps = 0;
   double step = 0, mean_step = 0, cpu = 0, factor_per_iteration = 0, mem_mb = 0, build_seconds = 0;
-  double broad = 0, detect = 0, ablock = 0, acontact = 0, factorize = 0, solve = 0, open_close = 0, update = 0;
+  double broad = 0, detect = 0, pattern = 0, ablock = 0, acontact = 0, factorize = 0, solve = 0, open_close = 0, update = 0;
   double iterations = 0, total_iterations = 0, attempts = 0, contacts = 0, closed = 0;
   int pattern_reused = 0, pattern_growths = 0, unconverged = 0, cut = 0;
   std::uint64_t hash = 0;  // World::state_hash() after the timed steps (run-to-run determinism)
@@ -502,6 +503,7 @@ int run(int argc, char** argv) {
     res.cpu = median(s.cpu);
     res.broad = median(s.broad);
     res.detect = median(s.detect);
+    res.pattern = median(s.pattern);
     res.ablock = median(s.ablock);
     res.acontact = median(s.acontact);
     res.factorize = median(s.factorize);
@@ -528,12 +530,12 @@ int run(int argc, char** argv) {
   }
 
   // Table: medians over the timed steps (stage medians need not add up to the step median).
-  std::printf("\n%7s %7s %7s %6s %6s %4s | %8s %8s %8s | %7s %7s %7s %7s %8s %7s %7s %7s | %6s %7s %8s %7s\n", "N",
-              "unknwns", "contcts", "closed", "steps", "cuts", "step s", "mean s", "cpu s", "broad", "detect", "asm_blk", "asm_con", "factor", "solve",
+  std::printf("\n%7s %7s %7s %6s %6s %4s | %8s %8s %8s | %7s %7s %7s %7s %7s %8s %7s %7s %7s | %6s %7s %8s %7s\n", "N",
+              "unknwns", "contcts", "closed", "steps", "cuts", "step s", "mean s", "cpu s", "broad", "detect", "pattern", "asm_blk", "asm_con", "factor", "solve",
               "op_cl", "update", "iters", "fac/it", "s/1%eps", "rss MB");
   for (const SizeResult& r : results) {
-    std::printf("%7d %7d %7.0f %6.0f %6d %4d | %8.4f %8.4f %8.4f | %7.4f %7.4f %7.4f %7.4f %8.4f %7.4f %7.4f %7.4f | %6.1f %7.4f %8.1f %7.0f\n",
-                r.particles, r.unknowns, r.contacts, r.closed, r.steps, r.cut, r.step, r.mean_step, r.cpu, r.broad, r.detect, r.ablock, r.acontact,
+    std::printf("%7d %7d %7.0f %6.0f %6d %4d | %8.4f %8.4f %8.4f | %7.4f %7.4f %7.4f %7.4f %7.4f %8.4f %7.4f %7.4f %7.4f | %6.1f %7.4f %8.1f %7.0f\n",
+                r.particles, r.unknowns, r.contacts, r.closed, r.steps, r.cut, r.step, r.mean_step, r.cpu, r.broad, r.detect, r.pattern, r.ablock, r.acontact,
                 r.factorize, r.solve, r.open_close, r.update, r.total_iterations, r.factor_per_iteration,
                 r.mean_step * 0.01 / strain_per_step, r.mem_mb);
   }
@@ -586,6 +588,7 @@ int run(int argc, char** argv) {
       j["sizes"].push_back({{"particles", r.particles}, {"diameter", r.diameter}, {"unknowns", r.unknowns},
                             {"contacts", r.contacts}, {"closed", r.closed}, {"steps", r.steps},
                             {"step_seconds", r.step}, {"mean_step_seconds", r.mean_step}, {"cut_steps", r.cut}, {"step_cpu_seconds", r.cpu}, {"broad_phase", r.broad}, {"contact_detect", r.detect},
+                            {"pattern", r.pattern},
                             {"assemble_block", r.ablock}, {"assemble_contact", r.acontact}, {"factorize", r.factorize},
                             {"solve", r.solve}, {"open_close", r.open_close}, {"update", r.update},
                             {"open_close_iterations", r.iterations}, {"total_iterations", r.total_iterations},

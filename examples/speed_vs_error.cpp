@@ -113,6 +113,7 @@ void accumulate(RunResult& r, const StepReport& s) {
   r.unconverged += s.converged ? 0 : 1;
   r.times.broad_phase += s.times.broad_phase;
   r.times.contact_detect += s.times.contact_detect;
+  r.times.pattern += s.times.pattern;
   r.times.assemble_block += s.times.assemble_block;
   r.times.assemble_contact += s.times.assemble_contact;
   r.times.factorize += s.times.factorize;
@@ -556,7 +557,7 @@ void write_csv(const SceneTable& t, const std::string& dir) {
        "solver";
   for (const std::string& e : t.error_names) f << "," << e;
   f << ",wall_s,wall_min_s,wall_max_s,repeats,steps,oc_iterations,cut_steps,unconverged,t_broad_phase,t_contact_detect,"
-       "t_assemble_block,t_assemble_contact,t_factorize,t_solve,t_open_close,t_update,status\n";
+       "t_pattern,t_assemble_block,t_assemble_contact,t_factorize,t_solve,t_open_close,t_update,status\n";
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, "%.9g", v);
@@ -571,7 +572,7 @@ void write_csv(const SceneTable& t, const std::string& dir) {
     const auto [mn, mx] = std::minmax_element(r.walls.begin(), r.walls.end());
     f << "," << num(r.wall()) << "," << num(*mn) << "," << num(*mx) << "," << r.walls.size() << "," << r.steps << ","
       << r.oc_iterations << "," << r.cut_steps << "," << r.unconverged << "," << num(r.times.broad_phase) << ","
-      << num(r.times.contact_detect) << "," << num(r.times.assemble_block) << "," << num(r.times.assemble_contact) << ","
+      << num(r.times.contact_detect) << "," << num(r.times.pattern) << "," << num(r.times.assemble_block) << "," << num(r.times.assemble_contact) << ","
       << num(r.times.factorize) << "," << num(r.times.solve) << "," << num(r.times.open_close) << ","
       << num(r.times.update) << "," << r.status << "\n";
   }

@@ -25,7 +25,9 @@ add_library(dda STATIC
   src/settings_table.cpp
   src/specimen.cpp
   src/specimen_perturbation.cpp
+  src/solver/pattern_selection.cpp
   src/state_hash.cpp
+  src/step_cuts.cpp
   src/supernodal_factor.cpp
   src/time_step.cpp
   src/time_table.cpp
@@ -39,6 +41,8 @@ target_compile_features(dda PUBLIC cxx_std_20)
 target_include_directories(dda PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The engine's private headers (the stages' internals, the solver's parts) are found from src/.
+target_include_directories(dda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Determinism: no fused multiply-add contraction, so the same scene gives the same bits whatever
 # the optimiser decides. PUBLIC: the engine's inline header code compiled into a user's program
 # (and the analysis, the CLI, the tests) must round the same way.

@@ -12,7 +12,8 @@ from pathlib import Path
 NAME = "bench_scaling"
 # Stages of a step as bench_scaling reports them: (its key, the label on the page).
 STAGES = [("factorize", "factorise"), ("solve", "solve"), ("assemble_contact", "contact assembly"),
-          ("assemble_block", "block assembly"), ("contact_detect", "detection"), ("broad_phase", "broad phase"),
+          ("pattern", "matrix pattern"), ("assemble_block", "block assembly"), ("contact_detect", "detection"),
+          ("broad_phase", "broad phase"),
           ("update", "update"), ("open_close", "open-close")]
 
 
@@ -39,9 +40,13 @@ def page_lines(bench: dict | None, closed: dict | None) -> list[str]:
                 lines.append(f"| {s['particles']:,} | | | {s['note']} |" + " |" * (len(STAGES) + 2))
                 continue
             cells = [f"{s['particles']:,}", f"{s['unknowns']:,}", f"{int(s['closed']):,}", _ms(s["step_seconds"])]
-            cells += [_ms(s[key]) for key, _ in STAGES]
+            # a stage the benchmark's data predates (its time was counted in another stage): n/a
+            cells += [_ms(s[key]) if key in s else "n/a" for key, _ in STAGES]
             cells += [f"{s['open_close_iterations']:.3g}", f"{s['peak_rss_mb']:.0f}"]
             lines.append("| " + " | ".join(cells) + " |")
+        if any(key not in s for s in bench["sizes"] if s["steps"] for key, _ in STAGES):
+            lines += ["", "n/a: the data predate that stage's own timer (the matrix pattern's time is then in the "
+                          "block assembly's)."]
         lines += ["", f"Step cost grows as N^{bench['growth_exponent']:.2f} (log-log least squares over the sizes from "
                       "500 grains up).", ""]
     if closed is not None:

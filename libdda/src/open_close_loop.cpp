@@ -11,6 +11,7 @@
 #include "dda/linear_solve.h"
 #include "dda/open_close.h"
 #include "friction_settle.h"
+#include "stage_timer.h"
 
 namespace dda {
 
@@ -26,14 +27,12 @@ const char* slip_mark(int slip_sign) { return slip_sign > 0 ? "+" : slip_sign < 
 double friction_change(const StepContext& ctx) {
   return ctx.largest_normal_force > 0 ? ctx.sliding_normal_change / ctx.largest_normal_force : 0;
 }
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
 
 bool open_close_loop(World& world, StepContext& ctx, SolverState& solver, int attempt, bool at_floor) {
   const Settings& s = world.settings();
   std::vector<Contact>& contacts = world.mutable_contacts();
-  auto t0 = Clock::now();
+  auto t0 = StageClock::now();
 bool converged = false;
 int it = 0;
 int friction_solves = 0;  // this attempt's, within Settings::friction_settle_limit
@@ -44,9 +43,9 @@ if (s.diagnostics.trace_open_close)
 // A few changes per iteration past the limit: a wave still running through the packing.
 const int wave_changes = std::max<int>(8, static_cast<int>(contacts.size()) / 500);
 for (;;) {
-  t0 = Clock::now();
+  t0 = StageClock::now();
   assemble_contact(world, ctx, solver);
-  ctx.report.times.assemble_contact += since(t0);
+  ctx.report.times.assemble_contact += seconds_since(t0);
   if (it == 0 && predict_displacement(world, ctx, solver)) {
     // The predicted states replace the starting ones (linear_solve.h); the prediction is
     // not an iteration: flips and the iteration count start afresh. A contact it would
@@ -54,7 +53,7 @@ for (;;) {
     // the packing is loose, and such closings would grow the pattern for nothing (measured
     // on falling grains: a factorisation of 20x the flops). The exact solves close it if it
     // closes.
-    t0 = Clock::now();
+    t0 = StageClock::now();
     int predicted = open_close(world, ctx);
     for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
       if (!ctx.in_pattern[c] && contacts[c].state != ContactState::Open) {
@@ -65,19 +64,19 @@ for (;;) {
       }
     ctx.report.predicted_changes += predicted;
     ctx.flips.assign(contacts.size(), 0);
-    ctx.report.times.open_close += since(t0);
+    ctx.report.times.open_close += seconds_since(t0);
     if (s.diagnostics.trace_open_close) {
       std::fprintf(stderr, "step %ld attempt %d prediction: %d changes\n", world.step_count(), attempt, predicted);
       for (size_t c = 0; c < contacts.size(); ++c) previous[c] = {contacts[c].state, contacts[c].slip_sign};
     }
-    t0 = Clock::now();
+    t0 = StageClock::now();
     assemble_contact(world, ctx, solver);
-    ctx.report.times.assemble_contact += since(t0);
+    ctx.report.times.assemble_contact += seconds_since(t0);
   }
   ctx.report.residual = linear_solve(world, ctx, solver);
-  t0 = Clock::now();
+  t0 = StageClock::now();
   int changes = open_close(world, ctx);
-  ctx.report.times.open_close += since(t0);
+  ctx.report.times.open_close += seconds_since(t0);
   auto trace = [&](const char* what) {
     if (!s.diagnostics.trace_open_close) return;
     std::fprintf(stderr, "step %ld attempt %d %s %d: %d changes (dt %g, friction change %.3e)\n", world.step_count(), attempt,
@@ -100,13 +99,13 @@ for (;;) {
     settling.next(ctx.kin);
     ++friction_solves;
     ++ctx.report.friction_solves;
-    t0 = Clock::now();
+    t0 = StageClock::now();
     assemble_contact(world, ctx, solver);
-    ctx.report.times.assemble_contact += since(t0);
+    ctx.report.times.assemble_contact += seconds_since(t0);
     ctx.report.residual = linear_resolve(world, ctx, solver);
-    t0 = Clock::now();
+    t0 = StageClock::now();
     changes = open_close(world, ctx);
-    ctx.report.times.open_close += since(t0);
+    ctx.report.times.open_close += seconds_since(t0);
     trace("friction solve after iteration");
   }
   if (changes == 0) {
@@ -131,10 +130,10 @@ for (;;) {
     }
   if (grow) {
     ++ctx.report.pattern_growths;
-    t0 = Clock::now();
+    t0 = StageClock::now();
     build_system_pattern(world, ctx, solver);
     load_block_terms(world, ctx, solver);
-    ctx.report.times.assemble_block += since(t0);
+    ctx.report.times.assemble_block += seconds_since(t0);
   }
 }
 ctx.report.open_close_iterations = it;

@@ -123,8 +123,7 @@ double update(World& world, StepContext& ctx) {
       con.shear_force = -con.slip_sign * (con.normal_force * k.friction_tan + k.cohesion_force);
       con.shear_elastic = -con.shear_force / ctx.shear_penalty;  // the spring sits at the limit
     }
-    const Vec2 t(-con.normal.y(), con.normal.x());
-    const Vec2 f = con.normal_force * con.normal + con.shear_force * t;  // on block a
+    const Vec2 f = contact_force_on_a(con);  // on block a
     b.contact_force[con.a] += f;
     b.contact_force[con.b] -= f;
   }

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "dda/world.h"
 
-#include "open_close_loop.h"
+#include "solver/pattern_selection.h"
+#include "stage_timer.h"
+#include "step_cuts.h"
 
 #include <algorithm>
 #include <chrono>
@@ -354,178 +356,41 @@ void World::set_penalty(double pn) {
 }
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// The report's contact census, after the update.
+void count_contact_states(const std::vector<Contact>& contacts, StepReport& report) {
+  report.contacts = static_cast<int>(contacts.size());
+  for (const Contact& c : contacts) {
+    if (c.state == ContactState::Open) ++report.open;
+    else if (c.state == ContactState::Sliding) ++report.sliding;
+    else ++report.locked;
+  }
+}
 }  // namespace
 
+// The step pipeline: each stage is a function of its own file, timed under its own name.
 StepReport World::step() {
-  const Settings& s = scene_.settings;
   StepContext ctx;
+  StageTimes& times = ctx.report.times;
   ctx.report.step = step_;
-  auto t0 = Clock::now();
-  broad_phase(*this, ctx);
-  ctx.report.times.broad_phase = since(t0);
-  t0 = Clock::now();
-  contact_detect(*this, ctx);
-  ctx.report.times.contact_detect = since(t0);
-  t0 = Clock::now();
-  // The pattern of closed pairs (linear_solve.h): closed contacts, and open ones that their
-  // blocks' last moves (largest vertex move of each) would close if made again towards each
-  // other. A contact that closes outside it grows the pattern within the step (the factor is
-  // kept and updated); the next step keeps the last pattern when it still holds every pair.
-  ctx.in_pattern.clear();
-  if (pattern_of_flagged_pairs(*this, *solver_)) {
-    const std::vector<double> moves = largest_vertex_moves(blocks_, blocks_.last_displacement);
-    ctx.in_pattern.resize(contacts_.size());
-    for (size_t c = 0; c < contacts_.size(); ++c)
-      ctx.in_pattern[c] = contacts_[c].state != ContactState::Open ||
-                          ctx.kin[c].gap0 < moves[contacts_[c].a] + moves[contacts_[c].b];
-    keep_last_pattern(ctx, *solver_);
-  }
-  build_system_pattern(*this, ctx, *solver_);
-  ctx.report.times.assemble_block += since(t0);
+  timed(times.broad_phase, [&] { broad_phase(*this, ctx); });
+  timed(times.contact_detect, [&] { contact_detect(*this, ctx); });
+  timed(times.pattern, [&] { select_system_pattern(*this, ctx, *solver_); });
   ctx.report.unknowns = solver_->unknowns;
+  // Block terms, the open-close loop and the checks, redone with cuts until accepted (step_cuts.h).
+  const AcceptedAttempt accepted = solve_with_cuts(*this, ctx, *solver_);
+  const double next_penalty = timed(times.update, [&] { return update(*this, ctx); });
 
-  double dt = dt_;
-  double pn = penalty_;
-  bool accepted = false;
-  double ratio = 0, penetration = 0;
-  const double min_dt = s.min_time_step > 0 ? s.min_time_step : s.max_time_step / 100;
-  for (int attempt = 0; attempt <= s.max_step_cuts; ++attempt) {
-    // The last attempt: nothing is left to cut.
-    const bool at_dt_floor = dt <= min_dt * (1 + 1e-12);
-    const bool at_floor = at_dt_floor || attempt == s.max_step_cuts;
-    ctx.dt = dt;
-    ctx.penalty = pn;
-    ctx.shear_penalty = s.shear_stiffness_ratio * pn;
-    ctx.report.attempts = attempt + 1;
-    if (attempt > 0) restore_start_states(*this, ctx);
-    t0 = Clock::now();
-    assemble_block(*this, ctx);
-    load_block_terms(*this, ctx, *solver_);
-    ctx.report.times.assemble_block += since(t0);
-    bool converged = false;
-    try {
-      converged = open_close_loop(*this, ctx, *solver_, attempt, at_floor);
-    } catch (const SolverError&) {  // a singular or non-finite solve: the contacts back at their start states
-      restore_start_states(*this, ctx);
-      throw;
-    }
-    if (!converged && !at_floor) {
-      ctx.report.cuts.push_back(StepCut::OpenCloseLimit);
-      dt = std::max(min_dt, dt * s.step_cut_factor);
-      continue;
-    }
-    if (!converged) {
-      if (s.fail_on_unconverged) {
-        restore_start_states(*this, ctx);
-        throw SolverError("step " + std::to_string(step_) + ": open-close iteration did not settle in " +
-                              std::to_string(ctx.report.open_close_iterations) + " iterations at the smallest time step " +
-                              std::to_string(dt) + " s",
-                          step_);
-      }
-      ctx.report.converged = false;
-    }
-    // Nothing inverted is accepted: cut the step, which shrinks the strain increments (the inertia
-    // term 2M/dt^2 grows, prescribed moves shrink); at the smallest step, refuse it. First of the
-    // checks: the moves and overlaps the others measure mean nothing for a block inside out.
-    double det = 0;
-    if (const int inverted = first_inverted_block(*this, ctx, &det); inverted >= 0) {
-      if (!at_floor) {
-        ctx.report.cuts.push_back(StepCut::Inversion);
-        dt = std::max(min_dt, dt * s.step_cut_factor);
-        continue;
-      }
-      restore_start_states(*this, ctx);
-      std::ostringstream m;
-      m << "step " << step_ << ": block " << inverted << " would turn inside out (its strain increment maps its area "
-        << blocks_.area[inverted] << " m^2 by the factor " << det << " <= 0) even at dt = " << dt
-        << " s after " << attempt << " cuts; the block is too soft for its load at this step (raise its Young's modulus "
-        << "or lower the load rate)";
-      throw SolverError(m.str(), step_, inverted);
-    }
-    ratio = max_displacement_ratio(blocks_, ctx.d, w0_);
-    if (displacement_too_large(s, ratio)) {
-      ctx.report.cuts.push_back(StepCut::DisplacementRatio);
-      if (!at_floor) {
-        dt = std::max(min_dt, dt * std::max(0.1, std::sqrt(s.max_displacement_ratio / ratio)));
-        continue;
-      }
-      ctx.report.cuts.pop_back();  // at the smallest step: accept the move, it is reported
-    }
-    if (2 * ratio * w0_ > d0_) {  // two blocks, each moving ratio w0, may close 2 ratio w0
-      const auto [a, b] = pair_reached_unseen(*this, ctx);
-      if (a >= 0) {
-        if (s.adapt_time_step && !at_floor) {
-          ctx.report.cuts.push_back(StepCut::DisplacementRatio);
-          dt = std::max(min_dt, dt * std::min(0.5, 0.5 * d0_ / (ratio * w0_)));
-          continue;
-        }
-        restore_start_states(*this, ctx);
-        std::ostringstream m;
-        m << "step " << step_ << ": vertices moved up to " << ratio * w0_ << " m (two blocks close up to twice that), "
-          << "beyond the contact search distance d0 = " << d0_ << " m, and blocks " << a << " and " << b
-          << " came within reach unseen (they could pass through each other); ";
-        if (!s.adapt_time_step) m << "reduce the time step or set adapt_time_step";
-        else if (!at_dt_floor)
-          m << "the step was cut " << attempt << " times (Settings::max_step_cuts), to dt = " << dt
-            << " s; raise max_step_cuts or lower max_time_step";
-        else if (s.min_time_step > 0)
-          m << "the time step is at its floor, dt = " << dt << " s; a smaller Settings::min_time_step lets it cut further";
-        else
-          m << "the time step is at its floor, dt = " << dt << " s (max_time_step / 100); a smaller max_time_step lets it "
-               "cut further (small blocks need one: their static-mode term 2 M / dt^2 falls with their area)";
-        throw SolverError(m.str(), step_, a);
-      }
-    }
-    penetration = max_penetration(*this, ctx);
-    if (penetration > d9_) {
-      ctx.report.cuts.push_back(StepCut::Penetration);
-      pn *= 10;
-      continue;
-    }
-    accepted = true;
-    break;
-  }
-  if (!accepted) {
-    restore_start_states(*this, ctx);
-    std::ostringstream msg;
-    msg << "step " << step_ << " failed after " << ctx.report.attempts << " attempts (last cut: "
-        << (ctx.report.cuts.empty() ? "none" : to_string(ctx.report.cuts.back())) << ", dt " << dt << " s)";
-    int culprit = -1;
-    if (!ctx.report.cuts.empty() && ctx.report.cuts.back() == StepCut::Penetration) {
-      double worst = 0;
-      for (size_t c = 0; c < contacts_.size(); ++c)
-        if (-ctx.kin[c].gap > worst) {
-          worst = -ctx.kin[c].gap;
-          culprit = static_cast<int>(c);
-        }
-      if (culprit >= 0)
-        msg << "; contact " << culprit << " (block " << contacts_[culprit].a << " vertex "
-            << contacts_[culprit].va << " on block " << contacts_[culprit].b << ") penetrates "
-            << worst << " m, limit " << d9_ << " m";
-    }
-    throw SolverError(msg.str(), step_, culprit >= 0 ? contacts_[culprit].a : -1, culprit);
-  }
-  t0 = Clock::now();
-  const double next_pn = update(*this, ctx);
-  ctx.report.times.update = since(t0);
-
-  ctx.report.dt = dt;
-  ctx.report.penalty = pn;
-  ctx.report.max_penetration = penetration;
-  ctx.report.max_displacement_ratio = ratio;
-  ctx.report.contacts = static_cast<int>(contacts_.size());
-  for (const Contact& c : contacts_) {
-    if (c.state == ContactState::Open) ++ctx.report.open;
-    else if (c.state == ContactState::Sliding) ++ctx.report.sliding;
-    else ++ctx.report.locked;
-  }
-  time_ += dt;
+  ctx.report.dt = accepted.dt;
+  ctx.report.penalty = accepted.penalty;
+  ctx.report.max_penetration = accepted.penetration;
+  ctx.report.max_displacement_ratio = accepted.displacement_ratio;
+  count_contact_states(contacts_, ctx.report);
+  time_ += accepted.dt;
   ctx.report.time = time_;
   ++step_;
-  dt_ = next_time_step(s, dt, ratio, ctx.report.open_close_iterations, ctx.report.attempts, set_dt_);
-  penalty_ = next_pn;
+  dt_ = next_time_step(scene_.settings, accepted.dt, accepted.displacement_ratio, ctx.report.open_close_iterations,
+                       ctx.report.attempts, set_dt_);
+  penalty_ = next_penalty;
   if (!ctx.report.cuts.empty() || !ctx.report.converged) cut_log_.push_back(ctx.report);
   return ctx.report;
 }

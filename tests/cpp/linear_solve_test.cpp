@@ -723,8 +723,7 @@ TEST(LinearSolve, StatePredictionKeepsTheAnalyticAnswers) {
     double reaction = 0;
     for (const Contact& c : world.contacts())
       if (c.b == 0 || c.a == 0) {
-        const Vec2 t(-c.normal.y(), c.normal.x());
-        const Vec2 f = c.normal_force * c.normal + c.shear_force * t;  // on block a
+        const Vec2 f = contact_force_on_a(c);  // on block a
         reaction += c.a == 0 ? -f.y() : f.y();
       }
     const double weight = count * 2000 * 9.81;

@@ -129,8 +129,7 @@ TEST(Verification, StackBaseReactionAndNoCreep) {
   double reaction = 0;
   for (const Contact& c : world.contacts()) {
     if (c.b == 0 || c.a == 0) {
-      const Vec2 t(-c.normal.y(), c.normal.x());
-      const Vec2 f = c.normal_force * c.normal + c.shear_force * t;  // on block a
+      const Vec2 f = contact_force_on_a(c);  // on block a
       reaction += c.a == 0 ? -f.y() : f.y();
     }
   }
@@ -186,8 +185,7 @@ TEST(Verification, DeformableColumnInterfaceForcesEqualWeightAbove) {
     double carried = 0;
     for (const Contact& c : world.contacts()) {
       if (!((c.a == k && c.b == k + 1) || (c.a == k + 1 && c.b == k))) continue;
-      const Vec2 t(-c.normal.y(), c.normal.x());
-      const Vec2 f = c.normal_force * c.normal + c.shear_force * t;  // on block a
+      const Vec2 f = contact_force_on_a(c);  // on block a
       carried += c.a == k + 1 ? f.y() : -f.y();
     }
     const double above = (count - k) * rho * size * size * g;

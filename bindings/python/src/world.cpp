@@ -69,6 +69,7 @@ void init_world(py::module_& m) {
   py::class_<StageTimes>(m, "StageTimes", "Seconds spent in each pipeline stage during one step.")
       .def_readonly("broad_phase", &StageTimes::broad_phase, "(s)")
       .def_readonly("contact_detect", &StageTimes::contact_detect, "(s)")
+      .def_readonly("pattern", &StageTimes::pattern, "choosing the step's matrix pattern and building it (s)")
       .def_readonly("assemble_block", &StageTimes::assemble_block, "(s)")
       .def_readonly("assemble_contact", &StageTimes::assemble_contact, "(s)")
       .def_readonly("factorize", &StageTimes::factorize, "(s)")
@@ -80,6 +81,7 @@ void init_world(py::module_& m) {
         py::dict d;
         d["broad_phase"] = t.broad_phase;
         d["contact_detect"] = t.contact_detect;
+        d["pattern"] = t.pattern;
         d["assemble_block"] = t.assemble_block;
         d["assemble_contact"] = t.assemble_contact;
         d["factorize"] = t.factorize;

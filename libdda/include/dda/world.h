@@ -63,11 +63,19 @@ struct Contact {
   bool bonded = false;        ///< carries cohesion / tension until it first opens or slides
 };
 
+/// The contact's force on block a (N/m): normal_force n + shear_force t, t = (-n_y, n_x);
+/// block b takes the opposite.
+inline Vec2 contact_force_on_a(const Contact& c) {
+  const Vec2 t(-c.normal.y(), c.normal.x());
+  return c.normal_force * c.normal + c.shear_force * t;
+}
+
 struct StageTimes {  ///< seconds spent in each pipeline stage during one step
-  double broad_phase = 0, contact_detect = 0, assemble_block = 0, assemble_contact = 0,
-         factorize = 0, solve = 0, open_close = 0, update = 0;
+  double broad_phase = 0, contact_detect = 0;
+  double pattern = 0;  ///< choosing the step's matrix pattern and building it
+  double assemble_block = 0, assemble_contact = 0, factorize = 0, solve = 0, open_close = 0, update = 0;
   double total() const {
-    return broad_phase + contact_detect + assemble_block + assemble_contact + factorize + solve +
+    return broad_phase + contact_detect + pattern + assemble_block + assemble_contact + factorize + solve +
            open_close + update;
   }
 };

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+#include "solver/pattern_selection.h"
+
+#include <vector>
+
+#include "dda/time_step.h"
+
+namespace dda {
+
+void select_system_pattern(const World& world, StepContext& ctx, SolverState& sys) {
+  ctx.in_pattern.clear();
+  if (pattern_of_flagged_pairs(world, sys)) {
+    const std::vector<Contact>& contacts = world.contacts();
+    const std::vector<double> moves = largest_vertex_moves(world.blocks(), world.blocks().last_displacement);
+    ctx.in_pattern.resize(contacts.size());
+    for (size_t c = 0; c < contacts.size(); ++c)
+      ctx.in_pattern[c] = contacts[c].state != ContactState::Open ||
+                          ctx.kin[c].gap0 < moves[contacts[c].a] + moves[contacts[c].b];
+    keep_last_pattern(ctx, sys);
+  }
+  build_system_pattern(world, ctx, sys);
+}
+
+}  // namespace dda
