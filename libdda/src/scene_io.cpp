@@ -170,47 +170,56 @@ json schedule_json(const TimeTable& t) {
   return a;
 }
 
-// "settings": {"diagnostics": {...}}: every field of SolverDiagnostics, each optional.
-SolverDiagnostics read_diagnostics(const json& j, const std::string& path) {
-  Reader::only(j, path, {"trace_solver", "trace_open_close", "fill_ordering", "supernodal_switch", "low_rank_updates",
-                         "update_max_rank", "own_supernodal_factorization", "fresh_factor_memory", "analysis_ahead"});
-  SolverDiagnostics d;
-  auto flag = [&](const char* name, bool& out) {
-    if (j.contains(name)) out = Reader::boolean(j[name], path + "." + name);
-  };
-  flag("trace_solver", d.trace_solver);
-  flag("trace_open_close", d.trace_open_close);
-  flag("low_rank_updates", d.low_rank_updates);
-  flag("own_supernodal_factorization", d.own_supernodal_factorization);
-  flag("fresh_factor_memory", d.fresh_factor_memory);
-  flag("analysis_ahead", d.analysis_ahead);
-  if (j.contains("fill_ordering")) {
-    const json& v = j["fill_ordering"];
-    if (!v.is_string() || !parse_fill_ordering(v.get<std::string>(), d.fill_ordering))
-      Reader::fail(path + ".fill_ordering", v, "\"metis\", \"amd\", \"nesdis\" or \"scalar\"");
+// A Real, Integer or Boolean entry of the settings table (groups "settings" and "diagnostics")
+// read into its field of `s`, its range checked; false for an entry with no number field.
+bool read_table_number(const SettingInfo& f, const json& v, const std::string& path, Settings& s) {
+  if (!setting_number(f, s)) return false;
+  double value = 0;
+  if (f.type == SettingType::Boolean) {
+    value = Reader::boolean(v, path) ? 1 : 0;
+  } else if (f.type == SettingType::Integer) {
+    value = static_cast<double>(Reader::integer(v, path, static_cast<long long>(f.min), static_cast<long long>(f.max)));
+  } else {
+    value = Reader::number(v, path);
+    if (!in_range(f, value)) Reader::fail(path, v, "a number in " + range_text(f) + " (" + f.unit + "): " + f.doc);
   }
-  if (j.contains("supernodal_switch")) {
-    const SettingInfo& f = *find_setting("diagnostics", "supernodal_switch");
-    d.supernodal_switch = Reader::number(j["supernodal_switch"], path + ".supernodal_switch");
-    if (!in_range(f, d.supernodal_switch))
-      Reader::fail(path + ".supernodal_switch", j["supernodal_switch"], "a number in " + range_text(f) + ": " + f.doc);
-  }
-  if (j.contains("update_max_rank"))
-    d.update_max_rank = Reader::integer(j["update_max_rank"], path + ".update_max_rank", 0,
-                                        static_cast<long long>(find_setting("diagnostics", "update_max_rank")->max));
-  return d;
+  set_setting_number(f, s, value);
+  return true;
 }
 
-json diagnostics_json(const SolverDiagnostics& d) {
-  return {{"trace_solver", d.trace_solver},
-          {"trace_open_close", d.trace_open_close},
-          {"fill_ordering", to_string(d.fill_ordering)},
-          {"supernodal_switch", d.supernodal_switch},
-          {"low_rank_updates", d.low_rank_updates},
-          {"update_max_rank", d.update_max_rank},
-          {"own_supernodal_factorization", d.own_supernodal_factorization},
-          {"fresh_factor_memory", d.fresh_factor_memory},
-          {"analysis_ahead", d.analysis_ahead}};
+// That entry's value as the scene file writes it (a bool, an integer or a number).
+json table_number_json(const SettingInfo& f, const Settings& s) {
+  const double v = *setting_number(f, s);
+  if (f.type == SettingType::Boolean) return v != 0;
+  if (f.type == SettingType::Integer) return static_cast<int>(v);
+  return v;
+}
+
+// "settings": {"diagnostics": {...}}: every field of SolverDiagnostics, each optional.
+SolverDiagnostics read_diagnostics(const json& j, const std::string& path, Settings s) {
+  if (!j.is_object()) Reader::fail(path, j, "an object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string p = path + "." + it.key();
+    const SettingInfo* f = find_setting("diagnostics", it.key());
+    if (!f) {
+      std::string known;
+      for (const SettingInfo& e : settings_table())
+        if (e.group == "diagnostics") known += (known.empty() ? "" : ", ") + e.name;
+      Reader::fail(p, it.value(), "no such field (known: " + known + ")");
+    }
+    if (read_table_number(*f, it.value(), p, s)) continue;
+    // the one Choice of the group
+    if (!it.value().is_string() || !parse_fill_ordering(it.value().get<std::string>(), s.diagnostics.fill_ordering))
+      Reader::fail(p, it.value(), "one of " + range_text(*f));
+  }
+  return s.diagnostics;
+}
+
+json diagnostics_json(const Settings& s) {
+  json d;
+  for (const SettingInfo& f : settings_table())
+    if (f.group == "diagnostics") d[f.name] = setting_number(f, s) ? table_number_json(f, s) : json(to_string(s.diagnostics.fill_ordering));
+  return d;
 }
 
 void read_joint(const json& j, const std::string& path, JointProperties& out) {
@@ -265,12 +274,9 @@ std::string scene_to_json(const Scene& s) {
   st["elastic"] = elastic_name(s.settings.elastic);
   st["gravity"] = vec(s.settings.gravity);
   st["linear_solver"] = to_string(s.settings.linear_solver);
-  for (const SettingInfo& f : settings_table()) {
-    if (f.real) st[f.name] = s.settings.*f.real;
-    if (f.integer) st[f.name] = s.settings.*f.integer;
-    if (f.boolean) st[f.name] = s.settings.*f.boolean;
-  }
-  if (!(s.settings.diagnostics == SolverDiagnostics{})) st["diagnostics"] = diagnostics_json(s.settings.diagnostics);
+  for (const SettingInfo& f : settings_table())
+    if (f.group == "settings" && setting_number(f, s.settings)) st[f.name] = table_number_json(f, s.settings);
+  if (!(s.settings.diagnostics == SolverDiagnostics{})) st["diagnostics"] = diagnostics_json(s.settings);
   j["settings"] = st;
   if (!s.run.empty()) {
     json r;
@@ -425,20 +431,7 @@ Scene scene_from_json(const std::string& text) {
       const std::string p = "settings." + it.key();
       const json& v = it.value();
       bool known = false;
-      if (const SettingInfo* f = find_setting("settings", it.key())) {
-        const std::string range = range_text(*f) + " (" + f->unit + ")";
-        if (f->real) {
-          s.settings.*f->real = Reader::number(v, p);
-          if (!in_range(*f, s.settings.*f->real)) Reader::fail(p, v, "a number in " + range + ": " + f->doc);
-          known = true;
-        } else if (f->integer) {
-          s.settings.*f->integer = Reader::integer(v, p, static_cast<long long>(f->min), static_cast<long long>(f->max));
-          known = true;
-        } else if (f->boolean) {
-          s.settings.*f->boolean = Reader::boolean(v, p);
-          known = true;
-        }
-      }
+      if (const SettingInfo* f = find_setting("settings", it.key())) known = read_table_number(*f, v, p, s.settings);
       if (it.key() == "mode") {
         known = true;
         if (v == "dynamic") s.settings.mode = AnalysisMode::Dynamic;
@@ -459,7 +452,7 @@ Scene scene_from_json(const std::string& text) {
         s.settings.gravity = Reader::vector<2>(v, p);
       } else if (it.key() == "diagnostics") {
         known = true;
-        s.settings.diagnostics = read_diagnostics(v, p);
+        s.settings.diagnostics = read_diagnostics(v, p, s.settings);
       }
       if (!known) Reader::fail(p, v, "no such setting");
     }

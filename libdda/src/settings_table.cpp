@@ -94,11 +94,21 @@ SettingInfo field(const char* group, const char* name, const char* unit, Setting
   return i;
 }
 
-// An entry of group "diagnostics" (Settings::diagnostics, SolverDiagnostics); booleans and the
-// ordering's choice take their default's text from `def` / `default_text`.
-SettingInfo diagnostic(const char* name, SettingType type, double hi, double def, const char* doc) {
-  SettingInfo i = field("diagnostics", name, "-", type, 0, hi, false, false, def, doc);
-  if (type == SettingType::Boolean) i.default_text = def != 0 ? "true" : "false";
+// Entries of group "diagnostics" (Settings::diagnostics, SolverDiagnostics), each range [0, hi].
+SettingInfo diagnostic(const char* name, double hi, double SolverDiagnostics::*member, const char* doc) {
+  SettingInfo i = field("diagnostics", name, "-", SettingType::Real, 0, hi, false, false, SolverDiagnostics{}.*member, doc);
+  i.diagnostic_real = member;
+  return i;
+}
+SettingInfo diagnostic(const char* name, double hi, int SolverDiagnostics::*member, const char* doc) {
+  SettingInfo i = field("diagnostics", name, "-", SettingType::Integer, 0, hi, false, false, SolverDiagnostics{}.*member, doc);
+  i.diagnostic_integer = member;
+  return i;
+}
+SettingInfo diagnostic(const char* name, bool SolverDiagnostics::*member, const char* doc) {
+  SettingInfo i = field("diagnostics", name, "-", SettingType::Boolean, 0, 1, false, false, SolverDiagnostics{}.*member, doc);
+  i.default_text = i.default_value != 0 ? "true" : "false";
+  i.diagnostic_boolean = member;
   return i;
 }
 
@@ -108,7 +118,6 @@ std::vector<SettingInfo> build_table() {
   const RandomSpecimenSpec r;
   const SpecimenLayout l;
   const BiaxialConfig b;
-  const SolverDiagnostics d;
   std::vector<SettingInfo> t = {
       choice("mode", {"dynamic", "static", "pure_static"}, "static", "analysis mode"),
       real("velocity_ratio", "-", 0, 1, C, C, &S::velocity_ratio,
@@ -163,9 +172,9 @@ std::vector<SettingInfo> build_table() {
       boolean("fail_on_unconverged", &S::fail_on_unconverged, "a step unsettled at the smallest dt throws"),
       boolean("exact_rotation", &S::exact_rotation, "post-correct the rigid rotation so blocks keep their area"),
       choice("linear_solver", {"auto", "ldlt", "cholmod"}, "auto", "factorisation of K D = F"),
-      diagnostic("trace_solver", SettingType::Boolean, 1, d.trace_solver,
+      diagnostic("trace_solver", &SolverDiagnostics::trace_solver,
                  "print every analysis, factorisation, update and copy to stderr"),
-      diagnostic("trace_open_close", SettingType::Boolean, 1, d.trace_open_close,
+      diagnostic("trace_open_close", &SolverDiagnostics::trace_open_close,
                  "print every open-close iteration's state changes to stderr"),
       [] {
         SettingInfo i = choice("fill_ordering", {"metis", "amd", "nesdis", "scalar"}, "metis",
@@ -173,17 +182,17 @@ std::vector<SettingInfo> build_table() {
         i.group = "diagnostics";
         return i;
       }(),
-      diagnostic("supernodal_switch", SettingType::Real, 1e6, d.supernodal_switch,
+      diagnostic("supernodal_switch", 1e6, &SolverDiagnostics::supernodal_switch,
                  "CHOLMOD path: supernodal from this flops / nnz(L) up (0: the built-in 40)"),
-      diagnostic("low_rank_updates", SettingType::Boolean, 1, d.low_rank_updates,
+      diagnostic("low_rank_updates", &SolverDiagnostics::low_rank_updates,
                  "CHOLMOD path: contact changes as low-rank updates where they pay"),
-      diagnostic("update_max_rank", SettingType::Integer, 1e6, d.update_max_rank,
+      diagnostic("update_max_rank", 1e6, &SolverDiagnostics::update_max_rank,
                  "CHOLMOD path: > 0, a fixed largest update rank (springs) in place of the rule (0: the rule)"),
-      diagnostic("own_supernodal_factorization", SettingType::Boolean, 1, d.own_supernodal_factorization,
+      diagnostic("own_supernodal_factorization", &SolverDiagnostics::own_supernodal_factorization,
                  "CHOLMOD path: the engine's supernodal factorisation (false: cholmod_factorize; other last bits)"),
-      diagnostic("fresh_factor_memory", SettingType::Boolean, 1, d.fresh_factor_memory,
+      diagnostic("fresh_factor_memory", &SolverDiagnostics::fresh_factor_memory,
                  "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits)"),
-      diagnostic("analysis_ahead", SettingType::Boolean, 1, d.analysis_ahead,
+      diagnostic("analysis_ahead", &SolverDiagnostics::analysis_ahead,
                  "CHOLMOD path: analyse a new pattern on a second thread (false: at the factorisation; the same bits)"),
       field("random_specimen", "count", "-", SettingType::Integer, 1, 1e6, C, C, r.count, "number of particles"),
       field("random_specimen", "width", "m", SettingType::Real, 0, 1e3, O, C, r.width, "width of the loose packing's box"),
@@ -271,16 +280,33 @@ void check_setting(std::string_view group, std::string_view name, double value) 
   if (!in_range(*i, value)) out_of_range(*i, number_text(value));
 }
 
+std::optional<double> setting_number(const SettingInfo& i, const Settings& s) {
+  if (i.real) return s.*i.real;
+  if (i.integer) return s.*i.integer;
+  if (i.boolean) return s.*i.boolean ? 1.0 : 0.0;
+  if (i.diagnostic_real) return s.diagnostics.*i.diagnostic_real;
+  if (i.diagnostic_integer) return s.diagnostics.*i.diagnostic_integer;
+  if (i.diagnostic_boolean) return s.diagnostics.*i.diagnostic_boolean ? 1.0 : 0.0;
+  return std::nullopt;
+}
+
+void set_setting_number(const SettingInfo& i, Settings& s, double value) {
+  if (i.real) s.*i.real = value;
+  else if (i.integer) s.*i.integer = static_cast<int>(value);
+  else if (i.boolean) s.*i.boolean = value != 0;
+  else if (i.diagnostic_real) s.diagnostics.*i.diagnostic_real = value;
+  else if (i.diagnostic_integer) s.diagnostics.*i.diagnostic_integer = static_cast<int>(value);
+  else if (i.diagnostic_boolean) s.diagnostics.*i.diagnostic_boolean = value != 0;
+  else throw std::logic_error("set_setting_number: " + i.group + "." + i.name + " holds no number");
+}
+
 void validate_settings(const Settings& s) {
   for (const SettingInfo& i : settings_table()) {
-    if (i.group != "settings") continue;
-    if (i.real && !in_range(i, s.*i.real)) out_of_range(i, number_text(s.*i.real));
-    if (i.integer && !in_range(i, s.*i.integer)) out_of_range(i, number_text(s.*i.integer));
+    if (i.group != "settings" && i.group != "diagnostics") continue;
+    if (const std::optional<double> v = setting_number(i, s); v && !in_range(i, *v)) out_of_range(i, number_text(*v));
     if (i.type == SettingType::Vector2 && !(in_range(i, s.gravity.x()) && in_range(i, s.gravity.y())))
       out_of_range(i, "[" + number_text(s.gravity.x()) + ", " + number_text(s.gravity.y()) + "]");
   }
-  check_setting("diagnostics", "supernodal_switch", s.diagnostics.supernodal_switch);
-  check_setting("diagnostics", "update_max_rank", s.diagnostics.update_max_rank);
   if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
     throw InputError("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
 }

@@ -160,3 +160,21 @@ TEST(SettingsTable, DiagnosticsAreSettingsOfTheSceneAndTheSolver) {
   s.settings.diagnostics.supernodal_switch = -1;
   EXPECT_NE(refusal(s).find("diagnostics.supernodal_switch"), std::string::npos) << refusal(s);
 }
+
+// The table is the diagnostics' one description: each numeric entry, moved off its default
+// through the table alone, is written to the scene file under its name and read back.
+TEST(SettingsTable, EveryDiagnosticsEntryRoundTripsThroughTheSceneFile) {
+  int entries = 0;
+  for (const SettingInfo& i : settings_table()) {
+    if (i.group != "diagnostics" || i.type == SettingType::Choice) continue;
+    ++entries;
+    Scene s;
+    const double other = i.type == SettingType::Boolean ? 1 - i.default_value : i.default_value + 3;
+    set_setting_number(i, s.settings, other);
+    ASSERT_EQ(setting_number(i, s.settings).value(), other) << i.name;
+    const std::string text = scene_to_json(s);
+    EXPECT_NE(text.find("\"" + i.name + "\""), std::string::npos) << i.name;
+    EXPECT_EQ(setting_number(i, scene_from_json(text).settings).value(), other) << i.name;
+  }
+  EXPECT_EQ(entries, 8);
+}

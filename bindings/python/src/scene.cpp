@@ -3,9 +3,11 @@
 // AnchoredPoint, Settings, Scene. Plain data, as in dda/scene.h; SI units, angles in degrees
 // where named *_deg. Vectors (points, forces, rates) are read as array_likes and returned
 // as read-only numpy copies: assign the whole attribute to change one.
+#include <deque>
 #include <sstream>
 
 #include "bindings.h"
+#include "dda/settings_table.h"
 
 using namespace dda_py;
 
@@ -267,28 +269,43 @@ void init_scene(py::module_& m) {
       "model; the defaults are every run's. A World takes them when it is made.\n"
       "SolverDiagnostics(**fields).");
   diagnostics.def(py::init([](const py::kwargs& kw) { return from_kwargs(SolverDiagnostics{}, kw, "SolverDiagnostics"); }))
-      .def_readwrite("trace_solver", &SolverDiagnostics::trace_solver,
-                     "print every analysis, factorisation, update and copy to stderr. Default False")
-      .def_readwrite("trace_open_close", &SolverDiagnostics::trace_open_close,
-                     "print every open-close iteration's state changes to stderr. Default False")
       .def_readwrite("fill_ordering", &SolverDiagnostics::fill_ordering,
-                     "FillOrdering of the CHOLMOD path. Default BlockMetis (another: other last bits)")
-      .def_readwrite("supernodal_switch", &SolverDiagnostics::supernodal_switch,
-                     "CHOLMOD path: supernodal factors from this flops / nnz(L) up, in [0, 1e6]. Default 0: the\n"
-                     "built-in 40")
-      .def_readwrite("low_rank_updates", &SolverDiagnostics::low_rank_updates,
-                     "CHOLMOD path: contact changes as low-rank updates where they pay. Default True")
-      .def_readwrite("update_max_rank", &SolverDiagnostics::update_max_rank,
-                     "CHOLMOD path: > 0, a fixed largest update rank (springs) in place of the rule, in\n"
-                     "[0, 1e6]. Default 0: the rule")
-      .def_readwrite("own_supernodal_factorization", &SolverDiagnostics::own_supernodal_factorization,
-                     "CHOLMOD path: the engine's supernodal factorisation; False: cholmod_factorize (other last\n"
-                     "bits). Default True")
-      .def_readwrite("fresh_factor_memory", &SolverDiagnostics::fresh_factor_memory,
-                     "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits). Default False")
-      .def_readwrite("analysis_ahead", &SolverDiagnostics::analysis_ahead,
-                     "CHOLMOD path: analyse a new pattern on a second thread; False: at the factorisation (the\n"
-                     "same bits). Default True")
+                     "FillOrdering of the CHOLMOD path. Default BlockMetis (another: other last bits)");
+  // The numeric fields, their names, docs, defaults and ranges from the settings table.
+  for (const SettingInfo& info : settings_table()) {
+    if (info.group != "diagnostics" || info.type == SettingType::Choice) continue;
+    const SettingInfo* entry = &info;  // the table lives as long as the process
+    auto get = [entry](const SolverDiagnostics& d) -> py::object {
+      Settings s;
+      s.diagnostics = d;
+      const double v = *setting_number(*entry, s);
+      if (entry->type == SettingType::Boolean) return py::bool_(v != 0);
+      if (entry->type == SettingType::Integer) return py::int_(static_cast<int>(v));
+      return py::float_(v);
+    };
+    auto set = [entry](SolverDiagnostics& d, const py::object& value) {
+      const bool is_bool = py::isinstance<py::bool_>(value);
+      const bool fits = entry->type == SettingType::Boolean ? is_bool
+                        : entry->type == SettingType::Integer ? py::isinstance<py::int_>(value) && !is_bool
+                        : (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) && !is_bool;
+      if (!fits)
+        throw py::type_error("SolverDiagnostics." + entry->name + " takes " +
+                             (entry->type == SettingType::Boolean ? "a bool" :
+                              entry->type == SettingType::Integer ? "an int" : "a number") +
+                             ", got " + std::string(py::str(value.get_type().attr("__name__"))));
+      Settings s;
+      s.diagnostics = d;
+      set_setting_number(*entry, s, value.cast<double>());
+      d = s.diagnostics;
+    };
+    const std::string range = entry->type == SettingType::Boolean ? "" : ", in " + range_text(*entry);
+    static std::deque<std::string> docs;  // pybind11 may keep the pointer
+    docs.push_back(entry->doc + range + ". Default " +
+                   (entry->type == SettingType::Boolean ? (entry->default_value != 0 ? "True" : "False")
+                                                        : entry->default_text));
+    diagnostics.def_property(entry->name.c_str(), get, set, docs.back().c_str());
+  }
+  diagnostics
       .def("__eq__", [](const SolverDiagnostics& a, const SolverDiagnostics& b) { return a == b; }, py::is_operator());
   add_copy<SolverDiagnostics>(diagnostics);
 

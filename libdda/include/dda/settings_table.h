@@ -9,6 +9,7 @@
 // "layout" (dda::SpecimenLayout's sizes: the lattice specimen) and "biaxial" (dda::BiaxialConfig's
 // loads, plates and limits).
 #pragma once
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,10 +37,14 @@ struct SettingInfo {
   std::string default_text;  // the default as text (every type)
   std::vector<std::string> choices;  // Choice: the valid names
   std::string doc;                   // one line
-  // Where the value lives in dda::Settings (group "settings"; null for the other group).
+  // Where the value lives in dda::Settings (group "settings"; null for the other groups).
   double Settings::*real = nullptr;
   int Settings::*integer = nullptr;
   bool Settings::*boolean = nullptr;
+  // Where the value lives in dda::SolverDiagnostics (group "diagnostics"; null for the others).
+  double SolverDiagnostics::*diagnostic_real = nullptr;
+  int SolverDiagnostics::*diagnostic_integer = nullptr;
+  bool SolverDiagnostics::*diagnostic_boolean = nullptr;
 };
 
 // The table, in a fixed order (group "settings" first, in scene.h's order).
@@ -50,6 +55,13 @@ const SettingInfo* find_setting(std::string_view group, std::string_view name);
 std::string range_text(const SettingInfo& info);
 // True when `value` is inside the entry's range (a Boolean or Choice: always true).
 bool in_range(const SettingInfo& info, double value);
+// The number a Real, Integer or Boolean entry of group "settings" or "diagnostics" holds in
+// `settings` (a Boolean as 0 / 1); std::nullopt for an entry with no such field (a Choice, the
+// Vector2 gravity, the other groups).
+std::optional<double> setting_number(const SettingInfo& info, const Settings& settings);
+// Stores `value` in that entry's field of `settings`: an Integer's value must be an integer, a
+// Boolean's 0 or 1 (the caller checks the range). Throws std::logic_error for an entry without one.
+void set_setting_number(const SettingInfo& info, Settings& settings, double value);
 // A --help suffix: "[unit; valid range]".
 std::string help_suffix(std::string_view group, std::string_view name);
 
