@@ -14,7 +14,6 @@ add_library(dda STATIC
   src/geometry.cpp
   src/hard_case_scenes.cpp
   src/initial_overlaps.cpp
-  src/linear_solve.cpp
   src/open_close.cpp
   src/open_close_loop.cpp
   src/packing_state.cpp
@@ -23,10 +22,27 @@ add_library(dda STATIC
   src/run_summary.cpp
   src/scene_io.cpp
   src/settings_table.cpp
+  src/solver/analysis_ahead.cpp
+  src/solver/assembly.cpp
+  src/solver/blas_threads.cpp
+  src/solver/cholmod_analysis.cpp
+  src/solver/cholmod_factor.cpp
+  src/solver/cholmod_workspace.cpp
+  src/solver/eigen_ldlt.cpp
+  src/solver/elimination_tree.cpp
+  src/solver/linear_solve.cpp
+  src/solver/low_rank_update.cpp
+  src/solver/no_cholmod.cpp
+  src/solver/pattern.cpp
+  src/solver/pivots.cpp
+  src/solver/prediction.cpp
+  src/solver/solver_kind.cpp
+  src/solver/solver_memory.cpp
+  src/solver/supernodal_factor.cpp
+  src/settings_table.cpp
   src/specimen.cpp
   src/specimen_perturbation.cpp
   src/state_hash.cpp
-  src/supernodal_factor.cpp
   src/time_step.cpp
   src/time_table.cpp
   src/types.cpp
@@ -60,7 +76,7 @@ if(DDA_WITH_CHOLMOD)
   if(CHOLMOD_FOUND)
     message(STATUS "libdda: CHOLMOD ${CHOLMOD_LIBRARY} (headers ${CHOLMOD_INCLUDE_DIR})")
     # PUBLIC: a static engine's users link CHOLMOD and the BLAS that the supernodal
-    # factorisation (src/supernodal_factor.cpp) calls.
+    # factorisation (src/solver/supernodal_factor.cpp) calls.
     target_link_libraries(dda PUBLIC CHOLMOD::CHOLMOD)
     target_compile_definitions(dda PRIVATE DDA_HAVE_CHOLMOD)
     set(DDA_CHOLMOD_LINKED ON)

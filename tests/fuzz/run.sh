@@ -19,7 +19,7 @@ flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
 mkdir -p "$out/artifacts"
 # The engine once, as objects shared by the three targets.
 objs=()
-for src in "$root"/libdda/src/*.cpp; do
+for src in "$root"/libdda/src/*.cpp "$root"/libdda/src/solver/*.cpp; do
   obj="$out/obj/$(basename "${src%.cpp}").o"
   objs+=("$obj")
   if [ ! -f "$obj" ] || [ -n "$(find "$root/libdda" -newer "$obj" -name '*.[ch]*' | head -1)" ]; then

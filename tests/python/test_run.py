@@ -260,7 +260,7 @@ def _cpp_biaxial_sand() -> Path | None:
     if not exe.is_file() or not os.access(exe, os.X_OK):
         return None
     # biaxial_sand's own sources (another example's edit relinks only that example)
-    sources = [p for d in ("libdda/src", "libdda/include/dda") for p in (REPO / d).glob("*")
+    sources = [p for d in ("libdda/src", "libdda/src/solver", "libdda/include/dda") for p in (REPO / d).glob("*")
                if p.is_file() and p.suffix in (".cpp", ".h")] + [REPO / "examples" / "biaxial_sand.cpp"]
     if sources and max(p.stat().st_mtime for p in sources) > exe.stat().st_mtime:
         return None  # stale

@@ -73,7 +73,7 @@ def _cpp_determinism_binary() -> Path | None:
     exe = build / "tests" / "cpp" / "determinism_test"
     if not exe.is_file() or not os.access(exe, os.X_OK):
         return None
-    sources = [p for d in ("libdda/src", "libdda/include/dda") for p in (REPO / d).glob("*") if p.is_file()]
+    sources = [p for d in ("libdda/src", "libdda/src/solver", "libdda/include/dda") for p in (REPO / d).glob("*") if p.is_file()]
     if sources and max(p.stat().st_mtime for p in sources) > exe.stat().st_mtime:
         return None  # stale: built from older engine sources
     return exe

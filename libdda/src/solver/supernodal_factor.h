@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The numeric supernodal Cholesky factorisation K = L L^T over a CHOLMOD symbolic analysis
-// (internal to linear_solve.cpp; built with CHOLMOD only).
+// (internal to the solver, libdda/src/solver/; built with CHOLMOD only).
 //
 // The same left-looking supernodal method as CHOLMOD's cholmod_factorize (Ng and Peyton 1993):
 // each supernode gathers the updates of its descendants, then factorises its diagonal block

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Counting sort into CSR, shared by the system pattern (linear_solve.cpp) and the supernodal
+// Counting sort into CSR, shared by the system pattern (pattern.cpp) and the supernodal
 // plan (supernodal_factor.cpp); internal to libdda.
 #pragma once
 

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+// Adding couplings and loads into K and F at the entries the pattern gives them, and the block
+// terms that every iteration of a step starts from.
+#include <algorithm>
+#include <array>
+
+#include "dda/linear_solve.h"
+
+namespace dda {
+
+namespace {
+// add_coupling's body for any 6 x 6 coupling given entry by entry: kij(a, c) is the entry of
+// row a (unknown a of block i) and column c (unknown c of block j).
+template <class Entries>
+void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Entries& kij,
+                          CouplingPart part = CouplingPart::Both) {
+  const bool to_k = part != CouplingPart::RhsOnly, to_f = part != CouplingPart::MatrixOnly;
+  // A coupling moves to F only stiffness x known displacement: nothing (but zeros) unless one of
+  // its blocks has a prescribed move this step, so the F half of the others is skipped.
+  auto still = [&](int blk) { return (ctx.prescribed_d[blk].array() == 0).all(); };
+  if (!to_k && still(i) && still(j)) return;
+  // The slot stores (lo, hi) block order; kij is given with rows of i and columns of j.
+  const bool swapped = i > j;
+  const std::array<int, 6>& di = sys.dof_index[i];
+  const std::array<int, 6>& dj = sys.dof_index[j];
+  const std::array<int, 36>& entry = sys.slot_entries[slot];
+  double* values = sys.K.valuePtr();
+  for (int a = 0; a < 6; ++a) {
+    for (int c = 0; c < 6; ++c) {
+      const double v = kij(a, c);
+      if (v == 0) continue;
+      const int gi = di[a], gj = dj[c];
+      if (gi >= 0 && gj >= 0) {
+        const int pos = swapped ? entry[c * 6 + a] : entry[a * 6 + c];
+        if (pos >= 0 && to_k) values[pos] += v;
+      } else if (to_f) {
+        if (gi >= 0) sys.F[gi] -= v * ctx.prescribed_d[j][c];
+        else if (gj >= 0 && i != j) sys.F[gj] -= v * ctx.prescribed_d[i][a];
+      }
+    }
+  }
+}
+}  // namespace
+
+void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Mat6& kij) {
+  add_coupling_entries(sys, ctx, slot, i, j, [&](int a, int c) { return kij(a, c); });
+}
+
+void add_outer_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, double k, const Vec6& ri,
+                        const Vec6& rj, CouplingPart part) {
+  // (k ri[a]) rj[c]: the entries of the matrix k * ri * rj.transpose() to the last bit.
+  add_coupling_entries(sys, ctx, slot, i, j, [&](int a, int c) { return (k * ri[a]) * rj[c]; }, part);
+}
+
+void add_load(SolverState& sys, int i, const Vec6& f) {
+  for (int a = 0; a < 6; ++a)
+    if (sys.dof_index[i][a] >= 0) sys.F[sys.dof_index[i][a]] += f[a];
+}
+
+void load_block_terms(const World& world, const StepContext& ctx, SolverState& sys) {
+  std::fill(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros(), 0.0);
+  sys.F.setZero(sys.unknowns);
+  for (int i = 0; i < world.blocks().count(); ++i) {
+    add_coupling(sys, ctx, sys.diagonal_slot[i], i, i, ctx.block_k[i]);
+    add_load(sys, i, ctx.block_f[i]);
+  }
+  sys.base_values.assign(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros());
+  sys.base_rhs = sys.F;
+  sys.assembled_states.clear();  // the contact terms go on new block terms
+}
+
+}  // namespace dda

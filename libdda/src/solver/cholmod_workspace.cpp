@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: MIT
+// The CHOLMOD path's workspace (CholmodFactor, solver_internal.h): its two CHOLMOD workspaces,
+// the factor's memory kept from one factor to the next and the simplicial copy the updates work
+// on; and the CHOLMOD view of K and CHOLMOD's failures as SolverErrors.
+#ifdef DDA_HAVE_CHOLMOD
+
+#include <cstring>
+#include <future>
+#include <sstream>
+#include <utility>
+
+#include "dda/errors.h"
+#include "solver_internal.h"
+
+namespace dda {
+
+CholmodFactor::CholmodFactor(double supernodal_switch) {
+  configure(common, supernodal_switch);
+  configure(ahead_common, supernodal_switch);
+}
+
+void CholmodFactor::configure(cholmod_common& common, double supernodal_switch) {
+  cholmod_start(&common);
+  common.print = 0;  // failures are reported through SolverError, not printed
+  // Supernodal only when the factor is dense enough for BLAS to pay (flops / nnz(L) >=
+  // kSupernodalSwitch, linear_solve.h), else simplicial LDL^T, which the low-rank updates
+  // use as it is (a copy, no conversion). CHOLMOD's own switch, 40, made the dense
+  // 5,495-grain pattern (1.35e8 flops, nnz(L) 1.5e6, ratio 90) supernodal: 0.09-0.12 s a
+  // factorisation with its two BLAS threads on an idle machine and 0.10-0.81 s beside
+  // another run, against 0.074-0.114 s on one thread either way for simplicial; converting
+  // the supernodal factor for the updates cost 7-16 ms more a step, the simplicial copy
+  // 4-12 ms. The loose state (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s.
+  // Denser d = 2 mm states, one BLAS thread, beside another run: at ratio 128 (2.0e8 flops,
+  // nnz(L) 1.6e6) 0.13-0.15 s either way, and the updates 10-20 % slower after a supernodal
+  // one; at ratio 174 (the consolidated specimen in loading, 4.5e8 flops, nnz(L) 2.6e6)
+  // supernodal 0.17-0.19 s against 0.28-0.31 s, the updates the same. Hence 150, with
+  // cholmod_factorize. Since the engine makes supernodal factors itself (supernodal_factor.h),
+  // 0.026-0.031 s at ratio 150-165 on the random 5,500-grain specimen, whose analyses fall on
+  // either side of 150: the simplicial ones cost 0.14-0.15 s. 30 loading steps there, median
+  // 0.341 s a step at 150, 0.239 s at 80, 0.244 s at 40; the default benchmark's loose
+  // states (ratio about 33) the same at 150, 40 and 10. Hence CHOLMOD's own default, 40.
+  common.supernodal = CHOLMOD_AUTO;
+  common.supernodal_switch = supernodal_switch;
+  common.final_ll = false;
+}
+
+CholmodFactor::~CholmodFactor() {
+  if (ahead.valid()) ahead.wait();  // (its factor is freed with the future, in ahead_common)
+  ahead = {};
+  drop_copy_ahead();
+  retire_copy();
+  retire_factor();
+  if (spare_copy) cholmod_free_factor(&spare_copy, &common);
+  free_spare_values();
+  cholmod_finish(&common);
+  cholmod_finish(&ahead_common);
+}
+
+void CholmodFactor::free_spare_values() {
+  if (spare_values) cholmod_free(spare_capacity, sizeof(double), spare_values, &common);
+  spare_values = nullptr;
+  spare_capacity = 0;
+}
+
+void CholmodFactor::keep_values(double* values, size_t capacity) {
+  if (capacity < spare_capacity) std::swap(values, spare_values), std::swap(capacity, spare_capacity);
+  free_spare_values();
+  spare_values = values;
+  spare_capacity = capacity;
+}
+
+void CholmodFactor::retire_factor() {
+  drop_copy_ahead();  // (it reads L)
+  if (!L) return;
+  if (L->is_super && L->x) {
+    keep_values(static_cast<double*>(L->x), values_capacity);
+    L->x = nullptr;  // (cholmod_free_factor frees only what is left)
+    L->xtype = CHOLMOD_PATTERN;
+  }
+  cholmod_free_factor(&L, &common);
+}
+
+bool CholmodFactor::give_values(long& kept) {
+  if (fresh_memory || spare_capacity < L->xsize) {
+    free_spare_values();
+    const size_t capacity = with_room(L->xsize);
+    L->x = cholmod_malloc(capacity, sizeof(double), &common);
+    if (!L->x) return false;
+    values_capacity = capacity;
+  } else {
+    L->x = spare_values;
+    values_capacity = spare_capacity;
+    spare_values = nullptr;
+    spare_capacity = 0;
+    ++kept;
+  }
+  L->xtype = CHOLMOD_REAL;
+  L->dtype = CHOLMOD_DOUBLE;
+  L->minor = L->n;
+  return true;
+}
+
+void CholmodFactor::retire_copy() {
+  if (!Lu) return;
+  if (spare_copy) cholmod_free_factor(&spare_copy, &common);
+  spare_copy = Lu;
+  Lu = nullptr;
+}
+
+bool CholmodFactor::make_copy(long& kept) {
+  if (!L->is_super || fresh_memory) {
+    Lu = cholmod_copy_factor(L, &common);
+    if (Lu && cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, Lu, &common)) return true;
+    if (Lu) cholmod_free_factor(&Lu, &common);
+    return false;
+  }
+  cholmod_factor* copy = take_copy_ahead();
+  if (!copy) {
+    copy = spare_fitting_copy();
+    if (copy)
+      ++kept;
+    else
+      copy = allocate_simplicial_ldl(L->n, with_room(L->xsize), &common);
+    if (!copy) return false;
+    copy_to_simplicial_ldl(L, copy);
+  }
+  Lu = copy;
+  return true;
+}
+
+cholmod_factor* CholmodFactor::spare_fitting_copy() {
+  cholmod_factor* copy = spare_copy;
+  spare_copy = nullptr;
+  // (an update may have reallocated the arrays: CHOLMOD keeps nzmax and the pointers so)
+  if (copy && (copy->n != L->n || copy->nzmax < L->xsize || copy->is_super || copy->xtype != CHOLMOD_REAL ||
+               !copy->p || !copy->i || !copy->x || !copy->nz || !copy->next || !copy->prev))
+    cholmod_free_factor(&copy, &common);
+  return copy;
+}
+
+void CholmodFactor::start_copy_ahead(long& kept) {
+  if (!L || !L->is_super || !L->x || Lu || copy_ahead.valid() || fresh_memory) return;
+  pending_copy = spare_fitting_copy();
+  if (!pending_copy) return;
+  ++kept;
+  cholmod_factor* to = pending_copy;
+  const cholmod_factor* from = L;
+  copy_ahead = std::async(std::launch::async, [from, to] { copy_to_simplicial_ldl(from, to); });
+}
+
+cholmod_factor* CholmodFactor::take_copy_ahead() {
+  if (!copy_ahead.valid()) return nullptr;
+  copy_ahead.get();
+  cholmod_factor* copy = pending_copy;
+  pending_copy = nullptr;
+  return copy;
+}
+
+void CholmodFactor::drop_copy_ahead() {
+  cholmod_factor* copy = take_copy_ahead();
+  if (!copy) return;
+  if (spare_copy) cholmod_free_factor(&spare_copy, &common);
+  spare_copy = copy;
+}
+
+}  // namespace dda
+
+namespace dda::solver_detail {
+
+// A CHOLMOD view of K (lower triangle, CSC, int indices), no copy.
+cholmod_sparse view(SolverState::SparseMatrix& K) {
+  cholmod_sparse A;
+  std::memset(&A, 0, sizeof A);
+  A.nrow = A.ncol = static_cast<size_t>(K.rows());
+  A.nzmax = static_cast<size_t>(K.nonZeros());
+  A.p = K.outerIndexPtr();
+  A.i = K.innerIndexPtr();
+  A.x = K.valuePtr();
+  A.stype = -1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  return A;
+}
+
+[[noreturn]] void throw_cholmod(const World& world, const cholmod_common& c, const char* what) {
+  std::ostringstream msg;
+  msg << "CHOLMOD " << what << " failed at step " << world.step_count() << " (status " << c.status << ")";
+  throw SolverError(msg.str(), world.step_count());
+}
+
+}  // namespace dda::solver_detail
+
+#endif  // DDA_HAVE_CHOLMOD
