@@ -47,7 +47,7 @@ namespace dda {
 constexpr int kAutoCholmodUnknowns = 1000;
 // Supernodal factors (LL^T, BLAS on dense blocks; supernodal_factor.h) from this ratio of
 // flops to nnz(L) up, else CHOLMOD's simplicial LDL^T (40 is CHOLMOD's own default; see
-// linear_solve.cpp). SolverDiagnostics::supernodal_switch replaces it (a measurement knob).
+// solver/cholmod_workspace.cpp). SolverDiagnostics::supernodal_switch replaces it (a measurement knob).
 constexpr double kSupernodalSwitch = 40;
 
 // What a requested solver runs as in this build: EigenLdlt when the library was built without
@@ -79,7 +79,7 @@ int blas_threads();
 std::string solver_threads_problem(int threads);
 void use_blas_threads(int threads);
 
-struct CholmodFactor;  // CHOLMOD workspace and factor (linear_solve.cpp)
+struct CholmodFactor;  // CHOLMOD workspace and factor (solver/solver_internal.h)
 
 struct SolverState {
   using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -110,7 +110,7 @@ struct SolverState {
   bool analysed = false;
   // When the last pattern change only added entries and the CHOLMOD path keeps its factor
   // (a contact closed outside the pattern within a step): the new position in K of each entry
-  // of the pattern before, until the factor's recorded K is moved over (linear_solve.cpp).
+  // of the pattern before, until the factor's recorded K is moved over (solver/cholmod_factor.cpp).
   std::vector<int> grown_positions;
   // Statistics: of the last analysis (nnz(L); flops on the CHOLMOD path only), and counts of
   // analyses, numeric factorisations and low-rank updates (CHOLMOD path) so far.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "solver/pattern_selection.h"
+#include "pattern_selection.h"
 
 #include <vector>
 
