@@ -1239,11 +1239,14 @@ void start_analysis_ahead(const World& world, SolverState& sys) {
 // positive definite the supernodal factor is made again by cholmod_factorize, whose status and
 // L->minor the caller diagnoses. SolverDiagnostics::own_supernodal_factorization = false makes every factor
 // with cholmod_factorize: a diagnosis knob (other bits, the same answer to round-off).
+// The BLAS runs on one thread (the factor's bits would depend on its thread count), or on
+// SolverDiagnostics::factor_blas_threads, a measurement knob: cholmod_factorize's only
+// parallelism is the BLAS's.
 void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
   cholmod_common& c = f.common;
   cholmod_sparse A = view(sys.K);
   cholmod_factor* L = f.L;
-  use_blas_threads(1);  // the factor's bits would depend on the BLAS's thread count
+  use_blas_threads(std::max(1, sys.diagnostics.factor_blas_threads));
   f.drop_copy_ahead();  // (it reads L->x, which this rewrites)
   if (L->is_super && !L->x && !f.give_values(sys.kept_value_arrays)) return;  // status says why
   if (L->is_super && sys.diagnostics.own_supernodal_factorization) {
@@ -1287,7 +1290,9 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.used_update = false;
   f.retire_copy();
   f.valid = false;
+  const auto t0 = Clock::now();
   numeric_factor(sys, f, world.settings().solver_threads);
+  sys.factorization_seconds += seconds_since(t0);
   ++sys.factorizations;
   if (c.status < CHOLMOD_OK) throw_cholmod(world, c, "factorisation");
   const int n = static_cast<int>(f.L->n);

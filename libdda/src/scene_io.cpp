@@ -173,7 +173,8 @@ json schedule_json(const TimeTable& t) {
 // "settings": {"diagnostics": {...}}: every field of SolverDiagnostics, each optional.
 SolverDiagnostics read_diagnostics(const json& j, const std::string& path) {
   Reader::only(j, path, {"trace_solver", "trace_open_close", "fill_ordering", "supernodal_switch", "low_rank_updates",
-                         "update_max_rank", "own_supernodal_factorization", "fresh_factor_memory", "analysis_ahead"});
+                         "update_max_rank", "own_supernodal_factorization", "factor_blas_threads", "fresh_factor_memory",
+                         "analysis_ahead"});
   SolverDiagnostics d;
   auto flag = [&](const char* name, bool& out) {
     if (j.contains(name)) out = Reader::boolean(j[name], path + "." + name);
@@ -198,6 +199,9 @@ SolverDiagnostics read_diagnostics(const json& j, const std::string& path) {
   if (j.contains("update_max_rank"))
     d.update_max_rank = Reader::integer(j["update_max_rank"], path + ".update_max_rank", 0,
                                         static_cast<long long>(find_setting("diagnostics", "update_max_rank")->max));
+  if (j.contains("factor_blas_threads"))
+    d.factor_blas_threads = Reader::integer(j["factor_blas_threads"], path + ".factor_blas_threads", 0,
+                                            static_cast<long long>(find_setting("diagnostics", "factor_blas_threads")->max));
   return d;
 }
 
@@ -209,6 +213,7 @@ json diagnostics_json(const SolverDiagnostics& d) {
           {"low_rank_updates", d.low_rank_updates},
           {"update_max_rank", d.update_max_rank},
           {"own_supernodal_factorization", d.own_supernodal_factorization},
+          {"factor_blas_threads", d.factor_blas_threads},
           {"fresh_factor_memory", d.fresh_factor_memory},
           {"analysis_ahead", d.analysis_ahead}};
 }

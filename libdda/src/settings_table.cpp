@@ -181,6 +181,8 @@ std::vector<SettingInfo> build_table() {
                  "CHOLMOD path: > 0, a fixed largest update rank (springs) in place of the rule (0: the rule)"),
       diagnostic("own_supernodal_factorization", SettingType::Boolean, 1, d.own_supernodal_factorization,
                  "CHOLMOD path: the engine's supernodal factorisation (false: cholmod_factorize; other last bits)"),
+      diagnostic("factor_blas_threads", SettingType::Integer, kMaxSolverThreads, d.factor_blas_threads,
+                 "CHOLMOD path: > 0, BLAS threads under the numeric factorisations (other last bits; 0: one)"),
       diagnostic("fresh_factor_memory", SettingType::Boolean, 1, d.fresh_factor_memory,
                  "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits)"),
       diagnostic("analysis_ahead", SettingType::Boolean, 1, d.analysis_ahead,
@@ -281,6 +283,7 @@ void validate_settings(const Settings& s) {
   }
   check_setting("diagnostics", "supernodal_switch", s.diagnostics.supernodal_switch);
   check_setting("diagnostics", "update_max_rank", s.diagnostics.update_max_rank);
+  check_setting("diagnostics", "factor_blas_threads", s.diagnostics.factor_blas_threads);
   if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
     throw InputError("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
 }

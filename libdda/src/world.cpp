@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <sstream>
 #include <utility>
 
@@ -347,6 +348,24 @@ void World::set_friction_settling(int limit, double tolerance) {
 }
 
 void World::set_solver_threads(int threads) { set_validated(scene_.settings, &Settings::solver_threads, threads); }
+
+void World::set_diagnostics(const SolverDiagnostics& diagnostics) {
+  Settings s = scene_.settings;
+  s.diagnostics = diagnostics;
+  validate_settings(s);
+  const SolverMemory memory = solver_memory(*solver_);
+  auto fresh = std::make_unique<SolverState>(s.linear_solver, s.diagnostics);
+  const Settings old = scene_.settings;
+  scene_.settings = s;  // (the restore reads the world's settings)
+  try {
+    restore_solver_memory(*this, memory, *fresh);
+  } catch (...) {
+    scene_.settings = old;
+    throw;
+  }
+  delete solver_;
+  solver_ = fresh.release();
+}
 
 void World::set_penalty(double pn) {
   check_positive(pn, "penalty");

@@ -134,6 +134,7 @@ TEST(SettingsTable, DiagnosticsAreSettingsOfTheSceneAndTheSolver) {
   s.settings.diagnostics.update_max_rank = 12;
   s.settings.diagnostics.analysis_ahead = false;
   s.settings.diagnostics.trace_solver = true;
+  s.settings.diagnostics.factor_blas_threads = 2;
   const Scene back = scene_from_json(scene_to_json(s));
   EXPECT_TRUE(back.settings.diagnostics == s.settings.diagnostics);
   EXPECT_EQ(back.settings.diagnostics.fill_ordering, FillOrdering::BlockAmd);
@@ -143,6 +144,18 @@ TEST(SettingsTable, DiagnosticsAreSettingsOfTheSceneAndTheSolver) {
   EXPECT_EQ(w.solver_state().supernodal_switch, kSupernodalSwitch);
   s.settings.diagnostics.supernodal_switch = 7;
   EXPECT_EQ(World(s).solver_state().supernodal_switch, 7);
+  // Between steps (World::set_diagnostics): the solver takes them; a bad one is refused and
+  // nothing changes.
+  SolverDiagnostics d;
+  d.own_supernodal_factorization = false;
+  w.set_diagnostics(d);
+  EXPECT_TRUE(w.solver_state().diagnostics == d);
+  EXPECT_TRUE(w.settings().diagnostics == d);
+  SolverDiagnostics bad = d;
+  bad.factor_blas_threads = kMaxSolverThreads + 1;
+  EXPECT_THROW(w.set_diagnostics(bad), InputError);
+  EXPECT_TRUE(w.solver_state().diagnostics == d);
+  EXPECT_TRUE(w.settings().diagnostics == d);
 
   auto read_error = [](const std::string& diagnostics) {
     try {
@@ -155,6 +168,7 @@ TEST(SettingsTable, DiagnosticsAreSettingsOfTheSceneAndTheSolver) {
   };
   EXPECT_NE(read_error(R"({"fill_ordering": "colamd"})").find("settings.diagnostics.fill_ordering"), std::string::npos);
   EXPECT_NE(read_error(R"({"update_max_rank": -1})").find("settings.diagnostics.update_max_rank"), std::string::npos);
+  EXPECT_NE(read_error(R"({"factor_blas_threads": 65})").find("settings.diagnostics.factor_blas_threads"), std::string::npos);
   EXPECT_NE(read_error(R"({"supernodal_switch": 1e300})").find("settings.diagnostics.supernodal_switch"), std::string::npos);
   EXPECT_NE(read_error(R"({"trace": true})").find("no such field"), std::string::npos);
   s.settings.diagnostics.supernodal_switch = -1;

@@ -226,6 +226,7 @@ class SolverDiagnostics:
     low_rank_updates: bool
     update_max_rank: int  # springs; 0: the rule
     own_supernodal_factorization: bool
+    factor_blas_threads: int  # 0: one
     fresh_factor_memory: bool
     analysis_ahead: bool
     def __init__(self, **fields: Any) -> None: ...

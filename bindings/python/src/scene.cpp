@@ -284,6 +284,9 @@ void init_scene(py::module_& m) {
       .def_readwrite("own_supernodal_factorization", &SolverDiagnostics::own_supernodal_factorization,
                      "CHOLMOD path: the engine's supernodal factorisation; False: cholmod_factorize (other last\n"
                      "bits). Default True")
+      .def_readwrite("factor_blas_threads", &SolverDiagnostics::factor_blas_threads,
+                     "CHOLMOD path: > 0, BLAS threads under the numeric factorisations, in [0, 64] (other last\n"
+                     "bits). Default 0: one")
       .def_readwrite("fresh_factor_memory", &SolverDiagnostics::fresh_factor_memory,
                      "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits). Default False")
       .def_readwrite("analysis_ahead", &SolverDiagnostics::analysis_ahead,

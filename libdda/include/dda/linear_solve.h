@@ -64,6 +64,8 @@ bool cholmod_available();  // the library was built with CHOLMOD
 // bits do not depend on the count. The BLAS is found by name at run time (openblas_set_num_threads,
 // whatever libblas.so.3 points to); another BLAS offers no thread control here and is taken to
 // be single-threaded (the reference BLAS). Not thread-safe: the count is one per process.
+// (SolverDiagnostics::factor_blas_threads, a measurement knob, sets another count for the
+// factorisations.)
 //  - blas_description: "OpenBLAS 0.3.21 ... MAX_THREADS=64" (its own config string), or
 //    "a BLAS without thread control (taken as single-threaded)";
 //  - blas_thread_control: whether the thread count can be set;
@@ -118,6 +120,7 @@ struct SolverState {
   bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
   long supernodes = 0;      // and its supernodes (0: simplicial)
   long analyses = 0, factorizations = 0, updates = 0, predictions = 0;  // predictions: predict_displacement
+  double factorization_seconds = 0;  // CHOLMOD path: wall time of its numeric factorisations so far (s)
   // Of `analyses`: made on another thread from the moment the pattern was built
   // (analyses_ahead), and of those, taken at the end of a prediction (beside it).
   long analyses_ahead = 0, analyses_beside_prediction = 0;

@@ -122,6 +122,11 @@ struct SolverDiagnostics {
   /// CHOLMOD path: the engine's supernodal factorisation (false: cholmod_factorize for every
   /// factor; other last bits, the same answer).
   bool own_supernodal_factorization = true;
+  /// CHOLMOD path: > 0, the BLAS threads under every numeric factorisation (a threaded BLAS,
+  /// linear_solve.h: more than 1 gives other last bits, and an InputError at the factorisation
+  /// when the BLAS cannot run them); 0: one, the engine's rule. For measuring cholmod_factorize,
+  /// whose only parallelism is the BLAS's, at its best.
+  int factor_blas_threads = 0;
   /// CHOLMOD path: allocate every factor's values afresh and let CHOLMOD copy and convert them
   /// for the updates, instead of the engine's kept arrays (same bits).
   bool fresh_factor_memory = false;

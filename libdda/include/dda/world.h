@@ -171,6 +171,11 @@ class World {
   /// Settings::solver_threads between steps (1 to kMaxSolverThreads; threads of the supernodal
   /// factorisation, which do not change its bits).
   void set_solver_threads(int threads);
+  /// Settings::diagnostics between steps (validated): the solver starts again from its memory
+  /// under them, as a checkpoint's restore would (pattern and last factor made again, the
+  /// factor's bits as the new switches make them), e.g. to compare solver switches from one
+  /// restored state.
+  void set_diagnostics(const SolverDiagnostics& diagnostics);
   /// Switches the analysis mode between steps (a damped dynamic consolidation before a static
   /// test, say): `velocity_ratio` in [0, 1] is Settings::velocity_ratio (read in dynamic mode).
   /// Leaving dynamic mode zeroes every velocity, so that a later return starts from rest.
