@@ -190,6 +190,8 @@ std::vector<SettingInfo> build_table() {
                  "CHOLMOD path: > 0, a fixed largest update rank (springs) in place of the rule (0: the rule)"),
       diagnostic("own_supernodal_factorization", &SolverDiagnostics::own_supernodal_factorization,
                  "CHOLMOD path: the engine's supernodal factorisation (false: cholmod_factorize; other last bits)"),
+      diagnostic("factor_blas_threads", kMaxSolverThreads, &SolverDiagnostics::factor_blas_threads,
+                 "CHOLMOD path: > 0, BLAS threads under the numeric factorisations (other last bits; 0: one)"),
       diagnostic("fresh_factor_memory", &SolverDiagnostics::fresh_factor_memory,
                  "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits)"),
       diagnostic("analysis_ahead", &SolverDiagnostics::analysis_ahead,

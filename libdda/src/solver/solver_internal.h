@@ -4,9 +4,9 @@
 // factorisation, and with CHOLMOD the factor workspace (CholmodFactor) and the steps of its path.
 // Each declaration names the file that defines it.
 #pragma once
-#include <chrono>
 #include <vector>
 
+#include "../stage_timer.h"
 #include "dda/linear_solve.h"
 
 #ifdef DDA_HAVE_CHOLMOD
@@ -20,10 +20,7 @@
 
 namespace dda::solver_detail {
 
-using Clock = std::chrono::steady_clock;
-inline double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Clock = StageClock;  // seconds_since: stage_timer.h
 inline long long pair_key(int i, int j) { return static_cast<long long>(i) << 32 | static_cast<unsigned>(j); }
 
 // solver_kind.cpp
