@@ -7,7 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(dda_commands STATIC dispatch.cpp run_command.cpp scene_command.cpp biaxial_command.cpp generic_output.cpp
             vtk_output.cpp)
 target_include_directories(dda_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dda_commands PUBLIC dda::dda PRIVATE Boost::program_options nlohmann_json::nlohmann_json)
+target_link_libraries(dda_commands PUBLIC dda::dda dda::biaxial dda::scenes PRIVATE Boost::program_options nlohmann_json::nlohmann_json)
 # dda analyze, when the analysis library is built (CGAL, GSL).
 if(TARGET dda::analysis)
   target_sources(dda_commands PRIVATE analyze_command.cpp)

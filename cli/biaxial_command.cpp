@@ -27,6 +27,7 @@
 #include "dda/linear_solve.h"
 #include "dda/run_folder.h"
 #include "dda/run_output.h"
+#include "dda/biaxial_settings.h"
 #include "dda/settings_table.h"
 #include "commands.h"
 #include "options.h"
@@ -168,36 +169,36 @@ int biaxial_command(const std::vector<std::string>& argv, const Program& program
   po::options_description opt(me + ": DDA biaxial test of a sand model (paper defaults)");
   opt.add_options()("help,h", "show this help")
       ("out,o", po::value(&out)->default_value(out), "run folder to write")
-      ("diameter", po::value(&c.layout.diameter)->default_value(c.layout.diameter), ("particle circumscribed diameter d" + help_suffix("layout", "diameter")).c_str())
-      ("order", po::value(&c.layout.order)->default_value(c.layout.order), ("polygon order (vertices per particle)" + help_suffix("layout", "order")).c_str())
-      ("rows", po::value(&c.layout.rows)->default_value(c.layout.rows), ("rows of particles" + help_suffix("layout", "rows")).c_str())
-      ("long-row", po::value(&c.layout.long_row)->default_value(c.layout.long_row), ("particles in the bottom row (next rows alternate with one fewer)" + help_suffix("layout", "long_row")).c_str())
+      ("diameter", po::value(&c.layout.diameter)->default_value(c.layout.diameter), ("particle circumscribed diameter d" + help_suffix("layout", "diameter", biaxial_settings_table())).c_str())
+      ("order", po::value(&c.layout.order)->default_value(c.layout.order), ("polygon order (vertices per particle)" + help_suffix("layout", "order", biaxial_settings_table())).c_str())
+      ("rows", po::value(&c.layout.rows)->default_value(c.layout.rows), ("rows of particles" + help_suffix("layout", "rows", biaxial_settings_table())).c_str())
+      ("long-row", po::value(&c.layout.long_row)->default_value(c.layout.long_row), ("particles in the bottom row (next rows alternate with one fewer)" + help_suffix("layout", "long_row", biaxial_settings_table())).c_str())
       ("circles-layout", po::bool_switch(&circles_layout),
        "the layout at spacing d and pitch d sin 60 (the circumscribed circles touch, the polygons do not; 34 of 146 "
        "contacts stay open after consolidation) instead of the default closed lattice (docs/specimen.md)")
       ("fill-paper-box-2mm", po::bool_switch(&fill_2mm), "the d = 2 mm reading: fill the paper's 0.100 x 0.193 m box (about 5,500 particles)")
       ("random", po::value(&random.count)->default_value(0), ("N > 0: a random polydisperse specimen of N particles instead of the paper's layout" +
-       help_suffix("random_specimen", "count")).c_str())
-      ("random-width", po::value(&random.width)->default_value(random.width), ("random: width of the loose packing's box" + help_suffix("random_specimen", "width")).c_str())
-      ("d-min", po::value(&random.d_min)->default_value(random.d_min), ("random: smallest circumscribed diameter" + help_suffix("random_specimen", "d_min")).c_str())
-      ("d-max", po::value(&random.d_max)->default_value(random.d_max), ("random: largest circumscribed diameter" + help_suffix("random_specimen", "d_max")).c_str())
+       help_suffix("random_specimen", "count", biaxial_settings_table())).c_str())
+      ("random-width", po::value(&random.width)->default_value(random.width), ("random: width of the loose packing's box" + help_suffix("random_specimen", "width", biaxial_settings_table())).c_str())
+      ("d-min", po::value(&random.d_min)->default_value(random.d_min), ("random: smallest circumscribed diameter" + help_suffix("random_specimen", "d_min", biaxial_settings_table())).c_str())
+      ("d-max", po::value(&random.d_max)->default_value(random.d_max), ("random: largest circumscribed diameter" + help_suffix("random_specimen", "d_max", biaxial_settings_table())).c_str())
       ("seed", po::value(&random.seed)->default_value(random.seed), "random: seed of the specimen")
       ("target-porosity", po::value(&target_porosity)->default_value(target_porosity), "random: box porosity at which frictionless compaction stops (0: none; it runs to equilibrium)")
       ("compaction-plateau-steps", po::value(&plateau_steps)->default_value(plateau_steps),
        "random: the compaction also stops when the box porosity fell by less than 2e-4 over this many steps (0: no such stop)")
       ("youngs-modulus", po::value(&c.particle.youngs_modulus)->default_value(c.particle.youngs_modulus), "particle E (Pa)")
       ("poisson", po::value(&c.particle.poisson_ratio)->default_value(c.particle.poisson_ratio), "particle Poisson's ratio")
-      ("particle-friction", po::value(&c.particle_friction_deg)->default_value(c.particle_friction_deg), ("inter-particle friction angle" + help_suffix("biaxial", "particle_friction_deg")).c_str())
-      ("plate-friction", po::value(&c.plate_friction_deg)->default_value(c.plate_friction_deg), ("particle-plate friction angle" + help_suffix("biaxial", "plate_friction_deg")).c_str())
-      ("sigma3", po::value(&c.sigma3)->default_value(c.sigma3), ("lateral stress" + help_suffix("biaxial", "sigma3")).c_str())
-      ("consolidation", po::value(&c.consolidation_stress)->default_value(c.consolidation_stress), ("isotropic consolidation stress" + help_suffix("biaxial", "consolidation_stress")).c_str())
+      ("particle-friction", po::value(&c.particle_friction_deg)->default_value(c.particle_friction_deg), ("inter-particle friction angle" + help_suffix("biaxial", "particle_friction_deg", biaxial_settings_table())).c_str())
+      ("plate-friction", po::value(&c.plate_friction_deg)->default_value(c.plate_friction_deg), ("particle-plate friction angle" + help_suffix("biaxial", "plate_friction_deg", biaxial_settings_table())).c_str())
+      ("sigma3", po::value(&c.sigma3)->default_value(c.sigma3), ("lateral stress" + help_suffix("biaxial", "sigma3", biaxial_settings_table())).c_str())
+      ("consolidation", po::value(&c.consolidation_stress)->default_value(c.consolidation_stress), ("isotropic consolidation stress" + help_suffix("biaxial", "consolidation_stress", biaxial_settings_table())).c_str())
       ("consolidation-max-steps", po::value(&c.consolidation_max_steps)->default_value(c.consolidation_max_steps),
-       ("consolidation gives up (exit 3) past this many steps" + help_suffix("biaxial", "consolidation_max_steps")).c_str())
+       ("consolidation gives up (exit 3) past this many steps" + help_suffix("biaxial", "consolidation_max_steps", biaxial_settings_table())).c_str())
       ("consolidation-velocity-ratio", po::value(&c.consolidation_velocity_ratio)->default_value(c.consolidation_velocity_ratio),
        "0: consolidate in static mode (the paper); in (0, 1]: a damped dynamic consolidation carrying this fraction of the velocity between steps")
       ("plate-density", po::value(&c.plate_density)->default_value(c.plate_density),
-       ("plate density (0: the particles'); heavier plates let sigma3 drift in static mode" + help_suffix("biaxial", "plate_density")).c_str())
-      ("strain-per-step", po::value(&c.strain_per_step)->default_value(c.strain_per_step), ("axial strain increment per step" + help_suffix("biaxial", "strain_per_step")).c_str())
+       ("plate density (0: the particles'); heavier plates let sigma3 drift in static mode" + help_suffix("biaxial", "plate_density", biaxial_settings_table())).c_str())
+      ("strain-per-step", po::value(&c.strain_per_step)->default_value(c.strain_per_step), ("axial strain increment per step" + help_suffix("biaxial", "strain_per_step", biaxial_settings_table())).c_str())
       ("loading-velocity-ratio", po::value(&c.loading_velocity_ratio)->default_value(c.loading_velocity_ratio),
        "0: the protocol in static mode (the paper), whose inertia term is a drag on every grain; in (0, 1]: "
        "in dynamic mode carrying this fraction of the velocity between steps. Given with --resume, it applies from there on")

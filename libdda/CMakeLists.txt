@@ -3,23 +3,14 @@
 add_library(dda STATIC
   src/assemble_block.cpp
   src/assemble_contact.cpp
-  src/biaxial.cpp
-  src/biaxial_checkpoint.cpp
-  src/biaxial_summary.cpp
   src/broad_phase.cpp
   src/checkpoint.cpp
   src/contact_detect.cpp
-  src/ensemble_summary.cpp
   src/friction_settle.cpp
   src/geometry.cpp
-  src/hard_case_scenes.cpp
   src/initial_overlaps.cpp
   src/open_close.cpp
   src/open_close_loop.cpp
-  src/packing_state.cpp
-  src/run_folder.cpp
-  src/run_output.cpp
-  src/run_summary.cpp
   src/scene_io.cpp
   src/settings_table.cpp
   src/solver/analysis_ahead.cpp
@@ -40,15 +31,12 @@ add_library(dda STATIC
   src/solver/solver_kind.cpp
   src/solver/solver_memory.cpp
   src/solver/supernodal_factor.cpp
-  src/specimen.cpp
-  src/specimen_perturbation.cpp
   src/state_hash.cpp
   src/step_cuts.cpp
   src/time_step.cpp
   src/time_table.cpp
   src/types.cpp
   src/update.cpp
-  src/verification_scenes.cpp
   src/world.cpp)
 add_library(dda::dda ALIAS dda)
 set_target_properties(dda PROPERTIES EXPORT_NAME dda)
@@ -91,10 +79,39 @@ if(DDA_DEFAULT_SOLVER_LDLT)
   target_compile_definitions(dda PRIVATE DDA_DEFAULT_SOLVER_LDLT)
 endif()
 
-# cmake --install: the engine's library, its headers and a dda:: package, so that another
-# project finds it with find_package(dda) and links dda::dda (tests/consumer builds one).
+# The paper's biaxial test beside the engine: specimens, the test and its run folders, their
+# table of settings. It drives a World through its public API only.
+add_library(dda_biaxial STATIC
+  src/biaxial.cpp
+  src/biaxial_checkpoint.cpp
+  src/biaxial_settings.cpp
+  src/biaxial_summary.cpp
+  src/ensemble_summary.cpp
+  src/packing_state.cpp
+  src/run_folder.cpp
+  src/run_output.cpp
+  src/run_summary.cpp
+  src/specimen.cpp
+  src/specimen_perturbation.cpp)
+add_library(dda::biaxial ALIAS dda_biaxial)
+set_target_properties(dda_biaxial PROPERTIES EXPORT_NAME biaxial)
+target_include_directories(dda_biaxial PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # the hashes' and the RNG's headers
+target_link_libraries(dda_biaxial PUBLIC dda PRIVATE nlohmann_json::nlohmann_json)
+
+# The verification and hard-case scenes (analytic answers, stiff and degenerate set-ups), for
+# the tests, the examples, the benchmarks, the CLI and Python.
+add_library(dda_scenes STATIC
+  src/hard_case_scenes.cpp
+  src/verification_scenes.cpp)
+add_library(dda::scenes ALIAS dda_scenes)
+set_target_properties(dda_scenes PROPERTIES EXPORT_NAME scenes)
+target_link_libraries(dda_scenes PUBLIC dda)
+
+# cmake --install: the engine's library (and the biaxial test's and the scenes'), their headers
+# and a dda:: package, so that another project finds it with find_package(dda) and links
+# dda::dda, dda::biaxial, dda::scenes (tests/consumer builds one).
 include(CMakePackageConfigHelpers)
-install(TARGETS dda EXPORT ddaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS dda dda_biaxial dda_scenes EXPORT ddaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/dda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 set(DDA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dda)
 install(EXPORT ddaTargets NAMESPACE dda:: DESTINATION ${DDA_CMAKE_DIR})

@@ -19,7 +19,7 @@ pybind11_add_module(_core MODULE NO_EXTRAS
   src/biaxial.cpp
   src/biaxial_summary.cpp
   src/io.cpp)
-target_link_libraries(_core PRIVATE dda::dda)
+target_link_libraries(_core PRIVATE dda::dda dda::biaxial dda::scenes)
 # The analysis submodule dda._core.analysis, when the analysis library is built
 # (DDA_BUILD_ANALYSIS=ON: CGAL, GSL, nlohmann-json found by analysis/CMakeLists.txt).
 if(TARGET dda::analysis)

@@ -13,6 +13,7 @@
 #include "dda/checkpoint.h"
 #include "dda/errors.h"
 #include "dda/geometry.h"
+#include "dda/biaxial_settings.h"
 #include "dda/settings_table.h"
 
 namespace dda {

@@ -7,9 +7,7 @@
 #include <sstream>
 
 #include "dda/errors.h"
-#include "dda/biaxial.h"
 #include "dda/linear_solve.h"
-#include "dda/specimen.h"
 
 // GCC 12 at -O3 reports -Wrestrict inside std::string's own copy for "literal" + string here, a
 // known false positive of that release (GCC bug 105329); nothing in this file overlaps buffers.
@@ -79,19 +77,9 @@ SettingInfo choice(const char* name, std::vector<std::string> choices, const cha
   i.doc = doc;
   return i;
 }
-// An entry of a group other than "settings" (the value lives in another struct, read by its caller).
 SettingInfo field(const char* group, const char* name, const char* unit, SettingType type, double lo, double hi,
                   bool lo_open, bool hi_open, double def, const char* doc) {
-  SettingInfo i;
-  i.group = group;
-  i.name = name;
-  i.unit = unit;
-  i.type = type;
-  i.min = lo, i.max = hi, i.min_open = lo_open, i.max_open = hi_open;
-  i.default_value = def;
-  i.default_text = number_text(def);
-  i.doc = doc;
-  return i;
+  return make_setting(group, name, unit, type, lo, hi, lo_open, hi_open, def, doc);
 }
 
 // Entries of group "diagnostics" (Settings::diagnostics, SolverDiagnostics), each range [0, hi].
@@ -115,9 +103,6 @@ SettingInfo diagnostic(const char* name, bool SolverDiagnostics::*member, const 
 std::vector<SettingInfo> build_table() {
   using S = Settings;
   const bool O = true, C = false;  // open / closed range ends
-  const RandomSpecimenSpec r;
-  const SpecimenLayout l;
-  const BiaxialConfig b;
   std::vector<SettingInfo> t = {
       choice("mode", {"dynamic", "static", "pure_static"}, "static", "analysis mode"),
       real("velocity_ratio", "-", 0, 1, C, C, &S::velocity_ratio,
@@ -196,39 +181,6 @@ std::vector<SettingInfo> build_table() {
                  "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits)"),
       diagnostic("analysis_ahead", &SolverDiagnostics::analysis_ahead,
                  "CHOLMOD path: analyse a new pattern on a second thread (false: at the factorisation; the same bits)"),
-      field("random_specimen", "count", "-", SettingType::Integer, 1, 1e6, C, C, r.count, "number of particles"),
-      field("random_specimen", "width", "m", SettingType::Real, 0, 1e3, O, C, r.width, "width of the loose packing's box"),
-      field("random_specimen", "d_min", "m", SettingType::Real, 1e-6, 10, C, C, r.d_min, "smallest circumscribed diameter"),
-      field("random_specimen", "d_max", "m", SettingType::Real, 1e-6, 10, C, C, r.d_max, "largest circumscribed diameter"),
-      field("random_specimen", "loose_coverage", "-", SettingType::Real, 0, 0.55, O, O, r.loose_coverage,
-               "circle area / box area of the loose packing (RSA jams near 0.547)"),
-      field("random_specimen", "order", "-", SettingType::Integer, 0, 1000, C, C, r.order,
-               "vertices per particle (0: random in [order_min, order_max])"),
-      field("random_specimen", "order_min", "-", SettingType::Integer, 3, 1000, C, C, r.order_min, "fewest vertices (order 0)"),
-      field("random_specimen", "order_max", "-", SettingType::Integer, 3, 1000, C, C, r.order_max, "most vertices (order 0)"),
-      field("random_specimen", "attempts_per_particle", "-", SettingType::Integer, 1, 1e7, C, C, r.attempts_per_particle,
-               "placement attempts per particle"),
-      field("layout", "diameter", "m", SettingType::Real, 1e-5, 10, C, C, l.diameter, "circumscribed diameter d of a grain"),
-      field("layout", "order", "-", SettingType::Integer, 3, 1000, C, C, l.order, "polygon order n (vertices per grain)"),
-      field("layout", "rows", "-", SettingType::Integer, 1, 1e5, C, C, l.rows, "rows of grains"),
-      field("layout", "long_row", "-", SettingType::Integer, 2, 1e5, C, C, l.long_row,
-            "grains in the bottom row and every even row"),
-      field("layout", "particles", "-", SettingType::Integer, 1, 1e6, C, C, l.rows * l.long_row,
-            "grains in all (rows x long_row at most)"),
-      field("biaxial", "sigma3", "Pa", SettingType::Real, 0, 1e9, O, C, b.sigma3, "lateral stress held by the side plates"),
-      field("biaxial", "consolidation_stress", "Pa", SettingType::Real, 0, 1e9, O, C, b.consolidation_stress,
-            "sigma1 = sigma3 at the end of consolidation"),
-      field("biaxial", "strain_per_step", "-", SettingType::Real, 0, 0.01, O, O, b.strain_per_step,
-            "axial strain increment per step of the top plate"),
-      field("biaxial", "plate_thickness", "m", SettingType::Real, 0, 10, O, C, b.plate_thickness, "the plates' thickness"),
-      field("biaxial", "plate_density", "kg/m^3", SettingType::Real, 0, 1e5, C, C, b.plate_density,
-            "the plates' density (0: the grains')"),
-      field("biaxial", "particle_friction_deg", "deg", SettingType::Real, 0, 89, C, C, b.particle_friction_deg,
-            "friction angle of the grain-grain contacts"),
-      field("biaxial", "plate_friction_deg", "deg", SettingType::Real, 0, 89, C, C, b.plate_friction_deg,
-            "friction angle of the grain-plate contacts"),
-      field("biaxial", "consolidation_max_steps", "-", SettingType::Integer, 0, 1e8, C, C, b.consolidation_max_steps,
-            "consolidation refuses to go on past this many steps"),
   };
   return t;
 }
@@ -240,13 +192,27 @@ std::vector<SettingInfo> build_table() {
 
 }  // namespace
 
+SettingInfo make_setting(const char* group, const char* name, const char* unit, SettingType type, double lo, double hi,
+                         bool lo_open, bool hi_open, double default_value, const char* doc) {
+  SettingInfo i;
+  i.group = group;
+  i.name = name;
+  i.unit = unit;
+  i.type = type;
+  i.min = lo, i.max = hi, i.min_open = lo_open, i.max_open = hi_open;
+  i.default_value = default_value;
+  i.default_text = number_text(default_value);
+  i.doc = doc;
+  return i;
+}
+
 const std::vector<SettingInfo>& settings_table() {
   static const std::vector<SettingInfo> table = build_table();
   return table;
 }
 
-const SettingInfo* find_setting(std::string_view group, std::string_view name) {
-  for (const SettingInfo& i : settings_table())
+const SettingInfo* find_setting(std::string_view group, std::string_view name, const SettingsTable& table) {
+  for (const SettingInfo& i : table)
     if (i.group == group && i.name == name) return &i;
   return nullptr;
 }
@@ -270,14 +236,14 @@ bool in_range(const SettingInfo& i, double v) {
   return true;
 }
 
-std::string help_suffix(std::string_view group, std::string_view name) {
-  const SettingInfo* i = find_setting(group, name);
+std::string help_suffix(std::string_view group, std::string_view name, const SettingsTable& table) {
+  const SettingInfo* i = find_setting(group, name, table);
   if (!i) return "";
   return " [" + i->unit + "; valid " + range_text(*i) + "]";
 }
 
-void check_setting(std::string_view group, std::string_view name, double value) {
-  const SettingInfo* i = find_setting(group, name);
+void check_setting(std::string_view group, std::string_view name, double value, const SettingsTable& table) {
+  const SettingInfo* i = find_setting(group, name, table);
   if (!i) throw std::logic_error("check_setting: no setting " + std::string(group) + "." + std::string(name));
   if (!in_range(*i, value)) out_of_range(*i, number_text(value));
 }
@@ -311,41 +277,6 @@ void validate_settings(const Settings& s) {
   }
   if (s.linear_solver == LinearSolverKind::CholmodSupernodal && !cholmod_available())
     throw InputError("settings.linear_solver is cholmod, but this libdda was built without CHOLMOD (use auto or ldlt)");
-}
-
-void validate_random_specimen(const RandomSpecimenSpec& r) {
-  check_setting("random_specimen", "count", r.count);
-  check_setting("random_specimen", "width", r.width);
-  check_setting("random_specimen", "d_min", r.d_min);
-  check_setting("random_specimen", "d_max", r.d_max);
-  check_setting("random_specimen", "loose_coverage", r.loose_coverage);
-  check_setting("random_specimen", "order", r.order);
-  if (r.order == 0) {
-    check_setting("random_specimen", "order_min", r.order_min);
-    check_setting("random_specimen", "order_max", r.order_max);
-  } else if (r.order < 3) {
-    throw InputError("random_specimen.order = " + std::to_string(r.order) + ": a polygon needs at least 3 vertices");
-  }
-  check_setting("random_specimen", "attempts_per_particle", r.attempts_per_particle);
-}
-
-void validate_layout_sizes(const SpecimenLayout& l) {
-  check_setting("layout", "diameter", l.diameter);
-  check_setting("layout", "order", l.order);
-  check_setting("layout", "rows", l.rows);
-  check_setting("layout", "long_row", l.long_row);
-  check_setting("layout", "particles", static_cast<double>(l.rows) * l.long_row);  // before any grain is made
-}
-
-void validate_biaxial_config(const BiaxialConfig& c) {
-  check_setting("biaxial", "sigma3", c.sigma3);
-  check_setting("biaxial", "consolidation_stress", c.consolidation_stress);
-  check_setting("biaxial", "strain_per_step", c.strain_per_step);
-  check_setting("biaxial", "plate_thickness", c.plate_thickness);
-  check_setting("biaxial", "plate_density", c.plate_density);
-  check_setting("biaxial", "particle_friction_deg", c.particle_friction_deg);
-  check_setting("biaxial", "plate_friction_deg", c.plate_friction_deg);
-  check_setting("biaxial", "consolidation_max_steps", c.consolidation_max_steps);
 }
 
 }  // namespace dda

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dda/specimen.h"
 
+#include "dda/biaxial_settings.h"
 #include "dda/settings_table.h"
 
 #include <algorithm>
@@ -290,14 +291,14 @@ SpecimenOverlap deepest_overlap(const Specimen& s) {
 }
 
 SpecimenLayout layout_filling(double width, double height, double diameter, int order) {
-  check_setting("layout", "diameter", diameter);
+  check_setting("layout", "diameter", diameter, biaxial_settings_table());
   if (!(width >= diameter && height >= diameter && width <= 1e3 && height <= 1e3))
     throw InputError("layout_filling: the box (" + std::to_string(width) + " x " + std::to_string(height) +
                      " m) must hold one grain of " + std::to_string(diameter) + " m and be at most 1000 m a side");
   // Counted in double and checked against the table before the conversion to int can overflow.
   const double long_row = std::floor(width / diameter + 1e-9);
   const double rows = 1 + std::floor((height - diameter) / (diameter * std::sqrt(3.0) / 2) + 1e-9);
-  check_setting("layout", "particles", long_row * rows);
+  check_setting("layout", "particles", long_row * rows, biaxial_settings_table());
   SpecimenLayout l;
   l.diameter = diameter;
   l.order = order;

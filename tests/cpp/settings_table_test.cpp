@@ -10,6 +10,7 @@
 
 #include "dda/dda.h"
 #include "dda/scene_io.h"
+#include "dda/biaxial_settings.h"
 #include "dda/settings_table.h"
 #include "dda/linear_solve.h"
 #include "dda/specimen.h"
@@ -46,7 +47,9 @@ std::string specimen_refusal(const RandomSpecimenSpec& r) {
 
 TEST(SettingsTable, EverySettingIsInTheTableWithItsDefaultInRange) {
   std::set<std::string> names;
-  for (const SettingInfo& i : settings_table()) {
+  SettingsTable all = settings_table();
+  all.insert(all.end(), biaxial_settings_table().begin(), biaxial_settings_table().end());
+  for (const SettingInfo& i : all) {
     EXPECT_TRUE(names.insert(i.group + "." + i.name).second) << i.name;
     EXPECT_FALSE(i.unit.empty()) << i.name;
     EXPECT_FALSE(i.doc.empty()) << i.name;

@@ -34,3 +34,32 @@ def test_the_engine_reads_no_environment_variable():
     engine = [f for f in _tracked() if f.startswith(("libdda/", "analysis/")) and f.endswith((".cpp", ".h"))]
     readers = [f for f in engine if re.search(r"\bgetenv\s*\(", (REPO / f).read_text())]
     assert not readers, readers
+
+
+def _target_sources(target: str) -> list[Path]:
+    """The sources listed in libdda/CMakeLists.txt's add_library(TARGET STATIC ...)."""
+    cmake = (REPO / "libdda" / "CMakeLists.txt").read_text()
+    listed = re.search(rf"add_library\({target} STATIC\s+([^)]*)\)", cmake)
+    assert listed, f"no add_library({target} STATIC ...) in libdda/CMakeLists.txt"
+    return [REPO / "libdda" / s for s in listed.group(1).split()]
+
+
+def test_the_engine_never_includes_the_biaxial_test_or_the_scenes():
+    beside = {Path(s).stem for t in ("dda_biaxial", "dda_scenes") for s in _target_sources(t)}
+    assert {"biaxial", "specimen", "run_folder", "verification_scenes"} <= beside
+    engine = _target_sources("dda")
+    assert len(engine) > 30 and not beside & {s.stem for s in engine}
+    # the engine's sources, and every header they include, name none of the headers beside it
+    include = re.compile(r'#include "(?:dda/)?([a-z_0-9/]+)\.h"')
+    seen, todo, offenders = set(), list(engine), []
+    while todo:
+        f = todo.pop()
+        for name in include.findall(f.read_text()):
+            if Path(name).name in beside:
+                offenders.append(f"{f.relative_to(REPO)} includes {name}.h")
+            for header in (REPO / "libdda" / "include" / "dda" / f"{name}.h", f.parent / f"{name}.h",
+                           REPO / "libdda" / "src" / f"{name}.h"):
+                if header.exists() and header not in seen:
+                    seen.add(header)
+                    todo.append(header)
+    assert not offenders, offenders

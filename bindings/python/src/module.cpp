@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bindings.h"
+#include "dda/biaxial_settings.h"
 #include "dda/settings_table.h"
 #include "dda/linear_solve.h"
 
@@ -265,9 +266,12 @@ PYBIND11_MODULE(_core, m) {
   init_scenes(m);
   init_biaxial(m);
   init_io(m);
-  // The settings table (dda/settings_table.h): one dict per setting, the ranges World checks.
+  // The settings tables (dda/settings_table.h, dda/biaxial_settings.h): one dict per setting,
+  // the ranges World and the biaxial test check.
   py::list table;
-  for (const dda::SettingInfo& i : dda::settings_table()) {
+  dda::SettingsTable all = dda::settings_table();
+  all.insert(all.end(), dda::biaxial_settings_table().begin(), dda::biaxial_settings_table().end());
+  for (const dda::SettingInfo& i : all) {
     py::dict d;
     d["group"] = i.group;
     d["name"] = i.name;

@@ -3,11 +3,11 @@
 // scene reader, World's validation, the CLIs' --help and range checks and the Python bindings
 // (dda.SETTINGS) all read it, so a range is stated once and checked the same way everywhere.
 //
-// Five groups: "settings" (dda::Settings, the scene file's "settings" object; every field),
-// "diagnostics" (dda::SolverDiagnostics, Settings::diagnostics: "settings": {"diagnostics": {}}),
-// "random_specimen" (dda::RandomSpecimenSpec, the random polydisperse specimen's inputs),
-// "layout" (dda::SpecimenLayout's sizes: the lattice specimen) and "biaxial" (dda::BiaxialConfig's
-// loads, plates and limits).
+// The engine's table has two groups: "settings" (dda::Settings, the scene file's "settings"
+// object; every field) and "diagnostics" (dda::SolverDiagnostics, Settings::diagnostics:
+// "settings": {"diagnostics": {}}). The biaxial test's library adds its own table of the same
+// entries (dda/biaxial_settings.h: its specimens' and loads' groups); the functions below take
+// the table to search, the engine's by default.
 #pragma once
 #include <optional>
 #include <string>
@@ -18,14 +18,10 @@
 
 namespace dda {
 
-struct RandomSpecimenSpec;
-struct SpecimenLayout;
-struct BiaxialConfig;
-
 enum class SettingType { Real, Integer, Boolean, Choice, Vector2 };
 
 struct SettingInfo {
-  std::string group;  // "settings", "diagnostics", "random_specimen", "layout" or "biaxial"
+  std::string group;  // "settings" or "diagnostics" here; the biaxial table's groups there
   std::string name;   // the field's C++ name (the scene file's key)
   std::string unit;   // SI unit, "-" for a ratio; "times w0" names Shi's dimensionless limits
   SettingType type = SettingType::Real;
@@ -47,10 +43,17 @@ struct SettingInfo {
   bool SolverDiagnostics::*diagnostic_boolean = nullptr;
 };
 
-// The table, in a fixed order (group "settings" first, in scene.h's order).
-const std::vector<SettingInfo>& settings_table();
-// The entry named `name` in `group`, or nullptr.
-const SettingInfo* find_setting(std::string_view group, std::string_view name);
+using SettingsTable = std::vector<SettingInfo>;
+
+// The engine's table, in a fixed order (group "settings" first, in scene.h's order).
+const SettingsTable& settings_table();
+// The entry named `name` in `group` of `table`, or nullptr.
+const SettingInfo* find_setting(std::string_view group, std::string_view name,
+                                const SettingsTable& table = settings_table());
+// An entry whose value lives in a struct of its own (read and checked by its caller), for the
+// tables beside the engine's: range [lo, hi] (an end open when lo_open / hi_open), in `unit`.
+SettingInfo make_setting(const char* group, const char* name, const char* unit, SettingType type, double lo, double hi,
+                         bool lo_open, bool hi_open, double default_value, const char* doc);
 // The valid range as text, e.g. "(0, 0.01]"; for a Choice the names joined by " | ".
 std::string range_text(const SettingInfo& info);
 // True when `value` is inside the entry's range (a Boolean or Choice: always true).
@@ -62,23 +65,15 @@ std::optional<double> setting_number(const SettingInfo& info, const Settings& se
 // Stores `value` in that entry's field of `settings`: an Integer's value must be an integer, a
 // Boolean's 0 or 1 (the caller checks the range). Throws std::logic_error for an entry without one.
 void set_setting_number(const SettingInfo& info, Settings& settings, double value);
-// A --help suffix: "[unit; valid range]".
-std::string help_suffix(std::string_view group, std::string_view name);
+// A --help suffix: "[unit; valid range]" ("" for a name not in the table).
+std::string help_suffix(std::string_view group, std::string_view name, const SettingsTable& table = settings_table());
 
 // Throws InputError "GROUP.NAME = VALUE (UNIT): must be finite and in RANGE (DOC)" when
-// `value` is out of the entry's range. `group` and `name` must be in the table.
-void check_setting(std::string_view group, std::string_view name, double value);
+// `value` is out of the entry's range. `group` and `name` must be in `table`.
+void check_setting(std::string_view group, std::string_view name, double value,
+                   const SettingsTable& table = settings_table());
 // Checks every field of `settings` against the table (and the rules that tie fields to the
 // build: CHOLMOD available for linear_solver = cholmod). Throws InputError naming the field.
 void validate_settings(const Settings& settings);
-// Checks count, width, d_min, d_max, loose_coverage, order, attempts of a random specimen
-// against the table, and d_min <= d_max < width. Throws InputError naming the field.
-void validate_random_specimen(const RandomSpecimenSpec& spec);
-// Checks a lattice specimen's diameter, order, rows, long_row and their product against the
-// table (group "layout"). Throws InputError naming the field.
-void validate_layout_sizes(const SpecimenLayout& layout);
-// Checks the biaxial test's loads, plates, frictions and step limit against the table (group
-// "biaxial"). Throws InputError naming the field.
-void validate_biaxial_config(const BiaxialConfig& config);
 
 }  // namespace dda
