@@ -1,13 +1,20 @@
 # SPDX-License-Identifier: MIT
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
-file(GLOB DDA_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Listed, not globbed (tests/python/test_house.py checks that every example program is here).
+set(DDA_EXAMPLES
+  analyze_run
+  bench_scaling
+  bench_supernodal
+  biaxial_sand
+  incline_slide
+  layout_study
+  speed_vs_error)
 if(NOT TARGET dda::analysis)
-  list(FILTER DDA_EXAMPLES EXCLUDE REGEX "analyze_[^/]*\\.cpp$")
+  list(FILTER DDA_EXAMPLES EXCLUDE REGEX "^analyze_")
 endif()
-foreach(src ${DDA_EXAMPLES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+foreach(name ${DDA_EXAMPLES})
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE dda::dda dda::biaxial dda::scenes Boost::program_options nlohmann_json::nlohmann_json)
   if(name STREQUAL "biaxial_sand" OR name STREQUAL "analyze_run")
     target_link_libraries(${name} PRIVATE dda_commands)

@@ -3,13 +3,44 @@
 # also link the analysis library (CGAL, GSL); they are skipped when it is not built.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-file(GLOB DDA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-foreach(src ${DDA_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
+# Listed, not globbed (tests/python/test_house.py checks that every *_test.cpp is here).
+set(DDA_TESTS
+  analysis_force_balance_test
+  analysis_local_strain_test
+  analysis_macro_test
+  analysis_packing_test
+  analysis_rotation_test
+  analysis_run_reader_test
+  analysis_shear_band_test
+  analysis_snapshot_test
+  analysis_voronoi_porosity_test
+  biaxial_summary_test
+  biaxial_test
+  checkpoint_test
+  contact_detect_test
+  determinism_test
+  ensemble_summary_test
+  hard_cases_test
+  input_validation_test
+  linear_solve_test
+  open_close_test
+  packing_state_test
+  reader_fuzz_regressions_test
+  run_folder_test
+  scene_fuzz_regressions_test
+  scene_reader_bounds_test
+  settings_table_test
+  specimen_layout_test
+  specimen_perturbation_test
+  time_step_test
+  time_table_test
+  update_test
+  verification_test)
+foreach(name ${DDA_TESTS})
   if(name MATCHES "^analysis_" AND NOT TARGET dda::analysis)
     continue()
   endif()
-  add_executable(${name} ${src})
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE dda::dda dda::biaxial dda::scenes GTest::gtest_main)
   if(name MATCHES "^analysis_")
     target_link_libraries(${name} PRIVATE dda::analysis)

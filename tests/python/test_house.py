@@ -63,3 +63,20 @@ def test_the_engine_never_includes_the_biaxial_test_or_the_scenes():
                     seen.add(header)
                     todo.append(header)
     assert not offenders, offenders
+
+
+def _cmake_list(cmake: Path, variable: str) -> set[str]:
+    listed = re.search(rf"set\({variable}\s+([^)]*)\)", cmake.read_text())
+    assert listed, f"no set({variable} ...) in {cmake.relative_to(REPO)}"
+    return set(listed.group(1).split())
+
+
+def test_every_source_file_is_listed_in_its_build():
+    """Sources are listed, not globbed: a file left out of the lists would silently not build or run."""
+    tests = {p.stem for p in (REPO / "tests" / "cpp").glob("*_test.cpp")}
+    assert tests == _cmake_list(REPO / "tests" / "cpp" / "CMakeLists.txt", "DDA_TESTS")
+    examples = {p.stem for p in (REPO / "examples").glob("*.cpp")}
+    assert examples == _cmake_list(REPO / "examples" / "CMakeLists.txt", "DDA_EXAMPLES")
+    engine = {p for t in ("dda", "dda_biaxial", "dda_scenes") for p in _target_sources(t)}
+    on_disk = set((REPO / "libdda" / "src").rglob("*.cpp"))
+    assert on_disk == engine, sorted(str(p.relative_to(REPO)) for p in on_disk ^ engine)
