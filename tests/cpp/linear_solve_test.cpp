@@ -2,6 +2,7 @@
 // The linear solve on its own (linear_solve.h): both factorisations (Eigen SimplicialLDLT and,
 // when built with it, CHOLMOD supernodal with the block ordering and the low-rank updates of the
 // open-close loop) on systems assembled through the engine's own pattern and coupling code.
+#include <optional>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -932,4 +933,35 @@ TEST(LinearSolve, AnalysisBesideThePredictionGivesTheSameBits) {
   EXPECT_EQ(taken, 1);
   EXPECT_EQ(taken_off, 0);
   EXPECT_EQ(twice, twice_off);
+}
+
+// An analysis started ahead holds no reference to the World that started it: the World moved
+// away while the analysis may still run (its moved-from shell has no blocks), the solve takes
+// the analysis with the bits of one made without the move.
+TEST(LinearSolve, AnalysisAheadHoldsNothingOfAWorldThatMoves) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  BiaxialConfig config = circles_config();
+  config.settings.linear_solver = LinearSolverKind::CholmodSupernodal;
+  auto solve = [&](bool move_away) {
+    BiaxialTest test{config};
+    test.consolidate();
+    test.prescribe_shear_step();
+    StepContext c;
+    detect_next_step(test.world(), c);
+    SolverState sys(LinearSolverKind::CholmodSupernodal);
+    build_system_pattern(test.world(), c, sys);
+    assemble_block(test.world(), c);
+    load_block_terms(test.world(), c, sys);
+    assemble_contact(test.world(), c, sys);
+    linear_solve(test.world(), c, sys);  // (makes the factor workspace)
+    closed_pairs_system(test.world(), c, sys);  // a new pattern: its analysis starts ahead
+    std::optional<World> moved;
+    if (move_away) moved.emplace(std::move(test.world()));
+    World& world = move_away ? *moved : test.world();
+    assemble_contact(world, c, sys);
+    EXPECT_LT(linear_solve(world, c, sys), 1e-12);
+    EXPECT_EQ(sys.analyses_ahead, 1);
+    return unknowns_of(sys, c);
+  };
+  EXPECT_EQ(solve(true), solve(false));
 }

@@ -32,7 +32,11 @@ void start_analysis_ahead(const World& world, SolverState& sys) {
       resolved_solver(sys, sys.unknowns) != LinearSolverKind::CholmodSupernodal)
     return;
   CholmodFactor& f = *sys.cholmod;
-  f.ahead = std::async(std::launch::async, [&world, &sys, &f] { return analyse_pattern(world, sys, f.ahead_common); });
+  // By value what the World gives (a World may move while the analysis runs); the SolverState
+  // and its factor live apart from it, and their destructor waits for the analysis.
+  f.ahead = std::async(std::launch::async, [owner = PatternOwner::of(world), &sys, &f] {
+    return analyse_pattern(owner, sys, f.ahead_common);
+  });
 }
 
 }  // namespace dda::solver_detail

@@ -15,12 +15,14 @@
 
 namespace dda::solver_detail {
 
+PatternOwner PatternOwner::of(const World& world) { return {world.blocks().count(), world.step_count()}; }
+
 namespace {
 // Fill-reducing ordering of the unknowns: the ordering of the block graph (one node per block
 // with free unknowns, an edge per block pair in the pattern), each block's unknowns kept
 // together in their local order.
-std::vector<int> block_ordering(const World& world, const SolverState& sys, FillOrdering o, cholmod_common& c) {
-  const int n = world.blocks().count();
+std::vector<int> block_ordering(const PatternOwner& owner, const SolverState& sys, FillOrdering o, cholmod_common& c) {
+  const int n = owner.blocks;
   std::vector<int> node(n, -1), members;
   for (int i = 0; i < n; ++i) {
     bool any = false;
@@ -67,7 +69,7 @@ std::vector<int> block_ordering(const World& world, const SolverState& sys, Fill
       ok = cholmod_nested_dissection(&G, nullptr, 0, perm.data(), cparent.data(), cmember.data(), &c) >= 0;
     }
     if (!ok) ok = cholmod_amd(&G, nullptr, 0, perm.data(), &c);
-    if (!ok) throw_cholmod(world, c, "block ordering");
+    if (!ok) throw_cholmod(owner.step, c, "block ordering");
   }
   std::vector<int> out;
   out.reserve(sys.unknowns);
@@ -120,7 +122,7 @@ void install_analysis(const World& world, SolverState& sys, CholmodFactor& f, Pa
 // only K's pattern, the blocks' unknowns and the pair slots, so it may run on another thread
 // beside a solve in another workspace. The factor it makes
 // belongs to `c` and is freed with it when not taken (install_analysis copies it).
-PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, cholmod_common& c) {
+PatternAnalysis analyse_pattern(const PatternOwner& owner, const SolverState& sys, cholmod_common& c) {
   SolverState::SparseMatrix& K = const_cast<SolverState::SparseMatrix&>(sys.K);  // (read only)
   cholmod_sparse A = view(K);
   const auto t0 = Clock::now();
@@ -132,7 +134,7 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
     L = cholmod_analyze(&A, &c);
   } else {
     const auto tq = Clock::now();
-    std::vector<int> perm = block_ordering(world, sys, a.ordering, c);
+    std::vector<int> perm = block_ordering(owner, sys, a.ordering, c);
     a.ordering_seconds = seconds_since(tq);
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_GIVEN;
@@ -140,7 +142,7 @@ PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, chol
     L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
   }
   a.L = std::unique_ptr<cholmod_factor, FreeFactor>(L, FreeFactor{&c});
-  if (!L || c.status < CHOLMOD_OK) throw_cholmod(world, c, "analysis");
+  if (!L || c.status < CHOLMOD_OK) throw_cholmod(owner.step, c, "analysis");
   a.lnz = c.lnz;
   a.flops = c.fl;
   if (L->is_super && sys.diagnostics.own_supernodal_factorization) a.plan = plan_supernodal(L, K.outerIndexPtr(), K.innerIndexPtr());
@@ -156,7 +158,7 @@ void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f) {
     ++sys.analyses_ahead;
     return;
   }
-  install_analysis(world, sys, f, analyse_pattern(world, sys, f.common));
+  install_analysis(world, sys, f, analyse_pattern(PatternOwner::of(world), sys, f.common));
 }
 
 }  // namespace dda::solver_detail

@@ -185,10 +185,14 @@ cholmod_sparse view(SolverState::SparseMatrix& K) {
   return A;
 }
 
-[[noreturn]] void throw_cholmod(const World& world, const cholmod_common& c, const char* what) {
+[[noreturn]] void throw_cholmod(long step, const cholmod_common& c, const char* what) {
   std::ostringstream msg;
-  msg << "CHOLMOD " << what << " failed at step " << world.step_count() << " (status " << c.status << ")";
-  throw SolverError(msg.str(), world.step_count());
+  msg << "CHOLMOD " << what << " failed at step " << step << " (status " << c.status << ")";
+  throw SolverError(msg.str(), step);
+}
+
+[[noreturn]] void throw_cholmod(const World& world, const cholmod_common& c, const char* what) {
+  throw_cholmod(world.step_count(), c, what);
 }
 
 }  // namespace dda::solver_detail

@@ -168,9 +168,17 @@ namespace dda::solver_detail {
 // cholmod_workspace.cpp
 cholmod_sparse view(SolverState::SparseMatrix& K);
 [[noreturn]] void throw_cholmod(const World& world, const cholmod_common& c, const char* what);
+[[noreturn]] void throw_cholmod(long step, const cholmod_common& c, const char* what);
 
 // cholmod_analysis.cpp
-PatternAnalysis analyse_pattern(const World& world, const SolverState& sys, cholmod_common& c);
+// What an analysis needs of the World, by value: an analysis made ahead on another thread
+// holds no reference to a World, which may move meanwhile.
+struct PatternOwner {
+  int blocks = 0;  // the World's block count
+  long step = 0;   // its step, for the error text
+  static PatternOwner of(const World& world);
+};
+PatternAnalysis analyse_pattern(const PatternOwner& owner, const SolverState& sys, cholmod_common& c);
 void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f);
 
 // cholmod_factor.cpp
