@@ -78,8 +78,42 @@ if(DDA_WITH_CHOLMOD)
   find_package(CHOLMOD)  # cmake/FindCHOLMOD.cmake: CHOLMOD::CHOLMOD, with its BLAS and LAPACK
   if(CHOLMOD_FOUND)
     message(STATUS "libdda: CHOLMOD ${CHOLMOD_LIBRARY} (headers ${CHOLMOD_INCLUDE_DIR})")
-    # PUBLIC: a static engine's users link CHOLMOD and the BLAS that the supernodal
-    # factorisation (src/solver/supernodal_factor.cpp) calls.
+    # The kernel's own BLAS and LAPACK calls are declared by the libraries' headers: CBLAS
+    # (cblas.h: dsyrk, dgemm, dtrsm) and LAPACK's C header of its Fortran routines (lapack.h:
+    # dpotrf; Debian liblapacke-dev). Checked to compile and link against the LAPACK and BLAS
+    # under CHOLMOD, which are the libraries the kernel calls.
+    find_path(DDA_CBLAS_INCLUDE_DIR cblas.h PATH_SUFFIXES openblas)
+    find_path(DDA_LAPACK_INCLUDE_DIR lapack.h)
+    if(NOT DDA_CBLAS_INCLUDE_DIR OR NOT DDA_LAPACK_INCLUDE_DIR)
+      message(FATAL_ERROR "libdda: the supernodal factorisation needs cblas.h (found: ${DDA_CBLAS_INCLUDE_DIR}) and "
+        "lapack.h (found: ${DDA_LAPACK_INCLUDE_DIR}); on Debian: apt-get install libopenblas-dev liblapacke-dev "
+        "(scripts/setup.sh), or configure with -DDDA_WITH_CHOLMOD=OFF")
+    endif()
+    include(CheckCXXSourceCompiles)
+    set(CMAKE_REQUIRED_INCLUDES ${DDA_CBLAS_INCLUDE_DIR} ${DDA_LAPACK_INCLUDE_DIR})
+    set(CMAKE_REQUIRED_LIBRARIES LAPACK::LAPACK BLAS::BLAS)
+    check_cxx_source_compiles([=[
+#include <cblas.h>
+#include <lapack.h>
+int main() {
+  double a[1] = {4}, c[1] = {0};
+  const lapack_int n = 1;
+  lapack_int info = 0;
+  cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, 1, 1, 1.0, a, 1, 0.0, c, 1);
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, 1, 1, 1, 1.0, a, 1, a, 1, 0.0, c, 1);
+  cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, 1, 1, 1.0, a, 1, c, 1);
+  LAPACK_dpotrf("L", &n, a, &n, &info);
+  return info;
+}]=] DDA_CBLAS_LAPACK_LINK)
+    unset(CMAKE_REQUIRED_INCLUDES)
+    unset(CMAKE_REQUIRED_LIBRARIES)
+    if(NOT DDA_CBLAS_LAPACK_LINK)
+      message(FATAL_ERROR "libdda: cblas.h (${DDA_CBLAS_INCLUDE_DIR}) and lapack.h (${DDA_LAPACK_INCLUDE_DIR}) do not "
+        "compile and link against CHOLMOD's LAPACK and BLAS (see CMakeFiles/CMakeError.log)")
+    endif()
+    target_include_directories(dda PRIVATE ${DDA_CBLAS_INCLUDE_DIR} ${DDA_LAPACK_INCLUDE_DIR})
+    target_link_libraries(dda PRIVATE LAPACK::LAPACK BLAS::BLAS)
+    # PUBLIC: a static engine's users link CHOLMOD, and with it the BLAS and LAPACK under it.
     target_link_libraries(dda PUBLIC CHOLMOD::CHOLMOD)
     target_compile_definitions(dda PRIVATE DDA_HAVE_CHOLMOD)
     set(DDA_CHOLMOD_LINKED ON)

@@ -9,6 +9,7 @@ debian_packages=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libboost-dev libboost-program-options-dev
   libsundials-dev libgsl-dev libgtest-dev libsuitesparse-dev nlohmann-json3-dev
+  libopenblas-dev liblapacke-dev  # cblas.h and lapack.h: the engine's supernodal kernel's BLAS and LAPACK
   clang-14 libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for the checked builds
   doxygen                       # the C++ API reference (scripts/docs.sh)
 )

@@ -12,16 +12,11 @@
 
 #include "group_by_key.h"
 
-extern "C" {  // the BLAS and LAPACK that CHOLMOD links (Fortran calling convention)
-void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
-            const int* lda, const double* beta, double* c, const int* ldc);
-void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
-            const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
-            const int* ldc);
-void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
-            const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
-void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
-}
+// The BLAS and LAPACK under CHOLMOD, through their own headers (found by libdda/CMakeLists.txt):
+// CBLAS in column-major order, which calls the routines cholmod_factorize calls with the same
+// arguments, and LAPACK's declaration of its Fortran dpotrf.
+#include <cblas.h>
+#include <lapack.h>
 
 namespace dda {
 
@@ -150,7 +145,6 @@ bool compute_supernode(const SupernodalPlan& plan, const Layout& lay, const doub
   std::fill(ls, ls + static_cast<size_t>(nsrow) * nscol, 0.0);
   for (int e = plan.entry_begin[s]; e < plan.entry_begin[s + 1]; ++e) x[plan.entry_target[e]] = values[plan.entry_value[e]];
   for (int q = 0; q < nsrow; ++q) w.position[rows[q]] = q;
-  const double one = 1, zero = 0;
   for (int u = plan.update_begin[s]; u < plan.update_begin[s + 1]; ++u) {
     const int d = plan.update_from[u], pos = plan.update_row[u];
     const int ndcol = lay.columns(d), ndrow = lay.rows(d);
@@ -158,22 +152,26 @@ bool compute_supernode(const SupernodalPlan& plan, const Layout& lay, const doub
     const int r1 = plan.update_inside[u], r2 = ndrow - pos, r3 = r2 - r1;
     const double* ld = x + lay.px[d] + pos;  // rows pos.. of d, leading dimension ndrow
     double* c = w.update.data();             // r2 x r1, leading dimension r2
-    dsyrk_("L", "N", &r1, &ndcol, &one, ld, &ndrow, &zero, c, &r2);
-    if (r3 > 0) dgemm_("N", "T", &r3, &r1, &ndcol, &one, ld + r1, &ndrow, ld, &ndrow, &zero, c + r1, &r2);
+    cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, r1, ndcol, 1.0, ld, ndrow, 0.0, c, r2);
+    if (r3 > 0)
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, r3, r1, ndcol, 1.0, ld + r1, ndrow, ld, ndrow, 0.0, c + r1,
+                  r2);
     for (int j = 0; j < r1; ++j) {
       double* target = ls + static_cast<size_t>(drows[pos + j] - k1) * nsrow;
       const double* cj = c + static_cast<size_t>(j) * r2;
       for (int i = j; i < r2; ++i) target[w.position[drows[pos + i]]] -= cj[i];
     }
   }
-  int info = 0;
-  dpotrf_("L", &nscol, ls, &nsrow, &info);
+  lapack_int info = 0;
+  LAPACK_dpotrf("L", &nscol, ls, &nsrow, &info);
   if (info != 0) {
     *bad_column = k1 + std::max(0, info - 1);
     return false;
   }
   const int below = nsrow - nscol;
-  if (below > 0) dtrsm_("R", "L", "T", "N", &below, &nscol, &one, ls, &nsrow, ls + nscol, &nsrow);
+  if (below > 0)
+    cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, below, nscol, 1.0, ls, nsrow,
+                ls + nscol, nsrow);
   return true;
 }
 
