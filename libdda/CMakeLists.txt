@@ -77,7 +77,17 @@ set(DDA_CHOLMOD_LINKED OFF)
 if(DDA_WITH_CHOLMOD)
   find_package(CHOLMOD)  # cmake/FindCHOLMOD.cmake: CHOLMOD::CHOLMOD, with its BLAS and LAPACK
   if(CHOLMOD_FOUND)
-    message(STATUS "libdda: CHOLMOD ${CHOLMOD_LIBRARY} (headers ${CHOLMOD_INCLUDE_DIR})")
+    message(STATUS "libdda: CHOLMOD ${CHOLMOD_VERSION} ${CHOLMOD_LIBRARY} (headers ${CHOLMOD_INCLUDE_DIR})")
+    # The engine's supernodal factorisation (src/solver/supernodal_factor.cpp) reads and writes
+    # cholmod_factor's supernodal fields as CHOLMOD 3 lays them out; a CHOLMOD of another major
+    # version is refused here rather than half supported (the kernel is the default factor
+    # path, and a build without it would be a configuration nothing tests).
+    if(NOT CHOLMOD_VERSION_MAJOR EQUAL 3)
+      message(FATAL_ERROR "libdda: CHOLMOD ${CHOLMOD_VERSION} found (${CHOLMOD_INCLUDE_DIR}), but the engine's "
+        "supernodal factorisation (libdda/src/solver/supernodal_factor.cpp) is written against CHOLMOD 3's factor "
+        "layout (SuiteSparse 5). Point CMAKE_PREFIX_PATH at a CHOLMOD 3.x, or configure with -DDDA_WITH_CHOLMOD=OFF "
+        "(Eigen's SimplicialLDLT).")
+    endif()
     # The kernel's own BLAS and LAPACK calls are declared by the libraries' headers: CBLAS
     # (cblas.h: dsyrk, dgemm, dtrsm) and LAPACK's C header of its Fortran routines (lapack.h:
     # dpotrf; Debian liblapacke-dev). Checked to compile and link against the LAPACK and BLAS

@@ -12,6 +12,12 @@
 
 #include "group_by_key.h"
 
+// The kernel reads and writes cholmod_factor's supernodal fields (super, pi, px, s, x, int
+// indices) as CHOLMOD 3 lays them out. libdda/CMakeLists.txt refuses a CHOLMOD of another major
+// version at configure time; this keeps another version's header from compiling the kernel.
+static_assert(CHOLMOD_MAIN_VERSION == 3,
+              "supernodal_factor.cpp is written against CHOLMOD 3's factor layout (CHOLMOD_MAIN_VERSION 3)");
+
 // The BLAS and LAPACK under CHOLMOD, through their own headers (found by libdda/CMakeLists.txt):
 // CBLAS in column-major order, which calls the routines cholmod_factorize calls with the same
 // arguments, and LAPACK's declaration of its Fortran dpotrf.
