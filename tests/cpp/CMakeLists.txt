@@ -32,6 +32,7 @@ set(DDA_TESTS
   settings_table_test
   specimen_layout_test
   specimen_perturbation_test
+  supernodal_factor_test
   time_step_test
   time_table_test
   update_test
