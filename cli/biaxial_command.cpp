@@ -24,7 +24,7 @@
 #include "dda/checkpoint.h"
 #include "dda/ensemble_summary.h"
 #include "dda/errors.h"
-#include "dda/linear_solve.h"
+#include "dda/solver.h"
 #include "dda/run_folder.h"
 #include "dda/run_output.h"
 #include "dda/biaxial_settings.h"

@@ -52,7 +52,7 @@
 
 #include "dda/biaxial.h"
 #include "dda/errors.h"
-#include "dda/linear_solve.h"
+#include "dda/solver.h"
 #include "dda/run_output.h"
 #include "dda/scene_io.h"
 #include "bench_prepare.h"

@@ -41,7 +41,7 @@
 #include "bench_prepare.h"
 #include "dda/biaxial.h"
 #include "dda/errors.h"
-#include "dda/linear_solve.h"
+#include "dda/solver.h"
 
 namespace po = boost::program_options;
 using namespace dda;

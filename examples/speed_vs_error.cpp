@@ -55,7 +55,7 @@
 #include "dda/dda.h"
 #include "dda/errors.h"
 #include "dda/hard_case_scenes.h"
-#include "dda/linear_solve.h"
+#include "dda/solver.h"
 #include "dda/verification_scenes.h"
 
 #ifdef DDA_HAVE_SUNDIALS

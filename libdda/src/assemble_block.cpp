@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dda/assemble_block.h"
+#include "assemble_block.h"
 
 #include "dda/geometry.h"
 

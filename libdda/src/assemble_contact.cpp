@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dda/assemble_contact.h"
+#include "assemble_contact.h"
 
 #include <algorithm>
 #include <string>

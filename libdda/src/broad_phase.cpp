@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dda/broad_phase.h"
+#include "broad_phase.h"
 
 #include <algorithm>
 #include <cmath>

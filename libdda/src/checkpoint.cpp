@@ -10,7 +10,7 @@
 
 #include "dda/errors.h"
 #include "dda/geometry.h"
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 #include "dda/scene_io.h"
 #include "fnv1a.h"
 

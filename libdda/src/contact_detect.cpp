@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "dda/contact_detect.h"
+#include "contact_detect.h"
 
 #include <algorithm>
 #include <cmath>
 #include <future>
 #include <unordered_map>
 
-#include "dda/broad_phase.h"
+#include "broad_phase.h"
 #include "dda/geometry.h"
 
 namespace dda {

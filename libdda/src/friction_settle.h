@@ -14,7 +14,7 @@
 
 #include <Eigen/Dense>
 
-#include "dda/step_context.h"
+#include "step_context.h"
 
 namespace dda {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "dda/broad_phase.h"
+#include "broad_phase.h"
 #include "dda/errors.h"
 #include "dda/geometry.h"
 #include "dda/world.h"

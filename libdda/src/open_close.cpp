@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dda/open_close.h"
+#include "open_close.h"
 
 #include <algorithm>
 #include <cmath>

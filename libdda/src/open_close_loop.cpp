@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "dda/assemble_contact.h"
-#include "dda/linear_solve.h"
-#include "dda/open_close.h"
+#include "assemble_contact.h"
+#include "solver/linear_solve.h"
+#include "open_close.h"
 #include "friction_settle.h"
 #include "stage_timer.h"
 

@@ -9,8 +9,8 @@
 // max(8, contacts / 500) contacts change an iteration, up to World::open_close_wave_limit();
 // on the attempt `at_floor` (no smaller dt to cut to) up to 4 x the wave limit.
 #pragma once
-#include "dda/linear_solve.h"
-#include "dda/step_context.h"
+#include "solver/linear_solve.h"
+#include "step_context.h"
 
 namespace dda {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "dda/linear_solve.h"
+#include "dda/solver.h"
 #include "dda/run_output.h"
 
 namespace dda {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "dda/errors.h"
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 
 // GCC 12 at -O3 reports -Wrestrict inside std::string's own copy for "literal" + string here, a
 // known false positive of that release (GCC bug 105329); nothing in this file overlaps buffers.

@@ -7,11 +7,11 @@
 #include <sstream>
 #include <string>
 
-#include "dda/assemble_block.h"
+#include "assemble_block.h"
 #include "dda/errors.h"
-#include "dda/open_close.h"
-#include "dda/time_step.h"
-#include "dda/update.h"
+#include "open_close.h"
+#include "time_step.h"
+#include "update.h"
 #include "open_close_loop.h"
 #include "stage_timer.h"
 

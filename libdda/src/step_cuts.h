@@ -2,8 +2,8 @@
 // The step's retry policy: solve at the World's dt and pn, check the answer, and redo it with a
 // cut time step (or a raised penalty) until it passes or nothing is left to cut.
 #pragma once
-#include "dda/linear_solve.h"
-#include "dda/step_context.h"
+#include "solver/linear_solve.h"
+#include "step_context.h"
 
 namespace dda {
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "dda/time_step.h"
+#include "time_step.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "dda/broad_phase.h"
+#include "broad_phase.h"
 #include "dda/geometry.h"
-#include "dda/update.h"
+#include "update.h"
 
 namespace dda {
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "dda/update.h"
+#include "update.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "dda/assemble_block.h"
+#include "assemble_block.h"
 #include "dda/geometry.h"
 
 namespace dda {

@@ -15,17 +15,17 @@
 #include <sstream>
 #include <utility>
 
-#include "dda/assemble_block.h"
-#include "dda/assemble_contact.h"
-#include "dda/broad_phase.h"
-#include "dda/contact_detect.h"
+#include "assemble_block.h"
+#include "assemble_contact.h"
+#include "broad_phase.h"
+#include "contact_detect.h"
 #include "dda/errors.h"
 #include "dda/geometry.h"
-#include "dda/linear_solve.h"
-#include "dda/open_close.h"
+#include "solver/linear_solve.h"
+#include "open_close.h"
 #include "dda/settings_table.h"
-#include "dda/time_step.h"
-#include "dda/update.h"
+#include "time_step.h"
+#include "update.h"
 
 namespace dda {
 

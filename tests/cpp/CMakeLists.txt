@@ -46,15 +46,16 @@ foreach(name ${DDA_TESTS})
   if(name MATCHES "^analysis_")
     target_link_libraries(${name} PRIVATE dda::analysis)
   endif()
+  # The tests reach the engine's stages through its private headers.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/libdda/src)
   target_compile_definitions(${name} PRIVATE DDA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              DDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
-# The supernodal kernel's test also calls the kernel directly, through the engine's private
-# header (libdda/src/solver/supernodal_factor.h), which exists only in a build with CHOLMOD.
+# The supernodal kernel's test also calls the kernel directly (libdda/src/solver/
+# supernodal_factor.h), which exists only in a build with CHOLMOD.
 get_target_property(_dda_definitions dda COMPILE_DEFINITIONS)
 if(TARGET supernodal_factor_test AND "DDA_HAVE_CHOLMOD" IN_LIST _dda_definitions)
-  target_include_directories(supernodal_factor_test PRIVATE ${PROJECT_SOURCE_DIR}/libdda/src)
   target_compile_definitions(supernodal_factor_test PRIVATE DDA_HAVE_CHOLMOD)
 endif()
 

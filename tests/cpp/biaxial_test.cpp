@@ -10,7 +10,7 @@
 #include "dda/biaxial.h"
 #include "dda/errors.h"
 #include "dda/geometry.h"
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 #include "dda/specimen.h"
 
 using namespace dda;

@@ -15,7 +15,7 @@
 #include "dda/biaxial.h"
 #include "dda/checkpoint.h"
 #include "dda/errors.h"
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 #include "dda/verification_scenes.h"
 
 using namespace dda;

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "dda/biaxial.h"
-#include "dda/broad_phase.h"
-#include "dda/contact_detect.h"
+#include "broad_phase.h"
+#include "contact_detect.h"
 #include "dda/specimen.h"
-#include "dda/step_context.h"
+#include "step_context.h"
 #include "dda/world.h"
 
 namespace dda {

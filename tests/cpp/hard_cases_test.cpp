@@ -15,13 +15,13 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "dda/assemble_block.h"
-#include "dda/assemble_contact.h"
-#include "dda/broad_phase.h"
-#include "dda/contact_detect.h"
+#include "assemble_block.h"
+#include "assemble_contact.h"
+#include "broad_phase.h"
+#include "contact_detect.h"
 #include "dda/dda.h"
 #include "dda/hard_case_scenes.h"
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 #include "dda/verification_scenes.h"
 
 using namespace dda;

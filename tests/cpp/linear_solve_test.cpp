@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "dda/assemble_block.h"
-#include "dda/assemble_contact.h"
+#include "assemble_block.h"
+#include "assemble_contact.h"
 #include "dda/biaxial.h"
-#include "dda/broad_phase.h"
-#include "dda/contact_detect.h"
+#include "broad_phase.h"
+#include "contact_detect.h"
 #include "dda/dda.h"
-#include "dda/linear_solve.h"
-#include "dda/open_close.h"
+#include "solver/linear_solve.h"
+#include "open_close.h"
 #include "dda/verification_scenes.h"
 
 using namespace dda;

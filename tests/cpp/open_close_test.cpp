@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dda/dda.h"
-#include "dda/open_close.h"
+#include "open_close.h"
 
 using namespace dda;
 

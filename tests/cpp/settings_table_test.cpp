@@ -12,7 +12,7 @@
 #include "dda/scene_io.h"
 #include "dda/biaxial_settings.h"
 #include "dda/settings_table.h"
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 #include "dda/specimen.h"
 
 using namespace dda;

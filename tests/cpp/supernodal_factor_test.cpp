@@ -16,13 +16,13 @@
 #include <cstring>
 #include <string>
 
-#include "dda/assemble_block.h"
-#include "dda/assemble_contact.h"
+#include "assemble_block.h"
+#include "assemble_contact.h"
 #include "dda/biaxial.h"
-#include "dda/broad_phase.h"
-#include "dda/contact_detect.h"
+#include "broad_phase.h"
+#include "contact_detect.h"
 #include "dda/dda.h"
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 #ifdef DDA_HAVE_CHOLMOD
 #include "solver/supernodal_factor.h"
 #endif

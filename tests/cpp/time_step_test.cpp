@@ -9,7 +9,7 @@
 #include "dda/errors.h"
 #include "dda/scene_io.h"
 #include "dda/geometry.h"
-#include "dda/time_step.h"
+#include "time_step.h"
 #include "dda/verification_scenes.h"
 
 using namespace dda;

@@ -9,7 +9,7 @@
 
 #include "dda/dda.h"
 #include "dda/geometry.h"
-#include "dda/update.h"
+#include "update.h"
 #include "dda/verification_scenes.h"
 
 using namespace dda;

@@ -80,3 +80,14 @@ def test_every_source_file_is_listed_in_its_build():
     engine = {p for t in ("dda", "dda_biaxial", "dda_scenes") for p in _target_sources(t)}
     on_disk = set((REPO / "libdda" / "src").rglob("*.cpp"))
     assert on_disk == engine, sorted(str(p.relative_to(REPO)) for p in on_disk ^ engine)
+
+
+def test_the_public_headers_include_only_public_headers():
+    """The installed headers (libdda/include/dda/) reach no private one of libdda/src/: a user's
+    #include would fail on it."""
+    public = REPO / "libdda" / "include" / "dda"
+    bad = [f"{h.name}: {name}" for h in public.glob("*.h")
+           for name in re.findall(r'#include "([^"]+)"', h.read_text())
+           if not (name.startswith("dda/") and (public.parent / name).exists())]
+    assert not bad, bad
+    assert not (public / "step_context.h").exists() and (public / "solver.h").exists()

@@ -8,7 +8,7 @@
 #include "bindings.h"
 #include "dda/biaxial_settings.h"
 #include "dda/settings_table.h"
-#include "dda/linear_solve.h"
+#include "dda/solver.h"
 
 #ifndef DDA_VERSION_STRING
 #define DDA_VERSION_STRING "0.0.0"

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "bindings.h"
-#include "dda/linear_solve.h"
+#include "dda/solver.h"
 
 using namespace dda_py;
 

@@ -83,7 +83,7 @@ Scene drop_on_stack(int count, double drop_height, double size = 0.5, double off
 // `count` rigid unit squares in a row along x, `gap` (m) apart face to face (every other one
 // raised by 0.1 m so that no corners coincide), no gravity, static mode, and block 0 driven into
 // the row at `push` m per step (prescribed u0; v0, r0 held). With gaps wider than the contacts'
-// initial closing band (contact_detect.h: initial_closed_gap) and a push that closes them all,
+// initial closing band (the detection's initial_closed_gap) and a push that closes them all,
 // the first step closes the faces one after the other: each open-close iteration finds the next
 // face penetrated, a wave of two contact changes per iteration along the row. Touching faces
 // (gap 0) start closed instead. Blocks: 0 the driver, 1..count-1 the row.

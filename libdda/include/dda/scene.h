@@ -86,7 +86,7 @@ struct AnchoredPoint {
   Vec2 step_motion(double t0, double dt) const { return velocity * (schedule.mean(t0, t0 + dt) * dt); }
 };
 
-/// The factorisation of the global system K D = F (linear_solve.h). Auto: Eigen's LDL^T below
+/// The factorisation of the global system K D = F (dda/solver.h). Auto: Eigen's LDL^T below
 /// kAutoCholmodUnknowns (1,000) unknowns, CHOLMOD supernodal from there up (LDL^T everywhere
 /// when the library was built without CHOLMOD, or with DDA_DEFAULT_SOLVER_LDLT).
 enum class LinearSolverKind { Auto, EigenLdlt, CholmodSupernodal };
@@ -113,7 +113,7 @@ struct SolverDiagnostics {
   /// another ordering changes the factor's round-off).
   FillOrdering fill_ordering = FillOrdering::BlockMetis;
   /// CHOLMOD path: a supernodal factor from this ratio of flops to nnz(L) up, else simplicial
-  /// (0: kSupernodalSwitch, linear_solve.h; CHOLMOD's own default is 40).
+  /// (0: kSupernodalSwitch, dda/solver.h; CHOLMOD's own default is 40).
   double supernodal_switch = 0;
   bool low_rank_updates = true;  ///< CHOLMOD path: contact changes as low-rank updates where they pay
   /// CHOLMOD path: > 0 replaces the update rule (path work against flops) by this fixed largest
@@ -123,7 +123,7 @@ struct SolverDiagnostics {
   /// factor; other last bits, the same answer).
   bool own_supernodal_factorization = true;
   /// CHOLMOD path: > 0, the BLAS threads under every numeric factorisation (a threaded BLAS,
-  /// linear_solve.h: more than 1 gives other last bits, and an InputError at the factorisation
+  /// dda/solver.h: more than 1 gives other last bits, and an InputError at the factorisation
   /// when the BLAS cannot run them); 0: one, the engine's rule. For measuring cholmod_factorize,
   /// whose only parallelism is the BLAS's, at its best.
   int factor_blas_threads = 0;
@@ -167,9 +167,9 @@ struct Settings {
   /// The largest low-rank update of a step (the 600-900 contacts that change state in the first
   /// iteration at 5,500 grains) then mostly goes (docs/performance.md).
   /// The loop converges by the same rules; it may settle on another of the states they allow.
-  /// Only in jammed packings (mean coordination 3 or more; linear_solve.h).
+  /// Only in jammed packings (mean coordination 3 or more: the solver's prediction).
   int prediction_iterations = 6;
-  /// Threads of the supernodal factorisation (1 to kMaxSolverThreads; linear_solve.h): the
+  /// Threads of the supernodal factorisation (1 to kMaxSolverThreads; dda/solver.h): the
   /// independent subtrees of the elimination tree are factorised side by side, the BLAS under
   /// them on one thread each. The bits do not depend on the count (supernodal_factor.h). Only
   /// dense factors go supernodal (consolidated packings of thousands of grains); the paper's 50

@@ -81,7 +81,7 @@ struct StageTimes {  ///< seconds spent in each pipeline stage during one step
 };
 
 /// Why an attempt at a step was redone.
-/// Inversion: the step's map would turn a deformable block inside out (update.h).
+/// Inversion: the step's map would turn a deformable block inside out (the update stage).
 enum class StepCut : std::uint8_t { OpenCloseLimit, DisplacementRatio, Penetration, Inversion };
 const char* to_string(StepCut c);
 
@@ -93,7 +93,7 @@ struct StepReport {
   std::vector<StepCut> cuts;  ///< reason of each redo, in order
   bool converged = true;          ///< false: open-close did not settle even at the smallest dt
   int open_close_iterations = 0;  ///< in the accepted attempt
-  int predicted_changes = 0;      ///< state changes picked by the predictions (CHOLMOD path; linear_solve.h), all attempts
+  int predicted_changes = 0;      ///< state changes picked by the predictions (CHOLMOD path; dda/solver.h), all attempts
   int total_iterations = 0;       ///< over all attempts
   /// Re-solves of the friction settling (Settings::friction_settle_limit), all attempts; each
   /// reuses the factor. friction_settled: the accepted attempt's friction settled (or no settling
@@ -115,7 +115,7 @@ struct StepReport {
   StageTimes times;
 };
 
-struct SolverState;  ///< factorisation kept between steps (linear_solve.h)
+struct SolverState;  ///< factorisation kept between steps (dda/solver.h)
 struct CheckpointAccess;
 
 /// w0: half the largest side of the box around every vertex of the scene (m). The scale of
@@ -150,7 +150,7 @@ class World {
   double time_step() const { return dt_; }    // dt for the next step (s)
   /// The dt the run is set to (s): Settings::time_step capped by max_time_step, or the last
   /// set_time_step(). With adapt_time_step off every step takes it, except after a step cut,
-  /// from which dt grows back to it (time_step.h); time() is the time the steps covered.
+  /// from which dt grows back to it (the time-step rule, theory.md); time() is the time the steps covered.
   double set_time_step_value() const { return set_dt_; }
   double penalty() const { return penalty_; } // pn for the next step (N/m per m of thickness)
   double w0() const { return w0_; }           // half the largest model extent (m)
@@ -160,7 +160,7 @@ class World {
   /// open_close_wave_limit, or its automatic value).
   int open_close_wave_limit() const { return open_close_wave_limit_; }
   /// The linear solver's state: the configured and active factorisation, analysis and
-  /// factorisation counts, nnz(L) of the last analysis (linear_solve.h).
+  /// factorisation counts, nnz(L) of the last analysis (dda/solver.h).
   const SolverState& solver_state() const { return *solver_; }
   double max_youngs_modulus() const { return e_max_; }  // E_max over the materials (Pa)
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <array>
 
-#include "dda/linear_solve.h"
+#include "linear_solve.h"
 
 namespace dda {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "dda/errors.h"
-#include "dda/linear_solve.h"
+#include "linear_solve.h"
 
 namespace dda {
 

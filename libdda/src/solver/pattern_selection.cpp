@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "dda/time_step.h"
+#include "../time_step.h"
 
 namespace dda {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Which contacts' block pairs the step's matrix pattern holds (the pattern of closed pairs).
 #pragma once
-#include "dda/linear_solve.h"
-#include "dda/step_context.h"
+#include "linear_solve.h"
+#include "../step_context.h"
 
 namespace dda {
 

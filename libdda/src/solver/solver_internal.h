@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "../stage_timer.h"
-#include "dda/linear_solve.h"
+#include "linear_solve.h"
 
 #ifdef DDA_HAVE_CHOLMOD
 #include <cholmod.h>

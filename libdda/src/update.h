@@ -12,7 +12,7 @@
 //  - penalty (paper eq. 6): pn <- max(pm / g3, 1/3) pn, pm = largest penetration / w0, when
 //    adaptive and some contact is closed.
 #pragma once
-#include "dda/step_context.h"
+#include "step_context.h"
 
 namespace dda {
 

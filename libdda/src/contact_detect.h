@@ -17,7 +17,7 @@
 //    wedge test passes, the one with the largest signed distance (the shortest exit).
 //  The normal is frozen for the step, so a contact never flips during open-close iteration.
 #pragma once
-#include "dda/step_context.h"
+#include "step_context.h"
 
 namespace dda {
 

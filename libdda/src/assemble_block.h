@@ -4,7 +4,7 @@
 // unless in pure static mode, body force only with non-zero gravity, point loads and
 // anchored points only where there are any. Fixed blocks get nothing.
 #pragma once
-#include "dda/step_context.h"
+#include "step_context.h"
 
 namespace dda {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Stage 7: time-step control by the maximum displacement ratio ([N] computeTimeStep).
 #pragma once
-#include "dda/step_context.h"
+#include "step_context.h"
 
 namespace dda {
 

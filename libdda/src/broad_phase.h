@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "dda/step_context.h"
+#include "step_context.h"
 
 namespace dda {
 

@@ -11,7 +11,7 @@
 // A contact that flips more than twice in one loop is held: sliding if it was closed either
 // way (it sits on the Coulomb limit), closed if it cycles between open and closed.
 #pragma once
-#include "dda/step_context.h"
+#include "step_context.h"
 
 namespace dda {
 

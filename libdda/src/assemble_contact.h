@@ -8,7 +8,7 @@
 //   the previous solve (the friction settling, friction_settle.h, makes it the step's own):
 //       F -= slip_sign (N_prev tan(phi) + c L_c) t
 #pragma once
-#include "dda/linear_solve.h"
+#include "solver/linear_solve.h"
 
 namespace dda {
 
