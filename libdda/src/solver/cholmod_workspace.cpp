@@ -23,22 +23,10 @@ void CholmodFactor::configure(cholmod_common& common, double supernodal_switch) 
   cholmod_start(&common);
   common.print = 0;  // failures are reported through SolverError, not printed
   // Supernodal only when the factor is dense enough for BLAS to pay (flops / nnz(L) >=
-  // kSupernodalSwitch, linear_solve.h), else simplicial LDL^T, which the low-rank updates
-  // use as it is (a copy, no conversion). CHOLMOD's own switch, 40, made the dense
-  // 5,495-grain pattern (1.35e8 flops, nnz(L) 1.5e6, ratio 90) supernodal: 0.09-0.12 s a
-  // factorisation with its two BLAS threads on an idle machine and 0.10-0.81 s beside
-  // another run, against 0.074-0.114 s on one thread either way for simplicial; converting
-  // the supernodal factor for the updates cost 7-16 ms more a step, the simplicial copy
-  // 4-12 ms. The loose state (2e7 flops, nnz(L) 6e5): simplicial 0.029 s, supernodal 0.045 s.
-  // Denser d = 2 mm states, one BLAS thread, beside another run: at ratio 128 (2.0e8 flops,
-  // nnz(L) 1.6e6) 0.13-0.15 s either way, and the updates 10-20 % slower after a supernodal
-  // one; at ratio 174 (the consolidated specimen in loading, 4.5e8 flops, nnz(L) 2.6e6)
-  // supernodal 0.17-0.19 s against 0.28-0.31 s, the updates the same. Hence 150, with
-  // cholmod_factorize. Since the engine makes supernodal factors itself (supernodal_factor.h),
-  // 0.026-0.031 s at ratio 150-165 on the random 5,500-grain specimen, whose analyses fall on
-  // either side of 150: the simplicial ones cost 0.14-0.15 s. 30 loading steps there, median
-  // 0.341 s a step at 150, 0.239 s at 80, 0.244 s at 40; the default benchmark's loose
-  // states (ratio about 33) the same at 150, 40 and 10. Hence CHOLMOD's own default, 40.
+  // kSupernodalSwitch, dda/solver.h), else simplicial LDL^T, which the low-rank updates use as
+  // it is (a copy, no conversion). With the engine's own supernodal kernel the supernodal
+  // factors pay from CHOLMOD's own default switch, 40, up (the measurements that set it:
+  // docs/performance.md, "the supernodal switch").
   common.supernodal = CHOLMOD_AUTO;
   common.supernodal_switch = supernodal_switch;
   common.final_ll = false;

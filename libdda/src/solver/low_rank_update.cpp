@@ -26,27 +26,18 @@ namespace {
 // way), a large change, a failed downdate or a small pivot means a full factorisation instead.
 // When an update pays (try_update). For springs of block pairs that were in K at the analysis,
 // the work of cholmod_updown is, per spring, the entries of L on the tree paths from its rows
-// to the root (Davis and Hager 1999): summed over the springs (`path_work`) it is set against the
-// analysis's factorisation flops. Measured on this 2-core Xeon VM (OpenBLAS, simplicial
-// LDL^T): an update costs 1.0-1.9e-9 s per unit of path work, a factorisation 0.7-1.6e-9 s per
-// flop, at 493 grains (8e6 flops), 5,495 (2e8) and 20,034 (6e7), so an update pays up to about
-// half of the flops; kUpdateWorkShare leaves a margin for the factor's copy and the pivot
-// check. A dense d = 2 mm loading step flips 400-1,100 springs in its first iterations (path
-// work 0.15-0.35 of the flops): updates of 0.05-0.12 s instead of factorisations of 0.12-0.24 s.
-// A spring of a pair that came in after the analysis adds fill the path count does not see (a
-// loose 20,034-grain state, where most are new: 228 springs 0.17 s against a 0.04 s
-// factorisation); a dense state has one or two among hundreds, which cost as counted. Beyond
-// kNewPairSprings of them the rank alone decides, as before: at most max(64, n / 80) springs
-// (which also go as an update whatever their path work). SolverDiagnostics::update_max_rank
-// replaces both rules by a fixed rank limit (for measurements).
-// A supernodal factor of a pattern that still covers K is refactorised by factorize_supernodal
-// (supernodal_factor.h), about 6 times faster per flop than cholmod_factorize here: an update
-// of any rank pays when kUpdateFlopsPerPathWork x its path work is below that factorisation's
-// flops. Measured on a dense 5,500-grain loading step (3.7e8 flops, 0.026-0.031 s a
-// factorisation on one thread): updates of 78-196 springs took 6.6-8e-10 s per unit of path
-// work, factorisations 7.6e-11 s per flop, so one unit is worth about 9 flops. (An update's
-// first use of a factor also copies it into simplicial form, 0.017 s there; later updates then
-// cost only their path work, so the copy is not charged to the first.)
+// to the root (Davis and Hager 1999): summed over the springs (`path_work`) it is set against
+// the analysis's factorisation flops. A unit of path work costs about what a flop of a
+// simplicial factorisation costs, so an update pays up to about half of the flops;
+// kUpdateWorkShare leaves a margin for the factor's copy and the pivot check. A spring of a pair
+// that came in after the analysis adds fill the path count does not see: beyond kNewPairSprings
+// of them the rank alone decides, at most max(64, n / 80) springs (which also go as an update
+// whatever their path work). SolverDiagnostics::update_max_rank replaces both rules by a fixed
+// rank limit (for measurements). A supernodal factor of a pattern that still covers K is
+// refactorised by the engine's kernel (supernodal_factor.h), several times faster per flop than
+// cholmod_factorize: an update of any rank pays when kUpdateFlopsPerPathWork x its path work is
+// below that factorisation's flops. The measurements behind the three constants are in
+// docs/performance.md ("updates chosen by their cost").
 constexpr double kUpdateWorkShare = 0.4;
 constexpr double kUpdateFlopsPerPathWork = 9;
 constexpr int kNewPairSprings = 8;

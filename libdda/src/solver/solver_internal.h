@@ -99,10 +99,9 @@ struct CholmodFactor {
   std::vector<char> on_path;
   // The numeric plan of L's analysis (supernodal_factor.h), made with it (empty: simplicial).
   SupernodalPlan plan;
-  // Memory kept from one factor to the next: nearly every step makes a new analysis, and both
-  // its value array (L->x, 18-22 MB on 5,500 grains) and the simplicial copy's arrays were
-  // allocated afresh, each page faulted in at its first use (the first factorisation after an
-  // analysis 0.038-0.043 s against 0.031 s for the next). All in `common` (cholmod_malloc).
+  // Memory kept from one factor to the next: nearly every step makes a new analysis, and value
+  // arrays allocated afresh for it (L->x and the simplicial copy's, tens of MB at 5,500 grains)
+  // would be page-faulted in at their first use. All in `common` (cholmod_malloc).
   double* spare_values = nullptr;  // the value array of a retired supernodal L
   size_t spare_capacity = 0;       // its size (doubles)
   size_t values_capacity = 0;      // the size of L->x while L is numeric supernodal (>= L->xsize)
@@ -153,8 +152,7 @@ struct CholmodFactor {
   // is written on the second thread into the spare copy's arrays (if they fit; nothing is
   // allocated there) while the main thread solves with L and checks the contacts: L is only
   // read until the next numeric factorisation or analysis, which first wait for it
-  // (drop_copy_ahead). The same copy, so the same bits. About 0.005 s a step off the main
-  // thread at 5,500 grains.
+  // (drop_copy_ahead). The same copy, so the same bits, off the main thread.
   void start_copy_ahead(long& kept);
   cholmod_factor* take_copy_ahead();
   // Waits for a copy made ahead and gives its arrays back to the spare copy.

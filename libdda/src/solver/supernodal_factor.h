@@ -10,9 +10,9 @@
 //    supernodal elimination tree are factorised on several threads with the bits of one;
 //  - the scatter of K into L and the descendant lists are planned once per analysis
 //    (plan_supernodal), where CHOLMOD transposes and permutes K and builds its lists at every
-//    factorisation. Measured on a dense 5,500-grain loading step (33,002 unknowns, 3.7e8
-//    flops, 3,000 supernodes): 0.026-0.030 s a factorisation on one thread, against 0.15-0.19 s
-//    for cholmod_factorize with OpenBLAS on one thread.
+//    factorisation. It stays while it is at least 2x faster than cholmod_factorize at its best
+//    BLAS setting on the 5,500-grain loading step: examples/bench_supernodal measures the two
+//    side by side (docs/performance.md has its figures).
 // The factor stays a CHOLMOD factor: cholmod_solve, cholmod_copy_factor and
 // cholmod_change_factor read it as they read one of cholmod_factorize. The simplicial copy
 // that the low-rank updates need is written here too (copy_to_simplicial_ldl), into kept
@@ -66,8 +66,8 @@ cholmod_factor* allocate_simplicial_ldl(size_t n, size_t capacity, cholmod_commo
 // and monotonic, that cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, ...) makes
 // of cholmod_copy_factor(L): the same layout (column j at its diagonal's place in L->x), the
 // same operations (D(j) = L(j,j)^2, L(i,j) / L(j,j)), so the same bits; but into Lu's arrays,
-// which are kept from one copy to the next instead of allocated afresh (the copy and
-// conversion, 20 MB a step on 5,500 grains, took 0.020 s of page faults and copying). Lu: from
+// which are kept from one copy to the next instead of allocated afresh (fresh arrays of a
+// 5,500-grain factor cost their page faults at every copy). Lu: from
 // allocate_simplicial_ldl, Lu->n == L->n, Lu->nzmax >= L->xsize.
 void copy_to_simplicial_ldl(const cholmod_factor* L, cholmod_factor* Lu);
 
