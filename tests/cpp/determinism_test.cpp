@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
-// 7. Determinism: a fixed 100-particle scene hashed after 200 steps gives the same hash.
+// 7. Determinism: fixed scenes hashed after a fixed number of steps give the same, pinned, hashes.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdio>
 
 #include "dda/dda.h"
+#include "dda/solver.h"
 #include "dda/verification_scenes.h"
 
 using namespace dda;
@@ -42,4 +43,27 @@ TEST(Determinism, ParticlesActuallyMoveAndTouch) {
   int closed = 0;
   for (const Contact& c : world.contacts()) closed += c.state != ContactState::Open;
   EXPECT_GE(closed, 10);  // the grains have landed on the floor and on each other
+}
+
+// More pinned states, one per path of the engine: the incline (two blocks, sliding friction,
+// dynamic mode) and a 500-grain box, whose 3,000 unknowns take the CHOLMOD path (its analysis
+// ahead on a second thread, low-rank updates, the engine's supernodal kernel where the factor
+// is supernodal). A deliberate change of the bits updates these pins in the same commit, with
+// the reason.
+TEST(Determinism, PinnedStatesOfTheInclineAndOfA500GrainBox) {
+  World incline(scenes::incline(30, 20, AnalysisMode::Dynamic));
+  incline.run(500);
+  World box(scenes::granular_box(20, 25));
+  box.run(300);
+  int closed = 0;
+  for (const Contact& c : box.contacts()) closed += c.state != ContactState::Open;
+  std::printf("[measured] incline after 500 steps: hash %016llx; 500-grain box after 300 steps (%d unknowns, "
+              "%ld factorisations, %ld updates, %d closed contacts): hash %016llx\n",
+              static_cast<unsigned long long>(incline.state_hash()), box.solver_state().unknowns,
+              box.solver_state().factorizations, box.solver_state().updates, closed,
+              static_cast<unsigned long long>(box.state_hash()));
+  EXPECT_GT(box.solver_state().unknowns, 1000);  // (the CHOLMOD path from 1,000 unknowns up)
+  EXPECT_GE(closed, 100);                         // the grains have landed
+  EXPECT_EQ(incline.state_hash(), 0xd231e00b23af1960ULL);
+  EXPECT_EQ(box.state_hash(), 0x97ed55dcbd7e29e0ULL);
 }
