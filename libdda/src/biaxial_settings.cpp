@@ -58,39 +58,46 @@ const SettingsTable& biaxial_settings_table() {
   return table;
 }
 
+namespace {
+// An entry of this table checked (check_setting).
+void check(const char* group, const char* name, double value) {
+  check_setting(group, name, value, biaxial_settings_table());
+}
+}  // namespace
+
 void validate_random_specimen(const RandomSpecimenSpec& r) {
-  check_setting("random_specimen", "count", r.count, biaxial_settings_table());
-  check_setting("random_specimen", "width", r.width, biaxial_settings_table());
-  check_setting("random_specimen", "d_min", r.d_min, biaxial_settings_table());
-  check_setting("random_specimen", "d_max", r.d_max, biaxial_settings_table());
-  check_setting("random_specimen", "loose_coverage", r.loose_coverage, biaxial_settings_table());
-  check_setting("random_specimen", "order", r.order, biaxial_settings_table());
+  check("random_specimen", "count", r.count);
+  check("random_specimen", "width", r.width);
+  check("random_specimen", "d_min", r.d_min);
+  check("random_specimen", "d_max", r.d_max);
+  check("random_specimen", "loose_coverage", r.loose_coverage);
+  check("random_specimen", "order", r.order);
   if (r.order == 0) {
-    check_setting("random_specimen", "order_min", r.order_min, biaxial_settings_table());
-    check_setting("random_specimen", "order_max", r.order_max, biaxial_settings_table());
+    check("random_specimen", "order_min", r.order_min);
+    check("random_specimen", "order_max", r.order_max);
   } else if (r.order < 3) {
     throw InputError("random_specimen.order = " + std::to_string(r.order) + ": a polygon needs at least 3 vertices");
   }
-  check_setting("random_specimen", "attempts_per_particle", r.attempts_per_particle, biaxial_settings_table());
+  check("random_specimen", "attempts_per_particle", r.attempts_per_particle);
 }
 
 void validate_layout_sizes(const SpecimenLayout& l) {
-  check_setting("layout", "diameter", l.diameter, biaxial_settings_table());
-  check_setting("layout", "order", l.order, biaxial_settings_table());
-  check_setting("layout", "rows", l.rows, biaxial_settings_table());
-  check_setting("layout", "long_row", l.long_row, biaxial_settings_table());
-  check_setting("layout", "particles", static_cast<double>(l.rows) * l.long_row, biaxial_settings_table());  // before any grain is made
+  check("layout", "diameter", l.diameter);
+  check("layout", "order", l.order);
+  check("layout", "rows", l.rows);
+  check("layout", "long_row", l.long_row);
+  check("layout", "particles", static_cast<double>(l.rows) * l.long_row);  // before any grain is made
 }
 
 void validate_biaxial_config(const BiaxialConfig& c) {
-  check_setting("biaxial", "sigma3", c.sigma3, biaxial_settings_table());
-  check_setting("biaxial", "consolidation_stress", c.consolidation_stress, biaxial_settings_table());
-  check_setting("biaxial", "strain_per_step", c.strain_per_step, biaxial_settings_table());
-  check_setting("biaxial", "plate_thickness", c.plate_thickness, biaxial_settings_table());
-  check_setting("biaxial", "plate_density", c.plate_density, biaxial_settings_table());
-  check_setting("biaxial", "particle_friction_deg", c.particle_friction_deg, biaxial_settings_table());
-  check_setting("biaxial", "plate_friction_deg", c.plate_friction_deg, biaxial_settings_table());
-  check_setting("biaxial", "consolidation_max_steps", c.consolidation_max_steps, biaxial_settings_table());
+  check("biaxial", "sigma3", c.sigma3);
+  check("biaxial", "consolidation_stress", c.consolidation_stress);
+  check("biaxial", "strain_per_step", c.strain_per_step);
+  check("biaxial", "plate_thickness", c.plate_thickness);
+  check("biaxial", "plate_density", c.plate_density);
+  check("biaxial", "particle_friction_deg", c.particle_friction_deg);
+  check("biaxial", "plate_friction_deg", c.plate_friction_deg);
+  check("biaxial", "consolidation_max_steps", c.consolidation_max_steps);
 }
 
 }  // namespace dda

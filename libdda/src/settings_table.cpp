@@ -77,24 +77,19 @@ SettingInfo choice(const char* name, std::vector<std::string> choices, const cha
   i.doc = doc;
   return i;
 }
-SettingInfo field(const char* group, const char* name, const char* unit, SettingType type, double lo, double hi,
-                  bool lo_open, bool hi_open, double def, const char* doc) {
-  return make_setting(group, name, unit, type, lo, hi, lo_open, hi_open, def, doc);
-}
-
 // Entries of group "diagnostics" (Settings::diagnostics, SolverDiagnostics), each range [0, hi].
 SettingInfo diagnostic(const char* name, double hi, double SolverDiagnostics::*member, const char* doc) {
-  SettingInfo i = field("diagnostics", name, "-", SettingType::Real, 0, hi, false, false, SolverDiagnostics{}.*member, doc);
+  SettingInfo i = make_setting("diagnostics", name, "-", SettingType::Real, 0, hi, false, false, SolverDiagnostics{}.*member, doc);
   i.diagnostic_real = member;
   return i;
 }
 SettingInfo diagnostic(const char* name, double hi, int SolverDiagnostics::*member, const char* doc) {
-  SettingInfo i = field("diagnostics", name, "-", SettingType::Integer, 0, hi, false, false, SolverDiagnostics{}.*member, doc);
+  SettingInfo i = make_setting("diagnostics", name, "-", SettingType::Integer, 0, hi, false, false, SolverDiagnostics{}.*member, doc);
   i.diagnostic_integer = member;
   return i;
 }
 SettingInfo diagnostic(const char* name, bool SolverDiagnostics::*member, const char* doc) {
-  SettingInfo i = field("diagnostics", name, "-", SettingType::Boolean, 0, 1, false, false, SolverDiagnostics{}.*member, doc);
+  SettingInfo i = make_setting("diagnostics", name, "-", SettingType::Boolean, 0, 1, false, false, SolverDiagnostics{}.*member, doc);
   i.default_text = i.default_value != 0 ? "true" : "false";
   i.diagnostic_boolean = member;
   return i;

@@ -24,6 +24,7 @@
 #include "dda/dda.h"
 #include "solver/linear_solve.h"
 #ifdef DDA_HAVE_CHOLMOD
+#include "solver/solver_internal.h"
 #include "solver/supernodal_factor.h"
 #endif
 
@@ -227,19 +228,8 @@ struct GridSystem {
   }
   // K's pattern with `values` (K's value array or one of its size), lower triangle stored.
   cholmod_sparse view(double* values) {
-    cholmod_sparse A{};
-    A.nrow = A.ncol = static_cast<size_t>(K.rows());
-    A.nzmax = static_cast<size_t>(K.nonZeros());
-    A.p = K.outerIndexPtr();
-    A.i = K.innerIndexPtr();
-    A.x = values;
-    A.stype = -1;
-    A.itype = CHOLMOD_INT;
-    A.xtype = CHOLMOD_REAL;
-    A.dtype = CHOLMOD_DOUBLE;
-    A.sorted = 1;
-    A.packed = 1;
-    return A;
+    return solver_detail::lower_triangle_view(static_cast<size_t>(K.rows()), static_cast<size_t>(K.nonZeros()),
+                                              K.outerIndexPtr(), K.innerIndexPtr(), values);
   }
   std::vector<double> factor_values() const {
     const double* x = static_cast<const double*>(L->x);

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -49,18 +48,7 @@ std::vector<int> block_ordering(const PatternOwner& owner, const SolverState& sy
   std::vector<int> perm(m);
   for (int k = 0; k < m; ++k) perm[k] = k;
   if (m > 2 && !idx.empty()) {
-    cholmod_sparse G;
-    std::memset(&G, 0, sizeof G);
-    G.nrow = G.ncol = static_cast<size_t>(m);
-    G.nzmax = idx.size();
-    G.p = p.data();
-    G.i = idx.data();
-    G.stype = -1;
-    G.itype = CHOLMOD_INT;
-    G.xtype = CHOLMOD_PATTERN;
-    G.dtype = CHOLMOD_DOUBLE;
-    G.sorted = 1;
-    G.packed = 1;
+    cholmod_sparse G = lower_triangle_view(static_cast<size_t>(m), idx.size(), p.data(), idx.data(), nullptr);
     int ok = 0;
     if (o == FillOrdering::BlockMetis) {
       ok = cholmod_metis(&G, nullptr, 0, true, perm.data(), &c);

@@ -157,16 +157,21 @@ namespace dda::solver_detail {
 
 // A CHOLMOD view of K (lower triangle, CSC, int indices), no copy.
 cholmod_sparse view(SolverState::SparseMatrix& K) {
+  return lower_triangle_view(static_cast<size_t>(K.rows()), static_cast<size_t>(K.nonZeros()), K.outerIndexPtr(),
+                             K.innerIndexPtr(), K.valuePtr());
+}
+
+cholmod_sparse lower_triangle_view(size_t n, size_t entries, int* p, int* i, double* x) {
   cholmod_sparse A;
   std::memset(&A, 0, sizeof A);
-  A.nrow = A.ncol = static_cast<size_t>(K.rows());
-  A.nzmax = static_cast<size_t>(K.nonZeros());
-  A.p = K.outerIndexPtr();
-  A.i = K.innerIndexPtr();
-  A.x = K.valuePtr();
+  A.nrow = A.ncol = n;
+  A.nzmax = entries;
+  A.p = p;
+  A.i = i;
+  A.x = x;
   A.stype = -1;
   A.itype = CHOLMOD_INT;
-  A.xtype = CHOLMOD_REAL;
+  A.xtype = x ? CHOLMOD_REAL : CHOLMOD_PATTERN;
   A.dtype = CHOLMOD_DOUBLE;
   A.sorted = 1;
   A.packed = 1;

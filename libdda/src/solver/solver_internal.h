@@ -164,7 +164,11 @@ struct CholmodFactor {
 namespace dda::solver_detail {
 
 // cholmod_workspace.cpp
-cholmod_sparse view(SolverState::SparseMatrix& K);
+// A CHOLMOD view (no copy) of an n x n symmetric matrix stored as its lower triangle in
+// compressed columns: column starts p (n + 1), row indices i, `entries` of them, values x
+// (null: the pattern only).
+cholmod_sparse lower_triangle_view(size_t n, size_t entries, int* p, int* i, double* x);
+cholmod_sparse view(SolverState::SparseMatrix& K);  // K's lower triangle, its values
 [[noreturn]] void throw_cholmod(const World& world, const cholmod_common& c, const char* what);
 [[noreturn]] void throw_cholmod(long step, const cholmod_common& c, const char* what);
 
