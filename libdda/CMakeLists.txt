@@ -33,6 +33,7 @@ add_library(dda STATIC
   src/solver/supernodal_factor.cpp
   src/state_hash.cpp
   src/step_cuts.cpp
+  src/tasks.cpp
   src/time_step.cpp
   src/time_table.cpp
   src/types.cpp

@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
 #include <unordered_map>
 
 #include "broad_phase.h"
 #include "dda/geometry.h"
+#include "task.h"
 
 namespace dda {
 
@@ -272,16 +272,16 @@ void continue_contact(const World& world, const DetectedContact& d, const Contac
   k.normal_force_prev = c.state == ContactState::Open ? 0.0 : c.normal_force;
 }
 
-// body(from, to, half) over [0, n) in two halves, half 0 then half 1; with `two`, half 1 runs
-// on another thread meanwhile (the halves must not share what they write).
+// body(from, to, half) over [0, n) in two halves, half 0 then half 1; with `two`, half 1 is a
+// task of `tasks` meanwhile (the halves must not share what they write).
 template <class Body>
-void in_two_halves(size_t n, bool two, Body body) {
+void in_two_halves(TaskSystem& tasks, size_t n, bool two, Body body) {
   if (!two) {
     body(size_t{0}, n, 0);
     return;
   }
   const size_t mid = n / 2;
-  auto rest = std::async(std::launch::async, [&] { body(mid, n, 1); });
+  Task<void> rest = Task<void>::start(tasks, [&] { body(mid, n, 1); });
   body(size_t{0}, mid, 0);
   rest.get();
 }
@@ -305,9 +305,9 @@ void contact_detect(World& world, StepContext& ctx) {
   };
   // Each half of the pairs into its own list, the second appended after the first: the pairs'
   // contacts in the same order as on one thread.
-  const bool two_threads = ctx.pairs.size() >= kTwoThreadDetectionPairs;
+  const bool two_threads = ctx.pairs.size() >= kTwoThreadDetectionPairs && world.tasks().threads() > 1;
   std::vector<DetectedContact> second;
-  in_two_halves(ctx.pairs.size(), two_threads,
+  in_two_halves(world.tasks(), ctx.pairs.size(), two_threads,
                 [&](size_t from, size_t to, int half) { detect_range(from, to, half == 0 ? found : second); });
   found.insert(found.end(), second.begin(), second.end());
   // Memory lookups: exact key, then the same vertex against the same block (a vertex that
@@ -337,7 +337,7 @@ void contact_detect(World& world, StepContext& ctx) {
   }
   std::vector<Contact> next(found.size());
   ctx.kin.assign(found.size(), ContactKinematics{});
-  in_two_halves(found.size(), two_threads, [&](size_t from, size_t to, int) {
+  in_two_halves(world.tasks(), found.size(), two_threads, [&](size_t from, size_t to, int) {
     for (size_t q = from; q < to; ++q)
       continue_contact(world, found[q], previous[q] >= 0 ? &old[previous[q]] : nullptr, next[q], ctx.kin[q]);
   });

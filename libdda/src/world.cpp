@@ -216,6 +216,8 @@ World::World(const Scene& scene) : scene_(scene) {
       std::max(s.open_close_limit, s.open_close_wave_limit > 0
                                        ? s.open_close_wave_limit
                                        : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
+  own_tasks_ = std::make_unique<ThreadPool>(s.solver_threads);
+  tasks_ = own_tasks_.get();
   solver_ = new SolverState(s.linear_solver, s.diagnostics);
 }
 
@@ -238,6 +240,9 @@ World& World::operator=(World&& o) noexcept {
   cut_log_ = std::move(o.cut_log_);
   solver_ = o.solver_;
   o.solver_ = nullptr;
+  own_tasks_ = std::move(o.own_tasks_);
+  tasks_ = o.tasks_;
+  o.tasks_ = nullptr;
   step_ = o.step_;
   time_ = o.time_;
   dt_ = o.dt_;
@@ -349,7 +354,15 @@ void World::set_friction_settling(int limit, double tolerance) {
   scene_.settings = s;
 }
 
-void World::set_solver_threads(int threads) { set_validated(scene_.settings, &Settings::solver_threads, threads); }
+void World::set_solver_threads(int threads) {
+  set_validated(scene_.settings, &Settings::solver_threads, threads);
+  own_tasks_->set_threads(threads);
+}
+
+void World::set_task_system(TaskSystem* system) {
+  finish_solver_tasks(*solver_);
+  tasks_ = system ? system : own_tasks_.get();
+}
 
 void World::set_diagnostics(const SolverDiagnostics& diagnostics) {
   Settings s = scene_.settings;

@@ -33,6 +33,7 @@ set(DDA_TESTS
   specimen_layout_test
   specimen_perturbation_test
   supernodal_factor_test
+  tasks_test
   time_step_test
   time_table_test
   update_test

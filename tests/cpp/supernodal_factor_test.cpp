@@ -255,7 +255,8 @@ TEST_F(SupernodalFactor, KernelFactorIsCholmodFactorizesAndThreadIndependent) {
   const SupernodalPlan plan = plan_supernodal(sys.L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
   ASSERT_GT(plan.nsuper, 100) << "too few supernodes for the threads to share";
   std::fill(static_cast<double*>(sys.L->x), static_cast<double*>(sys.L->x) + sys.L->xsize, 0.0);
-  EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, 1), -1);
+  ThreadPool one_thread(1);
+  EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, one_thread), -1);
   EXPECT_EQ(sys.L->minor, sys.L->n);
   const std::vector<double> one = sys.factor_values();
   double differ = 0, scale = 0;
@@ -265,7 +266,8 @@ TEST_F(SupernodalFactor, KernelFactorIsCholmodFactorizesAndThreadIndependent) {
   }
   int same = 0;
   for (int threads : {2, 2, 2, 2, 3}) {
-    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, threads), -1);
+    ThreadPool pool(threads);
+    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, pool), -1);
     same += sys.factor_values() == one;
   }
   std::printf("[measured] grid Laplacian: %d unknowns, %d supernodes, %zu factor values; largest |own - "
@@ -298,9 +300,10 @@ TEST_F(SupernodalFactor, KernelReportsTheFirstColumnThatIsNotPositiveDefinite) {
   const SupernodalPlan plan = plan_supernodal(sys.L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
   for (int threads : {1, 2}) {
     SCOPED_TRACE(threads);
-    EXPECT_EQ(factorize_supernodal(plan, values.data(), sys.L, threads), expected);
+    ThreadPool pool(threads);
+    EXPECT_EQ(factorize_supernodal(plan, values.data(), sys.L, pool), expected);
     EXPECT_EQ(static_cast<int>(sys.L->minor), expected);
-    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, threads), -1) << "the SPD matrix again";
+    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, pool), -1) << "the SPD matrix again";
     EXPECT_EQ(sys.L->minor, sys.L->n);
   }
   std::printf("[measured] diagonal %d of %d made negative: factor column %d reported by both\n", culprit, n, expected);

@@ -3,12 +3,14 @@
 /// The World: the state of a running simulation, built from a Scene, advanced by step().
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "dda/scene.h"
+#include "dda/tasks.h"
 #include "dda/types.h"
 
 namespace dda {
@@ -176,9 +178,16 @@ class World {
   /// Settings::friction_settle_limit (>= 0; 0: the friction lags one iterate) and
   /// friction_settle_tolerance (in (0, 1]) between steps; InputError naming the one out of range.
   void set_friction_settling(int limit, double tolerance);
-  /// Settings::solver_threads between steps (1 to kMaxSolverThreads; threads of the supernodal
-  /// factorisation, which do not change its bits).
+  /// Settings::solver_threads between steps (1 to kMaxThreads): the threads of the World's own
+  /// TaskSystem (dda/tasks.h), which do not change a result's bits.
   void set_solver_threads(int threads);
+  /// The TaskSystem the steps hand their tasks to: the World's own ThreadPool of
+  /// Settings::solver_threads threads, or the one set_task_system() gave.
+  TaskSystem& tasks() const { return *tasks_; }
+  /// Between steps: the steps hand their tasks to `system` (not owned; it must outlive the World
+  /// or be replaced first), or to the World's own pool again when null. The tasks the solver
+  /// started ahead on the last system are finished first. The bits do not change.
+  void set_task_system(TaskSystem* system);
   /// Settings::diagnostics between steps (validated): the solver starts again from its memory
   /// under them, as a checkpoint's restore would (pattern and last factor made again, the
   /// factor's bits as the new switches make them), e.g. to compare solver switches from one
@@ -235,7 +244,9 @@ class World {
   std::vector<JointProperties> joint_props_;
   int groups_ = 1;
   std::vector<StepReport> cut_log_;
-  SolverState* solver_ = nullptr;
+  SolverState* solver_ = nullptr;  // (deleted before the task systems: it finishes its tasks)
+  std::unique_ptr<ThreadPool> own_tasks_;
+  TaskSystem* tasks_ = nullptr;
   long step_ = 0;
   double time_ = 0, dt_ = 0, set_dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
   int open_close_wave_limit_ = 8;

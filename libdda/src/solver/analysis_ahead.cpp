@@ -3,8 +3,6 @@
 // first factorisation that needs it, and discarding it before the pattern changes.
 #ifdef DDA_HAVE_CHOLMOD
 
-#include <future>
-
 #include "solver_internal.h"
 
 namespace dda::solver_detail {
@@ -34,11 +32,21 @@ void start_analysis_ahead(const World& world, SolverState& sys) {
   CholmodFactor& f = *sys.cholmod;
   // By value what the World gives (a World may move while the analysis runs); the SolverState
   // and its factor live apart from it, and their destructor waits for the analysis.
-  f.ahead = std::async(std::launch::async, [owner = PatternOwner::of(world), &sys, &f] {
+  f.ahead = Task<PatternAnalysis>::start(world.tasks(), [owner = PatternOwner::of(world), &sys, &f] {
     return analyse_pattern(owner, sys, f.ahead_common);
   });
 }
 
 }  // namespace dda::solver_detail
+
+namespace dda {
+
+void finish_solver_tasks(SolverState& sys) {
+  if (!sys.cholmod) return;
+  sys.cholmod->ahead.wait();
+  sys.cholmod->copy_ahead.wait();
+}
+
+}  // namespace dda
 
 #endif  // DDA_HAVE_CHOLMOD

@@ -43,7 +43,7 @@ std::vector<double> factor_pivots(const cholmod_factor* L, int count) {
 // The BLAS runs on one thread (the factor's bits would depend on its thread count), or on
 // SolverDiagnostics::factor_blas_threads, a measurement knob: cholmod_factorize's only
 // parallelism is the BLAS's.
-void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
+void numeric_factor(SolverState& sys, CholmodFactor& f, TaskSystem& tasks) {
   cholmod_common& c = f.common;
   cholmod_sparse A = view(sys.K);
   cholmod_factor* L = f.L;
@@ -53,7 +53,7 @@ void numeric_factor(SolverState& sys, CholmodFactor& f, int threads) {
   if (L->is_super && sys.diagnostics.own_supernodal_factorization) {
     // (no plan: the analysis was made with own_supernodal_factorization off)
     if (f.plan.nsuper == 0) f.plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
-    if (factorize_supernodal(f.plan, sys.K.valuePtr(), L, threads) < 0) {
+    if (factorize_supernodal(f.plan, sys.K.valuePtr(), L, tasks) < 0) {
       c.status = CHOLMOD_OK;
       return;
     }
@@ -92,7 +92,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.retire_copy();
   f.valid = false;
   const auto t0 = Clock::now();
-  numeric_factor(sys, f, world.settings().solver_threads);
+  numeric_factor(sys, f, world.tasks());
   sys.factorization_seconds += seconds_since(t0);
   ++sys.factorizations;
   if (c.status < CHOLMOD_OK) throw_cholmod(world, c, "factorisation");
@@ -111,7 +111,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   f.stamp_pn = ctx.penalty;
   f.stamp_ks = ctx.shear_penalty;
   f.valid = true;
-  f.start_copy_ahead(sys.kept_copy_arrays);
+  f.start_copy_ahead(world.tasks(), sys.kept_copy_arrays);
 }
 
 // x = A^-1 b with A the matrix that factor L is of (b: one value per unknown; `what` names the

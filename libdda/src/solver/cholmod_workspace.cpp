@@ -5,7 +5,6 @@
 #ifdef DDA_HAVE_CHOLMOD
 
 #include <cstring>
-#include <future>
 #include <sstream>
 #include <utility>
 
@@ -33,7 +32,7 @@ void CholmodFactor::configure(cholmod_common& common, double supernodal_switch) 
 }
 
 CholmodFactor::~CholmodFactor() {
-  if (ahead.valid()) ahead.wait();  // (its factor is freed with the future, in ahead_common)
+  if (ahead.valid()) ahead.wait();  // (its factor is freed with the task, in ahead_common)
   ahead = {};
   drop_copy_ahead();
   retire_copy();
@@ -126,14 +125,14 @@ cholmod_factor* CholmodFactor::spare_fitting_copy() {
   return copy;
 }
 
-void CholmodFactor::start_copy_ahead(long& kept) {
+void CholmodFactor::start_copy_ahead(TaskSystem& tasks, long& kept) {
   if (!L || !L->is_super || !L->x || Lu || copy_ahead.valid() || fresh_memory) return;
   pending_copy = spare_fitting_copy();
   if (!pending_copy) return;
   ++kept;
   cholmod_factor* to = pending_copy;
   const cholmod_factor* from = L;
-  copy_ahead = std::async(std::launch::async, [from, to] { copy_to_simplicial_ldl(from, to); });
+  copy_ahead = Task<void>::start(tasks, [from, to] { copy_to_simplicial_ldl(from, to); });
 }
 
 cholmod_factor* CholmodFactor::take_copy_ahead() {

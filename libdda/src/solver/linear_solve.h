@@ -24,6 +24,11 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
 // one flag per contact of ctx.kin.
 void keep_last_pattern(StepContext& ctx, const SolverState& sys);
 
+// Finishes the tasks the solver started ahead (an analysis, a factor's copy) on the World's
+// TaskSystem, before the World hands its tasks to another one; their results wait where they
+// are for the factorisation that takes them, as if they had just been made.
+void finish_solver_tasks(SolverState& sys);
+
 // What a checkpoint keeps of the solver between steps, on the CHOLMOD path. A step reuses the
 // last step's pattern and its symbolic analysis when they still hold every closed and closing
 // pair (keep_last_pattern); the analysis fixes the fill ordering, hence the factor's last bits.

@@ -12,6 +12,8 @@ void drop_analysis_ahead(SolverState&) {}
 void start_analysis_ahead(const World&, SolverState&) {}
 }  // namespace solver_detail
 
+void finish_solver_tasks(SolverState&) {}
+
 SolverMemory solver_memory(const SolverState&) { return {}; }
 
 void restore_solver_memory(const World&, const SolverMemory&, SolverState&) {}

@@ -12,9 +12,9 @@
 #ifdef DDA_HAVE_CHOLMOD
 #include <cholmod.h>
 
-#include <future>
 #include <memory>
 
+#include "../task.h"
 #include "supernodal_factor.h"
 #endif
 
@@ -106,12 +106,12 @@ struct CholmodFactor {
   size_t spare_capacity = 0;       // its size (doubles)
   size_t values_capacity = 0;      // the size of L->x while L is numeric supernodal (>= L->xsize)
   cholmod_factor* spare_copy = nullptr;  // a retired Lu, its arrays kept for the next copy
-  std::future<void> copy_ahead;          // start_copy_ahead's copy of L into pending_copy
+  Task<void> copy_ahead;                 // start_copy_ahead's copy of L into pending_copy
   cholmod_factor* pending_copy = nullptr;
   // A second workspace, for an analysis run on another thread (start_analysis_ahead) while
   // the main thread assembles, predicts and solves in `common`; set up the same way.
   cholmod_common ahead_common;
-  std::future<PatternAnalysis> ahead;  // that analysis, while it is pending (valid())
+  Task<PatternAnalysis> ahead;  // that analysis, while it is pending (valid())
   // SolverDiagnostics::fresh_factor_memory of the SolverState that owns it (set at each solve):
   // every supernodal factor's value array allocated afresh and CHOLMOD's copy and conversion
   // for the updates (cholmod_copy_factor, cholmod_change_factor) instead of the kept arrays;
@@ -153,7 +153,7 @@ struct CholmodFactor {
   // allocated there) while the main thread solves with L and checks the contacts: L is only
   // read until the next numeric factorisation or analysis, which first wait for it
   // (drop_copy_ahead). The same copy, so the same bits, off the main thread.
-  void start_copy_ahead(long& kept);
+  void start_copy_ahead(TaskSystem& tasks, long& kept);
   cholmod_factor* take_copy_ahead();
   // Waits for a copy made ahead and gives its arrays back to the spare copy.
   void drop_copy_ahead();
@@ -185,7 +185,7 @@ void analyse_cholmod(const World& world, SolverState& sys, CholmodFactor& f);
 
 // cholmod_factor.cpp
 std::vector<double> factor_pivots(const cholmod_factor* L, int count);
-void numeric_factor(SolverState& sys, CholmodFactor& f, int threads);
+void numeric_factor(SolverState& sys, CholmodFactor& f, TaskSystem& tasks);
 void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys, bool allow_update);
 Eigen::VectorXd solve_with_factor(const World& world, cholmod_factor* L, cholmod_common& c, const Eigen::VectorXd& b,
                                   const char* what);

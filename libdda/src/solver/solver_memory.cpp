@@ -69,7 +69,7 @@ void restore_solver_memory(const World& world, const SolverMemory& memory, Solve
                      " matrix values, its pattern " + std::to_string(sys.K.nonZeros()));
   analyse_cholmod(world, sys, f);
   std::copy(memory.factor_values.begin(), memory.factor_values.end(), sys.K.valuePtr());
-  numeric_factor(sys, f, world.settings().solver_threads);
+  numeric_factor(sys, f, world.tasks());
   if (f.common.status != CHOLMOD_OK) throw InputError("checkpoint: the solver's factor matrix is not positive definite");
   f.full_values = memory.factor_values;
   sys.assembled_states.clear();  // K holds the factor's values, not an assembly

@@ -8,7 +8,6 @@
 #include <functional>
 #include <mutex>
 #include <queue>
-#include <thread>
 
 #include "group_by_key.h"
 
@@ -183,7 +182,7 @@ bool compute_supernode(const SupernodalPlan& plan, const Layout& lay, const doub
 
 }  // namespace
 
-int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, int threads) {
+int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, TaskSystem& tasks) {
   const Layout lay(L);
   double* x = static_cast<double*>(L->x);
   const int ns = plan.nsuper;
@@ -199,7 +198,7 @@ int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholm
   std::mutex m;
   std::condition_variable cv;
   int done = 0, bad = -1;
-  const int workers = std::max(1, std::min(threads, to_do));
+  const int workers = std::max(1, std::min(tasks.threads(), to_do));
   std::vector<Workspace> spaces(workers);  // allocated here: a helper thread must not throw
   for (Workspace& w : spaces) {
     w.position.assign(plan.n, 0);
@@ -227,10 +226,10 @@ int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholm
       cv.notify_all();
     }
   };
-  std::vector<std::thread> helpers;
-  for (int t = 1; t < workers; ++t) helpers.emplace_back(work, std::ref(spaces[t]));
+  std::vector<std::uint64_t> helpers;
+  for (int t = 1; t < workers; ++t) helpers.push_back(tasks.enqueue([&work, &w = spaces[t]] { work(w); }));
   work(spaces[0]);
-  for (std::thread& t : helpers) t.join();
+  for (const std::uint64_t ticket : helpers) tasks.finish(ticket);
   if (bad >= 0) {
     L->minor = static_cast<size_t>(bad);
     return bad;

@@ -25,6 +25,8 @@
 
 #include <vector>
 
+#include "dda/tasks.h"
+
 namespace dda {
 
 // What the numeric factorisation needs of a symbolic supernodal factor and K's pattern, made
@@ -50,12 +52,13 @@ struct SupernodalPlan {
 SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const int* inner);
 
 // Factorises K (values: K's value array, in the plan's pattern) into L, which must be the
-// plan's factor in CHOLMOD's numeric supernodal LL^T form (L->x allocated). `threads` >= 1
-// threads share the independent subtrees; the BLAS under them must run on one thread
-// (use_blas_threads(1)). The bits do not depend on `threads`. Returns -1 on success (L->minor
+// plan's factor in CHOLMOD's numeric supernodal LL^T form (L->x allocated). `tasks.threads()`
+// threads (the calling one and tasks.threads() - 1 tasks) share the independent subtrees; the
+// BLAS under them must run on one thread (use_blas_threads(1)). The bits do not depend on the
+// count. Returns -1 on success (L->minor
 // = n), else a column (factor order) of a supernode whose diagonal block is not positive
 // definite, L then being partly overwritten.
-int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, int threads);
+int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, TaskSystem& tasks);
 
 // A simplicial numeric LDL^T factor of n unknowns, real, with room for `capacity` entries
 // (nzmax), its arrays allocated in `c` and not yet filled (copy_to_simplicial_ldl fills them).
