@@ -17,6 +17,7 @@
 #include "broad_phase.h"
 #include "contact_detect.h"
 #include "dda/dda.h"
+#include "pressed_specimen.h"
 #include "solver/linear_solve.h"
 #include "open_close.h"
 #include "dda/verification_scenes.h"
@@ -109,14 +110,8 @@ BiaxialConfig circles_config() {
 }
 BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config = circles_config()) {
   BiaxialTest test{config};
+  test_support::press_plates(test);
   World& world = test.world();
-  world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
-  for (int k = 0; k < 5; ++k) {
-    world.set_point_load(0, Vec2(0, -200e3 * test.width()));
-    world.set_point_load(1, Vec2(200e3 * test.height(), 0));
-    world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
-    world.step();
-  }
   detect_next_step(world, ctx);
   return test;
 }
@@ -567,7 +562,10 @@ TEST(LinearSolve, SingularSystemNamesTheFreeBlock) {
 
 // The same diagnosis through each factorisation, in a larger system where the culprit is one
 // block among many held ones, so that the failing pivot must be mapped back through the
-// fill-reducing permutation.
+// fill-reducing permutation. A supernodal factor (a supernodal switch of 0) through the
+// engine's kernel and through cholmod_factorize: the kernel's failed pivot sends the factor
+// back to cholmod_factorize, whose status and minor the solver diagnoses, so both name the
+// block in the same words.
 TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
   Scene s;
   const int count = 30, culprit = 17;
@@ -580,16 +578,26 @@ TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
   }
   s.settings.mode = AnalysisMode::PureStatic;
   World world(s);
-  // Each solver; CHOLMOD also with a supernodal factor (a supernodal switch of 0).
-  std::vector<std::pair<LinearSolverKind, double>> cases;
-  for (LinearSolverKind kind : kinds()) cases.emplace_back(kind, kSupernodalSwitch);
-  if (cholmod_available()) cases.emplace_back(LinearSolverKind::CholmodSupernodal, 0.0);
-  for (auto [kind, supernodal_switch] : cases) {
-    SCOPED_TRACE(to_string(kind));
+  struct Case {
+    LinearSolverKind kind;
+    double supernodal_switch;
+    bool own_kernel;
+  };
+  std::vector<Case> cases;
+  for (LinearSolverKind kind : kinds()) cases.push_back({kind, kSupernodalSwitch, true});
+  if (cholmod_available()) {
+    for (bool own : {true, false}) cases.push_back({LinearSolverKind::CholmodSupernodal, 0.0, own});
+  }
+  std::vector<std::string> supernodal_messages;
+  for (const Case& c : cases) {
+    const bool supernodal = c.supernodal_switch == 0;
+    const char* how = !supernodal ? "" : c.own_kernel ? " (supernodal, own kernel)" : " (supernodal, cholmod_factorize)";
+    SCOPED_TRACE(std::string(to_string(c.kind)) + how);
     StepContext ctx;
     ctx.dt = world.time_step();
-    SolverState sys(kind);
-    sys.supernodal_switch = supernodal_switch;
+    SolverState sys(c.kind);
+    sys.supernodal_switch = c.supernodal_switch;
+    sys.diagnostics.own_supernodal_factorization = c.own_kernel;
     build_system_pattern(world, ctx, sys);
     assemble_block(world, ctx);
     load_block_terms(world, ctx, sys);
@@ -598,11 +606,18 @@ TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
       linear_solve(world, ctx, sys);
       FAIL() << "expected a SolverError";
     } catch (const SolverError& e) {
-      std::printf("[measured] %s%s: %s\n", to_string(kind), supernodal_switch == 0 ? " (supernodal)" : "", e.what());
+      std::printf("[measured] %s%s: %s\n", to_string(c.kind), how, e.what());
       EXPECT_EQ(e.block(), culprit);
       EXPECT_NE(std::string(e.what()).find("block " + std::to_string(culprit) + " is not restrained in"),
                 std::string::npos);
+      if (supernodal) {
+        EXPECT_TRUE(sys.supernodal);
+        supernodal_messages.push_back(e.what());
+      }
     }
+  }
+  if (supernodal_messages.size() == 2) {
+    EXPECT_EQ(supernodal_messages[0], supernodal_messages[1]);
   }
 }
 

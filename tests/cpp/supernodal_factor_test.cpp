@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <string>
 
 #include "assemble_block.h"
 #include "assemble_contact.h"
@@ -22,6 +21,7 @@
 #include "broad_phase.h"
 #include "contact_detect.h"
 #include "dda/dda.h"
+#include "pressed_specimen.h"
 #include "solver/linear_solve.h"
 #ifdef DDA_HAVE_CHOLMOD
 #include "solver/solver_internal.h"
@@ -40,14 +40,8 @@ BiaxialTest consolidated_specimen(StepContext& ctx) {
   config.layout = layout_filling(0.100, 0.193, 0.008);
   config.layout.closed_lattice = false;
   BiaxialTest test{config};
+  test_support::press_plates(test);
   World& world = test.world();
-  world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
-  for (int k = 0; k < 5; ++k) {
-    world.set_point_load(0, Vec2(0, -200e3 * test.width()));
-    world.set_point_load(1, Vec2(200e3 * test.height(), 0));
-    world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
-    world.step();
-  }
   broad_phase(world, ctx);
   contact_detect(world, ctx);
   ctx.dt = world.time_step();
@@ -150,49 +144,8 @@ TEST_F(SupernodalFactor, BitsDoNotDependOnSolverThreads) {
   EXPECT_EQ(same, 8);
 }
 
-// A system that is not positive definite (one block of 30 held by nothing, pure static) is
-// reported as the SolverError that names the free block, through the kernel as through
-// cholmod_factorize: the kernel's failed pivot sends the factor back to cholmod_factorize, whose
-// status and minor the solver diagnoses. (The solver's pivot check would also catch a factor the
-// kernel wrongly passed; the kernel's own report is checked directly below.)
-TEST_F(SupernodalFactor, NotPositiveDefiniteIsReported) {
-  Scene s;
-  const int count = 30, culprit = 17;
-  for (int i = 0; i < count; ++i) {
-    const double x = 2.0 * i;
-    s.add_block(BlockSpec{{{x, 0}, {x + 1, 0}, {x + 1, 1}, {x, 1}}});
-    if (i == culprit) continue;
-    s.anchored_points.push_back(AnchoredPoint{i, Vec2(x + 0.2, 0.5)});  // two points hold u, v and r
-    s.anchored_points.push_back(AnchoredPoint{i, Vec2(x + 0.8, 0.5)});
-  }
-  s.settings.mode = AnalysisMode::PureStatic;
-  World world(s);
-  std::string messages[2];
-  for (bool own : {true, false}) {
-    SCOPED_TRACE(own ? "own kernel" : "cholmod_factorize");
-    StepContext ctx;
-    ctx.dt = world.time_step();
-    SolverState sys(LinearSolverKind::CholmodSupernodal);
-    sys.diagnostics.own_supernodal_factorization = own;
-    sys.supernodal_switch = 0;
-    build_system_pattern(world, ctx, sys);
-    assemble_block(world, ctx);
-    load_block_terms(world, ctx, sys);
-    assemble_contact(world, ctx, sys);
-    try {
-      linear_solve(world, ctx, sys);
-      ADD_FAILURE() << "expected a SolverError";
-    } catch (const SolverError& e) {
-      std::printf("[measured] %s: %s\n", own ? "own kernel" : "cholmod_factorize", e.what());
-      EXPECT_TRUE(sys.supernodal);
-      EXPECT_EQ(e.block(), culprit);
-      const std::string named = "block " + std::to_string(culprit) + " is not restrained";
-      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
-      messages[own ? 0 : 1] = e.what();
-    }
-  }
-  EXPECT_EQ(messages[0], messages[1]);
-}
+// A system that is not positive definite through the kernel and through cholmod_factorize:
+// LinearSolve.SingularSystemDiagnosisThroughEachFactorisation (linear_solve_test.cpp).
 
 #ifdef DDA_HAVE_CHOLMOD
 namespace {
