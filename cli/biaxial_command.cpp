@@ -224,10 +224,10 @@ int biaxial_command(const std::vector<std::string>& argv, const Program& program
       ("friction-settle-tolerance", po::value(&c.settings.friction_settle_tolerance)->default_value(c.settings.friction_settle_tolerance),
        (std::string("Settings::friction_settle_tolerance: settled when no sliding contact's normal force changed by more "
        "than this times the largest normal force" + help_suffix("settings", "friction_settle_tolerance"))).c_str())
-      ("solver-threads", po::value(&c.settings.solver_threads)->default_value(c.settings.solver_threads),
-       (std::string("Settings::solver_threads: threads of the supernodal factorisation (dense packings of thousands of grains; "
+      ("threads", po::value(&c.settings.threads)->default_value(c.settings.threads),
+       (std::string("Settings::threads: threads a step keeps busy, the calling one included (the supernodal factorisation of dense packings of thousands of grains; "
        "1 to 64); the results do not depend on it. Given with --resume, it applies from there on" +
-       help_suffix("settings", "solver_threads"))).c_str())
+       help_suffix("settings", "threads"))).c_str())
       ("rigid", po::bool_switch(&rigid),
        "rigid particles (3 unknowns) instead of deformable (6). Given with --resume, the checkpoint's particles are "
        "made rigid from there on (their stress kept, no longer updated)")
@@ -346,7 +346,7 @@ int biaxial_command(const std::vector<std::string>& argv, const Program& program
       if (!vm["prediction-iterations"].defaulted()) owned->set_prediction_iterations(c.settings.prediction_iterations);
       if (!vm["friction-settle-limit"].defaulted() || !vm["friction-settle-tolerance"].defaulted())
         owned->set_friction_settling(c.settings.friction_settle_limit, c.settings.friction_settle_tolerance);
-      if (!vm["solver-threads"].defaulted()) owned->set_solver_threads(c.settings.solver_threads);
+      if (!vm["threads"].defaulted()) owned->set_threads(c.settings.threads);
       if (!vm["loading-velocity-ratio"].defaulted()) owned->set_loading_velocity_ratio(c.loading_velocity_ratio);
       if (rigid) owned->set_particle_model(BlockModel::Rigid);
       if (checkpoint_every == 0)

@@ -170,7 +170,7 @@ std::vector<int> parse_sizes(const std::string& s) {
 int run(int argc, char** argv) {
   std::string sizes_text = "50,500,5500,20000", json_path;
   int steps = 0, warmup = 2, open_close_limit = 0, hold_iterations = -1, prediction_iterations = -1,
-      solver_threads = 0, friction_settle_limit = -1;
+      threads = 0, friction_settle_limit = -1;
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0, loading_velocity_ratio = 0;
   double time_step = 0;
@@ -211,8 +211,8 @@ int run(int argc, char** argv) {
       ("friction-settle-limit", po::value(&friction_settle_limit)->default_value(friction_settle_limit),
        "Settings::friction_settle_limit: re-solves settling the sliding friction once the states hold (0: the "
        "friction lags one iterate; -1: as the prepared state or checkpoint has it)")
-      ("solver-threads", po::value(&solver_threads)->default_value(solver_threads),
-       "Settings::solver_threads: threads of the supernodal factorisation (0: as the prepared state or "
+      ("threads", po::value(&threads)->default_value(threads),
+       "Settings::threads: threads a step keeps busy (0: as the prepared state or "
        "checkpoint has it, 1 unless set); the state hash does not depend on it")
       ("strict", po::bool_switch(&strict),
        "keep the biaxial default fail_on_unconverged (a step whose open-close loop does not settle at the "
@@ -276,8 +276,8 @@ int run(int argc, char** argv) {
               << friction_settle_limit << "\n";
     return 2;
   }
-  if (solver_threads < 0) {
-    std::cerr << "bench_scaling: --solver-threads must be >= 1 (or 0: as the state has it), got " << solver_threads << "\n";
+  if (threads < 0) {
+    std::cerr << "bench_scaling: --threads must be >= 1 (or 0: as the state has it), got " << threads << "\n";
     return 2;
   }
   LinearSolverKind solver = LinearSolverKind::Auto;
@@ -296,9 +296,9 @@ int run(int argc, char** argv) {
   std::printf("bench_scaling: biaxial scene, %s steps, solver %s (%s), %s particles, search distance %s\n",
               load ? "loading" : "consolidation", to_string(solver),
               cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD", rigid ? "rigid" : "deformable", search);
-  std::printf("  BLAS: %s, on one thread; supernodal factorisations on %s thread(s) (--solver-threads)\n",
+  std::printf("  BLAS: %s, on one thread; steps on %s thread(s) (--threads)\n",
               blas_description().c_str(),
-              solver_threads > 0 ? std::to_string(solver_threads).c_str() : "the state's");
+              threads > 0 ? std::to_string(threads).c_str() : "the state's");
 
   std::ofstream history;
   if (!history_path.empty()) {
@@ -325,7 +325,7 @@ int run(int argc, char** argv) {
     const auto tb = Clock::now();
     c.settings.linear_solver = solver;
     if (prediction_iterations >= 0) c.settings.prediction_iterations = prediction_iterations;  // the preparation's steps too
-    if (solver_threads > 0) c.settings.solver_threads = solver_threads;
+    if (threads > 0) c.settings.threads = threads;
     if (friction_settle_limit >= 0) c.settings.friction_settle_limit = friction_settle_limit;
     if (search_factor > 0) c.settings.search_distance = search_factor * c.layout.diameter;
     if (shi_search && checkpoint_path.empty()) c.settings.search_distance = shi_search_distance(biaxial_scene(c));
@@ -354,7 +354,7 @@ int run(int argc, char** argv) {
     BiaxialTest& test = *prepared;
     if (hold_iterations >= 0) test.set_time_step_hold(hold_iterations);
     if (prediction_iterations >= 0) test.set_prediction_iterations(prediction_iterations);  // a checkpoint's too
-    if (solver_threads > 0) test.set_solver_threads(solver_threads);
+    if (threads > 0) test.set_threads(threads);
     if (friction_settle_limit >= 0)
       test.set_friction_settling(friction_settle_limit, test.world().settings().friction_settle_tolerance);
     if (rigid && !checkpoint_path.empty()) test.set_particle_model(BlockModel::Rigid);  // the state's grains, made rigid
@@ -489,7 +489,7 @@ int run(int argc, char** argv) {
     j["search"] = search;
     j["phase"] = load ? "load" : "consolidation";
     j["blas"] = blas_description();
-    j["solver_threads"] = solver_threads;  // 0: as each state had it
+    j["threads"] = threads;  // 0: as each state had it
     j["growth_exponent"] = xn.size() >= 2 ? e_step : 0.0;
     for (const SizeResult& r : results) {
       j["sizes"].push_back({{"particles", r.particles}, {"diameter", r.diameter}, {"unknowns", r.unknowns},

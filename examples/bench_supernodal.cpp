@@ -9,7 +9,7 @@
 //
 // Contenders, for each n of --threads (SolverDiagnostics set on the restored World by
 // World::set_diagnostics):
-//   own T=n      own_supernodal_factorization, Settings::solver_threads = n (independent
+//   own T=n      own_supernodal_factorization, Settings::threads = n (independent
 //                subtrees on n threads, the BLAS on one thread under each);
 //   cholmod B=n  cholmod_factorize, the BLAS on n threads under it (factor_blas_threads = n; the
 //                BLAS is its only parallelism).
@@ -60,7 +60,7 @@ double cpu_seconds() {  // the whole process, all threads
 struct Contender {
   std::string name;
   bool own = true;
-  int threads = 1;  // own: Settings::solver_threads; cholmod: SolverDiagnostics::factor_blas_threads
+  int threads = 1;  // own: Settings::threads; cholmod: SolverDiagnostics::factor_blas_threads
   std::vector<double> numeric, per_factor, factorize, step, cpu, factors, updates;
   std::vector<double> final_vertices;  // after the last round's steps
   std::uint64_t hash = 0;
@@ -86,7 +86,7 @@ std::vector<int> parse_threads(const std::string& s) {
   while (std::getline(ss, item, ',')) {
     size_t used = 0;
     const int n = std::stoi(item, &used);
-    if (used != item.size() || n < 1 || n > kMaxSolverThreads) throw std::invalid_argument(item);
+    if (used != item.size() || n < 1 || n > kMaxThreads) throw std::invalid_argument(item);
     out.push_back(n);
   }
   if (out.empty()) throw std::invalid_argument(s);
@@ -109,7 +109,7 @@ int run(int argc, char** argv) {
       ("warmup", po::value(&warmup)->default_value(warmup), "untimed consolidation steps after the consolidation (as bench_scaling)")
       ("strain-per-step", po::value(&strain_per_step)->default_value(strain_per_step), "axial strain per loading step")
       ("threads", po::value(&threads_text)->default_value(threads_text),
-       "thread counts, comma-separated: own T=n (solver_threads) and cholmod B=n (BLAS threads) for each")
+       "thread counts, comma-separated: own T=n (threads) and cholmod B=n (BLAS threads) for each")
       ("cache", po::value(&cache_dir), "keep / reuse the consolidated state as a checkpoint in this folder");
   po::variables_map vm;
   std::vector<int> counts;
@@ -127,7 +127,7 @@ int run(int argc, char** argv) {
   try {
     counts = parse_threads(threads_text);
   } catch (const std::exception&) {
-    std::cerr << "bench_supernodal: --threads expects thread counts from 1 to " << kMaxSolverThreads
+    std::cerr << "bench_supernodal: --threads expects thread counts from 1 to " << kMaxThreads
               << " separated by commas, got '" << threads_text << "'\n";
     return 2;
   }
@@ -187,7 +187,7 @@ int run(int argc, char** argv) {
       SolverDiagnostics d = test.world().settings().diagnostics;
       d.own_supernodal_factorization = c.own;
       d.factor_blas_threads = c.own ? 0 : c.threads;
-      test.set_solver_threads(c.own ? c.threads : 1);
+      test.set_threads(c.own ? c.threads : 1);
       test.world().set_diagnostics(d);
       const SolverState& sys = test.world().solver_state();
       try {

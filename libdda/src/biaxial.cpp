@@ -288,9 +288,9 @@ void BiaxialTest::set_time_step_hold(int iterations) {
   config_.settings.time_step_hold_iterations = iterations;
 }
 
-void BiaxialTest::set_solver_threads(int threads) {
-  world_.set_solver_threads(threads);  // validates
-  config_.settings.solver_threads = threads;
+void BiaxialTest::set_threads(int threads) {
+  world_.set_threads(threads);  // validates
+  config_.settings.threads = threads;
 }
 
 void BiaxialTest::set_friction_settling(int limit, double tolerance) {

@@ -65,7 +65,7 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
                        {"loading_velocity_ratio", run.loading_velocity_ratio},
                        {"time_step_hold_iterations", settings.time_step_hold_iterations},
                        {"prediction_iterations", settings.prediction_iterations},
-                       {"solver_threads", settings.solver_threads},
+                       {"threads", settings.threads},
                        {"friction_settle_limit", settings.friction_settle_limit},
                        {"friction_settle_tolerance", settings.friction_settle_tolerance},
                        {"blas", blas_description()},

@@ -454,6 +454,12 @@ Scene scene_from_json(const std::string& text) {
         known = true;
         s.settings.diagnostics = read_diagnostics(v, p, s.settings);
       }
+      if (!known && it.key() == "solver_threads") {
+        // The former name of settings.threads: scene files and checkpoints written before the
+        // rename still read, with the same meaning.
+        if (st.contains("threads")) Reader::fail(p, v, "settings.threads alone (solver_threads is its former name)");
+        known = read_table_number(*find_setting("settings", "threads"), v, "settings.threads", s.settings);
+      }
       if (!known) Reader::fail(p, v, "no such setting");
     }
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "dda/errors.h"
+#include "dda/tasks.h"
 #include "solver/linear_solve.h"
 
 // GCC 12 at -O3 reports -Wrestrict inside std::string's own copy for "literal" + string here, a
@@ -119,7 +120,7 @@ std::vector<SettingInfo> build_table() {
               "N > 0: dt does not grow after a step needing more than N open-close iterations (0: off)"),
       integer("prediction_iterations", 0, 1000, &S::prediction_iterations,
               "CG iterations of the contact-state prediction (CHOLMOD path; 0: off)"),
-      integer("solver_threads", 1, kMaxSolverThreads, &S::solver_threads, "threads of the supernodal factorisation"),
+      integer("threads", 1, kMaxThreads, &S::threads, "threads a step keeps busy, the calling one included (dda/tasks.h)"),
       real("penalty_factor", "times E_max", 0, 1e9, O, C, &S::penalty_factor, "pn = factor * E_max at the first step"),
       boolean("adaptive_penalty", &S::adaptive_penalty, "adapt pn after each step to hold penetration_target"),
       real("penetration_target", "times w0", 0, 0.01, O, C, &S::penetration_target,
@@ -170,7 +171,7 @@ std::vector<SettingInfo> build_table() {
                  "CHOLMOD path: > 0, a fixed largest update rank (springs) in place of the rule (0: the rule)"),
       diagnostic("own_supernodal_factorization", &SolverDiagnostics::own_supernodal_factorization,
                  "CHOLMOD path: the engine's supernodal factorisation (false: cholmod_factorize; other last bits)"),
-      diagnostic("factor_blas_threads", kMaxSolverThreads, &SolverDiagnostics::factor_blas_threads,
+      diagnostic("factor_blas_threads", kMaxThreads, &SolverDiagnostics::factor_blas_threads,
                  "CHOLMOD path: > 0, BLAS threads under the numeric factorisations (other last bits; 0: one)"),
       diagnostic("fresh_factor_memory", &SolverDiagnostics::fresh_factor_memory,
                  "CHOLMOD path: fresh factor arrays and CHOLMOD's own copies (the same bits)"),

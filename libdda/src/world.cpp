@@ -216,7 +216,7 @@ World::World(const Scene& scene) : scene_(scene) {
       std::max(s.open_close_limit, s.open_close_wave_limit > 0
                                        ? s.open_close_wave_limit
                                        : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
-  own_tasks_ = std::make_unique<ThreadPool>(s.solver_threads);
+  own_tasks_ = std::make_unique<ThreadPool>(s.threads);
   tasks_ = own_tasks_.get();
   solver_ = new SolverState(s.linear_solver, s.diagnostics);
 }
@@ -354,8 +354,8 @@ void World::set_friction_settling(int limit, double tolerance) {
   scene_.settings = s;
 }
 
-void World::set_solver_threads(int threads) {
-  set_validated(scene_.settings, &Settings::solver_threads, threads);
+void World::set_threads(int threads) {
+  set_validated(scene_.settings, &Settings::threads, threads);
   own_tasks_->set_threads(threads);
 }
 

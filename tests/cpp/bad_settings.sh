@@ -29,7 +29,7 @@ check settings.penetration_target "(0, 0.01]" -- --penetration-target 1e300
 check settings.penalty_factor -- --penalty-factor 0
 check settings.time_step -- --time-step inf
 check settings.max_displacement_ratio -- --max-displacement-ratio 1e300
-check settings.solver_threads -- --solver-threads 0
+check settings.threads -- --threads 0
 # The lattice's sizes and the test's loads (they hung for minutes allocating gigabytes, or failed
 # later with an unrelated message).
 check layout.order "[3, 1000]" -- --order 100000000

@@ -792,7 +792,7 @@ TEST(LinearSolve, StatePredictionRunsInJammedPackingsOnly) {
 }
 
 // Supernodal factors are made by factorize_supernodal (supernodal_factor.h) on
-// Settings::solver_threads threads, the BLAS under them on one: each supernode takes its
+// Settings::threads threads, the BLAS under them on one: each supernode takes its
 // descendants' updates in a fixed order, so the bits are those of one thread whatever the
 // count and whichever thread finishes first (run repeatedly here to vary the schedule), and
 // whatever thread count the BLAS was left at (OPENBLAS_NUM_THREADS=2 would leave 2). The answer
@@ -806,7 +806,7 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   config.layout.closed_lattice = false;
   BiaxialTest test = consolidating_specimen(ctx, config);
   World& world = test.world();
-  ASSERT_EQ(world.settings().solver_threads, 1);  // the default
+  world.set_threads(1);
   size_t supernodes = 0;
   auto solve = [&](bool own_factorization = true) {
     SolverState sys(LinearSolverKind::CholmodSupernodal);
@@ -830,13 +830,13 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
     EXPECT_EQ(solve(), one) << "after the BLAS was left at 2 threads";
     EXPECT_EQ(blas_threads(), 1);
   }
-  world.set_solver_threads(2);
+  world.set_threads(2);
   int same = 0;
   for (int k = 0; k < 10; ++k) same += solve() == one;
   EXPECT_EQ(same, 10) << "solves on 2 threads with the bits of 1";
-  world.set_solver_threads(3);
+  world.set_threads(3);
   EXPECT_EQ(solve(), one) << "on 3 threads";
-  world.set_solver_threads(1);
+  world.set_threads(1);
   const Eigen::VectorXd cholmod = solve(false);
   const double differ = (cholmod - one).cwiseAbs().maxCoeff() / one.cwiseAbs().maxCoeff();
   std::printf("[measured] %d unknowns, %zu supernodes: 2 and 3 threads give the bits of 1 (%d of 10 repeats); "
@@ -845,16 +845,16 @@ TEST(LinearSolve, SupernodalFactorsBitsDoNotDependOnThreads) {
   EXPECT_LT(differ, 1e-10);
 
   // Bad counts are refused, naming the setting.
-  for (int bad : {0, kMaxSolverThreads + 1}) {
+  for (int bad : {0, kMaxThreads + 1}) {
     try {
-      world.set_solver_threads(bad);
-      ADD_FAILURE() << "solver_threads " << bad << " accepted";
+      world.set_threads(bad);
+      ADD_FAILURE() << "threads " << bad << " accepted";
     } catch (const InputError& e) {
       std::printf("[measured] %s\n", e.what());
-      EXPECT_NE(std::string(e.what()).find("settings.solver_threads"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("settings.threads"), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(world.settings().solver_threads, 1);
+  EXPECT_EQ(world.settings().threads, 1);
   if (blas_thread_control()) {
     try {
       use_blas_threads(100000);

@@ -155,7 +155,7 @@ TEST(SettingsTable, DiagnosticsAreSettingsOfTheSceneAndTheSolver) {
   EXPECT_TRUE(w.solver_state().diagnostics == d);
   EXPECT_TRUE(w.settings().diagnostics == d);
   SolverDiagnostics bad = d;
-  bad.factor_blas_threads = kMaxSolverThreads + 1;
+  bad.factor_blas_threads = kMaxThreads + 1;
   EXPECT_THROW(w.set_diagnostics(bad), InputError);
   EXPECT_TRUE(w.solver_state().diagnostics == d);
   EXPECT_TRUE(w.settings().diagnostics == d);

@@ -57,7 +57,7 @@ struct Solution {
 };
 
 // One fresh solve of ctx's contacts over every candidate pair, with a supernodal factor made by
-// the engine's kernel (own) or by cholmod_factorize, on world's Settings::solver_threads.
+// the engine's kernel (own) or by cholmod_factorize, on world's Settings::threads.
 Solution solve(World& world, const StepContext& ctx, bool own) {
   SolverState sys(LinearSolverKind::CholmodSupernodal);
   sys.diagnostics.own_supernodal_factorization = own;
@@ -126,20 +126,20 @@ TEST_F(SupernodalFactor, SolutionIsCholmodFactorizesToRoundOff) {
   EXPECT_LT(differ, 1e-12);
 }
 
-// Settings::solver_threads shares the independent subtrees between threads; each supernode
+// Settings::threads shares the independent subtrees between threads; each supernode
 // takes its descendants' updates in a fixed order, so 2 threads give the bits of 1, whichever
 // thread finishes first (repeated to vary the schedule).
-TEST_F(SupernodalFactor, BitsDoNotDependOnSolverThreads) {
+TEST_F(SupernodalFactor, BitsDoNotDependOnThreads) {
   StepContext ctx;
   BiaxialTest test = consolidated_specimen(ctx);
   World& world = test.world();
-  ASSERT_EQ(world.settings().solver_threads, 1);
+  world.set_threads(1);
   const Solution one = solve(world, ctx, true);
   ASSERT_GT(one.supernodes, 100) << "too few supernodes for the threads to share";
-  world.set_solver_threads(2);
+  world.set_threads(2);
   int same = 0;
   for (int k = 0; k < 8; ++k) same += solve(world, ctx, true).x == one.x;
-  world.set_solver_threads(1);
+  world.set_threads(1);
   std::printf("[measured] %ld supernodes: 2 threads give the bits of 1 in %d of 8 solves\n", one.supernodes, same);
   EXPECT_EQ(same, 8);
 }

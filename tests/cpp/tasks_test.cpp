@@ -135,17 +135,17 @@ class InlineTasks final : public TaskSystem {
 // thread, on three, and on a TaskSystem that runs every task at once, switched between steps.
 TEST(Tasks, TheBitsDoNotDependOnTheThreadsOrOnTheTaskSystem) {
   Scene scene = scenes::granular_box(20, 25);
-  scene.settings.solver_threads = 1;
+  scene.settings.threads = 1;
   World one(scene);
   one.run(300);
-  scene.settings.solver_threads = 3;
+  scene.settings.threads = 3;
   World three(scene);
   InlineTasks inline_tasks;
   three.run(100);
   three.set_task_system(&inline_tasks);
   three.run(100);
   three.set_task_system(nullptr);
-  three.set_solver_threads(2);
+  three.set_threads(2);
   three.run(100);
   std::printf("[measured] 500-grain box: %ld tasks run at once in 100 steps (%ld analyses ahead)\n",
               inline_tasks.enqueued, three.solver_state().analyses_ahead);
@@ -162,5 +162,5 @@ TEST(Tasks, AMovedWorldKeepsItsPoolAndItsBits) {
   World moved(std::move(first));
   moved.run(150);
   EXPECT_EQ(moved.state_hash(), 0x97ed55dcbd7e29e0ULL);
-  EXPECT_EQ(moved.tasks().threads(), moved.settings().solver_threads);
+  EXPECT_EQ(moved.tasks().threads(), moved.settings().threads);
 }

@@ -424,31 +424,37 @@ def test_prediction_iterations_setting():
         world.set_prediction_iterations(-1)
 
 
-def test_solver_threads_setting(tmp_path):
-    """Settings.solver_threads (default 1) is kept in scene files, can be set between steps
-    and on a BiaxialTest, and a bad count is refused naming it; dda.blas_description names
-    the BLAS whose thread count it sets. (That it fixes the supernodal factor's bits is
-    checked in C++: LinearSolve.SolverThreadsFixTheSupernodalFactorsBits.)"""
+def test_threads_setting(tmp_path):
+    """Settings.threads (default 2) is kept in scene files, can be set between steps
+    and on a BiaxialTest, and a bad count is refused naming it; the former name
+    solver_threads still reads, alone; dda.blas_description names the BLAS whose thread count the engine sets.
+    (That the bits do not depend on it is checked in C++: tests/cpp/tasks_test.cpp and
+    LinearSolve.SupernodalFactorsBitsDoNotDependOnThreads.)"""
     print(f"[measured] BLAS: {dda.blas_description()}")
     assert dda.blas_description()
     scene = dda.scenes.granular_box(10, 10)
-    assert scene.settings.solver_threads == 1
-    scene.settings.solver_threads = 2
+    assert scene.settings.threads == 2
+    scene.settings.threads = 3
     back = dda.scene_from_json(dda.scene_to_json(scene))
-    assert back.settings.solver_threads == 2
-    assert '"solver_threads": 2' in dda.scene_to_json(scene)
+    assert back.settings.threads == 3
+    assert '"threads": 3' in dda.scene_to_json(scene)
+    old_name = dda.scene_to_json(scene).replace('"threads"', '"solver_threads"')
+    assert dda.scene_from_json(old_name).settings.threads == 3
+    both = old_name.replace('"solver_threads": 3', '"solver_threads": 3, "threads": 3')
+    with pytest.raises(ValueError, match="solver_threads is its former name"):
+        dda.scene_from_json(both)
     world = dda.World(back)
     world.step()
-    world.set_solver_threads(1)
-    assert world.settings.solver_threads == 1
-    with pytest.raises(ValueError, match="settings.solver_threads"):
-        world.set_solver_threads(0)
-    assert world.settings.solver_threads == 1
+    world.set_threads(1)
+    assert world.settings.threads == 1
+    with pytest.raises(ValueError, match="settings.threads"):
+        world.set_threads(0)
+    assert world.settings.threads == 1
     test = dda.BiaxialTest(dda.BiaxialConfig())
-    test.set_solver_threads(2)
-    assert test.config.settings.solver_threads == 2
-    assert test.world.settings.solver_threads == 2
+    test.set_threads(3)
+    assert test.config.settings.threads == 3
+    assert test.world.settings.threads == 3
     path = tmp_path / "threads.bin"
     dda.save_biaxial_checkpoint(test, str(path))
     resumed, _ = dda.load_biaxial_checkpoint(str(path))
-    assert resumed.world.settings.solver_threads == 2  # a resumed run keeps the count, hence the bits
+    assert resumed.world.settings.threads == 3  # a resumed run keeps the count, hence the bits

@@ -138,7 +138,7 @@ def test_summary_json_has_biaxial_sands_keys(run):
                                  "particle_friction_deg": 25, "plate_friction_deg": 2, "plate_density_kg_m3": 26.5,
                                  "consolidation_velocity_ratio": 0, "loading_velocity_ratio": 0,
                                  "time_step_hold_iterations": 0, "prediction_iterations": 6,
-                                 "solver_threads": 1, "friction_settle_limit": 20,
+                                 "threads": 2, "friction_settle_limit": 20,
                                  "friction_settle_tolerance": 1e-6, "blas": dda.blas_description(),
                                  "perturbation": {"position_m": 0, "rotation_rad": 0, "seed": 1},
                                  "layout": s["run_settings"]["layout"]}

@@ -81,8 +81,8 @@ def build_parser() -> argparse.ArgumentParser:
     a("--friction-settle-tolerance", type=float, default=c.settings.friction_settle_tolerance,
       help="Settings.friction_settle_tolerance: settled when no sliding contact's normal force changed by "
            "more than this times the largest normal force")
-    a("--solver-threads", type=int, default=c.settings.solver_threads,
-      help="Settings.solver_threads: threads of the supernodal factorisation (dense packings of "
+    a("--threads", type=int, default=c.settings.threads,
+      help="Settings.threads: threads a step keeps busy, the calling one included (the supernodal factorisation of dense packings of "
            "thousands of grains; 1 to 64); the results do not depend on it")
     a("--penetration-target", type=float, default=c.settings.penetration_target,
       help="g3 of the adaptive penalty (times w0)")
@@ -137,7 +137,7 @@ def config_from_args(args: argparse.Namespace) -> _core.BiaxialConfig:
     c.settings.max_displacement_ratio = args.max_displacement_ratio
     c.settings.time_step_hold_iterations = args.time_step_hold
     c.settings.prediction_iterations = args.prediction_iterations
-    c.settings.solver_threads = args.solver_threads
+    c.settings.threads = args.threads
     c.settings.friction_settle_limit = args.friction_settle_limit
     c.settings.friction_settle_tolerance = args.friction_settle_tolerance
     c.loading_velocity_ratio = args.loading_velocity_ratio

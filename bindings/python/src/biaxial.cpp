@@ -501,8 +501,8 @@ void init_biaxial(py::module_& m) {
       .def("set_friction_settling", &BiaxialTest::set_friction_settling, py::arg("limit"), py::arg("tolerance"),
            "Sets Settings.friction_settle_limit and friction_settle_tolerance in config.settings and in\n"
            "the world (World.set_friction_settling).")
-      .def("set_solver_threads", &BiaxialTest::set_solver_threads, py::arg("threads"),
-           "Sets Settings.solver_threads (1 to 64) in config.settings and in the world.")
+      .def("set_threads", &BiaxialTest::set_threads, py::arg("threads"),
+           "Sets Settings.threads (1 to 64) in config.settings and in the world.")
       .def("set_particle_model", &BiaxialTest::set_particle_model, py::arg("model"),
            "Sets config.particle_model (BlockModel.Deformable or BlockModel.Rigid) and switches every\n"
            "particle to it from the next step on (World.set_block_model); kept in checkpoints. Rigid\n"

@@ -178,7 +178,7 @@ void init_geometry(py::module_& m) {
         "The BLAS under the supernodal factorisation and CHOLMOD's solves, by its own config string (e.g. "
         "'OpenBLAS 0.3.21 ... MAX_THREADS=64'), or 'a BLAS without thread control (taken as single-threaded)'. "
         "The engine runs it on one thread (set before each CHOLMOD step) and threads the factorisation "
-        "itself (Settings.solver_threads).");
+        "itself (Settings.threads).");
   m.def(
       "polygon_moments",
       [](const py::object& vertices) {

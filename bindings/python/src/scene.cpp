@@ -381,11 +381,13 @@ void init_scene(py::module_& m) {
                      "conjugate-gradient iterations of the state prediction before a step's factorisation "
                      "(CHOLMOD path, 1,000 unknowns and up), preconditioned by the last step's factor; "
                      "0: off. Default 6. It changes the run's path (the loop may settle on other allowed states)")
-      .def_readwrite("solver_threads", &Settings::solver_threads,
-                     "threads of the supernodal factorisation (1 to 64, default 1): independent subtrees of "
-                     "the elimination tree are factorised side by side, the BLAS under them on one thread. "
-                     "The bits do not depend on the count. Only dense factors of thousands of grains go "
-                     "supernodal (docs/performance.md). dda.blas_description() names the BLAS")
+      .def_readwrite("threads", &Settings::threads,
+                     "threads a step keeps busy, the calling one included (1 to 64, default 2): the World's "
+                     "own task pool, which takes the second half of the contact detection (from 2,000 "
+                     "candidate pairs), the analysis and factor copy made ahead (CHOLMOD path) and the "
+                     "subtrees of a supernodal factorisation (the BLAS under them on one thread). The bits "
+                     "do not depend on the count; 1 puts everything on the calling thread "
+                     "(docs/engine.md, 'Threads'). dda.blas_description() names the BLAS")
       .def_readwrite("min_time_step", &Settings::min_time_step,
                      "dt is never cut below this (s); 0 means max_time_step / 100")
       .def_readwrite("fail_on_unconverged", &Settings::fail_on_unconverged,

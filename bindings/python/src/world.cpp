@@ -232,8 +232,9 @@ void init_world(py::module_& m) {
       .def("set_friction_settling", &World::set_friction_settling, py::arg("limit"), py::arg("tolerance"),
            "Sets Settings.friction_settle_limit (>= 0; 0: the friction lags one iterate) and\n"
            "friction_settle_tolerance (in (0, 1]) between steps; ValueError naming the one out of range.")
-      .def("set_solver_threads", &World::set_solver_threads, py::arg("threads"),
-           "Sets Settings.solver_threads between steps (1 to 64): threads of the supernodal factorisation.")
+      .def("set_threads", &World::set_threads, py::arg("threads"),
+           "Sets Settings.threads between steps (1 to 64): the threads of the World's own task pool "
+           "(the bits do not depend on them).")
       .def("set_block_model", &World::set_block_model, py::arg("block"), py::arg("model"),
            "Switches `block` between BlockModel.Deformable (6 unknowns) and BlockModel.Rigid (3) from the\n"
            "next step on. To rigid, the strain parts of its velocity and last displacement are zeroed and\n"

@@ -176,8 +176,8 @@ class BiaxialTest {
   /// Sets Settings::friction_settle_limit and friction_settle_tolerance in config.settings and in
   /// the world (World::set_friction_settling).
   void set_friction_settling(int limit, double tolerance);
-  /// Sets Settings::solver_threads (1 to kMaxSolverThreads) in config.settings and in the world.
-  void set_solver_threads(int threads);
+  /// Sets Settings::threads (1 to kMaxThreads) in config.settings and in the world.
+  void set_threads(int threads);
   /// Sets config.particle_model (Deformable or Rigid) and switches every particle to it between
   /// steps (World::set_block_model); kept in checkpoints through the world's scene. Rigid halves
   /// the unknowns; the grains' elastic strain (stress / E) is then left out of the kinematics.

@@ -169,14 +169,14 @@ struct Settings {
   /// The loop converges by the same rules; it may settle on another of the states they allow.
   /// Only in jammed packings (mean coordination 3 or more: the solver's prediction).
   int prediction_iterations = 6;
-  /// Threads of the supernodal factorisation (1 to kMaxSolverThreads; dda/solver.h): the
-  /// independent subtrees of the elimination tree are factorised side by side, the BLAS under
-  /// them on one thread each. The bits do not depend on the count (supernodal_factor.h). Only
-  /// dense factors go supernodal (consolidated packings of thousands of grains); the paper's 50
-  /// grains (Eigen's LDL^T) and simplicial factors use one thread whatever this is. 1 keeps
-  /// ensembles of one process per core from oversubscribing; 2 on this 2-core machine (docs/performance.md,
-  /// "One factorisation thread by default").
-  int solver_threads = 1;
+  /// Threads a step keeps busy, the calling one included (1 to kMaxThreads, dda/tasks.h): the
+  /// size of the World's own ThreadPool. Its tasks: the second half of the contact detection
+  /// (from 2,000 candidate pairs), the symbolic analysis and the factor's copy made ahead of
+  /// the factorisation (the CHOLMOD path, from 1,000 unknowns), and the independent subtrees
+  /// of a supernodal factorisation (the BLAS under them on one thread each). The bits do not
+  /// depend on the count. The paper's 50 grains hand nothing over. 1: everything on the
+  /// calling thread, for ensembles of one process per core (docs/engine.md, "Threads").
+  int threads = 2;
 
   /// Penalty (paper eq. 5-6): pn = penalty_factor * E_max at the first step; then, if
   /// adaptive, pn <- max(pm / penetration_target, 1/3) pn after each step, pm = largest

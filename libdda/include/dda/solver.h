@@ -66,8 +66,8 @@ bool cholmod_available();  // the library was built with CHOLMOD
 // which libsundials-dev brings in on Debian) splits its dense kernels by its thread count, so a
 // factor's last bits would depend on that count: by default the machine's core count, or
 // OPENBLAS_NUM_THREADS. The solver sets it to 1 before each factorisation and solve instead,
-// and threads the factorisation itself by subtrees (Settings::solver_threads, scene.h), whose
-// bits do not depend on the count. The BLAS is found by name at run time (openblas_set_num_threads,
+// and threads the factorisation itself by subtrees, as tasks of the World's TaskSystem
+// (Settings::threads, dda/tasks.h), whose bits do not depend on the count. The BLAS is found by name at run time (openblas_set_num_threads,
 // whatever libblas.so.3 points to); another BLAS offers no thread control here and is taken to
 // be single-threaded (the reference BLAS). Not thread-safe: the count is one per process.
 // (SolverDiagnostics::factor_blas_threads, a measurement knob, sets another count for the
@@ -77,14 +77,10 @@ bool cholmod_available();  // the library was built with CHOLMOD
 //  - blas_thread_control: whether the thread count can be set;
 //  - blas_threads: the count the BLAS runs with now (1 without thread control);
 //  - use_blas_threads(n): sets it (n >= 1; more than 1 needs thread control); InputError when
-//    that cannot be, or when the BLAS runs fewer than n (its compiled maximum);
-//  - solver_threads_problem(n): "" when Settings::solver_threads may be n (1 to
-//    kMaxSolverThreads), else what is wrong, naming settings.solver_threads.
-constexpr int kMaxSolverThreads = 64;
+//    that cannot be, or when the BLAS runs fewer than n (its compiled maximum).
 std::string blas_description();
 bool blas_thread_control();
 int blas_threads();
-std::string solver_threads_problem(int threads);
 void use_blas_threads(int threads);
 
 struct CholmodFactor;  // CHOLMOD workspace and factor (solver/solver_internal.h)

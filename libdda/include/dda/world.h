@@ -178,11 +178,11 @@ class World {
   /// Settings::friction_settle_limit (>= 0; 0: the friction lags one iterate) and
   /// friction_settle_tolerance (in (0, 1]) between steps; InputError naming the one out of range.
   void set_friction_settling(int limit, double tolerance);
-  /// Settings::solver_threads between steps (1 to kMaxThreads): the threads of the World's own
+  /// Settings::threads between steps (1 to kMaxThreads): the threads of the World's own
   /// TaskSystem (dda/tasks.h), which do not change a result's bits.
-  void set_solver_threads(int threads);
+  void set_threads(int threads);
   /// The TaskSystem the steps hand their tasks to: the World's own ThreadPool of
-  /// Settings::solver_threads threads, or the one set_task_system() gave.
+  /// Settings::threads threads, or the one set_task_system() gave.
   TaskSystem& tasks() const { return *tasks_; }
   /// Between steps: the steps hand their tasks to `system` (not owned; it must outlive the World
   /// or be replaced first), or to the World's own pool again when null. The tasks the solver

@@ -44,12 +44,6 @@ int blas_threads() {
   return c.get ? c.get() : 1;
 }
 
-std::string solver_threads_problem(int threads) {
-  if (threads >= 1 && threads <= kMaxSolverThreads) return "";
-  return "settings.solver_threads = " + std::to_string(threads) + ": must be 1 to " + std::to_string(kMaxSolverThreads) +
-         " (threads of the supernodal factorisation)";
-}
-
 void use_blas_threads(int threads) {
   const std::string head = "BLAS threads " + std::to_string(threads) + ": ";
   if (threads < 1) throw InputError(head + "must be at least 1");
