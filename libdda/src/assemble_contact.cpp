@@ -15,30 +15,27 @@ namespace {
                     world.step_count());
 }
 
-// Adds the spring stiffness * (r r^T) and load -stiffness * r0 * r of the scalar measure
-// m(D) = r0 + r_a . D_a + r_b . D_b (`part`: its K entries, its F terms, or both).
-void add_spring(SolverState& sys, const StepContext& ctx, const ContactKinematics& k, const Vec6& ra, const Vec6& rb,
-                double r0, double stiffness, CouplingPart part) {
-  add_outer_coupling(sys, ctx, sys.diagonal_slot[k.a], k.a, k.a, stiffness, ra, ra, part);
-  add_outer_coupling(sys, ctx, sys.diagonal_slot[k.b], k.b, k.b, stiffness, rb, rb, part);
-  add_outer_coupling(sys, ctx, k.pair_slot, k.a, k.b, stiffness, ra, rb, part);
+// Adds the spring's K entries stiffness * (r r^T) and its load -stiffness * r0 * r (`part`:
+// its K entries, its F terms, or both).
+void add_spring(SolverState& sys, const StepContext& ctx, int pair_slot, const ContactSpring& s, CouplingPart part) {
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[s.a], s.a, s.a, s.stiffness, s.ra, s.ra, part);
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[s.b], s.b, s.b, s.stiffness, s.rb, s.rb, part);
+  add_outer_coupling(sys, ctx, pair_slot, s.a, s.b, s.stiffness, s.ra, s.rb, part);
   if (part == CouplingPart::MatrixOnly) return;
-  add_load(sys, k.a, -stiffness * r0 * ra);
-  add_load(sys, k.b, -stiffness * r0 * rb);
+  add_load(sys, s.a, -s.stiffness * s.r0 * s.ra);
+  add_load(sys, s.b, -s.stiffness * s.r0 * s.rb);
 }
 
-// Every contact term (springs by state, friction of sliding contacts), in contact order.
+// Every contact term (its springs, friction of sliding contacts), in contact order.
 void add_contact_terms(const World& world, const StepContext& ctx, SolverState& sys, CouplingPart part) {
   const std::vector<Contact>& contacts = world.contacts();
   for (size_t c = 0; c < contacts.size(); ++c) {
     const Contact& con = contacts[c];
     const ContactKinematics& k = ctx.kin[c];
-    if (con.state == ContactState::Open) continue;
-    if (k.pair_slot < 0) throw_outside_pattern(world, c, k, "is closed");  // World grows the pattern first
-    add_spring(sys, ctx, k, k.normal_a, k.normal_b, k.gap0, ctx.penalty, part);
-    if (con.state == ContactState::Locked) {
-      add_spring(sys, ctx, k, k.tangent_a, k.tangent_b, k.shear0, ctx.shear_penalty, part);
-    } else if (part != CouplingPart::MatrixOnly) {
+    // (World grows the pattern before a contact outside it closes)
+    if (ctx.springs[c].count > 0 && k.pair_slot < 0) throw_outside_pattern(world, c, k, "is closed");
+    for (const ContactSpring& s : ctx.springs[c]) add_spring(sys, ctx, k.pair_slot, s, part);
+    if (con.state == ContactState::Sliding && part != CouplingPart::MatrixOnly) {
       const double ff = con.slip_sign * (k.normal_force_prev * k.friction_tan + k.cohesion_force);
       add_load(sys, k.a, -ff * k.tangent_a);
       add_load(sys, k.b, -ff * k.tangent_b);
@@ -46,40 +43,43 @@ void add_contact_terms(const World& world, const StepContext& ctx, SolverState& 
   }
 }
 
-// Rewrites the K entries of one slot: its block terms, then the springs of the closed contacts
-// that reach it, in contact order, so each entry gets the sums of a full assembly bit for bit.
-void reassemble_slot(const World& world, const StepContext& ctx, SolverState& sys, int slot) {
+// Rewrites the K entries of one slot: its block terms, then the springs of the contacts that
+// reach it, in contact order, so each entry gets the sums of a full assembly bit for bit.
+void reassemble_slot(const StepContext& ctx, SolverState& sys, int slot) {
   double* values = sys.K.valuePtr();
   for (int pos : sys.slot_entries[slot])
     if (pos >= 0) {
       values[pos] = sys.base_values[pos];
       sys.rewritten.push_back(pos);
     }
-  const std::vector<Contact>& contacts = world.contacts();
   const int lo = sys.slots[slot].first;  // (plain ints: clang 14 does not capture structured bindings)
   const bool diagonal = lo == sys.slots[slot].second;
   const std::vector<int>& list = diagonal ? sys.block_contacts : sys.slot_contacts;
   const int begin = diagonal ? sys.block_contact_begin[lo] : sys.slot_contact_begin[slot];
   const int end = diagonal ? sys.block_contact_begin[lo + 1] : sys.slot_contact_begin[slot + 1];
-  for (int q = begin; q < end; ++q) {
-    const int c = list[q];
-    const ContactState state = contacts[c].state;
-    if (state == ContactState::Open) continue;
-    const ContactKinematics& k = ctx.kin[c];
-    auto spring = [&](const Vec6& ra, const Vec6& rb, double stiffness) {
-      if (!diagonal) add_outer_coupling(sys, ctx, slot, k.a, k.b, stiffness, ra, rb, CouplingPart::MatrixOnly);
-      else if (k.a == lo) add_outer_coupling(sys, ctx, slot, lo, lo, stiffness, ra, ra, CouplingPart::MatrixOnly);
-      else add_outer_coupling(sys, ctx, slot, lo, lo, stiffness, rb, rb, CouplingPart::MatrixOnly);
-    };
-    spring(k.normal_a, k.normal_b, ctx.penalty);
-    if (state == ContactState::Locked) spring(k.tangent_a, k.tangent_b, ctx.shear_penalty);
-  }
+  for (int q = begin; q < end; ++q)
+    for (const ContactSpring& s : ctx.springs[list[q]]) {
+      if (!diagonal) add_outer_coupling(sys, ctx, slot, s.a, s.b, s.stiffness, s.ra, s.rb, CouplingPart::MatrixOnly);
+      else if (s.a == lo) add_outer_coupling(sys, ctx, slot, lo, lo, s.stiffness, s.ra, s.ra, CouplingPart::MatrixOnly);
+      else add_outer_coupling(sys, ctx, slot, lo, lo, s.stiffness, s.rb, s.rb, CouplingPart::MatrixOnly);
+    }
 }
 }  // namespace
+
+ContactSprings contact_springs(const ContactKinematics& kin, ContactState state, double pn, double ks) {
+  ContactSprings out;
+  if (state == ContactState::Open) return out;
+  out.spring[out.count++] = {kin.a, kin.b, kin.normal_a, kin.normal_b, kin.gap0, pn};
+  if (state == ContactState::Locked) out.spring[out.count++] = {kin.a, kin.b, kin.tangent_a, kin.tangent_b, kin.shear0, ks};
+  return out;
+}
 
 void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
   const std::vector<Contact>& contacts = world.contacts();
   const size_t n = contacts.size();
+  ctx.springs.resize(n);
+  for (size_t c = 0; c < n; ++c)
+    ctx.springs[c] = contact_springs(ctx.kin[c], contacts[c].state, ctx.penalty, ctx.shear_penalty);
   sys.rewritten.clear();
   if (sys.assembled_states.size() != n) {
     // Afresh: block terms, then every contact.
@@ -102,7 +102,7 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     }
     std::sort(dirty.begin(), dirty.end());
     dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
-    for (int slot : dirty) reassemble_slot(world, ctx, sys, slot);
+    for (int slot : dirty) reassemble_slot(ctx, sys, slot);
     sys.F = sys.base_rhs;
     add_contact_terms(world, ctx, sys, CouplingPart::RhsOnly);
     sys.rewrote_all = false;

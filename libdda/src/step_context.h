@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Per-step working data shared by the pipeline stages (one StepContext per step).
 #pragma once
+#include <algorithm>
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -28,12 +30,50 @@ struct ContactKinematics {
   double normal_force_used = 0;  // the normal_force_prev that the last solve's friction was made with
 };
 
+// One spring that a contact puts into K (assemble_contact.h says which, per state): the
+// energy stiffness/2 m(D)^2 of the scalar measure m(D) = r0 + r_a . D_a + r_b . D_b (the gap, or
+// the elastic shear), so K += stiffness r r^T and F -= stiffness r0 r with r = [r_a; r_b]. Its
+// own copy of the measure's rows, so that a copy of it (a factor's record of its K) stands alone.
+struct ContactSpring {
+  int a = 0, b = 0;
+  Vec6 ra = Vec6::Zero(), rb = Vec6::Zero();
+  double r0 = 0;
+  double stiffness = 0;  // N/m
+  bool operator==(const ContactSpring& o) const {
+    return a == o.a && b == o.b && ra == o.ra && rb == o.rb && r0 == o.r0 && stiffness == o.stiffness;
+  }
+};
+// A contact's springs, in the order the assembly adds them (the normal spring first).
+struct ContactSprings {
+  std::array<ContactSpring, 2> spring;
+  int count = 0;
+  const ContactSpring* begin() const { return spring.data(); }
+  const ContactSpring* end() const { return spring.data() + count; }
+  bool operator==(const ContactSprings& o) const { return std::equal(begin(), end(), o.begin(), o.end()); }
+  bool operator!=(const ContactSprings& o) const { return !(*this == o); }
+};
+
+// The change of K between two sets of one contact's springs, as springs: those of `now` not in
+// `was` with their stiffness (+k, an update), then those of `was` not in `now` with -k (a
+// downdate), each in its set's order; appended to `out`.
+inline void append_spring_change(const ContactSprings& was, const ContactSprings& now, std::vector<ContactSpring>& out) {
+  for (const ContactSpring& s : now)
+    if (std::find(was.begin(), was.end(), s) == was.end()) out.push_back(s);
+  for (const ContactSpring& s : was)
+    if (std::find(now.begin(), now.end(), s) == now.end()) {
+      out.push_back(s);
+      out.back().stiffness = -s.stiffness;
+    }
+}
+
 struct StepContext {
   double dt = 0;
   double penalty = 0;       // pn
   double shear_penalty = 0; // ks
   std::vector<std::pair<int, int>> pairs;  // broad-phase candidates, i < j, sorted
   std::vector<ContactKinematics> kin;      // parallel to World::contacts()
+  // The springs of each contact that the last contact assembly put into K (parallel to kin).
+  std::vector<ContactSprings> springs;
   std::vector<ContactState> start_state;   // contact states at the start of the step
   std::vector<int> start_slip;
   std::vector<int> flips;  // state changes of each contact in this attempt's open-close loop

@@ -18,6 +18,7 @@ set(DDA_TESTS
   biaxial_test
   checkpoint_test
   contact_detect_test
+  contact_springs_test
   determinism_test
   ensemble_summary_test
   hard_cases_test

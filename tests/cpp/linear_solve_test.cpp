@@ -14,13 +14,11 @@
 #include "assemble_block.h"
 #include "assemble_contact.h"
 #include "dda/biaxial.h"
-#include "broad_phase.h"
-#include "contact_detect.h"
 #include "dda/dda.h"
-#include "pressed_specimen.h"
 #include "solver/linear_solve.h"
 #include "open_close.h"
 #include "dda/verification_scenes.h"
+#include "stage_fixtures.h"
 
 using namespace dda;
 
@@ -89,16 +87,6 @@ struct Synthetic {
   }
 };
 
-// The next step's contacts detected into ctx with its dt, pn and ks, as World::step has them
-// before the open-close loop.
-void detect_next_step(World& world, StepContext& ctx) {
-  broad_phase(world, ctx);
-  contact_detect(world, ctx);
-  ctx.dt = world.time_step();
-  ctx.penalty = world.penalty();
-  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
-}
-
 // The paper's specimen (or `config`'s) after 5 consolidation steps, and the next step's contacts detected into
 // ctx with its dt, pn and ks, as World::step has them before the open-close loop.
 // The solver tests' fixture is the circles' layout (closed_lattice false), whose consolidation
@@ -110,7 +98,7 @@ BiaxialConfig circles_config() {
 }
 BiaxialTest consolidating_specimen(StepContext& ctx, const BiaxialConfig& config = circles_config()) {
   BiaxialTest test{config};
-  test_support::press_plates(test);
+  press_plates(test);
   World& world = test.world();
   detect_next_step(world, ctx);
   return test;
@@ -125,24 +113,6 @@ void closed_pairs_system(World& world, StepContext& ctx, SolverState& sys) {
   build_system_pattern(world, ctx, sys);
   assemble_block(world, ctx);
   load_block_terms(world, ctx, sys);
-}
-
-// ctx.d (m, rad, strain per block) against a fresh CHOLMOD factorisation of the same contact
-// states over every candidate pair: {largest |difference|, largest |d| of the fresh solve}.
-std::pair<double, double> difference_from_fresh(const World& world, const StepContext& ctx) {
-  SolverState fresh(LinearSolverKind::CholmodSupernodal);
-  StepContext fctx = ctx;
-  fctx.in_pattern.clear();
-  build_system_pattern(world, fctx, fresh);
-  load_block_terms(world, fctx, fresh);
-  assemble_contact(world, fctx, fresh);
-  linear_solve(world, fctx, fresh);
-  double diff = 0, scale = 0;
-  for (size_t i = 0; i < ctx.d.size(); ++i) {
-    diff = std::max(diff, (ctx.d[i] - fctx.d[i]).cwiseAbs().maxCoeff());
-    scale = std::max(scale, fctx.d[i].cwiseAbs().maxCoeff());
-  }
-  return {diff, scale};
 }
 
 Eigen::VectorXd unknowns_of(const SolverState& sys, const StepContext& ctx) {

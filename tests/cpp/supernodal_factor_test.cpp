@@ -18,10 +18,8 @@
 #include "assemble_block.h"
 #include "assemble_contact.h"
 #include "dda/biaxial.h"
-#include "broad_phase.h"
-#include "contact_detect.h"
 #include "dda/dda.h"
-#include "pressed_specimen.h"
+#include "stage_fixtures.h"
 #include "solver/linear_solve.h"
 #ifdef DDA_HAVE_CHOLMOD
 #include "solver/solver_internal.h"
@@ -40,13 +38,9 @@ BiaxialTest consolidated_specimen(StepContext& ctx) {
   config.layout = layout_filling(0.100, 0.193, 0.008);
   config.layout.closed_lattice = false;
   BiaxialTest test{config};
-  test_support::press_plates(test);
+  press_plates(test);
   World& world = test.world();
-  broad_phase(world, ctx);
-  contact_detect(world, ctx);
-  ctx.dt = world.time_step();
-  ctx.penalty = world.penalty();
-  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+  detect_next_step(world, ctx);
   return test;
 }
 

@@ -104,8 +104,7 @@ void factor_cholmod(const World& world, const StepContext& ctx, SolverState& sys
   if (bad >= 0) throw_singular(world, sys, static_cast<const int*>(f.L->Perm)[bad]);
   f.factored.assign(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros());
   f.full_values = f.factored;
-  f.states.resize(world.contacts().size());
-  for (size_t k = 0; k < world.contacts().size(); ++k) f.states[k] = world.contacts()[k].state;
+  f.springs = ctx.springs;
   f.stamp_step = world.step_count();
   f.stamp_attempt = ctx.report.attempts;
   f.stamp_pn = ctx.penalty;

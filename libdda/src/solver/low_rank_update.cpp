@@ -17,8 +17,8 @@ namespace dda::solver_detail {
 namespace {
 // Low-rank modification of the factor within the open-close loop. Within one attempt of a step
 // the block terms, the contact kinematics and pn, ks are fixed, so K changes between two
-// iterations only where contacts changed state: a contact's normal spring pn r_n r_n^T is in K
-// while it is closed, its shear spring ks r_t r_t^T while it is locked (assemble_contact.cpp).
+// iterations only by the contact springs that the assembly put in or left out (StepContext::
+// springs, by state: assemble_contact.h): those of the factor's K against the current ones.
 // Each spring that appeared or went is one sparse column (at most 12 entries) of an update or a
 // downdate, which cholmod_updown applies to a simplicial LDL^T copy of the factor (whose pattern
 // it grows when the spring's pair came in after the analysis). The change so predicted is
@@ -41,12 +41,6 @@ namespace {
 constexpr double kUpdateWorkShare = 0.4;
 constexpr double kUpdateFlopsPerPathWork = 9;
 constexpr int kNewPairSprings = 8;
-
-struct Spring {
-  int a, b;
-  const Vec6 *ra, *rb;
-  double stiffness;  // > 0: appeared (update), < 0: went (downdate)
-};
 
 // Adds kij (rows: unknowns of block i, columns: of block j) into `values` at the stored entries
 // of `slot`, exactly as add_coupling places it in K (free unknowns only); records the positions.
@@ -107,22 +101,15 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   cholmod_common& c = f.common;
   const std::vector<Contact>& contacts = world.contacts();
   if (f.stamp_step != world.step_count() || f.stamp_attempt != ctx.report.attempts || f.stamp_pn != ctx.penalty ||
-      f.stamp_ks != ctx.shear_penalty || f.states.size() != contacts.size() || ctx.kin.size() != contacts.size()) {
+      f.stamp_ks != ctx.shear_penalty || f.springs.size() != contacts.size() || ctx.springs.size() != contacts.size()) {
     f.why_full = "new step or attempt";
     return false;
   }
   const int n = sys.unknowns;
-  std::vector<Spring> springs;
-  for (size_t k = 0; k < contacts.size(); ++k) {
-    const ContactState was = f.states[k], now = contacts[k].state;
-    if (was == now) continue;
-    const ContactKinematics& kin = ctx.kin[k];
-    const bool n0 = was != ContactState::Open, n1 = now != ContactState::Open;
-    const bool t0 = was == ContactState::Locked, t1 = now == ContactState::Locked;
-    if (n0 != n1) springs.push_back({kin.a, kin.b, &kin.normal_a, &kin.normal_b, n1 ? ctx.penalty : -ctx.penalty});
-    if (t0 != t1)
-      springs.push_back({kin.a, kin.b, &kin.tangent_a, &kin.tangent_b, t1 ? ctx.shear_penalty : -ctx.shear_penalty});
-  }
+  // stiffness > 0: appeared (update), < 0: went (downdate)
+  std::vector<ContactSpring> springs;
+  for (size_t k = 0; k < contacts.size(); ++k)
+    if (f.springs[k] != ctx.springs[k]) append_spring_change(f.springs[k], ctx.springs[k], springs);
   if (f.inverse_perm.size() != static_cast<size_t>(n)) {
     const int* perm = static_cast<const int*>(f.L->Perm);
     f.inverse_perm.assign(n, 0);
@@ -137,7 +124,7 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     if (f.block_path_work.empty()) f.block_path_work = block_path_work_of(f.L, sys, f.inverse_perm);
     double path_work = 0;
     int new_pair_springs = 0;
-    for (const Spring& sp : springs) {
+    for (const ContactSpring& sp : springs) {
       const long long key = pair_key(std::min(sp.a, sp.b), std::max(sp.a, sp.b));
       new_pair_springs += !std::binary_search(f.analysed_pairs.begin(), f.analysed_pairs.end(), key);
       path_work += std::max(f.block_path_work[sp.a], f.block_path_work[sp.b]);
@@ -156,12 +143,12 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
   f.predicted.resize(static_cast<size_t>(sys.K.nonZeros()), 0.0);
   std::vector<int> touched;
   double scale = 0;
-  for (const Spring& sp : springs) {
+  for (const ContactSpring& sp : springs) {
     const int slot = sys.pair_slot.at(pair_key(std::min(sp.a, sp.b), std::max(sp.a, sp.b)));
-    accumulate(sys, sys.diagonal_slot[sp.a], sp.a, sp.a, sp.stiffness * *sp.ra * sp.ra->transpose(), f.predicted, touched);
-    accumulate(sys, sys.diagonal_slot[sp.b], sp.b, sp.b, sp.stiffness * *sp.rb * sp.rb->transpose(), f.predicted, touched);
-    accumulate(sys, slot, sp.a, sp.b, sp.stiffness * *sp.ra * sp.rb->transpose(), f.predicted, touched);
-    scale = std::max(scale, std::abs(sp.stiffness) * std::max(sp.ra->squaredNorm(), sp.rb->squaredNorm()));
+    accumulate(sys, sys.diagonal_slot[sp.a], sp.a, sp.a, sp.stiffness * sp.ra * sp.ra.transpose(), f.predicted, touched);
+    accumulate(sys, sys.diagonal_slot[sp.b], sp.b, sp.b, sp.stiffness * sp.rb * sp.rb.transpose(), f.predicted, touched);
+    accumulate(sys, slot, sp.a, sp.b, sp.stiffness * sp.ra * sp.rb.transpose(), f.predicted, touched);
+    scale = std::max(scale, std::abs(sp.stiffness) * std::max(sp.ra.squaredNorm(), sp.rb.squaredNorm()));
   }
   // One pass compares and records K as the factor's matrix; any failure below ends in a full
   // factorisation, which records K again. When the assembly rewrote only some entries, the
@@ -199,13 +186,13 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
     std::vector<int> rows;  // every row of every column: where the changed tree paths start
     auto apply = [&](bool update) {
       std::vector<std::vector<std::pair<int, double>>> cols;
-      for (const Spring& sp : springs) {
+      for (const ContactSpring& sp : springs) {
         if ((sp.stiffness > 0) != update) continue;
         const double w = std::sqrt(std::abs(sp.stiffness));
         std::vector<std::pair<int, double>> col;
         for (int k = 0; k < 6; ++k) {
-          if (sys.dof_index[sp.a][k] >= 0 && (*sp.ra)[k] != 0) col.emplace_back(f.inverse_perm[sys.dof_index[sp.a][k]], w * (*sp.ra)[k]);
-          if (sys.dof_index[sp.b][k] >= 0 && (*sp.rb)[k] != 0) col.emplace_back(f.inverse_perm[sys.dof_index[sp.b][k]], w * (*sp.rb)[k]);
+          if (sys.dof_index[sp.a][k] >= 0 && sp.ra[k] != 0) col.emplace_back(f.inverse_perm[sys.dof_index[sp.a][k]], w * sp.ra[k]);
+          if (sys.dof_index[sp.b][k] >= 0 && sp.rb[k] != 0) col.emplace_back(f.inverse_perm[sys.dof_index[sp.b][k]], w * sp.rb[k]);
         }
         if (col.empty()) continue;
         std::sort(col.begin(), col.end());
@@ -246,7 +233,7 @@ bool try_update(const World& world, const StepContext& ctx, SolverState& sys) {
       return false;
     }
   }
-  for (size_t k = 0; k < contacts.size(); ++k) f.states[k] = contacts[k].state;
+  f.springs = ctx.springs;
   f.last_rank = static_cast<int>(springs.size());
   ++sys.updates;
   return true;

@@ -77,11 +77,12 @@ struct CholmodFactor {
   double last_conversion_seconds = -1;  // the last update's copy of L into Lu (-1: none made)
   const char* why_full = "";     // why the last factor_cholmod did not update (trace)
   double full_residual = 0;      // residual of the last solve with a fresh factor
-  // What the current factor was built for: step, attempt, pn, ks and the contact states.
+  // What the current factor was built for: step, attempt, pn, ks and the contact springs of its
+  // K (StepContext::springs of the assembly it factorised or updated to).
   long stamp_step = -1;
   int stamp_attempt = 0;
   double stamp_pn = 0, stamp_ks = 0;
-  std::vector<ContactState> states;
+  std::vector<ContactSprings> springs;
   std::vector<double> predicted;  // scratch, nnz(K), kept zero between uses
   // Elimination tree of the factor's pattern (factor order; -1 at a root; empty after an
   // analysis until the first update): a low-rank update changes only the columns on the tree

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// What the stage and solver tests share: a specimen pressed by its plates (a consolidation's
+// state, contacts closed), the next step's contacts detected into a StepContext, and a solve
+// compared with a fresh factorisation.
+#pragma once
+#include <algorithm>
+#include <utility>
+
+#include "assemble_contact.h"
+#include "broad_phase.h"
+#include "contact_detect.h"
+#include "dda/biaxial.h"
+#include "dda/world.h"
+#include "solver/linear_solve.h"
+#include "step_context.h"
+
+namespace dda {
+
+// Holds the top plate's u0 and r0 and loads the three plates with 200 kPa for `steps` steps.
+inline void press_plates(BiaxialTest& test, int steps = 5) {
+  World& world = test.world();
+  world.set_prescribed(test.top_plate(), 1 << kU0 | 1 << kR0, Vec6::Zero());
+  for (int k = 0; k < steps; ++k) {
+    world.set_point_load(0, Vec2(0, -200e3 * test.width()));
+    world.set_point_load(1, Vec2(200e3 * test.height(), 0));
+    world.set_point_load(2, Vec2(-200e3 * test.height(), 0));
+    world.step();
+  }
+}
+
+// The next step's contacts detected into ctx with its dt, pn and ks, as World::step has them
+// before the open-close loop.
+inline void detect_next_step(World& world, StepContext& ctx) {
+  broad_phase(world, ctx);
+  contact_detect(world, ctx);
+  ctx.dt = world.time_step();
+  ctx.penalty = world.penalty();
+  ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
+}
+
+// ctx.d (m, rad, strain per block) against a fresh CHOLMOD factorisation of the same contact
+// states over every candidate pair: {largest |difference|, largest |d| of the fresh solve}.
+inline std::pair<double, double> difference_from_fresh(const World& world, const StepContext& ctx) {
+  SolverState fresh(LinearSolverKind::CholmodSupernodal);
+  StepContext fctx = ctx;
+  fctx.in_pattern.clear();
+  build_system_pattern(world, fctx, fresh);
+  load_block_terms(world, fctx, fresh);
+  assemble_contact(world, fctx, fresh);
+  linear_solve(world, fctx, fresh);
+  double diff = 0, scale = 0;
+  for (size_t i = 0; i < ctx.d.size(); ++i) {
+    diff = std::max(diff, (ctx.d[i] - fctx.d[i]).cwiseAbs().maxCoeff());
+    scale = std::max(scale, fctx.d[i].cwiseAbs().maxCoeff());
+  }
+  return {diff, scale};
+}
+
+}  // namespace dda
