@@ -127,7 +127,8 @@ struct CheckpointAccess {
     std::ostringstream payload;
     BinaryWriter o(payload);
     o.text(scene_to_json(w.scene_));
-    const Blocks& b = w.blocks_;
+    const WorldState& st = w.state_;
+    const Blocks& b = st.blocks;
     o.pod_vector(b.xy);
     o.pod_vector(b.vertex_begin);
     o.pod_vector(b.centroid);
@@ -145,8 +146,8 @@ struct CheckpointAccess {
     o.pod_vector(b.contact_force);
     o.pod_vector(b.last_displacement);
     o.pod_vector(b.initial_area);
-    o.u64(w.contacts_.size());
-    for (const Contact& c : w.contacts_) {
+    o.u64(st.contacts.size());
+    for (const Contact& c : st.contacts) {
       const std::int64_t ints[7] = {static_cast<int>(c.kind), c.a, c.va, c.b, c.vb, static_cast<int>(c.state), c.slip_sign};
       o.bytes(ints, sizeof ints);
       const double d[9] = {c.shear_elastic, c.gap, c.normal_force, c.shear_force, c.point.x(), c.point.y(),
@@ -154,11 +155,11 @@ struct CheckpointAccess {
       o.bytes(d, sizeof d);
       o.u64(c.bonded ? 1 : 0);
     }
-    o.pod_vector(w.load_points_);
-    o.pod_vector(w.anchor_points_);
-    o.pod_vector(w.anchor_targets_);
-    o.u64(static_cast<std::uint64_t>(w.step_));
-    for (double v : {w.time_, w.dt_, w.penalty_, w.w0_, w.d0_, w.d9_, w.e_max_}) o.f64(v);
+    o.pod_vector(st.load_points);
+    o.pod_vector(st.anchor_points);
+    o.pod_vector(st.anchor_targets);
+    o.u64(static_cast<std::uint64_t>(st.step));
+    for (double v : {st.time, st.dt, st.penalty, w.w0_, w.d0_, w.d9_, w.e_max_}) o.f64(v);
     o.f64(w.set_dt_);
     const SolverMemory m = solver_memory(*w.solver_);
     o.u64(m.analysed ? 1 : 0);
@@ -192,7 +193,8 @@ struct CheckpointAccess {
 
   static World load_fields(BinaryReader& in, int version) {
     World w(scene_from_json(in.text()));  // the scene passes a new World's validation
-    Blocks& b = w.blocks_;
+    WorldState& st = w.state_;
+    Blocks& b = st.blocks;
     const std::vector<int> built_vertex_begin = b.vertex_begin;
     auto same = [&](auto&& loaded, auto& target, const char* name) {
       if (loaded.size() != target.size())
@@ -225,9 +227,9 @@ struct CheckpointAccess {
     }
     check_blocks(in, b);
     const std::uint64_t nc = in.count(7 * 8 + 9 * 8 + 8, "the contact count");
-    w.contacts_.resize(nc);
+    st.contacts.resize(nc);
     for (size_t k = 0; k < nc; ++k) {
-      Contact& c = w.contacts_[k];
+      Contact& c = st.contacts[k];
       std::int64_t ints[7];
       in.bytes(ints, sizeof ints);
       double d[9];
@@ -263,17 +265,17 @@ struct CheckpointAccess {
       if (bonded > 1) in.fail(where + "bonded flag " + std::to_string(bonded) + " is not 0 or 1");
       c.bonded = bonded != 0;
     }
-    same(in.pod_vector<Vec2>("load_points"), w.load_points_, "load_points");
-    same(in.pod_vector<Vec2>("anchor_points"), w.anchor_points_, "anchor_points");
-    same(in.pod_vector<Vec2>("anchor_targets"), w.anchor_targets_, "anchor_targets");
-    if (!all_finite(w.load_points_) || !all_finite(w.anchor_points_) || !all_finite(w.anchor_targets_))
+    same(in.pod_vector<Vec2>("load_points"), st.load_points, "load_points");
+    same(in.pod_vector<Vec2>("anchor_points"), st.anchor_points, "anchor_points");
+    same(in.pod_vector<Vec2>("anchor_targets"), st.anchor_targets, "anchor_targets");
+    if (!all_finite(st.load_points) || !all_finite(st.anchor_points) || !all_finite(st.anchor_targets))
       in.fail("a load point or anchor is not finite");
     const std::uint64_t step = in.u64();
     if (step > (std::uint64_t{1} << 40)) in.fail("step count " + std::to_string(step) + " out of range");
-    w.step_ = static_cast<long>(step);
-    w.time_ = in.f64();
-    w.dt_ = in.f64();
-    w.penalty_ = in.f64();
+    st.step = static_cast<long>(step);
+    st.time = in.f64();
+    st.dt = in.f64();
+    st.penalty = in.f64();
     w.w0_ = in.f64();
     w.d0_ = in.f64();
     w.d9_ = in.f64();
@@ -284,9 +286,9 @@ struct CheckpointAccess {
     auto non_negative = [&](double v, const char* name) {
       if (!(v >= 0) || !std::isfinite(v)) in.fail(std::string(name) + " is not >= 0 and finite");
     };
-    non_negative(w.time_, "the time");
-    positive(w.dt_, "the time step");
-    positive(w.penalty_, "the penalty");
+    non_negative(st.time, "the time");
+    positive(st.dt, "the time step");
+    positive(st.penalty, "the penalty");
     positive(w.w0_, "w0 (half the model's size)");
     non_negative(w.d0_, "the search distance d0");
     non_negative(w.d9_, "the penetration limit");

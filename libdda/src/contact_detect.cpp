@@ -292,7 +292,7 @@ std::array<int, 5> contact_key(ContactKind kind, int a, int va, int b, int vb) {
 
 }  // namespace
 
-void contact_detect(World& world, StepContext& ctx) {
+void contact_detect(const World& world, std::vector<Contact>& contacts, StepContext& ctx) {
   const Blocks& blocks = world.blocks();
   const Settings& s = world.settings();
   const double h1 = deg_to_rad(s.angle_tolerance_deg);
@@ -312,7 +312,7 @@ void contact_detect(World& world, StepContext& ctx) {
   found.insert(found.end(), second.begin(), second.end());
   // Memory lookups: exact key, then the same vertex against the same block (a vertex that
   // slid onto the next edge, or a vertex-vertex contact that became vertex-edge).
-  const std::vector<Contact>& old = world.contacts();
+  const std::vector<Contact>& old = contacts;
   std::unordered_map<std::array<int, 5>, int, KeyHash> by_key, by_vertex;
   for (int k = 0; k < static_cast<int>(old.size()); ++k) {
     const Contact& c = old[k];
@@ -341,13 +341,13 @@ void contact_detect(World& world, StepContext& ctx) {
     for (size_t q = from; q < to; ++q)
       continue_contact(world, found[q], previous[q] >= 0 ? &old[previous[q]] : nullptr, next[q], ctx.kin[q]);
   });
-  world.mutable_contacts() = std::move(next);
-  ctx.start_state.resize(world.contacts().size());
-  ctx.start_slip.resize(world.contacts().size());
-  ctx.flips.assign(world.contacts().size(), 0);
-  for (size_t k = 0; k < world.contacts().size(); ++k) {
-    ctx.start_state[k] = world.contacts()[k].state;
-    ctx.start_slip[k] = world.contacts()[k].slip_sign;
+  contacts = std::move(next);
+  ctx.start_state.resize(contacts.size());
+  ctx.start_slip.resize(contacts.size());
+  ctx.flips.assign(contacts.size(), 0);
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    ctx.start_state[k] = contacts[k].state;
+    ctx.start_slip[k] = contacts[k].slip_sign;
   }
 }
 

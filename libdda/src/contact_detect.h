@@ -37,11 +37,12 @@ struct DetectedContact {
 void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
                           double angle_tolerance_rad, std::vector<DetectedContact>& out);
 
-// Detects contacts for ctx.pairs, replaces world.contacts() keeping the memory of contacts
-// found again (same key, or same vertex against the same block), and fills ctx.kin. A new
-// contact starts locked when it penetrates, or at the run's first step when its gap is at most
+// Detects contacts for ctx.pairs in `world`'s blocks, replaces `contacts` (the last step's:
+// World::step hands over its state's) keeping the memory of contacts found again (same key, or
+// same vertex against the same block), and fills ctx.kin and the start states. A new contact
+// starts locked when it penetrates, or at the run's first step when its gap is at most
 // initial_closed_gap (Shi's initial locks); otherwise open.
-void contact_detect(World& world, StepContext& ctx);
+void contact_detect(const World& world, std::vector<Contact>& contacts, StepContext& ctx);
 double initial_closed_gap(const World& world);  // (m) max(s0, f0) w0, see contact_detect.cpp
 // From this many candidate pairs up, contact_detect tests the second half of the pairs, and
 // builds the second half of the contacts' kinematics, on another thread: the same contacts,

@@ -52,7 +52,7 @@ void World::refuse_initial_overlaps() const {
   std::ostringstream msg;
   int found = 0;
   for (auto [i, j] : find_candidate_pairs(*this, 0.0)) {
-    const std::vector<Vec2> vi = blocks_.vertices(i), vj = blocks_.vertices(j);
+    const std::vector<Vec2> vi = state_.blocks.vertices(i), vj = state_.blocks.vertices(j);
     double depth = 0;
     int vertex = -1, owner = -1;
     for (int pass = 0; pass < 2; ++pass) {

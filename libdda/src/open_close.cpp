@@ -6,16 +6,14 @@
 
 namespace dda {
 
-int open_close(World& world, StepContext& ctx) {
-  const Settings& s = world.settings();
-  const double close_tol = s.open_to_close_tolerance * world.w0();
-  const double open_tol = s.close_to_open_tolerance * world.w0();
+int open_close(const Settings& s, double w0, std::vector<Contact>& contacts, StepContext& ctx) {
+  const double close_tol = s.open_to_close_tolerance * w0;
+  const double open_tol = s.close_to_open_tolerance * w0;
   // Shear moves below 1e-15 w0 are round-off, not slip (contacts carrying no load would
   // otherwise decide stick or slip on 1e-20 m noise). The Coulomb test itself compares forces
   // with a relative margin of 1e-9: an absolute displacement margin would grow with ks and
   // hold frictionless contacts at high penalty (found by the hard-case suite).
-  const double shear_tol = 1e-15 * world.w0();
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  const double shear_tol = 1e-15 * w0;
   int changes = 0;
   ctx.sliding_normal_change = ctx.largest_normal_force = 0;
   for (size_t c = 0; c < contacts.size(); ++c) {
@@ -99,8 +97,7 @@ int open_close(World& world, StepContext& ctx) {
   return changes;
 }
 
-void restore_start_states(World& world, StepContext& ctx) {
-  std::vector<Contact>& contacts = world.mutable_contacts();
+void restore_start_states(std::vector<Contact>& contacts, StepContext& ctx) {
   for (size_t c = 0; c < contacts.size(); ++c) {
     contacts[c].state = ctx.start_state[c];
     contacts[c].slip_sign = ctx.start_slip[c];

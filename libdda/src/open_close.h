@@ -15,11 +15,12 @@
 
 namespace dda {
 
-// Updates trial gaps and shears in ctx.kin from ctx.d, moves contact states in `world`,
-// and returns how many contacts changed.
-int open_close(World& world, StepContext& ctx);
+// Updates trial gaps and shears in ctx.kin from ctx.d, moves the states (and slip signs) of
+// `contacts` (parallel to ctx.kin), and returns how many contacts changed. `settings` gives
+// the tolerances s0 and f0, w0 (m) the length they scale.
+int open_close(const Settings& settings, double w0, std::vector<Contact>& contacts, StepContext& ctx);
 
-// Resets contact states to those at the start of the step (before a redo).
-void restore_start_states(World& world, StepContext& ctx);
+// Resets the states and slip signs of `contacts` to ctx's start-of-step ones (before a redo).
+void restore_start_states(std::vector<Contact>& contacts, StepContext& ctx);
 
 }  // namespace dda

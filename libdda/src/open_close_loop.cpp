@@ -29,9 +29,10 @@ double friction_change(const StepContext& ctx) {
 }
 }  // namespace
 
-bool open_close_loop(World& world, StepContext& ctx, SolverState& solver, int attempt, bool at_floor) {
+bool open_close_loop(const World& world, std::vector<Contact>& contacts, StepContext& ctx, SolverState& solver,
+                     int attempt, bool at_floor) {
   const Settings& s = world.settings();
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  const double w0 = world.w0();
   auto t0 = StageClock::now();
 bool converged = false;
 int it = 0;
@@ -54,7 +55,7 @@ for (;;) {
     // on falling grains: a factorisation of 20x the flops). The exact solves close it if it
     // closes.
     t0 = StageClock::now();
-    int predicted = open_close(world, ctx);
+    int predicted = open_close(s, w0, contacts, ctx);
     for (size_t c = 0; c < ctx.in_pattern.size(); ++c)
       if (!ctx.in_pattern[c] && contacts[c].state != ContactState::Open) {
         contacts[c].state = ContactState::Open;
@@ -75,7 +76,7 @@ for (;;) {
   }
   ctx.report.residual = linear_solve(world, ctx, solver);
   t0 = StageClock::now();
-  int changes = open_close(world, ctx);
+  int changes = open_close(s, w0, contacts, ctx);
   ctx.report.times.open_close += seconds_since(t0);
   auto trace = [&](const char* what) {
     if (!s.diagnostics.trace_open_close) return;
@@ -104,7 +105,7 @@ for (;;) {
     ctx.report.times.assemble_contact += seconds_since(t0);
     ctx.report.residual = linear_resolve(world, ctx, solver);
     t0 = StageClock::now();
-    changes = open_close(world, ctx);
+    changes = open_close(s, w0, contacts, ctx);
     ctx.report.times.open_close += seconds_since(t0);
     trace("friction solve after iteration");
   }

@@ -15,9 +15,12 @@
 namespace dda {
 
 // Runs the loop of attempt `attempt` (0-based, for the trace) at ctx.dt and ctx.penalty, with
-// the block terms already in `solver`. Writes ctx.report's iteration counts, friction figures
-// and times. Returns true when no contact changed state in the last solve; false when a limit
-// ended it first (the caller cuts dt, or accepts the step as unconverged at the floor).
-bool open_close_loop(World& world, StepContext& ctx, SolverState& solver, int attempt, bool at_floor);
+// the block terms already in `solver`. Moves the states of `contacts`, which are `world`'s own
+// (World::step hands over its state's): the solves read them through `world`, which the loop
+// only reads. Writes ctx.report's iteration counts, friction figures and times. Returns true
+// when no contact changed state in the last solve; false when a limit ended it first (the
+// caller cuts dt, or accepts the step as unconverged at the floor).
+bool open_close_loop(const World& world, std::vector<Contact>& contacts, StepContext& ctx, SolverState& solver,
+                     int attempt, bool at_floor);
 
 }  // namespace dda

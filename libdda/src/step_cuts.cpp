@@ -26,16 +26,18 @@ struct Floors {
   bool at_floor = false;    // the last attempt: nothing is left to cut
 };
 
-[[noreturn]] void throw_unconverged(World& world, StepContext& ctx, double dt) {
-  restore_start_states(world, ctx);
+[[noreturn]] void throw_unconverged(const World& world, std::vector<Contact>& contacts, StepContext& ctx,
+                                    double dt) {
+  restore_start_states(contacts, ctx);
   throw SolverError("step " + std::to_string(world.step_count()) + ": open-close iteration did not settle in " +
                         std::to_string(ctx.report.open_close_iterations) + " iterations at the smallest time step " +
                         std::to_string(dt) + " s",
                     world.step_count());
 }
 
-[[noreturn]] void throw_inverted(World& world, StepContext& ctx, int block, double det, double dt, int attempt) {
-  restore_start_states(world, ctx);
+[[noreturn]] void throw_inverted(const World& world, std::vector<Contact>& contacts, StepContext& ctx, int block,
+                                 double det, double dt, int attempt) {
+  restore_start_states(contacts, ctx);
   std::ostringstream m;
   m << "step " << world.step_count() << ": block " << block << " would turn inside out (its strain increment maps its area "
     << world.blocks().area[block] << " m^2 by the factor " << det << " <= 0) even at dt = " << dt << " s after " << attempt
@@ -43,9 +45,9 @@ struct Floors {
   throw SolverError(m.str(), world.step_count(), block);
 }
 
-[[noreturn]] void throw_unseen(World& world, StepContext& ctx, std::pair<int, int> pair, double ratio, double dt,
-                               int attempt, const Floors& floors) {
-  restore_start_states(world, ctx);
+[[noreturn]] void throw_unseen(const World& world, std::vector<Contact>& contacts, StepContext& ctx,
+                               std::pair<int, int> pair, double ratio, double dt, int attempt, const Floors& floors) {
+  restore_start_states(contacts, ctx);
   const Settings& s = world.settings();
   const double w0 = world.w0(), d0 = world.search_distance();
   std::ostringstream m;
@@ -65,9 +67,8 @@ struct Floors {
 }
 
 // Every attempt was cut: the message names the last cut and, for a penetration, the contact.
-[[noreturn]] void throw_step_failed(World& world, StepContext& ctx, double dt) {
-  restore_start_states(world, ctx);
-  const std::vector<Contact>& contacts = world.contacts();
+[[noreturn]] void throw_step_failed(const World& world, std::vector<Contact>& contacts, StepContext& ctx, double dt) {
+  restore_start_states(contacts, ctx);
   std::ostringstream msg;
   msg << "step " << world.step_count() << " failed after " << ctx.report.attempts << " attempts (last cut: "
       << (ctx.report.cuts.empty() ? "none" : to_string(ctx.report.cuts.back())) << ", dt " << dt << " s)";
@@ -90,23 +91,23 @@ struct Floors {
 // One attempt at a.dt and a.penalty. Returns the cut that asks for a redo (a.dt or a.penalty
 // already changed for it), or nothing when the attempt is accepted (a's ratio and penetration
 // are then its own).
-std::optional<StepCut> attempt_step(World& world, StepContext& ctx, SolverState& sys, int attempt,
-                                    const Floors& floors, AcceptedAttempt& a) {
+std::optional<StepCut> attempt_step(const World& world, std::vector<Contact>& contacts, StepContext& ctx,
+                                    SolverState& sys, int attempt, const Floors& floors, AcceptedAttempt& a) {
   const Settings& s = world.settings();
   ctx.dt = a.dt;
   ctx.penalty = a.penalty;
   ctx.shear_penalty = s.shear_stiffness_ratio * a.penalty;
   ctx.report.attempts = attempt + 1;
-  if (attempt > 0) restore_start_states(world, ctx);
+  if (attempt > 0) restore_start_states(contacts, ctx);
   timed(ctx.report.times.assemble_block, [&] {
     assemble_block(world, ctx);
     load_block_terms(world, ctx, sys);
   });
   bool converged = false;
   try {
-    converged = open_close_loop(world, ctx, sys, attempt, floors.at_floor);
+    converged = open_close_loop(world, contacts, ctx, sys, attempt, floors.at_floor);
   } catch (const SolverError&) {  // a singular or non-finite solve: the contacts back at their start states
-    restore_start_states(world, ctx);
+    restore_start_states(contacts, ctx);
     throw;
   }
   const double cut_dt = std::max(floors.min_dt, a.dt * s.step_cut_factor);
@@ -115,7 +116,7 @@ std::optional<StepCut> attempt_step(World& world, StepContext& ctx, SolverState&
       a.dt = cut_dt;
       return StepCut::OpenCloseLimit;
     }
-    if (s.fail_on_unconverged) throw_unconverged(world, ctx, a.dt);
+    if (s.fail_on_unconverged) throw_unconverged(world, contacts, ctx, a.dt);
     ctx.report.converged = false;
   }
   // Nothing inverted is accepted: a cut shrinks the strain increments (the inertia term 2M/dt^2
@@ -123,7 +124,7 @@ std::optional<StepCut> attempt_step(World& world, StepContext& ctx, SolverState&
   // moves and overlaps the others measure mean nothing for a block inside out.
   double det = 0;
   if (const int inverted = first_inverted_block(world, ctx, &det); inverted >= 0) {
-    if (floors.at_floor) throw_inverted(world, ctx, inverted, det, a.dt, attempt);
+    if (floors.at_floor) throw_inverted(world, contacts, ctx, inverted, det, a.dt, attempt);
     a.dt = cut_dt;
     return StepCut::Inversion;
   }
@@ -136,7 +137,7 @@ std::optional<StepCut> attempt_step(World& world, StepContext& ctx, SolverState&
   }
   if (2 * ratio * w0 > d0) {  // two blocks, each moving ratio w0, may close 2 ratio w0
     if (const auto pair = pair_reached_unseen(world, ctx); pair.first >= 0) {
-      if (!s.adapt_time_step || floors.at_floor) throw_unseen(world, ctx, pair, ratio, a.dt, attempt, floors);
+      if (!s.adapt_time_step || floors.at_floor) throw_unseen(world, contacts, ctx, pair, ratio, a.dt, attempt, floors);
       a.dt = std::max(floors.min_dt, a.dt * std::min(0.5, 0.5 * d0 / (ratio * w0)));
       return StepCut::DisplacementRatio;
     }
@@ -151,7 +152,8 @@ std::optional<StepCut> attempt_step(World& world, StepContext& ctx, SolverState&
 
 }  // namespace
 
-AcceptedAttempt solve_with_cuts(World& world, StepContext& ctx, SolverState& sys) {
+AcceptedAttempt solve_with_cuts(const World& world, std::vector<Contact>& contacts, StepContext& ctx,
+                                SolverState& sys) {
   const Settings& s = world.settings();
   Floors floors;
   floors.min_dt = s.min_time_step > 0 ? s.min_time_step : s.max_time_step / 100;
@@ -161,11 +163,11 @@ AcceptedAttempt solve_with_cuts(World& world, StepContext& ctx, SolverState& sys
   for (int attempt = 0; attempt <= s.max_step_cuts; ++attempt) {
     floors.at_dt_floor = a.dt <= floors.min_dt * (1 + 1e-12);
     floors.at_floor = floors.at_dt_floor || attempt == s.max_step_cuts;
-    const std::optional<StepCut> cut = attempt_step(world, ctx, sys, attempt, floors, a);
+    const std::optional<StepCut> cut = attempt_step(world, contacts, ctx, sys, attempt, floors, a);
     if (!cut) return a;
     ctx.report.cuts.push_back(*cut);
   }
-  throw_step_failed(world, ctx, a.dt);
+  throw_step_failed(world, contacts, ctx, a.dt);
 }
 
 }  // namespace dda

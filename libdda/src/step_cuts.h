@@ -28,7 +28,8 @@ struct AcceptedAttempt {
 /// Each redo's reason goes to ctx.report.cuts and ctx.report.attempts counts the attempts.
 /// Throws SolverError (naming the step, the block or the contact) when the step cannot be
 /// accepted; the contacts are then back at their start states.
-///   world: the World being stepped (its contacts' states change); ctx: after the pattern stage.
-AcceptedAttempt solve_with_cuts(World& world, StepContext& ctx, SolverState& sys);
+///   world: the World being stepped, read only; contacts: its own (World::step hands over its
+///   state's), whose states change; ctx: after the pattern stage; sys: its linear system.
+AcceptedAttempt solve_with_cuts(const World& world, std::vector<Contact>& contacts, StepContext& ctx, SolverState& sys);
 
 }  // namespace dda

@@ -46,23 +46,22 @@ double max_penetration(const World& world, const StepContext& ctx) {
   return worst;
 }
 
-double update(World& world, StepContext& ctx) {
-  Blocks& b = world.mutable_blocks();
-  const Scene& scene = world.scene();
+double update(const Scene& scene, double w0, double max_youngs_modulus, WorldState& state, StepContext& ctx) {
+  Blocks& b = state.blocks;
   const Settings& s = scene.settings;
   const bool exact = s.exact_rotation;
   const double dt = ctx.dt;
   // Load points and anchors first: they need the block centroids of the start of the step.
   for (size_t l = 0; l < scene.point_loads.size(); ++l) {
     const int i = scene.point_loads[l].block;
-    Vec2& p = world.mutable_load_points()[l];
+    Vec2& p = state.load_points[l];
     p = move_point(p, b.centroid[i], ctx.d[i], exact);
   }
   for (size_t a = 0; a < scene.anchored_points.size(); ++a) {
     const int i = scene.anchored_points[a].block;
-    Vec2& p = world.mutable_anchor_points()[a];
+    Vec2& p = state.anchor_points[a];
     p = move_point(p, b.centroid[i], ctx.d[i], exact);
-    world.mutable_anchor_targets()[a] += scene.anchored_points[a].step_motion(world.time(), dt);  // as assembled
+    state.anchor_targets[a] += scene.anchored_points[a].step_motion(state.time, dt);  // as assembled
   }
   for (int i = 0; i < b.count(); ++i) {
     const Vec6& d = ctx.d[i];
@@ -100,7 +99,7 @@ double update(World& world, StepContext& ctx) {
   }
   // Contact memory and resultant contact forces.
   std::fill(b.contact_force.begin(), b.contact_force.end(), Vec2::Zero());
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  std::vector<Contact>& contacts = state.contacts;
   double pm = 0;
   bool any_closed = false;
   for (size_t c = 0; c < contacts.size(); ++c) {
@@ -129,8 +128,8 @@ double update(World& world, StepContext& ctx) {
   }
   double pn = ctx.penalty;
   if (s.adaptive_penalty && any_closed) {
-    pn *= std::min(s.max_penalty_growth, std::max(pm / world.w0() / s.penetration_target, 1.0 / 3.0));
-    pn = std::max(pn, s.min_penalty_factor * world.max_youngs_modulus());
+    pn *= std::min(s.max_penalty_growth, std::max(pm / w0 / s.penetration_target, 1.0 / 3.0));
+    pn = std::max(pn, s.min_penalty_factor * max_youngs_modulus);
   }
   return pn;
 }

@@ -36,7 +36,11 @@ int first_inverted_block(const World& world, const StepContext& ctx, double* det
 // Largest penetration among closed contacts at the trial solution (m).
 double max_penetration(const World& world, const StepContext& ctx);
 
-// Applies the step; returns the penalty for the next step.
-double update(World& world, StepContext& ctx);
+// Applies the step ctx.d, solved at ctx.dt and ctx.penalty from `state` at state.time, to the
+// blocks, the contacts' memory, the load points and the anchors of `state`; returns the penalty
+// for the next step (N/m per m of thickness). `scene` gives the settings, the materials and the
+// blocks the points ride on; w0 (m) scales the penetration target, max_youngs_modulus (Pa) the
+// penalty's floor. The clock (step, time, dt) is the caller's to advance.
+double update(const Scene& scene, double w0, double max_youngs_modulus, WorldState& state, StepContext& ctx);
 
 }  // namespace dda

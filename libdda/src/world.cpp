@@ -139,7 +139,7 @@ World::World(const Scene& scene) : scene_(scene) {
   std::stable_sort(sparse_joints_.begin(), sparse_joints_.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   // Blocks.
-  Blocks& b = blocks_;
+  Blocks& b = state_.blocks;
   const int n = static_cast<int>(sc.blocks.size());
   b.vertex_begin.push_back(0);
   for (int i = 0; i < n; ++i) {
@@ -191,7 +191,7 @@ World::World(const Scene& scene) : scene_(scene) {
       refuse("point load " + std::to_string(l) + " has a non-finite point or force");
     if (const std::string why = time_table_problem(pl.schedule); !why.empty())
       refuse("point load " + std::to_string(l) + " schedule " + why);
-    load_points_.push_back(pl.point);
+    state_.load_points.push_back(pl.point);
   }
   for (size_t a = 0; a < sc.anchored_points.size(); ++a) {
     const AnchoredPoint& ap = sc.anchored_points[a];
@@ -201,16 +201,16 @@ World::World(const Scene& scene) : scene_(scene) {
       refuse("anchored point " + std::to_string(a) + " has a non-finite point or velocity");
     if (const std::string why = time_table_problem(ap.schedule); !why.empty())
       refuse("anchored point " + std::to_string(a) + " schedule " + why);
-    anchor_points_.push_back(ap.point);
-    anchor_targets_.push_back(ap.point);
+    state_.anchor_points.push_back(ap.point);
+    state_.anchor_targets.push_back(ap.point);
   }
   const Settings& s = sc.settings;
   w0_ = scene_half_extent(sc);
   d0_ = s.search_distance > 0 ? s.search_distance : shi_search_distance(sc);
   d9_ = s.penetration_limit > 0 ? s.penetration_limit
                                 : std::max(0.3 * d0_, 3 * s.penetration_target * w0_);
-  dt_ = set_dt_ = std::min(s.time_step, s.max_time_step);
-  penalty_ = s.penalty_factor * e_max_;
+  state_.dt = set_dt_ = std::min(s.time_step, s.max_time_step);
+  state_.penalty = s.penalty_factor * e_max_;
   refuse_initial_overlaps();
   open_close_wave_limit_ =
       std::max(s.open_close_limit, s.open_close_wave_limit > 0
@@ -227,11 +227,7 @@ World& World::operator=(World&& o) noexcept {
   if (this == &o) return *this;
   delete solver_;
   scene_ = std::move(o.scene_);
-  blocks_ = std::move(o.blocks_);
-  contacts_ = std::move(o.contacts_);
-  load_points_ = std::move(o.load_points_);
-  anchor_points_ = std::move(o.anchor_points_);
-  anchor_targets_ = std::move(o.anchor_targets_);
+  state_ = std::move(o.state_);
   joint_table_ = std::move(o.joint_table_);
   group_slot_ = std::move(o.group_slot_);
   sparse_joints_ = std::move(o.sparse_joints_);
@@ -243,11 +239,7 @@ World& World::operator=(World&& o) noexcept {
   own_tasks_ = std::move(o.own_tasks_);
   tasks_ = o.tasks_;
   o.tasks_ = nullptr;
-  step_ = o.step_;
-  time_ = o.time_;
-  dt_ = o.dt_;
   set_dt_ = o.set_dt_;
-  penalty_ = o.penalty_;
   w0_ = o.w0_;
   d0_ = o.d0_;
   d9_ = o.d9_;
@@ -276,32 +268,34 @@ void World::set_point_load(int load, Vec2 force) {
 }
 
 void World::set_prescribed(int block, std::uint8_t mask, const Vec6& rate) {
-  if (block < 0 || block >= blocks_.count())
+  Blocks& b = state_.blocks;
+  if (block < 0 || block >= b.count())
     throw std::out_of_range("block " + std::to_string(block) + " does not exist");
-  const std::uint8_t model_mask = model_dof_mask(blocks_.model[block]);
+  const std::uint8_t model_mask = model_dof_mask(b.model[block]);
   if (mask & ~model_mask) refuse("block " + std::to_string(block) + ": prescribed unknowns outside its model");
   if (!rate.allFinite()) refuse("block " + std::to_string(block) + ": prescribed rate must be finite");
-  blocks_.prescribed[block] = mask;
-  blocks_.prescribed_rate[block] = rate;
-  blocks_.free_dofs[block] = model_mask & ~mask;
+  b.prescribed[block] = mask;
+  b.prescribed_rate[block] = rate;
+  b.free_dofs[block] = model_mask & ~mask;
 }
 
 void World::set_block_model(int block, BlockModel model) {
-  if (block < 0 || block >= blocks_.count())
+  Blocks& b = state_.blocks;
+  if (block < 0 || block >= b.count())
     throw std::out_of_range("block " + std::to_string(block) + " does not exist");
   const std::string name = "block " + std::to_string(block);
-  if (blocks_.model[block] == BlockModel::Fixed || model == BlockModel::Fixed)
+  if (b.model[block] == BlockModel::Fixed || model == BlockModel::Fixed)
     refuse(name + ": set_block_model switches between deformable and rigid; a block is fixed or not from its scene");
-  if (blocks_.model[block] == model) return;
+  if (b.model[block] == model) return;
   const std::uint8_t model_mask = model_dof_mask(model);
-  if (blocks_.prescribed[block] & ~model_mask)
+  if (b.prescribed[block] & ~model_mask)
     refuse(name + ": prescribed unknowns outside the " + std::string(to_string(model)) + " model");
   if (model == BlockModel::Rigid) {
-    blocks_.velocity[block].tail<3>().setZero();
-    blocks_.last_displacement[block].tail<3>().setZero();
+    b.velocity[block].tail<3>().setZero();
+    b.last_displacement[block].tail<3>().setZero();
   }
-  blocks_.model[block] = model;
-  blocks_.free_dofs[block] = model_mask & ~blocks_.prescribed[block];
+  b.model[block] = model;
+  b.free_dofs[block] = model_mask & ~b.prescribed[block];
   scene_.blocks[block].model = model;  // so that a checkpoint rebuilds the same unknowns
   // The unknowns' numbering changes: no factor, analysis or pattern of the old one is kept.
   delete solver_;
@@ -311,7 +305,7 @@ void World::set_block_model(int block, BlockModel model) {
 
 void World::set_time_step(double dt) {
   check_setting("settings", "time_step", dt);
-  dt_ = set_dt_ = std::min(dt, scene_.settings.max_time_step);
+  state_.dt = set_dt_ = std::min(dt, scene_.settings.max_time_step);
 }
 
 void World::set_analysis_mode(AnalysisMode mode, double velocity_ratio) {
@@ -324,7 +318,7 @@ void World::set_analysis_mode(AnalysisMode mode, double velocity_ratio) {
 }
 
 void World::zero_velocities() {
-  for (Vec6& v : blocks_.velocity) v.setZero();
+  for (Vec6& v : state_.blocks.velocity) v.setZero();
 }
 
 namespace {
@@ -384,7 +378,7 @@ void World::set_diagnostics(const SolverDiagnostics& diagnostics) {
 
 void World::set_penalty(double pn) {
   check_positive(pn, "penalty");
-  penalty_ = pn;
+  state_.penalty = pn;
 }
 
 namespace {
@@ -399,30 +393,31 @@ void count_contact_states(const std::vector<Contact>& contacts, StepReport& repo
 }
 }  // namespace
 
-// The step pipeline: each stage is a function of its own file, timed under its own name.
+// The step pipeline: each stage is a function of its own file, timed under its own name, and is
+// handed the parts of state_ it writes.
 StepReport World::step() {
   StepContext ctx;
   StageTimes& times = ctx.report.times;
-  ctx.report.step = step_;
+  ctx.report.step = state_.step;
   timed(times.broad_phase, [&] { broad_phase(*this, ctx); });
-  timed(times.contact_detect, [&] { contact_detect(*this, ctx); });
+  timed(times.contact_detect, [&] { contact_detect(*this, state_.contacts, ctx); });
   timed(times.pattern, [&] { select_system_pattern(*this, ctx, *solver_); });
   ctx.report.unknowns = solver_->unknowns;
   // Block terms, the open-close loop and the checks, redone with cuts until accepted (step_cuts.h).
-  const AcceptedAttempt accepted = solve_with_cuts(*this, ctx, *solver_);
-  const double next_penalty = timed(times.update, [&] { return update(*this, ctx); });
+  const AcceptedAttempt accepted = solve_with_cuts(*this, state_.contacts, ctx, *solver_);
+  const double next_penalty = timed(times.update, [&] { return update(scene_, w0_, e_max_, state_, ctx); });
 
   ctx.report.dt = accepted.dt;
   ctx.report.penalty = accepted.penalty;
   ctx.report.max_penetration = accepted.penetration;
   ctx.report.max_displacement_ratio = accepted.displacement_ratio;
-  count_contact_states(contacts_, ctx.report);
-  time_ += accepted.dt;
-  ctx.report.time = time_;
-  ++step_;
-  dt_ = next_time_step(scene_.settings, accepted.dt, accepted.displacement_ratio, ctx.report.open_close_iterations,
-                       ctx.report.attempts, set_dt_);
-  penalty_ = next_penalty;
+  count_contact_states(state_.contacts, ctx.report);
+  state_.time += accepted.dt;
+  ctx.report.time = state_.time;
+  ++state_.step;
+  state_.dt = next_time_step(scene_.settings, accepted.dt, accepted.displacement_ratio,
+                             ctx.report.open_close_iterations, ctx.report.attempts, set_dt_);
+  state_.penalty = next_penalty;
   if (!ctx.report.cuts.empty() || !ctx.report.converged) cut_log_.push_back(ctx.report);
   return ctx.report;
 }

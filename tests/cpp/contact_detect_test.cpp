@@ -14,6 +14,7 @@
 #include "dda/specimen.h"
 #include "step_context.h"
 #include "dda/world.h"
+#include "world_access.h"
 
 namespace dda {
 namespace {
@@ -31,7 +32,7 @@ TEST(ContactDetect, TwoThreadsFindTheOneThreadContactsInOrder) {
   const double h1 = deg_to_rad(world.settings().angle_tolerance_deg);
   for (auto [i, j] : ctx.pairs)
     detect_pair_contacts(world.blocks(), i, j, world.search_distance(), world.penetration_limit(), h1, one);
-  contact_detect(world, ctx);
+  contact_detect(world, WorldAccess::state(world).contacts, ctx);
   const std::vector<Contact>& found = world.contacts();
   std::printf("[measured] %zu candidate pairs, %zu contacts (two threads), %zu (one)\n", ctx.pairs.size(), found.size(),
               one.size());

@@ -71,7 +71,7 @@ World resting_blocks(StepContext& ctx) {
 
 // Every state on a third of the contacts each (shifted by `round`).
 void cycle_states(World& world, int round) {
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  std::vector<Contact>& contacts = WorldAccess::state(world).contacts;
   for (size_t c = 0; c < contacts.size(); ++c) {
     contacts[c].state = kStates[(c + round) % 3];
     contacts[c].slip_sign = contacts[c].state == ContactState::Sliding ? 1 : 0;

@@ -23,6 +23,7 @@
 #include "dda/hard_case_scenes.h"
 #include "solver/linear_solve.h"
 #include "dda/verification_scenes.h"
+#include "world_access.h"
 
 using namespace dda;
 
@@ -127,7 +128,7 @@ Energy energy(const World& w) {
 double condition_number(World& world) {
   StepContext ctx;
   broad_phase(world, ctx);
-  contact_detect(world, ctx);
+  contact_detect(world, WorldAccess::state(world).contacts, ctx);
   SolverState sys;
   build_system_pattern(world, ctx, sys);
   ctx.dt = world.time_step();

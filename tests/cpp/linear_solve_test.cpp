@@ -17,6 +17,7 @@
 #include "dda/dda.h"
 #include "solver/linear_solve.h"
 #include "open_close.h"
+#include "world_access.h"
 #include "dda/verification_scenes.h"
 #include "stage_fixtures.h"
 
@@ -214,7 +215,7 @@ TEST_P(LowRankUpdates, MatchFreshFactorisations) {
   build_system_pattern(world, ctx, updated);
   assemble_block(world, ctx);
   load_block_terms(world, ctx, updated);
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  std::vector<Contact>& contacts = WorldAccess::state(world).contacts;
   ASSERT_GT(contacts.size(), 50u);
   double worst = 0;
   for (int it = 0; it < 6; ++it) {
@@ -261,7 +262,7 @@ TEST(LinearSolve, KeptFactorMemoryGivesTheBitsOfFreshMemory) {
   StepContext ctx;
   BiaxialTest test = consolidating_specimen(ctx);
   World& world = test.world();
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  std::vector<Contact>& contacts = WorldAccess::state(world).contacts;
   const std::vector<Contact> initial = contacts;
   auto run = [&](SolverState& sys) {
     contacts = initial;
@@ -328,7 +329,7 @@ TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
   config.layout.closed_lattice = false;
   BiaxialTest test = consolidating_specimen(ctx, config);
   World& world = test.world();
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  std::vector<Contact>& contacts = WorldAccess::state(world).contacts;
   SolverState sys(LinearSolverKind::CholmodSupernodal);
   closed_pairs_system(world, ctx, sys);
   assemble_contact(world, ctx, sys);
@@ -394,7 +395,7 @@ TEST(LinearSolve, IncrementalContactAssemblyEqualsAFreshOneBitForBit) {
     load_block_terms(world, ctx, sys);
     assemble_contact(world, ctx, sys);
     EXPECT_TRUE(sys.rewrote_all);
-    std::vector<Contact>& contacts = world.mutable_contacts();
+    std::vector<Contact>& contacts = WorldAccess::state(world).contacts;
     for (int round = 0; round < 4; ++round) {
       for (size_t c = round % 7; c < contacts.size(); c += 7) {
         Contact& con = contacts[c];
@@ -440,7 +441,7 @@ TEST(LinearSolve, GrownPatternKeepsTheFactor) {
   StepContext ctx;
   BiaxialTest test = consolidating_specimen(ctx);
   World& world = test.world();
-  std::vector<Contact>& contacts = world.mutable_contacts();
+  std::vector<Contact>& contacts = WorldAccess::state(world).contacts;
   SolverState sys(LinearSolverKind::CholmodSupernodal);
   closed_pairs_system(world, ctx, sys);
   // Solves the current states, checks the answer against a fresh full-pattern factorisation.

@@ -8,6 +8,7 @@
 
 #include "dda/dda.h"
 #include "open_close.h"
+#include "world_access.h"
 
 using namespace dda;
 
@@ -23,7 +24,7 @@ struct OneContact {
     c.b = 0;
     c.state = state;
     c.slip_sign = slip_sign;
-    world.mutable_contacts() = {c};
+    WorldAccess::state(world).contacts = {c};
     ContactKinematics k;
     k.a = 1;
     k.b = 0;
@@ -49,7 +50,7 @@ struct OneContact {
     Vec6 da = Vec6::Zero();
     da << dx, dy, 0, 0, 0, 0;
     ctx.d = {Vec6::Zero(), da};
-    return open_close(world, ctx);
+    return open_close(world.settings(), world.w0(), WorldAccess::state(world).contacts, ctx);
   }
   const Contact& contact() const { return world.contacts()[0]; }
 };

@@ -9,6 +9,7 @@
 #include "dda/errors.h"
 #include "dda/geometry.h"
 #include "dda/packing_state.h"
+#include "world_access.h"
 
 using namespace dda;
 
@@ -46,7 +47,8 @@ Contact record(int a, int b, ContactState state, double gap = 0) {
 TEST(PackingState, HandMadeContactsCountedByHand) {
   World w = hand_made_world();
   using S = ContactState;
-  w.mutable_contacts() = {
+  std::vector<Contact>& contacts = WorldAccess::state(w).contacts;
+  contacts = {
       record(0, 1, S::Locked), record(1, 0, S::Sliding),  // one pair, two records: one neighbour
       record(1, 2, S::Open, 2e-3), record(2, 1, S::Open, 1e-3),  // the open bond: smallest gap 1 mm
       record(3, 1, S::Locked), record(0, 3, S::Open, 5e-3),  // 0-3 is no lattice bond: its gap is not read
@@ -81,7 +83,7 @@ TEST(PackingState, HandMadeContactsCountedByHand) {
   EXPECT_EQ(p.lattice_bonds_closed, 2);
   EXPECT_DOUBLE_EQ(p.open_bond_gap_max, 1e-3);
   // Without the open bond's records the bond is beyond reach: +inf.
-  w.mutable_contacts().erase(w.mutable_contacts().begin() + 2, w.mutable_contacts().begin() + 4);
+  contacts.erase(contacts.begin() + 2, contacts.begin() + 4);
   EXPECT_EQ(packing_state(w, 4, 0.25, 0.1, 1.2).open_bond_gap_max, INFINITY);
   EXPECT_DOUBLE_EQ(p.box_porosity, 0.25);
   EXPECT_DOUBLE_EQ(p.lattice_porosity, 0.1);

@@ -13,6 +13,7 @@
 #include "dda/world.h"
 #include "solver/linear_solve.h"
 #include "step_context.h"
+#include "world_access.h"
 
 namespace dda {
 
@@ -32,7 +33,7 @@ inline void press_plates(BiaxialTest& test, int steps = 5) {
 // before the open-close loop.
 inline void detect_next_step(World& world, StepContext& ctx) {
   broad_phase(world, ctx);
-  contact_detect(world, ctx);
+  contact_detect(world, WorldAccess::state(world).contacts, ctx);
   ctx.dt = world.time_step();
   ctx.penalty = world.penalty();
   ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;

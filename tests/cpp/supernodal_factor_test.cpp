@@ -24,6 +24,7 @@
 #ifdef DDA_HAVE_CHOLMOD
 #include "solver/solver_internal.h"
 #include "solver/supernodal_factor.h"
+#include "world_access.h"
 #endif
 
 using namespace dda;

@@ -117,8 +117,25 @@ struct StepReport {
   StageTimes times;
 };
 
+/// What a step changes: the blocks, the contacts and their memory, the moving points and the
+/// step clock. A World owns one; the pipeline stages (libdda/src/) are handed the parts they
+/// write, so that a stage's signature names them, and the user reads them through World's
+/// accessors.
+struct WorldState {
+  Blocks blocks;                     ///< geometry, kinematics and stress of every block
+  std::vector<Contact> contacts;     ///< the last step's contacts and the memory they carry
+  std::vector<Vec2> load_points;     ///< where each Scene::point_loads acts now (m)
+  std::vector<Vec2> anchor_points;   ///< where each Scene::anchored_points sits on its block now (m)
+  std::vector<Vec2> anchor_targets;  ///< where each anchor's spring pulls it to (m)
+  long step = 0;                     ///< steps taken
+  double time = 0;                   ///< simulated time (s); a pseudo-time in static mode
+  double dt = 0;                     ///< time step of the next step (s)
+  double penalty = 0;                ///< pn of the next step (N/m per m of thickness)
+};
+
 struct SolverState;  ///< factorisation kept between steps (dda/solver.h)
 struct CheckpointAccess;
+struct WorldAccess;
 
 /// w0: half the largest side of the box around every vertex of the scene (m). The scale of
 /// Shi's dimensionless limits (g2 w0, g3 w0, d0 = 2.5 g2 w0).
@@ -143,18 +160,18 @@ class World {
 
   const Scene& scene() const { return scene_; }
   const Settings& settings() const { return scene_.settings; }
-  const Blocks& blocks() const { return blocks_; }
-  const std::vector<Contact>& contacts() const { return contacts_; }
+  const Blocks& blocks() const { return state_.blocks; }
+  const std::vector<Contact>& contacts() const { return state_.contacts; }
   const std::vector<StepReport>& step_cuts_log() const { return cut_log_; }
 
-  long step_count() const { return step_; }
-  double time() const { return time_; }      // simulated time (s); a pseudo-time in static mode
-  double time_step() const { return dt_; }    // dt for the next step (s)
+  long step_count() const { return state_.step; }
+  double time() const { return state_.time; }   // simulated time (s); a pseudo-time in static mode
+  double time_step() const { return state_.dt; }  // dt for the next step (s)
   /// The dt the run is set to (s): Settings::time_step capped by max_time_step, or the last
   /// set_time_step(). With adapt_time_step off every step takes it, except after a step cut,
   /// from which dt grows back to it (the time-step rule, theory.md); time() is the time the steps covered.
   double set_time_step_value() const { return set_dt_; }
-  double penalty() const { return penalty_; } // pn for the next step (N/m per m of thickness)
+  double penalty() const { return state_.penalty; }  // pn for the next step (N/m per m of thickness)
   double w0() const { return w0_; }           // half the largest model extent (m)
   double search_distance() const { return d0_; }    // d0, contact search distance (m)
   double penetration_limit() const { return d9_; }  // d9, largest penetration accepted (m)
@@ -207,8 +224,11 @@ class World {
   /// model does not have.
   void set_block_model(int block, BlockModel model);
   /// Current positions of the load points and anchors (m).
-  Vec2 point_load_position(int load) const { return load_points_[load]; }
-  Vec2 anchor_position(int anchor) const { return anchor_points_[anchor]; }
+  Vec2 point_load_position(int load) const { return state_.load_points[load]; }
+  Vec2 anchor_position(int anchor) const { return state_.anchor_points[anchor]; }
+  /// Where anchor `anchor`'s spring pulls it to (m): its scene point moved by its prescribed
+  /// motion so far.
+  Vec2 anchor_target(int anchor) const { return state_.anchor_targets[anchor]; }
 
   /// Contact properties between two blocks.
   const JointProperties& joint(int block_a, int block_b) const;
@@ -216,21 +236,12 @@ class World {
   /// FNV-1a hash of the full state (vertices, stresses, velocities, contact memory, pn, dt).
   std::uint64_t state_hash() const;
 
-  /// Mutable access for the pipeline stages.
-  Blocks& mutable_blocks() { return blocks_; }
-  std::vector<Contact>& mutable_contacts() { return contacts_; }
-  std::vector<Vec2>& mutable_load_points() { return load_points_; }
-  std::vector<Vec2>& mutable_anchor_points() { return anchor_points_; }
-  std::vector<Vec2>& mutable_anchor_targets() { return anchor_targets_; }
-  Vec2 anchor_target(int anchor) const { return anchor_targets_[anchor]; }
-
  private:
   friend struct CheckpointAccess;  ///< checkpoint.cpp: saves and restores every member below
+  friend struct WorldAccess;       ///< world_access.h: the state, for tests that craft one
   void refuse_initial_overlaps() const;
   Scene scene_;
-  Blocks blocks_;
-  std::vector<Contact> contacts_;
-  std::vector<Vec2> load_points_, anchor_points_, anchor_targets_;
+  WorldState state_;
   /// Joint lookup: block -> slot of its group (the distinct groups of the blocks, sorted); slot
   /// x slot -> index into joint_props_ (0: the default joint), dense while there are at most
   /// kDenseJointSlots slots, else the sorted (slot pair, index) list sparse_joints_.
@@ -247,8 +258,7 @@ class World {
   SolverState* solver_ = nullptr;  // (deleted before the task systems: it finishes its tasks)
   std::unique_ptr<ThreadPool> own_tasks_;
   TaskSystem* tasks_ = nullptr;
-  long step_ = 0;
-  double time_ = 0, dt_ = 0, set_dt_ = 0, penalty_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
+  double set_dt_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;
   int open_close_wave_limit_ = 8;
 };
 
