@@ -3,6 +3,7 @@
 bars of ``BiaxialTest.consolidate`` and ``BiaxialTest.run_protocol``, and ``dda.dof_mask``."""
 from __future__ import annotations
 
+import collections.abc
 import sys
 import time as _time
 from typing import Callable, Optional, TextIO
@@ -99,7 +100,10 @@ def run(
 
 
 #: An observer of World.run: called as ``observer(world, report)`` after every step; returning
-#: ``False`` (exactly) stops the run after that step.
+#: ``False`` (exactly) stops the run after that step. World.run's, consolidate's and run_protocol's
+#: signatures spell their observer's type out: they become methods of the extension's classes,
+#: whose generated stubs (scripts/stubs.py) resolve names from dda._core and importable modules,
+#: not from this module.
 Observer = Callback
 
 
@@ -108,7 +112,7 @@ def world_run(
     steps: int | None = None,
     *,
     until: float | None = None,
-    observer: Observer | None = None,
+    observer: collections.abc.Callable[[World, StepReport], bool | None] | None = None,
     progress: bool = False,
 ) -> StepReport | None:
     """``World.run``: steps the world until ``steps`` more steps are taken or its simulated time
@@ -175,7 +179,8 @@ def _with_bar(observer: SampleObserver | None, desc: str, postfix: Callable[[Bia
     return observe, bar
 
 
-def consolidate(test: BiaxialTest, observer: SampleObserver | None = None, *, progress: bool = False) -> int:
+def consolidate(test: BiaxialTest, observer: collections.abc.Callable[[BiaxialSample], None] | None = None, *,
+                progress: bool = False) -> int:
     """``BiaxialTest.consolidate``: isotropic consolidation to config.consolidation_stress; returns
     the number of steps. observer(sample) after every step with its BiaxialSample.
 
@@ -195,7 +200,8 @@ def consolidate(test: BiaxialTest, observer: SampleObserver | None = None, *, pr
         bar.close()
 
 
-def run_protocol(test: BiaxialTest, observer: SampleObserver | None = None, *, progress: bool = False) -> None:
+def run_protocol(test: BiaxialTest, observer: collections.abc.Callable[[BiaxialSample], None] | None = None, *,
+                 progress: bool = False) -> None:
     """``BiaxialTest.run_protocol``: runs config.protocol from the consolidated state (ValueError if
     consolidate() was not called). observer(sample) after every step.
 

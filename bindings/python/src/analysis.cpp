@@ -101,8 +101,8 @@ void init_analysis(py::module_& parent) {
       py::arg("snapshot"), "(N,) r_i = sqrt(A_i / pi) (m)");
   m.def(
       "regular_polygon_snapshot",
-      [](const py::object& centres, const py::object& radius, const py::object& sides, double first_vertex_angle_rad,
-         const py::object& box, const py::object& contacts) {
+      [](const ArrayLike& centres, const ArrayLike& radius, const ArrayLike& sides, double first_vertex_angle_rad,
+         const OptionalArrayLike& box, const OptionalContacts& contacts) {
         const auto c = flat_points(centres, "centres");
         const size_t n = c.size() / 2;
         auto per_particle = [&](const py::object& v, const char* what) {
@@ -161,10 +161,10 @@ void init_analysis(py::module_& parent) {
       });
   m.def(
       "rotation_statistics",
-      [](const py::object& v) { return an::rotation_statistics(vector_1d<double>(v, "rotations_rad")); },
+      [](const ArrayLike& v) { return an::rotation_statistics(vector_1d<double>(v, "rotations_rad")); },
       py::arg("rotations_rad"), "RotationStatistics of (N,) rotations (rad); ValueError if empty or not finite.");
   m.def(
-      "percentile", [](const py::object& v, double f) { return an::percentile(vector_1d<double>(v, "values"), f); },
+      "percentile", [](const ArrayLike& v, double f) { return an::percentile(vector_1d<double>(v, "values"), f); },
       py::arg("values"), py::arg("fraction"),
       "GSL's linearly interpolated percentile of (N,) values at fraction f in [0, 1].");
 
@@ -190,11 +190,11 @@ void init_analysis(py::module_& parent) {
           py::arg("point"), "the neighbours of one point (a copy)")
       .def("__len__", &an::Adjacency::size);
   m.def(
-      "delaunay_neighbours", [](const py::object& xy) { return an::delaunay_neighbours(flat_points(xy, "xy")); },
+      "delaunay_neighbours", [](const ArrayLike& xy) { return an::delaunay_neighbours(flat_points(xy, "xy")); },
       py::arg("xy"), "Delaunay neighbours (CGAL) of (N, 2) points (m). ValueError for coincident points.");
   m.def(
       "power_neighbours",
-      [](const py::object& xy, const py::object& w) {
+      [](const ArrayLike& xy, const ArrayLike& w) {
         return an::power_neighbours(flat_points(xy, "xy"), vector_1d<double>(w, "weights"));
       },
       py::arg("xy"), py::arg("weights"),
@@ -293,7 +293,7 @@ void init_analysis(py::module_& parent) {
       .def_readonly("z_with_walls", &an::Coordination::z_with_walls, "(2 Cpp + Cpw) / N")
       .def_readonly("z_no_rattlers", &an::Coordination::z_no_rattlers, "2 C'pp / N'")
       .def_readonly("z_no_rattlers_with_walls", &an::Coordination::z_no_rattlers_with_walls, "(2 C'pp + C'pw) / N'");
-  m.def("coordination", &an::coordination, py::arg("snapshot"), py::arg("options") = an::CoordinationOptions{},
+  m.def("coordination", &an::coordination, py::arg("snapshot"), py::arg_v("options", an::CoordinationOptions{}, "CoordinationOptions()"),
         "Coordination numbers (with and without rattlers).");
 
   py::enum_<an::PackingClass>(m, "PackingClass")
@@ -342,7 +342,7 @@ void init_analysis(py::module_& parent) {
             return py::array_t<double>(a.gap_begin[i + 1] - a.gap_begin[i], a.gaps_rad.data() + a.gap_begin[i]);
           },
           py::arg("particle"), "the gaps of one particle (rad, a copy)");
-  m.def("packing_angles", &an::packing_angles, py::arg("snapshot"), py::arg("options") = an::PackingAngleOptions{},
+  m.def("packing_angles", &an::packing_angles, py::arg("snapshot"), py::arg_v("options", an::PackingAngleOptions{}, "PackingAngleOptions()"),
         "PackingAngles of a snapshot; ValueError for options out of range.");
   py::class_<an::PackingSummary>(m, "PackingSummary", "Counts and shares of the packing classes.")
       .def_readonly("triangular", &an::PackingSummary::triangular)
@@ -375,7 +375,7 @@ void init_analysis(py::module_& parent) {
                      "(r_max - r_min) / r_max below which sizes are equal. Default 1e-9")
       .def_property(
           "domain", [](const an::VoronoiOptions& o) { return copy2(o.domain); },
-          [](an::VoronoiOptions& o, const py::object& v) { o.domain = flat_points(v, "domain"); },
+          [](an::VoronoiOptions& o, const ArrayLike& v) { o.domain = flat_points(v, "domain"); },
           "(K, 2) convex counter-clockwise polygon the cells tile (m); empty: the snapshot's box. "
           "convex_hull_domain(snapshot) is the particles' convex hull");
   py::class_<an::VoronoiPorosity>(m, "VoronoiPorosity",
@@ -418,7 +418,7 @@ void init_analysis(py::module_& parent) {
       "convex_hull_domain", [](const an::Snapshot& s) { return copy2(an::convex_hull_domain(s)); }, py::arg("snapshot"),
       "(K, 2) the convex hull of every particle vertex, counter-clockwise (m): VoronoiOptions.domain for a scene "
       "without a box");
-  m.def("voronoi_porosity", &an::voronoi_porosity, py::arg("snapshot"), py::arg("options") = an::VoronoiOptions{},
+  m.def("voronoi_porosity", &an::voronoi_porosity, py::arg("snapshot"), py::arg_v("options", an::VoronoiOptions{}, "VoronoiOptions()"),
         "Cells and porosities; ValueError if a centroid is outside the box or two coincide.");
   m.def("void_ratio_from_porosity", &an::void_ratio_from_porosity, py::arg("n"), "e = n / (1 - n)");
   m.def("porosity_from_void_ratio", &an::porosity_from_void_ratio, py::arg("e"), "n = e / (1 + e)");

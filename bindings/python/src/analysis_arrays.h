@@ -202,8 +202,11 @@ inline std::vector<double> polygon_centroids(const an::Snapshot& s) {
   return c;
 }
 
-inline an::Snapshot make_snapshot(const py::object& xy, const py::object& vertex_begin, const py::object& centroid,
-                           const py::object& rotation_rad, const py::object& box, const py::object& contacts, bool check,
+// The contacts argument of Snapshot and regular_polygon_snapshot, as the stubs name it.
+using OptionalContacts = Typed<"collections.abc.Mapping[str, numpy.typing.ArrayLike] | None">;
+
+inline an::Snapshot make_snapshot(const ArrayLike& xy, const ArrayLike& vertex_begin, const OptionalArrayLike& centroid,
+                           const OptionalArrayLike& rotation_rad, const OptionalArrayLike& box, const OptionalContacts& contacts, bool check,
                            int wall_count = 4) {
   an::Snapshot s;
   s.wall_count = wall_count;

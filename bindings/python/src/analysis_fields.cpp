@@ -50,21 +50,21 @@ void init_analysis_fields(py::module_& m) {
           "(N,) bool: L was determined (else the fields are NaN)");
   m.def(
       "local_strain",
-      [](const py::object& before, const py::object& after, const an::LocalStrainOptions& o) {
+      [](const ArrayLike& before, const ArrayLike& after, const an::LocalStrainOptions& o) {
         if (py::isinstance<an::Snapshot>(before) && py::isinstance<an::Snapshot>(after))
           return an::local_strain(before.cast<const an::Snapshot&>(), after.cast<const an::Snapshot&>(), o);
         if (py::isinstance<an::Snapshot>(before) || py::isinstance<an::Snapshot>(after))
           throw py::type_error("local_strain: pass two Snapshots or two (N, 2) position arrays");
         return an::local_strain(flat_points(before, "before"), flat_points(after, "after"), o);
       },
-      py::arg("before"), py::arg("after"), py::arg("options") = an::LocalStrainOptions{},
+      py::arg("before"), py::arg("after"), py::arg_v("options", an::LocalStrainOptions{}, "LocalStrainOptions()"),
       "LocalStrain between two Snapshots (their centroids) or two (N, 2) position arrays (m), matched\n"
       "by index; neighbours from the Delaunay triangulation of `before`.");
 
   // Shear band ----------------------------------------------------------------------------
   m.def(
       "band_indicator",
-      [](const an::LocalStrain& s, const py::object& rot, double w) {
+      [](const an::LocalStrain& s, const OptionalArrayLike& rot, double w) {
         const std::vector<double> r =
             rot.is_none() ? std::vector<double>{} : vector_1d<double>(rot, "rotation_increments_rad");
         return copy1(an::band_indicator(s, r, w));
@@ -140,13 +140,13 @@ void init_analysis_fields(py::module_& m) {
       .def_readonly("reason", &an::ShearBandResult::reason, "why there is no localisation; '' if significant");
   m.def(
       "detect_shear_bands",
-      [](const py::object& xy, const py::object& field, const an::ShearBandOptions& o) {
+      [](const ArrayLike& xy, const ArrayLike& field, const an::ShearBandOptions& o) {
         const std::vector<double> p = flat_points(xy, "xy");
         const std::vector<double> f = vector_1d<double>(field, "field");
         py::gil_scoped_release release;  // the permutation test runs (permutations + 1) detections
         return an::detect_shear_bands(p, f, o);
       },
-      py::arg("xy"), py::arg("field"), py::arg("options") = an::ShearBandOptions{},
+      py::arg("xy"), py::arg("field"), py::arg_v("options", an::ShearBandOptions{}, "ShearBandOptions()"),
       "Candidate bands from (N, 2) positions (m) and an (N,) indicator field, each tested against\n"
       "the field shuffled among the particles (docs/shear_band.md); ValueError for mismatched sizes\n"
       "or options out of range.");
@@ -170,7 +170,7 @@ void init_analysis_fields(py::module_& m) {
       .def_readonly("index", &an::PeakFriction::index, "sample of the peak");
   m.def(
       "peak_friction_angle",
-      [](const py::object& q, const py::object& s3) {
+      [](const ArrayLike& q, const ArrayLike& s3) {
         return an::peak_friction_angle(vector_1d<double>(q, "q"), vector_1d<double>(s3, "sigma3"));
       },
       py::arg("q"), py::arg("sigma3"), "Largest mobilised friction angle over (K,) q and sigma3 (Pa).");
@@ -185,7 +185,7 @@ void init_analysis_fields(py::module_& m) {
       .def_readonly("samples", &an::DilatancyFit::samples);
   m.def(
       "dilatancy_fit",
-      [](const py::object& e1, const py::object& ev) {
+      [](const ArrayLike& e1, const ArrayLike& ev) {
         return an::dilatancy_fit(vector_1d<double>(e1, "eps1"), vector_1d<double>(ev, "eps_v"));
       },
       py::arg("eps1"), py::arg("eps_v"), "DilatancyFit over (K,) samples (K >= 3).");

@@ -58,7 +58,10 @@ std::vector<ProtocolSegment> to_protocol(const py::handle& obj) {
 // it observes goes without the GIL (other Python threads go on), so the observer takes the GIL
 // for each call; it holds `fn` by address, so that the copies the run makes of it touch no
 // Python object without the GIL. `fn` outlives the run (the binding's argument).
-BiaxialTest::Observer make_observer(const py::object& fn) {
+// An observer argument, as the stubs name it.
+using SampleObserver = Typed<"collections.abc.Callable[[BiaxialSample], None] | None">;
+
+BiaxialTest::Observer make_observer(const SampleObserver& fn) {
   if (!fn.is_none() && !PyCallable_Check(fn.ptr()))
     throw py::type_error("observer must be callable as observer(sample) or None");
   const py::object* callable = &fn;
@@ -208,7 +211,7 @@ void init_biaxial(py::module_& m) {
       .def_readwrite("seed", &RandomSpecimenSpec::seed, "seed of the SplitMix64 generator. Default 1")
       .def_readwrite("attempts_per_particle", &RandomSpecimenSpec::attempts_per_particle, "Default 20000");
   add_copy<RandomSpecimenSpec>(rs);
-  m.def("random_specimen", &random_specimen, py::arg("spec") = RandomSpecimenSpec{},
+  m.def("random_specimen", &random_specimen, py::arg_v("spec", RandomSpecimenSpec{}, "RandomSpecimenSpec()"),
         "The loose random specimen of a RandomSpecimenSpec (no two circles overlap). ValueError for a\n"
         "spec out of range or a particle that cannot be placed.");
 
@@ -233,7 +236,7 @@ void init_biaxial(py::module_& m) {
   m.attr("COMPACTION_PLATEAU_STEPS") = kCompactionPlateauSteps;
   m.attr("COMPACTION_PLATEAU_POROSITY") = kCompactionPlateauPorosity;
 
-  m.def("paper_specimen", &paper_specimen, py::arg("layout") = SpecimenLayout{},
+  m.def("paper_specimen", &paper_specimen, py::arg_v("layout", SpecimenLayout{}, "SpecimenLayout()"),
         "The paper's layout with the lower-left corner of the circles' bounding box at the origin:\n"
         "width = long_row d, height = d + (rows - 1) d sin 60 (m). ValueError for a bad layout.");
   m.def(
@@ -352,8 +355,11 @@ void init_biaxial(py::module_& m) {
       .def_readwrite("consolidation_max_steps", &BiaxialConfig::consolidation_max_steps,
                      "consolidate() raises SolverError past this many steps. Default 20000")
       .def_property(
-          "specimen", [](const BiaxialConfig& c) -> py::object { return c.specimen ? py::cast(*c.specimen) : py::none(); },
-          [](BiaxialConfig& c, const py::object& s) {
+          "specimen",
+          [](const BiaxialConfig& c) {
+            return py::typing::Optional<Specimen>(c.specimen ? py::cast(*c.specimen) : py::none());
+          },
+          [](BiaxialConfig& c, const py::typing::Optional<Specimen>& s) {
             if (s.is_none()) c.specimen.reset();
             else c.specimen = s.cast<Specimen>();
           },
@@ -372,8 +378,12 @@ void init_biaxial(py::module_& m) {
       .def_readwrite("strain_per_step", &BiaxialConfig::strain_per_step,
                      "axial strain increment per step of the top plate (-), in (0, 0.01). Default 2e-5")
       .def_property(
-          "protocol", [](const BiaxialConfig& c) { return py::tuple(py::cast(c.protocol)); },
-          [](BiaxialConfig& c, const py::object& p) { c.protocol = to_protocol(p); },
+          "protocol",
+          [](const BiaxialConfig& c) {
+            return py::reinterpret_steal<py::typing::Tuple<ProtocolSegment, py::ellipsis>>(
+                py::tuple(py::cast(c.protocol)).release());
+          },
+          [](BiaxialConfig& c, const Typed<"collections.abc.Iterable[ProtocolSegment]">& p) { c.protocol = to_protocol(p); },
           "tuple of ProtocolSegment (a copy: assign a list or tuple to change it). Default\n"
           "default_protocol()")
       .def_readwrite("settings", &BiaxialConfig::settings,
@@ -436,7 +446,7 @@ void init_biaxial(py::module_& m) {
       "The plane-strain biaxial test: a specimen between four rigid plates (blocks particles ..\n"
       "particles+3: bottom, top, left, right), isotropic consolidation, then the protocol.\n"
       "BiaxialTest(config) builds the world (ValueError names the bad parameter).")
-      .def(py::init<const BiaxialConfig&>(), py::arg("config") = BiaxialConfig{})
+      .def(py::init<const BiaxialConfig&>(), py::arg_v("config", BiaxialConfig{}, "BiaxialConfig()"))
       .def_property_readonly("config", [](const BiaxialTest& t) { return t.config(); }, "a copy of the BiaxialConfig")
       .def_property_readonly(
           "world", [](BiaxialTest& t) -> World& { return t.world(); }, py::return_value_policy::reference_internal,
@@ -464,7 +474,7 @@ void init_biaxial(py::module_& m) {
            "The BiaxialSample of the current state, with the counters of a StepReport.")
       .def(
           "consolidate",
-          [](BiaxialTest& t, const py::object& observer) {
+          [](BiaxialTest& t, const SampleObserver& observer) {
             const BiaxialTest::Observer observe = make_observer(observer);
             py::gil_scoped_release free;
             return t.consolidate(observe);
@@ -476,7 +486,7 @@ void init_biaxial(py::module_& m) {
           "reached within config.consolidation_max_steps.")
       .def(
           "run_protocol",
-          [](BiaxialTest& t, const py::object& observer) {
+          [](BiaxialTest& t, const SampleObserver& observer) {
             const BiaxialTest::Observer observe = make_observer(observer);
             py::gil_scoped_release free;
             t.run_protocol(observe);
@@ -539,7 +549,7 @@ void init_biaxial(py::module_& m) {
   m.def(
       "compact_specimen",
       [](const Specimen& loose, const BiaxialConfig& config, double target_porosity, double friction_deg,
-         const py::object& observer, int plateau_steps) {
+         const SampleObserver& observer, int plateau_steps) {
         const BiaxialTest::Observer observe = make_observer(observer);
         py::gil_scoped_release free;
         return compact_specimen(loose, config, target_porosity, friction_deg, observe, plateau_steps);

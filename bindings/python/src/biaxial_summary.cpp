@@ -145,7 +145,7 @@ void init_biaxial_summary(py::module_& m) {
 
   m.def(
       "summarize",
-      [](const py::object& history, double sigma3, double elastic) {
+      [](const ArrayLike& history, double sigma3, double elastic) {
         if (!(sigma3 > 0) || !std::isfinite(sigma3))
           throw py::value_error("summarize: sigma3 must be positive and finite, got " + std::to_string(sigma3));
         return summarize(to_history(history), sigma3, elastic);

@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl_bind.h>
+#include <pybind11/typing.h>
 
 #include <string>
 #include <vector>
@@ -25,6 +26,17 @@ PYBIND11_MAKE_OPAQUE(std::vector<dda::PointLoad>)
 PYBIND11_MAKE_OPAQUE(std::vector<dda::AnchoredPoint>)
 
 namespace dda_py {
+
+// A Python object taken and returned as it is (no conversion), whose signature (and so the
+// generated stubs, scripts/stubs.py) names it `Type`: for the arguments the bindings convert
+// themselves, e.g. an array_like read by to_vertices, or a number checked against the settings table.
+template <py::typing::StringLiteral Type>
+class Typed : public py::object {
+  PYBIND11_OBJECT_DEFAULT(Typed, object, PyObject_Type)
+  using object::object;
+};
+using ArrayLike = Typed<"numpy.typing.ArrayLike">;
+using OptionalArrayLike = Typed<"numpy.typing.ArrayLike | None">;
 
 // __copy__ / __deepcopy__ for a bound value type T.
 template <class T, class Cls>
@@ -91,3 +103,10 @@ void init_cli(py::module_& m);  // the dda command line's subcommands (python -m
 #endif
 
 }  // namespace dda_py
+
+namespace pybind11::detail {
+template <typing::StringLiteral Type>
+struct handle_type_name<dda_py::Typed<Type>> {
+  static constexpr auto name = const_name(Type.name);
+};
+}  // namespace pybind11::detail

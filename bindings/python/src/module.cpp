@@ -181,7 +181,7 @@ void init_geometry(py::module_& m) {
         "itself (Settings.threads).");
   m.def(
       "polygon_moments",
-      [](const py::object& vertices) {
+      [](const ArrayLike& vertices) {
         const auto v = to_vertices(vertices);
         if (v.size() < 3) throw py::value_error("polygon_moments needs at least 3 vertices");
         return dda::polygon_moments(v);
@@ -191,11 +191,11 @@ void init_geometry(py::module_& m) {
       "vertices: #V by 2 vertex coordinates (m), counter-clockwise (clockwise gives a negative "
       "area).");
   m.def(
-      "signed_area", [](const py::object& vertices) { return dda::signed_area(to_vertices(vertices)); },
+      "signed_area", [](const ArrayLike& vertices) { return dda::signed_area(to_vertices(vertices)); },
       py::arg("vertices"), "Signed area (m^2) of an (N, 2) polygon: positive when counter-clockwise.");
   m.def(
       "validate_polygon",
-      [](const py::object& vertices, double min_edge) {
+      [](const ArrayLike& vertices, double min_edge) {
         return dda::validate_polygon(to_vertices(vertices), min_edge);
       },
       py::arg("vertices"), py::arg("min_edge") = 0.0,
@@ -210,7 +210,7 @@ void init_geometry(py::module_& m) {
           throw py::value_error("regular_polygon: circumradius must be positive and finite");
         return from_vertices(dda::regular_polygon(n, circumradius, center, first_vertex_angle));
       },
-      py::arg("n"), py::arg("circumradius"), py::arg("center") = dda::Vec2(0, 0),
+      py::arg("n"), py::arg("circumradius"), py::arg_v("center", dda::Vec2(0, 0), "(0.0, 0.0)"),
       py::arg("first_vertex_angle_rad") = dda::kPi / 2,
       "Regular n-gon as an (n, 2) array, counter-clockwise, centred at `center` (m), "
       "circumscribed radius (m); the first vertex at `first_vertex_angle_rad` (rad) from the x axis "
@@ -222,7 +222,7 @@ void init_scenes(py::module_& m) {
       "scenes", "Verification scenes with analytic answers (the same fixed inputs as the C++ "
                 "tests, examples and benchmarks).");
   s.def("incline", &dda::scenes::incline, py::arg("slope_deg"), py::arg("friction_deg"),
-        py::arg("mode") = dda::AnalysisMode::Dynamic, py::arg("g") = 9.81, py::arg("size") = 0.5,
+        py::arg_v("mode", dda::AnalysisMode::Dynamic, "AnalysisMode.Dynamic"), py::arg("g") = 9.81, py::arg("size") = 0.5,
         py::arg("length") = 4.0, py::arg("start") = 3.0,
         "A square block (side `size`, m) on a fixed plank (`length`, m) inclined at `slope_deg`,\n"
         "`start` (m) up the slope; gravity (0, -g) (m/s^2); friction `friction_deg` (deg).\n"

@@ -121,7 +121,7 @@ void init_scene(py::module_& m) {
   py::class_<JointRule> rule(m, "JointRule",
                              "Joint properties between blocks of joint groups a and b (order does not matter).");
   rule.def(py::init([](int a, int b, const JointProperties& j) { return JointRule{a, b, j}; }),
-           py::arg("group_a") = 0, py::arg("group_b") = 0, py::arg("joint") = JointProperties{})
+           py::arg("group_a") = 0, py::arg("group_b") = 0, py::arg_v("joint", JointProperties{}, "JointProperties()"))
       .def_readwrite("group_a", &JointRule::group_a)
       .def_readwrite("group_b", &JointRule::group_b)
       .def_readwrite("joint", &JointRule::joint, "JointProperties (edited in place)")
@@ -130,10 +130,36 @@ void init_scene(py::module_& m) {
       });
   add_copy<JointRule>(rule);
 
+  // TimeTable (before BlockSpec and the loads, whose signatures name it) -----------------
+  py::class_<TimeTable> table(
+      m, "TimeTable",
+      "A factor of time that scales a load, an anchor's velocity or a block's prescribed rates: linear\n"
+      "between the points (time[k] s, factor[k]), times increasing, held at the first factor before the\n"
+      "first time and at the last after the last; empty: 1 throughout. TimeTable([0, 2], [0, 1]): a ramp\n"
+      "to full value over 2 s, then held. ValueError on sizes that differ or times that do not increase.");
+  table
+      .def(py::init([](const std::vector<double>& time, const std::vector<double>& factor) {
+             TimeTable t{time, factor};
+             if (const std::string why = time_table_problem(t); !why.empty()) throw py::value_error("TimeTable " + why);
+             return t;
+           }),
+           py::arg_v("time", std::vector<double>{}, "[]"), py::arg_v("factor", std::vector<double>{}, "[]"))
+      .def_readwrite("time", &TimeTable::time, "list of times (s), increasing")
+      .def_readwrite("factor", &TimeTable::factor, "list of factors (-), one per time")
+      .def("at", &TimeTable::at, py::arg("t"), "the factor at time t (s)")
+      .def("mean", &TimeTable::mean, py::arg("t0"), py::arg("t1"), "the factor's mean over [t0, t1] (s)")
+      .def("__repr__", [](const TimeTable& t) {
+        std::ostringstream s;
+        s << "TimeTable(time=" << py::repr(py::cast(t.time)).cast<std::string>()
+          << ", factor=" << py::repr(py::cast(t.factor)).cast<std::string>() << ")";
+        return s.str();
+      });
+  add_copy<TimeTable>(table);
+
   // BlockSpec -----------------------------------------------------------------------------
   py::class_<BlockSpec> block(m, "BlockSpec", "One block of a scene.");
   block
-      .def(py::init([](const py::object& vertices, const py::kwargs& kw) {
+      .def(py::init([](const ArrayLike& vertices, const py::kwargs& kw) {
              BlockSpec b;
              b.vertices = to_vertices(vertices);
              return from_kwargs(std::move(b), kw, "BlockSpec");
@@ -144,7 +170,7 @@ void init_scene(py::module_& m) {
            "vertices: #V by 2 vertex coordinates (m), counter-clockwise.")
       .def_property(
           "vertices", [](const BlockSpec& b) { return make_read_only(from_vertices(b.vertices)); },
-          [](BlockSpec& b, const py::object& v) { b.vertices = to_vertices(v); },
+          [](BlockSpec& b, const ArrayLike& v) { b.vertices = to_vertices(v); },
           "#V by 2 vertex coordinates (m), counter-clockwise (a read-only copy; assign to change)")
       .def_readwrite("material", &BlockSpec::material, "index into Scene.materials")
       .def_readwrite("joint_group", &BlockSpec::joint_group, "selects JointProperties through Scene.joints")
@@ -181,30 +207,6 @@ void init_scene(py::module_& m) {
   add_copy<BlockSpec>(block);
 
   // PointLoad, AnchoredPoint --------------------------------------------------------------
-  py::class_<TimeTable> table(
-      m, "TimeTable",
-      "A factor of time that scales a load, an anchor's velocity or a block's prescribed rates: linear\n"
-      "between the points (time[k] s, factor[k]), times increasing, held at the first factor before the\n"
-      "first time and at the last after the last; empty: 1 throughout. TimeTable([0, 2], [0, 1]): a ramp\n"
-      "to full value over 2 s, then held. ValueError on sizes that differ or times that do not increase.");
-  table
-      .def(py::init([](const std::vector<double>& time, const std::vector<double>& factor) {
-             TimeTable t{time, factor};
-             if (const std::string why = time_table_problem(t); !why.empty()) throw py::value_error("TimeTable " + why);
-             return t;
-           }),
-           py::arg("time") = std::vector<double>{}, py::arg("factor") = std::vector<double>{})
-      .def_readwrite("time", &TimeTable::time, "list of times (s), increasing")
-      .def_readwrite("factor", &TimeTable::factor, "list of factors (-), one per time")
-      .def("at", &TimeTable::at, py::arg("t"), "the factor at time t (s)")
-      .def("mean", &TimeTable::mean, py::arg("t0"), py::arg("t1"), "the factor's mean over [t0, t1] (s)")
-      .def("__repr__", [](const TimeTable& t) {
-        std::ostringstream s;
-        s << "TimeTable(time=" << py::repr(py::cast(t.time)).cast<std::string>()
-          << ", factor=" << py::repr(py::cast(t.factor)).cast<std::string>() << ")";
-        return s.str();
-      });
-  add_copy<TimeTable>(table);
   py::class_<RunRequest> request(
       m, "RunRequest",
       "How `dda run SCENE.json --out RUN` runs the scene when its command line does not say: steps (1 to\n"
@@ -220,8 +222,8 @@ void init_scene(py::module_& m) {
 
   py::class_<PointLoad> load(m, "PointLoad", "A force applied at a material point of a block, moving with it.");
   load.def(py::init([](int b, const Vec2& p, const Vec2& f, const TimeTable& t) { return PointLoad{b, p, f, t}; }),
-           py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("force") = Vec2(0, 0),
-           py::arg("schedule") = TimeTable{})
+           py::arg("block") = 0, py::arg_v("point", Vec2(0, 0), "(0.0, 0.0)"), py::arg_v("force", Vec2(0, 0), "(0.0, 0.0)"),
+           py::arg_v("schedule", TimeTable{}, "TimeTable()"))
       .def_readwrite("block", &PointLoad::block, "block index")
       .def_readwrite("schedule", &PointLoad::schedule, "TimeTable scaling the force (its value at each step's end)")
       .def_property(
@@ -243,8 +245,8 @@ void init_scene(py::module_& m) {
       "A material point tied by a stiff spring (Settings.fixed_point_penalty_factor * E_max) to an\n"
       "anchor that starts at `point` and moves with `velocity`: zero gives Shi's fixed point.");
   anchor.def(py::init([](int b, const Vec2& p, const Vec2& v, const TimeTable& t) { return AnchoredPoint{b, p, v, t}; }),
-             py::arg("block") = 0, py::arg("point") = Vec2(0, 0), py::arg("velocity") = Vec2(0, 0),
-             py::arg("schedule") = TimeTable{})
+             py::arg("block") = 0, py::arg_v("point", Vec2(0, 0), "(0.0, 0.0)"), py::arg_v("velocity", Vec2(0, 0), "(0.0, 0.0)"),
+             py::arg_v("schedule", TimeTable{}, "TimeTable()"))
       .def_readwrite("block", &AnchoredPoint::block, "block index")
       .def_readwrite("schedule", &AnchoredPoint::schedule, "TimeTable scaling the velocity (its mean over each step)")
       .def_property(
@@ -303,7 +305,16 @@ void init_scene(py::module_& m) {
     docs.push_back(entry->doc + range + ". Default " +
                    (entry->type == SettingType::Boolean ? (entry->default_value != 0 ? "True" : "False")
                                                         : entry->default_text));
-    diagnostics.def_property(entry->name.c_str(), get, set, docs.back().c_str());
+    // Typed getters and setters, so that the signatures (and the stubs) name bool, int or float.
+    auto add = [&]<py::typing::StringLiteral Type>() {
+      using Value = Typed<Type>;
+      diagnostics.def_property(
+          entry->name.c_str(), [get](const SolverDiagnostics& d) { return Value(get(d)); },
+          [set](SolverDiagnostics& d, const Value& value) { set(d, value); }, docs.back().c_str());
+    };
+    if (entry->type == SettingType::Boolean) add.template operator()<"bool">();
+    else if (entry->type == SettingType::Integer) add.template operator()<"int">();
+    else add.template operator()<"float">();
   }
   diagnostics
       .def("__eq__", [](const SolverDiagnostics& a, const SolverDiagnostics& b) { return a == b; }, py::is_operator());
@@ -436,7 +447,7 @@ void init_scene(py::module_& m) {
            "Adds a block and returns its index.")
       .def(
           "add_block",
-          [](Scene& s, const py::object& vertices, const py::kwargs& kw) {
+          [](Scene& s, const ArrayLike& vertices, const py::kwargs& kw) {
             BlockSpec b;
             b.vertices = to_vertices(vertices);
             return s.add_block(from_kwargs(std::move(b), kw, "add_block"));
