@@ -15,6 +15,7 @@ debian_packages=(
 )
 python_packages=(pybind11 scikit-build-core numpy matplotlib pytest meshio dask distributed hypothesis tqdm
                  vtk                                        # VTK's own reader checks the .vtu files
+                 pybind11-stubgen==3.0.0                    # the extension's stubs (scripts/stubs.py); pinned as in pyproject.toml
                  sphinx myst-parser breathe sphinx-gallery)  # the last four: scripts/docs.sh
 
 missing=()
@@ -31,7 +32,9 @@ fi
 python=${PYTHON:-python3}
 pymissing=()
 for p in "${python_packages[@]}"; do
-  "$python" -m pip show -q "$p" >/dev/null 2>&1 || pymissing+=("$p")
+  name=${p%%==*}  # a pinned package (NAME==VERSION) is missing when another version is installed
+  have=$("$python" -m pip show "$name" 2>/dev/null | sed -n 's/^Version: //p')
+  if [ -z "$have" ] || { [ "$name" != "$p" ] && [ "$have" != "${p#*==}" ]; }; then pymissing+=("$p"); fi
 done
 if [ ${#pymissing[@]} -gt 0 ]; then
   echo "setup: installing Python packages: ${pymissing[*]}"

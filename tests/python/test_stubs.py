@@ -1,18 +1,20 @@
 # SPDX-License-Identifier: MIT
-"""The package is typed: py.typed and _core.pyi ship with it, and the stubs name everything
-the extension exposes (and nothing it does not)."""
+"""The package is typed: py.typed and the stubs ship with it, and the stubs of the extension
+(dda/_core/*.pyi) are what pybind11-stubgen makes of the installed module today, so that they
+cannot drift from the bindings."""
 from __future__ import annotations
 
 import ast
-import inspect
+import subprocess
+import sys
 from pathlib import Path
 
-import pytest
-
 import dda
-import dda._core as core
 
 PKG = Path(dda.__file__).resolve().parent
+REPO = Path(__file__).resolve().parents[2]
+CHECKED_IN = REPO / "bindings" / "python" / "dda" / "_core"
+SCRIPT = REPO / "scripts" / "stubs.py"
 
 
 def stub_tree(name: str) -> ast.Module:
@@ -21,70 +23,28 @@ def stub_tree(name: str) -> ast.Module:
     return ast.parse(path.read_text())
 
 
-def stub_classes(tree: ast.Module) -> dict[str, set[str]]:
-    """Class name -> member names, including those of base classes defined in the stub."""
-    direct: dict[str, tuple[set[str], list[str]]] = {}
-    for node in tree.body:
-        if isinstance(node, ast.ClassDef):
-            names = set()
-            for item in node.body:
-                if isinstance(item, (ast.FunctionDef, ast.AsyncFunctionDef)):
-                    names.add(item.name)
-                elif isinstance(item, ast.AnnAssign) and isinstance(item.target, ast.Name):
-                    names.add(item.target.id)
-            bases = [b.id for b in node.bases if isinstance(b, ast.Name)]
-            direct[node.name] = (names, bases)
-
-    def members(cls: str) -> set[str]:
-        names, bases = direct[cls]
-        out = set(names)
-        for b in bases:
-            if b in direct:
-                out |= members(b)
-        return out
-
-    return {c: members(c) for c in direct}
-
-
-def stub_top_level(tree: ast.Module) -> set[str]:
-    names = set()
-    for node in tree.body:
-        if isinstance(node, (ast.ClassDef, ast.FunctionDef)):
-            names.add(node.name)
-        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
-            names.add(node.target.id)
-    return {n for n in names if not n.startswith("_") or n == "__version__"}
-
-
 def test_py_typed_marker_installed():
     assert (PKG / "py.typed").is_file()
 
 
-def test_stub_names_match_the_module():
-    tree = stub_tree("_core.pyi")
-    runtime = {n for n in dir(core) if not n.startswith("_")} | {"__version__"}
-    stubbed = stub_top_level(tree)
-    assert runtime - stubbed == set(), "missing from _core.pyi"
-    assert stubbed - runtime == set(), "in _core.pyi but not in the module"
+def test_the_extension_stubs_are_installed_and_parse():
+    for name in ("__init__.pyi", "scenes.pyi", "analysis.pyi"):
+        stub_tree(f"_core/{name}")
 
 
-@pytest.mark.parametrize("name", sorted(n for n in dir(core) if inspect.isclass(getattr(core, n)) and not n.startswith("_")))
-def test_stub_members_match_each_class(name):
-    cls = getattr(core, name)
-    stubbed = stub_classes(stub_tree("_core.pyi"))
-    assert name in stubbed
-    if issubclass(cls, BaseException):
-        runtime = {"step", "block", "contact"}
-        assert runtime <= stubbed[name]
-        return
-    runtime = {n for n in dir(cls) if not n.startswith("_")}
-    stub = {n for n in stubbed[name] if not n.startswith("_")}
-    assert runtime - stub == set(), f"{name}: members missing from the stub"
-    assert stub - runtime == set(), f"{name}: stub members not in the class"
+def test_the_checked_in_stubs_are_the_generated_ones(tmp_path):
+    run = subprocess.run([sys.executable, str(SCRIPT), "--output-dir", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, f"scripts/stubs.py failed:\n{run.stdout}{run.stderr}"
+    generated = {p.relative_to(tmp_path).as_posix(): p.read_text() for p in tmp_path.rglob("*.pyi")}
+    checked_in = {p.relative_to(CHECKED_IN).as_posix(): p.read_text() for p in CHECKED_IN.rglob("*.pyi")}
+    assert set(generated) == set(checked_in), "the stub files differ: run python3 scripts/stubs.py"
+    stale = sorted(name for name in generated if generated[name] != checked_in[name])
+    assert not stale, f"bindings/python/dda/_core/{stale} differ from the bindings: run python3 scripts/stubs.py"
 
 
 def test_scenes_stub_matches():
     tree = stub_tree("scenes.pyi")
     funcs = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
     assert funcs == set(dda.scenes.__all__)
-    assert funcs == {n for n in dir(core.scenes) if not n.startswith("_")}
+    assert funcs == {n for n in dir(dda._core.scenes) if not n.startswith("_")}
