@@ -30,6 +30,7 @@ add_library(dda STATIC
   src/solver/prediction.cpp
   src/solver/solver_kind.cpp
   src/solver/solver_memory.cpp
+  src/solver/supernodal_cholmod.cpp
   src/solver/supernodal_factor.cpp
   src/state_hash.cpp
   src/step_cuts.cpp
@@ -67,13 +68,13 @@ if(DDA_WITH_CHOLMOD)
   find_package(CHOLMOD)  # cmake/FindCHOLMOD.cmake: CHOLMOD::CHOLMOD, with its BLAS and LAPACK
   if(CHOLMOD_FOUND)
     message(STATUS "libdda: CHOLMOD ${CHOLMOD_VERSION} ${CHOLMOD_LIBRARY} (headers ${CHOLMOD_INCLUDE_DIR})")
-    # The engine's supernodal factorisation (src/solver/supernodal_factor.cpp) reads and writes
-    # cholmod_factor's supernodal fields as CHOLMOD 3 lays them out; a CHOLMOD of another major
+    # The engine's supernodal factorisation reads and writes cholmod_factor's supernodal fields
+    # (through src/solver/supernodal_cholmod.cpp) as CHOLMOD 3 lays them out; a CHOLMOD of another major
     # version is refused here rather than half supported (the kernel is the default factor
     # path, and a build without it would be a configuration nothing tests).
     if(NOT CHOLMOD_VERSION_MAJOR EQUAL 3)
       message(FATAL_ERROR "libdda: CHOLMOD ${CHOLMOD_VERSION} found (${CHOLMOD_INCLUDE_DIR}), but the engine's "
-        "supernodal factorisation (libdda/src/solver/supernodal_factor.cpp) is written against CHOLMOD 3's factor "
+        "supernodal factorisation (libdda/src/solver/supernodal_cholmod.cpp) is written against CHOLMOD 3's factor "
         "layout (SuiteSparse 5). Point CMAKE_PREFIX_PATH at a CHOLMOD 3.x, or configure with -DDDA_WITH_CHOLMOD=OFF "
         "(Eigen's SimplicialLDLT).")
     endif()

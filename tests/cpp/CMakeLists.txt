@@ -34,6 +34,7 @@ set(DDA_TESTS
   specimen_layout_test
   specimen_perturbation_test
   supernodal_factor_test
+  supernodal_kernel_test
   tasks_test
   time_step_test
   time_table_test
@@ -54,11 +55,13 @@ foreach(name ${DDA_TESTS})
                                              DDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
-# The supernodal kernel's test also calls the kernel directly (libdda/src/solver/
+# The supernodal kernel's tests call the kernel directly (libdda/src/solver/
 # supernodal_factor.h), which exists only in a build with CHOLMOD.
 get_target_property(_dda_definitions dda COMPILE_DEFINITIONS)
-if(TARGET supernodal_factor_test AND "DDA_HAVE_CHOLMOD" IN_LIST _dda_definitions)
-  target_compile_definitions(supernodal_factor_test PRIVATE DDA_HAVE_CHOLMOD)
+if("DDA_HAVE_CHOLMOD" IN_LIST _dda_definitions)
+  foreach(name supernodal_factor_test supernodal_kernel_test)
+    target_compile_definitions(${name} PRIVATE DDA_HAVE_CHOLMOD)
+  endforeach()
 endif()
 
 # kill -9 at several moments, resume, compare with an uninterrupted run.

@@ -4,8 +4,9 @@
 // switch of 0), the factor made by factorize_supernodal (SolverDiagnostics::
 // own_supernodal_factorization = true, the default) or by cholmod_factorize (false).
 // The kernel is also called directly (its private header, which tests/cpp/CMakeLists.txt puts
-// on this test's path when the engine links CHOLMOD) on a matrix of known structure. Skipped
-// when the engine is built without CHOLMOD.
+// on this test's path when the engine links CHOLMOD) on CHOLMOD's analysis of a matrix of known
+// structure (supernodal_kernel_test.cpp tests it on factors it lays out itself). Skipped when
+// the engine is built without CHOLMOD.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -23,6 +24,7 @@
 #include "solver/linear_solve.h"
 #ifdef DDA_HAVE_CHOLMOD
 #include "solver/solver_internal.h"
+#include "solver/supernodal_cholmod.h"
 #include "solver/supernodal_factor.h"
 #include "world_access.h"
 #endif
@@ -86,7 +88,7 @@ uint64_t bits_of(const Eigen::VectorXd& x) {
   return h;
 }
 
-class SupernodalFactor : public ::testing::Test {
+class SupernodalFactorization : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
@@ -102,7 +104,7 @@ class SupernodalFactor : public ::testing::Test {
 // (a few 1e-15 of the largest |d| here). 1e-12 of the largest |d| leaves room for a
 // different BLAS, and a wrong factor entry (a lost or doubled update, a misplaced scatter)
 // is orders of magnitude above it.
-TEST_F(SupernodalFactor, SolutionIsCholmodFactorizesToRoundOff) {
+TEST_F(SupernodalFactorization, SolutionIsCholmodFactorizesToRoundOff) {
   StepContext ctx;
   BiaxialTest test = consolidated_specimen(ctx);
   World& world = test.world();
@@ -124,7 +126,7 @@ TEST_F(SupernodalFactor, SolutionIsCholmodFactorizesToRoundOff) {
 // Settings::threads shares the independent subtrees between threads; each supernode
 // takes its descendants' updates in a fixed order, so 2 threads give the bits of 1, whichever
 // thread finishes first (repeated to vary the schedule).
-TEST_F(SupernodalFactor, BitsDoNotDependOnThreads) {
+TEST_F(SupernodalFactorization, BitsDoNotDependOnThreads) {
   StepContext ctx;
   BiaxialTest test = consolidated_specimen(ctx);
   World& world = test.world();
@@ -191,7 +193,7 @@ struct GridSystem {
 // the same method summing descendants' updates in another order, so the factors agree to a
 // few units of round-off of this well-conditioned matrix (measured below 1e-15 of the largest
 // |L|; 1e-13 allows a different BLAS). On 2 and 3 threads the kernel gives the bits of 1.
-TEST_F(SupernodalFactor, KernelFactorIsCholmodFactorizesAndThreadIndependent) {
+TEST_F(SupernodalFactorization, KernelFactorIsCholmodFactorizesAndThreadIndependent) {
   GridSystem sys(40);
   ASSERT_NE(sys.L, nullptr);
   ASSERT_TRUE(sys.L->is_super);
@@ -200,12 +202,12 @@ TEST_F(SupernodalFactor, KernelFactorIsCholmodFactorizesAndThreadIndependent) {
   ASSERT_TRUE(cholmod_factorize(&A, sys.L, &sys.c));
   ASSERT_EQ(sys.c.status, CHOLMOD_OK);
   const std::vector<double> reference = sys.factor_values();
-  const SupernodalPlan plan = plan_supernodal(sys.L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
+  const SupernodalFactor L = supernodal_view(sys.L);
+  const SupernodalPlan plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
   ASSERT_GT(plan.nsuper, 100) << "too few supernodes for the threads to share";
-  std::fill(static_cast<double*>(sys.L->x), static_cast<double*>(sys.L->x) + sys.L->xsize, 0.0);
+  std::fill(L.x, L.x + L.xsize, 0.0);
   ThreadPool one_thread(1);
-  EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, one_thread), -1);
-  EXPECT_EQ(sys.L->minor, sys.L->n);
+  EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), L, one_thread), -1);
   const std::vector<double> one = sys.factor_values();
   double differ = 0, scale = 0;
   for (size_t k = 0; k < one.size(); ++k) {
@@ -215,7 +217,7 @@ TEST_F(SupernodalFactor, KernelFactorIsCholmodFactorizesAndThreadIndependent) {
   int same = 0;
   for (int threads : {2, 2, 2, 2, 3}) {
     ThreadPool pool(threads);
-    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, pool), -1);
+    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), L, pool), -1);
     same += sys.factor_values() == one;
   }
   std::printf("[measured] grid Laplacian: %d unknowns, %d supernodes, %zu factor values; largest |own - "
@@ -228,9 +230,9 @@ TEST_F(SupernodalFactor, KernelFactorIsCholmodFactorizesAndThreadIndependent) {
 
 // One diagonal entry made negative: the leading block of the permuted matrix before that
 // column is a principal submatrix of the SPD Laplacian, so the first pivot that fails is that
-// column's (factor order). The kernel returns it and sets L->minor to it, as cholmod_factorize
-// reports it, on one thread and on two.
-TEST_F(SupernodalFactor, KernelReportsTheFirstColumnThatIsNotPositiveDefinite) {
+// column's (factor order). The kernel returns it, as cholmod_factorize reports it in L->minor,
+// on one thread and on two.
+TEST_F(SupernodalFactorization, KernelReportsTheFirstColumnThatIsNotPositiveDefinite) {
   GridSystem sys(40);
   ASSERT_NE(sys.L, nullptr);
   ASSERT_TRUE(sys.L->is_super);
@@ -245,14 +247,13 @@ TEST_F(SupernodalFactor, KernelReportsTheFirstColumnThatIsNotPositiveDefinite) {
   cholmod_factorize(&A, sys.L, &sys.c);
   EXPECT_EQ(sys.c.status, CHOLMOD_NOT_POSDEF);
   EXPECT_EQ(static_cast<int>(sys.L->minor), expected);
-  const SupernodalPlan plan = plan_supernodal(sys.L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
+  const SupernodalFactor L = supernodal_view(sys.L);
+  const SupernodalPlan plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
   for (int threads : {1, 2}) {
     SCOPED_TRACE(threads);
     ThreadPool pool(threads);
-    EXPECT_EQ(factorize_supernodal(plan, values.data(), sys.L, pool), expected);
-    EXPECT_EQ(static_cast<int>(sys.L->minor), expected);
-    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), sys.L, pool), -1) << "the SPD matrix again";
-    EXPECT_EQ(sys.L->minor, sys.L->n);
+    EXPECT_EQ(factorize_supernodal(plan, values.data(), L, pool), expected);
+    EXPECT_EQ(factorize_supernodal(plan, sys.K.valuePtr(), L, pool), -1) << "the SPD matrix again";
   }
   std::printf("[measured] diagonal %d of %d made negative: factor column %d reported by both\n", culprit, n, expected);
 }

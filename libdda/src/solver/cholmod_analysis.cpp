@@ -133,7 +133,8 @@ PatternAnalysis analyse_pattern(const PatternOwner& owner, const SolverState& sy
   if (!L || c.status < CHOLMOD_OK) throw_cholmod(owner.step, c, "analysis");
   a.lnz = c.lnz;
   a.flops = c.fl;
-  if (L->is_super && sys.diagnostics.own_supernodal_factorization) a.plan = plan_supernodal(L, K.outerIndexPtr(), K.innerIndexPtr());
+  if (L->is_super && sys.diagnostics.own_supernodal_factorization)
+    a.plan = plan_supernodal(supernodal_view(L), K.outerIndexPtr(), K.innerIndexPtr());
   a.seconds = seconds_since(t0);
   return a;
 }

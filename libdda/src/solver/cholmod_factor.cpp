@@ -51,9 +51,14 @@ void numeric_factor(SolverState& sys, CholmodFactor& f, TaskSystem& tasks) {
   f.drop_copy_ahead();  // (it reads L->x, which this rewrites)
   if (L->is_super && !L->x && !f.give_values(sys.kept_value_arrays)) return;  // status says why
   if (L->is_super && sys.diagnostics.own_supernodal_factorization) {
+    const SupernodalFactor own = supernodal_view(L);
     // (no plan: the analysis was made with own_supernodal_factorization off)
-    if (f.plan.nsuper == 0) f.plan = plan_supernodal(L, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
-    if (factorize_supernodal(f.plan, sys.K.valuePtr(), L, tasks) < 0) {
+    if (f.plan.nsuper == 0) f.plan = plan_supernodal(own, sys.K.outerIndexPtr(), sys.K.innerIndexPtr());
+    // The kernel's verdict in CHOLMOD's terms, L->minor (n: positive definite), as
+    // cholmod_factorize leaves it; the simplicial copy carries it over.
+    const int bad = factorize_supernodal(f.plan, sys.K.valuePtr(), own, tasks);
+    L->minor = bad < 0 ? L->n : static_cast<size_t>(bad);
+    if (bad < 0) {
       c.status = CHOLMOD_OK;
       return;
     }

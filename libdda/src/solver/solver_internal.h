@@ -15,7 +15,7 @@
 #include <memory>
 
 #include "../task.h"
-#include "supernodal_factor.h"
+#include "supernodal_cholmod.h"
 #endif
 
 namespace dda::solver_detail {

@@ -11,12 +11,6 @@
 
 #include "group_by_key.h"
 
-// The kernel reads and writes cholmod_factor's supernodal fields (super, pi, px, s, x, int
-// indices) as CHOLMOD 3 lays them out. libdda/CMakeLists.txt refuses a CHOLMOD of another major
-// version at configure time; this keeps another version's header from compiling the kernel.
-static_assert(CHOLMOD_MAIN_VERSION == 3,
-              "supernodal_factor.cpp is written against CHOLMOD 3's factor layout (CHOLMOD_MAIN_VERSION 3)");
-
 // The BLAS and LAPACK under CHOLMOD, through their own headers (found by libdda/CMakeLists.txt):
 // CBLAS in column-major order, which calls the routines cholmod_factorize calls with the same
 // arguments, and LAPACK's declaration of its Fortran dpotrf.
@@ -25,29 +19,10 @@ static_assert(CHOLMOD_MAIN_VERSION == 3,
 
 namespace dda {
 
-namespace {
-
-struct Layout {  // CHOLMOD's supernodal arrays (int indices)
-  const int* super;  // first column of each supernode, nsuper + 1
-  const int* pi;     // start of each supernode's row indices in s, nsuper + 1
-  const int* px;     // start of each supernode's values in x, nsuper + 1
-  const int* s;      // row indices
-  explicit Layout(const cholmod_factor* L)
-      : super(static_cast<const int*>(L->super)),
-        pi(static_cast<const int*>(L->pi)),
-        px(static_cast<const int*>(L->px)),
-        s(static_cast<const int*>(L->s)) {}
-  int columns(int k) const { return super[k + 1] - super[k]; }
-  int rows(int k) const { return pi[k + 1] - pi[k]; }
-};
-
-}  // namespace
-
-SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const int* inner) {
-  const Layout lay(L);
+SupernodalPlan plan_supernodal(const SupernodalFactor& lay, const int* outer, const int* inner) {
   SupernodalPlan plan;
-  plan.n = static_cast<int>(L->n);
-  plan.nsuper = static_cast<int>(L->nsuper);
+  plan.n = lay.n;
+  plan.nsuper = lay.nsuper;
   const int n = plan.n, ns = plan.nsuper;
   std::vector<int> column_super(n);  // per column (factor order): its supernode
   for (int k = 0; k < ns; ++k)
@@ -93,9 +68,9 @@ SupernodalPlan plan_supernodal(const cholmod_factor* L, const int* outer, const 
     }
     plan.total_flops += f;
   }
-  // K's values by supernode, with their places in L->x: entry (r, c) of K (r >= c) is entry
+  // K's values by supernode, with their places in L.x: entry (r, c) of K (r >= c) is entry
   // (max, min) of P K P^T in the factor's numbering.
-  const int* perm = static_cast<const int*>(L->Perm);
+  const int* perm = lay.perm;
   std::vector<int> inverse(n);
   for (int k = 0; k < n; ++k) inverse[perm[k]] = k;
   const size_t k_nonzeros = static_cast<size_t>(outer[n]);
@@ -142,7 +117,7 @@ struct Workspace {
 // descendants d of L(d rows in s and below) L(d rows in s)^T, then the Cholesky factor of the
 // diagonal block and the triangular solve below it. False when the diagonal block is not
 // positive definite (*bad_column: its first bad column, factor order).
-bool compute_supernode(const SupernodalPlan& plan, const Layout& lay, const double* values, double* x, int s,
+bool compute_supernode(const SupernodalPlan& plan, const SupernodalFactor& lay, const double* values, double* x, int s,
                        Workspace& w, int* bad_column) {
   const int k1 = lay.super[s], k2 = lay.super[s + 1], nscol = k2 - k1, nsrow = lay.rows(s);
   const int* rows = lay.s + lay.pi[s];
@@ -182,9 +157,9 @@ bool compute_supernode(const SupernodalPlan& plan, const Layout& lay, const doub
 
 }  // namespace
 
-int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholmod_factor* L, TaskSystem& tasks) {
-  const Layout lay(L);
-  double* x = static_cast<double*>(L->x);
+int factorize_supernodal(const SupernodalPlan& plan, const double* values, const SupernodalFactor& lay,
+                         TaskSystem& tasks) {
+  double* x = lay.x;
   const int ns = plan.nsuper;
   // A supernode is ready when every child it waits for is done (left-looking: it reads only
   // its descendants, each final once computed).
@@ -230,60 +205,12 @@ int factorize_supernodal(const SupernodalPlan& plan, const double* values, cholm
   for (int t = 1; t < workers; ++t) helpers.push_back(tasks.enqueue([&work, &w = spaces[t]] { work(w); }));
   work(spaces[0]);
   for (const std::uint64_t ticket : helpers) tasks.finish(ticket);
-  if (bad >= 0) {
-    L->minor = static_cast<size_t>(bad);
-    return bad;
-  }
-  L->minor = L->n;
-  return -1;
+  return bad;
 }
 
-cholmod_factor* allocate_simplicial_ldl(size_t n, size_t capacity, cholmod_common* c) {
-  cholmod_factor* F = cholmod_allocate_factor(n, c);  // simplicial symbolic: Perm and ColCount
-  if (!F) return nullptr;
-  F->p = cholmod_malloc(n + 1, sizeof(int), c);
-  F->nz = cholmod_malloc(n, sizeof(int), c);
-  F->next = cholmod_malloc(n + 2, sizeof(int), c);
-  F->prev = cholmod_malloc(n + 2, sizeof(int), c);
-  F->i = cholmod_malloc(capacity, sizeof(int), c);
-  F->x = cholmod_malloc(capacity, sizeof(double), c);
-  F->nzmax = capacity;  // (cholmod_free_factor frees i and x by it)
-  F->xtype = CHOLMOD_REAL;
-  F->dtype = CHOLMOD_DOUBLE;
-  F->is_ll = false;
-  F->is_super = false;
-  if (c->status < CHOLMOD_OK) cholmod_free_factor(&F, c);
-  return F;
-}
-
-void copy_to_simplicial_ldl(const cholmod_factor* L, cholmod_factor* Lu) {
-  const Layout lay(L);
-  const int n = static_cast<int>(L->n);
-  std::copy_n(static_cast<const int*>(L->Perm), n, static_cast<int*>(Lu->Perm));
-  std::copy_n(static_cast<const int*>(L->ColCount), n, static_cast<int*>(Lu->ColCount));
-  Lu->ordering = L->ordering;
-  Lu->minor = L->minor;
-  Lu->is_ll = false;
-  Lu->is_super = false;
-  Lu->is_monotonic = true;
-  // The columns in their natural order: a doubly linked list with head n + 1 and tail n.
-  int* next = static_cast<int*>(Lu->next);
-  int* prev = static_cast<int*>(Lu->prev);
-  for (int j = 0; j < n; ++j) {
-    next[j] = j + 1;
-    prev[j] = j - 1;
-  }
-  next[n + 1] = 0;
-  prev[n + 1] = -1;
-  next[n] = -1;
-  prev[n] = n - 1;
-  prev[0] = n + 1;
-  int* lp = static_cast<int*>(Lu->p);
-  int* li = static_cast<int*>(Lu->i);
-  int* lnz = static_cast<int*>(Lu->nz);
-  double* to = static_cast<double*>(Lu->x);
-  const double* from = static_cast<const double*>(L->x);
-  for (int s = 0; s < static_cast<int>(L->nsuper); ++s) {
+void write_simplicial_ldl(const SupernodalFactor& lay, int* lp, int* lnz, int* li, double* to) {
+  const double* from = lay.x;
+  for (int s = 0; s < lay.nsuper; ++s) {
     const int k1 = lay.super[s], nscol = lay.columns(s), nsrow = lay.rows(s), psi = lay.pi[s], psx = lay.px[s];
     for (int jj = 0; jj < nscol; ++jj) {
       const int j = k1 + jj;
@@ -304,7 +231,7 @@ void copy_to_simplicial_ldl(const cholmod_factor* L, cholmod_factor* Lu) {
       }
     }
   }
-  lp[n] = static_cast<int>(L->xsize);  // the end of the columns' space (where a moved column would go)
+  lp[lay.n] = static_cast<int>(lay.xsize);  // the end of the columns' space (where a moved column would go)
 }
 
 }  // namespace dda
