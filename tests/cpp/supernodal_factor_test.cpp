@@ -26,7 +26,6 @@
 #include "solver/solver_internal.h"
 #include "solver/supernodal_cholmod.h"
 #include "solver/supernodal_factor.h"
-#include "world_access.h"
 #endif
 
 using namespace dda;
