@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: MIT
 """The performance page of scripts/results.py: the step's cost against the particle count, stage
 by stage, from examples/bench_scaling's JSON (scripts/results.sh runs it into
-RUNS/bench_scaling.json), and the paper's run's wall time from the default ensemble's members.
+RUNS/bench_scaling.json), the engine's supernodal kernel against cholmod_factorize from
+examples/bench_supernodal's output (RUNS/bench_supernodal.txt), and the paper's run's wall time
+from the default ensemble's members.
 """
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import json
 from pathlib import Path
 
 NAME = "bench_scaling"
+SUPERNODAL = "bench_supernodal"
 # Stages of a step as bench_scaling reports them: (its key, the label on the page).
 STAGES = [("factorize", "factorise"), ("solve", "solve"), ("assemble_contact", "contact assembly"),
           ("pattern", "matrix pattern"), ("assemble_block", "block assembly"), ("contact_detect", "detection"),
@@ -21,8 +24,24 @@ def _ms(x: float) -> str:
     return f"{1e3 * x:.3g}"
 
 
-def page_lines(bench: dict | None, closed: dict | None) -> list[str]:
-    """The page's body from bench_scaling's JSON and the default ensemble's summary (None: no data)."""
+def supernodal_lines(text: str | None) -> list[str]:
+    """The section on the engine's own supernodal factorisation: bench_supernodal's table as it
+    printed it (None: no data)."""
+    lines = ["## The engine's supernodal factorisation against CHOLMOD's", "",
+             "The engine factorises supernodal systems with a kernel of its own (`libdda/src/solver/"
+             "supernodal_factor.h`) over CHOLMOD's analysis. It stays only while it is at least 2x faster than "
+             "`cholmod_factorize` at the best BLAS setting this machine allows, on the loading steps of the "
+             "consolidated 5,495-grain d = 2 mm specimen, measured side by side in one run "
+             "(`examples/bench_supernodal`, its contenders in turn from the same restored state):", ""]
+    if text is None:
+        return lines + [f"No data (`docs/results/data/{SUPERNODAL}.txt` is missing: "
+                        "`bash scripts/results.sh --only bench_supernodal` makes it).", ""]
+    return lines + ["```text", *text.rstrip("\n").splitlines(), "```", ""]
+
+
+def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None = None) -> list[str]:
+    """The page's body from bench_scaling's JSON, the default ensemble's summary and
+    bench_supernodal's output (None: no data)."""
     lines: list[str] = []
     if bench is None:
         lines += [f"No benchmark data (`docs/results/data/{NAME}.json` is missing: `bash scripts/results.sh` makes it).",
@@ -49,6 +68,7 @@ def page_lines(bench: dict | None, closed: dict | None) -> list[str]:
                           "block assembly's)."]
         lines += ["", f"Step cost grows as N^{bench['growth_exponent']:.2f} (log-log least squares over the sizes from "
                       "500 grains up).", ""]
+    lines += supernodal_lines(supernodal)
     if closed is not None:
         w = closed.get("statistics", {}).get("wall_seconds")
         if w is not None:
@@ -60,8 +80,10 @@ def page_lines(bench: dict | None, closed: dict | None) -> list[str]:
     return lines
 
 
-def load(data: Path) -> tuple[dict | None, dict | None]:
+def load(data: Path) -> tuple[dict | None, dict | None, str | None]:
     bench = data / f"{NAME}.json"
     closed = data / "ensemble_closed.json"
+    supernodal = data / f"{SUPERNODAL}.txt"
     return (json.loads(bench.read_text()) if bench.exists() else None,
-            json.loads(closed.read_text()) if closed.exists() else None)
+            json.loads(closed.read_text()) if closed.exists() else None,
+            supernodal.read_text() if supernodal.exists() else None)
