@@ -5,6 +5,9 @@
 // peak memory so far, and at the end the fitted growth exponent of the step cost in N
 // (least squares of log t against log N over the sizes from 500 up).
 //
+// Named scenes (--scenes): the small and mid-size scenes, static grids of 26 to 6,401 square
+// blocks and the paper's 4-plate box in dynamic mode, timed the same way (kNamedScenes).
+//
 // Sizes: N = 50 is the paper's specimen (d = 20 mm, rows 5/4); other sizes fill the paper's
 // 0.100 x 0.193 m box (layout_filling) with the diameter whose particle count is closest to
 // the request (5,500 -> d = 2 mm, 5,495 particles).
@@ -25,15 +28,13 @@
 // the scene) and reuses it on the next run.
 //
 //   build/examples/bench_scaling                      # default: 50, 500, 5500, 20000
+//   build/examples/bench_scaling --scenes small --json small.json   # the grids and the paper's box
 //   build/examples/bench_scaling --sizes 500,5500 --steps 10 --load --json out.json
 //   build/examples/bench_scaling --sizes 5500 --load --consolidate --cache runs/bench_cache
 //   build/examples/bench_scaling --sizes 5500 --load --consolidate --consolidation-velocity-ratio 0.9
 //       --cache runs/bench_cache      (the d = 2 mm specimen consolidated, damped dynamic)
 //   build/examples/bench_scaling --load --from-checkpoint runs/d2mm/checkpoint.bin --steps 9
 //                                     (loading steps from a biaxial_sand run's checkpoint)
-#include <sys/resource.h>
-#include <time.h>
-
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -56,66 +57,17 @@
 #include "dda/run_output.h"
 #include "dda/scene_io.h"
 #include "bench_prepare.h"
+#include "bench_table.h"
+#include "dda/verification_scenes.h"
 
 namespace po = boost::program_options;
 using namespace dda;
 using dda::bench::median;
+using namespace dda::bench;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// CPU time of the whole process (all threads): less sensitive than wall time to other jobs
-// sharing the machine.
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;  // Linux: kilobytes
-}
-
-struct StageSamples {
-  std::vector<double> total, cpu, broad, detect, pattern, ablock, acontact, factorize, solve, open_close, update;
-  std::vector<double> iterations, total_iterations, attempts, contacts, closed;
-  int unconverged = 0, cut = 0;  // steps accepted unconverged; steps that needed more than one attempt
-  void add(const StepReport& r, double wall, double cpu_s) {
-    total.push_back(wall);
-    cpu.push_back(cpu_s);
-    broad.push_back(r.times.broad_phase);
-    detect.push_back(r.times.contact_detect);
-    pattern.push_back(r.times.pattern);
-    ablock.push_back(r.times.assemble_block);
-    acontact.push_back(r.times.assemble_contact);
-    factorize.push_back(r.times.factorize);
-    solve.push_back(r.times.solve);
-    open_close.push_back(r.times.open_close);
-    update.push_back(r.times.update);
-    iterations.push_back(r.open_close_iterations);
-    total_iterations.push_back(r.total_iterations);
-    attempts.push_back(r.attempts);
-    contacts.push_back(r.contacts);
-    closed.push_back(r.contacts - r.open);
-    unconverged += !r.converged;
-    cut += r.attempts > 1;
-  }
-};
-
-struct SizeResult {
-  int target = 0, particles = 0, unknowns = 0;
-  double diameter = 0;
-  int steps = 0;
-  double step = 0, mean_step = 0, cpu = 0, factor_per_iteration = 0, mem_mb = 0, build_seconds = 0;
-  double broad = 0, detect = 0, pattern = 0, ablock = 0, acontact = 0, factorize = 0, solve = 0, open_close = 0, update = 0;
-  double iterations = 0, total_iterations = 0, attempts = 0, contacts = 0, closed = 0;
-  int pattern_reused = 0, pattern_growths = 0, unconverged = 0, cut = 0;
-  std::uint64_t hash = 0;  // World::state_hash() after the timed steps (run-to-run determinism)
-  std::string note;
-};
 
 // Largest circumscribed diameter of the test's particles (m): twice the farthest vertex from
 // the centroid.
@@ -165,6 +117,98 @@ std::vector<int> parse_sizes(const std::string& s) {
   return out;
 }
 
+
+// The named scenes of --scenes: the static grids of deformable square blocks on a fixed base
+// (scenes::square_grid, side x side + 1 blocks) and the paper's 4-plate box (its 50 eleven-gons,
+// dynamic, dt 1e-4 s, stepped under the consolidation's plate loads), with the timed steps
+// each takes unless --steps says.
+struct NamedScene {
+  const char* name;
+  int side;  // grid side (0: the paper's box)
+  int steps;
+};
+constexpr NamedScene kNamedScenes[] = {{"paper_box", 0, 2000}, {"grid26", 5, 400},  {"grid101", 10, 100},
+                                       {"grid401", 20, 30},    {"grid1601", 40, 10}, {"grid6401", 80, 5}};
+
+// "grid26,paper_box" -> those scenes; "small" -> all of them; throws std::invalid_argument on
+// an unknown name.
+std::vector<NamedScene> parse_scenes(const std::string& s) {
+  std::vector<NamedScene> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    if (item == "small") {
+      out.insert(out.end(), std::begin(kNamedScenes), std::end(kNamedScenes));
+      continue;
+    }
+    const auto* it = std::find_if(std::begin(kNamedScenes), std::end(kNamedScenes),
+                                  [&](const NamedScene& n) { return item == n.name; });
+    if (it == std::end(kNamedScenes)) throw std::invalid_argument(item);
+    out.push_back(*it);
+  }
+  if (out.empty()) throw std::invalid_argument(s);
+  return out;
+}
+
+// Times `steps` steps of a named scene after `warmup` untimed ones (threads > 0: Settings::
+// threads); a grid's result carries each row's settlement over all its steps.
+SizeResult time_named_scene(const NamedScene& named, int steps, int warmup, int threads, LinearSolverKind solver) {
+  SizeResult res;
+  res.name = named.name;
+  const auto tb = Clock::now();
+  std::optional<BiaxialTest> box;
+  std::optional<World> grid;
+  if (named.side == 0) {
+    BiaxialConfig c = bench::bench_config(50, 1e-4);
+    c.settings.mode = AnalysisMode::Dynamic;
+    c.settings.linear_solver = solver;
+    if (threads > 0) c.settings.threads = threads;
+    box.emplace(c);
+  } else {
+    Scene scene = scenes::square_grid(named.side, named.side);
+    scene.settings.linear_solver = solver;
+    if (threads > 0) scene.settings.threads = threads;
+    grid.emplace(scene);
+  }
+  World& w = box ? box->world() : *grid;
+  res.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
+  res.particles = w.blocks().count();
+  res.target = res.particles;
+  std::vector<double> y0(static_cast<size_t>(w.blocks().count()));
+  for (int b = 0; b < w.blocks().count(); ++b) y0[b] = w.blocks().centroid[b].y();
+  auto one_step = [&] {
+    if (box) box->set_servo_loads(box->config().consolidation_stress);
+    return w.step();
+  };
+  const int n_steps = steps > 0 ? steps : named.steps;
+  std::fprintf(stderr, "  %s (%d blocks): %d warm-up + %d timed steps ...\n", named.name, res.particles, warmup, n_steps);
+  StageSamples s;
+  try {
+    for (int k = 0; k < warmup; ++k) one_step();
+    for (int k = 0; k < n_steps; ++k) {
+      const auto t0 = Clock::now();
+      const double c0 = cpu_seconds();
+      const StepReport r = one_step();
+      s.add(r, std::chrono::duration<double>(Clock::now() - t0).count(), cpu_seconds() - c0);
+      res.unknowns = r.unknowns;
+      res.pattern_reused += r.pattern_reused;
+      res.pattern_growths += r.pattern_growths;
+    }
+  } catch (const SolverError& e) {
+    res.note = std::string("stopped: ") + e.what();
+  }
+  summarise(s, w, res);
+  for (int row = 0; grid && row < named.side; ++row) {
+    double sum = 0;
+    for (int c = 0; c < named.side; ++c) {
+      const int b = 1 + row * named.side + c;
+      sum += y0[b] - w.blocks().centroid[b].y();
+    }
+    res.row_settlement.push_back(sum / named.side);
+  }
+  return res;
+}
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -174,13 +218,18 @@ int run(int argc, char** argv) {
   bool load = false, rigid = false, strict = false, shi_search = false;
   double strain_per_step = 2e-5, budget = 60, search_factor = 0, velocity_ratio = 0, loading_velocity_ratio = 0;
   double time_step = 0;
-  std::string solver_name = "auto", cache_dir, checkpoint_path, history_path;
+  std::string solver_name = "auto", cache_dir, checkpoint_path, history_path, scenes_text;
   bool consolidate = false;
   po::options_description opt(
       "bench_scaling: step cost of the biaxial scene against the particle count N\n"
       "(a benchmark, not a test; on a shared machine repeat it: figures are noisy)");
   opt.add_options()("help,h", "show this help")
       ("sizes", po::value(&sizes_text)->default_value(sizes_text), "particle counts, comma-separated (50 = the paper's specimen)")
+      ("scenes", po::value(&scenes_text),
+       "named scenes instead of the biaxial sizes, comma-separated: paper_box (the paper's 50 eleven-gons in the 4-plate "
+       "box, dynamic, dt 1e-4 s, under the consolidation's plate loads), grid26, grid101, grid401, grid1601, grid6401 "
+       "(static grids of deformable squares on a fixed base, 5x5 to 80x80, + 1 blocks), or small (all six); --steps, "
+       "--warmup, --solver and --threads apply, the preparation options do not")
       ("steps", po::value(&steps)->default_value(steps),
        "timed steps per size (0: 9 below 1,000 particles, 5 up to 10,000, 3 above)")
       ("warmup", po::value(&warmup)->default_value(warmup), "untimed consolidation steps before the timed ones (after --consolidate)")
@@ -252,6 +301,10 @@ int run(int argc, char** argv) {
               << " separated by commas, got '" << sizes_text << "'\n";
     return 2;
   }
+  if (!scenes_text.empty() && !checkpoint_path.empty()) {
+    std::cerr << "bench_scaling: --scenes and --from-checkpoint exclude each other\n";
+    return 2;
+  }
   if (!checkpoint_path.empty()) warmup = 0;  // the checkpoint is the prepared state
   if (!(time_step == 0 || (time_step >= 1e-9 && time_step <= 1e3))) {
     std::cerr << "bench_scaling: --time-step must be 0 or in [1e-9, 1000] s, got " << time_step << "\n";
@@ -293,9 +346,14 @@ int run(int argc, char** argv) {
   if (shi_search) std::snprintf(search, sizeof search, "Shi's 2.5 g2 w0");
   else if (search_factor > 0) std::snprintf(search, sizeof search, "%g d", search_factor);
   else std::snprintf(search, sizeof search, "the biaxial default min(0.5 d, 2.5 g2 w0)");
-  std::printf("bench_scaling: biaxial scene, %s steps, solver %s (%s), %s particles, search distance %s\n",
+  if (!scenes_text.empty()) {
+    std::printf("bench_scaling: named scenes %s, solver %s (%s)\n", scenes_text.c_str(), to_string(solver),
+                cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD");
+  } else {
+    std::printf("bench_scaling: biaxial scene, %s steps, solver %s (%s), %s particles, search distance %s\n",
               load ? "loading" : "consolidation", to_string(solver),
               cholmod_available() ? "CHOLMOD linked" : "no CHOLMOD", rigid ? "rigid" : "deformable", search);
+  }
   std::printf("  BLAS: %s, on one thread; steps on %s thread(s) (--threads)\n",
               blas_description().c_str(),
               threads > 0 ? std::to_string(threads).c_str() : "the state's");
@@ -311,6 +369,23 @@ int run(int argc, char** argv) {
     history.precision(9);
   }
   std::vector<SizeResult> results;
+  if (!scenes_text.empty()) {
+    std::vector<NamedScene> named;
+    try {
+      named = parse_scenes(scenes_text);
+    } catch (const std::exception&) {
+      std::cerr << "bench_scaling: --scenes expects names from grid26, grid101, grid401, grid1601, grid6401, paper_box, "
+                   "small, separated by commas, got '" << scenes_text << "'\n";
+      return 2;
+    }
+    for (const NamedScene& n : named) {
+      results.push_back(time_named_scene(n, steps, warmup, threads, solver));
+      const SizeResult& r = results.back();
+      std::fprintf(stderr, "  %s: median step %.3f ms (%d steps)%s%s\n", n.name, 1e3 * r.step, r.steps,
+                   r.note.empty() ? "" : "; ", r.note.c_str());
+    }
+    sizes.clear();
+  }
   for (int target : sizes) {
     SizeResult res;
     res.target = target;
@@ -401,62 +476,21 @@ int run(int argc, char** argv) {
     } catch (const SolverError& e) {
       res.note = std::string("stopped: ") + e.what();
     }
-    res.hash = w.state_hash();
-    res.unconverged = s.unconverged;
-    res.cut = s.cut;
-    for (double t : s.total) res.mean_step += t / s.total.size();
-    res.steps = static_cast<int>(s.total.size());
-    res.step = median(s.total);
-    res.cpu = median(s.cpu);
-    res.broad = median(s.broad);
-    res.detect = median(s.detect);
-    res.pattern = median(s.pattern);
-    res.ablock = median(s.ablock);
-    res.acontact = median(s.acontact);
-    res.factorize = median(s.factorize);
-    res.solve = median(s.solve);
-    res.open_close = median(s.open_close);
-    res.update = median(s.update);
-    res.iterations = median(s.iterations);
-    res.total_iterations = median(s.total_iterations);
-    res.attempts = median(s.attempts);
-    res.contacts = median(s.contacts);
-    res.closed = median(s.closed);
-    {
-      double f = 0, it = 0;
-      for (size_t k = 0; k < s.factorize.size(); ++k) {
-        f += s.factorize[k];
-        it += s.total_iterations[k];
-      }
-      res.factor_per_iteration = it > 0 ? f / it : 0;
-    }
-    res.mem_mb = peak_rss_mb();
+    summarise(s, w, res);
     results.push_back(res);
     std::fprintf(stderr, "  N = %d: median step %.4f s (%d steps)%s%s\n", res.particles, res.step, res.steps,
                  res.note.empty() ? "" : "; ", res.note.c_str());
   }
 
-  // Table: medians over the timed steps (stage medians need not add up to the step median).
-  std::printf("\n%7s %7s %7s %6s %6s %4s | %8s %8s %8s | %7s %7s %7s %7s %7s %8s %7s %7s %7s | %6s %7s %8s %7s\n", "N",
-              "unknwns", "contcts", "closed", "steps", "cuts", "step s", "mean s", "cpu s", "broad", "detect", "pattern", "asm_blk", "asm_con", "factor", "solve",
-              "op_cl", "update", "iters", "fac/it", "s/1%eps", "rss MB");
+  print_table(results, strain_per_step);
   for (const SizeResult& r : results) {
-    std::printf("%7d %7d %7.0f %6.0f %6d %4d | %8.4f %8.4f %8.4f | %7.4f %7.4f %7.4f %7.4f %7.4f %8.4f %7.4f %7.4f %7.4f | %6.1f %7.4f %8.1f %7.0f\n",
-                r.particles, r.unknowns, r.contacts, r.closed, r.steps, r.cut, r.step, r.mean_step, r.cpu, r.broad, r.detect, r.pattern, r.ablock, r.acontact,
-                r.factorize, r.solve, r.open_close, r.update, r.total_iterations, r.factor_per_iteration,
-                r.mean_step * 0.01 / strain_per_step, r.mem_mb);
-  }
-  std::printf("(seconds; medians over the timed steps but mean s; step = wall time, cpu = process CPU time of the step;\n"
-              " cuts = timed steps redone at a smaller dt (more than one attempt), whose time the mean carries;\n"
-              " stage times are wall times from StepReport::times; iters = open-close solves per step over all attempts;\n"
-              " fac/it = factorisation seconds per solve; s/1%%eps = mean step time x %.0f loading steps per 1 %% axial strain;\n"
-              " rss = peak resident memory of the process so far)\n",
-              0.01 / strain_per_step);
-  for (const SizeResult& r : results) {
-    std::printf("  N = %d: %d timed steps unconverged (accepted at the smallest dt); pattern grown %d times in the "
-                "timed steps; state hash after %d + %d steps %016llx%s%s\n", r.particles, r.unconverged,
-                r.pattern_growths, warmup, r.steps, static_cast<unsigned long long>(r.hash), r.note.empty() ? "" : "; ",
-                r.note.c_str());
+    std::printf("  %s N = %d: %d timed steps unconverged (accepted at the smallest dt); pattern grown %d times in the "
+                "timed steps; state hash after %d + %d steps %016llx%s%s\n", r.name.empty() ? "biaxial" : r.name.c_str(),
+                r.particles, r.unconverged, r.pattern_growths, warmup, r.steps, static_cast<unsigned long long>(r.hash),
+                r.note.empty() ? "" : "; ", r.note.c_str());
+    if (!r.row_settlement.empty())
+      std::printf("    settlement of the bottom row %.12e m, of the top row %.12e m (every row: --json)\n",
+                  r.row_settlement.front(), r.row_settlement.back());
   }
 
   std::vector<double> xn, yt, yf, yd, yi;
@@ -491,18 +525,7 @@ int run(int argc, char** argv) {
     j["blas"] = blas_description();
     j["threads"] = threads;  // 0: as each state had it
     j["growth_exponent"] = xn.size() >= 2 ? e_step : 0.0;
-    for (const SizeResult& r : results) {
-      j["sizes"].push_back({{"particles", r.particles}, {"diameter", r.diameter}, {"unknowns", r.unknowns},
-                            {"contacts", r.contacts}, {"closed", r.closed}, {"steps", r.steps},
-                            {"step_seconds", r.step}, {"mean_step_seconds", r.mean_step}, {"cut_steps", r.cut}, {"step_cpu_seconds", r.cpu}, {"broad_phase", r.broad}, {"contact_detect", r.detect},
-                            {"pattern", r.pattern},
-                            {"assemble_block", r.ablock}, {"assemble_contact", r.acontact}, {"factorize", r.factorize},
-                            {"solve", r.solve}, {"open_close", r.open_close}, {"update", r.update},
-                            {"open_close_iterations", r.iterations}, {"total_iterations", r.total_iterations},
-                            {"factorize_per_solve", r.factor_per_iteration}, {"pattern_reused_steps", r.pattern_reused},
-                            {"pattern_growths", r.pattern_growths},
-                            {"peak_rss_mb", r.mem_mb}, {"state_hash", r.hash}, {"unconverged_steps", r.unconverged}, {"note", r.note}});
-    }
+    for (const SizeResult& r : results) j["sizes"].push_back(size_json(r));
     write_file_atomic(json_path, j.dump(2) + "\n");  // a failed write is an error naming the file
   }
   return 0;

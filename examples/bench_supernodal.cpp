@@ -39,23 +39,20 @@
 #include <vector>
 
 #include "bench_prepare.h"
+#include "bench_table.h"
 #include "dda/biaxial.h"
 #include "dda/errors.h"
 #include "dda/solver.h"
 
 namespace po = boost::program_options;
 using namespace dda;
+using bench::cpu_seconds;
 using bench::median;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double cpu_seconds() {  // the whole process, all threads
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 struct Contender {
   std::string name;

@@ -2,15 +2,15 @@
 # SPDX-License-Identifier: MIT
 # Regenerates every results page and figure: runs the paper's ensembles of both layouts and their
 # cause ensembles, the layout study, the verification tests (the build's tests/cpp),
-# speed_vs_error, bench_scaling and bench_supernodal into RUNS (default runs/results), then scripts/results.py
+# speed_vs_error, bench_scaling (the biaxial sizes and the small scenes) and bench_supernodal into RUNS (default runs/results), then scripts/results.py
 # writes docs/results/, docs/figures/ and the README's table from them.
 #   bash scripts/results.sh              # every step but the d = 2 mm ensemble (about 30 minutes on 2 cores)
 #   bash scripts/results.sh --quick      # no runs: checks the pages against docs/results/data/
 #   bash scripts/results.sh --only STEP  # one step into RUNS, recorded in RUNS/provenance_STEP.json;
 #                                        # the pages follow at the next full run (or results.py --runs RUNS)
 # Steps: ensemble_closed ensemble_circles causes layout_study verification speed_vs_error
-# bench_scaling bench_supernodal, and d2mm (the d = 2 mm ensemble, about 1.5 hours; in a full run only with D2MM=1,
-# otherwise its page keeps the data it has).
+# bench_scaling bench_small bench_supernodal, and d2mm (the d = 2 mm ensemble, about 1.5 hours;
+# in a full run only with D2MM=1, otherwise its page keeps the data it has).
 # MEMBERS=N sets the two main ensembles' size (default 32), CAUSE_MEMBERS the cause ensembles'
 # (default 8), D2MM_MEMBERS the d = 2 mm one's (default 4).
 set -euo pipefail
@@ -78,11 +78,14 @@ speed_vs_error() {
 bench_scaling() {
   record bench_scaling "$build/examples/bench_scaling" --json "$runs/bench_scaling.json"
 }
+bench_small() {  # the static grids and the paper's 4-plate box (bench_scaling --scenes small)
+  record bench_small "$build/examples/bench_scaling" --scenes small --json "$runs/bench_small.json"
+}
 bench_supernodal() {  # the engine's supernodal kernel against cholmod_factorize (consolidates once into the cache)
   record bench_supernodal bash -c "$build/examples/bench_supernodal --cache $runs/bench_cache --rounds 5 --steps 4 > $runs/bench_supernodal.txt"
 }
 
-steps="ensemble_closed ensemble_circles causes layout_study verification speed_vs_error bench_scaling bench_supernodal"
+steps="ensemble_closed ensemble_circles causes layout_study verification speed_vs_error bench_scaling bench_small bench_supernodal"
 [ "${D2MM:-0}" = 1 ] && steps="$steps d2mm"
 if [ -n "$only" ]; then
   case " $steps d2mm " in

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 """The performance page of scripts/results.py: the step's cost against the particle count, stage
 by stage, from examples/bench_scaling's JSON (scripts/results.sh runs it into
-RUNS/bench_scaling.json), the engine's supernodal kernel against cholmod_factorize from
+RUNS/bench_scaling.json) and of the named small scenes (bench_scaling --scenes small, into
+RUNS/bench_small.json), the engine's supernodal kernel against cholmod_factorize from
 examples/bench_supernodal's output (RUNS/bench_supernodal.txt), and the paper's run's wall time
 from the default ensemble's members.
 """
@@ -13,6 +14,7 @@ from pathlib import Path
 
 NAME = "bench_scaling"
 SUPERNODAL = "bench_supernodal"
+SMALL = "bench_small"
 # Stages of a step as bench_scaling reports them: (its key, the label on the page).
 STAGES = [("factorize", "factorise"), ("solve", "solve"), ("assemble_contact", "contact assembly"),
           ("pattern", "matrix pattern"), ("assemble_block", "block assembly"), ("contact_detect", "detection"),
@@ -39,9 +41,52 @@ def supernodal_lines(text: str | None) -> list[str]:
     return lines + ["```text", *text.rstrip("\n").splitlines(), "```", ""]
 
 
-def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None = None) -> list[str]:
-    """The page's body from bench_scaling's JSON, the default ensemble's summary and
-    bench_supernodal's output (None: no data)."""
+def stage_table(sizes: list[dict], lead: list[str], lead_cells) -> list[str]:
+    """bench_scaling's records as a table: the leading columns `lead` (lead_cells(record) gives
+    their cells), then unknowns, closed contacts, the step and every stage (median ms), the
+    open-close iterations and the peak RSS."""
+    lines = ["| " + " | ".join(lead) + " | unknowns | closed contacts | step (ms) | "
+             + " | ".join(label for _, label in STAGES) + " | open-close iterations | peak RSS (MB) |",
+             "|---" * (len(lead) + 5 + len(STAGES)) + "|"]
+    for s in sizes:
+        if not s["steps"]:  # a size that could not be prepared: its reason instead of figures
+            lines.append("| " + " | ".join(lead_cells(s)) + f" | | | {s['note']} |" + " |" * (len(STAGES) + 2))
+            continue
+        cells = lead_cells(s) + [f"{s['unknowns']:,}", f"{int(s['closed']):,}", _ms(s["step_seconds"])]
+        # a stage the benchmark's data predates (its time was counted in another stage): n/a
+        cells += [_ms(s[key]) if key in s else "n/a" for key, _ in STAGES]
+        cells += [f"{s['open_close_iterations']:.3g}", f"{s['peak_rss_mb']:.0f}"]
+        lines.append("| " + " | ".join(cells) + " |")
+    if any(key not in s for s in sizes if s["steps"] for key, _ in STAGES):
+        lines += ["", "n/a: the data predate that stage's own timer (the matrix pattern's time is then in the "
+                      "block assembly's)."]
+    return lines
+
+
+def small_lines(small: dict | None) -> list[str]:
+    """The section on the small and mid-size scenes (bench_scaling --scenes small; None: no data)."""
+    lines = ["## Small and mid-size scenes", ""]
+    if small is None:
+        return lines + [f"No data (`docs/results/data/{SMALL}.json` is missing: `bash scripts/results.sh --only "
+                        "bench_small` makes it).", ""]
+    lines += ["`bench_scaling --scenes small`: the static grids of deformable squares on a fixed base (26 to 6,401 "
+              "blocks, `dda.scenes.square_grid`) and the paper's 50 eleven-gons in the 4-plate box (dynamic, dt "
+              f"1e-4 s), solver {small['solver']}, BLAS {small['blas']}. Median wall time of a step and of each stage "
+              "(ms) over each scene's timed steps, after 2 warm-up steps.", ""]
+    lines += stage_table(small["sizes"], ["scene", "blocks", "timed steps"],
+                         lambda s: [f"`{s['scene']}`", f"{s['particles']:,}", f"{s['steps']}"])
+    grids = [s for s in small["sizes"] if s.get("row_settlement_m")]
+    if grids:
+        lines += ["", "The grids' top row settles (m, after the warm-up and timed steps; the same figure from two "
+                      "builds says they computed the same physics): "
+                  + ", ".join(f"`{s['scene']}` {s['row_settlement_m'][-1]:.9e}" for s in grids) + "."]
+    return lines + [""]
+
+
+def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None = None,
+               small: dict | None = None) -> list[str]:
+    """The page's body from bench_scaling's JSON (the biaxial sizes, and the named small scenes),
+    the default ensemble's summary and bench_supernodal's output (None: no data)."""
     lines: list[str] = []
     if bench is None:
         lines += [f"No benchmark data (`docs/results/data/{NAME}.json` is missing: `bash scripts/results.sh` makes it).",
@@ -50,24 +95,11 @@ def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None =
         lines += [f"`bench_scaling`: {bench['phase']} steps of the biaxial scene, solver {bench['solver']}, "
                   f"BLAS {bench['blas']}, contact search {bench['search']}. Median wall time of a step and of each "
                   "stage in it (ms); the machine is in the header, and its speed drifts by up to 30 % from minute "
-                  "to minute, so compare figures of one run only.", "",
-                  "| grains | unknowns | closed contacts | step (ms) | " + " | ".join(label for _, label in STAGES)
-                  + " | open-close iterations | peak RSS (MB) |",
-                  "|---" * (6 + len(STAGES)) + "|"]
-        for s in bench["sizes"]:
-            if not s["steps"]:  # a size that could not be prepared: its reason instead of figures
-                lines.append(f"| {s['particles']:,} | | | {s['note']} |" + " |" * (len(STAGES) + 2))
-                continue
-            cells = [f"{s['particles']:,}", f"{s['unknowns']:,}", f"{int(s['closed']):,}", _ms(s["step_seconds"])]
-            # a stage the benchmark's data predates (its time was counted in another stage): n/a
-            cells += [_ms(s[key]) if key in s else "n/a" for key, _ in STAGES]
-            cells += [f"{s['open_close_iterations']:.3g}", f"{s['peak_rss_mb']:.0f}"]
-            lines.append("| " + " | ".join(cells) + " |")
-        if any(key not in s for s in bench["sizes"] if s["steps"] for key, _ in STAGES):
-            lines += ["", "n/a: the data predate that stage's own timer (the matrix pattern's time is then in the "
-                          "block assembly's)."]
+                  "to minute, so compare figures of one run only.", ""]
+        lines += stage_table(bench["sizes"], ["grains"], lambda s: [f"{s['particles']:,}"])
         lines += ["", f"Step cost grows as N^{bench['growth_exponent']:.2f} (log-log least squares over the sizes from "
                       "500 grains up).", ""]
+    lines += small_lines(small)
     lines += supernodal_lines(supernodal)
     if closed is not None:
         w = closed.get("statistics", {}).get("wall_seconds")
@@ -80,10 +112,14 @@ def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None =
     return lines
 
 
-def load(data: Path) -> tuple[dict | None, dict | None, str | None]:
+def load(data: Path) -> tuple[dict | None, dict | None, str | None, dict | None]:
+    """The page's inputs in docs/results/data/ (None: missing): bench_scaling's JSON, the default
+    ensemble's summary, bench_supernodal's output, and bench_scaling --scenes small's JSON."""
     bench = data / f"{NAME}.json"
     closed = data / "ensemble_closed.json"
     supernodal = data / f"{SUPERNODAL}.txt"
+    small = data / f"{SMALL}.json"
     return (json.loads(bench.read_text()) if bench.exists() else None,
             json.loads(closed.read_text()) if closed.exists() else None,
-            supernodal.read_text() if supernodal.exists() else None)
+            supernodal.read_text() if supernodal.exists() else None,
+            json.loads(small.read_text()) if small.exists() else None)

@@ -2,7 +2,9 @@
 #include "dda/verification_scenes.h"
 
 #include <cmath>
+#include <string>
 
+#include "dda/errors.h"
 #include "dda/geometry.h"
 #include "dda/world.h"
 
@@ -115,6 +117,24 @@ Scene diamonds(double force, double size) {
   s.point_loads.push_back(PointLoad{1, Vec2(0, h), Vec2(0, -force)});
   s.default_joint.friction_deg = 20;
   s.settings.mode = AnalysisMode::Static;
+  s.settings.time_step = s.settings.max_time_step = 1e-2;
+  return s;
+}
+
+Scene square_grid(int rows, int columns, double size) {
+  if (rows < 1 || columns < 1 || !(size > 0) || !std::isfinite(size))
+    throw InputError("square_grid: rows and columns >= 1 and a finite size > 0 (m), got " + std::to_string(rows) +
+                     " x " + std::to_string(columns) + ", size " + std::to_string(size));
+  Scene s;
+  s.materials[0] = Material{"rock", 1e10, 0.25, 2600};
+  BlockSpec base{rectangle(-size, -size, (columns + 1) * size, 0)};
+  base.model = BlockModel::Fixed;
+  s.add_block(base);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) s.add_block(BlockSpec{rectangle(c * size, r * size, (c + 1) * size, (r + 1) * size)});
+  s.default_joint.friction_deg = 30;
+  s.settings.mode = AnalysisMode::Static;
+  s.settings.gravity = Vec2(0, -9.81);
   s.settings.time_step = s.settings.max_time_step = 1e-2;
   return s;
 }

@@ -77,6 +77,10 @@ if(TARGET biaxial_sand AND TARGET bench_scaling)
   add_test(NAME BenchFromCheckpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_from_checkpoint.sh
                                             $<TARGET_FILE:biaxial_sand> $<TARGET_FILE:bench_scaling>)
 endif()
+# bench_scaling --scenes: the named small scenes.
+if(TARGET bench_scaling)
+  add_test(NAME BenchNamedScenes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_named_scenes.sh $<TARGET_FILE:bench_scaling>)
+endif()
 # Every example program's --help, and incline_slide's range checks.
 if(TARGET incline_slide)
   add_test(NAME ExamplesHelp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_help.sh $<TARGET_FILE_DIR:incline_slide>)

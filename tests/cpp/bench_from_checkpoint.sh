@@ -17,7 +17,7 @@ grep -q "state from $work/run/checkpoint.bin" "$work/err" || { echo "FAIL: no 's
 grep -q "(d = 10 mm" "$work/err" || { echo "FAIL: the particle diameter is not the checkpoint's 10 mm"; cat "$work/err"; exit 1; }
 head -1 "$work/h.csv" | grep -q "^particles,step,wall_s,.*,q_Pa,sigma3_Pa,eps1,sigma1_bottom_Pa,friction_solves,friction_settled$" || { echo "FAIL: history header"; cat "$work/h.csv"; exit 1; }
 [ "$(awk -F, 'NR > 1 && $1 == 50 && $10 > 0' "$work/h.csv" | wc -l)" = 2 ] || { echo "FAIL: not 2 history rows of 50 particles with q > 0"; cat "$work/h.csv"; exit 1; }
-row=$(echo "$out" | awk '$1 == 50 && $5 == 2')
+row=$(echo "$out" | awk '$1 == "biaxial" && $2 == 50 && $6 == 2')
 [ -n "$row" ] || { echo "FAIL: no row of 50 particles and 2 steps in:"; echo "$out"; exit 1; }
 echo "[measured] $row"
 # The history plots (examples/plot_bench_history.py; skipped where python3 has no matplotlib).

@@ -30,8 +30,13 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+// The replaced operator new allocates with malloc, so free is its match; GCC 12 sees the
+// library's inlined `new` beside this `free` and warns all the same (-Wmismatched-new-delete).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 TEST(Checkpoint, WorldResumesBitIdentically) {
   World straight(scenes::granular_box(6, 6));

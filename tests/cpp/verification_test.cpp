@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "dda/dda.h"
 #include "dda/verification_scenes.h"
@@ -302,4 +303,43 @@ TEST(Verification, SlidingFrictionFollowsAGrowingNormalLoad) {
       }
     }
   }
+}
+
+// 11. The benchmarks' static grid (square_grid, 4 rows x 3 columns of deformable squares on a
+//     fixed base): its layout, and at rest the base carries the grid's weight (to 1e-3) and
+//     each row settles more than the row below it.
+TEST(Verification, SquareGridBaseCarriesItsWeight) {
+  const int rows = 4, columns = 3;
+  const Scene scene = scenes::square_grid(rows, columns);
+  ASSERT_EQ(scene.blocks.size(), 1u + rows * columns);
+  EXPECT_EQ(scene.blocks[0].model, BlockModel::Fixed);
+  World world(scene);
+  const Vec2 centre = world.blocks().centroid[1 + 2 * columns + 1];  // row 2, column 1
+  EXPECT_NEAR(centre.x(), 1.5, 1e-12);
+  EXPECT_NEAR(centre.y(), 2.5, 1e-12);
+  std::vector<double> y0(world.blocks().count());
+  for (int b = 0; b < world.blocks().count(); ++b) y0[b] = world.blocks().centroid[b].y();
+  world.run(300);
+  double reaction = 0;
+  for (const Contact& c : world.contacts()) {
+    if (c.b == 0 || c.a == 0) {
+      const Vec2 f = contact_force_on_a(c);  // on block a
+      reaction += c.a == 0 ? -f.y() : f.y();
+    }
+  }
+  const Material& m = scene.materials[0];
+  const double weight = rows * columns * m.density * 9.81;  // unit squares
+  std::vector<double> settlement(rows, 0.0);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) {
+      const int b = 1 + r * columns + c;
+      settlement[r] += (y0[b] - world.blocks().centroid[b].y()) / columns;
+    }
+  std::printf("[measured] square grid 4 x 3: base reaction %.3f N/m, weight %.3f N/m (rel %.2e); row settlement "
+              "%.3e .. %.3e m\n", reaction, weight, reaction / weight - 1, settlement.front(), settlement.back());
+  EXPECT_NEAR(reaction, weight, 1e-3 * weight);
+  EXPECT_GT(settlement[0], 0);
+  for (int r = 1; r < rows; ++r) EXPECT_GT(settlement[r], settlement[r - 1]) << "row " << r;
+  EXPECT_THROW(scenes::square_grid(0, 3), InputError);
+  EXPECT_THROW(scenes::square_grid(2, 3, -1.0), InputError);
 }

@@ -8,7 +8,9 @@ incline(slope_deg, friction_deg, mode=Dynamic, g=9.81, size=0.5, length=4.0, sta
 incline_displacement(world, slope_deg)
     down-slope displacement (m) of the incline block.
 spinning_square(omega_rad_s, dt, exact_rotation), compressed_block(force, ...), stack(count, ...),
-diamonds(force, size=1.0), granular_box(rows=10, columns=10)
+diamonds(force, size=1.0), granular_box(rows=10, columns=10),
+square_grid(rows, columns, size=1.0)
+    the benchmarks' static grids of deformable squares on a fixed base.
 """
 from __future__ import annotations
 
@@ -21,6 +23,7 @@ compressed_block = _scenes.compressed_block
 stack = _scenes.stack
 diamonds = _scenes.diamonds
 granular_box = _scenes.granular_box
+square_grid = _scenes.square_grid
 
 __all__ = [
     "compressed_block",
@@ -29,5 +32,6 @@ __all__ = [
     "incline",
     "incline_displacement",
     "spinning_square",
+    "square_grid",
     "stack",
 ]

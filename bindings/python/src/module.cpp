@@ -243,6 +243,11 @@ void init_scenes(py::module_& m) {
         py::arg("density") = 2000.0,
         "`count` rigid squares (side `size`, m; density kg/m^3) on a fixed base under gravity g\n"
         "(m/s^2), static mode. Block 0: base, 1..count from the bottom up.");
+  s.def("square_grid", &dda::scenes::square_grid, py::arg("rows"), py::arg("columns"), py::arg("size") = 1.0,
+        "rows x columns deformable squares (side `size`, m) stacked touching on a fixed base under\n"
+        "gravity, static mode (E 1e10 Pa, nu 0.25, rho 2600 kg/m^3, friction 30 deg): the benchmarks'\n"
+        "static grids (5 x 5 to 80 x 80: 26 to 6,401 blocks). Block 0: base; 1 + r * columns + c: row r\n"
+        "from the bottom, column c from the left.");
   s.def("diamonds", &dda::scenes::diamonds, py::arg("force"), py::arg("size") = 1.0,
         "Two squares (side `size`, m) rotated 45 deg corner on corner; the top one rigid, pushed down by `force` "
         "(N/m). Blocks: 0 bottom (fixed), 1 top.");

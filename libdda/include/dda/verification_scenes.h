@@ -47,6 +47,14 @@ Scene stack(int count, double size = 1.0, double g = 9.81, double density = 2000
 // rigid and pushed down by `force` (N/m) at its centroid, static mode. Blocks: 0 bottom, 1 top.
 Scene diamonds(double force, double size = 1.0);
 
+// `rows` x `columns` deformable squares of side `size` (m) stacked in columns on a fixed base,
+// touching (no gaps), under gravity (0, -9.81) in static mode: the static grids of the small- and
+// mid-size benchmarks (columns = rows = 5, 10, 20, 40, 80 give 26, 101, 401, 1,601 and 6,401
+// blocks). Material E 1e10 Pa, nu 0.25, rho 2600 kg/m^3; friction 30 deg. Block 0 is the base
+// (a slab of thickness `size`, reaching `size` past the grid on either side); block 1 + r *
+// columns + c is the square of row r (from the bottom) and column c (from the left).
+Scene square_grid(int rows, int columns, double size = 1.0);
+
 // A 10 x 10 lattice of slightly jittered 11-gons (deterministic) falling under gravity into a
 // fixed box, dynamic mode: the determinism scene (100 particles + 3 walls).
 Scene granular_box(int rows = 10, int columns = 10);

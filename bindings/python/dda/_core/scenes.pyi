@@ -6,7 +6,7 @@ Verification scenes with analytic answers (the same fixed inputs as the C++ test
 from __future__ import annotations
 import dda._core
 import typing
-__all__: list[str] = ['compressed_block', 'diamonds', 'granular_box', 'incline', 'incline_displacement', 'spinning_square', 'stack']
+__all__: list[str] = ['compressed_block', 'diamonds', 'granular_box', 'incline', 'incline_displacement', 'spinning_square', 'square_grid', 'stack']
 def compressed_block(force: typing.SupportsFloat | typing.SupportsIndex, youngs_modulus: typing.SupportsFloat | typing.SupportsIndex = 100000000.0, poisson_ratio: typing.SupportsFloat | typing.SupportsIndex = 0.25, size: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> dda._core.Scene:
     """
     A deformable square (side `size`, m) between a fixed bottom plate and a rigid top plate
@@ -36,6 +36,13 @@ def incline_displacement(world: dda._core.World, slope_deg: typing.SupportsFloat
 def spinning_square(omega_rad_s: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, exact_rotation: bool) -> dda._core.Scene:
     """
     A free 1 m square spinning at `omega_rad_s` (rad/s), dynamic, no gravity; time step `dt` (s).
+    """
+def square_grid(rows: typing.SupportsInt | typing.SupportsIndex, columns: typing.SupportsInt | typing.SupportsIndex, size: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> dda._core.Scene:
+    """
+    rows x columns deformable squares (side `size`, m) stacked touching on a fixed base under
+    gravity, static mode (E 1e10 Pa, nu 0.25, rho 2600 kg/m^3, friction 30 deg): the benchmarks'
+    static grids (5 x 5 to 80 x 80: 26 to 6,401 blocks). Block 0: base; 1 + r * columns + c: row r
+    from the bottom, column c from the left.
     """
 def stack(count: typing.SupportsInt | typing.SupportsIndex, size: typing.SupportsFloat | typing.SupportsIndex = 1.0, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, density: typing.SupportsFloat | typing.SupportsIndex = 2000.0) -> dda._core.Scene:
     """
