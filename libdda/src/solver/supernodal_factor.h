@@ -13,7 +13,7 @@
 //    (plan_supernodal), where CHOLMOD transposes and permutes K and builds its lists at every
 //    factorisation. It stays while it is at least 2x faster than cholmod_factorize at its best
 //    BLAS setting on the 5,500-grain loading step: examples/bench_supernodal measures the two
-//    side by side (docs/performance.md has its figures).
+//    side by side (docs/results/performance.md has its latest table and verdict).
 // The kernel reads and writes a factor of its own type, SupernodalFactor, whose arrays follow
 // CHOLMOD's supernodal layout; supernodal_cholmod.h maps a CHOLMOD factor onto it (the engine's
 // factors are CHOLMOD's, so cholmod_solve, cholmod_copy_factor and cholmod_change_factor read
