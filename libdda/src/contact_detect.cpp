@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <array>
+#include <utility>
+#include <vector>
 
 #include "broad_phase.h"
 #include "dda/geometry.h"
@@ -176,18 +178,6 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
   vertex_edge(j, i, false, cand_j, box_j);
 }
 
-namespace {
-
-struct KeyHash {
-  size_t operator()(const std::array<int, 5>& k) const {
-    size_t h = 1469598103934665603ull;
-    for (int v : k) h = (h ^ static_cast<size_t>(v)) * 1099511628211ull;
-    return h;
-  }
-};
-
-}  // namespace
-
 double initial_closed_gap(const World& world) {
   // f0 w0 is the gap up to which a closed contact stays closed (open_close.cpp), so a contact
   // this close is one the open-close rules would keep closed: starting it so adds no state they
@@ -311,27 +301,38 @@ void contact_detect(const World& world, std::vector<Contact>& contacts, StepCont
                 [&](size_t from, size_t to, int half) { detect_range(from, to, half == 0 ? found : second); });
   found.insert(found.end(), second.begin(), second.end());
   // Memory lookups: exact key, then the same vertex against the same block (a vertex that
-  // slid onto the next edge, or a vertex-vertex contact that became vertex-edge).
+  // slid onto the next edge, or a vertex-vertex contact that became vertex-edge). Each is a list
+  // of (key, contact) sorted by key and then contact, so that the first entry of a key is its
+  // earliest contact, the one that answers for the key: two flat lists, where hash maps cost an
+  // allocation per entry at every step.
   const std::vector<Contact>& old = contacts;
-  std::unordered_map<std::array<int, 5>, int, KeyHash> by_key, by_vertex;
+  using KeyedContact = std::pair<std::array<int, 5>, int>;
+  std::vector<KeyedContact> by_key, by_vertex;
+  by_key.reserve(old.size());
+  by_vertex.reserve(2 * old.size());
   for (int k = 0; k < static_cast<int>(old.size()); ++k) {
     const Contact& c = old[k];
-    by_key.emplace(contact_key(c.kind, c.a, c.va, c.b, c.vb), k);
-    by_vertex.emplace(contact_key(ContactKind::VertexEdge, c.a, c.va, c.b, -1), k);
+    by_key.emplace_back(contact_key(c.kind, c.a, c.va, c.b, c.vb), k);
+    by_vertex.emplace_back(contact_key(ContactKind::VertexEdge, c.a, c.va, c.b, -1), k);
     if (c.kind == ContactKind::VertexVertex)
-      by_vertex.emplace(contact_key(ContactKind::VertexEdge, c.b, c.vb, c.a, -1), k);
+      by_vertex.emplace_back(contact_key(ContactKind::VertexEdge, c.b, c.vb, c.a, -1), k);
   }
+  std::sort(by_key.begin(), by_key.end());
+  std::sort(by_vertex.begin(), by_vertex.end());
+  // The contact that answers for `key` in `list`, or -1.
+  auto earliest = [](const std::vector<KeyedContact>& list, const std::array<int, 5>& key) {
+    const auto it = std::lower_bound(list.begin(), list.end(), key,
+                                     [](const KeyedContact& e, const std::array<int, 5>& k) { return e.first < k; });
+    return it != list.end() && it->first == key ? it->second : -1;
+  };
   // Which remembered contact each found one continues: in found order, first come first served.
   std::vector<char> used(old.size(), 0);
   std::vector<int> previous(found.size(), -1);
   for (size_t q = 0; q < found.size(); ++q) {
     const DetectedContact& d = found[q];
-    int prev = -1;
-    if (auto it = by_key.find(contact_key(d.kind, d.a, d.va, d.b, d.vb)); it != by_key.end() && !used[it->second])
-      prev = it->second;
-    else if (auto it2 = by_vertex.find(contact_key(ContactKind::VertexEdge, d.a, d.va, d.b, -1));
-             it2 != by_vertex.end() && !used[it2->second])
-      prev = it2->second;
+    int prev = earliest(by_key, contact_key(d.kind, d.a, d.va, d.b, d.vb));
+    if (prev < 0 || used[prev]) prev = earliest(by_vertex, contact_key(ContactKind::VertexEdge, d.a, d.va, d.b, -1));
+    if (prev >= 0 && used[prev]) prev = -1;
     if (prev >= 0) used[prev] = 1;
     previous[q] = prev;
   }
