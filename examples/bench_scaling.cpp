@@ -100,22 +100,6 @@ double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) 
 
 constexpr int kLargestSize = 1000000;  // particles; beyond it one size would not fit in memory
 
-// "50,500" -> {50, 500}; throws std::invalid_argument on anything else, a count below 1 or above
-// kLargestSize included.
-std::vector<int> parse_sizes(const std::string& s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
-    size_t used = 0;
-    const long n = std::stol(item, &used);
-    if (used != item.size() || n < 1 || n > kLargestSize) throw std::invalid_argument(item);
-    out.push_back(static_cast<int>(n));
-  }
-  if (out.empty()) throw std::invalid_argument(s);
-  return out;
-}
 
 
 // The named scenes of --scenes: the static grids of deformable square blocks on a fixed base
@@ -134,10 +118,7 @@ constexpr NamedScene kNamedScenes[] = {{"paper_box", 0, 2000}, {"grid26", 5, 400
 // an unknown name.
 std::vector<NamedScene> parse_scenes(const std::string& s) {
   std::vector<NamedScene> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
+  for (const std::string& item : split_list(s)) {
     if (item == "small") {
       out.insert(out.end(), std::begin(kNamedScenes), std::end(kNamedScenes));
       continue;
@@ -147,7 +128,6 @@ std::vector<NamedScene> parse_scenes(const std::string& s) {
     if (it == std::end(kNamedScenes)) throw std::invalid_argument(item);
     out.push_back(*it);
   }
-  if (out.empty()) throw std::invalid_argument(s);
   return out;
 }
 
@@ -186,15 +166,7 @@ SizeResult time_named_scene(const NamedScene& named, int steps, int warmup, int 
   StageSamples s;
   try {
     for (int k = 0; k < warmup; ++k) one_step();
-    for (int k = 0; k < n_steps; ++k) {
-      const auto t0 = Clock::now();
-      const double c0 = cpu_seconds();
-      const StepReport r = one_step();
-      s.add(r, std::chrono::duration<double>(Clock::now() - t0).count(), cpu_seconds() - c0);
-      res.unknowns = r.unknowns;
-      res.pattern_reused += r.pattern_reused;
-      res.pattern_growths += r.pattern_growths;
-    }
+    for (int k = 0; k < n_steps; ++k) timed_step(one_step, s, res);
   } catch (const SolverError& e) {
     res.note = std::string("stopped: ") + e.what();
   }
@@ -295,7 +267,7 @@ int run(int argc, char** argv) {
   }
   std::vector<int> sizes;
   try {
-    sizes = checkpoint_path.empty() ? parse_sizes(sizes_text) : std::vector<int>{0};
+    sizes = checkpoint_path.empty() ? parse_counts(sizes_text, 1, kLargestSize) : std::vector<int>{0};
   } catch (const std::exception&) {
     std::cerr << "bench_scaling: --sizes expects particle counts from 1 to " << kLargestSize
               << " separated by commas, got '" << sizes_text << "'\n";
@@ -452,22 +424,15 @@ int run(int argc, char** argv) {
       const auto t_size = Clock::now();
       for (int k = 0; k < n_steps; ++k) {
         if (!load) test.set_servo_loads(test.config().consolidation_stress);
-        const auto t0 = Clock::now();
-        const double c0 = cpu_seconds();
-        const StepReport r = load ? bench::loading_step(test, dz) : w.step();
-        const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-        const double cpu = cpu_seconds() - c0;
-        s.add(r, wall, cpu);
+        const StepReport r = timed_step([&] { return load ? bench::loading_step(test, dz) : w.step(); }, s, res);
         if (history) {
+          const double wall = s.total.back(), cpu = s.cpu.back();
           const BiaxialSample b = test.sample(r);
           history << res.particles << ',' << r.step << ',' << wall << ',' << cpu << ',' << r.open_close_iterations << ','
                   << r.total_iterations << ',' << r.attempts << ',' << r.converged << ',' << r.dt << ',' << b.q << ','
                   << b.sigma3 << ',' << b.eps1 << ',' << b.sigma1_bottom << ',' << r.friction_solves << ','
                   << r.friction_settled << '\n';
         }
-        res.unknowns = r.unknowns;
-        res.pattern_reused += r.pattern_reused;
-        res.pattern_growths += r.pattern_growths;
         if (std::chrono::duration<double>(Clock::now() - t_size).count() > budget && k + 1 < n_steps) {
           res.note = "budget reached after " + std::to_string(k + 1) + " steps";
           break;

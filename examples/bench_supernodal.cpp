@@ -47,6 +47,7 @@
 namespace po = boost::program_options;
 using namespace dda;
 using bench::cpu_seconds;
+using bench::parse_counts;
 using bench::median;
 
 namespace {
@@ -76,19 +77,6 @@ std::vector<double> vertex_coordinates(const World& w) {
   return out;
 }
 
-std::vector<int> parse_threads(const std::string& s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    const int n = std::stoi(item, &used);
-    if (used != item.size() || n < 1 || n > kMaxThreads) throw std::invalid_argument(item);
-    out.push_back(n);
-  }
-  if (out.empty()) throw std::invalid_argument(s);
-  return out;
-}
 
 }  // namespace
 
@@ -122,7 +110,7 @@ int run(int argc, char** argv) {
     return 0;
   }
   try {
-    counts = parse_threads(threads_text);
+    counts = parse_counts(threads_text, 1, kMaxThreads);
   } catch (const std::exception&) {
     std::cerr << "bench_supernodal: --threads expects thread counts from 1 to " << kMaxThreads
               << " separated by commas, got '" << threads_text << "'\n";

@@ -7,8 +7,11 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <sstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -75,6 +78,47 @@ struct SizeResult {
   std::vector<double> row_settlement;  // a grid's: each row's mean downward move of its centroids (m), bottom first
   std::string note;
 };
+
+// Runs one step (`step()` returns its StepReport), timed by the wall and the process CPU clock,
+// into s (its wall and CPU time are then s.total.back() and s.cpu.back(), s) and res (unknowns,
+// pattern reuses and growths); returns its report.
+template <class Step>
+StepReport timed_step(Step&& step, StageSamples& s, SizeResult& res) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
+  const StepReport r = step();
+  s.add(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), cpu_seconds() - c0);
+  res.unknowns = r.unknowns;
+  res.pattern_reused += r.pattern_reused;
+  res.pattern_growths += r.pattern_growths;
+  return r;
+}
+
+// The items of a comma-separated list ("50,500" -> {"50", "500"}), empty ones left out; throws
+// std::invalid_argument when none is left.
+inline std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  if (out.empty()) throw std::invalid_argument(s);
+  return out;
+}
+
+// A comma-separated list of integers from lo to hi ("1,2" -> {1, 2}); throws
+// std::invalid_argument on anything else.
+inline std::vector<int> parse_counts(const std::string& s, long lo, long hi) {
+  std::vector<int> out;
+  for (const std::string& item : split_list(s)) {
+    size_t used = 0;
+    const long n = std::stol(item, &used);
+    if (used != item.size() || n < lo || n > hi) throw std::invalid_argument(item);
+    out.push_back(static_cast<int>(n));
+  }
+  return out;
+}
 
 // Fills res's medians (and means, counts, the state hash of `world`, the peak memory) from s.
 inline void summarise(const StageSamples& s, const World& world, SizeResult& res) {
