@@ -111,8 +111,9 @@ struct NamedScene {
   int side;  // grid side (0: the paper's box)
   int steps;
 };
-constexpr NamedScene kNamedScenes[] = {{"paper_box", 0, 2000}, {"grid26", 5, 400},  {"grid101", 10, 100},
-                                       {"grid401", 20, 30},    {"grid1601", 40, 10}, {"grid6401", 80, 5}};
+constexpr NamedScene kNamedScenes[] = {{"paper_box", 0, 2000}, {"grid26", 5, 400}, {"grid101", 10, 100},
+                                       {"grid145", 12, 60},    {"grid226", 15, 40}, {"grid401", 20, 30},
+                                       {"grid1601", 40, 10},   {"grid6401", 80, 5}};
 
 // "grid26,paper_box" -> those scenes; "small" -> all of them; throws std::invalid_argument on
 // an unknown name.
@@ -199,8 +200,8 @@ int run(int argc, char** argv) {
       ("sizes", po::value(&sizes_text)->default_value(sizes_text), "particle counts, comma-separated (50 = the paper's specimen)")
       ("scenes", po::value(&scenes_text),
        "named scenes instead of the biaxial sizes, comma-separated: paper_box (the paper's 50 eleven-gons in the 4-plate "
-       "box, dynamic, dt 1e-4 s, under the consolidation's plate loads), grid26, grid101, grid401, grid1601, grid6401 "
-       "(static grids of deformable squares on a fixed base, 5x5 to 80x80, + 1 blocks), or small (all six); --steps, "
+       "box, dynamic, dt 1e-4 s, under the consolidation's plate loads), grid26, grid101, grid145, grid226, grid401, grid1601, grid6401 "
+       "(static grids of deformable squares on a fixed base, 5x5 to 80x80, + 1 blocks), or small (all eight); --steps, "
        "--warmup, --solver and --threads apply, the preparation options do not")
       ("steps", po::value(&steps)->default_value(steps),
        "timed steps per size (0: 9 below 1,000 particles, 5 up to 10,000, 3 above)")
@@ -217,7 +218,7 @@ int run(int argc, char** argv) {
       ("shi-search", po::bool_switch(&shi_search),
        "Shi's default d0 = 2.5 g2 w0 uncapped (it grows with the box, not with the grains)")
       ("solver", po::value(&solver_name)->default_value(solver_name),
-       "factorisation (Settings::linear_solver): auto (LDL^T below 1,000 unknowns, else CHOLMOD), ldlt or cholmod")
+       "factorisation (Settings::linear_solver): auto (block Cholesky below 1,000 unknowns, else CHOLMOD), blocks, ldlt or cholmod")
       ("open-close-limit", po::value(&open_close_limit)->default_value(open_close_limit),
        "open-close iterations per attempt before a time-step cut (0: the biaxial default, 8)")
       ("loading-velocity-ratio", po::value(&loading_velocity_ratio)->default_value(loading_velocity_ratio),
@@ -307,7 +308,7 @@ int run(int argc, char** argv) {
   }
   LinearSolverKind solver = LinearSolverKind::Auto;
   if (!parse_linear_solver(solver_name, solver)) {
-    std::cerr << "bench_scaling: --solver must be auto, ldlt or cholmod, got '" << solver_name << "'\n";
+    std::cerr << "bench_scaling: --solver must be auto, blocks, ldlt or cholmod, got '" << solver_name << "'\n";
     return 2;
   }
   if (shi_search && search_factor > 0) {
@@ -346,7 +347,8 @@ int run(int argc, char** argv) {
     try {
       named = parse_scenes(scenes_text);
     } catch (const std::exception&) {
-      std::cerr << "bench_scaling: --scenes expects names from grid26, grid101, grid401, grid1601, grid6401, paper_box, "
+      std::cerr << "bench_scaling: --scenes expects names from grid26, grid101, grid145, grid226, grid401, grid1601, grid6401, "
+                   "paper_box, "
                    "small, separated by commas, got '" << scenes_text << "'\n";
       return 2;
     }

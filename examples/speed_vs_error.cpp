@@ -89,7 +89,7 @@ struct Knobs {
   bool exact_rotation = true;
   int order = 11;                // polygon order (biaxial)
   double strain_per_step = 2e-5; // biaxial
-  LinearSolverKind solver = LinearSolverKind::Auto;  // auto: LDL^T below 1,000 unknowns (all these scenes)
+  LinearSolverKind solver = LinearSolverKind::Auto;  // auto: the block Cholesky below 1,000 unknowns (all these scenes)
 };
 
 struct RunResult {

@@ -16,6 +16,7 @@ add_library(dda STATIC
   src/solver/analysis_ahead.cpp
   src/solver/assembly.cpp
   src/solver/blas_threads.cpp
+  src/solver/block_cholesky.cpp
   src/solver/cholmod_analysis.cpp
   src/solver/cholmod_factor.cpp
   src/solver/cholmod_workspace.cpp

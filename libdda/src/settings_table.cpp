@@ -152,7 +152,7 @@ std::vector<SettingInfo> build_table() {
       real("min_time_step", "s", 0, 1e3, C, C, &S::min_time_step, "dt is never cut below this (0: max_time_step / 100)"),
       boolean("fail_on_unconverged", &S::fail_on_unconverged, "a step unsettled at the smallest dt throws"),
       boolean("exact_rotation", &S::exact_rotation, "post-correct the rigid rotation so blocks keep their area"),
-      choice("linear_solver", {"auto", "ldlt", "cholmod"}, "auto", "factorisation of K D = F"),
+      choice("linear_solver", {"auto", "ldlt", "cholmod", "blocks"}, "auto", "factorisation of K D = F"),
       diagnostic("trace_solver", &SolverDiagnostics::trace_solver,
                  "print every analysis, factorisation, update and copy to stderr"),
       diagnostic("trace_open_close", &SolverDiagnostics::trace_open_close,

@@ -15,6 +15,7 @@ set(DDA_TESTS
   analysis_snapshot_test
   analysis_voronoi_porosity_test
   biaxial_summary_test
+  block_cholesky_test
   biaxial_test
   checkpoint_test
   contact_detect_test

@@ -330,7 +330,7 @@ TEST(Biaxial, DefaultProtocolHoldsSigma3OnTheClosedLattice) {
   EXPECT_LT(s.sigma3_rms_deviation, 0.005);
   // The default run's final state, pinned (the README's and the results pages' default run): a
   // change of the physics, a default or the arithmetic's order changes it, and says so here.
-  EXPECT_EQ(t.world().state_hash(), 0x3a1b56fb3e040eafULL);
+  EXPECT_EQ(t.world().state_hash(), 0x9baaa3f45f2a52b0ULL);
 }
 
 // Light plates (plate_density): a side plate that moves delta in a static step carries

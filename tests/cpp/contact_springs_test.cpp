@@ -135,7 +135,7 @@ TEST(ContactSprings, ChangeIsTheSpringsOfNowMinusThoseOfWas) {
 // stiffness r r^T on its blocks' free unknowns; each contact's springs are contact_springs of
 // its state. Both factorisations' patterns, and the incremental assembly after states change.
 TEST(ContactSprings, AssembledKIsTheBlockTermsPlusTheHandedOverSprings) {
-  std::vector<LinearSolverKind> kinds{LinearSolverKind::EigenLdlt};
+  std::vector<LinearSolverKind> kinds{LinearSolverKind::EigenLdlt, LinearSolverKind::BlockCholesky};
   if (cholmod_available()) kinds.push_back(LinearSolverKind::CholmodSupernodal);
   for (LinearSolverKind kind : kinds) {
     SCOPED_TRACE(to_string(kind));

@@ -12,8 +12,10 @@
 using namespace dda;
 
 namespace {
-std::uint64_t run_and_hash(double* seconds_per_step) {
-  World world(scenes::granular_box(10, 10));
+std::uint64_t run_and_hash(double* seconds_per_step, LinearSolverKind solver = LinearSolverKind::Auto) {
+  Scene scene = scenes::granular_box(10, 10);
+  scene.settings.linear_solver = solver;
+  World world(scene);
   const auto t0 = std::chrono::steady_clock::now();
   world.run(200);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -29,10 +31,13 @@ TEST(Determinism, SameSceneSameHash) {
   std::printf("[measured] granular_box 100 particles: hash %016llx, %.3f ms per step\n",
               static_cast<unsigned long long>(a), 1e3 * per_step);
   EXPECT_EQ(a, b);
-  // Pinned across builds and machines (x86-64, -ffp-contract=off, the Eigen path of a small
-  // scene): a change of the physics or of the arithmetic's order changes it, and the commit that
-  // changes it says why.
-  EXPECT_EQ(a, 0x8ede7c5912ab9c67ULL);
+  // Pinned across builds and machines (x86-64, -ffp-contract=off, the block Cholesky path of a
+  // small scene): a change of the physics or of the arithmetic's order changes it, and the commit
+  // that changes it says why.
+  EXPECT_EQ(a, 0x9e776a16f4a0c783ULL);
+  // Eigen's LDL^T, forced: the engine's original path keeps its bits (its pin from before the
+  // block Cholesky became the default).
+  EXPECT_EQ(run_and_hash(nullptr, LinearSolverKind::EigenLdlt), 0x8ede7c5912ab9c67ULL);
 }
 
 TEST(Determinism, ParticlesActuallyMoveAndTouch) {
@@ -46,7 +51,7 @@ TEST(Determinism, ParticlesActuallyMoveAndTouch) {
 }
 
 // More pinned states, one per path of the engine: the incline (two blocks, sliding friction,
-// dynamic mode) and a 500-grain box, whose 3,000 unknowns take the CHOLMOD path (its analysis
+// dynamic mode; by the block Cholesky and by Eigen's LDL^T) and a 500-grain box, whose 3,000 unknowns take the CHOLMOD path (its analysis
 // ahead on a second thread, low-rank updates, the engine's supernodal kernel where the factor
 // is supernodal). A deliberate change of the bits updates these pins in the same commit, with
 // the reason.
@@ -64,6 +69,11 @@ TEST(Determinism, PinnedStatesOfTheInclineAndOfA500GrainBox) {
               static_cast<unsigned long long>(box.state_hash()));
   EXPECT_GT(box.solver_state().unknowns, 1000);  // (the CHOLMOD path from 1,000 unknowns up)
   EXPECT_GE(closed, 100);                         // the grains have landed
-  EXPECT_EQ(incline.state_hash(), 0xd231e00b23af1960ULL);
+  EXPECT_EQ(incline.state_hash(), 0xbf1ecfafcb2739adULL);
   EXPECT_EQ(box.state_hash(), 0x97ed55dcbd7e29e0ULL);
+  Scene by_ldlt = scenes::incline(30, 20, AnalysisMode::Dynamic);
+  by_ldlt.settings.linear_solver = LinearSolverKind::EigenLdlt;
+  World incline_ldlt(by_ldlt);
+  incline_ldlt.run(500);
+  EXPECT_EQ(incline_ldlt.state_hash(), 0xd231e00b23af1960ULL);  // Eigen's LDL^T: its bits from before
 }

@@ -26,7 +26,7 @@ using namespace dda;
 namespace {
 
 std::vector<LinearSolverKind> kinds() {
-  std::vector<LinearSolverKind> k{LinearSolverKind::EigenLdlt};
+  std::vector<LinearSolverKind> k{LinearSolverKind::EigenLdlt, LinearSolverKind::BlockCholesky};
   if (cholmod_available()) k.push_back(LinearSolverKind::CholmodSupernodal);
   return k;
 }
@@ -45,47 +45,15 @@ Scene square_row(int count, AnalysisMode mode = AnalysisMode::Static) {
   return s;
 }
 
-// A synthetic SPD system over the blocks of `world`: block terms, plus a spring k r r^T between
-// each pair (i, i+1) and (i, i+2) with r over both blocks' six unknowns. `seed` varies r and k.
-struct Synthetic {
-  StepContext ctx;
-  std::vector<std::pair<int, int>> pairs;
-  explicit Synthetic(const World& world, double dt = 1e-3) {
-    const int n = world.blocks().count();
+// Random springs (stage_fixtures.h) between each pair (i, i+1) and every third (i, i+2).
+struct Synthetic : RandomSprings {
+  static std::vector<std::pair<int, int>> chain(int n) {
+    std::vector<std::pair<int, int>> pairs;
     for (int i = 0; i + 1 < n; ++i) pairs.emplace_back(i, i + 1);
     for (int i = 0; i + 2 < n; i += 3) pairs.emplace_back(i, i + 2);
-    for (auto [a, b] : pairs) {
-      ContactKinematics k;
-      k.a = a;
-      k.b = b;
-      ctx.kin.push_back(k);
-    }
-    ctx.dt = dt;
-    assemble_block(world, ctx);
+    return pairs;
   }
-  void assemble(const World& world, SolverState& sys, unsigned seed) {
-    load_block_terms(world, ctx, sys);
-    unsigned state = seed;
-    auto rnd = [&]() {
-      state = state * 1664525u + 1013904223u;
-      return static_cast<double>(state >> 8) / 16777216.0 - 0.5;
-    };
-    for (size_t c = 0; c < pairs.size(); ++c) {
-      auto [a, b] = pairs[c];
-      Vec6 ra, rb;
-      for (int k = 0; k < 6; ++k) {
-        ra[k] = rnd();
-        rb[k] = rnd();
-      }
-      const double stiffness = 1e10 * (1 + rnd());
-      add_coupling(sys, ctx, sys.diagonal_slot[a], a, a, stiffness * ra * ra.transpose());
-      add_coupling(sys, ctx, sys.diagonal_slot[b], b, b, stiffness * rb * rb.transpose());
-      add_coupling(sys, ctx, ctx.kin[c].pair_slot, a, b, stiffness * ra * rb.transpose());
-      Vec6 f;
-      for (int k = 0; k < 6; ++k) f[k] = 1e3 * rnd();
-      add_load(sys, a, f);
-    }
-  }
+  explicit Synthetic(const World& world, double dt = 1e-3) : RandomSprings(world, chain(world.blocks().count()), dt) {}
 };
 
 // The paper's specimen (or `config`'s) after 5 consolidation steps, and the next step's contacts detected into
@@ -114,14 +82,6 @@ void closed_pairs_system(World& world, StepContext& ctx, SolverState& sys) {
   build_system_pattern(world, ctx, sys);
   assemble_block(world, ctx);
   load_block_terms(world, ctx, sys);
-}
-
-Eigen::VectorXd unknowns_of(const SolverState& sys, const StepContext& ctx) {
-  Eigen::VectorXd x(sys.unknowns);
-  for (size_t i = 0; i < sys.dof_index.size(); ++i)
-    for (int a = 0; a < 6; ++a)
-      if (sys.dof_index[i][a] >= 0) x[sys.dof_index[i][a]] = ctx.d[i][a];
-  return x;
 }
 
 }  // namespace
@@ -594,10 +554,10 @@ TEST(LinearSolve, SingularSystemDiagnosisThroughEachFactorisation) {
 
 TEST(LinearSolve, SettingsChooseTheSolver) {
   // The plane-strain block between plates (well posed: every contact closed and locked):
-  // Auto resolves to LDL^T (below 1,000 unknowns); an explicit choice is kept whatever the
+  // Auto resolves to the block Cholesky (below 1,000 unknowns); an explicit choice is kept whatever the
   // size, and both factorisations give the same vertices to round-off.
   std::printf("[measured] CHOLMOD %s, ordering %s\n", cholmod_available() ? "linked" : "absent", to_string(SolverDiagnostics{}.fill_ordering));
-  std::vector<std::pair<LinearSolverKind, LinearSolverKind>> cases{{LinearSolverKind::Auto, LinearSolverKind::EigenLdlt},
+  std::vector<std::pair<LinearSolverKind, LinearSolverKind>> cases{{LinearSolverKind::Auto, LinearSolverKind::BlockCholesky},
                                                                    {LinearSolverKind::EigenLdlt, LinearSolverKind::EigenLdlt}};
   if (cholmod_available()) cases.emplace_back(LinearSolverKind::CholmodSupernodal, LinearSolverKind::CholmodSupernodal);
   std::vector<Vec2> reference;
@@ -617,7 +577,7 @@ TEST(LinearSolve, SettingsChooseTheSolver) {
       moved = std::max(moved, (c[i] - s.blocks[1].vertices[i]).norm());
       differs = std::max(differs, (c[i] - reference[i]).norm());
     }
-    std::printf("[measured] %s: largest vertex move %.3e m, largest difference from ldlt %.3e m\n", to_string(requested),
+    std::printf("[measured] %s: largest vertex move %.3e m, largest difference from auto %.3e m\n", to_string(requested),
                 moved, differs);
     EXPECT_GT(moved, 1e-4);
     EXPECT_LE(differs, 1e-9 * moved) << to_string(requested);

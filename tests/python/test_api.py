@@ -342,7 +342,7 @@ def test_linear_solver_and_wave_limit_settings():
     world = dda.World(scene)
     assert world.open_close_wave_limit == 11
     world.step()
-    assert world.active_solver == dda.LinearSolverKind.EigenLdlt  # 600 unknowns: below 1,000
+    assert world.active_solver == dda.LinearSolverKind.BlockCholesky  # 600 unknowns: below 1,000
     forced = dda.scenes.granular_box(10, 10)
     forced.settings.linear_solver = dda.LinearSolverKind.EigenLdlt
     forced.settings.open_close_wave_limit = 30

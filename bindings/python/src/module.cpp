@@ -122,10 +122,12 @@ void init_enums(py::module_& m) {
       .value("PlaneStress", dda::ElasticModel::PlaneStress)
       .value("PlaneStrain", dda::ElasticModel::PlaneStrain);
   py::enum_<dda::LinearSolverKind>(m, "LinearSolverKind", "factorisation of K D = F (Settings.linear_solver)")
-      .value("Auto", dda::LinearSolverKind::Auto, "Eigen LDL^T below 1,000 unknowns, CHOLMOD supernodal from there up")
+      .value("Auto", dda::LinearSolverKind::Auto, "block Cholesky below 1,000 unknowns, CHOLMOD supernodal from there up")
       .value("EigenLdlt", dda::LinearSolverKind::EigenLdlt, "Eigen's SimplicialLDLT with AMD ordering")
       .value("CholmodSupernodal", dda::LinearSolverKind::CholmodSupernodal,
-             "CHOLMOD supernodal LL^T, METIS on the block graph, low-rank updates in the open-close loop");
+             "CHOLMOD supernodal LL^T, METIS on the block graph, low-rank updates in the open-close loop")
+      .value("BlockCholesky", dda::LinearSolverKind::BlockCholesky,
+             "block Cholesky (L D L^T) over the blocks' 6 x 6 couplings, AMD on the block graph");
   py::enum_<dda::FillOrdering>(m, "FillOrdering", "CHOLMOD path's fill-reducing ordering (SolverDiagnostics.fill_ordering)")
       .value("BlockMetis", dda::FillOrdering::BlockMetis, "METIS nested dissection on the block graph (the default)")
       .value("BlockAmd", dda::FillOrdering::BlockAmd, "AMD on the block graph")

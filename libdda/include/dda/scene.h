@@ -86,11 +86,12 @@ struct AnchoredPoint {
   Vec2 step_motion(double t0, double dt) const { return velocity * (schedule.mean(t0, t0 + dt) * dt); }
 };
 
-/// The factorisation of the global system K D = F (dda/solver.h). Auto: Eigen's LDL^T below
-/// kAutoCholmodUnknowns (1,000) unknowns, CHOLMOD supernodal from there up (LDL^T everywhere
-/// when the library was built without CHOLMOD, or with DDA_DEFAULT_SOLVER_LDLT).
-enum class LinearSolverKind { Auto, EigenLdlt, CholmodSupernodal };
-const char* to_string(LinearSolverKind k);  // "auto", "ldlt", "cholmod" (the scene-file names)
+/// The factorisation of the global system K D = F (dda/solver.h). Auto: the block Cholesky
+/// (BlockCholesky) below kAutoCholmodUnknowns (1,000) unknowns, CHOLMOD supernodal from there up
+/// (Eigen's LDL^T there when the library was built without CHOLMOD; LDL^T everywhere when it was
+/// built with DDA_DEFAULT_SOLVER_LDLT).
+enum class LinearSolverKind { Auto, EigenLdlt, CholmodSupernodal, BlockCholesky };
+const char* to_string(LinearSolverKind k);  // "auto", "ldlt", "cholmod", "blocks" (the scene-file names)
 /// The kind named `name` (one of to_string's names) into `out`; false for any other name.
 bool parse_linear_solver(const std::string& name, LinearSolverKind& out);
 

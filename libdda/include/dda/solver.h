@@ -9,7 +9,8 @@
 // side), so fixed blocks and the constrained directions of plates never enter the matrix.
 // K is stored as its lower triangle (column-major, int indices).
 //
-// Two factorisations (Settings::linear_solver; by default CHOLMOD from 1,000 unknowns up):
+// Three factorisations (Settings::linear_solver; by default the block Cholesky below 1,000
+// unknowns, CHOLMOD from there up):
 // (On the CHOLMOD path World keeps in the pattern only the block pairs of closed contacts and of
 // open ones about to close: K is zero on the others, and at 5,495 loosely packed particles
 // leaving them out takes a factorisation from 1.3e9 to about 1e8 flops; a contact that closes
@@ -25,6 +26,10 @@
 //    factorisation's flops) and after checking that they account for the whole change of K;
 //    the solve's residual is checked too, and a full factorisation is done whenever either
 //    check fails;
+//  - blocks: a block Cholesky (L D L^T) over the blocks' 6 x 6 couplings (solver/block_cholesky.h),
+//    AMD on the block graph, fixed-size dense kernels, one numeric factorisation per open-close
+//    iteration: the small-system path (3-4.6x faster per factorisation than ldlt at 26-101
+//    blocks, measured with bench_scaling --scenes);
 //  - ldlt: Eigen's SimplicialLDLT with AMD ordering over the unknowns, one numeric
 //    factorisation per open-close iteration (the engine's original solver).
 // Either way the symbolic analysis is reused while the sparsity pattern is unchanged.
@@ -46,18 +51,20 @@
 
 namespace dda {
 
-// Auto (Settings::linear_solver): EigenLdlt below kAutoCholmodUnknowns unknowns,
-// CholmodSupernodal from there up.
-// Below this size CHOLMOD is no faster (measured: 303 unknowns, 0.6 ms per factorisation
-// either way) and Eigen's LDL^T keeps small scenes bit-identical to earlier releases.
+// Auto (Settings::linear_solver): BlockCholesky below kAutoCholmodUnknowns unknowns,
+// CholmodSupernodal from there up (EigenLdlt there without CHOLMOD). The switch is measured on
+// bench_scaling's static grids (docs/results/performance.md, "Small and mid-size scenes"): the
+// block factor's step is the faster one to 864 unknowns, the two are even at 1,350, and CHOLMOD's
+// (supernodal, with its updates and prediction) is twice as fast at 2,400.
 constexpr int kAutoCholmodUnknowns = 1000;
 // Supernodal factors (LL^T, BLAS on dense blocks; supernodal_factor.h) from this ratio of
 // flops to nnz(L) up, else CHOLMOD's simplicial LDL^T (40 is CHOLMOD's own default; see
 // solver/cholmod_workspace.cpp). SolverDiagnostics::supernodal_switch replaces it (a measurement knob).
 constexpr double kSupernodalSwitch = 40;
 
-// What a requested solver runs as in this build: EigenLdlt when the library was built without
-// CHOLMOD, and Auto -> EigenLdlt when it was built with DDA_DEFAULT_SOLVER_LDLT; else as asked.
+// What a requested solver runs as in this build: CholmodSupernodal -> EigenLdlt when the library
+// was built without CHOLMOD, and Auto -> EigenLdlt when it was built with DDA_DEFAULT_SOLVER_LDLT;
+// else as asked.
 // (World refuses an explicit CholmodSupernodal without CHOLMOD before it gets here.)
 LinearSolverKind available_solver(LinearSolverKind requested);
 bool cholmod_available();  // the library was built with CHOLMOD
@@ -84,6 +91,7 @@ int blas_threads();
 void use_blas_threads(int threads);
 
 struct CholmodFactor;  // CHOLMOD workspace and factor (solver/solver_internal.h)
+struct BlockFactor;    // the block Cholesky factor (solver/block_cholesky.h)
 
 struct SolverState {
   using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -110,6 +118,7 @@ struct SolverState {
   std::vector<std::pair<int, int>> slots;     // block pair (lo, hi) of each slot
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
   std::unique_ptr<CholmodFactor> cholmod;
+  std::unique_ptr<BlockFactor> blocks;
   std::vector<int> last_outer, last_inner;    // pattern of the last built matrix
   bool analysed = false;
   // When the last pattern change only added entries and the CHOLMOD path keeps its factor

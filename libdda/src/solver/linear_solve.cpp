@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dda/errors.h"
+#include "block_cholesky.h"
 #include "solver_internal.h"
 
 namespace dda {
@@ -30,13 +31,14 @@ void write_unknowns(const SolverState& sys, const Eigen::VectorXd& x, StepContex
 namespace {
 // x = K^-1 F with the factor in sys, and its relative residual ||K x - F|| / ||F||.
 Eigen::VectorXd solve_with_current_factor(const World& world, SolverState& sys, bool use_cholmod, double& residual) {
+  Eigen::VectorXd x;
 #ifdef DDA_HAVE_CHOLMOD
-  Eigen::VectorXd x = use_cholmod ? solve_cholmod(world, sys) : Eigen::VectorXd(sys.ldlt.solve(sys.F));
+  if (use_cholmod) x = solve_cholmod(world, sys);
 #else
   (void)world;
-  (void)use_cholmod;
-  Eigen::VectorXd x = sys.ldlt.solve(sys.F);
 #endif
+  if (sys.active == LinearSolverKind::BlockCholesky) x = solve_blocks(sys);
+  else if (!use_cholmod) x = sys.ldlt.solve(sys.F);
   const Eigen::VectorXd r = sys.K.selfadjointView<Eigen::Lower>() * x - sys.F;
   const double fn = sys.F.norm();
   residual = fn > 0 ? r.norm() / fn : r.norm();
@@ -68,20 +70,19 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
   double residual = 0;
   for (bool allow_update = true;; allow_update = false) {
     auto t0 = Clock::now();
-#ifdef DDA_HAVE_CHOLMOD
     if (!sys.analysed) {
       sys.active = resolved_solver(sys, sys.unknowns);
       if (sys.active != LinearSolverKind::CholmodSupernodal) sys.cholmod.reset();
+      if (sys.active != LinearSolverKind::BlockCholesky) sys.blocks.reset();
     }
     const bool use_cholmod = uses_cholmod(sys);
-    if (use_cholmod)
-      factor_cholmod(world, ctx, sys, allow_update);
-    else
+#ifdef DDA_HAVE_CHOLMOD
+    if (use_cholmod) factor_cholmod(world, ctx, sys, allow_update);
 #else
     (void)allow_update;
-    const bool use_cholmod = false;
 #endif
-      factor_ldlt(world, sys);
+    if (sys.active == LinearSolverKind::BlockCholesky) factor_blocks(world, sys);
+    else if (!use_cholmod) factor_ldlt(world, sys);
     const double factor_s = seconds_since(t0);
     ctx.report.times.factorize += factor_s;
     t0 = Clock::now();

@@ -3,6 +3,7 @@
 // solvers and fill orderings in settings and scene files, and the auto rule by size.
 #include <string>
 
+#include "block_cholesky.h"
 #include "solver_internal.h"
 
 namespace dda {
@@ -16,7 +17,7 @@ bool cholmod_available() {
 }
 
 LinearSolverKind available_solver(LinearSolverKind requested) {
-  if (!cholmod_available()) return LinearSolverKind::EigenLdlt;
+  if (!cholmod_available() && requested == LinearSolverKind::CholmodSupernodal) return LinearSolverKind::EigenLdlt;
 #ifdef DDA_DEFAULT_SOLVER_LDLT
   if (requested == LinearSolverKind::Auto) return LinearSolverKind::EigenLdlt;
 #endif
@@ -28,12 +29,14 @@ const char* to_string(LinearSolverKind k) {
     case LinearSolverKind::Auto: return "auto";
     case LinearSolverKind::EigenLdlt: return "ldlt";
     case LinearSolverKind::CholmodSupernodal: return "cholmod";
+    case LinearSolverKind::BlockCholesky: return "blocks";
   }
   return "?";
 }
 
 bool parse_linear_solver(const std::string& name, LinearSolverKind& out) {
-  for (LinearSolverKind k : {LinearSolverKind::Auto, LinearSolverKind::EigenLdlt, LinearSolverKind::CholmodSupernodal})
+  for (LinearSolverKind k : {LinearSolverKind::Auto, LinearSolverKind::EigenLdlt, LinearSolverKind::CholmodSupernodal,
+                            LinearSolverKind::BlockCholesky})
     if (name == to_string(k)) {
       out = k;
       return true;
@@ -61,7 +64,7 @@ bool parse_fill_ordering(const std::string& name, FillOrdering& out) {
 }
 
 SolverState::SolverState(LinearSolverKind k, const SolverDiagnostics& d) : kind(available_solver(k)), diagnostics(d) {
-  active = kind == LinearSolverKind::Auto ? LinearSolverKind::EigenLdlt : kind;
+  active = kind == LinearSolverKind::Auto ? LinearSolverKind::BlockCholesky : kind;
   if (d.supernodal_switch > 0) supernodal_switch = d.supernodal_switch;
 }
 SolverState::~SolverState() = default;
@@ -74,7 +77,8 @@ namespace dda::solver_detail {
 // offers: see available_solver).
 LinearSolverKind resolved_solver(const SolverState& sys, int unknowns) {
   if (sys.kind != LinearSolverKind::Auto) return sys.kind;
-  return unknowns < kAutoCholmodUnknowns ? LinearSolverKind::EigenLdlt : LinearSolverKind::CholmodSupernodal;
+  if (unknowns < kAutoCholmodUnknowns) return LinearSolverKind::BlockCholesky;
+  return cholmod_available() ? LinearSolverKind::CholmodSupernodal : LinearSolverKind::EigenLdlt;
 }
 
 }  // namespace dda::solver_detail
