@@ -42,7 +42,9 @@
 #include <array>
 #include <memory>
 #include <string>
-#include <unordered_map>
+#include <algorithm>
+#include <climits>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -90,6 +92,28 @@ bool blas_thread_control();
 int blas_threads();
 void use_blas_threads(int threads);
 
+// The slot of each block pair of the pattern: (key lo << 32 | hi, slot) sorted by key, looked up by
+// binary search (a flat list that the pattern refills in place at every step, where a hash map
+// allocated a node per pair).
+struct PairSlots {
+  std::vector<std::pair<long long, int>> entries;
+  // The slot of `key` (-1 when the pair is not in the pattern).
+  int find(long long key) const {
+    const auto it = std::lower_bound(entries.begin(), entries.end(), std::pair<long long, int>(key, INT_MIN));
+    return it != entries.end() && it->first == key ? it->second : -1;
+  }
+  size_t count(long long key) const { return find(key) >= 0 ? 1 : 0; }
+  int at(long long key) const {  // std::out_of_range when the pair is not in the pattern
+    const int slot = find(key);
+    if (slot < 0) throw std::out_of_range("PairSlots::at: block pair not in the pattern");
+    return slot;
+  }
+  size_t size() const { return entries.size(); }
+  void clear() { entries.clear(); }
+  auto begin() const { return entries.begin(); }
+  auto end() const { return entries.end(); }
+};
+
 struct CholmodFactor;  // CHOLMOD workspace and factor (solver/solver_internal.h)
 struct BlockFactor;    // the block Cholesky factor (solver/block_cholesky.h)
 
@@ -114,7 +138,7 @@ struct SolverState {
   // -1 when that entry is not stored (prescribed unknown, or upper triangle of a diagonal block).
   std::vector<std::array<int, 36>> slot_entries;
   std::vector<int> diagonal_slot;             // per block
-  std::unordered_map<long long, int> pair_slot;
+  PairSlots pair_slot;
   std::vector<std::pair<int, int>> slots;     // block pair (lo, hi) of each slot
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
   std::unique_ptr<CholmodFactor> cholmod;
@@ -150,6 +174,12 @@ struct SolverState {
   // contacts changed state); every other entry holds what the assembly before gave it.
   bool rewrote_all = true;
   std::vector<int> rewritten;
+  // build_system_pattern's working lists, kept so that a warm step allocates none of them.
+  struct PatternScratch {
+    std::vector<std::pair<long long, int>> keyed;  // (pair key, contact), sorted
+    std::vector<std::pair<int, int>> leaders, higher_pairs, by_block, by_slot;
+    std::vector<int> higher_begin, higher, outer, inner, grown, group_at;
+  } scratch;
 };
 
 }  // namespace dda

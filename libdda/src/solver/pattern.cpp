@@ -41,8 +41,9 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     for (int k = 0; k < 6; ++k)
       if (b.free_dofs[i] >> k & 1) sys.dof_index[i][k] = next++;
   sys.unknowns = next;
-  // Block pairs: diagonal blocks plus each pair of blocks in contact (any state).
-  sys.pair_slot.clear();
+  // Block pairs: diagonal blocks plus each pair of blocks in contact (any state), the pairs'
+  // slots numbered in the order of their first contact.
+  SolverState::PatternScratch& scratch = sys.scratch;
   std::vector<std::pair<int, int>>& slots = sys.slots;
   slots.clear();
   sys.diagonal_slot.assign(n, -1);
@@ -51,23 +52,40 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     slots.emplace_back(i, i);
   }
   const bool all_pairs = ctx.in_pattern.empty();
+  std::vector<std::pair<long long, int>>& keyed = scratch.keyed;  // (pair key, contact)
+  keyed.clear();
   for (size_t c = 0; c < ctx.kin.size(); ++c) {
     ContactKinematics& k = ctx.kin[c];
-    if (!all_pairs && !ctx.in_pattern[c]) {
-      k.pair_slot = -1;
-      continue;
-    }
-    const int lo = std::min(k.a, k.b), hi = std::max(k.a, k.b);
-    auto [it, inserted] = sys.pair_slot.emplace(pair_key(lo, hi), static_cast<int>(slots.size()));
-    if (inserted) slots.emplace_back(lo, hi);
-    k.pair_slot = it->second;
+    k.pair_slot = -1;
+    if (all_pairs || ctx.in_pattern[c]) keyed.emplace_back(pair_key(std::min(k.a, k.b), std::max(k.a, k.b)), static_cast<int>(c));
   }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::pair<int, int>>& leaders = scratch.leaders;  // (first contact, its place in keyed)
+  leaders.clear();
+  for (size_t q = 0; q < keyed.size(); ++q)
+    if (q == 0 || keyed[q].first != keyed[q - 1].first) leaders.emplace_back(keyed[q].second, static_cast<int>(q));
+  std::sort(leaders.begin(), leaders.end());
+  for (const auto& [first_contact, at] : leaders) {
+    const int slot = static_cast<int>(slots.size());
+    slots.emplace_back(static_cast<int>(keyed[at].first >> 32), static_cast<int>(keyed[at].first & 0xffffffff));
+    for (size_t q = static_cast<size_t>(at); q < keyed.size() && keyed[q].first == keyed[at].first; ++q)
+      ctx.kin[keyed[q].second].pair_slot = slot;
+  }
+  sys.pair_slot.entries.clear();
+  for (size_t q = 0; q < keyed.size(); ++q)
+    if (q == 0 || keyed[q].first != keyed[q - 1].first)
+      sys.pair_slot.entries.emplace_back(keyed[q].first, ctx.kin[keyed[q].second].pair_slot);
   // Column structure of the lower triangle, block by block: unknowns are numbered block after
   // block, so the rows of a column of block j are j's own unknowns from the diagonal down, then
   // the unknowns of each higher block paired with j, in block order (sorted as they come).
-  std::vector<int> higher_begin, higher;
-  group_by_key(n, std::vector<std::pair<int, int>>(slots.begin() + n, slots.end()), higher_begin, higher);
-  std::vector<int> outer(next + 1, 0), inner;
+  std::vector<int>& higher_begin = scratch.higher_begin;
+  std::vector<int>& higher = scratch.higher;
+  scratch.higher_pairs.assign(slots.begin() + n, slots.end());
+  group_by_key(n, scratch.higher_pairs, higher_begin, higher, scratch.group_at);
+  std::vector<int>& outer = scratch.outer;
+  std::vector<int>& inner = scratch.inner;
+  outer.assign(static_cast<size_t>(next) + 1, 0);
+  inner.clear();
   for (int j = 0; j < n; ++j) {
     std::sort(higher.begin() + higher_begin[j], higher.begin() + higher_begin[j + 1]);
     int below = 0;  // free unknowns of the higher paired blocks
@@ -96,10 +114,10 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   if (!same) {
     // The CHOLMOD factor survives a pattern that only grew (see the header).
     // (A second growth before the factor took the first is analysed afresh, as any other change.)
-    std::vector<int> grown;
+    std::vector<int>& grown = scratch.grown;
     if (sys.analysed && sys.active == LinearSolverKind::CholmodSupernodal && sys.cholmod &&
         sys.grown_positions.empty() && grown_positions(sys.last_outer, sys.last_inner, outer, inner, grown)) {
-      sys.grown_positions = std::move(grown);
+      std::swap(sys.grown_positions, grown);
     } else {
       sys.analysed = false;
       sys.grown_positions.clear();  // positions into a pattern that is gone
@@ -108,8 +126,8 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     sys.K.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
     std::copy(outer.begin(), outer.end(), sys.K.outerIndexPtr());
     std::copy(inner.begin(), inner.end(), sys.K.innerIndexPtr());
-    sys.last_outer = std::move(outer);
-    sys.last_inner = std::move(inner);
+    std::swap(sys.last_outer, outer);  // (the old lists' memory stays as scratch)
+    std::swap(sys.last_inner, inner);
   }
   ctx.report.pattern_reused = same;
   // Entry lookups per slot (entry a * 6 + c: row unknown a of block i, column unknown c of
@@ -138,16 +156,18 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     }
   }
   // The contacts of each block and of each pair slot, for assemble_contact's rewrites.
-  std::vector<std::pair<int, int>> by_block, by_slot;
-  by_block.reserve(2 * ctx.kin.size());
+  std::vector<std::pair<int, int>>& by_block = scratch.by_block;
+  std::vector<std::pair<int, int>>& by_slot = scratch.by_slot;
+  by_block.clear();
+  by_slot.clear();
   for (size_t c = 0; c < ctx.kin.size(); ++c) {
     const ContactKinematics& k = ctx.kin[c];
     by_block.emplace_back(k.a, static_cast<int>(c));
     by_block.emplace_back(k.b, static_cast<int>(c));
     if (k.pair_slot >= 0) by_slot.emplace_back(k.pair_slot, static_cast<int>(c));
   }
-  group_by_key(n, by_block, sys.block_contact_begin, sys.block_contacts);
-  group_by_key(static_cast<int>(slots.size()), by_slot, sys.slot_contact_begin, sys.slot_contacts);
+  group_by_key(n, by_block, sys.block_contact_begin, sys.block_contacts, scratch.group_at);
+  group_by_key(static_cast<int>(slots.size()), by_slot, sys.slot_contact_begin, sys.slot_contacts, scratch.group_at);
   sys.F.setZero(next);
   sys.assembled_states.clear();  // new slots: the contact terms are placed afresh
   start_analysis_ahead(world, sys);  // (a new pattern, on the CHOLMOD path)
