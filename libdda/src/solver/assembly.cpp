@@ -15,28 +15,35 @@ template <class Entries>
 void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Entries& kij,
                           CouplingPart part = CouplingPart::Both) {
   const bool to_k = part != CouplingPart::RhsOnly, to_f = part != CouplingPart::MatrixOnly;
-  // A coupling moves to F only stiffness x known displacement: nothing (but zeros) unless one of
-  // its blocks has a prescribed move this step, so the F half of the others is skipped.
   auto still = [&](int blk) { return (ctx.prescribed_d[blk].array() == 0).all(); };
-  if (!to_k && still(i) && still(j)) return;
-  // The slot stores (lo, hi) block order; kij is given with rows of i and columns of j.
+  // The slot stores (lo, hi) block order; kij is given with rows of i and columns of j. An entry
+  // is stored only where both unknowns are free (entry >= 0), and each (a, c) has its own
+  // entry, so the K half may run apart from the F half.
   const bool swapped = i > j;
+  const std::array<int, 36>& entry = sys.slot_entries[slot];
+  if (to_k) {
+    double* values = sys.K.valuePtr();
+    for (int a = 0; a < 6; ++a)
+      for (int c = 0; c < 6; ++c) {
+        const int pos = swapped ? entry[c * 6 + a] : entry[a * 6 + c];
+        if (pos < 0) continue;
+        const double v = kij(a, c);
+        if (v != 0) values[pos] += v;
+      }
+  }
+  // The F half: stiffness x known displacement, on the entries with one prescribed unknown;
+  // nothing (but F -= 0) when neither block moves by prescription this step.
+  if (!to_f || (still(i) && still(j))) return;
   const std::array<int, 6>& di = sys.dof_index[i];
   const std::array<int, 6>& dj = sys.dof_index[j];
-  const std::array<int, 36>& entry = sys.slot_entries[slot];
-  double* values = sys.K.valuePtr();
   for (int a = 0; a < 6; ++a) {
     for (int c = 0; c < 6; ++c) {
+      const int gi = di[a], gj = dj[c];
+      if (gi >= 0 && gj >= 0) continue;
       const double v = kij(a, c);
       if (v == 0) continue;
-      const int gi = di[a], gj = dj[c];
-      if (gi >= 0 && gj >= 0) {
-        const int pos = swapped ? entry[c * 6 + a] : entry[a * 6 + c];
-        if (pos >= 0 && to_k) values[pos] += v;
-      } else if (to_f) {
-        if (gi >= 0) sys.F[gi] -= v * ctx.prescribed_d[j][c];
-        else if (gj >= 0 && i != j) sys.F[gj] -= v * ctx.prescribed_d[i][a];
-      }
+      if (gi >= 0) sys.F[gi] -= v * ctx.prescribed_d[j][c];
+      else if (gj >= 0 && i != j) sys.F[gj] -= v * ctx.prescribed_d[i][a];
     }
   }
 }
