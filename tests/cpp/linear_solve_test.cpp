@@ -2,6 +2,10 @@
 // The linear solve on its own (linear_solve.h): both factorisations (Eigen SimplicialLDLT and,
 // when built with it, CHOLMOD supernodal with the block ordering and the low-rank updates of the
 // open-close loop) on systems assembled through the engine's own pattern and coupling code.
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <thread>
 #include <optional>
 #include <gtest/gtest.h>
 
@@ -910,4 +914,45 @@ TEST(LinearSolve, AnalysisAheadHoldsNothingOfAWorldThatMoves) {
     return unknowns_of(sys, c);
   };
   EXPECT_EQ(solve(true), solve(false));
+}
+
+// OpenBLAS's pthread build keeps worker threads once it has run on more than one: a new
+// SolverState stops them (release_idle_blas_threads), and the BLAS still runs on more threads
+// afterwards when asked. Counted as the process's threads (/proc/self/task).
+TEST(LinearSolve, ANewSolverStateStopsTheBlasIdleThreads) {
+  auto threads = [] {
+    int count = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++count;
+    return count;
+  };
+  using Dgemm = void (*)(const char*, const char*, const int*, const int*, const int*, const double*, const double*,
+                         const int*, const double*, const int*, const double*, double*, const int*);
+  const auto dgemm = reinterpret_cast<Dgemm>(dlsym(RTLD_DEFAULT, "dgemm_"));
+  if (!blas_thread_control() || !dgemm || std::thread::hardware_concurrency() < 2) {
+    std::printf("[measured] %s, %u cores: no idle BLAS threads to stop\n", blas_description().c_str(),
+                std::thread::hardware_concurrency());
+    SolverState sys;  // (and nothing to fail)
+    return;
+  }
+  const int n = 300;
+  std::vector<double> a(n * n, 1.0), b(n * n, 2.0), c(n * n, 0.0);
+  const double one = 1, zero = 0;
+  auto multiply = [&] {
+    dgemm("N", "N", &n, &n, &n, &one, a.data(), &n, b.data(), &n, &zero, c.data(), &n);
+    return c[0];
+  };
+  use_blas_threads(2);
+  multiply();  // the workers run
+  const int with_workers = threads();
+  { SolverState sys; }
+  const int after = threads();
+  EXPECT_EQ(multiply(), 2.0 * n);  // still runs, and starts its workers again
+  const int again = threads();
+  use_blas_threads(1);
+  { SolverState sys; }
+  std::printf("[measured] %s: %d threads with the BLAS workers, %d after a new SolverState, %d once the BLAS ran on "
+              "2 threads again, %d after the next SolverState\n",
+              blas_description().c_str(), with_workers, after, again, threads());
+  EXPECT_LT(after, with_workers);
+  EXPECT_EQ(again, with_workers);
 }

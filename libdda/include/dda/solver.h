@@ -80,7 +80,9 @@ bool cholmod_available();  // the library was built with CHOLMOD
 // whatever libblas.so.3 points to); another BLAS offers no thread control here and is taken to
 // be single-threaded (the reference BLAS). Not thread-safe: the count is one per process.
 // (SolverDiagnostics::factor_blas_threads, a measurement knob, sets another count for the
-// factorisations.)
+// factorisations.) OpenBLAS's pthread build also spins worker threads from the moment it loads
+// (0.04-0.09 s of CPU per process): each new SolverState stops them (blas_thread_shutdown_), and
+// OpenBLAS starts them again by itself for a call that runs on more threads.
 //  - blas_description: "OpenBLAS 0.3.21 ... MAX_THREADS=64" (its own config string), or
 //    "a BLAS without thread control (taken as single-threaded)";
 //  - blas_thread_control: whether the thread count can be set;

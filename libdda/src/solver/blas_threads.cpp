@@ -17,6 +17,7 @@ struct BlasThreadCalls {
   void (*set)(int) = nullptr;
   int (*get)() = nullptr;
   char* (*config)() = nullptr;
+  int (*shutdown)() = nullptr;  // OpenBLAS's blas_thread_shutdown_ (its pthread build only)
 };
 const BlasThreadCalls& blas_thread_calls() {
   static const BlasThreadCalls calls = [] {
@@ -24,12 +25,24 @@ const BlasThreadCalls& blas_thread_calls() {
     c.set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
     c.get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
     c.config = reinterpret_cast<char* (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+    c.shutdown = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "blas_thread_shutdown_"));
     if (!c.set || !c.get) c = BlasThreadCalls{};
     return c;
   }();
   return calls;
 }
 }  // namespace
+
+// OpenBLAS's pthread build starts its worker threads when it loads, and they spin before they
+// sleep: 0.04-0.09 s of CPU in a process that loads it and sleeps 0.3 s, against 0.004 s after
+// blas_thread_shutdown_ (measured on 2 cores), whatever openblas_set_num_threads says. The
+// engine's own BLAS calls run on one thread, so a new solver state stops the idle workers;
+// OpenBLAS starts them again by itself when a later call runs on more threads (a user's, or
+// SolverDiagnostics::factor_blas_threads), and the thread count is left as it is.
+void release_idle_blas_threads() {
+  const BlasThreadCalls& c = blas_thread_calls();
+  if (c.shutdown) c.shutdown();
+}
 
 std::string blas_description() {
   const BlasThreadCalls& c = blas_thread_calls();

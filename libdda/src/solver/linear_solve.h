@@ -8,6 +8,11 @@
 
 namespace dda {
 
+// Stops the threaded BLAS's idle worker threads (OpenBLAS's pthread build spins them after it
+// loads; blas_threads.cpp says why); nothing for another BLAS. Called by each new SolverState.
+// Not thread-safe against BLAS calls running on other threads at that moment.
+void release_idle_blas_threads();
+
 // Builds the unknown numbering and the sparsity pattern from the free unknowns of every block
 // and the block pairs of ctx.kin; sets ContactKinematics::pair_slot. With ctx.in_pattern
 // non-empty (one flag per contact) only the pairs of flagged contacts enter the pattern, and

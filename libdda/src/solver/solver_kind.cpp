@@ -66,6 +66,7 @@ bool parse_fill_ordering(const std::string& name, FillOrdering& out) {
 SolverState::SolverState(LinearSolverKind k, const SolverDiagnostics& d) : kind(available_solver(k)), diagnostics(d) {
   active = kind == LinearSolverKind::Auto ? LinearSolverKind::BlockCholesky : kind;
   if (d.supernodal_switch > 0) supernodal_switch = d.supernodal_switch;
+  release_idle_blas_threads();
 }
 SolverState::~SolverState() = default;
 
