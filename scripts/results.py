@@ -26,6 +26,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import results_d2mm  # noqa: E402  (the d = 2 mm page, beside this script)
+import results_peers  # noqa: E402  (the page against ntdda)
 import results_performance  # noqa: E402  (the performance page)
 import results_speed  # noqa: E402  (the speed-against-error page)
 import results_verification  # noqa: E402  (the verification page)
@@ -230,10 +231,16 @@ def speed_page() -> str:
     return "\n".join(lines + results_speed.page_lines(DATA))
 
 
+def peers_page() -> str:
+    lines = header("Peers: libdda against ntdda on the static grids", provenance(), [results_peers.NAME])
+    return "\n".join(lines + results_peers.page_lines(load(results_peers.NAME)))
+
+
 def outputs() -> dict[Path, str]:
     out = {PAGES / "paper_comparison.md": comparison_page(), README: with_readme_block(README.read_text()),
            PAGES / "d2mm.md": d2mm_page(), PAGES / "verification.md": verification_page(),
-           PAGES / "performance.md": performance_page(), PAGES / "speed_vs_error.md": speed_page()}
+           PAGES / "performance.md": performance_page(), PAGES / "speed_vs_error.md": speed_page(),
+           PAGES / "peers.md": peers_page()}
     layouts = layouts_page()
     if layouts is not None:
         out[PAGES / "specimen_layouts.md"] = layouts
@@ -344,6 +351,8 @@ def take_runs(runs: Path) -> None:
         shutil.copyfile(runs / f"{results_performance.SMALL}.json", DATA / f"{results_performance.SMALL}.json")
     if (runs / f"{results_performance.SUPERNODAL}.txt").exists():
         shutil.copyfile(runs / f"{results_performance.SUPERNODAL}.txt", DATA / f"{results_performance.SUPERNODAL}.txt")
+    if (runs / f"{results_peers.NAME}.json").exists():
+        shutil.copyfile(runs / f"{results_peers.NAME}.json", DATA / f"{results_peers.NAME}.json")
     if (runs / f"{results_verification.NAME}.txt").exists():
         shutil.copyfile(runs / f"{results_verification.NAME}.txt", DATA / f"{results_verification.NAME}.txt")
     if (runs / "layout_study.txt").exists():
