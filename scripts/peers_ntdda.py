@@ -82,9 +82,11 @@ def geometry_xml(rows: int, cols: int, size: float = SIZE) -> str:
             % (1e-3 * size, "\n".join(lines), pts))
 
 
-def analysis_xml(steps: int, autotimestep: str = "no") -> str:
+def analysis_xml(steps: int, autotimestep: str = "no", autopenalty: str = "yes") -> str:
     """ntdda's DDAML analysis file: static analysis, `steps` steps of dt = 1e-2 s, the grid's
-    material, 30 deg joints, adaptive penalty pn = 100 E, the open-close constants of libdda."""
+    material, 30 deg joints, penalty pn = 100 E (adaptive when autopenalty is "yes": ntdda then
+    rescales pn every step, by at most 1/3 down, to hold the penetration near g3 w0, with w0 half
+    the size of the whole model), the open-close constants of libdda."""
     return f'''<?xml version="1.0" standalone="no"?>
 <Berkeley:DDA xmlns:Berkeley="http://www.tsoft.com/~bdoolin/dda">
 <!-- Bogus comment to keep ddaml tree-stripping from seg faulting on bad child node. -->
@@ -94,7 +96,7 @@ def analysis_xml(steps: int, autotimestep: str = "no") -> str:
   <Gravity flag="no"/>
   <Gravaccel value="{G}"/>
   <Autotimestep flag="{autotimestep}"/>
-  <Autopenalty flag="yes" pfactor="{PFACTOR:g}"/>
+  <Autopenalty flag="{autopenalty}" pfactor="{PFACTOR:g}"/>
   <Planestrain flag="yes"/>
   <Numtimesteps timesteps="{steps}"/>
   <Maxtimestep maxtimestep="{DT:g}"/>
@@ -154,14 +156,15 @@ def top_row_settlement(stdout: str, rows: int, size: float = SIZE) -> float | No
     return statistics.fmean(c0[i][1] - c1[i][1] for i in top) if top else None
 
 
-def ntdda_round(exe: Path, rows: int, steps: int, warmup: int, autotimestep: str, timeout: float) -> dict:
+def ntdda_round(exe: Path, rows: int, steps: int, warmup: int, autotimestep: str, autopenalty: str,
+                timeout: float) -> dict:
     """One ntdda measurement: runs of warmup and warmup + steps steps in a scratch folder."""
     with tempfile.TemporaryDirectory(prefix="peers_ntdda_") as tmp:
         d = Path(tmp)
         (d / "grid.geo").write_text(geometry_xml(rows, rows))
         out = {}
         for n in (warmup, warmup + steps):
-            (d / "grid.ana").write_text(analysis_xml(n, autotimestep))
+            (d / "grid.ana").write_text(analysis_xml(n, autotimestep, autopenalty))
             out[n] = timed([str(exe), "grid.geo", "grid.ana", "grid"], d, timeout)
     (w0, c0, _), (w1, c1, text) = out[warmup], out[warmup + steps]
     return {"ms_per_step": 1e3 * (w1 - w0) / steps, "cpu_ms_per_step": 1e3 * (c1 - c0) / steps,
@@ -210,6 +213,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--threads", type=int, default=1, help="libdda's Settings::threads (ntdda has one)")
     p.add_argument("--ntdda-autotimestep", choices=("no", "yes"), default="no",
                    help="ntdda's Autotimestep (no: dt fixed at 1e-2 s, libdda's cap)")
+    p.add_argument("--ntdda-autopenalty", choices=("yes", "no"), default="yes",
+                   help="ntdda's Autopenalty (yes: adaptive pn, as libdda's adaptive_penalty; no: pn = 100 E)")
     p.add_argument("--timeout", type=float, default=7200, help="seconds allowed to one run of either code")
     p.add_argument("--json", type=Path, default=Path("peers_ntdda.json"), help="output file")
     a = p.parse_args(argv)
@@ -217,7 +222,8 @@ def main(argv: list[str] | None = None) -> int:
     out = {"ntdda_commit": ntdda_commit(a.ntdda), "ntdda": str(a.ntdda.resolve()),
            "command": shlex.join([sys.executable, *sys.argv]) if argv is None else shlex.join(argv),
            "rounds": a.rounds, "warmup": a.warmup, "libdda_threads": a.threads,
-           "ntdda_autotimestep": a.ntdda_autotimestep, "grids": []}
+           "ntdda_autotimestep": a.ntdda_autotimestep,
+           "ntdda_autopenalty": a.ntdda_autopenalty, "grids": []}
     for n in (int(x) for x in a.grids.split(",") if x.strip()):
         if n not in GRIDS:
             p.error(f"--grids: {n} is not one of {sorted(GRIDS)}")
@@ -226,7 +232,8 @@ def main(argv: list[str] | None = None) -> int:
         lib, ntd = [], []
         for k in range(a.rounds):
             lib.append(libdda_round(build, scene, steps, a.warmup, a.threads, a.timeout))
-            ntd.append(ntdda_round(a.ntdda, side, steps, a.warmup, a.ntdda_autotimestep, a.timeout))
+            ntd.append(ntdda_round(a.ntdda, side, steps, a.warmup, a.ntdda_autotimestep,
+                                   a.ntdda_autopenalty, a.timeout))
             print(f"peers: {scene} round {k + 1}/{a.rounds}: libdda {lib[-1]['ms_per_step']:.3g} ms/step, "
                   f"ntdda {ntd[-1]['ms_per_step']:.3g} ms/step", file=sys.stderr)
         g = {"grid": scene, "blocks": side * side + 1, "steps": steps,
