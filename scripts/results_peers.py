@@ -34,7 +34,9 @@ MAPPING = [
     ("max displacement ratio g2 = 0.01", "`Maxdisplacement` 0.01", "same"),
     ("penalty kn = 100 E, adaptive (bounded by penetration g3 = 4e-4)",
      "`Autopenalty flag=\"yes\" pfactor=\"100\"`, `NormSpringPen` 4e-4",
-     "both adapt kn; the rules differ in detail"),
+     "both adapt kn; ntdda's rule may lower kn 3x per step toward a penetration g3 w0 with w0 half the "
+     "size of the whole model, so its contacts get much softer on large grids (`--ntdda-autopenalty no` "
+     "keeps kn = 100 E)"),
     ("shear stiffness ks = 0.4 kn", "`ShearNormRatio` 2.5 (kn / ks)", "same"),
     ("open-close s0 = 0, f0 = 2e-7", "`Openclose` 0, `Opencriteria` 2e-7", "same values"),
     ("open-close limit 8 iterations", "`Opencloselimit` 8", "ntdda hard-codes 8 in the loop as well"),
@@ -74,7 +76,8 @@ def page_lines(data: dict | None) -> list[str]:
                         "`docs/results/data/` and rewrites the pages.)", ""] + mapping_lines()
     lines[0] += f" at commit {data.get('ntdda_commit', 'unknown')}."
     lines += ["", f"Each code ran {data.get('rounds', '?')} rounds, alternately, on one thread (libdda "
-              f"`--threads {data.get('libdda_threads', 1)}`); the figures are the medians over rounds. "
+              f"`--threads {data.get('libdda_threads', 1)}`; ntdda Autotimestep {data.get('ntdda_autotimestep', '?')}, "
+              f"Autopenalty {data.get('ntdda_autopenalty', '?')}); the figures are the medians over rounds. "
               "ntdda's time per step is the difference of a run of W + N steps and one of W steps over N "
               f"(W = {data.get('warmup', '?')}), so it includes the output files ntdda writes every step. "
               "Ratio = ntdda / libdda.", "",
