@@ -213,8 +213,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--threads", type=int, default=1, help="libdda's Settings::threads (ntdda has one)")
     p.add_argument("--ntdda-autotimestep", choices=("no", "yes"), default="no",
                    help="ntdda's Autotimestep (no: dt fixed at 1e-2 s, libdda's cap)")
-    p.add_argument("--ntdda-autopenalty", choices=("yes", "no"), default="yes",
-                   help="ntdda's Autopenalty (yes: adaptive pn, as libdda's adaptive_penalty; no: pn = 100 E)")
+    p.add_argument("--ntdda-autopenalty", choices=("yes", "no"), default="no",
+                   help="ntdda's Autopenalty (no: pn = 100 E, the closer physics; yes: ntdda's adaptive pn, "
+                        "whose rule differs from libdda's adaptive_penalty and softens the contacts)")
     p.add_argument("--timeout", type=float, default=7200, help="seconds allowed to one run of either code")
     p.add_argument("--json", type=Path, default=Path("peers_ntdda.json"), help="output file")
     a = p.parse_args(argv)

@@ -33,10 +33,10 @@ MAPPING = [
      "is not cut in ntdda"),
     ("max displacement ratio g2 = 0.01", "`Maxdisplacement` 0.01", "same"),
     ("penalty kn = 100 E, adaptive (bounded by penetration g3 = 4e-4)",
-     "`Autopenalty flag=\"yes\" pfactor=\"100\"`, `NormSpringPen` 4e-4",
-     "both adapt kn; ntdda's rule may lower kn 3x per step toward a penetration g3 w0 with w0 half the "
-     "size of the whole model, so its contacts get much softer on large grids (`--ntdda-autopenalty no` "
-     "keeps kn = 100 E)"),
+     "`Autopenalty flag=\"no\" pfactor=\"100\"` (default of peers_ntdda.py), `NormSpringPen` 4e-4",
+     "kn = 100 E fixed in ntdda: its adaptive rule (`--ntdda-autopenalty yes`) may lower kn 3x per step "
+     "toward a penetration g3 w0 with w0 half the size of the whole model, which lets the grid sink far "
+     "more than libdda's does (compare the settlement columns of a run with it)"),
     ("shear stiffness ks = 0.4 kn", "`ShearNormRatio` 2.5 (kn / ks)", "same"),
     ("open-close s0 = 0, f0 = 2e-7", "`Openclose` 0, `Opencriteria` 2e-7", "same values"),
     ("open-close limit 8 iterations", "`Opencloselimit` 8", "ntdda hard-codes 8 in the loop as well"),
