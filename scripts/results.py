@@ -221,8 +221,8 @@ def verification_page() -> str:
 
 def performance_page() -> str:
     lines = header("Performance: the step's cost against the particle count", provenance(),
-                   [results_performance.NAME, results_performance.SMALL, results_performance.SUPERNODAL,
-                    "ensemble_closed"])
+                   [results_performance.NAME, results_performance.SMALL, results_performance.COMPARE,
+                    results_performance.SUPERNODAL, "ensemble_closed"])
     return "\n".join(lines + results_performance.page_lines(*results_performance.load(DATA)))
 
 
@@ -349,6 +349,8 @@ def take_runs(runs: Path) -> None:
         shutil.copyfile(runs / f"{results_performance.NAME}.json", DATA / f"{results_performance.NAME}.json")
     if (runs / f"{results_performance.SMALL}.json").exists():
         shutil.copyfile(runs / f"{results_performance.SMALL}.json", DATA / f"{results_performance.SMALL}.json")
+    if (runs / f"{results_performance.COMPARE}.json").exists():
+        shutil.copyfile(runs / f"{results_performance.COMPARE}.json", DATA / f"{results_performance.COMPARE}.json")
     if (runs / f"{results_performance.SUPERNODAL}.txt").exists():
         shutil.copyfile(runs / f"{results_performance.SUPERNODAL}.txt", DATA / f"{results_performance.SUPERNODAL}.txt")
     if (runs / f"{results_peers.NAME}.json").exists():

@@ -9,8 +9,10 @@
 #   bash scripts/results.sh --only STEP  # one step into RUNS, recorded in RUNS/provenance_STEP.json;
 #                                        # the pages follow at the next full run (or results.py --runs RUNS)
 # Steps: ensemble_closed ensemble_circles causes layout_study verification speed_vs_error
-# bench_scaling bench_small bench_supernodal, and d2mm (the d = 2 mm ensemble, about 1.5 hours;
-# in a full run only with D2MM=1, otherwise its page keeps the data it has).
+# bench_scaling bench_small bench_supernodal, d2mm (the d = 2 mm ensemble, about 1.5 hours;
+# in a full run only with D2MM=1, otherwise its page keeps the data it has), and bench_compare
+# (BEFORE=/path/to/an/older/build: both builds side by side on the small scenes and the paper's run,
+# scripts/bench_compare.py; in a full run only with BEFORE set).
 # MEMBERS=N sets the two main ensembles' size (default 32), CAUSE_MEMBERS the cause ensembles'
 # (default 8), D2MM_MEMBERS the d = 2 mm one's (default 4).
 set -euo pipefail
@@ -81,16 +83,21 @@ bench_scaling() {
 bench_small() {  # the static grids and the paper's 4-plate box (bench_scaling --scenes small)
   record bench_small "$build/examples/bench_scaling" --scenes small --json "$runs/bench_small.json"
 }
+bench_compare() {  # the build before a change against this one (scripts/bench_compare.py)
+  [ -x "${BEFORE:-}/examples/bench_scaling" ] || { echo "results: bench_compare needs BEFORE=/path/to/the/old/build" >&2; exit 2; }
+  record bench_compare python3 scripts/bench_compare.py --before "$BEFORE" --after "$build" --json "$runs/bench_compare.json"
+}
 bench_supernodal() {  # the engine's supernodal kernel against cholmod_factorize (consolidates once into the cache)
   record bench_supernodal bash -c "$build/examples/bench_supernodal --cache $runs/bench_cache --rounds 5 --steps 4 > $runs/bench_supernodal.txt"
 }
 
 steps="ensemble_closed ensemble_circles causes layout_study verification speed_vs_error bench_scaling bench_small bench_supernodal"
 [ "${D2MM:-0}" = 1 ] && steps="$steps d2mm"
+[ -n "${BEFORE:-}" ] && steps="$steps bench_compare"
 if [ -n "$only" ]; then
-  case " $steps d2mm " in
+  case " $steps d2mm bench_compare " in
     *" $only "*) steps=$only ;;
-    *) echo "results: no step '$only' (steps: $steps d2mm)" >&2; exit 2 ;;
+    *) echo "results: no step '$only' (steps: $steps d2mm bench_compare)" >&2; exit 2 ;;
   esac
 fi
 for step in $steps; do "$step"; done  # the timed benchmarks come last, after the ensembles

@@ -4,17 +4,20 @@
 by stage, from examples/bench_scaling's JSON (scripts/results.sh runs it into
 RUNS/bench_scaling.json) and of the named small scenes (bench_scaling --scenes small, into
 RUNS/bench_small.json), the engine's supernodal kernel against cholmod_factorize from
-examples/bench_supernodal's output (RUNS/bench_supernodal.txt), and the paper's run's wall time
-from the default ensemble's members.
+examples/bench_supernodal's output (RUNS/bench_supernodal.txt), two builds side by side
+(scripts/bench_compare.py, into RUNS/bench_compare.json), and the paper's run's wall time from the
+default ensemble's members.
 """
 from __future__ import annotations
 
 import json
+import statistics
 from pathlib import Path
 
 NAME = "bench_scaling"
 SUPERNODAL = "bench_supernodal"
 SMALL = "bench_small"
+COMPARE = "bench_compare"
 # Stages of a step as bench_scaling reports them: (its key, the label on the page).
 STAGES = [("factorize", "factorise"), ("solve", "solve"), ("assemble_contact", "contact assembly"),
           ("pattern", "matrix pattern"), ("assemble_block", "block assembly"), ("contact_detect", "detection"),
@@ -83,8 +86,45 @@ def small_lines(small: dict | None) -> list[str]:
     return lines + [""]
 
 
+def compare_lines(compare: dict | None) -> list[str]:
+    """The section on two builds side by side (scripts/bench_compare.py; None: no data)."""
+    lines = ["## Before and after: the small-scene work", ""]
+    if compare is None:
+        return lines + [f"No data (`docs/results/data/{COMPARE}.json` is missing: `BEFORE=/path/to/old/build bash "
+                        "scripts/results.sh --only bench_compare` makes it).", ""]
+    med = statistics.median
+    lines += [f"`{compare['command']}`: commit {compare['before_commit']} (before) against {compare['after_commit']} "
+              f"(after), {compare['rounds']} rounds, each running both builds one after the other in alternating "
+              "order. Median over the rounds of each run's median step (ms, wall); CPU is the process CPU time of a "
+              "step; solves = open-close solves per step; the settlement change is the largest difference of a "
+              "grid row's settlement between the builds (m).", "",
+              "| scene | blocks | before (ms) | after (ms) | speed-up | CPU before | CPU after | solves before | "
+              "solves after | settlement change (m) |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for e in compare["scenes"]:
+        b, a = e["before"], e["after"]
+        change = e.get("largest_settlement_change_m")
+        lines.append(f"| `{e['scene']}` | {e['blocks']:,} | {med(b['step_ms']):.3g} | {med(a['step_ms']):.3g} | "
+                     f"{med(b['step_ms']) / med(a['step_ms']):.2f}x | {med(b['cpu_ms']):.3g} | {med(a['cpu_ms']):.3g} | "
+                     f"{b['solves_per_step']:.2f} | {a['solves_per_step']:.2f} | "
+                     f"{'-' if change is None else f'{change:.1e}'} |")
+    paper = compare.get("paper_run")
+    if paper:
+        b, a = med(paper["before"]["wall_s"]), med(paper["after"]["wall_s"])
+        lines += ["", f"The paper's full default run (`biaxial_sand`, no frames), once per build and round: "
+                      f"{b:.2f} s before, {a:.2f} s after ({b / a:.2f}x; CPU {med(paper['before']['cpu_s']):.2f} s "
+                      f"and {med(paper['after']['cpu_s']):.2f} s)."]
+    lines += ["", "Where the time of a step goes now (after; stage medians, ms):", "",
+              "| scene | " + " | ".join(label for _, label in STAGES) + " |",
+              "|---|" + "---|" * len(STAGES)]
+    for e in compare["scenes"]:
+        st = e["after"]["stages_ms"]
+        lines.append(f"| `{e['scene']}` | " + " | ".join(f"{st[key]:.3g}" for key, _ in STAGES) + " |")
+    return lines + [""]
+
+
 def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None = None,
-               small: dict | None = None) -> list[str]:
+               small: dict | None = None, compare: dict | None = None) -> list[str]:
     """The page's body from bench_scaling's JSON (the biaxial sizes, and the named small scenes),
     the default ensemble's summary and bench_supernodal's output (None: no data)."""
     lines: list[str] = []
@@ -100,6 +140,7 @@ def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None =
         lines += ["", f"Step cost grows as N^{bench['growth_exponent']:.2f} (log-log least squares over the sizes from "
                       "500 grains up).", ""]
     lines += small_lines(small)
+    lines += compare_lines(compare)
     lines += supernodal_lines(supernodal)
     if closed is not None:
         w = closed.get("statistics", {}).get("wall_seconds")
@@ -112,14 +153,17 @@ def page_lines(bench: dict | None, closed: dict | None, supernodal: str | None =
     return lines
 
 
-def load(data: Path) -> tuple[dict | None, dict | None, str | None, dict | None]:
+def load(data: Path) -> tuple[dict | None, dict | None, str | None, dict | None, dict | None]:
     """The page's inputs in docs/results/data/ (None: missing): bench_scaling's JSON, the default
-    ensemble's summary, bench_supernodal's output, and bench_scaling --scenes small's JSON."""
+    ensemble's summary, bench_supernodal's output, bench_scaling --scenes small's JSON and
+    bench_compare.py's."""
     bench = data / f"{NAME}.json"
     closed = data / "ensemble_closed.json"
     supernodal = data / f"{SUPERNODAL}.txt"
     small = data / f"{SMALL}.json"
+    compare = data / f"{COMPARE}.json"
     return (json.loads(bench.read_text()) if bench.exists() else None,
             json.loads(closed.read_text()) if closed.exists() else None,
             supernodal.read_text() if supernodal.exists() else None,
-            json.loads(small.read_text()) if small.exists() else None)
+            json.loads(small.read_text()) if small.exists() else None,
+            json.loads(compare.read_text()) if compare.exists() else None)

@@ -20,3 +20,33 @@ def test_every_ensemble_of_the_comparison_has_its_data():
     data = ROOT / "docs" / "results" / "data"
     for name in ("ensemble_closed", "ensemble_circles", "mechanism", "provenance"):
         assert (data / f"{name}.json").is_file(), f"docs/results/data/{name}.json is missing: bash scripts/results.sh"
+
+
+def test_bench_compare_of_a_build_against_itself_sees_the_same_physics(tmp_path):
+    """scripts/bench_compare.py on one build as both sides: the same hashes and settlements, and
+    the performance page's section renders its table from the JSON."""
+    import json
+    import os
+
+    build = Path(os.environ.get("DDA_CPP_BUILD_DIR", ROOT / "build"))
+    if not (build / "examples" / "bench_scaling").is_file():
+        import pytest
+
+        pytest.skip("examples/bench_scaling not built")
+    out = tmp_path / "compare.json"
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "bench_compare.py"), "--before", str(build), "--after",
+                    str(build), "--scenes", "grid26", "--rounds", "2", "--no-paper-run", "--json", str(out)],
+                   check=True, capture_output=True, text=True, timeout=300)
+    data = json.loads(out.read_text())
+    (scene,) = data["scenes"]
+    assert scene["scene"] == "grid26" and scene["blocks"] == 26
+    assert len(scene["before"]["step_ms"]) == len(scene["after"]["step_ms"]) == 2
+    assert scene["before"]["state_hash"] == scene["after"]["state_hash"]
+    assert scene["largest_settlement_change_m"] == 0.0
+    assert data["paper_run"] is None
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import results_performance
+
+    lines = results_performance.compare_lines(data)
+    row = next(line for line in lines if line.startswith("| `grid26`"))
+    assert "| 26 |" in row and "0.0e+00" in row

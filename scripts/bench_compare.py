@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Two builds of libdda side by side on bench_scaling's named scenes: the speed of a change.
+
+    python3 scripts/bench_compare.py --before /path/to/old/build [--after build] \\
+        [--scenes paper_box,grid26,grid101,grid1601,grid6401] [--rounds 3] [--json bench_compare.json]
+
+Each round runs `examples/bench_scaling --scenes SCENES --json` of both builds one after the
+other, in alternating order (before first in odd rounds, after first in even ones), so that the
+machine's drift (up to 30 % from minute to minute) falls on both. Per scene it records each round's
+median step (ms, wall), CPU per step (ms), open-close solves per step, the stage medians (ms) and
+each build's state hash and row settlements (m, the grids), and the commit each build was made
+from (its CMakeCache's source folder, `git describe`). The performance page
+(scripts/results_performance.py) shows the medians over the rounds, their ratio, and the largest
+change of a row's settlement between the builds (the same physics: below 1e-9 m). Each round also
+times one full default run of examples/biaxial_sand per build (the paper's test; wall and CPU s;
+--no-paper-run leaves it out).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+SCENES = "paper_box,grid26,grid101,grid1601,grid6401"
+STAGES = ["broad_phase", "contact_detect", "pattern", "assemble_block", "assemble_contact", "factorize", "solve",
+          "open_close", "update"]
+
+
+def commit_of(build: Path) -> str:
+    """The commit (git describe --always --dirty) of the source folder `build` was configured from."""
+    for line in (build / "CMakeCache.txt").read_text().splitlines():
+        if line.startswith("CMAKE_HOME_DIRECTORY:INTERNAL="):
+            source = line.split("=", 1)[1]
+            out = subprocess.run(["git", "-C", source, "describe", "--always", "--dirty"], capture_output=True,
+                                 text=True)
+            return out.stdout.strip() or "?"
+    return "?"
+
+
+def run(build: Path, scenes: str, threads: int) -> dict[str, dict]:
+    """bench_scaling's results of one run of `build`, by scene name."""
+    exe = build / "examples" / "bench_scaling"
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "bench.json"
+        cmd = [str(exe), "--scenes", scenes, "--json", str(out)] + (["--threads", str(threads)] if threads else [])
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        return {r["scene"]: r for r in json.loads(out.read_text())["sizes"]}
+
+
+def paper_run(build: Path) -> tuple[float, float]:
+    """Wall and CPU seconds of one full default run of examples/biaxial_sand (the paper's test,
+    no frames), its run folder thrown away."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run([str(build / "examples" / "biaxial_sand"), "--frame-every", "0", "-o", str(Path(tmp) / "run")],
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return wall, (cpu1.ru_utime + cpu1.ru_stime) - (cpu0.ru_utime + cpu0.ru_stime)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--before", type=Path, required=True, help="build folder of the code before the change")
+    p.add_argument("--after", type=Path, default=Path("build"), help="build folder of the code after (default: build)")
+    p.add_argument("--scenes", default=SCENES, help=f"bench_scaling's named scenes (default: {SCENES})")
+    p.add_argument("--rounds", type=int, default=3, help="alternating rounds (default 3)")
+    p.add_argument("--threads", type=int, default=0, help="Settings::threads of both (0: the default)")
+    p.add_argument("--no-paper-run", action="store_true",
+                   help="leave out the full default run of biaxial_sand (timed once per build and round)")
+    p.add_argument("--json", type=Path, default=Path("bench_compare.json"), help="output file")
+    a = p.parse_args(argv)
+    if a.rounds < 1:
+        p.error("--rounds must be at least 1")
+    builds = {"before": a.before, "after": a.after}
+    for name, build in builds.items():
+        if not (build / "examples" / "bench_scaling").exists():
+            p.error(f"--{name} {build}: no examples/bench_scaling there (build it with -DDDA_BUILD_EXAMPLES=ON)")
+    rounds: dict[str, list[dict]] = {"before": [], "after": []}
+    paper: dict[str, dict[str, list[float]]] = {name: {"wall_s": [], "cpu_s": []} for name in builds}
+    for r in range(a.rounds):
+        order = ["before", "after"] if r % 2 == 0 else ["after", "before"]
+        for name in order:
+            rounds[name].append(run(builds[name], a.scenes, a.threads))
+            if not a.no_paper_run:
+                wall, cpu = paper_run(builds[name])
+                paper[name]["wall_s"].append(wall)
+                paper[name]["cpu_s"].append(cpu)
+            print(f"bench_compare: round {r + 1}/{a.rounds} {name} done", file=sys.stderr)
+    scenes = []
+    for scene in a.scenes.split(","):
+        entry: dict = {"scene": scene, "blocks": int(rounds["after"][0][scene]["particles"])}
+        for name in builds:
+            runs = [rr[scene] for rr in rounds[name]]
+            entry[name] = {
+                "step_ms": [1e3 * x["step_seconds"] for x in runs],
+                "cpu_ms": [1e3 * x["step_cpu_seconds"] for x in runs],
+                "solves_per_step": runs[-1]["total_iterations"],
+                "stages_ms": {s: statistics.median(1e3 * x[s] for x in runs) for s in STAGES},
+                "state_hash": runs[-1]["state_hash"],
+                "row_settlement_m": runs[-1].get("row_settlement_m"),
+            }
+        b, f = entry["before"]["row_settlement_m"], entry["after"]["row_settlement_m"]
+        entry["largest_settlement_change_m"] = max(abs(x - y) for x, y in zip(b, f)) if b and f else None
+        scenes.append(entry)
+    data = {"command": " ".join(["python3", "scripts/bench_compare.py"] + (argv if argv is not None else sys.argv[1:])),
+            "before_commit": commit_of(a.before), "after_commit": commit_of(a.after), "rounds": a.rounds,
+            "scenes": scenes, "paper_run": None if a.no_paper_run else paper}
+    a.json.write_text(json.dumps(data, indent=1) + "\n")
+    for e in scenes:
+        before, after = statistics.median(e["before"]["step_ms"]), statistics.median(e["after"]["step_ms"])
+        print(f"{e['scene']:10s} before {before:9.3f} ms  after {after:9.3f} ms  x{before / after:.2f}")
+    if not a.no_paper_run:
+        before, after = (statistics.median(paper[n]["wall_s"]) for n in ("before", "after"))
+        print(f"paper run  before {before:9.3f} s   after {after:9.3f} s   x{before / after:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
