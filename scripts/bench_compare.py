@@ -10,7 +10,7 @@ other, in alternating order (before first in odd rounds, after first in even one
 machine's drift (up to 30 % from minute to minute) falls on both. Per scene it records each round's
 median step (ms, wall), CPU per step (ms), open-close solves per step, the stage medians (ms) and
 each build's state hash and row settlements (m, the grids), and the commit each build was made
-from (its CMakeCache's source folder, `git describe`). The performance page
+from (its CMakeCache's source folder). The performance page
 (scripts/results_performance.py) shows the medians over the rounds, their ratio, and the largest
 change of a row's settlement between the builds (the same physics: below 1e-9 m). Each round also
 times one full default run of examples/biaxial_sand per build (the paper's test; wall and CPU s;
@@ -34,13 +34,14 @@ STAGES = ["broad_phase", "contact_detect", "pattern", "assemble_block", "assembl
 
 
 def commit_of(build: Path) -> str:
-    """The commit (git describe --always --dirty) of the source folder `build` was configured from."""
+    """The commit of the source folder `build` was configured from, "+changes" when its libdda/ or
+    examples/ differ from it (as scripts/results.sh marks its runs)."""
     for line in (build / "CMakeCache.txt").read_text().splitlines():
         if line.startswith("CMAKE_HOME_DIRECTORY:INTERNAL="):
             source = line.split("=", 1)[1]
-            out = subprocess.run(["git", "-C", source, "describe", "--always", "--dirty"], capture_output=True,
-                                 text=True)
-            return out.stdout.strip() or "?"
+            out = subprocess.run(["git", "-C", source, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+            changed = subprocess.run(["git", "-C", source, "diff", "--quiet", "HEAD", "--", "libdda", "examples"])
+            return (out.stdout.strip() or "?") + ("+changes" if changed.returncode else "")
     return "?"
 
 
@@ -117,10 +118,12 @@ def main(argv: list[str] | None = None) -> int:
     a.json.write_text(json.dumps(data, indent=1) + "\n")
     for e in scenes:
         before, after = statistics.median(e["before"]["step_ms"]), statistics.median(e["after"]["step_ms"])
-        print(f"{e['scene']:10s} before {before:9.3f} ms  after {after:9.3f} ms  x{before / after:.2f}")
+        ratio = statistics.median(x / y for x, y in zip(e["before"]["step_ms"], e["after"]["step_ms"]))
+        print(f"{e['scene']:10s} before {before:9.3f} ms  after {after:9.3f} ms  x{ratio:.2f} (median of the rounds)")
     if not a.no_paper_run:
         before, after = (statistics.median(paper[n]["wall_s"]) for n in ("before", "after"))
-        print(f"paper run  before {before:9.3f} s   after {after:9.3f} s   x{before / after:.2f}")
+        ratio = statistics.median(x / y for x, y in zip(paper["before"]["wall_s"], paper["after"]["wall_s"]))
+        print(f"paper run  before {before:9.3f} s   after {after:9.3f} s   x{ratio:.2f} (median of the rounds)")
     return 0
 
 

@@ -130,16 +130,21 @@ def analysis_xml(steps: int, autotimestep: str = "no", autopenalty: str = "yes")
 '''
 
 
-def timed(cmd: list[str], cwd: Path, timeout: float) -> tuple[float, float, str]:
-    """Runs cmd; returns (wall s, CPU s of the child, user + system, its stdout)."""
+def timed(cmd: list[str], cwd: Path, timeout: float, completed_marker: str | None = None) -> tuple[float, float, str]:
+    """Runs cmd; returns (wall s, CPU s of the child, user + system, its stdout). A non-zero exit
+    is an error, unless its output holds `completed_marker` (a run that finished its work and then
+    crashed on the way out): then the stdout gets a line `exit-status N`."""
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     done = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    text = done.stdout
     if done.returncode != 0:
-        raise RuntimeError(f"{shlex.join(cmd)} failed ({done.returncode}): {done.stderr[-2000:]}")
-    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), done.stdout
+        if completed_marker is None or completed_marker not in text + done.stderr:
+            raise RuntimeError(f"{shlex.join(cmd)} failed ({done.returncode}): {done.stderr[-2000:]}")
+        text += f"\nexit-status {done.returncode}\n"
+    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), text
 
 
 def centroids(stdout: str, tag: str) -> list[tuple[float, float]]:
@@ -165,11 +170,13 @@ def ntdda_round(exe: Path, rows: int, steps: int, warmup: int, autotimestep: str
         out = {}
         for n in (warmup, warmup + steps):
             (d / "grid.ana").write_text(analysis_xml(n, autotimestep, autopenalty))
-            out[n] = timed([str(exe), "grid.geo", "grid.ana", "grid"], d, timeout)
-    (w0, c0, _), (w1, c1, text) = out[warmup], out[warmup + steps]
+            out[n] = timed([str(exe), "grid.geo", "grid.ana", "grid"], d, timeout, "analysis complete")
+    (w0, c0, t0), (w1, c1, text) = out[warmup], out[warmup + steps]
+    crashes = sorted({line.split()[1] for t in (t0, text) for line in t.splitlines() if line.startswith("exit-status")})
     return {"ms_per_step": 1e3 * (w1 - w0) / steps, "cpu_ms_per_step": 1e3 * (c1 - c0) / steps,
             "run_seconds": w1, "top_row_settlement_m": top_row_settlement(text, rows),
-            "blocks": len(centroids(text, "centroid0"))}
+            "blocks": len(centroids(text, "centroid0")),
+            "note": f"ntdda crashed after completing the analysis (exit status {', '.join(crashes)})" if crashes else ""}
 
 
 def libdda_round(build: Path, scene: str, steps: int, warmup: int, threads: int, timeout: float) -> dict:
@@ -247,6 +254,7 @@ def main(argv: list[str] | None = None) -> int:
                        "cpu_ms_per_step": median([r["cpu_ms_per_step"] for r in ntd]),
                        "ms_per_step_rounds": [r["ms_per_step"] for r in ntd],
                        "blocks_cut": ntd[-1]["blocks"],
+                       "note": "; ".join(sorted({r["note"] for r in ntd if r["note"]})),
                        "top_row_settlement_m": ntd[-1]["top_row_settlement_m"],
                        "settlement_note": "from ntdda_run's centroid0/centroid1 lines (block centroids "
                                           "before the first and after the last step)"}}

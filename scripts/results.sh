@@ -12,8 +12,9 @@
 # bench_scaling bench_small bench_supernodal, d2mm (the d = 2 mm ensemble, about 1.5 hours;
 # in a full run only with D2MM=1, otherwise its page keeps the data it has), and bench_compare
 # (BEFORE=/path/to/an/older/build: both builds side by side on the small scenes and the paper's run,
-# scripts/bench_compare.py; in a full run only with BEFORE set).
-# MEMBERS=N sets the two main ensembles' size (default 32), CAUSE_MEMBERS the cause ensembles'
+# scripts/bench_compare.py; in a full run only with BEFORE set), and peers (NTDDA=/path/to/ntdda_run:
+# libdda against ntdda, scripts/peers_ntdda.py; in a full run only with NTDDA set).
+# COMPARE_ROUNDS sets bench_compare's rounds (default 5). MEMBERS=N sets the two main ensembles' size (default 32), CAUSE_MEMBERS the cause ensembles'
 # (default 8), D2MM_MEMBERS the d = 2 mm one's (default 4).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -85,7 +86,11 @@ bench_small() {  # the static grids and the paper's 4-plate box (bench_scaling -
 }
 bench_compare() {  # the build before a change against this one (scripts/bench_compare.py)
   [ -x "${BEFORE:-}/examples/bench_scaling" ] || { echo "results: bench_compare needs BEFORE=/path/to/the/old/build" >&2; exit 2; }
-  record bench_compare python3 scripts/bench_compare.py --before "$BEFORE" --after "$build" --json "$runs/bench_compare.json"
+  record bench_compare python3 scripts/bench_compare.py --before "$BEFORE" --after "$build" --rounds "${COMPARE_ROUNDS:-5}" --json "$runs/bench_compare.json"
+}
+peers() {  # libdda against ntdda (NTDDA=/path/to/ntdda_run, built outside the repository: scripts/peers.sh)
+  [ -x "${NTDDA:-}" ] || { echo "results: peers needs NTDDA=/path/to/ntdda_run" >&2; exit 2; }
+  record peers_ntdda python3 scripts/peers_ntdda.py --ntdda "$NTDDA" --build "$build" --json "$runs/peers_ntdda.json"
 }
 bench_supernodal() {  # the engine's supernodal kernel against cholmod_factorize (consolidates once into the cache)
   record bench_supernodal bash -c "$build/examples/bench_supernodal --cache $runs/bench_cache --rounds 5 --steps 4 > $runs/bench_supernodal.txt"
@@ -94,8 +99,9 @@ bench_supernodal() {  # the engine's supernodal kernel against cholmod_factorize
 steps="ensemble_closed ensemble_circles causes layout_study verification speed_vs_error bench_scaling bench_small bench_supernodal"
 [ "${D2MM:-0}" = 1 ] && steps="$steps d2mm"
 [ -n "${BEFORE:-}" ] && steps="$steps bench_compare"
+[ -n "${NTDDA:-}" ] && steps="$steps peers"
 if [ -n "$only" ]; then
-  case " $steps d2mm bench_compare " in
+  case " $steps d2mm bench_compare peers " in
     *" $only "*) steps=$only ;;
     *) echo "results: no step '$only' (steps: $steps d2mm bench_compare)" >&2; exit 2 ;;
   esac

@@ -81,6 +81,12 @@ def page_lines(data: dict | None) -> list[str]:
               "ntdda's time per step is the difference of a run of W + N steps and one of W steps over N "
               f"(W = {data.get('warmup', '?')}), so it includes the output files ntdda writes every step. "
               "Ratio = ntdda / libdda.", "",
+              "This ntdda is rebuilt from the 2006 snapshot of the stored sources with the patches its "
+              "PROVENANCE.txt lists; on the 101-block grid most of its time goes to its own matrix routines (`multnew`, "
+              "then the `df*` stages, by `perf`), not to its output files. An ntdda measured earlier on the same "
+              "grids (issue 29's figures: 0.13-0.18 ms a step at 26 blocks, 1.1-1.7 ms at 101) ran 5-10x faster "
+              "than this build, from a source or build this comparison could not reproduce: read the ratios "
+              "as against this build only.", "",
               "| grid | blocks | steps | ntdda ms/step | libdda ms/step | ratio | ntdda CPU ms/step | "
               "libdda CPU ms/step | CPU ratio | top row settlement ntdda / libdda (m) |",
               "|---|---|---|---|---|---|---|---|---|---|"]
@@ -94,6 +100,7 @@ def page_lines(data: dict | None) -> list[str]:
                      f"{_ratio(n.get('cpu_ms_per_step'), d.get('cpu_ms_per_step'))} | {settle} |")
     notes = [f"- {g['grid']}: ntdda: {g['ntdda']['settlement_note']}" for g in data.get("grids", [])
              if g.get("ntdda", {}).get("top_row_settlement_m") is None and g["ntdda"].get("settlement_note")]
+    notes += [f"- {g['grid']}: {g['ntdda']['note']}" for g in data.get("grids", []) if g.get("ntdda", {}).get("note")]
     lines += [""] + (notes + [""] if notes else [])
     if data.get("command"):
         lines += [f"Command: `{data['command']}`", ""]

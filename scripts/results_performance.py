@@ -95,25 +95,32 @@ def compare_lines(compare: dict | None) -> list[str]:
     med = statistics.median
     lines += [f"`{compare['command']}`: commit {compare['before_commit']} (before) against {compare['after_commit']} "
               f"(after), {compare['rounds']} rounds, each running both builds one after the other in alternating "
-              "order. Median over the rounds of each run's median step (ms, wall); CPU is the process CPU time of a "
+              "order. Median over the rounds of each run's median step (ms, wall); the speed-up is the median of the "
+              "rounds' before / after ratios, with their range (the machine's speed drifts between rounds); CPU is "
+              "the process CPU time of a "
               "step; solves = open-close solves per step; the settlement change is the largest difference of a "
               "grid row's settlement between the builds (m).", "",
               "| scene | blocks | before (ms) | after (ms) | speed-up | CPU before | CPU after | solves before | "
               "solves after | settlement change (m) |",
               "|---|---|---|---|---|---|---|---|---|---|"]
+    def speedup(before: list[float], after: list[float]) -> str:
+        """The median of the rounds' ratios (each round's two runs are side by side), and their range."""
+        ratios = [x / y for x, y in zip(before, after)]
+        return f"{med(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f})"
+
     for e in compare["scenes"]:
         b, a = e["before"], e["after"]
         change = e.get("largest_settlement_change_m")
         lines.append(f"| `{e['scene']}` | {e['blocks']:,} | {med(b['step_ms']):.3g} | {med(a['step_ms']):.3g} | "
-                     f"{med(b['step_ms']) / med(a['step_ms']):.2f}x | {med(b['cpu_ms']):.3g} | {med(a['cpu_ms']):.3g} | "
+                     f"{speedup(b['step_ms'], a['step_ms'])} | {med(b['cpu_ms']):.3g} | {med(a['cpu_ms']):.3g} | "
                      f"{b['solves_per_step']:.2f} | {a['solves_per_step']:.2f} | "
                      f"{'-' if change is None else f'{change:.1e}'} |")
     paper = compare.get("paper_run")
     if paper:
         b, a = med(paper["before"]["wall_s"]), med(paper["after"]["wall_s"])
         lines += ["", f"The paper's full default run (`biaxial_sand`, no frames), once per build and round: "
-                      f"{b:.2f} s before, {a:.2f} s after ({b / a:.2f}x; CPU {med(paper['before']['cpu_s']):.2f} s "
-                      f"and {med(paper['after']['cpu_s']):.2f} s)."]
+                      f"{b:.2f} s before, {a:.2f} s after (speed-up {speedup(paper['before']['wall_s'], paper['after']['wall_s'])}; "
+                      f"CPU {med(paper['before']['cpu_s']):.2f} s and {med(paper['after']['cpu_s']):.2f} s)."]
     lines += ["", "Where the time of a step goes now (after; stage medians, ms):", "",
               "| scene | " + " | ".join(label for _, label in STAGES) + " |",
               "|---|" + "---|" * len(STAGES)]
