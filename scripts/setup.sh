@@ -33,7 +33,7 @@ python=${PYTHON:-python3}
 pymissing=()
 for p in "${python_packages[@]}"; do
   name=${p%%==*}  # a pinned package (NAME==VERSION) is missing when another version is installed
-  have=$("$python" -m pip show "$name" 2>/dev/null | sed -n 's/^Version: //p')
+  have=$("$python" -m pip show "$name" 2>/dev/null | sed -n 's/^Version: //p' || true)  # pip show fails for a package that is absent
   if [ -z "$have" ] || { [ "$name" != "$p" ] && [ "$have" != "${p#*==}" ]; }; then pymissing+=("$p"); fi
 done
 if [ ${#pymissing[@]} -gt 0 ]; then
