@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "dda/geometry.h"
+#include "crossing_edges.h"
 
 #include <boost/geometry.hpp>
 #include <cmath>
@@ -86,6 +87,7 @@ int orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
   return (v > 0) - (v < 0);
 }
 bool lex_less(const Vec2& p, const Vec2& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); }
+}  // namespace
 
 // A pair of non-adjacent edges of the closed polygon `v` that share a point (edge k runs from
 // vertex k to k + 1), as (i, j) with i < j, or (-1, -1) when there is none. Shamos-Hoey
@@ -94,7 +96,9 @@ bool lex_less(const Vec2& p, const Vec2& q) { return p.x() < q.x() || (p.x() == 
 // crossing if there is one (the leftmost crossing's edges are neighbours just before it).
 // Adjacent edges meet only at their shared vertex once collinear neighbours are refused,
 // which validate_polygon does before calling this.
-std::pair<int, int> crossing_edges(const std::vector<Vec2>& v) {
+std::pair<int, int> crossing_edges(const std::vector<Vec2>& v, SweepWork* work) {
+  SweepWork local;
+  SweepWork& count = work ? *work : local;
   const int n = static_cast<int>(v.size());
   struct Edge {
     Vec2 a, b;  // a before b lexicographically
@@ -110,6 +114,7 @@ std::pair<int, int> crossing_edges(const std::vector<Vec2>& v) {
   // would have stopped): the one that entered later is placed by its first endpoint against
   // the other's line, by its second endpoint when the first lies on that line.
   auto below = [&](int s_id, int t_id) {
+    ++count.order_comparisons;
     if (s_id == t_id) return false;
     const Edge& s = edges[s_id];
     const Edge& t = edges[t_id];
@@ -129,6 +134,7 @@ std::pair<int, int> crossing_edges(const std::vector<Vec2>& v) {
   std::pair<int, int> found{-1, -1};
   auto test = [&](int i, int j) {
     if (found.first >= 0 || i == j || adjacent(i, j)) return;
+    ++count.segment_tests;
     if (segments_intersect(edges[i].a, edges[i].b, edges[j].a, edges[j].b)) found = {std::min(i, j), std::max(i, j)};
   };
   struct Event {
@@ -168,7 +174,6 @@ std::pair<int, int> crossing_edges(const std::vector<Vec2>& v) {
   }
   return found;
 }
-}  // namespace
 
 std::string validate_polygon(const std::vector<Vec2>& v, double min_edge) {
   std::ostringstream msg;

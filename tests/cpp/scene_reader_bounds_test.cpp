@@ -4,7 +4,7 @@
 // value is quoted by a short excerpt only, and the polygon checks are O(n log n).
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <random>
 #include <string>
@@ -12,6 +12,8 @@
 #include "dda/dda.h"
 #include "dda/geometry.h"
 #include "dda/scene_io.h"
+
+#include "crossing_edges.h"
 
 using namespace dda;
 
@@ -79,9 +81,7 @@ TEST(SceneReaderBounds, JointTableIsSizedByTheGroupsInUse) {
                            R"(, "joint_group": 2147483647}], "joints": [{"group_a": 100000, "group_b": 2147483647,
                            "joint": {"friction_deg": 12}}, {"group_a": 5, "group_b": 6, "joint": {"friction_deg": 3}}]})";
   ASSERT_LT(text.size(), 2048u);
-  const auto t0 = std::chrono::steady_clock::now();
-  World w(scene_from_json(text));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  World w(scene_from_json(text));  // (a 40 GB table would not fit: bad_alloc)
   EXPECT_EQ(w.joint(0, 1).friction_deg, 12);
   EXPECT_EQ(w.joint(1, 0).friction_deg, 12);
   EXPECT_EQ(w.joint(0, 0).friction_deg, 0);  // no rule for (100000, 100000): the default joint
@@ -148,7 +148,9 @@ TEST(SceneReaderBounds, SweepAgreesWithTheQuadraticCheck) {
   EXPECT_GT(compared - crossing, 200);
 }
 
-// A 60,000-vertex polygon took 25 s (quadratic); the sweep takes milliseconds.
+// A 60,000-vertex polygon took 25 s (a quadratic all-pairs test, 1.8e9 segment tests); the sweep
+// tests each edge against its status neighbours only (at most 2 per event, 4n in all) and the
+// status orders by O(log n) comparisons per event. Counted, not timed.
 TEST(SceneReaderBounds, LargePolygonsAreCheckedInNLogN) {
   const int n = 60000;
   std::vector<Vec2> v;
@@ -156,11 +158,19 @@ TEST(SceneReaderBounds, LargePolygonsAreCheckedInNLogN) {
     const double a = 2 * kPi * k / n, r = k % 2 ? 1.0 : 1.001;
     v.emplace_back(r * std::cos(a), r * std::sin(a));
   }
-  auto t0 = std::chrono::steady_clock::now();
+  SweepWork work;
+  EXPECT_EQ(crossing_edges(v, &work), std::make_pair(-1, -1));
   EXPECT_EQ(validate_polygon(v), "");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  const double log2n = std::log2(n);
+  std::printf("[measured] %d vertices: %ld segment tests, %ld status comparisons (%.1f per event)\n", n,
+              work.segment_tests, work.order_comparisons, work.order_comparisons / (2.0 * n));
+  EXPECT_LE(work.segment_tests, 4L * n);
+  EXPECT_LE(work.order_comparisons, static_cast<long>(2 * n * (4 * log2n + 8)));
+  EXPECT_GT(work.segment_tests, n / 2);  // the counters count
   std::swap(v[n / 2], v[n / 2 + 2]);  // two edges now cross
-  t0 = std::chrono::steady_clock::now();
+  work = SweepWork{};
+  EXPECT_NE(crossing_edges(v, &work).first, -1);
   expect_mentions(validate_polygon(v), {"self-intersecting", "edge"});
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_LE(work.segment_tests, 4L * n);
+  EXPECT_LE(work.order_comparisons, static_cast<long>(2 * n * (4 * log2n + 8)));
 }
