@@ -34,6 +34,7 @@ add_library(dda STATIC
   src/solver/supernodal_cholmod.cpp
   src/solver/supernodal_factor.cpp
   src/state_hash.cpp
+  src/step_context.cpp
   src/step_cuts.cpp
   src/tasks.cpp
   src/time_step.cpp

@@ -13,7 +13,8 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDDA_SA
 # dda command line (analyze_run needs the analysis library, left out here). The installed
 # package's consumer is left out: an instrumented libdda.a wants the sanitizers' runtimes, which
 # the exported package does not carry.
-tests=$(cd "$root/tests/cpp" && ls *_test.cpp | sed 's/\.cpp$//' | grep -v '^analysis_')
+# (step_allocation_test replaces the C allocator, which ASan's runtime owns: not built here.)
+tests=$(cd "$root/tests/cpp" && ls *_test.cpp | sed 's/\.cpp$//' | grep -v '^analysis_' | grep -v '^step_allocation_test$')
 # shellcheck disable=SC2086  # one target a word
 cmake --build "$build" -j "$(nproc)" --target biaxial_sand bench_scaling incline_slide layout_study speed_vs_error dda_cli $tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \

@@ -77,21 +77,27 @@ ContactSprings contact_springs(const ContactKinematics& kin, ContactState state,
 void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
   const std::vector<Contact>& contacts = world.contacts();
   const size_t n = contacts.size();
+  // A contact's springs follow from its state and its kinematics and pn, ks, which stay as they
+  // are while K keeps its contact terms (assembled_states): only a changed contact's are redone.
+  const bool afresh = sys.assembled_states.size() != n;
   ctx.springs.resize(n);
   for (size_t c = 0; c < n; ++c)
-    ctx.springs[c] = contact_springs(ctx.kin[c], contacts[c].state, ctx.penalty, ctx.shear_penalty);
+    if (afresh || contacts[c].state != sys.assembled_states[c])
+      ctx.springs[c] = contact_springs(ctx.kin[c], contacts[c].state, ctx.penalty, ctx.shear_penalty);
   sys.rewritten.clear();
-  if (sys.assembled_states.size() != n) {
+  if (afresh) {
     // Afresh: block terms, then every contact.
     std::copy(sys.base_values.begin(), sys.base_values.end(), sys.K.valuePtr());
     sys.F = sys.base_rhs;
     add_contact_terms(world, ctx, sys, CouplingPart::Both);
     sys.rewrote_all = true;
+    sys.k_matches_factor = false;
   } else {
     // Since the last assembly (same pattern, block terms, pn) only state changes moved K: the
     // slots of the contacts that changed are rewritten; F (friction follows each iterate's
     // normal force) is summed afresh.
-    std::vector<int> dirty;
+    std::vector<int>& dirty = sys.dirty_slots;
+    dirty.clear();
     for (size_t c = 0; c < n; ++c) {
       if (contacts[c].state == sys.assembled_states[c]) continue;
       const ContactKinematics& k = ctx.kin[c];
@@ -103,6 +109,7 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     std::sort(dirty.begin(), dirty.end());
     dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
     for (int slot : dirty) reassemble_slot(ctx, sys, slot);
+    if (sys.k_matches_factor) sys.slots_since_factor.insert(sys.slots_since_factor.end(), dirty.begin(), dirty.end());
     sys.F = sys.base_rhs;
     add_contact_terms(world, ctx, sys, CouplingPart::RhsOnly);
     sys.rewrote_all = false;

@@ -16,10 +16,9 @@ Aabb block_bounds(const Blocks& blocks, int i, double margin) {
   return {lo.array() - margin, hi.array() + margin};
 }
 
-std::vector<Aabb> block_bounds(const Blocks& blocks, double margin) {
-  std::vector<Aabb> out(blocks.count());
+void block_bounds(const Blocks& blocks, double margin, std::vector<Aabb>& out) {
+  out.resize(static_cast<size_t>(blocks.count()));
   for (int i = 0; i < blocks.count(); ++i) out[i] = block_bounds(blocks, i, margin);
-  return out;
 }
 
 namespace {
@@ -30,26 +29,36 @@ bool overlap(const Aabb& a, const Aabb& b) {
 }  // namespace
 
 std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, double d0) {
-  return find_candidate_pairs(world, block_bounds(world.blocks(), d0 / 2));
+  BroadPhaseScratch scratch;
+  block_bounds(world.blocks(), d0 / 2, scratch.boxes);
+  std::vector<std::pair<int, int>> pairs;
+  find_candidate_pairs(world, scratch.boxes, scratch, pairs);
+  return pairs;
 }
 
-std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, const std::vector<Aabb>& box) {
+void find_candidate_pairs(const World& world, const std::vector<Aabb>& box, BroadPhaseScratch& scratch,
+                          std::vector<std::pair<int, int>>& pairs) {
   const Blocks& blocks = world.blocks();
   const int n = blocks.count();
-  std::vector<std::pair<int, int>> pairs;
-  if (n < 2) return pairs;
+  pairs.clear();
+  if (n < 2) return;
   auto accept = [&](int i, int j) {
     if (blocks.free_dofs[i] == 0 && blocks.free_dofs[j] == 0) return;
     if (!world.joint(i, j).contact_enabled) return;
     if (overlap(box[i], box[j])) pairs.emplace_back(std::min(i, j), std::max(i, j));
   };
   // Blocks larger than 4x the median extent (plates, bases) go to an all-against-them list.
-  std::vector<double> extent(n);
+  std::vector<double>& extent = scratch.extent;
+  extent.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) extent[i] = (box[i].hi - box[i].lo).maxCoeff();
-  std::vector<double> sorted = extent;
+  std::vector<double>& sorted = scratch.sorted;
+  sorted.assign(extent.begin(), extent.end());
   std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
   const double median = sorted[n / 2];
-  std::vector<int> large, small;
+  std::vector<int>& large = scratch.large;
+  std::vector<int>& small = scratch.small;
+  large.clear();
+  small.clear();
   for (int i = 0; i < n; ++i) (extent[i] > 4 * median ? large : small).push_back(i);
 
   for (size_t a = 0; a < large.size(); ++a) {
@@ -82,13 +91,17 @@ std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, const 
       return std::pair<int, int>(cx, cy);
     };
     // Counting sort of the blocks by the cell of their box's lower corner (CSR).
-    std::vector<int> start(static_cast<size_t>(nx) * ny + 1, 0), members(small.size());
+    std::vector<int>& start = scratch.start;
+    std::vector<int>& members = scratch.members;
+    start.assign(static_cast<size_t>(nx) * ny + 1, 0);
+    members.resize(small.size());
     for (int i : small) {
       auto [cx, cy] = cell_of(box[i].lo);
       ++start[static_cast<size_t>(cy) * nx + cx + 1];
     }
     for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-    std::vector<int> fill(start.begin(), start.end() - 1);
+    std::vector<int>& fill = scratch.fill;
+    fill.assign(start.begin(), start.end() - 1);
     for (int i : small) {
       auto [cx, cy] = cell_of(box[i].lo);
       members[fill[static_cast<size_t>(cy) * nx + cx]++] = i;
@@ -108,11 +121,11 @@ std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, const 
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  return pairs;
 }
 
 void broad_phase(const World& world, StepContext& ctx) {
-  ctx.pairs = find_candidate_pairs(world, world.search_distance());
+  block_bounds(world.blocks(), world.search_distance() / 2, ctx.broad.boxes);
+  find_candidate_pairs(world, ctx.broad.boxes, ctx.broad, ctx.pairs);
 }
 
 }  // namespace dda

@@ -7,31 +7,20 @@
 #include <utility>
 #include <vector>
 
+#include "bounding_boxes.h"
 #include "step_context.h"
 
 namespace dda {
 
-struct Aabb {
-  Vec2 lo, hi;
-  bool contains(const Vec2& p) const { return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y(); }
-  // The box of segment ab overlaps this one.
-  bool overlaps_segment(const Vec2& a, const Vec2& b) const {
-    return std::max(a.x(), b.x()) >= lo.x() && std::min(a.x(), b.x()) <= hi.x() && std::max(a.y(), b.y()) >= lo.y() &&
-           std::min(a.y(), b.y()) <= hi.y();
-  }
-};
-
-// Axis-aligned bounding box of block i (m), grown by `margin` on every side.
-Aabb block_bounds(const Blocks& blocks, int i, double margin);
-// The same for every block.
-std::vector<Aabb> block_bounds(const Blocks& blocks, double margin);
-
 // Candidate pairs (i < j, sorted) whose boxes grown by d0/2 overlap; pairs of two blocks
 // without free unknowns, or whose joint disables contact, are left out.
 std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, double d0);
-// The same over given boxes (one per block, already grown), e.g. of the moved geometry.
-std::vector<std::pair<int, int>> find_candidate_pairs(const World& world, const std::vector<Aabb>& boxes);
+// The same over given boxes (one per block, already grown), e.g. of the moved geometry, into
+// `pairs`, with the working lists of `scratch` (`boxes` may be scratch.boxes).
+void find_candidate_pairs(const World& world, const std::vector<Aabb>& boxes, BroadPhaseScratch& scratch,
+                          std::vector<std::pair<int, int>>& pairs);
 
+// ctx.pairs: the candidates of the blocks as they are, with the search distance d0.
 void broad_phase(const World& world, StepContext& ctx);
 
 }  // namespace dda

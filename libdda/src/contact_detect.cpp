@@ -286,7 +286,9 @@ void contact_detect(const World& world, std::vector<Contact>& contacts, StepCont
   const Blocks& blocks = world.blocks();
   const Settings& s = world.settings();
   const double h1 = deg_to_rad(s.angle_tolerance_deg);
-  std::vector<DetectedContact> found;
+  DetectionScratch& m = ctx.detection;
+  std::vector<DetectedContact>& found = m.found;
+  found.clear();
   auto detect_range = [&](size_t from, size_t to, std::vector<DetectedContact>& out) {
     for (size_t q = from; q < to; ++q) {
       const auto [i, j] = ctx.pairs[q];
@@ -296,7 +298,8 @@ void contact_detect(const World& world, std::vector<Contact>& contacts, StepCont
   // Each half of the pairs into its own list, the second appended after the first: the pairs'
   // contacts in the same order as on one thread.
   const bool two_threads = ctx.pairs.size() >= kTwoThreadDetectionPairs && world.tasks().threads() > 1;
-  std::vector<DetectedContact> second;
+  std::vector<DetectedContact>& second = m.second;
+  second.clear();
   in_two_halves(world.tasks(), ctx.pairs.size(), two_threads,
                 [&](size_t from, size_t to, int half) { detect_range(from, to, half == 0 ? found : second); });
   found.insert(found.end(), second.begin(), second.end());
@@ -306,10 +309,11 @@ void contact_detect(const World& world, std::vector<Contact>& contacts, StepCont
   // earliest contact, the one that answers for the key: two flat lists, where hash maps cost an
   // allocation per entry at every step.
   const std::vector<Contact>& old = contacts;
-  using KeyedContact = std::pair<std::array<int, 5>, int>;
-  std::vector<KeyedContact> by_key, by_vertex;
-  by_key.reserve(old.size());
-  by_vertex.reserve(2 * old.size());
+  using KeyedContact = DetectionScratch::KeyedContact;
+  std::vector<KeyedContact>& by_key = m.by_key;
+  std::vector<KeyedContact>& by_vertex = m.by_vertex;
+  by_key.clear();
+  by_vertex.clear();
   for (int k = 0; k < static_cast<int>(old.size()); ++k) {
     const Contact& c = old[k];
     by_key.emplace_back(contact_key(c.kind, c.a, c.va, c.b, c.vb), k);
@@ -326,8 +330,10 @@ void contact_detect(const World& world, std::vector<Contact>& contacts, StepCont
     return it != list.end() && it->first == key ? it->second : -1;
   };
   // Which remembered contact each found one continues: in found order, first come first served.
-  std::vector<char> used(old.size(), 0);
-  std::vector<int> previous(found.size(), -1);
+  std::vector<char>& used = m.used;
+  used.assign(old.size(), 0);
+  std::vector<int>& previous = m.previous;
+  previous.assign(found.size(), -1);
   for (size_t q = 0; q < found.size(); ++q) {
     const DetectedContact& d = found[q];
     int prev = earliest(by_key, contact_key(d.kind, d.a, d.va, d.b, d.vb));
@@ -336,13 +342,14 @@ void contact_detect(const World& world, std::vector<Contact>& contacts, StepCont
     if (prev >= 0) used[prev] = 1;
     previous[q] = prev;
   }
-  std::vector<Contact> next(found.size());
+  std::vector<Contact>& next = m.next;
+  next.assign(found.size(), Contact{});
   ctx.kin.assign(found.size(), ContactKinematics{});
   in_two_halves(world.tasks(), found.size(), two_threads, [&](size_t from, size_t to, int) {
     for (size_t q = from; q < to; ++q)
       continue_contact(world, found[q], previous[q] >= 0 ? &old[previous[q]] : nullptr, next[q], ctx.kin[q]);
   });
-  contacts = std::move(next);
+  contacts.swap(next);  // (the last step's contacts' memory serves the next step's)
   ctx.start_state.resize(contacts.size());
   ctx.start_slip.resize(contacts.size());
   ctx.flips.assign(contacts.size(), 0);

@@ -21,17 +21,6 @@
 
 namespace dda {
 
-// A contact candidate found in the current geometry (before matching with memory).
-struct DetectedContact {
-  ContactKind kind;
-  int a, va, b, vb;
-  Vec2 point;   // on block a (the vertex) (m)
-  Vec2 normal;  // unit, from b toward a
-  double gap;   // signed normal gap (m)
-  double edge_ratio = 0;  // vertex-edge: projection parameter w on edge vb of b
-  double length = 0;      // L_c (m)
-};
-
 // All contacts between blocks i and j (i < j) in the current geometry: d0 the search distance
 // and d9 the penetration limit (m), angle_tolerance_rad the edge-to-edge angle tolerance.
 void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,

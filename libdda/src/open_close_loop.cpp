@@ -74,7 +74,7 @@ for (;;) {
     assemble_contact(world, ctx, solver);
     ctx.report.times.assemble_contact += seconds_since(t0);
   }
-  ctx.report.residual = linear_solve(world, ctx, solver);
+  linear_solve(world, ctx, solver, Residual::Deferred);
   t0 = StageClock::now();
   int changes = open_close(s, w0, contacts, ctx);
   ctx.report.times.open_close += seconds_since(t0);
@@ -103,7 +103,7 @@ for (;;) {
     t0 = StageClock::now();
     assemble_contact(world, ctx, solver);
     ctx.report.times.assemble_contact += seconds_since(t0);
-    ctx.report.residual = linear_resolve(world, ctx, solver);
+    linear_resolve(world, ctx, solver, Residual::Deferred);
     t0 = StageClock::now();
     changes = open_close(s, w0, contacts, ctx);
     ctx.report.times.open_close += seconds_since(t0);
@@ -139,6 +139,10 @@ for (;;) {
 }
 ctx.report.open_close_iterations = it;
 ctx.report.total_iterations += it;
+// (K and F are the last solve's: every way out of the loop follows a solve, and only the
+// states moved since. One residual a loop, not one a solve: on a small system it cost as much
+// as the solve.)
+ctx.report.residual = solve_residual(solver);
   return converged;
 }
 

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "bounding_boxes.h"
 #include "dda/world.h"
 
 namespace dda {
@@ -66,6 +67,29 @@ inline void append_spring_change(const ContactSprings& was, const ContactSprings
     }
 }
 
+// A contact candidate found in the current geometry (before matching with memory).
+struct DetectedContact {
+  ContactKind kind;
+  int a, va, b, vb;
+  Vec2 point;   // on block a (the vertex) (m)
+  Vec2 normal;  // unit, from b toward a
+  double gap;   // signed normal gap (m)
+  double edge_ratio = 0;  // vertex-edge: projection parameter w on edge vb of b
+  double length = 0;      // L_c (m)
+};
+
+// Contact detection's lists (contact_detect.cpp), kept between steps like BroadPhaseScratch.
+struct DetectionScratch {
+  using KeyedContact = std::pair<std::array<int, 5>, int>;
+  std::vector<DetectedContact> found, second;  // the pairs' contacts (second: the other thread's half)
+  std::vector<KeyedContact> by_key, by_vertex;  // the last step's contacts by key
+  std::vector<char> used;                       // per last step's contact
+  std::vector<int> previous;                    // per found contact: the one it continues, or -1
+  std::vector<Contact> next;                    // the new contacts, swapped with the world's
+};
+
+// The working data of one step. World keeps one across steps and begins each step with
+// begin_step, which empties every list but keeps its memory: a warm step allocates nothing.
 struct StepContext {
   double dt = 0;
   double penalty = 0;       // pn
@@ -92,6 +116,15 @@ struct StepContext {
   // Solution: D per block over all six unknowns (prescribed ones filled in).
   std::vector<Vec6> d;
   StepReport report;
+  // Working memory of the stages, with no meaning between them.
+  BroadPhaseScratch broad;
+  DetectionScratch detection;
+  std::vector<double> moves;                     // largest vertex move per block (m)
+  std::vector<Aabb> moved_boxes;                 // pair_reached_unseen: boxes of the moved blocks
+  std::vector<std::pair<int, int>> moved_pairs;  // and their candidate pairs
 };
+
+// `ctx` as a new StepContext would be, its lists' memory kept.
+void begin_step(StepContext& ctx);
 
 }  // namespace dda

@@ -10,24 +10,29 @@
 
 namespace dda {
 
-std::vector<double> largest_vertex_moves(const Blocks& b, const std::vector<Vec6>& d) {
-  std::vector<double> moves(static_cast<size_t>(b.count()), 0.0);
-  for (int i = 0; i < b.count(); ++i) {
-    if (b.model[i] == BlockModel::Fixed) continue;
-    const Vec2 c = b.centroid[i];
-    double largest = 0;
-    for (int k = 0; k < b.vertex_count(i); ++k) {
-      const Vec2 x = b.vertex(i, k) - c;
-      largest = std::max(largest, (displacement_matrix(x.x(), x.y()) * d[i]).squaredNorm());
-    }
-    moves[i] = std::sqrt(largest);
+namespace {
+// Largest vertex displacement T(x) D of block i (m; 0 for a fixed block).
+double largest_vertex_move(const Blocks& b, const std::vector<Vec6>& d, int i) {
+  if (b.model[i] == BlockModel::Fixed) return 0;
+  const Vec2 c = b.centroid[i];
+  double largest = 0;
+  for (int k = 0; k < b.vertex_count(i); ++k) {
+    const Vec2 x = b.vertex(i, k) - c;
+    largest = std::max(largest, (displacement_matrix(x.x(), x.y()) * d[i]).squaredNorm());
   }
-  return moves;
+  return std::sqrt(largest);
+}
+}  // namespace
+
+void largest_vertex_moves(const Blocks& b, const std::vector<Vec6>& d, std::vector<double>& moves) {
+  moves.resize(static_cast<size_t>(b.count()));
+  for (int i = 0; i < b.count(); ++i) moves[i] = largest_vertex_move(b, d, i);
 }
 
 double max_displacement_ratio(const Blocks& b, const std::vector<Vec6>& d, double w0) {
-  const std::vector<double> moves = largest_vertex_moves(b, d);
-  return (moves.empty() ? 0.0 : *std::max_element(moves.begin(), moves.end())) / w0;
+  double largest = 0;
+  for (int i = 0; i < b.count(); ++i) largest = std::max(largest, largest_vertex_move(b, d, i));
+  return largest / w0;
 }
 
 double next_time_step(const Settings& s, double dt, double ratio, int open_close_iterations, int attempts,
@@ -51,11 +56,12 @@ double next_time_step(const Settings& s, double dt, double ratio, int open_close
   return std::min(s.max_time_step, dt * factor);
 }
 
-std::pair<int, int> pair_reached_unseen(const World& world, const StepContext& ctx) {
+std::pair<int, int> pair_reached_unseen(const World& world, StepContext& ctx) {
   const Blocks& b = world.blocks();
   const double margin = world.search_distance() / 2;
   const bool exact = world.settings().exact_rotation;
-  std::vector<Aabb> boxes(b.count());
+  std::vector<Aabb>& boxes = ctx.moved_boxes;
+  boxes.resize(static_cast<size_t>(b.count()));
   for (int i = 0; i < b.count(); ++i) {
     Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
     for (int k = 0; k < b.vertex_count(i); ++k) {
@@ -65,13 +71,15 @@ std::pair<int, int> pair_reached_unseen(const World& world, const StepContext& c
     }
     boxes[i] = {lo.array() - margin, hi.array() + margin};
   }
-  for (const auto& p : find_candidate_pairs(world, boxes))
+  find_candidate_pairs(world, boxes, ctx.broad, ctx.moved_pairs);
+  for (const auto& p : ctx.moved_pairs)
     if (!std::binary_search(ctx.pairs.begin(), ctx.pairs.end(), p)) return p;
   // A candidate pair whose blocks moved towards each other by more than d0 in all may have closed
   // a gap the contact search (gaps up to d0) did not see. Every contact it saw ends the step
   // closed, or open without penetrating, its penetration at most d9 (World::step), so moved
   // polygons overlapping by a mean width 2A/P beyond d9 met where no contact was.
-  const std::vector<double> moves = largest_vertex_moves(b, ctx.d);
+  std::vector<double>& moves = ctx.moves;
+  largest_vertex_moves(b, ctx.d, moves);
   const double d0 = world.search_distance(), d9 = world.penetration_limit();
   for (const auto& [i, j] : ctx.pairs) {
     if (moves[i] + moves[j] <= d0) continue;

@@ -9,9 +9,9 @@ namespace dda {
 // every moving block is displaced by T(x) D; the exact-rotation update differs only at
 // second order.
 double max_displacement_ratio(const Blocks& blocks, const std::vector<Vec6>& d, double w0);
-// Largest vertex displacement T(x) D of each block (m; 0 for fixed blocks). `d`: one Vec6 per
-// block (the unknowns of [S88] eq. 2.3).
-std::vector<double> largest_vertex_moves(const Blocks& blocks, const std::vector<Vec6>& d);
+// Largest vertex displacement T(x) D of each block (m; 0 for fixed blocks) into `moves` (one per
+// block). `d`: one Vec6 per block (the unknowns of [S88] eq. 2.3).
+void largest_vertex_moves(const Blocks& blocks, const std::vector<Vec6>& d, std::vector<double>& moves);
 
 // The time step after an accepted step of `dt` (s) with displacement ratio `ratio` (-): it grows
 // at most 1.3 x and shrinks as sqrt(g2 / ratio) when the ratio exceeded g2, never above
@@ -29,7 +29,8 @@ double next_time_step(const Settings& s, double dt, double ratio, int open_close
 // first pair that is a candidate in the moved geometry but was not in ctx.pairs, else the first
 // candidate pair moved by more than d0 in all whose moved polygons overlap by a mean width
 // 2A/P beyond the accepted penetration d9, or (-1, -1) if there is none.
-std::pair<int, int> pair_reached_unseen(const World& world, const StepContext& ctx);
+// (Its working lists are ctx's moved_boxes, moved_pairs, moves and broad.)
+std::pair<int, int> pair_reached_unseen(const World& world, StepContext& ctx);
 
 // Whether an attempt moved too far and must be redone: ratio > 3 g2.
 inline bool displacement_too_large(const Settings& s, double ratio) {

@@ -219,6 +219,7 @@ World::World(const Scene& scene) : scene_(scene) {
   own_tasks_ = std::make_unique<ThreadPool>(s.threads);
   tasks_ = own_tasks_.get();
   solver_ = new SolverState(s.linear_solver, s.diagnostics);
+  step_ = std::make_unique<StepContext>();
 }
 
 World::~World() { delete solver_; }
@@ -236,6 +237,7 @@ World& World::operator=(World&& o) noexcept {
   cut_log_ = std::move(o.cut_log_);
   solver_ = o.solver_;
   o.solver_ = nullptr;
+  step_ = std::move(o.step_);
   own_tasks_ = std::move(o.own_tasks_);
   tasks_ = o.tasks_;
   o.tasks_ = nullptr;
@@ -396,7 +398,8 @@ void count_contact_states(const std::vector<Contact>& contacts, StepReport& repo
 // The step pipeline: each stage is a function of its own file, timed under its own name, and is
 // handed the parts of state_ it writes.
 StepReport World::step() {
-  StepContext ctx;
+  StepContext& ctx = *step_;
+  begin_step(ctx);
   StageTimes& times = ctx.report.times;
   ctx.report.step = state_.step;
   timed(times.broad_phase, [&] { broad_phase(*this, ctx); });

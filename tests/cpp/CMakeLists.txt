@@ -34,6 +34,7 @@ set(DDA_TESTS
   settings_table_test
   specimen_layout_test
   specimen_perturbation_test
+  step_allocation_test
   supernodal_factor_test
   supernodal_kernel_test
   tasks_test
@@ -43,6 +44,10 @@ set(DDA_TESTS
   verification_test)
 foreach(name ${DDA_TESTS})
   if(name MATCHES "^analysis_" AND NOT TARGET dda::analysis)
+    continue()
+  endif()
+  # The allocation count replaces the C allocator, which the sanitizers' runtime owns.
+  if(name STREQUAL "step_allocation_test" AND DDA_SANITIZE)
     continue()
   endif()
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)

@@ -14,6 +14,7 @@
 #include "assemble_contact.h"
 #include "dda/dda.h"
 #include "stage_fixtures.h"
+#include "solver/block_cholesky.h"
 #include "solver/linear_solve.h"
 
 using namespace dda;
@@ -194,4 +195,42 @@ TEST(ContactSprings, StateChangesGoAsTheirSpringsUpdates) {
   }
   EXPECT_EQ(sys.factorizations, 1);
   EXPECT_EQ(sys.updates, 2);
+}
+
+// On the block L D L^T path, a state change between two solves refactorises only the columns of
+// the factor that the changed slots reach (and their elimination-tree ancestors): each round
+// changes one contact, and the solve has the bits of a fresh factorisation of the same K.
+TEST(ContactSprings, ABlockFactorRedoesOnlyTheColumnsAChangeReachesWithTheBitsOfAFreshOne) {
+  StepContext ctx;
+  World world = resting_blocks(ctx);
+  SolverState sys(LinearSolverKind::BlockCholesky);
+  build_system_pattern(world, ctx, sys);
+  assemble_block(world, ctx);
+  load_block_terms(world, ctx, sys);
+  cycle_states(world, 0);
+  assemble_contact(world, ctx, sys);
+  linear_solve(world, ctx, sys);
+  ASSERT_EQ(sys.active, LinearSolverKind::BlockCholesky);
+  std::vector<Contact>& contacts = WorldAccess::state(world).contacts;
+  const int rounds = static_cast<int>(contacts.size());
+  for (int c = 0; c < rounds; ++c) {
+    contacts[c].state = contacts[c].state == ContactState::Open ? ContactState::Locked : ContactState::Open;
+    contacts[c].slip_sign = 0;
+    assemble_contact(world, ctx, sys);
+    linear_solve(world, ctx, sys);
+    SolverState fresh(LinearSolverKind::BlockCholesky);
+    StepContext fctx = ctx;
+    build_system_pattern(world, fctx, fresh);
+    load_block_terms(world, fctx, fresh);
+    assemble_contact(world, fctx, fresh);
+    linear_solve(world, fctx, fresh);
+    EXPECT_EQ(fresh.partial_refactorizations, 0);
+    for (size_t i = 0; i < ctx.d.size(); ++i) EXPECT_EQ(ctx.d[i], fctx.d[i]) << "contact " << c << ", block " << i;
+  }
+  const int nodes = sys.blocks->nodes;
+  std::printf("[measured] %d single-contact changes over %d factor columns: %ld columns redone (%.2f of a full factor)\n",
+              rounds, nodes, sys.refactored_columns, sys.refactored_columns / (1.0 * rounds * nodes));
+  EXPECT_EQ(sys.partial_refactorizations, rounds);
+  EXPECT_LT(sys.refactored_columns, rounds * nodes);
+  EXPECT_GT(sys.refactored_columns, 0);
 }

@@ -134,6 +134,7 @@ struct SolverState {
   std::vector<std::array<int, 6>> dof_index;  // per block: global index or -1 (prescribed)
   SparseMatrix K;                             // lower triangle
   Eigen::VectorXd F;
+  Eigen::VectorXd solution, residual_vector;  // the last solve's x and K x - F (kept, not reallocated)
   std::vector<double> base_values;            // block terms only, copied each iteration
   Eigen::VectorXd base_rhs;
   // For each block pair slot: value index of entry (a, b) of the 6 x 6 coupling (row-major),
@@ -157,6 +158,9 @@ struct SolverState {
   bool supernodal = false;  // CHOLMOD path: the last analysis made a supernodal factor
   long supernodes = 0;      // and its supernodes (0: simplicial)
   long analyses = 0, factorizations = 0, updates = 0, predictions = 0;  // predictions: predict_displacement
+  // Block L D L^T path: factorisations that redid only the columns a change reached, and those
+  // columns, summed over them.
+  long partial_refactorizations = 0, refactored_columns = 0;
   double factorization_seconds = 0;  // CHOLMOD path: wall time of its numeric factorisations so far (s)
   // Of `analyses`: made on another thread from the moment the pattern was built
   // (analyses_ahead), and of those, taken at the end of a prediction (beside it).
@@ -176,6 +180,12 @@ struct SolverState {
   // contacts changed state); every other entry holds what the assembly before gave it.
   bool rewrote_all = true;
   std::vector<int> rewritten;
+  std::vector<int> dirty_slots;  // assemble_contact's working list: the slots to rewrite
+  // Block L D L^T path: K is the last factor's but for the entries of the slots listed (true only
+  // after a factorisation, and while only assemble_contact's rewrites of slots followed it), so
+  // that the next factorisation redoes only the columns they reach (solver/block_cholesky.h).
+  bool k_matches_factor = false;
+  std::vector<int> slots_since_factor;
   // build_system_pattern's working lists, kept so that a warm step allocates none of them.
   struct PatternScratch {
     std::vector<std::pair<long long, int>> keyed;  // (pair key, contact), sorted

@@ -134,6 +134,7 @@ struct WorldState {
 };
 
 struct SolverState;  ///< factorisation kept between steps (dda/solver.h)
+struct StepContext;  ///< the step pipeline's working data (libdda/src/step_context.h)
 struct CheckpointAccess;
 struct WorldAccess;
 
@@ -256,6 +257,7 @@ class World {
   int groups_ = 1;
   std::vector<StepReport> cut_log_;
   SolverState* solver_ = nullptr;  // (deleted before the task systems: it finishes its tasks)
+  std::unique_ptr<StepContext> step_;  // kept across steps, so that a warm step allocates nothing
   std::unique_ptr<ThreadPool> own_tasks_;
   TaskSystem* tasks_ = nullptr;
   double set_dt_ = 0, w0_ = 0, d0_ = 0, d9_ = 0, e_max_ = 0;

@@ -50,6 +50,7 @@ void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, in
 }  // namespace
 
 void add_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Mat6& kij) {
+  sys.k_matches_factor = false;  // (a write the partial refactorisation does not track)
   add_coupling_entries(sys, ctx, slot, i, j, [&](int a, int c) { return kij(a, c); });
 }
 
@@ -66,6 +67,7 @@ void add_load(SolverState& sys, int i, const Vec6& f) {
 
 void load_block_terms(const World& world, const StepContext& ctx, SolverState& sys) {
   std::fill(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros(), 0.0);
+  sys.k_matches_factor = false;
   sys.F.setZero(sys.unknowns);
   for (int i = 0; i < world.blocks().count(); ++i) {
     add_coupling(sys, ctx, sys.diagonal_slot[i], i, i, ctx.block_k[i]);

@@ -202,6 +202,74 @@ void analyse_blocks(const World& world, const SolverState& sys, BlockFactor& f) 
                  world.step_count(), n, f.rows.size(), f.scalar_entries);
 }
 
+namespace {
+// Loads column j of the factor (its diagonal block and the blocks below it) with K's values;
+// a prescribed unknown gets the identity.
+void load_column(BlockFactor& f, const double* values, int j) {
+  const int n = f.nodes;
+  double* to = f.diagonal[j].data();
+  const int* source = f.source.data() + 36 * static_cast<size_t>(j);
+  for (int t = 0; t < 36; ++t) to[t] = source[t] >= 0 ? values[source[t]] : 0.0;
+  for (int a = 0; a < 6; ++a) {
+    const bool free = f.free_mask[j] >> a & 1;
+    f.stored_diagonal[6 * static_cast<size_t>(j) + a] = free ? f.diagonal[j](a, a) : 1.0;
+    if (!free) f.diagonal[j](a, a) = 1.0;
+  }
+  for (int q = f.column_begin[j]; q < f.column_begin[j + 1]; ++q) {
+    double* off = f.off[q].data();
+    const int* from = f.source.data() + 36 * (static_cast<size_t>(n) + q);
+    for (int t = 0; t < 36; ++t) off[t] = from[t] >= 0 ? values[from[t]] : 0.0;
+  }
+}
+
+// Column j of L and D from its loaded values and the finished columns k < j of row j
+// (left-looking): it reads nothing else, so a column whose inputs did not change comes out with
+// the same bits.
+void factor_column(const World& world, const SolverState& sys, BlockFactor& f, int j) {
+  using Block = BlockFactor::Block;
+  using Vector = BlockFactor::Vector;
+  for (int q = f.column_begin[j]; q < f.column_begin[j + 1]; ++q) f.position[f.rows[q]] = q;
+  Block& d = f.diagonal[j];
+  for (int p = f.row_begin[j]; p < f.row_begin[j + 1]; ++p) {
+    const int qk = f.row_blocks[p];  // L(j, k), in column k
+    const Block ljk_t = Eigen::Map<const Vector>(&f.pivots[6 * static_cast<size_t>(f.row_columns[p])]).asDiagonal() *
+                        f.off[qk].transpose();  // D(k) L(j, k)^T
+    d.noalias() -= f.off[qk] * ljk_t;
+    // The rows of column k after j are rows of column j too (they fill it).
+    const int k_end = f.column_begin[f.row_columns[p] + 1];
+    for (int q2 = qk + 1; q2 < k_end; ++q2) f.off[f.position[f.rows[q2]]].noalias() -= f.off[q2] * ljk_t;
+  }
+  double* pivot = &f.pivots[6 * static_cast<size_t>(j)];
+  const int stop = ldlt6(d, pivot);
+  const int block = f.block_of_node[j];
+  for (int a = 0; a < 6; ++a) {
+    if (!(f.free_mask[j] >> a & 1)) continue;
+    if (a >= stop || !pivot_holds(pivot[a], f.stored_diagonal[6 * static_cast<size_t>(j) + a]))
+      throw_singular(world, sys, sys.dof_index[block][a]);
+  }
+  if (stop < 6) throw_singular(world, sys, -1);  // (not reached: a padded pivot is 1)
+  for (int q = f.column_begin[j]; q < f.column_begin[j + 1]; ++q) solve_right_transposed(d, pivot, f.off[q]);
+}
+
+// Marks in f.changed the columns whose factor a change of K in `slots` changes: the column
+// holding each slot's blocks, and its ancestors in the elimination tree (the parent of column j
+// is its first row below the diagonal). Returns the first marked column, or f.nodes.
+int mark_changed_columns(const SolverState& sys, BlockFactor& f, const std::vector<int>& slots) {
+  f.changed.assign(static_cast<size_t>(f.nodes), 0);
+  int first = f.nodes;
+  for (int slot : slots) {
+    const int nl = f.node_of_block[sys.slots[slot].first], nh = f.node_of_block[sys.slots[slot].second];
+    if (nl < 0 || nh < 0) continue;  // (a block without free unknowns has no entry of K)
+    for (int j = std::min(nl, nh); j >= 0 && !f.changed[j];
+         j = f.column_begin[j] < f.column_begin[j + 1] ? f.rows[f.column_begin[j]] : -1) {
+      f.changed[j] = 1;
+      first = std::min(first, j);
+    }
+  }
+  return first;
+}
+}  // namespace
+
 void factor_blocks(const World& world, SolverState& sys) {
   if (!sys.blocks) sys.blocks = std::make_unique<BlockFactor>();
   BlockFactor& f = *sys.blocks;
@@ -214,55 +282,34 @@ void factor_blocks(const World& world, SolverState& sys) {
     sys.analyse_seconds = seconds_since(t0);
     sys.factor_nonzeros = f.scalar_entries;
   }
+  // Only the columns that K's rewritten slots reach are redone when K is the last factor's but
+  // for them (assemble_contact after state changes): every other column's inputs are as they
+  // were, and each column is computed as in a full factorisation, so the factor's bits are a
+  // full factorisation's.
+  const bool partial = sys.k_matches_factor && sys.factorizations_since_analysis > 0;
+  sys.k_matches_factor = false;  // (until this factorisation has finished)
   const int n = f.nodes;
   if (n == 0) return;
   const double* values = sys.K.valuePtr();
-  {
-    double* to = f.diagonal.front().data();
-    const size_t count = 36 * static_cast<size_t>(n);
-    for (size_t t = 0; t < count; ++t) to[t] = f.source[t] >= 0 ? values[f.source[t]] : 0.0;
-    for (int j = 0; j < n; ++j) {
-      for (int a = 0; a < 6; ++a) {
-        const bool free = f.free_mask[j] >> a & 1;
-        f.stored_diagonal[6 * static_cast<size_t>(j) + a] = free ? f.diagonal[j](a, a) : 1.0;
-        if (!free) f.diagonal[j](a, a) = 1.0;  // a prescribed unknown: the identity
+  if (partial) {
+    for (int j = mark_changed_columns(sys, f, sys.slots_since_factor); j < n; ++j)
+      if (f.changed[j]) {
+        load_column(f, values, j);
+        factor_column(world, sys, f, j);
+        ++sys.refactored_columns;
       }
-    }
-    if (!f.off.empty()) {
-      double* off = f.off.front().data();
-      const int* source = f.source.data() + count;
-      const size_t off_count = 36 * f.off.size();
-      for (size_t t = 0; t < off_count; ++t) off[t] = source[t] >= 0 ? values[source[t]] : 0.0;
-    }
-  }
-  for (int j = 0; j < n; ++j) {
-    for (int q = f.column_begin[j]; q < f.column_begin[j + 1]; ++q) f.position[f.rows[q]] = q;
-    Block& d = f.diagonal[j];
-    for (int p = f.row_begin[j]; p < f.row_begin[j + 1]; ++p) {
-      const int qk = f.row_blocks[p];  // L(j, k), in column k
-      const Block ljk_t = Eigen::Map<const Vector>(&f.pivots[6 * static_cast<size_t>(f.row_columns[p])]).asDiagonal() *
-                          f.off[qk].transpose();  // D(k) L(j, k)^T
-      d.noalias() -= f.off[qk] * ljk_t;
-      // The rows of column k after j are rows of column j too (they fill it).
-      const int k_end = f.column_begin[f.row_columns[p] + 1];
-      for (int q2 = qk + 1; q2 < k_end; ++q2) f.off[f.position[f.rows[q2]]].noalias() -= f.off[q2] * ljk_t;
-    }
-    double* pivot = &f.pivots[6 * static_cast<size_t>(j)];
-    const int stop = ldlt6(d, pivot);
-    const int block = f.block_of_node[j];
-    for (int a = 0; a < 6; ++a) {
-      if (!(f.free_mask[j] >> a & 1)) continue;
-      if (a >= stop || !pivot_holds(pivot[a], f.stored_diagonal[6 * static_cast<size_t>(j) + a]))
-        throw_singular(world, sys, sys.dof_index[block][a]);
-    }
-    if (stop < 6) throw_singular(world, sys, -1);  // (not reached: a padded pivot is 1)
-    for (int q = f.column_begin[j]; q < f.column_begin[j + 1]; ++q) solve_right_transposed(d, pivot, f.off[q]);
+    ++sys.partial_refactorizations;
+  } else {
+    for (int j = 0; j < n; ++j) load_column(f, values, j);
+    for (int j = 0; j < n; ++j) factor_column(world, sys, f, j);
   }
   ++sys.factorizations;
   ++sys.factorizations_since_analysis;
+  sys.k_matches_factor = true;
+  sys.slots_since_factor.clear();
 }
 
-Eigen::VectorXd solve_blocks(SolverState& sys) {
+void solve_blocks(SolverState& sys, Eigen::VectorXd& x) {
   BlockFactor& f = *sys.blocks;
   const int n = f.nodes;
   for (int j = 0; j < n; ++j) {
@@ -280,13 +327,12 @@ Eigen::VectorXd solve_blocks(SolverState& sys) {
       f.rhs[j].noalias() -= f.off[q].transpose() * f.rhs[f.rows[q]];
     solve_unit_lower_transposed(f.diagonal[j], f.rhs[j]);
   }
-  Eigen::VectorXd x(sys.unknowns);
+  x.resize(sys.unknowns);
   for (int j = 0; j < n; ++j) {
     const std::array<int, 6>& dof = sys.dof_index[f.block_of_node[j]];
     for (int a = 0; a < 6; ++a)
       if (dof[a] >= 0) x[dof[a]] = f.rhs[j](a);
   }
-  return x;
 }
 
 }  // namespace dda::solver_detail

@@ -43,6 +43,7 @@ struct BlockFactor {
   std::vector<Block> diagonal, off;
   std::vector<double> pivots;
   std::vector<int> position;       // scratch, per node: the block of column j at row node r
+  std::vector<char> changed;       // scratch, per node: the column is redone (partial refactorisation)
   std::vector<Vector> rhs;         // scratch of the solve, per node
   double scalar_entries = 0;       // entries of L over the free unknowns (nnz(L))
 };
@@ -52,10 +53,12 @@ namespace solver_detail {
 // The block ordering and symbolic factor of sys's pattern (sys.slots, sys.slot_entries) into f.
 void analyse_blocks(const World& world, const SolverState& sys, BlockFactor& f);
 // Factorises K's current values; a pivot that does not hold (pivots.cpp) is reported as the
-// SolverError naming its block and unknown.
+// SolverError naming its block and unknown. When K differs from the last factor's only in the
+// slots of sys.slots_since_factor (sys.k_matches_factor), only the columns they reach, and their
+// ancestors in the elimination tree, are redone: the same bits as a full factorisation.
 void factor_blocks(const World& world, SolverState& sys);
-// x = K^-1 F with the current block factor (x over the free unknowns).
-Eigen::VectorXd solve_blocks(SolverState& sys);
+// x = K^-1 F with the current block factor (x over the free unknowns; resized to them).
+void solve_blocks(SolverState& sys, Eigen::VectorXd& x);
 
 }  // namespace solver_detail
 }  // namespace dda

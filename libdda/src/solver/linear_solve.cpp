@@ -4,6 +4,7 @@
 // residual and the result, and write the unknowns into the displacement.
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "dda/errors.h"
@@ -28,20 +29,28 @@ void write_unknowns(const SolverState& sys, const Eigen::VectorXd& x, StepContex
 }
 }  // namespace solver_detail
 
+double solve_residual(SolverState& sys) {
+  if (sys.unknowns == 0) return 0;
+  Eigen::VectorXd& r = sys.residual_vector;
+  r.noalias() = sys.K.selfadjointView<Eigen::Lower>() * sys.solution;
+  r -= sys.F;
+  const double fn = sys.F.norm();
+  return fn > 0 ? r.norm() / fn : r.norm();
+}
+
 namespace {
-// x = K^-1 F with the factor in sys, and its relative residual ||K x - F|| / ||F||.
-Eigen::VectorXd solve_with_current_factor(const World& world, SolverState& sys, bool use_cholmod, double& residual) {
-  Eigen::VectorXd x;
+// sys.solution = K^-1 F with the factor in sys, and (when `wanted`) its relative residual.
+const Eigen::VectorXd& solve_with_current_factor(const World& world, SolverState& sys, bool use_cholmod, bool wanted,
+                                                 double& residual) {
+  Eigen::VectorXd& x = sys.solution;
 #ifdef DDA_HAVE_CHOLMOD
   if (use_cholmod) x = solve_cholmod(world, sys);
 #else
   (void)world;
 #endif
-  if (sys.active == LinearSolverKind::BlockCholesky) x = solve_blocks(sys);
+  if (sys.active == LinearSolverKind::BlockCholesky) solve_blocks(sys, x);
   else if (!use_cholmod) x = sys.ldlt.solve(sys.F);
-  const Eigen::VectorXd r = sys.K.selfadjointView<Eigen::Lower>() * x - sys.F;
-  const double fn = sys.F.norm();
-  residual = fn > 0 ? r.norm() / fn : r.norm();
+  residual = wanted ? solve_residual(sys) : std::numeric_limits<double>::quiet_NaN();
   return x;
 }
 
@@ -63,10 +72,9 @@ bool uses_cholmod(const SolverState& sys) {
 }
 }  // namespace
 
-double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
+double linear_solve(const World& world, StepContext& ctx, SolverState& sys, Residual wanted) {
   ctx.d = ctx.prescribed_d;
   if (sys.unknowns == 0) return 0;
-  Eigen::VectorXd x;
   double residual = 0;
   for (bool allow_update = true;; allow_update = false) {
     auto t0 = Clock::now();
@@ -86,7 +94,7 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
     const double factor_s = seconds_since(t0);
     ctx.report.times.factorize += factor_s;
     t0 = Clock::now();
-    x = solve_with_current_factor(world, sys, use_cholmod, residual);
+    solve_with_current_factor(world, sys, use_cholmod, use_cholmod || wanted == Residual::Computed, residual);
     ctx.report.times.solve += seconds_since(t0);
 #ifdef DDA_HAVE_CHOLMOD
     if (use_cholmod) {
@@ -107,18 +115,19 @@ double linear_solve(const World& world, StepContext& ctx, SolverState& sys) {
 #endif
     break;
   }
-  finish_solve(world, sys, x, ctx);
+  finish_solve(world, sys, sys.solution, ctx);
   return residual;
 }
 
-double linear_resolve(const World& world, StepContext& ctx, SolverState& sys) {
+double linear_resolve(const World& world, StepContext& ctx, SolverState& sys, Residual wanted) {
   // K must be the factor's: an assembly that rewrote any of it (a state changed) needs linear_solve.
-  if (sys.rewrote_all || !sys.rewritten.empty() || !sys.analysed) return linear_solve(world, ctx, sys);
+  if (sys.rewrote_all || !sys.rewritten.empty() || !sys.analysed) return linear_solve(world, ctx, sys, wanted);
   ctx.d = ctx.prescribed_d;
   if (sys.unknowns == 0) return 0;
   const auto t0 = Clock::now();
   double residual = 0;
-  const Eigen::VectorXd x = solve_with_current_factor(world, sys, uses_cholmod(sys), residual);
+  const Eigen::VectorXd& x =
+      solve_with_current_factor(world, sys, uses_cholmod(sys), wanted == Residual::Computed, residual);
   ctx.report.times.solve += seconds_since(t0);
   finish_solve(world, sys, x, ctx);
   return residual;

@@ -84,13 +84,19 @@ void load_block_terms(const World& world, const StepContext& ctx, SolverState& s
 // last factor instead when only contact springs changed) and solves for ctx.d. A zero,
 // negative or round-off-level pivot (K not positive definite) is traced back to its block and
 // unknown and reported as a SolverError naming them. Returns the relative residual
-// ||K D - F|| / ||F||. Times go to ctx.report.times (the analysis counts as factorize).
-double linear_solve(const World& world, StepContext& ctx, SolverState& sys);
+// ||K D - F|| / ||F|| (with `residual` = Residual::Deferred, NaN: the caller asks
+// solve_residual later; the CHOLMOD path computes it anyway, to check an updated factor).
+// Times go to ctx.report.times (the analysis counts as factorize).
+enum class Residual { Computed, Deferred };
+double linear_solve(const World& world, StepContext& ctx, SolverState& sys, Residual residual = Residual::Computed);
 // Solves K D = F for ctx.d again with the factor of the last linear_solve, after an
 // assembly that changed only F (the friction settling of World::step, Settings::
 // friction_settle_limit): a pair of triangular solves, no factorisation. Falls back to
 // linear_solve when the assembly rewrote any entry of K. Returns the relative residual.
-double linear_resolve(const World& world, StepContext& ctx, SolverState& sys);
+double linear_resolve(const World& world, StepContext& ctx, SolverState& sys, Residual residual = Residual::Computed);
+// ||K x - F|| / ||F|| of the last solve's x (sys.solution) with K and F as they are now (0 without
+// unknowns): the last solve's relative residual while neither was reassembled since.
+double solve_residual(SolverState& sys);
 
 // The state prediction (Settings::prediction_iterations, scene.h): on the CHOLMOD path, before
 // the first solve of an attempt, that many preconditioned conjugate-gradient iterations on

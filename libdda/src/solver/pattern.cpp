@@ -169,6 +169,7 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   group_by_key(n, by_block, sys.block_contact_begin, sys.block_contacts, scratch.group_at);
   group_by_key(static_cast<int>(slots.size()), by_slot, sys.slot_contact_begin, sys.slot_contacts, scratch.group_at);
   sys.F.setZero(next);
+  sys.k_matches_factor = false;
   sys.assembled_states.clear();  // new slots: the contact terms are placed afresh
   start_analysis_ahead(world, sys);  // (a new pattern, on the CHOLMOD path)
 }

@@ -11,7 +11,8 @@ void select_system_pattern(const World& world, StepContext& ctx, SolverState& sy
   ctx.in_pattern.clear();
   if (pattern_of_flagged_pairs(world, sys)) {
     const std::vector<Contact>& contacts = world.contacts();
-    const std::vector<double> moves = largest_vertex_moves(world.blocks(), world.blocks().last_displacement);
+    std::vector<double>& moves = ctx.moves;
+    largest_vertex_moves(world.blocks(), world.blocks().last_displacement, moves);
     ctx.in_pattern.resize(contacts.size());
     for (size_t c = 0; c < contacts.size(); ++c)
       ctx.in_pattern[c] = contacts[c].state != ContactState::Open ||
