@@ -19,6 +19,7 @@ times one full default run of examples/biaxial_sand per build (the paper's test;
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import resource
 import statistics
@@ -55,17 +56,25 @@ def run(build: Path, scenes: str, threads: int) -> dict[str, dict]:
         return {r["scene"]: r for r in json.loads(out.read_text())["sizes"]}
 
 
-def paper_run(build: Path) -> tuple[float, float]:
-    """Wall and CPU seconds of one full default run of examples/biaxial_sand (the paper's test,
-    no frames), its run folder thrown away."""
+def paper_run(build: Path) -> dict:
+    """One full default run of examples/biaxial_sand (the paper's test, no frames), its run folder
+    thrown away: wall and CPU seconds, and from the run folder its steps, open-close iterations
+    and friction re-solves, and (where the build writes them) its stages' seconds."""
     with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) / "run"
         cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
-        subprocess.run([str(build / "examples" / "biaxial_sand"), "--frame-every", "0", "-o", str(Path(tmp) / "run")],
+        subprocess.run([str(build / "examples" / "biaxial_sand"), "--frame-every", "0", "-o", str(folder)],
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         wall = time.perf_counter() - t0
         cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        return wall, (cpu1.ru_utime + cpu1.ru_stime) - (cpu0.ru_utime + cpu0.ru_stime)
+        summary = json.loads((folder / "summary.json").read_text())
+        with open(folder / "history.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        return {"wall_s": wall, "cpu_s": (cpu1.ru_utime + cpu1.ru_stime) - (cpu0.ru_utime + cpu0.ru_stime),
+                "steps": len(rows), "open_close_iterations": sum(int(r["open_close_iterations"]) for r in rows),
+                "friction_solves": summary.get("friction_solves"), "stage_s": summary.get("stage_seconds"),
+                "state_hash": summary.get("state_hash")}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -86,15 +95,16 @@ def main(argv: list[str] | None = None) -> int:
         if not (build / "examples" / "bench_scaling").exists():
             p.error(f"--{name} {build}: no examples/bench_scaling there (build it with -DDDA_BUILD_EXAMPLES=ON)")
     rounds: dict[str, list[dict]] = {"before": [], "after": []}
-    paper: dict[str, dict[str, list[float]]] = {name: {"wall_s": [], "cpu_s": []} for name in builds}
+    paper: dict[str, dict] = {name: {"wall_s": [], "cpu_s": []} for name in builds}
     for r in range(a.rounds):
         order = ["before", "after"] if r % 2 == 0 else ["after", "before"]
         for name in order:
             rounds[name].append(run(builds[name], a.scenes, a.threads))
             if not a.no_paper_run:
-                wall, cpu = paper_run(builds[name])
-                paper[name]["wall_s"].append(wall)
-                paper[name]["cpu_s"].append(cpu)
+                one = paper_run(builds[name])
+                paper[name]["wall_s"].append(one.pop("wall_s"))
+                paper[name]["cpu_s"].append(one.pop("cpu_s"))
+                paper[name].update(one)  # (the same in every round: the runs are deterministic)
             print(f"bench_compare: round {r + 1}/{a.rounds} {name} done", file=sys.stderr)
     scenes = []
     for scene in a.scenes.split(","):

@@ -86,6 +86,30 @@ def small_lines(small: dict | None) -> list[str]:
     return lines + [""]
 
 
+def paper_profile_lines(paper: dict) -> list[str]:
+    """The paper's run of each build: steps, open-close iterations and friction re-solves, and where
+    its time went (the stages' seconds of summary.json, where the build writes them)."""
+    runs = [(name, paper[name]) for name in ("before", "after") if "steps" in paper[name]]
+    if not runs:
+        return []
+    lines = ["", "| the paper's run | steps | open-close iterations a step | friction re-solves a step | state hash |",
+             "|---|---|---|---|---|"]
+    for name, r in runs:
+        lines.append(f"| {name} | {r['steps']:,} | {r['open_close_iterations'] / r['steps']:.2f} | "
+                     f"{r['friction_solves'] / r['steps']:.2f} | `{r['state_hash']}` |")
+    staged = [(name, r) for name, r in runs if r.get("stage_s")]
+    if staged:
+        lines += ["", "Where the paper's run spends its time (the stages' wall time summed over its steps, s, and its "
+                      "share of their sum):", "",
+                  "| build | " + " | ".join(label for _, label in STAGES) + " | sum |", "|---|" + "---|" * (len(STAGES) + 1)]
+        for name, r in staged:
+            st = r["stage_s"]
+            total = sum(st[key] for key, _ in STAGES)
+            lines.append(f"| {name} | " + " | ".join(f"{st[key]:.2f} ({100 * st[key] / total:.0f} %)" for key, _ in STAGES)
+                         + f" | {total:.2f} |")
+    return lines
+
+
 def compare_lines(compare: dict | None) -> list[str]:
     """The section on two builds side by side (scripts/bench_compare.py; None: no data)."""
     lines = ["## Before and after: the small-scene work", ""]
@@ -121,6 +145,7 @@ def compare_lines(compare: dict | None) -> list[str]:
         lines += ["", f"The paper's full default run (`biaxial_sand`, no frames), once per build and round: "
                       f"{b:.2f} s before, {a:.2f} s after (speed-up {speedup(paper['before']['wall_s'], paper['after']['wall_s'])}; "
                       f"CPU {med(paper['before']['cpu_s']):.2f} s and {med(paper['after']['cpu_s']):.2f} s)."]
+        lines += paper_profile_lines(paper)
     lines += ["", "Where the time of a step goes now (after; stage medians, ms):", "",
               "| scene | " + " | ".join(label for _, label in STAGES) + " |",
               "|---|" + "---|" * len(STAGES)]

@@ -245,6 +245,7 @@ void BiaxialTest::set_servo_loads(double sigma_top) {
 
 BiaxialSample BiaxialTest::advance(int segment) {
   const StepReport r = world_.step();
+  stage_seconds_ += r.times;
   last_ratio_ = r.max_displacement_ratio;
   BiaxialSample s = sample(r);
   s.segment = segment;

@@ -79,6 +79,11 @@ std::string summary_json(const BiaxialTest& test, const BiaxialSummary& s, const
   j["set_time_step_s"] = test.world().set_time_step_value();
   j["consolidation_steps"] = record.consolidation_steps;
   j["wall_seconds"] = record.wall_seconds;
+  const StageTimes& t = test.stage_seconds();
+  j["stage_seconds"] = {{"broad_phase", t.broad_phase}, {"contact_detect", t.contact_detect}, {"pattern", t.pattern},
+                        {"assemble_block", t.assemble_block}, {"assemble_contact", t.assemble_contact},
+                        {"factorize", t.factorize}, {"solve", t.solve}, {"open_close", t.open_close},
+                        {"update", t.update}};
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(test.world().state_hash()));
   j["state_hash"] = hash;

@@ -50,3 +50,21 @@ def test_bench_compare_of_a_build_against_itself_sees_the_same_physics(tmp_path)
     lines = results_performance.compare_lines(data)
     row = next(line for line in lines if line.startswith("| `grid26`"))
     assert "| 26 |" in row and "0.0e+00" in row
+
+
+def test_the_paper_runs_profile_shows_each_builds_iterations_and_stage_shares():
+    """The paper's run in the before/after section: iterations and re-solves a step per build, and
+    the stage table for a build whose summary.json has stage_seconds (an older build's has none)."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import results_performance
+
+    stages = {key: 0.0 for key, _ in results_performance.STAGES}
+    stages.update(factorize=3.0, solve=1.0)
+    paper = {"before": {"wall_s": [2.0], "cpu_s": [2.0], "steps": 100, "open_close_iterations": 400,
+                        "friction_solves": 700, "stage_s": None, "state_hash": "ab"},
+             "after": {"wall_s": [1.0], "cpu_s": [1.0], "steps": 100, "open_close_iterations": 400,
+                       "friction_solves": 700, "stage_s": stages, "state_hash": "ab"}}
+    lines = results_performance.paper_profile_lines(paper)
+    assert "| before | 100 | 4.00 | 7.00 | `ab` |" in lines
+    (row,) = [line for line in lines if line.startswith("| after | 3.00")]
+    assert "3.00 (75 %)" in row and "1.00 (25 %)" in row and row.endswith("| 4.00 |")

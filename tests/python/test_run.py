@@ -117,7 +117,7 @@ def test_saved_history_matches_a_live_run(run):
 def test_summary_json_has_biaxial_sands_keys(run):
     s = run.summary
     assert set(s) == {"particles", "run_settings", "steps", "simulated_time_s", "set_time_step_s",
-                      "consolidation_steps", "wall_seconds", "state_hash",
+                      "consolidation_steps", "wall_seconds", "stage_seconds", "state_hash",
                       "steps_with_cuts", "unconverged_steps", "friction_unsettled_steps", "friction_solves",
                       "consolidated", "first_peak", "peak", "first_collapse",
                       "residual", "largest_dilation", "dilatancy_onset_fraction_of_peak",

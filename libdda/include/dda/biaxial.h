@@ -196,6 +196,9 @@ class BiaxialTest {
   int segment() const { return segment_; }
 
   const std::vector<BiaxialSample>& history() const { return history_; }
+  /// Wall time of each pipeline stage (s), summed over the steps this object took (a test
+  /// resumed from a checkpoint counts from the resume): where a run's time went.
+  const StageTimes& stage_seconds() const { return stage_seconds_; }
   /// Protocol segments that ended at once because their target was already met (e.g. an
   /// unloading to q = 20 kPa after the specimen had collapsed below it), one line each.
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -219,6 +222,7 @@ class BiaxialTest {
   double h0_ = 0, w0_ = 0, particle_area_ = 0, last_ratio_ = 0;
   bool consolidated_ = false;
   std::vector<BiaxialSample> history_;
+  StageTimes stage_seconds_;
   std::vector<std::string> warnings_;
   void note_loading_change(const std::string& what);  ///< the warning of set_loading_velocity_ratio / set_particle_model
   int segment_ = -1;           ///< protocol segment in progress (-1: not started)

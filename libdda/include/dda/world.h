@@ -80,6 +80,18 @@ struct StageTimes {  ///< seconds spent in each pipeline stage during one step
     return broad_phase + contact_detect + pattern + assemble_block + assemble_contact + factorize + solve +
            open_close + update;
   }
+  StageTimes& operator+=(const StageTimes& o) {
+    broad_phase += o.broad_phase;
+    contact_detect += o.contact_detect;
+    pattern += o.pattern;
+    assemble_block += o.assemble_block;
+    assemble_contact += o.assemble_contact;
+    factorize += o.factorize;
+    solve += o.solve;
+    open_close += o.open_close;
+    update += o.update;
+    return *this;
+  }
 };
 
 /// Why an attempt at a step was redone.
