@@ -61,22 +61,44 @@ bool intersect(const Arc& a, const Arc& b, Arc& out) {
 
 }  // namespace
 
-void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
-                          double angle_tolerance_rad, std::vector<DetectedContact>& out) {
-  const double sin_tol = std::sin(angle_tolerance_rad);
-  auto V = [&](int blk, int k) {
-    const int n = blocks.vertex_count(blk);
-    return blocks.vertex(blk, ((k % n) + n) % n);
-  };
+void detection_geometry(const Blocks& blocks, double d0, double d9, DetectionGeometry& out) {
   // Every rule below needs a vertex within d0 (vertex-vertex: closer than r <= d0) or within
   // max(d0, d9) of an edge (vertex-edge: gap in [-d9, d0] with the projection inside the edge)
   // of the other block, so only vertices inside the other block's box widened by that reach
-  // and edges crossing it can take part. Filtering on the boxes first skips most of the
-  // ni x nj vertex pairs of two neighbouring grains; the loops keep their order, so the
-  // contacts found, and their order, are the same as without the filter. The widening has a
-  // relative margin of 1e-9 so that round-off never drops a pair at exactly d0.
+  // and edges crossing it can take part. The widening has a relative margin of 1e-9 so that
+  // round-off never drops a pair at exactly d0.
   const double reach = std::max(d0, d9) * (1 + 1e-9) + 1e-12;
-  const Aabb box_i = block_bounds(blocks, i, reach), box_j = block_bounds(blocks, j, reach);
+  out.reach_box.resize(static_cast<size_t>(blocks.count()));
+  out.edge_length.resize(blocks.xy.size() / 2);
+  for (int i = 0; i < blocks.count(); ++i) {
+    out.reach_box[i] = block_bounds(blocks, i, reach);
+    const int n = blocks.vertex_count(i);
+    for (int k = 0; k < n; ++k)
+      out.edge_length[blocks.vertex_begin[i] + k] = (blocks.vertex(i, k + 1 < n ? k + 1 : 0) - blocks.vertex(i, k)).norm();
+  }
+}
+
+void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9, double angle_tolerance_rad,
+                          std::vector<DetectedContact>& out) {
+  DetectionGeometry g;
+  detection_geometry(blocks, d0, d9, g);
+  detect_pair_contacts(blocks, g, i, j, d0, d9, angle_tolerance_rad, std::sin(angle_tolerance_rad), out);
+}
+
+void detect_pair_contacts(const Blocks& blocks, const DetectionGeometry& g, int i, int j, double d0, double d9,
+                          double angle_tolerance_rad, double sin_tol, std::vector<DetectedContact>& out) {
+  auto wrap = [&](int blk, int k) {  // k in [-1, n]
+    const int n = blocks.vertex_count(blk);
+    return k < 0 ? k + n : k >= n ? k - n : k;
+  };
+  auto V = [&](int blk, int k) { return blocks.vertex(blk, wrap(blk, k)); };
+  // |V(k + 1) - V(k)|, the length of edge k (k in [-1, n]).
+  auto edge_length = [&](int blk, int k) { return g.edge_length[blocks.vertex_begin[blk] + wrap(blk, k)]; };
+  // Filtering on the boxes widened by the reach (detection_geometry) first skips most of the
+  // ni x nj vertex pairs of two neighbouring grains; the loops keep their order, so the contacts
+  // found, and their order, are the same as without the filter.
+  const Aabb& box_i = g.reach_box[i];
+  const Aabb& box_j = g.reach_box[j];
   thread_local std::vector<int> cand_i, cand_j;
   thread_local std::vector<std::pair<int, int>> near;  // vertex-vertex pairs (p of i, q of j)
   cand_i.clear();
@@ -93,17 +115,19 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
   for (int p : cand_i) {
     const Vec2 P = V(i, p);
     const Vec2 Pp = V(i, p - 1), Pn = V(i, p + 1);
-    const double lp = std::min((P - Pp).norm(), (Pn - P).norm());
+    const double lp_in = edge_length(i, p - 1), lp_out = edge_length(i, p);  // |P - Pp|, |Pn - P|
+    const double lp = std::min(lp_in, lp_out);
     for (int q : cand_j) {
       const Vec2 Q = V(j, q);
       const Vec2 Qp = V(j, q - 1), Qn = V(j, q + 1);
-      const double radius = std::min({d0, 0.1 * lp, 0.1 * (Q - Qp).norm(), 0.1 * (Qn - Q).norm()});
+      const double lq_in = edge_length(j, q - 1), lq_out = edge_length(j, q);
+      const double radius = std::min({d0, 0.1 * lp, 0.1 * lq_in, 0.1 * lq_out});
       if ((P - Q).squaredNorm() >= radius * radius) continue;
       near.emplace_back(p, q);
       // Normal from j toward i: outward cone of j at q intersected with minus the cone of i at p.
       Arc cone_q = normal_cone(Qp, Q, Qn), cone_p = normal_cone(Pp, P, Pn);
       DetectedContact c{ContactKind::VertexVertex, i, p, j, q, P, Vec2::Zero(), 0};
-      c.length = 0.5 * std::min({(P - Pp).norm(), (Pn - P).norm(), (Q - Qp).norm(), (Qn - Q).norm()});
+      c.length = 0.5 * std::min({lp_in, lp_out, lq_in, lq_out});
       bool have = false;
       if (cone_q.width >= 0 && cone_p.width >= 0) {
         Arc wq{cone_q.start - angle_tolerance_rad / 2, cone_q.width + angle_tolerance_rad};
@@ -155,14 +179,14 @@ void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double 
     for (int p : cand) {
       const Vec2 P = V(a, p);
       for (int e : edges) {
-        const int e1 = (e + 1) % nb;
+        const int e1 = e + 1 < nb ? e + 1 : 0;
         if (a_is_i ? is_near(p, e) || is_near(p, e1) : is_near(e, p) || is_near(e1, p)) continue;  // vertex-vertex
         const Vec2 Q0 = V(b, e), Q1 = V(b, e1);
         const Vec2 edge = Q1 - Q0;
         const double l2 = edge.squaredNorm();
         const double w = (P - Q0).dot(edge) / l2;
         if (w <= 0 || w >= 1) continue;
-        const double l = std::sqrt(l2);
+        const double l = edge_length(b, e);  // sqrt(l2)
         const double gap = cross(P - Q0, edge) / l;  // [S88] Eq. 4.18 with l = |P2P3|
         if (gap < -d9 || gap > d0) continue;
         const Vec2 n(edge.y() / l, -edge.x() / l);
@@ -287,12 +311,14 @@ void contact_detect(const World& world, std::vector<Contact>& contacts, StepCont
   const Settings& s = world.settings();
   const double h1 = deg_to_rad(s.angle_tolerance_deg);
   DetectionScratch& m = ctx.detection;
+  detection_geometry(blocks, world.search_distance(), world.penetration_limit(), m.geometry);
+  const double sin_h1 = std::sin(h1);
   std::vector<DetectedContact>& found = m.found;
   found.clear();
   auto detect_range = [&](size_t from, size_t to, std::vector<DetectedContact>& out) {
     for (size_t q = from; q < to; ++q) {
       const auto [i, j] = ctx.pairs[q];
-      detect_pair_contacts(blocks, i, j, world.search_distance(), world.penetration_limit(), h1, out);
+      detect_pair_contacts(blocks, m.geometry, i, j, world.search_distance(), world.penetration_limit(), h1, sin_h1, out);
     }
   };
   // Each half of the pairs into its own list, the second appended after the first: the pairs'

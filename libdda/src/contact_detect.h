@@ -21,8 +21,16 @@
 
 namespace dda {
 
-// All contacts between blocks i and j (i < j) in the current geometry: d0 the search distance
-// and d9 the penetration limit (m), angle_tolerance_rad the edge-to-edge angle tolerance.
+// What the detection of every pair reads of each block, made once a step: the block's box
+// widened by the detection's reach max(d0, d9) (m) and each edge's length (m; edge k from vertex
+// k to k + 1, flat as Blocks::xy).
+void detection_geometry(const Blocks& blocks, double d0, double d9, DetectionGeometry& out);
+// All contacts between blocks i and j (i < j) in the current geometry, appended to `out`: d0
+// the search distance and d9 the penetration limit (m), angle_tolerance_rad the edge-to-edge
+// angle tolerance and sin_tol its sine; `g` from detection_geometry with the same d0, d9.
+void detect_pair_contacts(const Blocks& blocks, const DetectionGeometry& g, int i, int j, double d0, double d9,
+                          double angle_tolerance_rad, double sin_tol, std::vector<DetectedContact>& out);
+// The same, making the geometry of every block for this one pair (for tests and one-off calls).
 void detect_pair_contacts(const Blocks& blocks, int i, int j, double d0, double d9,
                           double angle_tolerance_rad, std::vector<DetectedContact>& out);
 

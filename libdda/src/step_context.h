@@ -78,8 +78,15 @@ struct DetectedContact {
   double length = 0;      // L_c (m)
 };
 
+// Per block, what the detection of each of its pairs reads (contact_detect.h).
+struct DetectionGeometry {
+  std::vector<Aabb> reach_box;     // the block's box widened by the detection's reach (m)
+  std::vector<double> edge_length; // per vertex k (flat as Blocks::xy): |V(k + 1) - V(k)| (m)
+};
+
 // Contact detection's lists (contact_detect.cpp), kept between steps like BroadPhaseScratch.
 struct DetectionScratch {
+  DetectionGeometry geometry;
   using KeyedContact = std::pair<std::array<int, 5>, int>;
   std::vector<DetectedContact> found, second;  // the pairs' contacts (second: the other thread's half)
   std::vector<KeyedContact> by_key, by_vertex;  // the last step's contacts by key
