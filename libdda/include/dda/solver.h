@@ -191,6 +191,9 @@ struct SolverState {
     std::vector<std::pair<long long, int>> keyed;  // (pair key, contact), sorted
     std::vector<std::pair<int, int>> leaders, higher_pairs, by_block, by_slot;
     std::vector<int> higher_begin, higher, outer, inner, grown, group_at;
+    // The slots and numbering of the last pattern built (K's and the entry lookups').
+    std::vector<std::pair<int, int>> last_slots;
+    std::vector<std::array<int, 6>> last_dof_index;
   } scratch;
 };
 

@@ -29,55 +29,18 @@ bool grown_positions(const std::vector<int>& old_outer, const std::vector<int>& 
   }
   return true;
 }
-}  // namespace
-
-void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys) {
-  drop_analysis_ahead(sys);  // (an analysis of the last pattern must not read it as it changes)
-  const Blocks& b = world.blocks();
-  const int n = b.count();
-  sys.dof_index.assign(n, {-1, -1, -1, -1, -1, -1});
-  int next = 0;
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 6; ++k)
-      if (b.free_dofs[i] >> k & 1) sys.dof_index[i][k] = next++;
-  sys.unknowns = next;
-  // Block pairs: diagonal blocks plus each pair of blocks in contact (any state), the pairs'
-  // slots numbered in the order of their first contact.
-  SolverState::PatternScratch& scratch = sys.scratch;
-  std::vector<std::pair<int, int>>& slots = sys.slots;
-  slots.clear();
-  sys.diagonal_slot.assign(n, -1);
-  for (int i = 0; i < n; ++i) {
-    sys.diagonal_slot[i] = static_cast<int>(slots.size());
-    slots.emplace_back(i, i);
-  }
-  const bool all_pairs = ctx.in_pattern.empty();
-  std::vector<std::pair<long long, int>>& keyed = scratch.keyed;  // (pair key, contact)
-  keyed.clear();
-  for (size_t c = 0; c < ctx.kin.size(); ++c) {
-    ContactKinematics& k = ctx.kin[c];
-    k.pair_slot = -1;
-    if (all_pairs || ctx.in_pattern[c]) keyed.emplace_back(pair_key(std::min(k.a, k.b), std::max(k.a, k.b)), static_cast<int>(c));
-  }
-  std::sort(keyed.begin(), keyed.end());
-  std::vector<std::pair<int, int>>& leaders = scratch.leaders;  // (first contact, its place in keyed)
-  leaders.clear();
-  for (size_t q = 0; q < keyed.size(); ++q)
-    if (q == 0 || keyed[q].first != keyed[q - 1].first) leaders.emplace_back(keyed[q].second, static_cast<int>(q));
-  std::sort(leaders.begin(), leaders.end());
-  for (const auto& [first_contact, at] : leaders) {
-    const int slot = static_cast<int>(slots.size());
-    slots.emplace_back(static_cast<int>(keyed[at].first >> 32), static_cast<int>(keyed[at].first & 0xffffffff));
-    for (size_t q = static_cast<size_t>(at); q < keyed.size() && keyed[q].first == keyed[at].first; ++q)
-      ctx.kin[keyed[q].second].pair_slot = slot;
-  }
-  sys.pair_slot.entries.clear();
-  for (size_t q = 0; q < keyed.size(); ++q)
-    if (q == 0 || keyed[q].first != keyed[q - 1].first)
-      sys.pair_slot.entries.emplace_back(keyed[q].first, ctx.kin[keyed[q].second].pair_slot);
+// K's pattern for sys.slots over sys.dof_index (the lower triangle's column structure; K made
+// afresh when it changed, and the analysis then dropped unless the CHOLMOD factor survives it),
+// and each slot's entry lookups (sys.slot_entries). Returns whether K's pattern stayed as it was
+// with its analysis.
+bool place_slots(const Blocks& b, SolverState& sys) {
   // Column structure of the lower triangle, block by block: unknowns are numbered block after
   // block, so the rows of a column of block j are j's own unknowns from the diagonal down, then
   // the unknowns of each higher block paired with j, in block order (sorted as they come).
+  SolverState::PatternScratch& scratch = sys.scratch;
+  const std::vector<std::pair<int, int>>& slots = sys.slots;
+  const int n = b.count();
+  const int next = sys.unknowns;
   std::vector<int>& higher_begin = scratch.higher_begin;
   std::vector<int>& higher = scratch.higher;
   scratch.higher_pairs.assign(slots.begin() + n, slots.end());
@@ -129,7 +92,6 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
     std::swap(sys.last_outer, outer);  // (the old lists' memory stays as scratch)
     std::swap(sys.last_inner, inner);
   }
-  ctx.report.pattern_reused = same;
   // Entry lookups per slot (entry a * 6 + c: row unknown a of block i, column unknown c of
   // block j, lower triangle only). A slot (i, j), i <= j, fills columns of block i, where the
   // rows of block j are consecutive (above): one search per column finds them all.
@@ -155,6 +117,60 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
       }
     }
   }
+  return same;
+}
+}  // namespace
+
+void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys) {
+  drop_analysis_ahead(sys);  // (an analysis of the last pattern must not read it as it changes)
+  const Blocks& b = world.blocks();
+  const int n = b.count();
+  sys.dof_index.assign(n, {-1, -1, -1, -1, -1, -1});
+  int next = 0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 6; ++k)
+      if (b.free_dofs[i] >> k & 1) sys.dof_index[i][k] = next++;
+  sys.unknowns = next;
+  // Block pairs: diagonal blocks plus each pair of blocks in contact (any state), the pairs'
+  // slots numbered in the order of their first contact.
+  SolverState::PatternScratch& scratch = sys.scratch;
+  std::vector<std::pair<int, int>>& slots = sys.slots;
+  slots.clear();
+  sys.diagonal_slot.assign(n, -1);
+  for (int i = 0; i < n; ++i) {
+    sys.diagonal_slot[i] = static_cast<int>(slots.size());
+    slots.emplace_back(i, i);
+  }
+  const bool all_pairs = ctx.in_pattern.empty();
+  std::vector<std::pair<long long, int>>& keyed = scratch.keyed;  // (pair key, contact)
+  keyed.clear();
+  for (size_t c = 0; c < ctx.kin.size(); ++c) {
+    ContactKinematics& k = ctx.kin[c];
+    k.pair_slot = -1;
+    if (all_pairs || ctx.in_pattern[c]) keyed.emplace_back(pair_key(std::min(k.a, k.b), std::max(k.a, k.b)), static_cast<int>(c));
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::pair<int, int>>& leaders = scratch.leaders;  // (first contact, its place in keyed)
+  leaders.clear();
+  for (size_t q = 0; q < keyed.size(); ++q)
+    if (q == 0 || keyed[q].first != keyed[q - 1].first) leaders.emplace_back(keyed[q].second, static_cast<int>(q));
+  std::sort(leaders.begin(), leaders.end());
+  for (const auto& [first_contact, at] : leaders) {
+    const int slot = static_cast<int>(slots.size());
+    slots.emplace_back(static_cast<int>(keyed[at].first >> 32), static_cast<int>(keyed[at].first & 0xffffffff));
+    for (size_t q = static_cast<size_t>(at); q < keyed.size() && keyed[q].first == keyed[at].first; ++q)
+      ctx.kin[keyed[q].second].pair_slot = slot;
+  }
+  sys.pair_slot.entries.clear();
+  for (size_t q = 0; q < keyed.size(); ++q)
+    if (q == 0 || keyed[q].first != keyed[q - 1].first)
+      sys.pair_slot.entries.emplace_back(keyed[q].first, ctx.kin[keyed[q].second].pair_slot);
+  // The same slots over the same unknowns as the last pattern built, which K and the analysis
+  // still hold: its column structure and entry lookups are what the code below would make again.
+  const bool unchanged = sys.analysed && slots == scratch.last_slots && sys.dof_index == scratch.last_dof_index;
+  ctx.report.pattern_reused = unchanged || place_slots(b, sys);
+  scratch.last_slots.assign(slots.begin(), slots.end());
+  scratch.last_dof_index.assign(sys.dof_index.begin(), sys.dof_index.end());
   // The contacts of each block and of each pair slot, for assemble_contact's rewrites.
   std::vector<std::pair<int, int>>& by_block = scratch.by_block;
   std::vector<std::pair<int, int>>& by_slot = scratch.by_slot;
