@@ -102,8 +102,8 @@ def main(argv: list[str] | None = None) -> int:
             rounds[name].append(run(builds[name], a.scenes, a.threads))
             if not a.no_paper_run:
                 one = paper_run(builds[name])
-                paper[name]["wall_s"].append(one.pop("wall_s"))
-                paper[name]["cpu_s"].append(one.pop("cpu_s"))
+                for key in ("wall_s", "cpu_s", "stage_s"):  # (stage_s: None where the build writes none)
+                    paper[name].setdefault(key, []).append(one.pop(key))
                 paper[name].update(one)  # (the same in every round: the runs are deterministic)
             print(f"bench_compare: round {r + 1}/{a.rounds} {name} done", file=sys.stderr)
     scenes = []

@@ -97,13 +97,16 @@ def paper_profile_lines(paper: dict) -> list[str]:
     for name, r in runs:
         lines.append(f"| {name} | {r['steps']:,} | {r['open_close_iterations'] / r['steps']:.2f} | "
                      f"{r['friction_solves'] / r['steps']:.2f} | `{r['state_hash']}` |")
-    staged = [(name, r) for name, r in runs if r.get("stage_s")]
+    staged = [(name, r) for name, r in runs if r.get("stage_s") and all(r["stage_s"])]
     if staged:
-        lines += ["", "Where the paper's run spends its time (the stages' wall time summed over its steps, s, and its "
-                      "share of their sum):", "",
+        missing = [name for name, r in runs if (name, r) not in staged]
+        lines += ["", "Where the paper's run spends its time (each stage's wall time summed over the run's steps, "
+                      "median over the rounds, s, and its share of their sum; the rest of the run's wall time is "
+                      "outside the step: the servo, the history, the run folder"
+                  + (f"; the {' and '.join(missing)} build writes no stage times" if missing else "") + "):", "",
                   "| build | " + " | ".join(label for _, label in STAGES) + " | sum |", "|---|" + "---|" * (len(STAGES) + 1)]
         for name, r in staged:
-            st = r["stage_s"]
+            st = {key: statistics.median(one[key] for one in r["stage_s"]) for key, _ in STAGES}
             total = sum(st[key] for key, _ in STAGES)
             lines.append(f"| {name} | " + " | ".join(f"{st[key]:.2f} ({100 * st[key] / total:.0f} %)" for key, _ in STAGES)
                          + f" | {total:.2f} |")

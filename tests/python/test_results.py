@@ -61,9 +61,9 @@ def test_the_paper_runs_profile_shows_each_builds_iterations_and_stage_shares():
     stages = {key: 0.0 for key, _ in results_performance.STAGES}
     stages.update(factorize=3.0, solve=1.0)
     paper = {"before": {"wall_s": [2.0], "cpu_s": [2.0], "steps": 100, "open_close_iterations": 400,
-                        "friction_solves": 700, "stage_s": None, "state_hash": "ab"},
+                        "friction_solves": 700, "stage_s": [None], "state_hash": "ab"},
              "after": {"wall_s": [1.0], "cpu_s": [1.0], "steps": 100, "open_close_iterations": 400,
-                       "friction_solves": 700, "stage_s": stages, "state_hash": "ab"}}
+                       "friction_solves": 700, "stage_s": [stages, stages], "state_hash": "ab"}}
     lines = results_performance.paper_profile_lines(paper)
     assert "| before | 100 | 4.00 | 7.00 | `ab` |" in lines
     (row,) = [line for line in lines if line.startswith("| after | 3.00")]
