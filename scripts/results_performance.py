@@ -99,7 +99,7 @@ def paper_profile_lines(paper: dict) -> list[str]:
                      f"{r['friction_solves'] / r['steps']:.2f} | `{r['state_hash']}` |")
     staged = [(name, r) for name, r in runs if r.get("stage_s") and all(r["stage_s"])]
     if staged:
-        missing = [name for name, r in runs if (name, r) not in staged]
+        missing = sorted(set(name for name, _ in runs) - set(name for name, _ in staged), reverse=True)
         lines += ["", "Where the paper's run spends its time (each stage's wall time summed over the run's steps, "
                       "median over the rounds, s, and its share of their sum; the rest of the run's wall time is "
                       "outside the step: the servo, the history, the run folder"

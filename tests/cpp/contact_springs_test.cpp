@@ -219,11 +219,7 @@ TEST(ContactSprings, ABlockFactorRedoesOnlyTheColumnsAChangeReachesWithTheBitsOf
     assemble_contact(world, ctx, sys);
     linear_solve(world, ctx, sys);
     SolverState fresh(LinearSolverKind::BlockCholesky);
-    StepContext fctx = ctx;
-    build_system_pattern(world, fctx, fresh);
-    load_block_terms(world, fctx, fresh);
-    assemble_contact(world, fctx, fresh);
-    linear_solve(world, fctx, fresh);
+    const StepContext fctx = solve_fresh(world, ctx, fresh);
     EXPECT_EQ(fresh.partial_refactorizations, 0);
     for (size_t i = 0; i < ctx.d.size(); ++i) EXPECT_EQ(ctx.d[i], fctx.d[i]) << "contact " << c << ", block " << i;
   }

@@ -40,16 +40,23 @@ inline void detect_next_step(World& world, StepContext& ctx) {
   ctx.shear_penalty = world.settings().shear_stiffness_ratio * ctx.penalty;
 }
 
-// ctx.d (m, rad, strain per block) against a fresh CHOLMOD factorisation of the same contact
-// states over every candidate pair: {largest |difference|, largest |d| of the fresh solve}.
-inline std::pair<double, double> difference_from_fresh(const World& world, const StepContext& ctx) {
-  SolverState fresh(LinearSolverKind::CholmodSupernodal);
+// A copy of ctx solved by `fresh` (a new solver state) at the same contact states, its pattern
+// over every candidate pair.
+inline StepContext solve_fresh(const World& world, const StepContext& ctx, SolverState& fresh) {
   StepContext fctx = ctx;
   fctx.in_pattern.clear();
   build_system_pattern(world, fctx, fresh);
   load_block_terms(world, fctx, fresh);
   assemble_contact(world, fctx, fresh);
   linear_solve(world, fctx, fresh);
+  return fctx;
+}
+
+// ctx.d (m, rad, strain per block) against a fresh CHOLMOD factorisation of the same contact
+// states over every candidate pair: {largest |difference|, largest |d| of the fresh solve}.
+inline std::pair<double, double> difference_from_fresh(const World& world, const StepContext& ctx) {
+  SolverState fresh(LinearSolverKind::CholmodSupernodal);
+  const StepContext fctx = solve_fresh(world, ctx, fresh);
   double diff = 0, scale = 0;
   for (size_t i = 0; i < ctx.d.size(); ++i) {
     diff = std::max(diff, (ctx.d[i] - fctx.d[i]).cwiseAbs().maxCoeff());

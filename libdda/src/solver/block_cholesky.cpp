@@ -291,18 +291,14 @@ void factor_blocks(const World& world, SolverState& sys) {
   const int n = f.nodes;
   if (n == 0) return;
   const double* values = sys.K.valuePtr();
-  if (partial) {
-    for (int j = mark_changed_columns(sys, f, sys.slots_since_factor); j < n; ++j)
-      if (f.changed[j]) {
-        load_column(f, values, j);
-        factor_column(world, sys, f, j);
-        ++sys.refactored_columns;
-      }
-    ++sys.partial_refactorizations;
-  } else {
-    for (int j = 0; j < n; ++j) load_column(f, values, j);
-    for (int j = 0; j < n; ++j) factor_column(world, sys, f, j);
+  // (Column j's factor writes only its own blocks, so each column is loaded just before it.)
+  for (int j = partial ? mark_changed_columns(sys, f, sys.slots_since_factor) : 0; j < n; ++j) {
+    if (partial && !f.changed[j]) continue;
+    load_column(f, values, j);
+    factor_column(world, sys, f, j);
+    if (partial) ++sys.refactored_columns;
   }
+  if (partial) ++sys.partial_refactorizations;
   ++sys.factorizations;
   ++sys.factorizations_since_analysis;
   sys.k_matches_factor = true;

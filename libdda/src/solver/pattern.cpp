@@ -169,8 +169,10 @@ void build_system_pattern(const World& world, StepContext& ctx, SolverState& sys
   // still hold: its column structure and entry lookups are what the code below would make again.
   const bool unchanged = sys.analysed && slots == scratch.last_slots && sys.dof_index == scratch.last_dof_index;
   ctx.report.pattern_reused = unchanged || place_slots(b, sys);
-  scratch.last_slots.assign(slots.begin(), slots.end());
-  scratch.last_dof_index.assign(sys.dof_index.begin(), sys.dof_index.end());
+  if (!unchanged) {
+    scratch.last_slots.assign(slots.begin(), slots.end());
+    scratch.last_dof_index.assign(sys.dof_index.begin(), sys.dof_index.end());
+  }
   // The contacts of each block and of each pair slot, for assemble_contact's rewrites.
   std::vector<std::pair<int, int>>& by_block = scratch.by_block;
   std::vector<std::pair<int, int>>& by_slot = scratch.by_slot;
