@@ -2,6 +2,7 @@
 #include "assemble_contact.h"
 
 #include <algorithm>
+#include <array>
 #include <string>
 
 #include "dda/errors.h"
@@ -15,32 +16,93 @@ namespace {
                     world.step_count());
 }
 
+// add_outer_coupling of `part`, less its F half when neither block moves by prescription
+// (sys.moved_blocks): that half adds to F only what a known move of one of them gives.
+void add_spring_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const ContactSpring& s,
+                         const Vec6& ri, const Vec6& rj, CouplingPart part) {
+  if (part != CouplingPart::MatrixOnly && !sys.moved_blocks[i] && !sys.moved_blocks[j]) {
+    if (part == CouplingPart::RhsOnly) return;
+    part = CouplingPart::MatrixOnly;
+  }
+  add_outer_coupling(sys, ctx, slot, i, j, s.stiffness, ri, rj, part);
+}
+
 // Adds the spring's K entries stiffness * (r r^T) and its load -stiffness * r0 * r (`part`:
 // its K entries, its F terms, or both).
 void add_spring(SolverState& sys, const StepContext& ctx, int pair_slot, const ContactSpring& s, CouplingPart part) {
-  add_outer_coupling(sys, ctx, sys.diagonal_slot[s.a], s.a, s.a, s.stiffness, s.ra, s.ra, part);
-  add_outer_coupling(sys, ctx, sys.diagonal_slot[s.b], s.b, s.b, s.stiffness, s.rb, s.rb, part);
-  add_outer_coupling(sys, ctx, pair_slot, s.a, s.b, s.stiffness, s.ra, s.rb, part);
+  add_spring_coupling(sys, ctx, sys.diagonal_slot[s.a], s.a, s.a, s, s.ra, s.ra, part);
+  add_spring_coupling(sys, ctx, sys.diagonal_slot[s.b], s.b, s.b, s, s.rb, s.rb, part);
+  add_spring_coupling(sys, ctx, pair_slot, s.a, s.b, s, s.ra, s.rb, part);
   if (part == CouplingPart::MatrixOnly) return;
   add_load(sys, s.a, -s.stiffness * s.r0 * s.ra);
   add_load(sys, s.b, -s.stiffness * s.r0 * s.rb);
 }
 
-// Every contact term (its springs, friction of sliding contacts), in contact order.
-void add_contact_terms(const World& world, const StepContext& ctx, SolverState& sys, CouplingPart part) {
-  const std::vector<Contact>& contacts = world.contacts();
-  for (size_t c = 0; c < contacts.size(); ++c) {
-    const Contact& con = contacts[c];
+// The friction force of a sliding contact on component `component` of F's terms (0-5: block
+// a's, 6-11: block b's): -slip_sign (N_prev tan(phi) + c L_c) t.
+double friction_term(const Contact& con, const ContactKinematics& k, int component) {
+  const double ff = con.slip_sign * (k.normal_force_prev * k.friction_tan + k.cohesion_force);
+  return -ff * (component < 6 ? k.tangent_a[component] : k.tangent_b[component - 6]);
+}
+
+// The K entries of every contact's springs, in contact order.
+void add_contact_matrix(const World& world, const StepContext& ctx, SolverState& sys) {
+  for (size_t c = 0; c < ctx.springs.size(); ++c) {
     const ContactKinematics& k = ctx.kin[c];
     // (World grows the pattern before a contact outside it closes)
     if (ctx.springs[c].count > 0 && k.pair_slot < 0) throw_outside_pattern(world, c, k, "is closed");
-    for (const ContactSpring& s : ctx.springs[c]) add_spring(sys, ctx, k.pair_slot, s, part);
-    if (con.state == ContactState::Sliding && part != CouplingPart::MatrixOnly) {
-      const double ff = con.slip_sign * (k.normal_force_prev * k.friction_tan + k.cohesion_force);
-      add_load(sys, k.a, -ff * k.tangent_a);
-      add_load(sys, k.b, -ff * k.tangent_b);
+    for (const ContactSpring& s : ctx.springs[c]) add_spring(sys, ctx, k.pair_slot, s, CouplingPart::MatrixOnly);
+  }
+}
+
+// Appends contact c's F terms to sys.rhs_terms_next in the order an assembly adds them: its
+// springs' (their couplings' F halves, then their loads), then its friction when sliding.
+void record_contact_rhs(const World& world, const StepContext& ctx, SolverState& sys, size_t c) {
+  const Contact& con = world.contacts()[c];
+  const ContactKinematics& k = ctx.kin[c];
+  if (ctx.springs[c].count > 0 && k.pair_slot < 0) throw_outside_pattern(world, c, k, "is closed");
+  sys.recording_rhs = true;
+  for (const ContactSpring& s : ctx.springs[c]) add_spring(sys, ctx, k.pair_slot, s, CouplingPart::RhsOnly);
+  sys.recording_rhs = false;
+  if (con.state != ContactState::Sliding) return;
+  for (int side = 0; side < 2; ++side) {
+    const std::array<int, 6>& dof = sys.dof_index[side == 0 ? k.a : k.b];
+    for (int a = 0; a < 6; ++a)
+      if (dof[a] >= 0) sys.rhs_terms_next.push_back({dof[a], static_cast<int>(c), 6 * side + a, 0.0});
+  }
+}
+
+// The record of F's contact terms anew for the contacts that changed state since the last
+// assembly (every contact when `afresh`); the others' terms are kept as they were.
+void update_rhs_record(const World& world, const StepContext& ctx, SolverState& sys, bool afresh) {
+  const std::vector<Contact>& contacts = world.contacts();
+  const size_t n = contacts.size();
+  sys.moved_blocks.resize(ctx.prescribed_d.size());
+  for (size_t i = 0; i < ctx.prescribed_d.size(); ++i) sys.moved_blocks[i] = !(ctx.prescribed_d[i].array() == 0).all();
+  sys.rhs_terms_next.clear();
+  sys.rhs_term_begin_next.resize(n + 1);
+  for (size_t c = 0; c < n; ++c) {
+    sys.rhs_term_begin_next[c] = static_cast<int>(sys.rhs_terms_next.size());
+    if (afresh || contacts[c].state != sys.assembled_states[c]) {
+      record_contact_rhs(world, ctx, sys, c);
+    } else {
+      sys.rhs_terms_next.insert(sys.rhs_terms_next.end(), sys.rhs_terms.begin() + sys.rhs_term_begin[c],
+                                sys.rhs_terms.begin() + sys.rhs_term_begin[c + 1]);
     }
   }
+  sys.rhs_term_begin_next[n] = static_cast<int>(sys.rhs_terms_next.size());
+  std::swap(sys.rhs_terms, sys.rhs_terms_next);
+  std::swap(sys.rhs_term_begin, sys.rhs_term_begin_next);
+}
+
+// F = base_rhs plus the recorded terms, each friction term at its contact's current normal force
+// and slip sign: the sums of adding each contact's terms in contact order.
+void sum_contact_rhs(const World& world, const StepContext& ctx, SolverState& sys) {
+  const std::vector<Contact>& contacts = world.contacts();
+  sys.F = sys.base_rhs;
+  double* f = sys.F.data();
+  for (const SolverState::RhsTerm& t : sys.rhs_terms)
+    f[t.index] += t.contact < 0 ? t.value : friction_term(contacts[t.contact], ctx.kin[t.contact], t.component);
 }
 
 // Rewrites the K entries of one slot: its block terms, then the springs of the contacts that
@@ -88,14 +150,12 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
   if (afresh) {
     // Afresh: block terms, then every contact.
     std::copy(sys.base_values.begin(), sys.base_values.end(), sys.K.valuePtr());
-    sys.F = sys.base_rhs;
-    add_contact_terms(world, ctx, sys, CouplingPart::Both);
+    add_contact_matrix(world, ctx, sys);
     sys.rewrote_all = true;
     sys.k_matches_factor = false;
   } else {
     // Since the last assembly (same pattern, block terms, pn) only state changes moved K: the
-    // slots of the contacts that changed are rewritten; F (friction follows each iterate's
-    // normal force) is summed afresh.
+    // slots of the contacts that changed are rewritten.
     std::vector<int>& dirty = sys.dirty_slots;
     dirty.clear();
     for (size_t c = 0; c < n; ++c) {
@@ -110,10 +170,12 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
     for (int slot : dirty) reassemble_slot(ctx, sys, slot);
     if (sys.k_matches_factor) sys.slots_since_factor.insert(sys.slots_since_factor.end(), dirty.begin(), dirty.end());
-    sys.F = sys.base_rhs;
-    add_contact_terms(world, ctx, sys, CouplingPart::RhsOnly);
     sys.rewrote_all = false;
   }
+  // F: friction follows each iterate's normal force, so it is summed at every assembly, from a
+  // record of the terms that is redone only for the contacts that changed state.
+  if (afresh || !sys.dirty_slots.empty()) update_rhs_record(world, ctx, sys, afresh);
+  sum_contact_rhs(world, ctx, sys);
   sys.assembled_states.resize(n);
   for (size_t c = 0; c < n; ++c) sys.assembled_states[c] = contacts[c].state;
 }

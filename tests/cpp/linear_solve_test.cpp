@@ -345,8 +345,9 @@ TEST(LinearSolve, ManySpringsInsideTheAnalysedPatternGoAsAnUpdate) {
 }
 
 // Within an attempt assemble_contact rewrites only the slots of contacts that changed state and
-// sums F afresh: K and F must equal a fresh assembly's bit for bit (the same sums in the same
-// order), a prescribed plate move included, so that the engine's results do not depend on it.
+// sums F from a record of its terms redone only for them: K and F must equal a fresh assembly's
+// bit for bit (the same sums in the same order), a prescribed plate move and a friction re-solve
+// (no state change, new normal forces) included, so that the engine's results do not depend on it.
 TEST(LinearSolve, IncrementalContactAssemblyEqualsAFreshOneBitForBit) {
   for (LinearSolverKind kind : kinds()) {
     StepContext ctx;
@@ -391,6 +392,28 @@ TEST(LinearSolve, IncrementalContactAssemblyEqualsAFreshOneBitForBit) {
         std::printf("[measured] incremental assembly (%s): %zu of %ld entries of K rewritten after %zu state changes\n",
                     to_string(kind), rewritten, static_cast<long>(sys.K.nonZeros()), contacts.size() / 7);
     }
+    // A friction re-solve's assembly: no state changes, new normal forces and one slip reversed.
+    // F comes from the record of its terms; it must be a fresh assembly's to the bit.
+    assemble_contact(world, ctx, sys);  // (after the fresh one above: the record is of these states)
+    int sliding = 0;
+    for (size_t c = 0; c < contacts.size(); ++c)
+      if (contacts[c].state == ContactState::Sliding) {
+        ctx.kin[c].normal_force_prev *= 0.7;
+        if (sliding++ == 0) contacts[c].slip_sign = -contacts[c].slip_sign;
+      }
+    ASSERT_GT(sliding, 0);
+    const std::vector<int> terms_before(sys.rhs_term_begin);
+    assemble_contact(world, ctx, sys);
+    EXPECT_FALSE(sys.rewrote_all);
+    EXPECT_TRUE(sys.rewritten.empty());
+    EXPECT_EQ(sys.rhs_term_begin, terms_before);
+    const Eigen::VectorXd f_friction = sys.F;
+    sys.assembled_states.clear();
+    assemble_contact(world, ctx, sys);
+    size_t fdiffer = 0;
+    for (Eigen::Index q = 0; q < f_friction.size(); ++q) fdiffer += f_friction[q] != sys.F[q];
+    EXPECT_EQ(fdiffer, 0u) << to_string(kind) << ", friction only";
+    EXPECT_GT((f_friction - sys.base_rhs).norm(), 0) << "the contacts add to F";
   }
 }
 

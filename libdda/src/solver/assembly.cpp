@@ -8,6 +8,11 @@
 
 namespace dda {
 
+void add_rhs_value(SolverState& sys, int index, double value) {
+  if (sys.recording_rhs) sys.rhs_terms_next.push_back({index, -1, 0, value});
+  else sys.F[index] += value;
+}
+
 namespace {
 // add_coupling's body for any 6 x 6 coupling given entry by entry: kij(a, c) is the entry of
 // row a (unknown a of block i) and column c (unknown c of block j).
@@ -42,8 +47,9 @@ void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, in
       if (gi >= 0 && gj >= 0) continue;
       const double v = kij(a, c);
       if (v == 0) continue;
-      if (gi >= 0) sys.F[gi] -= v * ctx.prescribed_d[j][c];
-      else if (gj >= 0 && i != j) sys.F[gj] -= v * ctx.prescribed_d[i][a];
+      // (F -= x is F += -x to the bit: IEEE subtraction adds the negation)
+      if (gi >= 0) add_rhs_value(sys, gi, -(v * ctx.prescribed_d[j][c]));
+      else if (gj >= 0 && i != j) add_rhs_value(sys, gj, -(v * ctx.prescribed_d[i][a]));
     }
   }
 }
@@ -62,7 +68,7 @@ void add_outer_coupling(SolverState& sys, const StepContext& ctx, int slot, int 
 
 void add_load(SolverState& sys, int i, const Vec6& f) {
   for (int a = 0; a < 6; ++a)
-    if (sys.dof_index[i][a] >= 0) sys.F[sys.dof_index[i][a]] += f[a];
+    if (sys.dof_index[i][a] >= 0) add_rhs_value(sys, sys.dof_index[i][a], f[a]);
 }
 
 void load_block_terms(const World& world, const StepContext& ctx, SolverState& sys) {
