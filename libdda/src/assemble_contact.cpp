@@ -45,46 +45,48 @@ double friction_term(const Contact& con, const ContactKinematics& k, int compone
   return -ff * (component < 6 ? k.tangent_a[component] : k.tangent_b[component - 6]);
 }
 
-// The K entries of every contact's springs, in contact order.
-void add_contact_matrix(const World& world, const StepContext& ctx, SolverState& sys) {
-  for (size_t c = 0; c < ctx.springs.size(); ++c) {
-    const ContactKinematics& k = ctx.kin[c];
-    // (World grows the pattern before a contact outside it closes)
-    if (ctx.springs[c].count > 0 && k.pair_slot < 0) throw_outside_pattern(world, c, k, "is closed");
-    for (const ContactSpring& s : ctx.springs[c]) add_spring(sys, ctx, k.pair_slot, s, CouplingPart::MatrixOnly);
-  }
-}
-
-// Appends contact c's F terms to sys.rhs_terms_next in the order an assembly adds them: its
-// springs' (their couplings' F halves, then their loads), then its friction when sliding.
-void record_contact_rhs(const World& world, const StepContext& ctx, SolverState& sys, size_t c) {
+// Adds contact c's terms of `part` in the order of a full assembly: its springs' (each one's
+// couplings, then its loads), then its friction when sliding. While sys.recording_rhs, F's terms
+// are appended to sys.rhs_terms_next too (a friction term as its contact and component, to be
+// evaluated at each sum).
+void add_contact(const World& world, const StepContext& ctx, SolverState& sys, size_t c, CouplingPart part) {
   const Contact& con = world.contacts()[c];
   const ContactKinematics& k = ctx.kin[c];
+  // (World grows the pattern before a contact outside it closes)
   if (ctx.springs[c].count > 0 && k.pair_slot < 0) throw_outside_pattern(world, c, k, "is closed");
-  sys.recording_rhs = true;
-  for (const ContactSpring& s : ctx.springs[c]) add_spring(sys, ctx, k.pair_slot, s, CouplingPart::RhsOnly);
-  sys.recording_rhs = false;
-  if (con.state != ContactState::Sliding) return;
+  for (const ContactSpring& s : ctx.springs[c]) add_spring(sys, ctx, k.pair_slot, s, part);
+  if (part == CouplingPart::MatrixOnly || con.state != ContactState::Sliding) return;
   for (int side = 0; side < 2; ++side) {
     const std::array<int, 6>& dof = sys.dof_index[side == 0 ? k.a : k.b];
-    for (int a = 0; a < 6; ++a)
-      if (dof[a] >= 0) sys.rhs_terms_next.push_back({dof[a], static_cast<int>(c), 6 * side + a, 0.0});
+    for (int a = 0; a < 6; ++a) {
+      if (dof[a] < 0) continue;
+      sys.F[dof[a]] += friction_term(con, k, 6 * side + a);
+      if (sys.recording_rhs) sys.rhs_terms_next.push_back({dof[a], static_cast<int>(12 * c) + 6 * side + a, 0.0});
+    }
   }
 }
 
-// The record of F's contact terms anew for the contacts that changed state since the last
-// assembly (every contact when `afresh`); the others' terms are kept as they were.
-void update_rhs_record(const World& world, const StepContext& ctx, SolverState& sys, bool afresh) {
-  const std::vector<Contact>& contacts = world.contacts();
-  const size_t n = contacts.size();
+// The blocks moved by prescription this step (add_spring_coupling).
+void mark_moved_blocks(const StepContext& ctx, SolverState& sys) {
   sys.moved_blocks.resize(ctx.prescribed_d.size());
   for (size_t i = 0; i < ctx.prescribed_d.size(); ++i) sys.moved_blocks[i] = !(ctx.prescribed_d[i].array() == 0).all();
+}
+
+// The record of F's contact terms: anew for every contact when `all` (F is summed on the way),
+// else for the contacts that changed state since the last assembly (the others' terms are kept as
+// they were; F is to be summed from the record).
+void update_rhs_record(const World& world, const StepContext& ctx, SolverState& sys, bool all) {
+  const std::vector<Contact>& contacts = world.contacts();
+  const size_t n = contacts.size();
+  if (all) sys.F = sys.base_rhs;
   sys.rhs_terms_next.clear();
   sys.rhs_term_begin_next.resize(n + 1);
   for (size_t c = 0; c < n; ++c) {
     sys.rhs_term_begin_next[c] = static_cast<int>(sys.rhs_terms_next.size());
-    if (afresh || contacts[c].state != sys.assembled_states[c]) {
-      record_contact_rhs(world, ctx, sys, c);
+    if (all || contacts[c].state != sys.assembled_states[c]) {
+      sys.recording_rhs = true;
+      add_contact(world, ctx, sys, c, CouplingPart::RhsOnly);
+      sys.recording_rhs = false;
     } else {
       sys.rhs_terms_next.insert(sys.rhs_terms_next.end(), sys.rhs_terms.begin() + sys.rhs_term_begin[c],
                                 sys.rhs_terms.begin() + sys.rhs_term_begin[c + 1]);
@@ -101,8 +103,14 @@ void sum_contact_rhs(const World& world, const StepContext& ctx, SolverState& sy
   const std::vector<Contact>& contacts = world.contacts();
   sys.F = sys.base_rhs;
   double* f = sys.F.data();
-  for (const SolverState::RhsTerm& t : sys.rhs_terms)
-    f[t.index] += t.contact < 0 ? t.value : friction_term(contacts[t.contact], ctx.kin[t.contact], t.component);
+  for (const SolverState::RhsTerm& t : sys.rhs_terms) {
+    if (t.friction < 0) {
+      f[t.index] += t.value;
+    } else {
+      const int c = t.friction / 12;
+      f[t.index] += friction_term(contacts[c], ctx.kin[c], t.friction % 12);
+    }
+  }
 }
 
 // Rewrites the K entries of one slot: its block terms, then the springs of the contacts that
@@ -147,10 +155,14 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     if (afresh || contacts[c].state != sys.assembled_states[c])
       ctx.springs[c] = contact_springs(ctx.kin[c], contacts[c].state, ctx.penalty, ctx.shear_penalty);
   sys.rewritten.clear();
+  mark_moved_blocks(ctx, sys);
   if (afresh) {
-    // Afresh: block terms, then every contact.
+    // Afresh: block terms, then every contact, in one pass. F's terms are recorded only when a
+    // second assembly of the same terms needs them (a step with a single solve never does).
     std::copy(sys.base_values.begin(), sys.base_values.end(), sys.K.valuePtr());
-    add_contact_matrix(world, ctx, sys);
+    sys.F = sys.base_rhs;
+    for (size_t c = 0; c < n; ++c) add_contact(world, ctx, sys, c, CouplingPart::Both);
+    sys.rhs_term_begin.clear();
     sys.rewrote_all = true;
     sys.k_matches_factor = false;
   } else {
@@ -171,11 +183,12 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     for (int slot : dirty) reassemble_slot(ctx, sys, slot);
     if (sys.k_matches_factor) sys.slots_since_factor.insert(sys.slots_since_factor.end(), dirty.begin(), dirty.end());
     sys.rewrote_all = false;
+    // F: friction follows each iterate's normal force, so it is summed at every assembly, from a
+    // record of the terms that is redone only for the contacts that changed state.
+    const bool recorded = sys.rhs_term_begin.size() == n + 1;
+    if (!recorded || !dirty.empty()) update_rhs_record(world, ctx, sys, !recorded);
+    if (recorded) sum_contact_rhs(world, ctx, sys);
   }
-  // F: friction follows each iterate's normal force, so it is summed at every assembly, from a
-  // record of the terms that is redone only for the contacts that changed state.
-  if (afresh || !sys.dirty_slots.empty()) update_rhs_record(world, ctx, sys, afresh);
-  sum_contact_rhs(world, ctx, sys);
   sys.assembled_states.resize(n);
   for (size_t c = 0; c < n; ++c) sys.assembled_states[c] = contacts[c].state;
 }

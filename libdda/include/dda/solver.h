@@ -182,20 +182,19 @@ struct SolverState {
   std::vector<int> rewritten;
   std::vector<int> dirty_slots;  // assemble_contact's working list: the slots to rewrite
   // F's contact terms, per contact in contact order (contact c's are rhs_terms[rhs_term_begin[c]
-  // .. rhs_term_begin[c + 1])), in the order an assembly adds them: a known value (contact < 0),
-  // or the friction of sliding contact `contact` on component `component` of its tangent (0-5:
-  // of block a, 6-11: of block b), which follows that contact's last normal force. F is
-  // base_rhs plus these in this order; only the terms of contacts that changed state are
-  // recorded anew (assemble_contact.cpp). Empty rhs_term_begin: not recorded.
+  // .. rhs_term_begin[c + 1])), in the order an assembly adds them: a known value, or the
+  // friction of a sliding contact on one component of its tangent, which follows that contact's
+  // last normal force. Between two assemblies of the same states F is base_rhs plus these, in
+  // this order; a state change records its contacts' terms anew (assemble_contact.cpp). Empty
+  // rhs_term_begin: not recorded since the last full assembly.
   struct RhsTerm {
-    int index;      // unknown of F
-    int contact;    // -1: a known value
-    int component;  // friction only
-    double value;   // known value only
+    int index;     // unknown of F
+    int friction;  // -1: a known value; else 12 x contact + component (0-5: block a's, 6-11: b's)
+    double value;  // the known value
   };
   std::vector<RhsTerm> rhs_terms, rhs_terms_next;
   std::vector<int> rhs_term_begin, rhs_term_begin_next;
-  bool recording_rhs = false;  // add_rhs_value records into rhs_terms_next instead of adding to F
+  bool recording_rhs = false;  // add_rhs_value records into rhs_terms_next too
   std::vector<char> moved_blocks;  // assemble_contact's working list: blocks with a prescribed move
   // Block L D L^T path: K is the last factor's but for the entries of the slots listed (true only
   // after a factorisation, and while only assemble_contact's rewrites of slots followed it), so

@@ -9,8 +9,8 @@
 namespace dda {
 
 void add_rhs_value(SolverState& sys, int index, double value) {
-  if (sys.recording_rhs) sys.rhs_terms_next.push_back({index, -1, 0, value});
-  else sys.F[index] += value;
+  sys.F[index] += value;
+  if (sys.recording_rhs) sys.rhs_terms_next.push_back({index, -1, value});
 }
 
 namespace {

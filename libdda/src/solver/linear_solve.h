@@ -76,7 +76,7 @@ void add_outer_coupling(SolverState& sys, const StepContext& ctx, int slot, int 
                         const Vec6& rj, CouplingPart part = CouplingPart::Both);
 // Adds a load vector over the six unknowns of block i to F.
 void add_load(SolverState& sys, int i, const Vec6& f);
-// F[index] += value; while sys.recording_rhs, recorded in sys.rhs_terms_next instead.
+// F[index] += value, recorded in sys.rhs_terms_next while sys.recording_rhs.
 void add_rhs_value(SolverState& sys, int index, double value);
 
 // Writes the block terms (ctx.block_k, ctx.block_f) into sys.base_values / base_rhs.
