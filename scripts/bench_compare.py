@@ -3,7 +3,8 @@
 """Two builds of libdda side by side on bench_scaling's named scenes: the speed of a change.
 
     python3 scripts/bench_compare.py --before /path/to/old/build [--after build] \\
-        [--scenes paper_box,grid26,grid101,grid1601,grid6401] [--rounds 3] [--json bench_compare.json]
+        [--scenes paper_box,grid26,grid101,grid1601,grid6401] [--loading-sizes 5500] [--rounds 3] \\
+        [--json bench_compare.json]
 
 Each round runs `examples/bench_scaling --scenes SCENES --json` of both builds one after the
 other, in alternating order (before first in odd rounds, after first in even ones), so that the
@@ -13,8 +14,9 @@ each build's state hash and row settlements (m, the grids), and the commit each 
 from (its CMakeCache's source folder). The performance page
 (scripts/results_performance.py) shows the medians over the rounds, their ratio, and the largest
 change of a row's settlement between the builds (the same physics: below 1e-9 m). Each round also
-times one full default run of examples/biaxial_sand per build (the paper's test; wall and CPU s;
---no-paper-run leaves it out).
+times, per build, the loading steps of the biaxial specimens of --loading-sizes particles
+(`bench_scaling --sizes N --load --steps 10`, recorded as scene "loadN") and one full default run
+of examples/biaxial_sand (the paper's test; wall and CPU s; --no-paper-run leaves it out).
 """
 from __future__ import annotations
 
@@ -30,6 +32,8 @@ import time
 from pathlib import Path
 
 SCENES = "paper_box,grid26,grid101,grid1601,grid6401"
+LOADING_SIZES = "5500"
+LOADING_STEPS = 10
 STAGES = ["broad_phase", "contact_detect", "pattern", "assemble_block", "assemble_contact", "factorize", "solve",
           "open_close", "update"]
 
@@ -54,6 +58,18 @@ def run(build: Path, scenes: str, threads: int) -> dict[str, dict]:
         cmd = [str(exe), "--scenes", scenes, "--json", str(out)] + (["--threads", str(threads)] if threads else [])
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         return {r["scene"]: r for r in json.loads(out.read_text())["sizes"]}
+
+
+def run_loading(build: Path, size: int, threads: int) -> dict:
+    """bench_scaling's result for LOADING_STEPS loading steps of the biaxial specimen of `size`
+    particles (after its warm-up), named "load<size>" as a scene."""
+    exe = build / "examples" / "bench_scaling"
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "bench.json"
+        cmd = [str(exe), "--sizes", str(size), "--load", "--steps", str(LOADING_STEPS), "--json", str(out)]
+        subprocess.run(cmd + (["--threads", str(threads)] if threads else []), check=True, stdout=subprocess.DEVNULL)
+        (row,) = json.loads(out.read_text())["sizes"]
+        return row
 
 
 def paper_run(build: Path) -> dict:
@@ -82,6 +98,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--before", type=Path, required=True, help="build folder of the code before the change")
     p.add_argument("--after", type=Path, default=Path("build"), help="build folder of the code after (default: build)")
     p.add_argument("--scenes", default=SCENES, help=f"bench_scaling's named scenes (default: {SCENES})")
+    p.add_argument("--loading-sizes", default=LOADING_SIZES,
+                   help=f"biaxial specimens (particles) whose {LOADING_STEPS} loading steps are timed too, as scenes "
+                        f"loadN (default: {LOADING_SIZES}; empty: none)")
     p.add_argument("--rounds", type=int, default=3, help="alternating rounds (default 3)")
     p.add_argument("--threads", type=int, default=0, help="Settings::threads of both (0: the default)")
     p.add_argument("--no-paper-run", action="store_true",
@@ -90,6 +109,12 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     if a.rounds < 1:
         p.error("--rounds must be at least 1")
+    try:
+        loading = [int(x) for x in a.loading_sizes.split(",") if x.strip()]
+    except ValueError:
+        p.error(f"--loading-sizes {a.loading_sizes!r}: not a comma-separated list of particle counts")
+    if any(n < 1 for n in loading):
+        p.error(f"--loading-sizes {a.loading_sizes!r}: particle counts must be positive")
     builds = {"before": a.before, "after": a.after}
     for name, build in builds.items():
         if not (build / "examples" / "bench_scaling").exists():
@@ -100,6 +125,8 @@ def main(argv: list[str] | None = None) -> int:
         order = ["before", "after"] if r % 2 == 0 else ["after", "before"]
         for name in order:
             rounds[name].append(run(builds[name], a.scenes, a.threads))
+            for n in loading:
+                rounds[name][-1][f"load{n}"] = run_loading(builds[name], n, a.threads)
             if not a.no_paper_run:
                 one = paper_run(builds[name])
                 for key in ("wall_s", "cpu_s", "stage_s"):  # (stage_s: None where the build writes none)
@@ -107,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
                 paper[name].update(one)  # (the same in every round: the runs are deterministic)
             print(f"bench_compare: round {r + 1}/{a.rounds} {name} done", file=sys.stderr)
     scenes = []
-    for scene in a.scenes.split(","):
+    for scene in a.scenes.split(",") + [f"load{n}" for n in loading]:
         entry: dict = {"scene": scene, "blocks": int(rounds["after"][0][scene]["particles"])}
         for name in builds:
             runs = [rr[scene] for rr in rounds[name]]

@@ -126,7 +126,8 @@ def compare_lines(compare: dict | None) -> list[str]:
               "rounds' before / after ratios, with their range (the machine's speed drifts between rounds); CPU is "
               "the process CPU time of a "
               "step; solves = open-close solves per step; the settlement change is the largest difference of a "
-              "grid row's settlement between the builds (m).", "",
+              "grid row's settlement between the builds (m). `loadN`: loading steps of the biaxial specimen of N "
+              "particles after its warm-up (`bench_scaling --sizes N --load`), the large-scene path.", "",
               "| scene | blocks | before (ms) | after (ms) | speed-up | CPU before | CPU after | solves before | "
               "solves after | settlement change (m) |",
               "|---|---|---|---|---|---|---|---|---|---|"]

@@ -35,7 +35,8 @@ def test_bench_compare_of_a_build_against_itself_sees_the_same_physics(tmp_path)
         pytest.skip("examples/bench_scaling not built")
     out = tmp_path / "compare.json"
     subprocess.run([sys.executable, str(ROOT / "scripts" / "bench_compare.py"), "--before", str(build), "--after",
-                    str(build), "--scenes", "grid26", "--rounds", "2", "--no-paper-run", "--json", str(out)],
+                    str(build), "--scenes", "grid26", "--loading-sizes", "", "--rounds", "2", "--no-paper-run", "--json",
+                    str(out)],
                    check=True, capture_output=True, text=True, timeout=300)
     data = json.loads(out.read_text())
     (scene,) = data["scenes"]
