@@ -329,17 +329,26 @@ def force_balance_rows(m: dict) -> list[str]:
 def take_runs(runs: Path) -> None:
     """Copies the run folders' results into docs/results/data/ and draws the ensemble figures."""
     DATA.mkdir(parents=True, exist_ok=True)
+    # An ensemble that RUNS does not hold (a `results.sh --only STEP` of another step) keeps the
+    # data already in docs/results/data/; with neither, its pages could not be written.
+    taken = []
     for name, title in ENSEMBLES:
         folder = runs / name
         if not (folder / "ensemble.json").exists():
+            if (DATA / f"{name}.json").exists():
+                print(f"results: no {folder}/ensemble.json: its pages keep docs/results/data/{name}.json")
+                continue
             raise SystemExit(f"results: {folder}/ensemble.json is missing (scripts/results.sh runs it)")
         shutil.copyfile(folder / "ensemble.json", DATA / f"{name}.json")
         shutil.copyfile(folder / "members.csv", DATA / f"{name}_members.csv")
         from dda.ensemble import plot_ensemble_folder
 
         plot_ensemble_folder(str(folder), out=str(FIGURES / f"{name}.png"), title=f"Ensemble: {title.replace('`', '')}")
-    mechanism = {name: mechanism_of(runs / name) for name, _ in ENSEMBLES}
-    (DATA / "mechanism.json").write_text(json.dumps(mechanism, indent=1) + "\n")
+        taken.append(name)
+    mechanism_path = DATA / "mechanism.json"
+    mechanism = json.loads(mechanism_path.read_text()) if mechanism_path.exists() else {}
+    mechanism.update({name: mechanism_of(runs / name) for name in taken})
+    mechanism_path.write_text(json.dumps(mechanism, indent=1) + "\n")
     for name, _, _ in CAUSES:
         if (runs / name / "ensemble.json").exists():
             shutil.copyfile(runs / name / "ensemble.json", DATA / f"{name}.json")

@@ -6,8 +6,8 @@
 # writes docs/results/, docs/figures/ and the README's table from them.
 #   bash scripts/results.sh              # every step but the d = 2 mm ensemble (about 30 minutes on 2 cores)
 #   bash scripts/results.sh --quick      # no runs: checks the pages against docs/results/data/
-#   bash scripts/results.sh --only STEP  # one step into RUNS, recorded in RUNS/provenance_STEP.json;
-#                                        # the pages follow at the next full run (or results.py --runs RUNS)
+#   bash scripts/results.sh --only STEP  # one step into RUNS, recorded in RUNS/provenance_STEP.json,
+#                                        # and the pages rewritten (the other steps' data kept)
 # Steps: ensemble_closed ensemble_circles causes layout_study verification speed_vs_error
 # bench_scaling bench_small bench_supernodal, d2mm (the d = 2 mm ensemble, about 1.5 hours;
 # in a full run only with D2MM=1, otherwise its page keeps the data it has), and bench_compare
@@ -109,5 +109,5 @@ fi
 for step in $steps; do "$step"; done  # the timed benchmarks come last, after the ensembles
 sed -i '$ s/,$//' "$prov"
 echo "}" >> "$prov"
-[ -z "$only" ] && python3 scripts/results.py --runs "$runs"
+python3 scripts/results.py --runs "$runs"
 exit 0

@@ -69,3 +69,36 @@ def test_the_paper_runs_profile_shows_each_builds_iterations_and_stage_shares():
     assert "| before | 100 | 4.00 | 7.00 | `ab` |" in lines
     (row,) = [line for line in lines if line.startswith("| after | 3.00")]
     assert "3.00 (75 %)" in row and "1.00 (25 %)" in row and row.endswith("| 4.00 |")
+
+
+def test_take_runs_keeps_the_data_of_the_ensembles_a_single_step_did_not_run(tmp_path, monkeypatch):
+    """results.py --runs after `results.sh --only bench_compare` on a fresh clone: RUNS holds that
+    step's output alone; the ensembles' committed data and their mechanism are kept, the step's
+    data and provenance taken in. With neither a run nor data an ensemble's pages cannot be made."""
+    import json
+
+    import pytest
+
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import results
+
+    data, runs = tmp_path / "data", tmp_path / "runs"
+    data.mkdir()
+    runs.mkdir()
+    names = [name for name, _ in results.ENSEMBLES]
+    for name in names:
+        (data / f"{name}.json").write_text(json.dumps({"kept": name}))
+    (data / "mechanism.json").write_text(json.dumps({name: {"kept": name} for name in names}))
+    (runs / "bench_compare.json").write_text(json.dumps({"new": 1}))
+    (runs / "provenance_bench_compare.json").write_text(json.dumps({"bench_compare": {"commit": "abc1234"}}))
+    monkeypatch.setattr(results, "DATA", data)
+    monkeypatch.setattr(results, "FIGURES", tmp_path / "figures")
+    results.take_runs(runs)
+    assert json.loads((data / "bench_compare.json").read_text()) == {"new": 1}
+    for name in names:
+        assert json.loads((data / f"{name}.json").read_text()) == {"kept": name}
+    assert json.loads((data / "mechanism.json").read_text()) == {name: {"kept": name} for name in names}
+    assert json.loads((data / "provenance.json").read_text())["bench_compare"] == {"commit": "abc1234"}
+    (data / f"{names[0]}.json").unlink()
+    with pytest.raises(SystemExit, match="ensemble.json is missing"):
+        results.take_runs(runs)
