@@ -50,26 +50,26 @@ def commit_of(build: Path) -> str:
     return "?"
 
 
-def run(build: Path, scenes: str, threads: int) -> dict[str, dict]:
-    """bench_scaling's results of one run of `build`, by scene name."""
+def bench(build: Path, args: list[str], threads: int) -> list[dict]:
+    """The rows ("sizes") of one run of `build`'s examples/bench_scaling with `args` and --json."""
     exe = build / "examples" / "bench_scaling"
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench.json"
-        cmd = [str(exe), "--scenes", scenes, "--json", str(out)] + (["--threads", str(threads)] if threads else [])
+        cmd = [str(exe)] + args + ["--json", str(out)] + (["--threads", str(threads)] if threads else [])
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        return {r["scene"]: r for r in json.loads(out.read_text())["sizes"]}
+        return json.loads(out.read_text())["sizes"]
+
+
+def run(build: Path, scenes: str, threads: int) -> dict[str, dict]:
+    """bench_scaling's results of one run of `build`, by scene name."""
+    return {r["scene"]: r for r in bench(build, ["--scenes", scenes], threads)}
 
 
 def run_loading(build: Path, size: int, threads: int) -> dict:
     """bench_scaling's result for LOADING_STEPS loading steps of the biaxial specimen of `size`
     particles (after its warm-up), named "load<size>" as a scene."""
-    exe = build / "examples" / "bench_scaling"
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "bench.json"
-        cmd = [str(exe), "--sizes", str(size), "--load", "--steps", str(LOADING_STEPS), "--json", str(out)]
-        subprocess.run(cmd + (["--threads", str(threads)] if threads else []), check=True, stdout=subprocess.DEVNULL)
-        (row,) = json.loads(out.read_text())["sizes"]
-        return row
+    (row,) = bench(build, ["--sizes", str(size), "--load", "--steps", str(LOADING_STEPS)], threads)
+    return row
 
 
 def paper_run(build: Path) -> dict:

@@ -16,23 +16,12 @@ namespace {
                     world.step_count());
 }
 
-// add_outer_coupling of `part`, less its F half when neither block moves by prescription
-// (sys.moved_blocks): that half adds to F only what a known move of one of them gives.
-void add_spring_coupling(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const ContactSpring& s,
-                         const Vec6& ri, const Vec6& rj, CouplingPart part) {
-  if (part != CouplingPart::MatrixOnly && !sys.moved_blocks[i] && !sys.moved_blocks[j]) {
-    if (part == CouplingPart::RhsOnly) return;
-    part = CouplingPart::MatrixOnly;
-  }
-  add_outer_coupling(sys, ctx, slot, i, j, s.stiffness, ri, rj, part);
-}
-
 // Adds the spring's K entries stiffness * (r r^T) and its load -stiffness * r0 * r (`part`:
 // its K entries, its F terms, or both).
 void add_spring(SolverState& sys, const StepContext& ctx, int pair_slot, const ContactSpring& s, CouplingPart part) {
-  add_spring_coupling(sys, ctx, sys.diagonal_slot[s.a], s.a, s.a, s, s.ra, s.ra, part);
-  add_spring_coupling(sys, ctx, sys.diagonal_slot[s.b], s.b, s.b, s, s.rb, s.rb, part);
-  add_spring_coupling(sys, ctx, pair_slot, s.a, s.b, s, s.ra, s.rb, part);
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[s.a], s.a, s.a, s.stiffness, s.ra, s.ra, part);
+  add_outer_coupling(sys, ctx, sys.diagonal_slot[s.b], s.b, s.b, s.stiffness, s.rb, s.rb, part);
+  add_outer_coupling(sys, ctx, pair_slot, s.a, s.b, s.stiffness, s.ra, s.rb, part);
   if (part == CouplingPart::MatrixOnly) return;
   add_load(sys, s.a, -s.stiffness * s.r0 * s.ra);
   add_load(sys, s.b, -s.stiffness * s.r0 * s.rb);
@@ -64,12 +53,6 @@ void add_contact(const World& world, const StepContext& ctx, SolverState& sys, s
       if (sys.recording_rhs) sys.rhs_terms_next.push_back({dof[a], static_cast<int>(12 * c) + 6 * side + a, 0.0});
     }
   }
-}
-
-// The blocks moved by prescription this step (add_spring_coupling).
-void mark_moved_blocks(const StepContext& ctx, SolverState& sys) {
-  sys.moved_blocks.resize(ctx.prescribed_d.size());
-  for (size_t i = 0; i < ctx.prescribed_d.size(); ++i) sys.moved_blocks[i] = !(ctx.prescribed_d[i].array() == 0).all();
 }
 
 // The record of F's contact terms: anew for every contact when `all` (F is summed on the way),
@@ -155,7 +138,6 @@ void assemble_contact(const World& world, StepContext& ctx, SolverState& sys) {
     if (afresh || contacts[c].state != sys.assembled_states[c])
       ctx.springs[c] = contact_springs(ctx.kin[c], contacts[c].state, ctx.penalty, ctx.shear_penalty);
   sys.rewritten.clear();
-  mark_moved_blocks(ctx, sys);
   if (afresh) {
     // Afresh: block terms, then every contact, in one pass. F's terms are recorded only when a
     // second assembly of the same terms needs them (a step with a single solve never does).

@@ -136,6 +136,7 @@ struct SolverState {
   Eigen::VectorXd F;
   Eigen::VectorXd solution, residual_vector;  // the last solve's x and K x - F (kept, not reallocated)
   std::vector<double> base_values;            // block terms only, copied each iteration
+  std::vector<char> moved_blocks;             // per block: moved by prescription (load_block_terms)
   Eigen::VectorXd base_rhs;
   // For each block pair slot: value index of entry (a, b) of the 6 x 6 coupling (row-major),
   // -1 when that entry is not stored (prescribed unknown, or upper triangle of a diagonal block).
@@ -195,7 +196,6 @@ struct SolverState {
   std::vector<RhsTerm> rhs_terms, rhs_terms_next;
   std::vector<int> rhs_term_begin, rhs_term_begin_next;
   bool recording_rhs = false;  // add_rhs_value records into rhs_terms_next too
-  std::vector<char> moved_blocks;  // assemble_contact's working list: blocks with a prescribed move
   // Block L D L^T path: K is the last factor's but for the entries of the slots listed (true only
   // after a factorisation, and while only assemble_contact's rewrites of slots followed it), so
   // that the next factorisation redoes only the columns they reach (solver/block_cholesky.h).

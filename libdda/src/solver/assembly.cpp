@@ -20,7 +20,6 @@ template <class Entries>
 void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, int i, int j, const Entries& kij,
                           CouplingPart part = CouplingPart::Both) {
   const bool to_k = part != CouplingPart::RhsOnly, to_f = part != CouplingPart::MatrixOnly;
-  auto still = [&](int blk) { return (ctx.prescribed_d[blk].array() == 0).all(); };
   // The slot stores (lo, hi) block order; kij is given with rows of i and columns of j. An entry
   // is stored only where both unknowns are free (entry >= 0), and each (a, c) has its own
   // entry, so the K half may run apart from the F half.
@@ -38,7 +37,7 @@ void add_coupling_entries(SolverState& sys, const StepContext& ctx, int slot, in
   }
   // The F half: stiffness x known displacement, on the entries with one prescribed unknown;
   // nothing (but F -= 0) when neither block moves by prescription this step.
-  if (!to_f || (still(i) && still(j))) return;
+  if (!to_f || (!sys.moved_blocks[i] && !sys.moved_blocks[j])) return;
   const std::array<int, 6>& di = sys.dof_index[i];
   const std::array<int, 6>& dj = sys.dof_index[j];
   for (int a = 0; a < 6; ++a) {
@@ -72,6 +71,8 @@ void add_load(SolverState& sys, int i, const Vec6& f) {
 }
 
 void load_block_terms(const World& world, const StepContext& ctx, SolverState& sys) {
+  sys.moved_blocks.resize(ctx.prescribed_d.size());
+  for (size_t i = 0; i < ctx.prescribed_d.size(); ++i) sys.moved_blocks[i] = !(ctx.prescribed_d[i].array() == 0).all();
   std::fill(sys.K.valuePtr(), sys.K.valuePtr() + sys.K.nonZeros(), 0.0);
   sys.k_matches_factor = false;
   sys.F.setZero(sys.unknowns);

@@ -79,7 +79,8 @@ void add_load(SolverState& sys, int i, const Vec6& f);
 // F[index] += value, recorded in sys.rhs_terms_next while sys.recording_rhs.
 void add_rhs_value(SolverState& sys, int index, double value);
 
-// Writes the block terms (ctx.block_k, ctx.block_f) into sys.base_values / base_rhs.
+// Writes the block terms (ctx.block_k, ctx.block_f) into sys.base_values / base_rhs, and which
+// blocks ctx.prescribed_d moves into sys.moved_blocks (the couplings' F halves read it).
 void load_block_terms(const World& world, const StepContext& ctx, SolverState& sys);
 
 // Factorises K (analysing the pattern only when it changed; on the CHOLMOD path updating the
